@@ -1,0 +1,5 @@
+import sys
+
+from airlint.cli import main
+
+sys.exit(main())

@@ -1,0 +1,93 @@
+"""Lint one file: bytes -> scanner -> model -> rule families -> findings."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Callable, Optional
+
+from airlint.findings import Finding, Fix, Severity
+from airlint.model import Airframe, build
+from airlint.rules import Rule
+from airlint.scanner import Document, scan
+
+if TYPE_CHECKING:
+    from airlint.geometry import Geometry
+
+
+@dataclass
+class LintOptions:
+    """What a lint run of one file knows besides its bytes."""
+
+    geometry: Optional[Geometry] = None
+    named: bool = True  # named on the command line: a non-airframe is reported, not skipped
+    severities: dict[str, Severity] = field(default_factory=dict)
+    enabled: Callable[[str], bool] = lambda code: True
+
+
+@dataclass
+class FileReport:
+    path: str
+    findings: list[Finding]
+    skipped: bool = False
+    document: Optional[Document] = None
+    airframe: Optional[Airframe] = None
+
+
+class Context:
+    """What a rule family sees: the file, its model, the declared layout, and a way to report."""
+
+    def __init__(self, path: str, document: Document, options: LintOptions) -> None:
+        self.path = path
+        self.document = document
+        self.options = options
+        self.airframe = build(document)
+        self.findings: list[Finding] = []
+
+    @property
+    def geometry(self) -> Optional[Geometry]:
+        return self.options.geometry
+
+    def report(
+        self,
+        rule: type[Rule],
+        start: int,
+        end: int,
+        message: str,
+        fix: Optional[Fix] = None,
+    ) -> None:
+        if not self.options.enabled(rule.code):
+            return
+        line, column = self.document.position(start)
+        end_line, end_column = self.document.position(max(end, start))
+        self.findings.append(
+            Finding(
+                path=self.path,
+                code=rule.code,
+                name=rule.name,
+                severity=self.options.severities.get(rule.code, rule.severity),
+                message=message,
+                start=start,
+                end=end,
+                line=line,
+                column=column,
+                end_line=end_line,
+                end_column=end_column,
+                fix=fix,
+            )
+        )
+
+
+def lint_bytes(data: bytes, path: str, options: Optional[LintOptions] = None) -> FileReport:
+    """Lint one file's bytes. Never raises for any input."""
+    from airlint.rules import file, geometry, structure
+
+    options = options or LintOptions()
+    document = scan(data)
+    context = Context(path, document, options)
+    if not file.check(context):
+        skipped = not options.named and not context.findings
+        return FileReport(path, context.findings, skipped, document, context.airframe)
+    structure.check(context)
+    geometry.check(context)
+    context.findings.sort(key=lambda finding: (finding.start, finding.code))
+    return FileReport(path, context.findings, False, document, context.airframe)

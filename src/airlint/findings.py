@@ -1,0 +1,62 @@
+"""Findings, fixes and byte-span edits: what rules produce and reporters and the fixer consume."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import IntEnum
+from typing import Literal
+
+Applicability = Literal["safe", "unsafe"]
+
+
+class Severity(IntEnum):
+    """Severity of a finding; ordered so that comparisons mean 'at least as severe'."""
+
+    INFO = 0
+    WARNING = 1
+    ERROR = 2
+
+    @property
+    def label(self) -> str:
+        return self.name.lower()
+
+    @classmethod
+    def parse(cls, text: str) -> Severity:
+        try:
+            return cls[text.upper()]
+        except KeyError:
+            raise ValueError(f"unknown severity {text!r} (error, warning or info)") from None
+
+
+@dataclass(frozen=True)
+class Edit:
+    """Replace the bytes ``[start, end)`` of the original file with ``content``."""
+
+    start: int
+    end: int
+    content: bytes
+
+
+@dataclass(frozen=True)
+class Fix:
+    applicability: Applicability
+    message: str
+    edits: tuple[Edit, ...]
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One problem at a byte span of one file. Lines and columns are 1-based; columns count characters."""
+
+    path: str
+    code: str
+    name: str
+    severity: Severity
+    message: str
+    start: int
+    end: int
+    line: int
+    column: int
+    end_line: int
+    end_column: int
+    fix: Fix | None = None

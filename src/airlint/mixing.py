@@ -1,0 +1,78 @@
+"""The mixing table a MIXING (or legacy SUPERVISION) section defines, as rules and fixes see it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Optional
+
+from airlint.coefs import CoefArray
+from airlint.model import SUPERVISION_PREFIX, Airframe, Define, Section
+
+ARRAY_NAMES = ("ROLL_COEF", "PITCH_COEF", "YAW_COEF", "THRUST_COEF")
+PRESET_NAMES = ("QUAD_PLUS", "QUAD_X", "HEXA_X", "HEXA_PLUS", "OCTO_X", "OCTO_PLUS")
+
+
+@dataclass
+class MixingTable:
+    """One mixing section with its arrays parsed and its scalars evaluated."""
+
+    section: Section
+    arrays: dict[str, Optional[CoefArray]]
+    nb_motor: Optional[float]
+    scale: Optional[float]
+
+    @property
+    def legacy(self) -> bool:
+        return self.section.prefix == SUPERVISION_PREFIX
+
+    @property
+    def type_define(self) -> Optional[Define]:
+        return None if self.legacy else self.section.lookup("TYPE")
+
+    @property
+    def preset_name(self) -> Optional[str]:
+        """The preset that TYPE selects (by name or number), or None."""
+        define = self.type_define
+        if define is None or define.value is None:
+            return None
+        value = define.value.strip()
+        if value in PRESET_NAMES:
+            return value
+        if value.isdigit() and 1 <= int(value) <= len(PRESET_NAMES):
+            return PRESET_NAMES[int(value) - 1]
+        return None
+
+    @property
+    def reverse(self) -> bool:
+        define = self.section.lookup("REVERSE")
+        return define is not None and (define.value or "").strip() in ("TRUE", "true", "1")
+
+    def explicit_arrays(self) -> list[Define]:
+        return [d for d in (self.section.lookup(name) for name in ARRAY_NAMES) if d is not None]
+
+    def columns(self) -> Optional[list[list[int]]]:
+        """ROLL, PITCH, YAW and THRUST values when all four evaluate and have the same length."""
+        columns = []
+        for name in ARRAY_NAMES:
+            array = self.arrays.get(name)
+            values = array.values() if array is not None else None
+            if values is None or not values:
+                return None
+            columns.append(values)
+        if len({len(column) for column in columns}) != 1:
+            return None
+        return columns
+
+    def entry_define(self, name: str) -> Define:
+        define = self.section.lookup(name)
+        assert define is not None
+        return define
+
+
+def mixing_tables(airframe: Airframe) -> list[MixingTable]:
+    """Every MOTOR_MIXING_ and SUPERVISION_ section of the airframe, in document order."""
+    tables = []
+    for section in airframe.mixing_sections():
+        arrays = {name: section.array(name) for name in ARRAY_NAMES}
+        tables.append(MixingTable(section, arrays, section.number("NB_MOTOR"), section.number("SCALE")))
+    return tables

@@ -1,0 +1,226 @@
+"""Airframe model: sections and defines, servos, command laws, firmware modules and includes.
+
+Built from a scanned :class:`~airlint.scanner.Document`; every item keeps its element so that
+rules can point at exact byte spans and fixes can splice them.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+from airlint.coefs import CoefArray, evaluate, parse_array
+from airlint.scanner import Attribute, Document, Element
+
+MIXING_PREFIX = "MOTOR_MIXING_"
+SUPERVISION_PREFIX = "SUPERVISION_"
+INDI_PREFIX = "STABILIZATION_INDI_"
+KNOWN_CONSTANTS = {"MAX_PPRZ": 9600.0}
+_INDEX_RE = re.compile(r"(motor_mixing|supervision)\s*\.\s*commands\s*\[\s*([^\]]*?)\s*\]")
+
+
+@dataclass
+class Define:
+    name: str
+    element: Element
+    name_attr: Attribute
+    value_attr: Attribute | None
+
+    @property
+    def value(self) -> str | None:
+        return None if self.value_attr is None else self.value_attr.value
+
+    @property
+    def unit(self) -> str | None:
+        return self.element.get("unit")
+
+    @property
+    def type(self) -> str | None:
+        return self.element.get("type")
+
+
+@dataclass
+class Section:
+    name: str | None
+    prefix: str
+    element: Element
+    defines: list[Define] = field(default_factory=list)
+
+    def lookup(self, name: str) -> Define | None:
+        """The define that wins for ``name`` (the last one, as in C)."""
+        found = None
+        for define in self.defines:
+            if define.name == name:
+                found = define
+        return found
+
+    def all(self, name: str) -> list[Define]:
+        return [define for define in self.defines if define.name == name]
+
+    def number(self, name: str) -> float | None:
+        """The numeric value of define ``name``, evaluating simple expressions."""
+        return self.resolver().local(name)
+
+    def resolver(self, depth: int = 0) -> _Resolver:
+        return _Resolver(self, depth)
+
+    def array(self, name: str) -> CoefArray | None:
+        """The coefficient array of define ``name``, parsed from the raw bytes of its value."""
+        define = self.lookup(name)
+        if define is None or define.value_attr is None:
+            return None
+        attribute = define.value_attr
+        raw = self.element.document.data[attribute.value_start : attribute.value_end]
+        return parse_array(raw, attribute.value_start, self.resolver())
+
+
+class _Resolver:
+    """Resolves names like ``MOTOR_MIXING_SCALE`` (or plain ``SCALE``) from the section."""
+
+    def __init__(self, section: Section, depth: int) -> None:
+        self.section = section
+        self.depth = depth
+
+    def __call__(self, name: str) -> float | None:
+        if name in KNOWN_CONSTANTS:
+            return KNOWN_CONSTANTS[name]
+        prefix = self.section.prefix
+        if not prefix or not name.startswith(prefix):
+            return None
+        return self.local(name[len(prefix) :])
+
+    def local(self, name: str) -> float | None:
+        """Evaluate the section's define ``name`` (without prefix); None if absent or not numeric."""
+        define = self.section.lookup(name)
+        if define is None or define.value is None or self.depth > 5:
+            return None
+        return evaluate(define.value.encode("utf-8", "replace"), _Resolver(self.section, self.depth + 1))
+
+
+@dataclass
+class Servo:
+    name: str
+    element: Element
+    driver: str | None
+
+    def field(self, name: str) -> str | None:
+        return self.element.get(name)
+
+
+@dataclass
+class Law:
+    """One child of ``<command_laws>``: kind is ``set``, ``call``, ``let`` or ``ratelimit``."""
+
+    kind: str
+    element: Element
+
+    @property
+    def servo(self) -> str | None:
+        return self.element.get("servo")
+
+    @property
+    def value(self) -> str | None:
+        return self.element.get("value")
+
+    @property
+    def fun(self) -> str | None:
+        return self.element.get("fun")
+
+    def motor_index(self) -> str | None:
+        """The raw index expression of ``motor_mixing.commands[...]`` in this law's value."""
+        match = _INDEX_RE.search(self.value or "")
+        return match.group(2) if match else None
+
+
+@dataclass
+class Module:
+    name: str
+    type: str | None
+    element: Element
+
+
+@dataclass
+class Include:
+    href: str
+    element: Element
+
+
+@dataclass
+class Airframe:
+    """The content of one airframe file, in document order."""
+
+    document: Document
+    root: Element | None
+    sections: list[Section] = field(default_factory=list)
+    servos: list[Servo] = field(default_factory=list)
+    servos_elements: list[Element] = field(default_factory=list)
+    laws: list[Law] = field(default_factory=list)
+    laws_elements: list[Element] = field(default_factory=list)
+    modules: list[Module] = field(default_factory=list)
+    configures: dict[str, Element] = field(default_factory=dict)
+    includes: list[Include] = field(default_factory=list)
+
+    @property
+    def is_airframe(self) -> bool:
+        return self.root is not None and self.root.name == "airframe"
+
+    def sections_with_prefix(self, *prefixes: str) -> list[Section]:
+        return [section for section in self.sections if section.prefix in prefixes]
+
+    def mixing_sections(self) -> list[Section]:
+        return self.sections_with_prefix(MIXING_PREFIX, SUPERVISION_PREFIX)
+
+    def servo(self, name: str) -> Servo | None:
+        for servo in self.servos:
+            if servo.name == name:
+                return servo
+        return None
+
+    def has_module(self, name: str) -> bool:
+        return any(module.name == name for module in self.modules)
+
+
+def build(document: Document) -> Airframe:
+    """Build the model of a scanned document. Never raises."""
+    root = document.root
+    airframe = Airframe(document, root)
+    if root is None:
+        return airframe
+    for child in root.children:
+        if child.name == "section":
+            airframe.sections.append(_section(child))
+        elif child.name == "servos":
+            airframe.servos_elements.append(child)
+            driver = child.get("driver")
+            for servo in child.find_all("servo"):
+                airframe.servos.append(Servo(servo.get("name") or "", servo, driver))
+        elif child.name == "command_laws":
+            airframe.laws_elements.append(child)
+            airframe.laws.extend(
+                Law(law.name, law) for law in child.children if law.name in _LAW_KINDS
+            )
+        elif child.name in ("firmware", "modules"):
+            _collect_modules(child, airframe)
+        elif child.name == "include":
+            airframe.includes.append(Include(child.get("href") or "", child))
+    return airframe
+
+
+_LAW_KINDS = ("set", "call", "let", "ratelimit")
+
+
+def _section(element: Element) -> Section:
+    section = Section(element.get("name"), element.get("prefix") or "", element)
+    for child in element.find_all("define"):
+        name_attr = child.attr("name")
+        if name_attr is not None:
+            section.defines.append(Define(name_attr.value, child, name_attr, child.attr("value")))
+    return section
+
+
+def _collect_modules(element: Element, airframe: Airframe) -> None:
+    for child in element.iter():
+        if child.name in ("module", "subsystem", "load") and child.get("name"):
+            airframe.modules.append(Module(child.get("name") or "", child.get("type"), child))
+        elif child.name in ("configure", "define") and child.get("name") and child is not element:
+            airframe.configures[child.get("name") or ""] = child

@@ -1,0 +1,55 @@
+"""``--format text``: ``path:line:col: CODE [severity] message``, the source line and a caret."""
+
+from __future__ import annotations
+
+from collections import Counter
+from typing import TextIO
+
+from airlint.findings import Finding
+from airlint.runner import RunResult
+from airlint.scanner import Document
+
+_STYLES = {"error": "bold red", "warning": "yellow", "info": "cyan"}
+
+
+def snippet(document: Document, finding: Finding) -> tuple[str, str]:
+    """The finding's first source line and a caret line under its span on that line."""
+    text = document.line_text(finding.line).expandtabs(1)
+    width = (
+        finding.end_column - finding.column
+        if finding.end_line == finding.line
+        else len(text) - finding.column + 1
+    )
+    return text, " " * (finding.column - 1) + "^" + "~" * max(width - 1, 0)
+
+
+def summary(result: RunResult) -> str:
+    counts = Counter(finding.severity.label for finding in result.findings())
+    parts = [f"{counts[label]} {label}{'s' if counts[label] != 1 else ''}" for label in ("error", "warning", "info") if counts[label]]
+    checked = len(result.checked)
+    line = f"{', '.join(parts) if parts else 'no problems'} in {checked} file{'s' if checked != 1 else ''}"
+    if result.files_skipped:
+        line += f" ({result.files_skipped} non-airframe XML file{'s' if result.files_skipped != 1 else ''} skipped)"
+    return line
+
+
+def report(result: RunResult, stream: TextIO, color: bool) -> None:
+    lines: list[tuple[str, str]] = []  # (text, style)
+    for file_report in result.checked:
+        for finding in file_report.findings:
+            label = finding.severity.label
+            lines.append((f"{finding.path}:{finding.line}:{finding.column}: {finding.code} [{label}] {finding.message}", _STYLES[label]))
+            if file_report.document is not None and file_report.document.data:
+                source, caret = snippet(file_report.document, finding)
+                lines.append((f"  {source}", ""))
+                lines.append((f"  {caret}", _STYLES[label]))
+    lines.append((summary(result), "bold"))
+    if not color:
+        stream.write("".join(text + "\n" for text, _ in lines))
+        return
+    from rich.console import Console
+    from rich.text import Text
+
+    console = Console(file=stream, force_terminal=True, highlight=False, soft_wrap=True)
+    for text, style in lines:
+        console.print(Text(text, style=style))

@@ -1,0 +1,466 @@
+"""Geometry rules (AL2xx): does the table come from a real rotor layout, and from the declared one?
+
+A table is judged as mixing-math.md §4 describes: the layout it implies is read back, its spins
+are snapped to ±1, the table is recomputed under every normalization and model, and the best fit
+is kept. With a declared layout (``--geometry``, a sidecar ``<stem>.geometry.toml``, or the preset
+that TYPE names) the table is compared with that layout instead.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Optional, Sequence
+
+from airlint.findings import Edit, Fix, Severity
+from airlint.mixing import ARRAY_NAMES, MixingTable, mixing_tables
+from airlint.rules import Rule
+
+if TYPE_CHECKING:
+    from airlint.coefs import CoefArray
+    from airlint.engine import Context
+    from airlint.geometry import Geometry
+    from airlint.mixmath import Fit, Readback
+
+TOLERANCE = 1.0 + 1e-6
+"""A table agrees with a layout when every entry is within ±1 of the exact value."""
+YAW_UNIFORMITY_LIMIT = 1.1
+AXES = ("roll", "pitch", "yaw")
+
+
+class UncontrollableTable(Rule):
+    """The table has rank < 3, so some axis cannot be controlled.
+
+    What it does: computes the rank of the roll, pitch and yaw columns.
+
+    Why it matters: an all-zero yaw column, two identical columns or an all-zero table leaves the
+    vehicle with no authority on an axis; it will not fly.
+
+    Failing example::
+
+        <define name="YAW_COEF" value="{ 0, 0, 0, 0 }"/>
+
+    Passing example::
+
+        <define name="YAW_COEF" value="{ -128, 128, -128, 128 }"/>
+
+    Fix safety: no automatic fix.
+    """
+
+    code = "AL201"
+    name = "uncontrollable-table"
+    severity = Severity.ERROR
+
+
+class ThrustCoupling(Rule):
+    """A roll, pitch or yaw column does not sum to zero, so that axis changes total thrust.
+
+    What it does: sums each of ROLL_COEF, PITCH_COEF and YAW_COEF. Rounding allows half a unit
+    per motor; anything beyond is reported. When changing a single entry balances the column and
+    makes the whole table fit a layout, the message names that entry and value.
+
+    Why it matters: a roll command then also climbs or sinks. This is the symptom of a sign typo,
+    and also of a 3-row table (the seed's method) for a layout whose rotor centroid is off the CG
+    or whose spins do not balance; the thrust-decoupled 4-row model avoids it.
+
+    Failing example (the seed's typo)::
+
+        <define name="ROLL_COEF" value="{ 25, -25, 97, -97, 72, 72}"/>
+
+    Passing example::
+
+        <define name="ROLL_COEF" value="{ 25, -25, 97, -97, 72, -72}"/>
+
+    Fix safety: no automatic fix without a declared layout; with one, AL204 fixes the entries.
+    """
+
+    code = "AL202"
+    name = "thrust-coupling"
+    severity = Severity.WARNING
+
+
+class InconsistentYaw(Rule):
+    """The implied yaw row is not of uniform magnitude: no layout of identical rotors gives this table.
+
+    What it does: reads the layout back from the table; each rotor's implied reaction torque
+    must have the same magnitude. It reports when it does not and no layout fits the table.
+
+    Why it matters: hand-edited yaw entries (a motor given half the yaw authority, a swapped
+    pair) make yaw commands leak into roll and pitch.
+
+    Failing example::
+
+        <define name="YAW_COEF" value="{ -128, 128, -64, 128 }"/>
+
+    Passing example::
+
+        <define name="YAW_COEF" value="{ -128, 128, -128, 128 }"/>
+
+    Fix safety: no automatic fix without a declared layout.
+    """
+
+    code = "AL203"
+    name = "inconsistent-yaw"
+    severity = Severity.WARNING
+
+
+class TableGeometryMismatch(Rule):
+    """An entry differs by more than ±1 from the table recomputed from the declared layout.
+
+    What it does: with a declared layout (``--geometry``, a sidecar ``<stem>.geometry.toml``, or
+    the preset that TYPE names) it recomputes the table under the normalization and model that fit
+    the file best, at the file's SCALE, and reports each array with wrong entries, giving the
+    expected value of each.
+
+    Why it matters: a wrong sign or a swapped motor in the table is a crash on take-off.
+
+    Failing example (seed hexa declared)::
+
+        <define name="ROLL_COEF" value="{ 25, -25, 97, -97, 72, 72}"/>
+
+    Passing example::
+
+        <define name="ROLL_COEF" value="{ 25, -25, 97, -97, 72, -72}"/>
+
+    Fix safety: safe; the wrong entries (and only those) are replaced by the recomputed values
+    under the file's own convention and SCALE, keeping the column widths.
+    """
+
+    code = "AL204"
+    name = "table-geometry-mismatch"
+    severity = Severity.ERROR
+
+
+class SpinImbalance(Rule):
+    """The implied or declared layout has unequal numbers of CW and CCW rotors.
+
+    What it does: counts the spins the yaw column implies (or the declared layout states).
+
+    Why it matters: with unbalanced spins hovering needs a permanent yaw correction, and a 3-row
+    table couples yaw with thrust.
+
+    Failing example::
+
+        <define name="YAW_COEF" value="{ -128, 128, -128, -128 }"/>
+
+    Passing example::
+
+        <define name="YAW_COEF" value="{ -128, 128, -128, 128 }"/>
+
+    Fix safety: no automatic fix.
+    """
+
+    code = "AL205"
+    name = "spin-imbalance"
+    severity = Severity.WARNING
+
+
+class HoverInfeasible(Rule):
+    """No set of non-negative rotor thrusts holds the layout level in hover.
+
+    What it does: solves for thrusts t ≥ 0 that give zero roll, pitch and yaw moment on the
+    implied (or declared) layout. None exist when the CG lies outside the rotors' support.
+
+    Why it matters: the vehicle cannot hover; the mixer saturates from take-off.
+
+    Failing example (every rotor ahead of the CG)::
+
+        <define name="PITCH_COEF" value="{ 256, 256, 128, 128 }"/>
+
+    Passing example::
+
+        <define name="PITCH_COEF" value="{ 256, 256, -256, -256 }"/>
+
+    Fix safety: no automatic fix.
+    """
+
+    code = "AL206"
+    name = "hover-infeasible"
+    severity = Severity.ERROR
+
+
+class ThrustInconsistent(Rule):
+    """THRUST_COEF entries that no layout of identical rotors explains with the other columns.
+
+    What it does: under the uniform-thrust convention every entry must be SCALE; under the 4-row
+    model the thrust column must match the one the implied layout gives. It names the entries
+    that do not, and what they should be.
+
+    Why it matters: a hand-lowered pair (``{256, 256, 230, 230}``) tilts the vehicle at every
+    thrust change and fights the attitude loop.
+
+    Failing example::
+
+        <define name="THRUST_COEF" value="{ 256, 256, 230, 230 }"/>
+
+    Passing example::
+
+        <define name="THRUST_COEF" value="{ 256, 256, 256, 256 }"/>
+
+    Fix safety: no automatic fix without a declared layout.
+    """
+
+    code = "AL207"
+    name = "thrust-inconsistent"
+    severity = Severity.WARNING
+
+
+@dataclass
+class _Columns:
+    table: MixingTable
+    values: list[list[int]]
+    scale: int
+
+    def array(self, column: int) -> CoefArray:
+        array = self.table.arrays[ARRAY_NAMES[column]]
+        assert array is not None
+        return array
+
+
+def check(context: Context) -> None:
+    for table in mixing_tables(context.airframe):
+        columns = _columns(table)
+        if columns is None:
+            continue
+        declared = _declared_layout(context, table)
+        _check_table(context, columns, declared)
+
+
+def _columns(table: MixingTable) -> Optional[_Columns]:
+    if table.type_define is not None and table.preset_name is None:
+        return None  # AL104
+    values = table.columns()
+    scale = table.scale
+    if values is None or scale is None or scale <= 0 or scale != int(scale):
+        return None
+    if table.nb_motor is not None and table.nb_motor != len(values[0]):
+        return None  # AL101
+    return _Columns(table, values, int(scale))
+
+
+def _declared_layout(context: Context, table: MixingTable) -> Optional[Geometry]:
+    if context.geometry is not None:
+        return context.geometry
+    if table.preset_name is not None:
+        from airlint.geometry import PRESETS, Geometry, Rotor
+
+        geometry = PRESETS[table.preset_name].geometry
+        if table.reverse:
+            rotors = tuple(Rotor(r.x, r.y, -r.spin, r.name) for r in geometry.rotors)
+            return Geometry(rotors, source=f"{table.preset_name} with REVERSE")
+        return geometry
+    return None
+
+
+def _check_table(context: Context, columns: _Columns, declared: Optional[Geometry]) -> None:
+    from airlint import mixmath
+
+    roll, pitch, yaw, thrust = columns.values
+    readback = mixmath.read_back(roll, pitch, yaw, thrust, columns.scale)
+    if readback.rank < 3:
+        _report_rank(context, columns, readback.rank)
+        return
+    if declared is not None:
+        _check_declared(context, columns, declared)
+        return
+    best = _best_fit(columns, readback)
+    consistent = best is not None and best.max_error <= TOLERANCE
+    _check_sums(context, columns, consistent)
+    if not consistent and readback.yaw_uniformity > YAW_UNIFORMITY_LIMIT:
+        define = columns.table.entry_define("YAW_COEF")
+        context.report(
+            InconsistentYaw,
+            define.element.start,
+            define.element.end,
+            f"the implied yaw torques differ by a factor {readback.yaw_uniformity:.2f} between "
+            "rotors; identical rotors give equal magnitudes",
+        )
+    _check_spins(context, columns, readback.spins, "implied")
+    if not readback.hover_feasible:
+        _report_hover(context, columns, "implied")
+    if not consistent:
+        _check_thrust(context, columns, readback)
+
+
+def _best_fit(columns: _Columns, readback: Readback) -> Optional[Fit]:
+    """The best fit over readbacks from all four columns and from roll/pitch/yaw alone."""
+    from airlint import mixmath
+
+    candidates = list(readback.fits)
+    roll, pitch, yaw, thrust = columns.values
+    if len(set(thrust)) > 1:
+        uniform = mixmath.read_back(roll, pitch, yaw, [columns.scale] * len(thrust), columns.scale)
+        for fit in uniform.fits:
+            errors = _errors_against(columns, fit.expected)
+            candidates.append(
+                mixmath.Fit(fit.normalization, fit.model, fit.expected, errors, float(abs(errors).max()))
+            )
+    return min(candidates, key=lambda fit: fit.max_error, default=None)
+
+
+def _errors_against(columns: _Columns, expected: object) -> object:
+    import numpy as np
+
+    actual = np.array(columns.values, dtype=float).T
+    return actual - np.asarray(expected)
+
+
+def _report_rank(context: Context, columns: _Columns, rank: int) -> None:
+    zero = [ARRAY_NAMES[i] for i in range(3) if not any(columns.values[i])]
+    why = (
+        f"{', '.join(zero)} {'is' if len(zero) == 1 else 'are'} all zero"
+        if zero
+        else "the roll, pitch and yaw columns are linearly dependent"
+    )
+    element = columns.table.section.element
+    context.report(
+        UncontrollableTable,
+        element.start,
+        element.end,
+        f"the table has rank {rank} < 3 ({why}): some axis cannot be controlled",
+    )
+
+
+def _check_sums(context: Context, columns: _Columns, consistent: bool) -> None:
+    count = len(columns.values[0])
+    for axis in range(3):
+        total = sum(columns.values[axis])
+        if abs(total) <= count / 2:
+            continue
+        name = ARRAY_NAMES[axis]
+        define = columns.table.entry_define(name)
+        message = (
+            f"{name} sums to {total}, not 0: a {AXES[axis]} command changes total thrust"
+        )
+        repair = None if consistent else _single_entry_repair(columns, axis, total)
+        if repair is not None:
+            index, value = repair
+            message += f"; {name}[{index}] = {value} would balance it and fit a layout exactly"
+        elif consistent:
+            message += " (a 3-row table of a layout with the centroid off the CG or unbalanced spins)"
+        context.report(ThrustCoupling, define.element.start, define.element.end, message)
+
+
+def _single_entry_repair(columns: _Columns, axis: int, total: int) -> Optional[tuple[int, int]]:
+    """The one entry whose change balances the column and makes the table fit a layout."""
+    from airlint import mixmath
+
+    for index, value in enumerate(columns.values[axis]):
+        candidate = [list(column) for column in columns.values]
+        candidate[axis][index] = value - total
+        try:
+            readback = mixmath.read_back(*candidate, columns.scale)
+        except (ValueError, mixmath.LayoutError):
+            continue
+        if readback.rank == 3 and readback.fits and readback.fits[0].max_error <= TOLERANCE:
+            return index, value - total
+    return None
+
+
+def _check_spins(context: Context, columns: _Columns, spins: Sequence[int], source: str) -> None:
+    ccw = sum(1 for spin in spins if spin > 0)
+    cw = len(spins) - ccw
+    if ccw != cw:
+        define = columns.table.entry_define("YAW_COEF")
+        context.report(
+            SpinImbalance,
+            define.element.start,
+            define.element.end,
+            f"the {source} layout has {cw} CW and {ccw} CCW rotors",
+        )
+
+
+def _report_hover(context: Context, columns: _Columns, source: str) -> None:
+    element = columns.table.section.element
+    context.report(
+        HoverInfeasible,
+        element.start,
+        element.end,
+        f"the {source} layout cannot hover: no non-negative thrusts balance it "
+        "(the CG lies outside the rotors' support)",
+    )
+
+
+def _check_thrust(context: Context, columns: _Columns, readback: Readback) -> None:
+    thrust = columns.values[3]
+    if len(set(thrust)) == 1 and thrust[0] == columns.scale:
+        return
+    majority = max(set(thrust), key=thrust.count)
+    if majority != columns.scale or thrust.count(majority) * 2 <= len(thrust):
+        return  # a thrust column of its own shape: judged by the fits, not by a majority
+    wrong = [(i, v) for i, v in enumerate(thrust) if v != columns.scale]
+    define = columns.table.entry_define("THRUST_COEF")
+    listed = ", ".join(f"THRUST_COEF[{i}] is {v}" for i, v in wrong)
+    context.report(
+        ThrustInconsistent,
+        define.element.start,
+        define.element.end,
+        f"{listed}; with the other columns, a layout of identical rotors implies "
+        f"{columns.scale} (SCALE)",
+    )
+
+
+def _check_declared(context: Context, columns: _Columns, declared: Geometry) -> None:
+    from airlint import mixmath
+
+    count = len(columns.values[0])
+    source = declared.source or "the declared layout"
+    if len(declared.rotors) != count:
+        define = columns.table.entry_define("ROLL_COEF")
+        context.report(
+            TableGeometryMismatch,
+            define.element.start,
+            define.element.end,
+            f"the table has {count} motors; {source} has {len(declared.rotors)} rotors",
+        )
+        return
+    roll, pitch, yaw, thrust = columns.values
+    table = mixmath.Table(tuple(roll), tuple(pitch), tuple(yaw), tuple(thrust), columns.scale)
+    fits = mixmath.fits_for(table, declared.xs, declared.ys, declared.spins)
+    _check_spins(context, columns, declared.spins, "declared")
+    if not mixmath.hover_feasible(declared.xs, declared.ys, declared.spins):
+        _report_hover(context, columns, "declared")
+    if not fits or fits[0].max_error <= TOLERANCE:
+        return
+    best = fits[0]
+    convention = f"{best.normalization} normalization, {best.model} model, SCALE {columns.scale}"
+    rounded = mixmath.compute_table(
+        declared.xs, declared.ys, declared.spins, best.normalization, columns.scale, best.model
+    ).columns
+    for column in range(4):
+        wrong = [
+            index for index in range(count) if abs(best.errors[index][column]) > TOLERANCE
+        ]
+        if not wrong:
+            continue
+        name = ARRAY_NAMES[column]
+        array = columns.array(column)
+        entries = [array.entries[index] for index in wrong]
+        expected = [rounded[column][index] for index in wrong]
+        listed = "; ".join(
+            f"{name}[{index}] is {entry.text}, the layout implies {value}"
+            for index, entry, value in zip(wrong, entries, expected)
+        )
+        edits = tuple(
+            _entry_edit(context, entry.start, entry.end, str(value))
+            for entry, value in zip(entries, expected)
+        )
+        context.report(
+            TableGeometryMismatch,
+            entries[0].start,
+            entries[-1].end,
+            f"{listed} (from {source}, {convention})",
+            Fix("safe", f"set {len(wrong)} {name} entr{'y' if len(wrong) == 1 else 'ies'} from {source}", edits),
+        )
+
+
+def _entry_edit(context: Context, start: int, end: int, text: str) -> Edit:
+    """Replace an entry, taking spaces before it to keep the column width when the value fits."""
+    data = context.document.data
+    new = text.encode("ascii")
+    pad_start = start
+    while pad_start > 0 and data[pad_start - 1 : pad_start] == b" " and end - pad_start < len(new):
+        pad_start -= 1
+    width = end - pad_start
+    if len(new) <= width:
+        return Edit(pad_start, end, new.rjust(width))
+    return Edit(start, end, new)

@@ -1,0 +1,117 @@
+"""Run the linter over paths: discovery, sidecar geometry, reading, and per-file results."""
+
+from __future__ import annotations
+
+import os
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Iterator, Optional
+
+from airlint.engine import FileReport, LintOptions, lint_bytes
+from airlint.errors import UsageError
+
+SIDECAR_SUFFIX = ".geometry.toml"
+
+
+@dataclass(frozen=True)
+class Target:
+    """A file to lint; ``named`` when it was given on the command line rather than found."""
+
+    path: str
+    named: bool
+
+
+@dataclass
+class RunResult:
+    reports: list[FileReport] = field(default_factory=list)
+    errors: list[str] = field(default_factory=list)  # one line per path that could not be read
+
+    @property
+    def checked(self) -> list[FileReport]:
+        return [report for report in self.reports if not report.skipped]
+
+    @property
+    def files_skipped(self) -> int:
+        return sum(1 for report in self.reports if report.skipped)
+
+    def findings(self) -> Iterator:  # type: ignore[type-arg]
+        for report in self.checked:
+            yield from report.findings
+
+
+def discover(paths: list[str], errors: list[str]) -> list[Target]:
+    """Files named on the command line, and ``*.xml`` files under named folders, sorted."""
+    targets: list[Target] = []
+    for path in paths:
+        if path == "-":
+            targets.append(Target("-", True))
+        elif os.path.isdir(path):
+            found = sorted(
+                str(file) for file in _walk_xml(Path(path), errors) if file.is_file()
+            )
+            targets.extend(Target(file, False) for file in found)
+        elif os.path.exists(path):
+            targets.append(Target(path, True))
+        else:
+            errors.append(f"{path}: no such file or folder")
+    return targets
+
+
+def _walk_xml(root: Path, errors: list[str]) -> Iterator[Path]:
+    seen: set[tuple[int, int]] = set()
+
+    def onerror(error: OSError) -> None:
+        errors.append(f"{error.filename}: {error.strerror or error}")
+
+    for folder, dirs, files in os.walk(root, onerror=onerror, followlinks=True):
+        try:
+            stat = os.stat(folder)
+        except OSError:
+            continue
+        key = (stat.st_dev, stat.st_ino)
+        if key in seen:
+            dirs[:] = []  # a symlink loop
+            continue
+        seen.add(key)
+        dirs.sort()
+        for name in files:
+            if name.endswith(".xml"):
+                yield Path(folder) / name
+
+
+def sidecar_for(path: str) -> Optional[str]:
+    """The ``<stem>.geometry.toml`` beside an airframe, if it exists."""
+    if path == "-":
+        return None
+    candidate = Path(path).with_suffix("").as_posix() + SIDECAR_SUFFIX
+    return candidate if os.path.isfile(candidate) else None
+
+
+def read_target(target: Target, stdin_filename: Optional[str]) -> tuple[str, bytes]:
+    if target.path == "-":
+        return stdin_filename or "-", sys.stdin.buffer.read()
+    with open(target.path, "rb") as handle:
+        return target.path, handle.read()
+
+
+def lint_target(
+    target: Target,
+    base: LintOptions,
+    geometry_spec: Optional[str],
+    stdin_filename: Optional[str] = None,
+) -> FileReport:
+    """Read and lint one target; raises OSError if it cannot be read, UsageError on bad geometry."""
+    from dataclasses import replace
+
+    path, data = read_target(target, stdin_filename)
+    spec = geometry_spec or sidecar_for(target.path if target.path != "-" else (stdin_filename or "-"))
+    geometry = None
+    if spec is not None:
+        from airlint.geometry import GeometryError, load_geometry
+
+        try:
+            geometry = load_geometry(spec)
+        except GeometryError as error:
+            raise UsageError(str(error)) from None
+    return lint_bytes(data, path, replace(base, geometry=geometry, named=target.named))

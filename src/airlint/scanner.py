@@ -1,0 +1,358 @@
+"""Lossless scanner: airframe bytes -> tokens and an element tree, keeping every byte.
+
+The scanner accepts what Paparazzi's own parser (OCaml xml-light) accepts: raw ``<`` and ``&``
+inside attribute values, single or double quotes, and ``\\"`` escapes in quoted values. It never
+decodes entities. Every byte of the input belongs to exactly one token, in order, so
+``b"".join(data[t.start:t.end] for t in tokens) == data`` for any input whatsoever.
+
+Structural problems that xml-light rejects too (mismatched or unclosed tags, a stray ``<``, an
+unterminated comment or tag, no root element) are reported as :class:`Problem` data; strict XML
+well-formedness is judged separately by :mod:`airlint.xmlcheck`.
+"""
+
+from __future__ import annotations
+
+import re
+from bisect import bisect_right
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+_NAME = rb"[A-Za-z_:][-A-Za-z0-9_:.]*"
+# A start tag whose quoted values hold no backslash: the common case, matched in one go.
+# Each repetition is deterministic, so a failing match costs linear time.
+_FAST_ATTR = rb"\s+" + _NAME + rb"""\s*=\s*(?:"[^"\\]*"|'[^'\\]*')"""
+_TOKEN_RE = re.compile(
+    rb"(?P<text>[^<]+)"
+    rb"|(?P<start><" + _NAME + rb"(?:" + _FAST_ATTR + rb")*\s*/?>)"
+    rb"|(?P<end></" + _NAME + rb"\s*>)"
+    rb"|(?P<comment><!--.*?-->)"
+    rb"|(?P<cdata><!\[CDATA\[.*?\]\]>)"
+    rb"|(?P<pi><\?.*?\?>)"
+    rb"|(?P<doctype><!DOCTYPE(?:[^>\[\"']|\"[^\"]*\"|'[^']*'|\[[^\]]*\])*>)"
+    rb"|(?P<slowtag><" + _NAME + rb")"
+    rb"|(?P<unterminated><!--.*|<!\[CDATA\[.*|<\?.*)"
+    rb"|(?P<stray><)",
+    re.DOTALL,
+)
+_NAME_RE = re.compile(_NAME)
+_ATTR_HEAD_RE = re.compile(rb"(\s+)(" + _NAME + rb")\s*=\s*([\"'])")
+_TAG_CLOSE_RE = re.compile(rb"\s*(/?)>")
+_END_NAME_RE = re.compile(rb"</(" + _NAME + rb")")
+_XML_DECL_ENCODING_RE = re.compile(rb"""^<\?xml[^>]*?encoding\s*=\s*["']([A-Za-z0-9._-]+)["']""")
+_BOM = b"\xef\xbb\xbf"
+
+
+class Token(NamedTuple):
+    """A run of input bytes ``[start, end)`` of one kind.
+
+    Kinds: ``text``, ``start`` (a start or empty-element tag), ``end``, ``comment``, ``cdata``,
+    ``pi``, ``doctype`` and ``error`` (bytes that form no construct).
+    """
+
+    kind: str
+    start: int
+    end: int
+
+
+@dataclass(frozen=True)
+class Problem:
+    """A place where the input is not what xml-light accepts. ``[start, end)`` are byte offsets."""
+
+    start: int
+    end: int
+    message: str
+
+
+@dataclass(frozen=True)
+class Attribute:
+    """One ``name="value"`` pair. ``start``/``end`` span it all; ``value_start``/``value_end`` the inner text."""
+
+    name: str
+    start: int
+    end: int
+    value_start: int
+    value_end: int
+    quote: bytes
+    value: str
+
+
+@dataclass
+class Element:
+    """An element: ``start``/``end`` span its start tag; ``close`` spans its end tag, if any."""
+
+    name: str
+    start: int
+    end: int
+    document: Document = field(repr=False)
+    parent: Element | None = field(default=None, repr=False)
+    children: list[Element] = field(default_factory=list, repr=False)
+    self_closing: bool = False
+    close: tuple[int, int] | None = None
+    _attributes: list[Attribute] | None = field(default=None, repr=False)
+
+    @property
+    def attributes(self) -> list[Attribute]:
+        if self._attributes is None:
+            self._attributes = self.document.parse_attributes(self)
+        return self._attributes
+
+    def attr(self, name: str) -> Attribute | None:
+        """The attribute called ``name``, looked up case-insensitively as xml-light does (last wins)."""
+        wanted = name.lower()
+        found = None
+        for attribute in self.attributes:
+            if attribute.name.lower() == wanted:
+                found = attribute
+        return found
+
+    def get(self, name: str, default: str | None = None) -> str | None:
+        attribute = self.attr(name)
+        return default if attribute is None else attribute.value
+
+    @property
+    def outer_end(self) -> int:
+        """End of the whole element, end tag included."""
+        return self.close[1] if self.close else self.end
+
+    def iter(self, name: str | None = None) -> Iterator[Element]:
+        """This element and its descendants in document order, optionally only those called ``name``."""
+        stack = [self]
+        while stack:
+            element = stack.pop()
+            if name is None or element.name == name:
+                yield element
+            stack.extend(reversed(element.children))
+
+    def find_all(self, name: str) -> list[Element]:
+        return [child for child in self.children if child.name == name]
+
+
+class Document:
+    """The scanned file: the original bytes, its tokens, its element tree and its problems."""
+
+    def __init__(self, data: bytes) -> None:
+        self.data = data
+        self.tokens: list[Token] = []
+        self.problems: list[Problem] = []
+        self.roots: list[Element] = []
+        self.bom = data.startswith(_BOM)
+        self.encoding = _detect_encoding(data)
+        self._line_starts: list[int] | None = None
+        _Builder(self).run()
+
+    @property
+    def root(self) -> Element | None:
+        return self.roots[0] if self.roots else None
+
+    def comments(self) -> Iterator[Token]:
+        return (token for token in self.tokens if token.kind == "comment")
+
+    def text(self, start: int, end: int) -> str:
+        """Decode the bytes ``[start, end)`` in the file's encoding."""
+        return self.data[start:end].decode(self.encoding, "replace")
+
+    def line_starts(self) -> list[int]:
+        if self._line_starts is None:
+            starts = [0]
+            find = self.data.find
+            position = find(b"\n")
+            while position >= 0:
+                starts.append(position + 1)
+                position = find(b"\n", position + 1)
+            self._line_starts = starts
+        return self._line_starts
+
+    def position(self, offset: int) -> tuple[int, int]:
+        """1-based (line, column) of a byte offset; columns count decoded characters."""
+        starts = self.line_starts()
+        line = bisect_right(starts, offset) - 1
+        begin = starts[line]
+        if line == 0 and self.bom:
+            begin = min(len(_BOM), offset)
+        return line + 1, len(self.data[begin:offset].decode(self.encoding, "replace")) + 1
+
+    def line_text(self, line: int) -> str:
+        """The text of 1-based ``line`` without its line ending."""
+        starts = self.line_starts()
+        begin = starts[line - 1]
+        end = starts[line] if line < len(starts) else len(self.data)
+        return self.text(begin, end).rstrip("\r\n")
+
+    def parse_attributes(self, element: Element) -> list[Attribute]:
+        attributes, _ = _parse_tag_attributes(self.data, element.start + 1 + len(element.name), self)
+        return attributes
+
+
+def scan(data: bytes) -> Document:
+    """Scan ``data``. Never raises for any input."""
+    return Document(data)
+
+
+def _detect_encoding(data: bytes) -> str:
+    if data.startswith(_BOM):
+        return "utf-8"
+    declared = _XML_DECL_ENCODING_RE.match(data)
+    if declared:
+        name = declared.group(1).decode("ascii").lower()
+        if name in ("iso-8859-1", "latin-1", "latin1", "iso8859-1"):
+            return "latin-1"
+    if data.isascii():
+        return "utf-8"
+    try:
+        data.decode("utf-8")
+    except UnicodeDecodeError:
+        return "latin-1"  # undeclared Latin-1, as several real airframes have
+    return "utf-8"
+
+
+def _find_closing_quote(data: bytes, position: int, quote: int) -> int:
+    """Offset of the quote that ends a value starting at ``position``, or -1.
+
+    As in xml-light 2.4, a backslash escapes the next quote or backslash.
+    """
+    length = len(data)
+    backslash = 0x5C
+    while position < length:
+        byte = data[position]
+        if byte == quote:
+            return position
+        position += 2 if byte == backslash and position + 1 < length and data[position + 1] in (
+            quote,
+            backslash,
+        ) else 1
+    return -1
+
+
+def _unescape(raw: bytes, quote: bytes) -> bytes:
+    if b"\\" not in raw:
+        return raw
+    return re.sub(rb"\\([" + re.escape(quote) + rb"\\])", rb"\1", raw)
+
+
+def _parse_tag_attributes(
+    data: bytes, position: int, document: Document | None
+) -> tuple[list[Attribute], tuple[int, bool] | None]:
+    """Parse attributes from ``position`` (just after the tag name) to the tag's ``>``.
+
+    Returns the attributes and ``(end, self_closing)`` where ``end`` is just past ``>``, or
+    ``None`` when the tag is not terminated properly.
+    """
+    encoding = document.encoding if document else "utf-8"
+    attributes: list[Attribute] = []
+    while True:
+        head = _ATTR_HEAD_RE.match(data, position)
+        if head is None:
+            close = _TAG_CLOSE_RE.match(data, position)
+            if close is None:
+                return attributes, None
+            return attributes, (close.end(), close.group(1) == b"/")
+        quote = head.group(3)
+        value_start = head.end()
+        value_end = _find_closing_quote(data, value_start, quote[0])
+        if value_end < 0:
+            return attributes, None
+        raw = _unescape(data[value_start:value_end], quote)
+        attributes.append(
+            Attribute(
+                name=head.group(2).decode("ascii"),
+                start=head.start(2),
+                end=value_end + 1,
+                value_start=value_start,
+                value_end=value_end,
+                quote=quote,
+                value=raw.decode(encoding, "replace"),
+            )
+        )
+        position = value_end + 1
+
+
+class _Builder:
+    """Tokenizes a document and builds its element tree, recording problems as it goes."""
+
+    def __init__(self, document: Document) -> None:
+        self.document = document
+        self.stack: list[Element] = []
+
+    def run(self) -> None:
+        document, data = self.document, self.document.data
+        tokens, problem = document.tokens, self.problem
+        position, length = 0, len(data)
+        while position < length:
+            match = _TOKEN_RE.match(data, position)
+            assert match is not None  # the alternatives cover every byte
+            kind = match.lastgroup or "stray"
+            end = match.end()
+            if kind == "start":
+                name_end = _NAME_RE.match(data, position + 1)
+                assert name_end is not None
+                self.open(position, end, name_end.end(), data[end - 2] == 0x2F)
+            elif kind == "slowtag":
+                name_end = match.end()
+                _, closing = _parse_tag_attributes(data, name_end, document)
+                if closing is None:
+                    kind = "error"
+                    end = position + 1
+                    problem(position, name_end, "start tag is not terminated properly")
+                else:
+                    kind = "start"
+                    end = closing[0]
+                    self.open(position, end, name_end, closing[1])
+            elif kind == "end":
+                self.close(position, end)
+            elif kind == "unterminated":
+                kind = "error"
+                problem(position, min(end, position + 4), "construct is not terminated")
+            elif kind == "stray":
+                kind = "error"
+                problem(position, end, "'<' does not start a tag")
+            tokens.append(Token(kind, position, end))
+            position = end
+        for element in reversed(self.stack):
+            problem(element.start, element.end, f"element <{element.name}> is never closed")
+        if not document.roots:
+            problem(0, min(length, 1), "no root element")
+        else:
+            for extra in document.roots[1:]:
+                problem(extra.start, extra.end, "more than one root element")
+
+    def problem(self, start: int, end: int, message: str) -> None:
+        self.document.problems.append(Problem(start, end, message))
+
+    def open(self, start: int, end: int, name_end: int, self_closing: bool) -> None:
+        document = self.document
+        name = document.data[start + 1 : name_end].decode("ascii")
+        parent = self.stack[-1] if self.stack else None
+        element = Element(name, start, end, document, parent, self_closing=self_closing)
+        if parent is None:
+            document.roots.append(element)
+        else:
+            parent.children.append(element)
+        if not self_closing:
+            self.stack.append(element)
+
+    def close(self, start: int, end: int) -> None:
+        head = _END_NAME_RE.match(self.document.data, start)
+        assert head is not None
+        name = head.group(1).decode("ascii")
+        names = [element.name for element in self.stack]
+        if name not in names:
+            self.problem(start, end, f"end tag </{name}> matches no open element")
+            return
+        while self.stack:
+            element = self.stack.pop()
+            if element.name == name:
+                element.close = (start, end)
+                return
+            self.problem(
+                element.start, element.end, f"element <{element.name}> is closed by </{name}>"
+            )
+
+
+def element_index(document: Document) -> dict[str, list[Element]]:
+    """All elements of the document grouped by tag name, in document order."""
+    index: dict[str, list[Element]] = {}
+    for root in document.roots:
+        for element in root.iter():
+            index.setdefault(element.name, []).append(element)
+    return index

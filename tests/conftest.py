@@ -1,0 +1,29 @@
+"""Shared test helpers: project paths, the optional shared corpus, and a CLI runner."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from airlint.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+FIXTURES = ROOT / "fixtures" / "airframes"
+GEOMETRIES = ROOT / "fixtures" / "geometry"
+SHARED = ROOT.parent / "shared"
+CORPUS = SHARED / "corpus" / "paparazzi" / "conf" / "airframes"
+
+
+def corpus_files() -> list[Path]:
+    """Every file of the shared Paparazzi corpus; skips the test when it is absent."""
+    if not CORPUS.is_dir():
+        pytest.skip("the shared Paparazzi corpus is not present")
+    return sorted(path for path in CORPUS.rglob("*") if path.is_file())
+
+
+def run_cli(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
+    """Run ``airlint argv`` in-process; returns (status, stdout, stderr)."""
+    status = main(list(argv))
+    captured = capsys.readouterr()
+    return status, captured.out, captured.err
