@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import importlib
 from dataclasses import dataclass, field
+from types import ModuleType
 from typing import TYPE_CHECKING, Callable, Optional
 
 from airlint.findings import Finding, Fix, Severity
@@ -77,9 +79,17 @@ class Context:
         )
 
 
+FAMILIES = ("structure", "geometry", "wiring", "indi", "nps")
+"""Rule families that run on every readable airframe, in this order (``file`` runs first)."""
+
+
+def rule_families() -> list[ModuleType]:
+    return [importlib.import_module(f"airlint.rules.{name}") for name in FAMILIES]
+
+
 def lint_bytes(data: bytes, path: str, options: Optional[LintOptions] = None) -> FileReport:
     """Lint one file's bytes. Never raises for any input."""
-    from airlint.rules import file, geometry, structure
+    from airlint.rules import file
 
     options = options or LintOptions()
     document = scan(data)
@@ -87,7 +97,7 @@ def lint_bytes(data: bytes, path: str, options: Optional[LintOptions] = None) ->
     if not file.check(context):
         skipped = not options.named and not context.findings
         return FileReport(path, context.findings, skipped, document, context.airframe)
-    structure.check(context)
-    geometry.check(context)
+    for family in rule_families():
+        family.check(context)
     context.findings.sort(key=lambda finding: (finding.start, finding.code))
     return FileReport(path, context.findings, False, document, context.airframe)

@@ -6,6 +6,7 @@ import argparse
 import sys
 from typing import Any
 
+from airlint.engine import LintOptions
 from airlint.findings import Severity
 
 
@@ -26,7 +27,6 @@ def add_lint_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from airlint import reporters
-    from airlint.engine import LintOptions
     from airlint.errors import UsageError
     from airlint.runner import RunResult, discover, lint_target
 
@@ -34,9 +34,9 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError(f"unknown format {args.format!r} (choose from {', '.join(reporters.FORMATS)})")
     result = RunResult()
     targets = discover(args.paths, result.errors)
-    options = LintOptions()
     for target in targets:
         try:
+            options = lint_options(args, target.path)
             result.reports.append(lint_target(target, options, args.geometry, args.stdin_filename))
         except OSError as error:
             result.errors.append(f"{target.path}: {error.strerror or error}")
@@ -44,6 +44,11 @@ def run(args: argparse.Namespace) -> int:
         print(f"airlint: error: {message}", file=sys.stderr)
     reporters.get(args.format)(result, sys.stdout, sys.stdout.isatty())
     return exit_status(result, Severity.WARNING if args.strict else Severity.ERROR)
+
+
+def lint_options(args: argparse.Namespace, path: str) -> LintOptions:
+    """The lint options for one file: configuration and command line merged."""
+    return LintOptions()
 
 
 def exit_status(result: Any, fail_level: Severity) -> int:

@@ -46,6 +46,11 @@ RULES: dict[str, type[Rule]] = {}
 
 def load_all() -> dict[str, type[Rule]]:
     """Import every family module so that all rules are registered; returns the catalog by code."""
-    from airlint.rules import file, geometry, structure  # noqa: F401
+    import importlib
+
+    from airlint.engine import FAMILIES
+
+    for family in ("file", *FAMILIES):
+        importlib.import_module(f"airlint.rules.{family}")
 
     return dict(sorted(RULES.items()))
