@@ -9,8 +9,32 @@ from airlint.scanner import scan
 from tests.conftest import corpus_files
 
 XML_ALPHABET = st.sampled_from(
-    [b"<", b">", b"/", b"=", b'"', b"'", b"\\", b"&", b"!", b"-", b"?", b"[", b"]", b" ", b"\n",
-     b"a", b"define", b"name", b"<!--", b"-->", b"<![CDATA[", b"]]>", b"\xe9", b"\xef\xbb\xbf"]
+    [
+        b"<",
+        b">",
+        b"/",
+        b"=",
+        b'"',
+        b"'",
+        b"\\",
+        b"&",
+        b"!",
+        b"-",
+        b"?",
+        b"[",
+        b"]",
+        b" ",
+        b"\n",
+        b"a",
+        b"define",
+        b"name",
+        b"<!--",
+        b"-->",
+        b"<![CDATA[",
+        b"]]>",
+        b"\xe9",
+        b"\xef\xbb\xbf",
+    ]
 )
 
 
@@ -21,7 +45,9 @@ def joined(data: bytes) -> bytes:
 def test_round_trip_corpus() -> None:
     files = corpus_files()
     failures = [path for path in files if joined(path.read_bytes()) != path.read_bytes()]
-    print(f"scanner round trip: {len(files) - len(failures)} of {len(files)} corpus files byte-exact")
+    print(
+        f"scanner round trip: {len(files) - len(failures)} of {len(files)} corpus files byte-exact"
+    )
     assert not failures
     assert len(files) > 900
 

@@ -74,5 +74,7 @@ def mixing_tables(airframe: Airframe) -> list[MixingTable]:
     tables = []
     for section in airframe.mixing_sections():
         arrays = {name: section.array(name) for name in ARRAY_NAMES}
-        tables.append(MixingTable(section, arrays, section.number("NB_MOTOR"), section.number("SCALE")))
+        tables.append(
+            MixingTable(section, arrays, section.number("NB_MOTOR"), section.number("SCALE"))
+        )
     return tables

@@ -180,7 +180,9 @@ class Document:
         return self.text(begin, end).rstrip("\r\n")
 
     def parse_attributes(self, element: Element) -> list[Attribute]:
-        attributes, _ = _parse_tag_attributes(self.data, element.start + 1 + len(element.name), self)
+        attributes, _ = _parse_tag_attributes(
+            self.data, element.start + 1 + len(element.name), self
+        )
         return attributes
 
 
@@ -217,10 +219,17 @@ def _find_closing_quote(data: bytes, position: int, quote: int) -> int:
         byte = data[position]
         if byte == quote:
             return position
-        position += 2 if byte == backslash and position + 1 < length and data[position + 1] in (
-            quote,
-            backslash,
-        ) else 1
+        position += (
+            2
+            if byte == backslash
+            and position + 1 < length
+            and data[position + 1]
+            in (
+                quote,
+                backslash,
+            )
+            else 1
+        )
     return -1
 
 
@@ -284,9 +293,9 @@ class _Builder:
             kind = match.lastgroup or "stray"
             end = match.end()
             if kind == "start":
-                name_end = _NAME_RE.match(data, position + 1)
-                assert name_end is not None
-                self.open(position, end, name_end.end(), data[end - 2] == 0x2F)
+                name = _NAME_RE.match(data, position + 1)
+                assert name is not None
+                self.open(position, end, name.end(), data[end - 2] == 0x2F)
             elif kind == "slowtag":
                 name_end = match.end()
                 _, closing = _parse_tag_attributes(data, name_end, document)

@@ -8,6 +8,7 @@ that TYPE names) the table is compared with that layout instead.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Optional, Sequence
 
@@ -19,7 +20,7 @@ if TYPE_CHECKING:
     from airlint.coefs import CoefArray
     from airlint.engine import Context
     from airlint.geometry import Geometry
-    from airlint.mixmath import Fit, Readback
+    from airlint.mixmath import FloatArray, Fit, Readback
 
 TOLERANCE = 1.0 + 1e-6
 """A table agrees with a layout when every entry is within ±1 of the exact value."""
@@ -255,6 +256,9 @@ def _check_table(context: Context, columns: _Columns, declared: Optional[Geometr
     from airlint import mixmath
 
     roll, pitch, yaw, thrust = columns.values
+    zero = {axis for axis in range(3) if not any(columns.values[axis])}
+    if zero and zero <= _axes_outside_mixer(context):
+        return  # e.g. a tricopter's tail servo or a quadshot's elevons take that axis
     readback = mixmath.read_back(roll, pitch, yaw, thrust, columns.scale)
     if readback.rank < 3:
         _report_rank(context, columns, readback.rank)
@@ -263,27 +267,64 @@ def _check_table(context: Context, columns: _Columns, declared: Optional[Geometr
         _check_declared(context, columns, declared)
         return
     best = _best_fit(columns, readback)
-    consistent = best is not None and best.max_error <= TOLERANCE
-    _check_sums(context, columns, consistent)
-    if not consistent and readback.yaw_uniformity > YAW_UNIFORMITY_LIMIT:
-        define = columns.table.entry_define("YAW_COEF")
-        context.report(
-            InconsistentYaw,
-            define.element.start,
-            define.element.end,
-            f"the implied yaw torques differ by a factor {readback.yaw_uniformity:.2f} between "
-            "rotors; identical rotors give equal magnitudes",
-        )
+    consistent = best is not None and best.max_error <= implied_tolerance(columns.values)
+    repaired = _check_sums(context, columns, consistent)
     _check_spins(context, columns, readback.spins, "implied")
     if not readback.hover_feasible:
         _report_hover(context, columns, "implied")
-    if not consistent:
-        _check_thrust(context, columns, readback)
+    if consistent or repaired:
+        return  # a fitting table, or one whose cause AL202 has named
+    if readback.yaw_uniformity > YAW_UNIFORMITY_LIMIT:
+        _report_yaw(context, columns, readback.yaw_uniformity)
+    _check_thrust(context, columns)
+
+
+def _report_yaw(context: Context, columns: _Columns, uniformity: float) -> None:
+    yaw = columns.values[2]
+    silent = [str(i) for i, value in enumerate(yaw) if value == 0]
+    if silent:
+        one = len(silent) == 1
+        detail = (
+            f"YAW_COEF[{', '.join(silent)}] {'is' if one else 'are'} 0, so "
+            f"{'that rotor makes' if one else 'those rotors make'} no reaction torque"
+        )
+    else:
+        factor = f"{uniformity:.2f}" if uniformity < 100 else "more than 100"
+        detail = f"the implied yaw torques differ by a factor {factor} between rotors"
+    define = columns.table.entry_define("YAW_COEF")
+    context.report(
+        InconsistentYaw,
+        define.element.start,
+        define.element.end,
+        f"{detail}; identical rotors all give the same yaw torque magnitude",
+    )
+
+
+def implied_tolerance(values: Sequence[Sequence[int]]) -> float:
+    """How far a table may be from its refit to the layout read back from it.
+
+    Rounding each entry by up to 0.5 perturbs the implied layout too, the more so the smaller the
+    column's entries are next to the largest entry of the table; the bound grows accordingly.
+    """
+    peaks = [max(abs(v) for v in column) for column in values[:3]]
+    return 1.0 + 0.5 * max(peaks) / max(min(peaks), 1)
+
+
+def _axes_outside_mixer(context: Context) -> set[int]:
+    """Axes whose command the command laws use directly (``@YAW``, ``values[COMMAND_YAW]``)."""
+    text = " ".join(law.value or "" for law in context.airframe.laws if law.kind in ("set", "let"))
+    return {
+        axis
+        for axis, name in enumerate(("ROLL", "PITCH", "YAW"))
+        if re.search(rf"(@|COMMAND_){name}\b", text)
+    }
 
 
 def _best_fit(columns: _Columns, readback: Readback) -> Optional[Fit]:
     """The best fit over readbacks from all four columns and from roll/pitch/yaw alone."""
     from airlint import mixmath
+
+    import numpy as np
 
     candidates = list(readback.fits)
     roll, pitch, yaw, thrust = columns.values
@@ -292,16 +333,18 @@ def _best_fit(columns: _Columns, readback: Readback) -> Optional[Fit]:
         for fit in uniform.fits:
             errors = _errors_against(columns, fit.expected)
             candidates.append(
-                mixmath.Fit(fit.normalization, fit.model, fit.expected, errors, float(abs(errors).max()))
+                mixmath.Fit(
+                    fit.normalization, fit.model, fit.expected, errors, float(np.abs(errors).max())
+                )
             )
     return min(candidates, key=lambda fit: fit.max_error, default=None)
 
 
-def _errors_against(columns: _Columns, expected: object) -> object:
+def _errors_against(columns: _Columns, expected: FloatArray) -> FloatArray:
     import numpy as np
 
     actual = np.array(columns.values, dtype=float).T
-    return actual - np.asarray(expected)
+    return np.asarray(actual - expected, dtype=np.float64)
 
 
 def _report_rank(context: Context, columns: _Columns, rank: int) -> None:
@@ -320,7 +363,9 @@ def _report_rank(context: Context, columns: _Columns, rank: int) -> None:
     )
 
 
-def _check_sums(context: Context, columns: _Columns, consistent: bool) -> None:
+def _check_sums(context: Context, columns: _Columns, consistent: bool) -> bool:
+    """Report columns that do not sum to zero; returns whether a single-entry repair was named."""
+    repaired = False
     count = len(columns.values[0])
     for axis in range(3):
         total = sum(columns.values[axis])
@@ -328,16 +373,18 @@ def _check_sums(context: Context, columns: _Columns, consistent: bool) -> None:
             continue
         name = ARRAY_NAMES[axis]
         define = columns.table.entry_define(name)
-        message = (
-            f"{name} sums to {total}, not 0: a {AXES[axis]} command changes total thrust"
-        )
+        message = f"{name} sums to {total}, not 0: a {AXES[axis]} command changes total thrust"
         repair = None if consistent else _single_entry_repair(columns, axis, total)
         if repair is not None:
+            repaired = True
             index, value = repair
             message += f"; {name}[{index}] = {value} would balance it and fit a layout exactly"
         elif consistent:
-            message += " (a 3-row table of a layout with the centroid off the CG or unbalanced spins)"
+            message += (
+                " (a 3-row table of a layout with the centroid off the CG or unbalanced spins)"
+            )
         context.report(ThrustCoupling, define.element.start, define.element.end, message)
+    return repaired
 
 
 def _single_entry_repair(columns: _Columns, axis: int, total: int) -> Optional[tuple[int, int]]:
@@ -348,10 +395,16 @@ def _single_entry_repair(columns: _Columns, axis: int, total: int) -> Optional[t
         candidate = [list(column) for column in columns.values]
         candidate[axis][index] = value - total
         try:
-            readback = mixmath.read_back(*candidate, columns.scale)
+            readback = mixmath.read_back(
+                candidate[0], candidate[1], candidate[2], candidate[3], columns.scale
+            )
         except (ValueError, mixmath.LayoutError):
             continue
-        if readback.rank == 3 and readback.fits and readback.fits[0].max_error <= TOLERANCE:
+        if (
+            readback.rank == 3
+            and readback.fits
+            and readback.fits[0].max_error <= implied_tolerance(candidate)
+        ):
             return index, value - total
     return None
 
@@ -380,23 +433,26 @@ def _report_hover(context: Context, columns: _Columns, source: str) -> None:
     )
 
 
-def _check_thrust(context: Context, columns: _Columns, readback: Readback) -> None:
-    thrust = columns.values[3]
-    if len(set(thrust)) == 1 and thrust[0] == columns.scale:
+def _check_thrust(context: Context, columns: _Columns) -> None:
+    from airlint import mixmath
+
+    roll, pitch, yaw, thrust = columns.values
+    scale = columns.scale
+    if len(set(thrust)) == 1:
         return
-    majority = max(set(thrust), key=thrust.count)
-    if majority != columns.scale or thrust.count(majority) * 2 <= len(thrust):
-        return  # a thrust column of its own shape: judged by the fits, not by a majority
-    wrong = [(i, v) for i, v in enumerate(thrust) if v != columns.scale]
+    uniform = mixmath.read_back(roll, pitch, yaw, [scale] * len(thrust), scale)
     define = columns.table.entry_define("THRUST_COEF")
-    listed = ", ".join(f"THRUST_COEF[{i}] is {v}" for i, v in wrong)
-    context.report(
-        ThrustInconsistent,
-        define.element.start,
-        define.element.end,
-        f"{listed}; with the other columns, a layout of identical rotors implies "
-        f"{columns.scale} (SCALE)",
-    )
+    if uniform.fits and uniform.fits[0].max_error <= implied_tolerance(columns.values):
+        wrong = ", ".join(f"THRUST_COEF[{i}] is {v}" for i, v in enumerate(thrust) if v != scale)
+        message = (
+            f"{wrong}; roll, pitch and yaw fit a layout of identical rotors with uniform thrust, "
+            f"so {'it' if wrong.count(',') == 0 else 'they'} should be {scale} (SCALE)"
+        )
+    else:
+        message = (
+            "no layout of identical rotors explains THRUST_COEF together with the other columns"
+        )
+    context.report(ThrustInconsistent, define.element.start, define.element.end, message)
 
 
 def _check_declared(context: Context, columns: _Columns, declared: Geometry) -> None:
@@ -419,17 +475,26 @@ def _check_declared(context: Context, columns: _Columns, declared: Geometry) -> 
     _check_spins(context, columns, declared.spins, "declared")
     if not mixmath.hover_feasible(declared.xs, declared.ys, declared.spins):
         _report_hover(context, columns, "declared")
+    if declared.normalization is not None:
+        fits = [fit for fit in fits if fit.normalization == declared.normalization] or fits
     if not fits or fits[0].max_error <= TOLERANCE:
         return
-    best = fits[0]
+    # the file's convention: the one that most entries agree with (a typo spoils the max error)
+    natural = "3dof" if len(set(thrust)) == 1 else "4dof"
+    best = min(
+        fits,
+        key=lambda fit: (
+            int((abs(fit.errors) > TOLERANCE).sum()),
+            fit.max_error,
+            fit.model != natural,
+        ),
+    )
     convention = f"{best.normalization} normalization, {best.model} model, SCALE {columns.scale}"
     rounded = mixmath.compute_table(
         declared.xs, declared.ys, declared.spins, best.normalization, columns.scale, best.model
     ).columns
     for column in range(4):
-        wrong = [
-            index for index in range(count) if abs(best.errors[index][column]) > TOLERANCE
-        ]
+        wrong = [index for index in range(count) if abs(best.errors[index][column]) > TOLERANCE]
         if not wrong:
             continue
         name = ARRAY_NAMES[column]
@@ -449,7 +514,11 @@ def _check_declared(context: Context, columns: _Columns, declared: Geometry) -> 
             entries[0].start,
             entries[-1].end,
             f"{listed} (from {source}, {convention})",
-            Fix("safe", f"set {len(wrong)} {name} entr{'y' if len(wrong) == 1 else 'ies'} from {source}", edits),
+            Fix(
+                "safe",
+                f"set {len(wrong)} {name} entr{'y' if len(wrong) == 1 else 'ies'} from {source}",
+                edits,
+            ),
         )
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections import Counter
 from typing import TYPE_CHECKING
 
+from airlint.coefs import CoefArray
 from airlint.edits import remove_element, replace_value
 from airlint.findings import Fix, Severity
 from airlint.mixing import ARRAY_NAMES, PRESET_NAMES, MixingTable, mixing_tables
@@ -262,7 +263,7 @@ def check(context: Context) -> None:
         _check_duplicates(context, table)
         if table.type_define is not None:
             _check_type(context, table)
-        else:
+        elif not table.legacy:  # a dead SUPERVISION_ section often held only trims (AL109)
             _check_missing(context, table)
         _check_counts(context, table)
         _check_entries(context, table)
@@ -403,11 +404,34 @@ def _check_counts(context: Context, table: MixingTable) -> None:
             )
 
 
+def _thrust_mean_is_scale(array: CoefArray | None, scale: float | None) -> bool:
+    values = array.values() if array is not None else None
+    return bool(values) and scale is not None and abs(sum(values) / len(values) - scale) <= 1  # type: ignore[arg-type]
+
+
+def _beyond_scale(value: float, scale: float, peak: float | None) -> bool:
+    """Whether an entry exceeds SCALE. The wiki normalization divides the roll, pitch and yaw
+    columns by their signed maximum, so when that maximum is exactly SCALE, negative entries
+    may go below -SCALE."""
+    return value > scale or (value < -scale and peak != scale)
+
+
+def _roll_pitch_yaw_peak(table: MixingTable) -> float | None:
+    values = [table.arrays[name] for name in ARRAY_NAMES[:3]]
+    evaluated = [array.values() if array is not None else None for array in values]
+    if any(v is None or not v for v in evaluated):
+        return None
+    return max(max(v) for v in evaluated if v)
+
+
 def _check_entries(context: Context, table: MixingTable) -> None:
     if table.type_define is not None and table.preset_name is not None:
         return
     scale = table.scale
+    peak = _roll_pitch_yaw_peak(table)
     for name, array in table.arrays.items():
+        if name == "THRUST_COEF" and _thrust_mean_is_scale(array, scale):
+            continue  # a thrust-decoupled column: entries spread around SCALE by design
         define = table.section.lookup(name)
         if define is None or define.value_attr is None:
             continue
@@ -420,6 +444,7 @@ def _check_entries(context: Context, table: MixingTable) -> None:
                 f"{name} is not a C array initialiser",
             )
             continue
+        beyond = []
         for index, entry in enumerate(array.entries):
             if entry.value is None:
                 context.report(
@@ -428,10 +453,13 @@ def _check_entries(context: Context, table: MixingTable) -> None:
                     entry.end,
                     f"{name}[{index}] {entry.text!r} cannot be evaluated",
                 )
-            elif scale is not None and scale > 0 and abs(entry.value) > scale:
-                context.report(
-                    CoefExceedsScale,
-                    entry.start,
-                    entry.end,
-                    f"{name}[{index}] is {entry.text}, beyond SCALE {scale:g}",
-                )
+            elif scale is not None and scale > 0 and _beyond_scale(entry.value, scale, peak):
+                beyond.append((index, entry))
+        if beyond:
+            listed = ", ".join(f"{name}[{index}] is {entry.text}" for index, entry in beyond)
+            context.report(
+                CoefExceedsScale,
+                beyond[0][1].start,
+                beyond[-1][1].end,
+                f"{listed}: beyond SCALE {scale:g}",
+            )

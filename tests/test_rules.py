@@ -1,0 +1,119 @@
+"""Every rule on its failing and passing fixtures.
+
+A failing fixture marks each expected finding with ``<!-- expect CODE [CODE...] -->`` on the
+line before it; the findings at warning or above must be exactly the marked ones, and findings
+at info must include the marked ones. A passing fixture ``<CODE>_*_pass*.xml`` has no finding
+of its rule.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from airlint.engine import LintOptions, lint_bytes
+from airlint.findings import Severity
+from airlint.rules import load_all
+from airlint.runner import Target, lint_target
+from tests.conftest import FIXTURES, GEOMETRIES
+
+MARKER_RE = re.compile(rb"<!-- expect ((?:AL\d{3} ?)+) -->")
+RULE_FIXTURES = sorted(FIXTURES.glob("AL[0-9][0-9][0-9]_*.xml"))
+
+
+def expected_findings(data: bytes) -> set[tuple[str, int]]:
+    expected = set()
+    for number, line in enumerate(data.splitlines(), start=1):
+        match = MARKER_RE.search(line)
+        if match:
+            expected.update((code, number + 1) for code in match.group(1).decode().split())
+    return expected
+
+
+def lint_fixture(path: Path) -> set[tuple[str, int, Severity]]:
+    report = lint_target(Target(str(path), True), LintOptions(), None)
+    return {(finding.code, finding.line, finding.severity) for finding in report.findings}
+
+
+def test_every_rule_has_failing_and_passing_fixtures() -> None:
+    stems = [path.name for path in RULE_FIXTURES]
+    for code in load_all():
+        if code.startswith(("AL0", "AL1", "AL2")):
+            assert any(s.startswith(code) and "_fail" in s for s in stems), (
+                f"{code}: no failing fixture"
+            )
+            assert any(s.startswith(code) and "_pass" in s for s in stems), (
+                f"{code}: no passing fixture"
+            )
+
+
+@pytest.mark.parametrize(
+    "path", [p for p in RULE_FIXTURES if "_fail" in p.name], ids=lambda p: p.stem
+)
+def test_failing_fixture(path: Path) -> None:
+    expected = expected_findings(path.read_bytes())
+    assert expected, "a failing fixture marks what it expects"
+    found = lint_fixture(path)
+    loud = {(code, line) for code, line, severity in found if severity >= Severity.WARNING}
+    quiet = {(code, line) for code, line, severity in found if severity < Severity.WARNING}
+    assert loud == {item for item in expected if item not in quiet}
+    assert expected <= loud | quiet
+
+
+@pytest.mark.parametrize(
+    "path", [p for p in RULE_FIXTURES if "_pass" in p.name], ids=lambda p: p.stem
+)
+def test_passing_fixture(path: Path) -> None:
+    code = path.name[:5]
+    found = lint_fixture(path)
+    assert not [item for item in found if item[0] == code]
+    assert not expected_findings(path.read_bytes())
+
+
+def test_seed_typo_with_its_geometry() -> None:
+    """The seed's SUPERVISION section with the seed's layout declared: AL204 names entry 5."""
+    data = (FIXTURES / "seed_supervision_typo.xml").read_bytes()
+    from airlint.geometry import load_geometry
+
+    geometry = load_geometry(str(GEOMETRIES / "seed_hexa.toml"))
+    report = lint_bytes(data, "seed.xml", LintOptions(geometry=geometry))
+    loud = [f for f in report.findings if f.severity >= Severity.WARNING]
+    mismatch = [f for f in loud if f.code == "AL204"]
+    assert len(mismatch) == 1
+    roll_line = next(
+        n for n, line in enumerate(data.splitlines(), 1) if b'name="ROLL_COEF"' in line
+    )
+    assert mismatch[0].line == roll_line
+    assert "ROLL_COEF[5] is 72" in mismatch[0].message and "-72" in mismatch[0].message
+    # The only other finding above info is the section itself being legacy (AL109).
+    assert sorted(f.code for f in loud) == ["AL109", "AL204"]
+    fix = mismatch[0].fix
+    assert fix is not None and fix.applicability == "safe"
+    assert [(data[e.start : e.end], e.content) for e in fix.edits] == [(b" 72", b"-72")]
+
+
+def test_seed_typo_without_geometry_warns_on_the_define() -> None:
+    data = (FIXTURES / "seed_supervision_typo.xml").read_bytes()
+    report = lint_bytes(data, "seed.xml")
+    roll_line = next(
+        n for n, line in enumerate(data.splitlines(), 1) if b'name="ROLL_COEF"' in line
+    )
+    on_roll = [f for f in report.findings if f.line == roll_line and f.severity >= Severity.WARNING]
+    assert on_roll and "ROLL_COEF[5] = -72" in on_roll[0].message
+
+
+def test_named_non_airframe_is_reported_and_found_one_skipped(tmp_path: Path) -> None:
+    other = tmp_path / "conf.xml"
+    other.write_bytes(b"<conf><aircraft name='a'/></conf>\n")
+    named = lint_bytes(other.read_bytes(), str(other), LintOptions(named=True))
+    assert [f.code for f in named.findings] == ["AL002"] and not named.skipped
+    found = lint_bytes(other.read_bytes(), str(other), LintOptions(named=False))
+    assert found.skipped and not found.findings
+
+
+def test_symbolic_entries_resolve_from_the_section() -> None:
+    data = (FIXTURES / "AL108_unevaluated_coef_pass.xml").read_bytes()
+    report = lint_bytes(data, "x.xml")
+    assert not report.findings
