@@ -24,6 +24,8 @@ class LintOptions:
     named: bool = True  # named on the command line: a non-airframe is reported, not skipped
     severities: dict[str, Severity] = field(default_factory=dict)
     enabled: Callable[[str], bool] = lambda code: True
+    normalization: Optional[str] = None  # configured normalization (paparazzi, wiki, per-axis)
+    paparazzi_home: Optional[str] = None  # configured Paparazzi tree, as an absolute path
 
 
 @dataclass
@@ -43,6 +45,7 @@ class Context:
         self.document = document
         self.options = options
         self.airframe = build(document)
+        self.included: list[Airframe] = []  # airframes its includes bring, once resolved
         self.findings: list[Finding] = []
 
     @property

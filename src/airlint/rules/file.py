@@ -74,6 +74,89 @@ class UnreadableAirframe(Rule):
     severity = Severity.ERROR
 
 
+class IncludeNotFound(Rule):
+    """An ``<include href>`` names a file that is not in the Paparazzi root.
+
+    What it does: resolves each include relative to the Paparazzi root (``--paparazzi-home``,
+    ``PAPARAZZI_HOME``, or the nearest folder above the airframe that holds ``conf/airframes``),
+    as the build does, and reports the ones that are missing.
+
+    Why it matters: the build stops with ``File not found``; airlint cannot see the servos or
+    sections the include would bring.
+
+    Failing example::
+
+        <include href="conf/airframes/mine/calib/imu_missing.xml"/>
+
+    Passing example::
+
+        <include href="conf/airframes/mine/calib/imu_present.xml"/>
+
+    Fix safety: no automatic fix.
+    """
+
+    code = "AL003"
+    name = "include-not-found"
+    severity = Severity.WARNING
+
+
+class IncludeEscapesRoot(Rule):
+    """An include leads outside the Paparazzi root, through ``..`` or a symlink, or into a cycle.
+
+    What it does: refuses to follow an include whose real path is not under the Paparazzi root,
+    and a chain of includes that comes back to a file already on it.
+
+    Why it matters: a cycle makes the generator recurse forever; a path outside the tree builds
+    on one machine only, and airlint never reads files beyond the tree it was given.
+
+    Failing example::
+
+        <include href="../../../etc/passwd"/>
+
+    Passing example::
+
+        <include href="conf/airframes/mine/calib/imu.xml"/>
+
+    Fix safety: no automatic fix.
+    """
+
+    code = "AL004"
+    name = "include-escapes-root"
+    severity = Severity.ERROR
+
+
+class IncludeUsesAcId(Rule):
+    """An include's path depends on ``$AC_ID``, which only the build knows.
+
+    What it does: reports includes whose ``href`` contains ``$AC_ID``; airlint does not guess an
+    aircraft id and does not follow them.
+
+    Why it matters: what the airframe contains then depends on the aircraft it is built for, so
+    the checks of airlint cover only the part they can see.
+
+    Failing example::
+
+        <include href="conf/airframes/mine/calib/imu_$AC_ID.xml"/>
+
+    Passing example::
+
+        <include href="conf/airframes/mine/calib/imu_7.xml"/>
+
+    Fix safety: no automatic fix.
+    """
+
+    code = "AL005"
+    name = "include-uses-ac-id"
+    severity = Severity.INFO
+
+
+_INCLUDE_RULES: dict[str, type[Rule]] = {
+    "ac-id": IncludeUsesAcId,
+    "missing": IncludeNotFound,
+    "escapes": IncludeEscapesRoot,
+    "cycle": IncludeEscapesRoot,
+}
+
 _HINTS = {
     "not well-formed (invalid token)": (
         "raw '<' or '&' in an attribute, or bytes that are not UTF-8"
@@ -109,4 +192,48 @@ def check(context: Context) -> bool:
         hint = _HINTS.get(message)
         text = f"strict XML parsers reject this: {message}" + (f" ({hint})" if hint else "")
         context.report(XmlNotWellFormed, offset, min(offset + 1, len(data)), text)
+    if context.airframe.includes:
+        check_includes(context)
     return True
+
+
+def check_includes(context: Context) -> None:
+    """Follow the includes, transitively, inside the Paparazzi root; report what cannot be followed.
+
+    The airframes that could be read are kept in ``context.included`` for the other rules.
+    """
+    from pathlib import Path
+
+    from airlint.includes import find_home, read_include, resolve
+    from airlint.model import build
+    from airlint.scanner import scan
+
+    home = find_home(context.path, context.options.paparazzi_home)
+    if home is None:
+        return
+    own = Path(context.path).resolve() if context.path != "-" else None
+    for include in context.airframe.includes:
+        pending = [(include.href, (own,) if own else ())]
+        while pending:
+            href, chain = pending.pop()
+            resolution = resolve(href, home, tuple(p for p in chain if p))
+            if resolution.kind != "ok":
+                hops = [path.name for path in chain[1:] if path]
+                via = f" (through {' -> '.join(hops)})" if hops else ""
+                element = include.element
+                context.report(
+                    _INCLUDE_RULES[resolution.kind],
+                    element.start,
+                    element.end,
+                    resolution.problem + via,
+                )
+                continue
+            assert resolution.path is not None
+            data = read_include(resolution.path)
+            if data is None:
+                continue
+            included = build(scan(data))
+            context.included.append(included)
+            pending.extend(
+                (nested.href, (*chain, resolution.path)) for nested in reversed(included.includes)
+            )

@@ -311,12 +311,13 @@ def implied_tolerance(values: Sequence[Sequence[int]]) -> float:
 
 
 def _axes_outside_mixer(context: Context) -> set[int]:
-    """Axes whose command the command laws use directly (``@YAW``, ``values[COMMAND_YAW]``)."""
+    """Axes whose command the command laws use directly: ``@YAW``, ``values[COMMAND_YAW]``, or a
+    command of the axis's own for control surfaces such as ``@YAW_AERO``."""
     text = " ".join(law.value or "" for law in context.airframe.laws if law.kind in ("set", "let"))
     return {
         axis
         for axis, name in enumerate(("ROLL", "PITCH", "YAW"))
-        if re.search(rf"(@|COMMAND_){name}\b", text)
+        if re.search(rf"(@|COMMAND_){name}\w*\b", text)
     }
 
 

@@ -1,0 +1,93 @@
+"""Include resolution: the Paparazzi root, $AC_ID, escapes through .. and symlinks, cycles."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+from airlint.engine import Context, LintOptions
+from airlint.includes import find_home, resolve
+from airlint.rules.file import check_includes
+from airlint.scanner import scan
+
+
+def airframe_with(href: str) -> bytes:
+    return f'<airframe name="a">\n  <include href="{href}"/>\n</airframe>\n'.encode()
+
+
+@pytest.fixture
+def tree(tmp_path: Path) -> Path:
+    """A Paparazzi root with conf/airframes, one airframe folder and one included file."""
+    root = tmp_path / "paparazzi"
+    (root / "conf" / "airframes" / "lab").mkdir(parents=True)
+    (root / "conf" / "mag").mkdir()
+    (root / "conf" / "mag" / "site.xml").write_bytes(
+        b'<airframe><include href="conf/mag/deeper.xml"/></airframe>'
+    )
+    (root / "conf" / "mag" / "deeper.xml").write_bytes(
+        b'<airframe><servos><servo name="M1" no="0" min="0" neutral="1" max="2"/></servos></airframe>'
+    )
+    (tmp_path / "secret.xml").write_bytes(b"<airframe/>")
+    return root
+
+
+def included_codes(tree: Path, href: str, **options: str) -> tuple[list[tuple[str, str]], Context]:
+    path = tree / "conf" / "airframes" / "lab" / "quad.xml"
+    path.write_bytes(airframe_with(href))
+    context = Context(str(path), scan(path.read_bytes()), LintOptions(**options))  # type: ignore[arg-type]
+    check_includes(context)
+    return [(f.code, f.message) for f in context.findings], context
+
+
+def test_home_is_found_by_walking_up(tree: Path) -> None:
+    airframe = tree / "conf" / "airframes" / "lab" / "quad.xml"
+    assert find_home(str(airframe), None) == tree.resolve()
+
+
+def test_home_from_environment_and_option(
+    tree: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    elsewhere = tmp_path / "elsewhere.xml"
+    assert find_home(str(elsewhere), None) is None
+    monkeypatch.setenv("PAPARAZZI_HOME", str(tree))
+    assert find_home(str(elsewhere), None) == tree.resolve()
+    assert find_home(str(elsewhere), str(tmp_path)) == tmp_path.resolve()
+
+
+def test_nested_includes_are_followed(tree: Path) -> None:
+    findings, context = included_codes(tree, "conf/mag/site.xml")
+    assert findings == []
+    assert [servo.name for a in context.included for servo in a.servos] == ["M1"]
+
+
+def test_missing_and_ac_id(tree: Path) -> None:
+    assert [c for c, _ in included_codes(tree, "conf/mag/none.xml")[0]] == ["AL003"]
+    assert [c for c, _ in included_codes(tree, "conf/mag/$AC_ID.xml")[0]] == ["AL005"]
+
+
+def test_dot_dot_escape_is_refused(tree: Path) -> None:
+    findings, context = included_codes(tree, "../secret.xml")
+    assert [c for c, _ in findings] == ["AL004"] and context.included == []
+
+
+def test_symlink_escape_is_refused(tree: Path, tmp_path: Path) -> None:
+    os.symlink(tmp_path / "secret.xml", tree / "conf" / "mag" / "link.xml")
+    findings, context = included_codes(tree, "conf/mag/link.xml")
+    assert [c for c, _ in findings] == ["AL004"] and context.included == []
+
+
+def test_cycle_is_reported_once_and_not_followed(tree: Path) -> None:
+    (tree / "conf" / "mag" / "deeper.xml").write_bytes(
+        b'<airframe><include href="conf/mag/site.xml"/></airframe>'
+    )
+    findings, _ = included_codes(tree, "conf/mag/site.xml")
+    assert [c for c, _ in findings] == ["AL004"]
+    assert "cycle" in findings[0][1] and "site.xml -> deeper.xml" in findings[0][1]
+
+
+def test_resolve_refuses_paths_outside(tree: Path) -> None:
+    assert resolve("/etc/passwd", tree).kind == "escapes"
+    assert resolve("conf/../../x.xml", tree).kind == "escapes"
+    assert resolve("conf/mag/site.xml", tree).kind == "ok"
