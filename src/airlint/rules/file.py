@@ -213,12 +213,12 @@ def check_includes(context: Context) -> None:
         return
     own = Path(context.path).resolve() if context.path != "-" else None
     for include in context.airframe.includes:
-        pending = [(include.href, (own,) if own else ())]
+        pending: list[tuple[str, tuple[Path, ...]]] = [(include.href, (own,) if own else ())]
         while pending:
             href, chain = pending.pop()
-            resolution = resolve(href, home, tuple(p for p in chain if p))
+            resolution = resolve(href, home, chain)
             if resolution.kind != "ok":
-                hops = [path.name for path in chain[1:] if path]
+                hops = [path.name for path in chain[1:]]
                 via = f" (through {' -> '.join(hops)})" if hops else ""
                 element = include.element
                 context.report(
