@@ -1,0 +1,314 @@
+"""`airlint show`: the terminal explanation, the SVG picture and its PNG rendering."""
+
+from __future__ import annotations
+
+import importlib
+import re
+import shlex
+import struct
+import xml.etree.ElementTree as ET
+import zlib
+from pathlib import Path
+
+import pytest
+
+from airlint import picture
+from airlint.commands import show
+from airlint.geometry import PRESETS, spin_name
+from tests.conftest import FIXTURES, GEOMETRIES, ROOT, run_cli
+
+SVG_NS = "{http://www.w3.org/2000/svg}"
+SEED = FIXTURES / "seed_supervision_typo.xml"
+SEED_GEOMETRY = GEOMETRIES / "seed_hexa.toml"
+SWAPPED = FIXTURES / "show_quad_swapped.xml"
+TYPE_HEXA = FIXTURES / "show_type_hexa_x.xml"
+SEED_SPINS = ["CW", "CCW", "CCW", "CW", "CW", "CCW"]  # mixing-math.md §1
+
+
+@pytest.fixture(autouse=True)
+def _plain_terminal(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("COLUMNS", "100")
+    monkeypatch.setenv("NO_COLOR", "1")
+    monkeypatch.delenv("FORCE_COLOR", raising=False)
+
+
+def _rows(out: str) -> dict[int, list[str]]:
+    """Table rows by motor index, split on whitespace."""
+    rows = {}
+    for line in out.splitlines():
+        fields = line.split()
+        if fields and fields[0].isdigit() and len(fields) >= 10:
+            rows[int(fields[0])] = fields
+    return rows
+
+
+@pytest.fixture
+def corrected_seed(tmp_path: Path) -> Path:
+    path = tmp_path / "seed_corrected.xml"
+    path.write_bytes(SEED.read_bytes().replace(b"72, 72}", b"72, -72}"))
+    return path
+
+
+def _renderer_or_skip() -> None:
+    try:
+        importlib.import_module("cairosvg")
+    except (ImportError, OSError) as error:
+        pytest.skip(f"cairosvg cannot be imported: {error}")
+
+
+# Terminal ------------------------------------------------------------------------------------
+
+
+def test_corrected_seed_rows(capsys: pytest.CaptureFixture[str], corrected_seed: Path) -> None:
+    status, out, err = run_cli(capsys, "show", str(corrected_seed))
+    assert status == 0, err
+    rows = _rows(out)
+    assert sorted(rows) == list(range(6))
+    assert [rows[i][8] for i in range(6)] == SEED_SPINS
+    assert [int(v) for v in rows[5][2:6]] == [-72, 75, 115, 256]
+    assert [rows[i][1] for i in range(6)] == ["-"] * 6  # no command laws
+    assert [rows[i][6] for i in range(6)] == ["206°", "154°", "270°", "90°", "317°", "43°"]
+    assert rows[4][7] == rows[5][7] == "1.00"
+    assert all(float(rows[i][9]) <= 1 for i in range(6))
+    assert re.search(r"best fit\s+wiki normalization", out)
+    assert re.search(r"thrust\s+decoupled", out)
+    assert re.search(r"spins\s+3 CW, 3 CCW: balanced", out)
+    assert re.search(r"hover\s+feasible", out)
+    assert re.search(r"rank\s+3, condition number", out)
+    assert "AL202" not in out
+    assert all(len(line) <= 100 for line in out.splitlines())
+
+
+def test_typo_is_pointed_at(capsys: pytest.CaptureFixture[str]) -> None:
+    status, out, _ = run_cli(capsys, "show", str(SEED))
+    assert status == 0  # warnings only
+    rows = _rows(out)
+    assert rows[5][9:11] == ["roll", "+144"]
+    assert all(len(rows[i]) == 10 for i in range(5))  # other rows deviate within rounding
+    assert [rows[i][8] for i in range(6)] == SEED_SPINS
+    assert "ROLL_COEF[5] = 72 looks like a typo for -72" in out
+    assert re.search(r"thrust\s+coupled: ROLL_COEF sums to 144", out)
+    assert "AL202 [warning]" in out and "AL109 [warning]" in out
+
+
+def test_typo_against_declared_layout(capsys: pytest.CaptureFixture[str]) -> None:
+    status, out, _ = run_cli(capsys, "show", str(SEED), "--geometry", str(SEED_GEOMETRY))
+    assert status == 1  # AL204 is an error
+    rows = _rows(out)
+    assert rows[5][-1] == "✗"
+    assert all(rows[i][-1] != "✗" for i in range(5))
+    assert rows[5][9:11] == ["roll", "+144"]
+    assert rows[5][11:14] == ["43°", "1.00", "CCW"]  # declared angle, arm, spin
+    assert "disagrees at rotor 5 (roll +144)" in out
+    assert "AL204 [error]" in out
+
+
+def test_sidecar_geometry_is_declared(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    airframe = tmp_path / "quad.xml"
+    airframe.write_bytes(SWAPPED.read_bytes())
+    rotors = "".join(f'[[rotor]]\nx = {r.x!r}\ny = {r.y!r}\nspin = "{spin_name(r.spin)}"\n'
+                     for r in PRESETS["QUAD_X"].geometry.rotors)
+    (tmp_path / "quad.geometry.toml").write_text(rotors)
+    status, out, _ = run_cli(capsys, "show", str(airframe))
+    assert status == 1
+    rows = _rows(out)
+    assert [rows[i][-1] == "✗" for i in range(4)] == [False, False, True, True]
+    assert rows[2][1] == "BACK_RIGHT" and rows[2][6] == "225°" and rows[2][10] == "135°"
+    assert "spin CCW (declared CW)" in out
+
+
+def test_type_preset_with_macros_and_reverse(capsys: pytest.CaptureFixture[str]) -> None:
+    status, out, _ = run_cli(capsys, "show", str(TYPE_HEXA))
+    assert status == 0
+    rows = _rows(out)
+    assert [rows[i][1] for i in range(6)] == ["M_FL", "M_FR", "M_R", "M_BR", "M_BL", "M_L"]
+    assert [rows[i][8] for i in range(6)] == ["CCW", "CW"] * 3  # REVERSE flips the preset's spins
+    assert [rows[i][6] for i in range(6)] == ["330°", "30°", "90°", "150°", "210°", "270°"]
+    assert "TYPE HEXA_X with REVERSE" in out
+
+
+@pytest.mark.parametrize("name", list(PRESETS))
+def test_presets(capsys: pytest.CaptureFixture[str], name: str) -> None:
+    status, out, _ = run_cli(capsys, "show", "--preset", name)
+    assert status == 0
+    preset = PRESETS[name]
+    rows = _rows(out)
+    assert [rows[i][1] for i in range(len(rows))] == list(preset.motor_macros)
+    for i, rotor in enumerate(preset.geometry.rotors):
+        assert rows[i][8] == ("CW" if rotor.spin < 0 else "CCW")
+        assert rows[i][7] == "1.00"
+    assert re.search(r"best fit\s+paparazzi normalization", out)
+
+
+def test_console_rendering_is_plain() -> None:
+    from rich.console import Console
+
+    console = Console(width=100, no_color=True, force_terminal=False, record=True)
+    with console.capture() as capture:
+        show.print_explanation(console, "QUAD_X", show.explain_preset("QUAD_X"))
+    text = capture.get()
+    assert "\x1b[" not in text
+    assert "MOTOR_FRONT_LEFT" in text and "315°" in text
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        ((), "needs an AIRFRAME"),
+        (("x.xml", "--preset", "QUAD_X"), "needs an AIRFRAME"),
+        (("--preset", "QUAD_Y"), "unknown preset"),
+        (("no-such-file.xml",), "no-such-file.xml"),
+        ((str(SEED), "--table", "2"), "--table 2"),
+        ((str(SEED), "--geometry", "no-such.toml"), "no such file or preset"),
+    ],
+)
+def test_usage_errors(capsys: pytest.CaptureFixture[str], argv: tuple[str, ...], message: str
+                      ) -> None:
+    status, _, err = run_cli(capsys, "show", *argv)
+    assert status == 2
+    assert message in err
+
+
+def test_tables_that_cannot_be_shown(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    path = tmp_path / "broken.xml"
+    path.write_text('<airframe name="broken"><section name="MIXING" prefix="MOTOR_MIXING_">'
+                    '<define name="NB_MOTOR" value="4"/><define name="SCALE" value="256"/>'
+                    '<define name="ROLL_COEF" value="{1, 2, 3, 4}"/></section></airframe>')
+    status, out, err = run_cli(capsys, "show", str(path), "--svg", str(tmp_path / "x.svg"))
+    assert status == 1
+    assert "cannot evaluate: PITCH_COEF is missing" in out
+    assert "nothing to draw" in err and not (tmp_path / "x.svg").exists()
+    status, out, _ = run_cli(capsys, "show", str(ROOT / "pyproject.toml"))
+    assert status == 1 and "not an airframe" in out
+
+
+# Picture -------------------------------------------------------------------------------------
+
+
+def _svg(capsys: pytest.CaptureFixture[str], tmp_path: Path, *argv: str) -> str:
+    target = tmp_path / "out.svg"
+    run_cli(capsys, "show", *argv, "--svg", str(target))
+    return target.read_text(encoding="utf-8")
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [("--preset", "OCTO_X"), (str(SEED),), (str(SEED), "--geometry", str(SEED_GEOMETRY)),
+     (str(SWAPPED), "--geometry", "QUAD_X"), (str(TYPE_HEXA),)],
+)
+def test_svg_is_well_formed_and_deterministic(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, argv: tuple[str, ...]
+) -> None:
+    text = _svg(capsys, tmp_path, *argv)
+    root = ET.fromstring(text.encode("utf-8"))
+    assert root.tag == f"{SVG_NS}svg"
+    assert root.get("version") == "1.1" and root.get("viewBox") == "0 0 800 640"
+    assert "href" not in text and "url(" not in text  # no external resources
+    assert not re.search(r"\d\.\d{3}", text)  # coordinates rounded to 2 decimals
+    assert _svg(capsys, tmp_path, *argv) == text
+
+
+def test_svg_marks_disagreeing_rotors(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    root = ET.fromstring(_svg(capsys, tmp_path, str(SWAPPED), "--geometry", "QUAD_X"))
+    rings = [c for c in root.iter(f"{SVG_NS}circle")
+             if c.get("stroke") == picture.MARK and c.get("stroke-width") == "4"]
+    assert len(rings) == 2
+    texts = [t.text or "" for t in root.iter(f"{SVG_NS}text")]
+    assert "show_quad_swapped" in texts and "BACK_RIGHT" in texts
+    assert any("declared CW" in t for t in texts)
+    # motor 2 (back-right in QUAD_X) carries back-left coefficients: it shows the back-left colour
+    fills = {c.get("stroke") for c in root.iter(f"{SVG_NS}circle")}
+    assert picture.colour(1, -1) in fills
+
+
+def test_picture_colours_and_spins() -> None:
+    assert len({picture.colour(r, p) for r in (1, -1) for p in (1, -1)}) == 4
+    assert picture.colour(0, 5) == picture.colour(5, 0) == picture.GREY
+    rotors = (picture.Rotor(0, 1.0, 0.0, 0, 256, -1), picture.Rotor(1, -1.0, 0.0, 0, -256, 1))
+    root = ET.fromstring(picture.svg(picture.Diagram("t", "s", rotors)))
+    arcs = [p.get("d", "") for p in root.iter(f"{SVG_NS}path")]
+    sweeps = [d.split()[8] for d in arcs]  # "M x y A r r 0 large sweep x y"
+    assert sweeps[:2] == ["1", "0"]  # CW is a clockwise sweep on the page, CCW the other way
+
+
+def test_picture_escapes_names() -> None:
+    rotors = (picture.Rotor(0, 1.0, 0.0, 9, 9, 1, label='<&">\x01'),
+              picture.Rotor(1, -0.5, 0.87, -9, 9, -1), picture.Rotor(2, -0.5, -0.87, 9, -9, 1))
+    text = picture.svg(picture.Diagram('a <b> & "c"', "\x00sub", rotors))
+    root = ET.fromstring(text)
+    assert root.find(f"{SVG_NS}title") is not None
+    assert any(t.text == '<&">' for t in root.iter(f"{SVG_NS}text"))
+
+
+def _png_facts(data: bytes) -> tuple[int, int, int]:
+    """Width, height and the number of distinct byte values in the decompressed image data."""
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    width, height = struct.unpack(">II", data[16:24])
+    position, idat = 8, b""
+    while position < len(data):
+        length, kind = struct.unpack(">I4s", data[position:position + 8])
+        if kind == b"IDAT":
+            idat += data[position + 8:position + 8 + length]
+        position += 12 + length
+    return width, height, len(set(zlib.decompress(idat)))
+
+
+def test_png_renders(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    _renderer_or_skip()
+    target = tmp_path / "seed.png"
+    status, _, err = run_cli(capsys, "show", str(SEED), "--png", str(target))
+    assert status == 0, err
+    width, height, distinct = _png_facts(target.read_bytes())
+    assert (width, height) == (1600, 1280)
+    assert distinct > 20  # not blank
+
+
+def test_png_of_every_preset(tmp_path: Path) -> None:
+    _renderer_or_skip()
+    for name in PRESETS:
+        data = show.render_png(show.svg_for(name, show.explain_preset(name)), scale=0.5)
+        assert _png_facts(data)[:2] == (400, 320)
+        assert _png_facts(data)[2] > 20
+
+
+# Documentation -------------------------------------------------------------------------------
+
+
+def _doc_commands() -> list[list[str]]:
+    doc = (ROOT / "docs" / "show.md").read_text(encoding="utf-8")
+    return [shlex.split(line)[1:] for line in doc.splitlines()
+            if line.startswith("airlint show ") and "docs/img/" in line]
+
+
+def test_committed_pictures_regenerate_byte_identically(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    commands = _doc_commands()
+    assert len(commands) >= 2
+    monkeypatch.chdir(ROOT)
+    for argv in commands:
+        index = argv.index("--svg") + 1
+        committed = ROOT / argv[index]
+        argv[index] = str(tmp_path / committed.name)
+        run_cli(capsys, *argv)
+        assert (tmp_path / committed.name).read_bytes() == committed.read_bytes(), committed.name
+
+
+def test_findings_are_narrowed_to_the_section_and_its_laws() -> None:
+    from airlint.findings import Finding, Severity
+    from airlint.mixing import mixing_tables
+    from airlint.model import build
+    from airlint.scanner import scan
+
+    data = SWAPPED.read_bytes()
+    airframe = build(scan(data))
+    law = data.index(b'<set servo="BACK_LEFT"')
+    servos = data.index(b"<servos")
+
+    def finding(start: int) -> Finding:
+        return Finding("f", "AL999", "test", Severity.ERROR, "m", start, start + 1, 1, 1, 1, 2)
+
+    shown = show.explain_table(mixing_tables(airframe)[0], airframe, None,
+                               [finding(law), finding(servos)])
+    assert [f.start for f in shown.findings] == [law]
+    assert not show._ok(shown)
