@@ -94,7 +94,9 @@ class _Resolver:
         define = self.section.lookup(name)
         if define is None or define.value is None or self.depth > 5:
             return None
-        return evaluate(define.value.encode("utf-8", "replace"), _Resolver(self.section, self.depth + 1))
+        return evaluate(
+            define.value.encode("utf-8", "replace"), _Resolver(self.section, self.depth + 1)
+        )
 
 
 @dataclass
@@ -156,8 +158,7 @@ class Airframe:
     servos_elements: list[Element] = field(default_factory=list)
     laws: list[Law] = field(default_factory=list)
     laws_elements: list[Element] = field(default_factory=list)
-    modules: list[Module] = field(default_factory=list)
-    configures: dict[str, Element] = field(default_factory=dict)
+    firmware_elements: list[Element] = field(default_factory=list)
     includes: list[Include] = field(default_factory=list)
 
     @property
@@ -178,6 +179,25 @@ class Airframe:
 
     def has_module(self, name: str) -> bool:
         return any(module.name == name for module in self.modules)
+
+    @property
+    def modules(self) -> list[Module]:
+        """Modules (and old subsystems) loaded in ``<firmware>``, ``<target>`` or ``<modules>``."""
+        return self._firmware_contents()[0]
+
+    @property
+    def configures(self) -> dict[str, Element]:
+        """``<configure>`` and ``<define>`` elements inside the firmware, by name (last wins)."""
+        return self._firmware_contents()[1]
+
+    def _firmware_contents(self) -> tuple[list[Module], dict[str, Element]]:
+        cached: tuple[list[Module], dict[str, Element]] | None = self.__dict__.get("_firmware")
+        if cached is None:
+            cached = ([], {})
+            for element in self.firmware_elements:
+                _collect_modules(element, *cached)
+            self.__dict__["_firmware"] = cached
+        return cached
 
 
 def build(document: Document) -> Airframe:
@@ -200,7 +220,7 @@ def build(document: Document) -> Airframe:
                 Law(law.name, law) for law in child.children if law.name in _LAW_KINDS
             )
         elif child.name in ("firmware", "modules"):
-            _collect_modules(child, airframe)
+            airframe.firmware_elements.append(child)
         elif child.name == "include":
             airframe.includes.append(Include(child.get("href") or "", child))
     return airframe
@@ -218,9 +238,92 @@ def _section(element: Element) -> Section:
     return section
 
 
-def _collect_modules(element: Element, airframe: Airframe) -> None:
+_FIRMWARE_ITEMS = ("module", "subsystem", "load", "configure", "define")
+
+
+def _collect_modules(element: Element, modules: list[Module], configures: dict[str, Element]) -> None:
     for child in element.iter():
-        if child.name in ("module", "subsystem", "load") and child.get("name"):
-            airframe.modules.append(Module(child.get("name") or "", child.get("type"), child))
-        elif child.name in ("configure", "define") and child.get("name") and child is not element:
-            airframe.configures[child.get("name") or ""] = child
+        kind = child.name
+        if child is element or kind not in _FIRMWARE_ITEMS:
+            continue
+        name = child.get("name")
+        if not name:
+            continue
+        if kind in ("configure", "define"):
+            configures[name] = child
+        else:
+            modules.append(Module(name, child.get("type"), child))
+
+
+# Command-law references into motor_mixing.commands[] and actuators_pprz[] (wiring rules).
+
+_REFERENCE_RES = {
+    "motor_mixing": re.compile(rb"\bmotor_mixing\s*\.\s*commands\s*\[\s*([^\]]*?)\s*\]"),
+    "actuators_pprz": re.compile(rb"\bactuators_pprz\s*\[\s*([^\]]*?)\s*\]"),
+}
+_VARIABLE_RE = re.compile(r"\$([_a-z0-9]+)")
+
+
+@dataclass(frozen=True)
+class Reference:
+    """``motor_mixing.commands[i]`` or ``actuators_pprz[i]`` in the value of a command law.
+
+    ``start``/``end`` span the index text ``i`` in the file. ``servos`` are the servos the value
+    reaches: a ``<set>``'s own servo, or for a ``<let>`` those of the later sets that use ``$var``.
+    """
+
+    law: Law
+    array: str
+    index: str
+    start: int
+    end: int
+    servos: tuple[str, ...]
+
+
+def law_references(airframe: Airframe) -> list[Reference]:
+    """Every motor_mixing.commands / actuators_pprz index in ``<set>`` and ``<let>`` values, in order."""
+    data = airframe.document.data
+    encoding = airframe.document.encoding
+    references: list[Reference] = []
+    for position, law in enumerate(airframe.laws):
+        attribute = law.element.attr("value")
+        if law.kind not in ("set", "let") or attribute is None:
+            continue
+        raw = data[attribute.value_start : attribute.value_end]
+        servos = _reached_servos(airframe.laws, position)
+        for array, pattern in _REFERENCE_RES.items():
+            for match in pattern.finditer(raw):
+                references.append(
+                    Reference(
+                        law,
+                        array,
+                        match.group(1).decode(encoding, "replace"),
+                        attribute.value_start + match.start(1),
+                        attribute.value_start + match.end(1),
+                        servos,
+                    )
+                )
+    references.sort(key=lambda reference: reference.start)
+    return references
+
+
+def _reached_servos(laws: list[Law], position: int) -> tuple[str, ...]:
+    law = laws[position]
+    if law.kind == "set":
+        return (law.servo,) if law.servo else ()
+    variable = law.element.get("var") or ""
+    servos: list[str] = []
+    for later in laws[position + 1 :]:
+        if later.kind == "let" and later.element.get("var") == variable:
+            break
+        if later.kind == "set" and later.servo and variable in _VARIABLE_RE.findall(later.value or ""):
+            servos.append(later.servo)
+    return tuple(dict.fromkeys(servos))
+
+
+def servo_indices(airframe: Airframe) -> dict[str, int]:
+    """``SERVO_<name>_IDX`` of each servo: its order of appearance across all ``<servos>`` blocks."""
+    indices: dict[str, int] = {}
+    for index, servo in enumerate(airframe.servos):
+        indices.setdefault(servo.name, index)
+    return indices

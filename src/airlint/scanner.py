@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import re
 from bisect import bisect_right
+from collections import Counter
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import NamedTuple
@@ -31,11 +32,12 @@ _TOKEN_RE = re.compile(
     rb"|(?P<pi><\?.*?\?>)"
     rb"|(?P<doctype><!DOCTYPE(?:[^>\[\"']|\"[^\"]*\"|'[^']*'|\[[^\]]*\])*>)"
     rb"|(?P<slowtag><" + _NAME + rb")"
-    rb"|(?P<unterminated><!--.*|<!\[CDATA\[.*|<\?.*)"
+    rb"|(?P<unterminated><!--.*|<!\[CDATA\[.*|<\?.*|<!DOCTYPE.*)"
     rb"|(?P<stray><)",
     re.DOTALL,
 )
 _NAME_RE = re.compile(_NAME)
+_PLAIN_ATTR_RE = re.compile(rb"""\s+(""" + _NAME + rb""")\s*=\s*(?:"([^"\\]*)"|'([^'\\]*)')""")
 _ATTR_HEAD_RE = re.compile(rb"(\s+)(" + _NAME + rb")\s*=\s*([\"'])")
 _TAG_CLOSE_RE = re.compile(rb"\s*(/?)>")
 _END_NAME_RE = re.compile(rb"</(" + _NAME + rb")")
@@ -64,8 +66,7 @@ class Problem:
     message: str
 
 
-@dataclass(frozen=True)
-class Attribute:
+class Attribute(NamedTuple):
     """One ``name="value"`` pair. ``start``/``end`` span it all; ``value_start``/``value_end`` the inner text."""
 
     name: str
@@ -208,29 +209,24 @@ def _detect_encoding(data: bytes) -> str:
     return "utf-8"
 
 
-def _find_closing_quote(data: bytes, position: int, quote: int) -> int:
-    """Offset of the quote that ends a value starting at ``position``, or -1.
+def _find_closing_quote(data: bytes, start: int, quote: int) -> int:
+    """Offset of the quote that ends a value starting at ``start``, or -1.
 
-    As in xml-light 2.4, a backslash escapes the next quote or backslash.
+    As in xml-light 2.4, a backslash escapes the next quote or backslash, so a quote ends the
+    value when an even number of backslashes precedes it.
     """
-    length = len(data)
-    backslash = 0x5C
-    while position < length:
-        byte = data[position]
-        if byte == quote:
-            return position
-        position += (
-            2
-            if byte == backslash
-            and position + 1 < length
-            and data[position + 1]
-            in (
-                quote,
-                backslash,
-            )
-            else 1
-        )
-    return -1
+    mark = bytes((quote,))
+    position = start
+    while True:
+        end = data.find(mark, position)
+        if end < 0:
+            return -1
+        run = end
+        while run > start and data[run - 1] == 0x5C:
+            run -= 1
+        if (end - run) % 2 == 0:
+            return end
+        position = end + 1
 
 
 def _unescape(raw: bytes, quote: bytes) -> bytes:
@@ -250,6 +246,22 @@ def _parse_tag_attributes(
     encoding = document.encoding if document else "utf-8"
     attributes: list[Attribute] = []
     while True:
+        plain = _PLAIN_ATTR_RE.match(data, position)
+        if plain is not None:  # the common case: a quoted value with no backslash
+            group = 2 if plain.start(2) >= 0 else 3
+            attributes.append(
+                Attribute(
+                    plain.group(1).decode("ascii"),
+                    plain.start(1),
+                    plain.end(),
+                    plain.start(group),
+                    plain.end(group),
+                    data[plain.start(group) - 1 : plain.start(group)],
+                    plain.group(group).decode(encoding, "replace"),
+                )
+            )
+            position = plain.end()
+            continue
         head = _ATTR_HEAD_RE.match(data, position)
         if head is None:
             close = _TAG_CLOSE_RE.match(data, position)
@@ -282,6 +294,7 @@ class _Builder:
     def __init__(self, document: Document) -> None:
         self.document = document
         self.stack: list[Element] = []
+        self.open_names: Counter[str] = Counter()  # names on the stack: O(1) end-tag matching
 
     def run(self) -> None:
         document, data = self.document, self.document.data
@@ -339,17 +352,18 @@ class _Builder:
             parent.children.append(element)
         if not self_closing:
             self.stack.append(element)
+            self.open_names[name] += 1
 
     def close(self, start: int, end: int) -> None:
         head = _END_NAME_RE.match(self.document.data, start)
         assert head is not None
         name = head.group(1).decode("ascii")
-        names = [element.name for element in self.stack]
-        if name not in names:
+        if not self.open_names[name]:
             self.problem(start, end, f"end tag </{name}> matches no open element")
             return
         while self.stack:
             element = self.stack.pop()
+            self.open_names[element.name] -= 1
             if element.name == name:
                 element.close = (start, end)
                 return
