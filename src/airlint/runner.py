@@ -6,10 +6,19 @@ import os
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterator, Optional
+from typing import TYPE_CHECKING, Iterator, Optional, Sequence, TypeVar
 
 from airlint.engine import FileReport, LintOptions, lint_bytes
 from airlint.errors import UsageError
+from airlint.findings import Finding
+from airlint.suppressions import apply as apply_suppressions
+
+if TYPE_CHECKING:
+    from airlint.geometry import Geometry
+
+T = TypeVar("T")
+PROGRESS_THRESHOLD = 20
+"""Runs over more files than this show a progress bar (on a terminal, outside CI)."""
 
 SIDECAR_SUFFIX = ".geometry.toml"
 
@@ -35,7 +44,7 @@ class RunResult:
     def files_skipped(self) -> int:
         return sum(1 for report in self.reports if report.skipped)
 
-    def findings(self) -> Iterator:  # type: ignore[type-arg]
+    def findings(self) -> Iterator[Finding]:
         for report in self.checked:
             yield from report.findings
 
@@ -47,9 +56,7 @@ def discover(paths: list[str], errors: list[str]) -> list[Target]:
         if path == "-":
             targets.append(Target("-", True))
         elif os.path.isdir(path):
-            found = sorted(
-                str(file) for file in _walk_xml(Path(path), errors) if file.is_file()
-            )
+            found = sorted(str(file) for file in _walk_xml(Path(path), errors) if file.is_file())
             targets.extend(Target(file, False) for file in found)
         elif os.path.exists(path):
             targets.append(Target(path, True))
@@ -101,17 +108,47 @@ def lint_target(
     geometry_spec: Optional[str],
     stdin_filename: Optional[str] = None,
 ) -> FileReport:
-    """Read and lint one target; raises OSError if it cannot be read, UsageError on bad geometry."""
+    """Read and lint one target, suppression comments applied.
+
+    The declared layout is ``geometry_spec`` (``--geometry``), else the sidecar file, else
+    ``base.geometry`` (from the configuration). Raises OSError if the target cannot be read,
+    UsageError on a bad geometry.
+    """
     from dataclasses import replace
 
     path, data = read_target(target, stdin_filename)
-    spec = geometry_spec or sidecar_for(target.path if target.path != "-" else (stdin_filename or "-"))
-    geometry = None
-    if spec is not None:
-        from airlint.geometry import GeometryError, load_geometry
+    spec = geometry_spec or sidecar_for(
+        target.path if target.path != "-" else (stdin_filename or "-")
+    )
+    geometry = base.geometry if spec is None else load_geometry_spec(spec)
+    return lint_data(data, path, replace(base, geometry=geometry, named=target.named))
 
-        try:
-            geometry = load_geometry(spec)
-        except GeometryError as error:
-            raise UsageError(str(error)) from None
-    return lint_bytes(data, path, replace(base, geometry=geometry, named=target.named))
+
+def lint_data(data: bytes, path: str, options: LintOptions) -> FileReport:
+    """:func:`~airlint.engine.lint_bytes`, then suppression comments applied (and AL900)."""
+    return apply_suppressions(lint_bytes(data, path, options), options)
+
+
+def load_geometry_spec(spec: str) -> Geometry:
+    """A preset or geometry file; UsageError (one line) when it is bad."""
+    from airlint.geometry import GeometryError, load_geometry
+
+    try:
+        return load_geometry(spec)
+    except GeometryError as error:
+        raise UsageError(str(error)) from None
+
+
+def with_progress(items: Sequence[T], description: str = "checking") -> Iterator[T]:
+    """Iterate, drawing a progress bar on stderr for long runs on an interactive terminal."""
+    if len(items) <= PROGRESS_THRESHOLD or not sys.stderr.isatty() or os.environ.get("CI"):
+        yield from items
+        return
+    from rich.console import Console
+    from rich.progress import Progress
+
+    with Progress(console=Console(stderr=True), transient=True) as progress:
+        task = progress.add_task(description, total=len(items))
+        for item in items:
+            yield item
+            progress.advance(task)

@@ -3,55 +3,220 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
-from typing import Any
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Optional
 
 from airlint.engine import LintOptions
+from airlint.errors import UsageError
 from airlint.findings import Severity
+
+if TYPE_CHECKING:
+    from airlint.config import Config, Resolver
+    from airlint.geometry import Geometry
+    from airlint.runner import RunResult
+
+FORMATS_HELP = "text, concise, json, json-lines, sarif, github, gitlab or junit"
 
 
 def register(subparsers: Any) -> None:
-    parser = subparsers.add_parser("check", help="lint airframe files and folders")
+    parser = subparsers.add_parser(
+        "check",
+        help="lint airframe files and folders",
+        description="Lint airframe files and folders. Exit status: 0 when no finding at or above "
+        "the fail level remains, 1 when one does, 2 on a usage error or an unreadable path.",
+    )
     add_lint_arguments(parser)
-    parser.add_argument("--format", default="text", help="output format: text or json")
-    parser.add_argument("--strict", action="store_true", help="warnings fail the run too")
+    parser.add_argument(
+        "--format",
+        metavar="FORMAT",
+        help=f"output format: {FORMATS_HELP} (default: text; github in GitHub Actions)",
+    )
+    parser.add_argument(
+        "--fail-on",
+        choices=("error", "warning", "info"),
+        help="lowest severity that fails the run (default: error)",
+    )
+    parser.add_argument(
+        "--strict", action="store_true", help="warnings fail the run too (= --fail-on warning)"
+    )
+    parser.add_argument(
+        "--add-suppressions",
+        action="store_true",
+        help="insert a suppression comment for every current finding",
+    )
     parser.set_defaults(func=run)
 
 
 def add_lint_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments shared by ``check`` and ``fix``."""
-    parser.add_argument("paths", nargs="*", default=["."], metavar="PATH", help="files or folders ('-' for stdin)")
-    parser.add_argument("--geometry", metavar="FILE|PRESET", help="declared rotor layout of the airframe(s)")
+    parser.add_argument(
+        "paths", nargs="*", default=["."], metavar="PATH", help="files or folders ('-' for stdin)"
+    )
+    parser.add_argument(
+        "--geometry", metavar="FILE|PRESET", help="declared rotor layout of the airframe(s)"
+    )
     parser.add_argument("--stdin-filename", metavar="PATH", help="path to report for '-'")
+    parser.add_argument(
+        "--select", metavar="CODES", help="only these rules (comma list of codes or prefixes)"
+    )
+    parser.add_argument(
+        "--ignore", metavar="CODES", help="not these rules (comma list of codes or prefixes)"
+    )
+    parser.add_argument(
+        "--config",
+        metavar="KEY=VALUE|FILE",
+        action="append",
+        default=[],
+        help="override a configuration key (TOML value), or use this configuration file",
+    )
+    parser.add_argument("--isolated", action="store_true", help="ignore configuration files")
 
 
-def run(args: argparse.Namespace) -> int:
-    from airlint import reporters
-    from airlint.errors import UsageError
-    from airlint.runner import RunResult, discover, lint_target
+@dataclass
+class _State:
+    """What one invocation resolves once: configurations, selections and loaded geometries."""
 
-    if args.format not in reporters.FORMATS:
-        raise UsageError(f"unknown format {args.format!r} (choose from {', '.join(reporters.FORMATS)})")
-    result = RunResult()
-    targets = discover(args.paths, result.errors)
-    for target in targets:
-        try:
-            options = lint_options(args, target.path)
-            result.reports.append(lint_target(target, options, args.geometry, args.stdin_filename))
-        except OSError as error:
-            result.errors.append(f"{target.path}: {error.strerror or error}")
-    for message in result.errors:
-        print(f"airlint: error: {message}", file=sys.stderr)
-    reporters.get(args.format)(result, sys.stdout, sys.stdout.isatty())
-    return exit_status(result, Severity.WARNING if args.strict else Severity.ERROR)
+    resolver: Resolver
+    select: Optional[tuple[str, ...]]
+    ignore: tuple[str, ...]
+    geometries: dict[str, Geometry] = field(default_factory=dict)
+
+
+def _state(args: argparse.Namespace) -> _State:
+    state: Optional[_State] = getattr(args, "_airlint_state", None)
+    if state is None:
+        from airlint.config import Resolver, parse_codes
+
+        state = _State(
+            Resolver.from_arguments(args.config, args.isolated),
+            parse_codes(args.select, "--select") if args.select is not None else None,
+            parse_codes(args.ignore, "--ignore") if args.ignore else (),
+        )
+        args._airlint_state = state
+    return state
+
+
+def _config_for(args: argparse.Namespace, path: str) -> tuple[Config, str]:
+    """The configuration governing ``path`` and the path it is judged by (``-`` → stdin name)."""
+    where = (args.stdin_filename or ".") if path == "-" else path
+    return _state(args).resolver.for_path(where), where
 
 
 def lint_options(args: argparse.Namespace, path: str) -> LintOptions:
     """The lint options for one file: configuration and command line merged."""
-    return LintOptions()
+    from airlint.config import Selection, expand_severities, rule_codes
+
+    state = _state(args)
+    config, where = _config_for(args, path)
+    file = Path(os.path.realpath(where))
+    ignored = tuple(
+        code
+        for glob, codes in config.per_file_ignores or ()
+        if glob.matches(file)
+        for code in codes
+    )
+    selection = Selection([(config.select, config.ignore or ()), (state.select, state.ignore)])
+    options = LintOptions(
+        severities=expand_severities(config.severity, rule_codes()) if config.severity else {},
+        enabled=lambda code: selection.enabled(code, ignored),
+        normalization=config.normalization,
+        paparazzi_home=config.paparazzi_home,
+    )
+    spec = next((spec for glob, spec in config.geometry or () if glob.matches(file)), None)
+    if spec is not None:
+        from airlint.runner import load_geometry_spec
+
+        if spec not in state.geometries:
+            state.geometries[spec] = load_geometry_spec(spec)
+        options.geometry = state.geometries[spec]
+    return options
 
 
-def exit_status(result: Any, fail_level: Severity) -> int:
+def fail_level(args: argparse.Namespace, path: str) -> Severity:
+    """``--fail-on``, else ``--strict``, else the file's ``fail-on``, else error."""
+    if args.fail_on:
+        return Severity.parse(args.fail_on)
+    if args.strict:
+        return Severity.WARNING
+    return _config_for(args, path)[0].fail_on or Severity.ERROR
+
+
+def output_format(args: argparse.Namespace) -> str:
+    """``--format``, else the current folder's configuration, else github in GitHub Actions."""
+    from airlint.reporters import FORMATS
+
+    chosen = args.format or _config_for(args, ".")[0].format
+    if chosen is None:
+        chosen = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
+    if chosen not in FORMATS:
+        raise UsageError(f"unknown format {chosen!r} (choose from {', '.join(FORMATS)})")
+    return chosen
+
+
+def run(args: argparse.Namespace) -> int:
+    from airlint import reporters
+    from airlint.runner import RunResult, discover, lint_target, with_progress
+
+    format_name = output_format(args)
+    if args.add_suppressions and "-" in args.paths:
+        raise UsageError("--add-suppressions cannot rewrite standard input")
+    result = RunResult()
+    levels: dict[str, Severity] = {}
+    for target in with_progress(discover(args.paths, result.errors)):
+        options = lint_options(args, target.path)
+        try:
+            report = lint_target(target, options, args.geometry, args.stdin_filename)
+        except OSError as error:
+            result.errors.append(f"{target.path}: {error.strerror or error}")
+            continue
+        result.reports.append(report)
+        levels[report.path] = fail_level(args, target.path)
+    if args.add_suppressions:
+        _add_suppressions(result)
+    else:
+        color = sys.stdout.isatty() and "NO_COLOR" not in os.environ
+        reporters.get(format_name)(result, sys.stdout, color)
+    for message in result.errors:
+        print(f"airlint: error: {message}", file=sys.stderr)
+    if args.add_suppressions:
+        return 2 if result.errors else 0
+    return exit_status(result, Severity.ERROR, levels)
+
+
+def _add_suppressions(result: RunResult) -> None:
+    from airlint.suppressions import add_suppressions, write_atomically
+
+    comments = files = 0
+    for report in result.checked:
+        if not report.findings or report.document is None:
+            continue
+        data, added = add_suppressions(report.document, report.findings)
+        try:
+            write_atomically(report.path, data)
+        except OSError as error:
+            result.errors.append(f"{report.path}: cannot write: {error.strerror or error}")
+            continue
+        comments, files = comments + added, files + 1
+    print(
+        f"airlint: added {comments} suppression comment{'s' if comments != 1 else ''} "
+        f"to {files} file{'s' if files != 1 else ''}",
+        file=sys.stderr,
+    )
+
+
+def exit_status(
+    result: RunResult, fail_level: Severity, levels: Optional[dict[str, Severity]] = None
+) -> int:
+    """2 when a path could not be read; else 1 when a finding is at or above its file's level."""
     if result.errors:
         return 2
-    return 1 if any(finding.severity >= fail_level for finding in result.findings()) else 0
+    levels = levels or {}
+    failing = any(
+        finding.severity >= levels.get(report.path, fail_level)
+        for report in result.checked
+        for finding in report.findings
+    )
+    return 1 if failing else 0

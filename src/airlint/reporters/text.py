@@ -1,4 +1,7 @@
-"""``--format text``: ``path:line:col: CODE [severity] message``, the source line and a caret."""
+"""``--format text`` and ``concise``: ``path:line:col: CODE [severity] message`` lines.
+
+``text`` adds the source line with a caret under the span, and a summary.
+"""
 
 from __future__ import annotations
 
@@ -25,7 +28,11 @@ def snippet(document: Document, finding: Finding) -> tuple[str, str]:
 
 def summary(result: RunResult) -> str:
     counts = Counter(finding.severity.label for finding in result.findings())
-    parts = [f"{counts[label]} {label}{'s' if counts[label] != 1 else ''}" for label in ("error", "warning", "info") if counts[label]]
+    parts = [
+        f"{counts[label]} {label}{'s' if counts[label] != 1 else ''}"
+        for label in ("error", "warning", "info")
+        if counts[label]
+    ]
     checked = len(result.checked)
     line = f"{', '.join(parts) if parts else 'no problems'} in {checked} file{'s' if checked != 1 else ''}"
     if result.files_skipped:
@@ -33,17 +40,27 @@ def summary(result: RunResult) -> str:
     return line
 
 
-def report(result: RunResult, stream: TextIO, color: bool) -> None:
+def _lines(result: RunResult, full: bool) -> list[tuple[str, str]]:
     lines: list[tuple[str, str]] = []  # (text, style)
     for file_report in result.checked:
         for finding in file_report.findings:
             label = finding.severity.label
-            lines.append((f"{finding.path}:{finding.line}:{finding.column}: {finding.code} [{label}] {finding.message}", _STYLES[label]))
-            if file_report.document is not None and file_report.document.data:
+            lines.append(
+                (
+                    f"{finding.path}:{finding.line}:{finding.column}: {finding.code} [{label}] {finding.message}",
+                    _STYLES[label],
+                )
+            )
+            if full and file_report.document is not None and file_report.document.data:
                 source, caret = snippet(file_report.document, finding)
                 lines.append((f"  {source}", ""))
                 lines.append((f"  {caret}", _STYLES[label]))
-    lines.append((summary(result), "bold"))
+    if full:
+        lines.append((summary(result), "bold"))
+    return lines
+
+
+def _write(lines: list[tuple[str, str]], stream: TextIO, color: bool) -> None:
     if not color:
         stream.write("".join(text + "\n" for text, _ in lines))
         return
@@ -53,3 +70,13 @@ def report(result: RunResult, stream: TextIO, color: bool) -> None:
     console = Console(file=stream, force_terminal=True, highlight=False, soft_wrap=True)
     for text, style in lines:
         console.print(Text(text, style=style))
+
+
+def report(result: RunResult, stream: TextIO, color: bool) -> None:
+    """Each finding with its source line and a caret under its span, then a summary."""
+    _write(_lines(result, full=True), stream, color)
+
+
+def report_concise(result: RunResult, stream: TextIO, color: bool) -> None:
+    """``--format concise``: one line per finding and nothing else."""
+    _write(_lines(result, full=False), stream, color)

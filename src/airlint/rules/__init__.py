@@ -50,7 +50,7 @@ def load_all() -> dict[str, type[Rule]]:
 
     from airlint.engine import FAMILIES
 
-    for family in ("file", *FAMILIES):
+    for family in ("file", *FAMILIES, "suppression"):
         importlib.import_module(f"airlint.rules.{family}")
 
     return dict(sorted(RULES.items()))

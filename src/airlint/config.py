@@ -1,0 +1,370 @@
+"""Configuration: ``[tool.airlint]`` in ``pyproject.toml`` or the top level of ``airlint.toml``.
+
+The configuration of a file is the closest one found walking up from its folder (``airlint.toml``
+before ``pyproject.toml`` in one folder; a ``pyproject.toml`` counts only with a
+``[tool.airlint]`` table). ``--config KEY=VALUE`` overrides single keys; ``--config FILE`` uses one
+file for every path; ``--isolated`` ignores configuration files. Globs and paths in a file are
+relative to its folder; in an override, to the current folder.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import sys
+from dataclasses import dataclass, field, replace
+from functools import lru_cache
+from pathlib import Path
+from typing import Any, Callable, Optional
+
+from airlint.errors import UsageError
+from airlint.findings import Severity
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib  # type: ignore[import-not-found, unused-ignore]
+
+CONFIG_NAMES = ("airlint.toml", "pyproject.toml")
+NORMALIZATIONS = ("paparazzi", "wiki", "per-axis")  # = mixmath.NORMALIZATIONS (kept light)
+KEYS = (
+    "select",
+    "ignore",
+    "per-file-ignores",
+    "severity",
+    "fail-on",
+    "paparazzi-home",
+    "normalization",
+    "geometry",
+    "format",
+)
+
+
+@dataclass(frozen=True)
+class Glob:
+    """A glob relative to ``root``; without a ``/`` it also matches a file's name anywhere."""
+
+    root: Path
+    pattern: str
+
+    def matches(self, path: Path) -> bool:
+        try:
+            relative = path.relative_to(self.root).as_posix()
+        except ValueError:
+            return False
+        regex = _glob_regex(self.pattern)
+        return bool(regex.fullmatch(relative)) or (
+            "/" not in self.pattern and bool(regex.fullmatch(path.name))
+        )
+
+
+@dataclass(frozen=True)
+class Config:
+    """One configuration file (or the overrides); ``None`` and empty fields are unset."""
+
+    source: str = "defaults"
+    select: Optional[tuple[str, ...]] = None
+    ignore: Optional[tuple[str, ...]] = None
+    per_file_ignores: Optional[tuple[tuple[Glob, tuple[str, ...]], ...]] = None
+    severity: Optional[dict[str, Severity]] = None
+    fail_on: Optional[Severity] = None
+    paparazzi_home: Optional[str] = None
+    normalization: Optional[str] = None
+    geometry: Optional[tuple[tuple[Glob, str], ...]] = None  # glob -> preset name or file path
+    format: Optional[str] = None
+
+    def merged(self, overrides: Config) -> Config:
+        """This configuration with every key that ``overrides`` sets replaced."""
+        changes = {
+            name: getattr(overrides, name)
+            for name in self.__dataclass_fields__
+            if name != "source" and getattr(overrides, name) is not None
+        }
+        return replace(self, **changes)
+
+
+@dataclass
+class Selection:
+    """Which rules run: each layer's ``select`` (if set) restarts the set, its ``ignore`` removes."""
+
+    layers: list[tuple[Optional[tuple[str, ...]], tuple[str, ...]]] = field(default_factory=list)
+
+    def enabled(self, code: str, ignored: tuple[str, ...] = ()) -> bool:
+        on = True
+        for select, ignore in self.layers:
+            if select is not None:
+                on = _matches(code, select)
+            if _matches(code, ignore):
+                on = False
+        return on and not _matches(code, ignored)
+
+
+def _matches(code: str, selectors: tuple[str, ...]) -> bool:
+    return any(selector == "ALL" or code.startswith(selector) for selector in selectors)
+
+
+@lru_cache(maxsize=None)
+def _glob_regex(pattern: str) -> re.Pattern[str]:
+    """``**/`` is any folders, ``*`` and ``?`` stay within one path component, ``[..]`` a set."""
+    parts, index = [], 0
+    while index < len(pattern):
+        if pattern.startswith("**/", index):
+            parts.append("(?:.*/)?")
+            index += 3
+        elif pattern.startswith("**", index):
+            parts.append(".*")
+            index += 2
+        elif pattern[index] == "*":
+            parts.append("[^/]*")
+            index += 1
+        elif pattern[index] == "?":
+            parts.append("[^/]")
+            index += 1
+        elif pattern[index] == "[" and "]" in pattern[index + 2 :]:
+            end = pattern.index("]", index + 2)
+            body = pattern[index + 1 : end]
+            parts.append(
+                "[" + ("^" + body[1:] if body.startswith("!") else body).replace("\\", "\\\\") + "]"
+            )
+            index = end + 1
+        else:
+            parts.append(re.escape(pattern[index]))
+            index += 1
+    return re.compile("".join(parts))
+
+
+def expand_severities(table: dict[str, Severity], codes: list[str]) -> dict[str, Severity]:
+    """Per-code severities from codes or prefixes; the longest matching prefix wins."""
+    expanded = {}
+    for code in codes:
+        matching = [
+            selector for selector in table if selector == "ALL" or code.startswith(selector)
+        ]
+        if matching:
+            best = max(matching, key=lambda selector: 0 if selector == "ALL" else len(selector))
+            expanded[code] = table[best]
+    return expanded
+
+
+def rule_codes() -> list[str]:
+    from airlint.rules import load_all
+
+    return list(load_all())
+
+
+def check_codes(codes: tuple[str, ...], where: str) -> None:
+    """Raise a one-line UsageError naming every selector that matches no rule."""
+    known = rule_codes()
+    unknown = [c for c in codes if c != "ALL" and not any(k.startswith(c) for k in known)]
+    if unknown:
+        plural = "s" if len(unknown) > 1 else ""
+        raise UsageError(f"{where}: unknown rule code{plural} {', '.join(unknown)}")
+
+
+def parse_codes(text: str, where: str) -> tuple[str, ...]:
+    """A comma list from the command line, e.g. ``AL2,AL101``."""
+    codes = tuple(code.strip().upper() for code in text.split(",") if code.strip())
+    check_codes(codes, where)
+    return codes
+
+
+def find_config(folder: Path) -> Optional[Path]:
+    """The closest configuration file at or above ``folder``."""
+    for candidate in (folder, *folder.parents):
+        for name in CONFIG_NAMES:
+            path = candidate / name
+            if path.is_file() and (name != "pyproject.toml" or _has_airlint_table(path)):
+                return path
+    return None
+
+
+def _has_airlint_table(path: Path) -> bool:
+    try:
+        return "airlint" in _read_toml(path).get("tool", {})
+    except UsageError:
+        return b"[tool.airlint" in path.read_bytes()  # a broken file: let load_config report it
+
+
+def _read_toml(path: Path) -> dict[str, Any]:
+    try:
+        return tomllib.loads(path.read_bytes().decode("utf-8"))
+    except OSError as error:
+        raise UsageError(f"{path}: cannot read: {error.strerror or error}") from None
+    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
+        raise UsageError(f"{path}: invalid TOML: {error}") from None
+
+
+def load_config(path: Path) -> Config:
+    """Read and validate one configuration file."""
+    table: Any = _read_toml(path)
+    if path.name == "pyproject.toml":
+        table = table.get("tool", {}).get("airlint", {})
+        where = f"{path} [tool.airlint]"
+    else:
+        where = str(path)
+    if not isinstance(table, dict):
+        raise UsageError(f"{where}: must be a table")
+    return parse_table(table, path.parent.resolve(), where)
+
+
+def parse_override(text: str) -> Config:
+    """``--config KEY=VALUE`` with a TOML value, relative to the current folder."""
+    try:
+        table = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise UsageError(
+            f"--config {text!r}: not a config file nor KEY=VALUE in TOML ({error})"
+        ) from None
+    return parse_table(table, Path.cwd(), f"--config {text!r}")
+
+
+def parse_table(table: dict[str, Any], root: Path, where: str) -> Config:
+    unknown = [key for key in table if key not in KEYS]
+    if unknown:
+        plural = "s" if len(unknown) > 1 else ""
+        raise UsageError(
+            f"{where}: unknown key{plural} {', '.join(unknown)} (known: {', '.join(KEYS)})"
+        )
+    parsed: dict[str, Any] = {}
+    for key, value in table.items():
+        parsed[key.replace("-", "_")] = _PARSERS[key](value, root, f"{where}: {key}")
+    return Config(source=where, **parsed)
+
+
+def _fail(where: str, expected: str) -> UsageError:
+    return UsageError(f"{where} must be {expected}")
+
+
+def _code_list(value: Any, root: Path, where: str) -> tuple[str, ...]:
+    if not isinstance(value, list) or not all(isinstance(code, str) for code in value):
+        raise _fail(where, "a list of rule codes")
+    codes = tuple(code.strip().upper() for code in value)
+    check_codes(codes, where)
+    return codes
+
+
+def _severity(value: Any, root: Path, where: str) -> Severity:
+    if not isinstance(value, str):
+        raise _fail(where, "error, warning or info")
+    try:
+        return Severity.parse(value)
+    except ValueError:
+        raise _fail(where, "error, warning or info") from None
+
+
+def _choice(choices: tuple[str, ...]) -> Callable[[Any, Path, str], str]:
+    def parse(value: Any, root: Path, where: str) -> str:
+        if value not in choices:
+            raise _fail(where, " or ".join(choices))
+        return str(value)
+
+    return parse
+
+
+def _formats() -> tuple[str, ...]:
+    from airlint.reporters import FORMATS
+
+    return FORMATS
+
+
+def _format(value: Any, root: Path, where: str) -> str:
+    return _choice(_formats())(value, root, where)
+
+
+def _table(value: Any, where: str) -> dict[str, Any]:
+    if not isinstance(value, dict):
+        raise _fail(where, "a table")
+    return value
+
+
+def _per_file_ignores(
+    value: Any, root: Path, where: str
+) -> tuple[tuple[Glob, tuple[str, ...]], ...]:
+    return tuple(
+        (Glob(root, glob), _code_list(codes, root, f"{where}: {glob!r}"))
+        for glob, codes in _table(value, where).items()
+    )
+
+
+def _severities(value: Any, root: Path, where: str) -> dict[str, Severity]:
+    table = _table(value, where)
+    check_codes(tuple(code.upper() for code in table), where)
+    return {
+        code.upper(): _severity(level, root, f"{where}: {code}") for code, level in table.items()
+    }
+
+
+def _path(value: Any, root: Path, where: str) -> str:
+    if not isinstance(value, str) or not value:
+        raise _fail(where, "a path")
+    return os.path.normpath(root / os.path.expanduser(value))
+
+
+def _geometry(value: Any, root: Path, where: str) -> tuple[tuple[Glob, str], ...]:
+    entries = []
+    for glob, spec in _table(value, where).items():
+        if not isinstance(spec, str) or not spec:
+            raise _fail(f"{where}: {glob!r}", "a preset name or a geometry file")
+        is_file = spec.endswith(".toml") or "/" in spec or os.sep in spec
+        entries.append((Glob(root, glob), _path(spec, root, where) if is_file else spec))
+    return tuple(entries)
+
+
+_PARSERS: dict[str, Callable[[Any, Path, str], Any]] = {
+    "select": _code_list,
+    "ignore": _code_list,
+    "per-file-ignores": _per_file_ignores,
+    "severity": _severities,
+    "fail-on": _severity,
+    "paparazzi-home": _path,
+    "normalization": _choice(NORMALIZATIONS),
+    "geometry": _geometry,
+    "format": _format,
+}
+
+
+@dataclass
+class Resolver:
+    """Finds and caches the configuration of each file of a run."""
+
+    overrides: Config = field(default_factory=Config)
+    config_file: Optional[Path] = None  # --config FILE: used for every path
+    isolated: bool = False
+    _by_folder: dict[Path, Config] = field(default_factory=dict)
+    _by_file: dict[Path, Config] = field(default_factory=dict)
+
+    @classmethod
+    def from_arguments(cls, values: list[str], isolated: bool) -> Resolver:
+        """From the ``--config`` values (files or KEY=VALUE overrides) and ``--isolated``."""
+        overrides, config_file = Config(source="--config"), None
+        for value in values:
+            if os.path.isfile(value):
+                if config_file is not None:
+                    raise UsageError(f"--config {value}: only one configuration file can be given")
+                if isolated:
+                    raise UsageError("--config FILE and --isolated cannot be combined")
+                config_file = Path(value)
+            elif "=" in value:
+                overrides = overrides.merged(parse_override(value))
+            else:
+                raise UsageError(f"--config {value}: no such file, and not KEY=VALUE")
+        return cls(overrides, config_file, isolated)
+
+    def for_path(self, path: str) -> Config:
+        """The configuration that governs ``path`` (a file or folder), overrides applied."""
+        target = Path(os.path.abspath(path))
+        folder = target if target.is_dir() else target.parent
+        if folder not in self._by_folder:
+            self._by_folder[folder] = self._base(folder).merged(self.overrides)
+        return self._by_folder[folder]
+
+    def _base(self, folder: Path) -> Config:
+        if self.isolated:
+            return Config()
+        found = self.config_file or find_config(folder)
+        if found is None:
+            return Config()
+        key = found.resolve()
+        if key not in self._by_file:
+            self._by_file[key] = load_config(found)
+        return self._by_file[key]

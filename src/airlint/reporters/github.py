@@ -1,0 +1,82 @@
+"""``--format github``: workflow-command annotations, plus a step summary when there are many.
+
+GitHub shows at most 10 annotations of each level per step and 50 per run, so the annotations
+are written most severe first and, past those limits, the full list is appended to the file
+named by ``$GITHUB_STEP_SUMMARY`` as a Markdown table.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from collections import Counter
+from pathlib import Path
+from typing import TextIO
+
+from airlint.findings import Finding
+from airlint.reporters.base import by_importance, display_path, level, repository_root
+from airlint.runner import RunResult
+
+PER_LEVEL_LIMIT = 10
+TOTAL_LIMIT = 50
+
+
+def escape_data(text: str) -> str:
+    return text.replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A")
+
+
+def escape_property(text: str) -> str:
+    return escape_data(text).replace(":", "%3A").replace(",", "%2C")
+
+
+def annotation(finding: Finding, root: Path) -> str:
+    properties = {
+        "file": display_path(finding.path, root),
+        "line": finding.line,
+        "col": finding.column,
+        "endLine": finding.end_line,
+        "endColumn": finding.end_column,
+        "title": f"airlint ({finding.code})",
+    }
+    joined = ",".join(f"{key}={escape_property(str(value))}" for key, value in properties.items())
+    return f"::{level('github', finding.severity)} {joined}::{escape_data(finding.message)}"
+
+
+def exceeds_limits(findings: list[Finding]) -> bool:
+    counts = Counter(finding.severity for finding in findings)
+    return len(findings) > TOTAL_LIMIT or any(count > PER_LEVEL_LIMIT for count in counts.values())
+
+
+def _cell(text: str) -> str:
+    return text.replace("\\", "\\\\").replace("|", "\\|").replace("\r", " ").replace("\n", " ")
+
+
+def summary_table(findings: list[Finding], root: Path) -> str:
+    lines = [
+        f"### airlint: {len(findings)} finding{'s' if len(findings) != 1 else ''}",
+        "",
+        "GitHub shows only the first annotations of each level; this is the full list.",
+        "",
+        "| File | Line | Column | Code | Severity | Message |",
+        "| --- | ---: | ---: | --- | --- | --- |",
+    ]
+    lines += [
+        f"| {_cell(display_path(f.path, root))} | {f.line} | {f.column} | {f.code} "
+        f"| {f.severity.label} | {_cell(f.message)} |"
+        for f in findings
+    ]
+    return "\n".join(lines) + "\n\n"
+
+
+def report(result: RunResult, stream: TextIO, color: bool) -> None:
+    root = repository_root()
+    findings = by_importance(list(result.findings()))
+    for finding in findings:
+        stream.write(annotation(finding, root) + "\n")
+    summary_file = os.environ.get("GITHUB_STEP_SUMMARY")
+    if summary_file and exceeds_limits(findings):
+        try:
+            with open(summary_file, "a", encoding="utf-8") as handle:
+                handle.write(summary_table(findings, root))
+        except OSError as error:
+            print(f"airlint: warning: {summary_file}: {error.strerror or error}", file=sys.stderr)

@@ -1,0 +1,116 @@
+"""``--format sarif``: SARIF 2.1.0 ready for GitHub code scanning (``upload-sarif``)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any, TextIO
+from urllib.parse import quote
+
+from airlint import __version__
+from airlint.findings import Finding
+from airlint.reporters.base import (
+    fingerprints,
+    information_uri,
+    level,
+    markdown,
+    paragraphs,
+    relative_path,
+    repository_root,
+)
+from airlint.runner import RunResult
+
+SCHEMA = "https://json.schemastore.org/sarif-2.1.0.json"
+SRCROOT = "%SRCROOT%"
+_MAX_TEXT = 1024  # GitHub's limit for short and full descriptions
+
+
+def _clip(text: str) -> str:
+    return text if len(text) <= _MAX_TEXT else text[: _MAX_TEXT - 1] + "…"
+
+
+def rule_descriptors() -> list[dict[str, Any]]:
+    from airlint.rules import load_all
+
+    descriptors = []
+    for code, rule in load_all().items():
+        documentation = rule.documentation()
+        parts = paragraphs(documentation)
+        descriptors.append(
+            {
+                "id": code,
+                "name": rule.name,
+                "shortDescription": {"text": _clip(rule.summary())},
+                "fullDescription": {"text": _clip(" ".join(parts[:2]))},
+                "help": {
+                    "text": f"{code} {rule.name}\n\n{documentation}",
+                    "markdown": f"**{code} `{rule.name}`**\n\n{markdown(documentation)}",
+                },
+                "defaultConfiguration": {"level": level("sarif", rule.severity)},
+                "properties": {"tags": [rule.family()]},
+            }
+        )
+    return descriptors
+
+
+def _location(finding: Finding, root: Path) -> dict[str, Any]:
+    relative = relative_path(finding.path, root)
+    if relative is not None:
+        artifact = {"uri": quote(relative), "uriBaseId": SRCROOT}
+    else:
+        artifact = {
+            "uri": Path(finding.path).resolve().as_uri() if finding.path != "-" else "stdin"
+        }
+    return {
+        "physicalLocation": {
+            "artifactLocation": artifact,
+            "region": {
+                "startLine": finding.line,
+                "startColumn": finding.column,
+                "endLine": finding.end_line,
+                "endColumn": finding.end_column,
+            },
+        }
+    }
+
+
+def sarif_log(result: RunResult, root: Path) -> dict[str, Any]:
+    rules = rule_descriptors()
+    index = {rule["id"]: number for number, rule in enumerate(rules)}
+    results = [
+        {
+            "ruleId": finding.code,
+            "ruleIndex": index[finding.code],
+            "level": level("sarif", finding.severity),
+            "message": {"text": finding.message},
+            "locations": [_location(finding, root)],
+            "partialFingerprints": {"primaryLocationLineHash": fingerprint},
+        }
+        for finding, fingerprint in fingerprints(result, root)
+    ]
+    invocation: dict[str, Any] = {"executionSuccessful": not result.errors}
+    if result.errors:
+        invocation["toolExecutionNotifications"] = [
+            {"level": "error", "message": {"text": message}} for message in result.errors
+        ]
+    run = {
+        "tool": {
+            "driver": {
+                "name": "airlint",
+                "version": __version__,
+                "semanticVersion": __version__,
+                "informationUri": information_uri(),
+                "rules": rules,
+            }
+        },
+        "originalUriBaseIds": {SRCROOT: {"uri": root.as_uri() + "/"}},
+        "columnKind": "unicodeCodePoints",
+        "invocations": [invocation],
+        "results": results,
+    }
+    return {"$schema": SCHEMA, "version": "2.1.0", "runs": [run]}
+
+
+def report(result: RunResult, stream: TextIO, color: bool) -> None:
+    json.dump(sarif_log(result, repository_root()), stream, indent=2, ensure_ascii=False)
+    stream.write("\n")

@@ -1,0 +1,50 @@
+"""``airlint rule CODE`` and ``airlint rule --all``."""
+
+from __future__ import annotations
+
+import pytest
+
+from airlint.rules import load_all
+from tests.conftest import run_cli
+
+SECTIONS = ("What it does:", "Why it matters:", "Failing example", "Passing example", "Fix safety:")
+
+
+def test_rule_prints_its_documentation(capsys: pytest.CaptureFixture[str]) -> None:
+    status, out, err = run_cli(capsys, "rule", "AL900")
+    assert (status, err) == (0, "")
+    lines = out.splitlines()
+    assert lines[:3] == ["AL900 unused-suppression", "Default severity: warning", ""]
+    assert lines[3] == load_all()["AL900"].summary()
+    assert all(section in out for section in SECTIONS)
+    assert "    <!-- airlint: disable=AL107 kept from an old table -->" in out
+
+
+def test_rule_by_name_and_lower_case(capsys: pytest.CaptureFixture[str]) -> None:
+    expected = run_cli(capsys, "rule", "AL107")[1]
+    assert run_cli(capsys, "rule", "al107")[1] == expected
+    assert run_cli(capsys, "rule", "duplicate-define")[1] == expected
+
+
+def test_rule_all_lists_the_catalog(capsys: pytest.CaptureFixture[str]) -> None:
+    status, out, _ = run_cli(capsys, "rule", "--all")
+    rules = load_all()
+    lines = out.splitlines()
+    assert status == 0 and len(lines) == len(rules)
+    for line, (code, rule) in zip(lines, rules.items()):
+        assert line.split()[:3] == [code, rule.name, rule.severity.label]
+        assert line.endswith(rule.summary())
+
+
+@pytest.mark.parametrize("argv", [["AL999"], ["nonsense"], [], ["AL107", "--all"]])
+def test_rule_usage_errors(capsys: pytest.CaptureFixture[str], argv: list[str]) -> None:
+    status, out, err = run_cli(capsys, "rule", *argv)
+    assert status == 2 and out == "" and err.startswith("airlint: error: ")
+
+
+def test_every_rule_is_documented() -> None:
+    for code, rule in load_all().items():
+        documentation = rule.documentation()
+        missing = [section for section in SECTIONS if section not in documentation]
+        assert not missing, f"{code} lacks {missing}"
+        assert rule.name and rule.summary().endswith(".")
