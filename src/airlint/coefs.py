@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 from typing import Callable, Optional
@@ -96,7 +97,9 @@ def evaluate(text: bytes, resolve: Resolver) -> float | None:
         value = parser.sum()
     except (ValueError, ZeroDivisionError):
         return None
-    return value if parser.position == len(tokens) else None
+    if parser.position != len(tokens) or not math.isfinite(value):
+        return None  # trailing tokens, or 1e999 and the like: no int32 initialiser
+    return value
 
 
 class _Expression:
@@ -134,9 +137,14 @@ class _Expression:
 
     def unary(self) -> float:
         kind, text = self.take()
-        if kind == "op" and text in (b"-", b"+"):
-            value = self.unary()
-            return -value if text == b"-" else value
+        negative = False
+        while kind == "op" and text in (b"-", b"+"):  # a loop: a long run of signs cannot recurse
+            negative ^= text == b"-"
+            kind, text = self.take()
+        value = self.primary(kind, text)
+        return -value if negative else value
+
+    def primary(self, kind: str, text: bytes) -> float:
         if kind == "number":
             return float(text)
         if kind == "name":

@@ -243,14 +243,24 @@ def _nnls(m: FloatArray, b: FloatArray, tol: float = 1e-12) -> tuple[FloatArray,
     return t, float(np.linalg.norm(m @ t - b))
 
 
+HOVER_MIN_SHARE = 1e-3
+"""In hover every rotor must lift at least this share of an even split: a rotor that has to
+stop (the zero entry of a 4-row thrust column, mixing-math.md §4) leaves no margin to control."""
+
+
 def hover_feasible(x: npt.ArrayLike, y: npt.ArrayLike, spin: npt.ArrayLike) -> bool:
-    """Whether thrusts ``t >= 0``, ``sum(t) = 1`` exist with zero roll, pitch and yaw moment."""
+    """Whether thrusts ``t > 0``, ``sum(t) = 1`` exist with zero roll, pitch and yaw moment.
+
+    Solved as NNLS on ``t = floor + s, s >= 0``, with ``floor`` a small share of ``1/n``.
+    """
     xa, ya, da = _arrays(x, y, spin)
     reach = float(np.hypot(xa, ya).max()) if xa.size else 0.0
     if reach == 0:
         return bool(xa.size and np.any(da > 0) and np.any(da < 0))
     m = np.vstack([-ya / reach, xa / reach, da, np.ones_like(xa)])
-    _, residual = _nnls(m, np.array([0.0, 0.0, 0.0, 1.0]))
+    floor = HOVER_MIN_SHARE / xa.size
+    target = np.array([0.0, 0.0, 0.0, 1.0]) - m @ np.full(xa.size, floor)
+    _, residual = _nnls(m, target)
     return residual < 1e-7
 
 
@@ -309,6 +319,9 @@ class Readback:
     condition: float
     uniform_thrust: bool
     fits: list[Fit] = field(default_factory=list)
+    thrust_uniformity: float = 1.0
+    """max/min of the implied thrust row when read back from four columns (1 for identical
+    rotors; infinite when its signs differ); 1 when read back from three."""
 
 
 def _orth(m: FloatArray) -> FloatArray:
@@ -376,13 +389,22 @@ def read_back(
     shape = np.column_stack([rows[1], -rows[0]])
     shape /= float(np.hypot(shape[:, 0], shape[:, 1]).max())
     positions = shape * _arm_scale(cols, shape, spins, "4dof" if cols is arr else "3dof")
-    uniformity = float(absd.max() / absd.min()) if absd.min() > 0 else float("inf")
+    uniformity = _uniformity(d)
+    thrust_uniformity = _uniformity(implied[3]) if cols is arr else 1.0
     xs, ys = positions[:, 0], positions[:, 1]
     return Readback(
         positions=positions, spins=spins, yaw_uniformity=uniformity, spin_sum=sum(spins),
         column_sums=sums, hover_feasible=hover_feasible(xs, ys, spins), rank=rank,
         condition=cond, uniform_thrust=uniform, fits=fits_for(table, xs, ys, spins),
+        thrust_uniformity=thrust_uniformity,
     )
+
+
+def _uniformity(row: FloatArray) -> float:
+    """max|v|/min|v| over a row whose entries should be equal in magnitude; inf if one is 0."""
+    magnitudes = np.abs(row)
+    low = float(magnitudes.min())
+    return float(magnitudes.max()) / low if low > 0 else float("inf")
 
 
 def gain_factors(old: Table, new: Table) -> tuple[float, float, float]:

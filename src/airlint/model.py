@@ -281,7 +281,7 @@ class Reference:
 
 
 def law_references(airframe: Airframe) -> list[Reference]:
-    """Every motor_mixing.commands / actuators_pprz index in ``<set>`` and ``<let>`` values, in order."""
+    """Every motor_mixing.commands / actuators_pprz index in ``<set>`` and ``<let>`` values."""
     data = airframe.document.data
     encoding = airframe.document.encoding
     references: list[Reference] = []
@@ -316,13 +316,14 @@ def _reached_servos(laws: list[Law], position: int) -> tuple[str, ...]:
     for later in laws[position + 1 :]:
         if later.kind == "let" and later.element.get("var") == variable:
             break
-        if later.kind == "set" and later.servo and variable in _VARIABLE_RE.findall(later.value or ""):
+        uses = _VARIABLE_RE.findall(later.value or "")
+        if later.kind == "set" and later.servo and variable in uses:
             servos.append(later.servo)
     return tuple(dict.fromkeys(servos))
 
 
 def servo_indices(airframe: Airframe) -> dict[str, int]:
-    """``SERVO_<name>_IDX`` of each servo: its order of appearance across all ``<servos>`` blocks."""
+    """``SERVO_<name>_IDX`` of each servo: its order of appearance in all ``<servos>`` blocks."""
     indices: dict[str, int] = {}
     for index, servo in enumerate(airframe.servos):
         indices.setdefault(servo.name, index)

@@ -25,6 +25,9 @@ if TYPE_CHECKING:
 TOLERANCE = 1.0 + 1e-6
 """A table agrees with a layout when every entry is within ±1 of the exact value."""
 YAW_UNIFORMITY_LIMIT = 1.1
+MAX_REPAIR_MOTORS = 32
+"""AL202 looks for a single-entry repair (one read-back per entry, quadratic in the motor count)
+only in tables up to this size; beyond it the message says that the search was skipped."""
 AXES = ("roll", "pitch", "yaw")
 
 
@@ -267,7 +270,11 @@ def _check_table(context: Context, columns: _Columns, declared: Optional[Geometr
         _check_declared(context, columns, declared)
         return
     best = _best_fit(columns, readback)
-    consistent = best is not None and best.max_error <= implied_tolerance(columns.values)
+    consistent = (
+        best is not None
+        and best.max_error <= implied_tolerance(columns.values)
+        and (readback.uniform_thrust or readback.thrust_uniformity <= YAW_UNIFORMITY_LIMIT)
+    )
     repaired = _check_sums(context, columns, consistent)
     _check_spins(context, columns, readback.spins, "implied")
     if not readback.hover_feasible:
@@ -375,7 +382,8 @@ def _check_sums(context: Context, columns: _Columns, consistent: bool) -> bool:
         name = ARRAY_NAMES[axis]
         define = columns.table.entry_define(name)
         message = f"{name} sums to {total}, not 0: a {AXES[axis]} command changes total thrust"
-        repair = None if consistent else _single_entry_repair(columns, axis, total)
+        searched = not consistent and count <= MAX_REPAIR_MOTORS
+        repair = _single_entry_repair(columns, axis, total) if searched else None
         if repair is not None:
             repaired = True
             index, value = repair
@@ -383,6 +391,11 @@ def _check_sums(context: Context, columns: _Columns, consistent: bool) -> bool:
         elif consistent:
             message += (
                 " (a 3-row table of a layout with the centroid off the CG or unbalanced spins)"
+            )
+        elif not searched:
+            message += (
+                f" (no single-entry repair was searched: the table has {count} motors, "
+                f"more than {MAX_REPAIR_MOTORS})"
             )
         context.report(ThrustCoupling, define.element.start, define.element.end, message)
     return repaired
