@@ -91,7 +91,7 @@ def test_seed_typo_with_its_geometry() -> None:
     assert sorted(f.code for f in loud) == ["AL109", "AL204"]
     fix = mismatch[0].fix
     assert fix is not None and fix.applicability == "safe"
-    assert [(data[e.start : e.end], e.content) for e in fix.edits] == [(b" 72", b"-72")]
+    assert [(data[e.start : e.end], e.content) for e in fix.edits] == [(b"72", b"-72")]
 
 
 def test_seed_typo_without_geometry_warns_on_the_define() -> None:

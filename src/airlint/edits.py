@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from airlint.coefs import Entry
 from airlint.findings import Edit
 from airlint.scanner import Attribute, Document, Element
 
@@ -37,3 +38,19 @@ def line_ending(document: Document) -> bytes:
     """The file's line ending: CRLF if its first line ends with one, else LF."""
     first = document.data.find(b"\n")
     return b"\r\n" if first > 0 and document.data[first - 1 : first] == b"\r" else b"\n"
+
+
+def replace_entry(document: Document, entry: Entry, value: int) -> Edit:
+    """Replace an array entry by ``value``, keeping its column width when the value fits.
+
+    A longer number takes spaces from before the entry, but one space after the separator
+    always stays (``72, 72`` becomes ``72, -72``); a shorter one is padded on the left, so
+    aligned columns (``  72,  -72``) keep their width.
+    """
+    data = document.data
+    new = str(value).encode("ascii")
+    start = entry.start
+    while data[start - 2 : start] == b"  " and entry.end - start < len(new):
+        start -= 1
+    width = entry.end - start
+    return Edit(start, entry.end, new.rjust(width) if len(new) <= width else new)

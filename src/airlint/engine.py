@@ -82,7 +82,7 @@ class Context:
         )
 
 
-FAMILIES = ("structure", "geometry", "wiring", "indi", "nps")
+FAMILIES = ("structure", "geometry", "wiring", "indi", "nps", "presets")
 """Rule families that run on every readable airframe, in this order (``file`` runs first)."""
 
 

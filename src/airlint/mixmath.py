@@ -319,9 +319,6 @@ class Readback:
     condition: float
     uniform_thrust: bool
     fits: list[Fit] = field(default_factory=list)
-    thrust_uniformity: float = 1.0
-    """max/min of the implied thrust row when read back from four columns (1 for identical
-    rotors; infinite when its signs differ); 1 when read back from three."""
 
 
 def _orth(m: FloatArray) -> FloatArray:
@@ -382,7 +379,6 @@ def read_back(
     cols = arr if not uniform and rank_and_condition(arr)[0] == 4 else rpy
     implied = np.asarray(np.linalg.pinv(cols), dtype=np.float64)
     d = implied[2]
-    absd = np.abs(d)
     spins = tuple(1 if v > 0 else -1 for v in d)
     known = [np.array(spins, dtype=np.float64)] + ([np.ones(n)] if cols is arr else [])
     rows = _snap_rows(cols, implied[:2], np.column_stack(known))
@@ -390,13 +386,11 @@ def read_back(
     shape /= float(np.hypot(shape[:, 0], shape[:, 1]).max())
     positions = shape * _arm_scale(cols, shape, spins, "4dof" if cols is arr else "3dof")
     uniformity = _uniformity(d)
-    thrust_uniformity = _uniformity(implied[3]) if cols is arr else 1.0
     xs, ys = positions[:, 0], positions[:, 1]
     return Readback(
         positions=positions, spins=spins, yaw_uniformity=uniformity, spin_sum=sum(spins),
         column_sums=sums, hover_feasible=hover_feasible(xs, ys, spins), rank=rank,
         condition=cond, uniform_thrust=uniform, fits=fits_for(table, xs, ys, spins),
-        thrust_uniformity=thrust_uniformity,
     )
 
 

@@ -141,7 +141,8 @@ def fail_level(args: argparse.Namespace, path: str) -> Severity:
         return Severity.parse(args.fail_on)
     if args.strict:
         return Severity.WARNING
-    return _config_for(args, path)[0].fail_on or Severity.ERROR
+    level = _config_for(args, path)[0].fail_on
+    return Severity.ERROR if level is None else level
 
 
 def output_format(args: argparse.Namespace) -> str:

@@ -1,15 +1,180 @@
-"""`airlint fix` (not yet implemented)."""
+"""``airlint fix``: apply fixes in place, byte-exactly, or print them as a diff."""
 
 from __future__ import annotations
 
 import argparse
-from typing import Any
+import os
+import sys
+from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING, Any, Optional
+
+from airlint.commands.check import add_lint_arguments, fail_level, lint_options
+from airlint.errors import UsageError
+from airlint.findings import Severity
+
+if TYPE_CHECKING:
+    from airlint.fixer import FixOptions, FixOutcome
+    from airlint.geometry import Geometry
+    from airlint.runner import Target
+
+_NORMALIZATIONS = ("paparazzi", "wiki", "per-axis")  # = mixmath.NORMALIZATIONS (kept light)
 
 
 def register(subparsers: Any) -> None:
-    parser = subparsers.add_parser("fix", help="(not yet implemented)")
-    parser.set_defaults(func=run)
+    parser = subparsers.add_parser(
+        "fix",
+        help="apply fixes to airframe files in place",
+        description="Apply the safe fixes of the enabled rules in place, changing no other byte. "
+        "Unsafe fixes (which change behaviour; each message says how) need --unsafe-fixes.",
+    )
+    add_lint_arguments(parser)
+    parser.add_argument("--unsafe-fixes", action="store_true",
+                        help="also apply unsafe fixes (migrations, SCALE, TYPE versus table, ...)")
+    parser.add_argument("--diff", action="store_true",
+                        help="write nothing; print a unified diff (for git apply); exit 1 if "
+                        "there is one")
+    parser.add_argument("--show-fixes", action="store_true",
+                        help="list the fixes applied, as path:line: CODE message")
+    parser.add_argument("--exit-non-zero-on-fix", action="store_true",
+                        help="exit 1 when a file was changed")
+    parser.add_argument("--normalization", choices=_NORMALIZATIONS,
+                        help="re-normalize explicit tables to this convention (unsafe, AL602)")
+    parser.add_argument("--prefer", choices=("type", "table"), default="type",
+                        help="for TYPE together with a table (AL103): keep TYPE, what the build "
+                        "uses (default), or keep the table")
+    parser.add_argument("--expand-type", action="store_true",
+                        help="write a preset TYPE out as its explicit table (unsafe, AL603)")
+    parser.set_defaults(func=run, fail_on=None, strict=False)  # fail level: the configuration's
+
+
+@dataclass
+class _Totals:
+    errors: list[str] = field(default_factory=list)
+    outcomes: list[FixOutcome] = field(default_factory=list)
+    levels: dict[str, Severity] = field(default_factory=dict)  # fail level of each file
+    changed: int = 0
 
 
 def run(args: argparse.Namespace) -> int:
-    return 0
+    from airlint import migrate
+    from airlint.commands.check import exit_status
+    from airlint.runner import RunResult, discover, with_progress
+
+    totals = _Totals()
+    targets = discover(args.paths, totals.errors)
+    geometries = _GeometryCache(args.geometry)
+    request = migrate.FixRequest(args.normalization, args.prefer, args.expand_type)
+    with migrate.requesting(request):
+        for target in with_progress(targets, "fixing"):
+            _fix_target(args, target, geometries, totals)
+    _report(args, targets, totals)
+    if totals.errors:
+        return 2
+    if args.diff or args.exit_non_zero_on_fix:
+        return 1 if totals.changed else 0
+    result = RunResult([outcome.report for outcome in totals.outcomes])
+    return exit_status(result, Severity.ERROR, totals.levels)
+
+
+class _GeometryCache:
+    """The declared layout of a file as ``check`` finds it: ``--geometry``, else the sidecar
+    ``<stem>.geometry.toml``, else the configuration. Each spec is loaded once; a bad
+    ``--geometry`` is a usage error up front."""
+
+    def __init__(self, spec: Optional[str]) -> None:
+        self.spec = spec
+        self.loaded: dict[str, Geometry] = {}
+        if spec is not None:
+            self.get(spec)
+
+    def get(self, spec: str) -> Geometry:
+        from airlint.runner import load_geometry_spec
+
+        if spec not in self.loaded:
+            self.loaded[spec] = load_geometry_spec(spec)
+        return self.loaded[spec]
+
+    def for_path(self, path: str, configured: Optional[Geometry]) -> Optional[Geometry]:
+        from airlint.runner import sidecar_for
+
+        spec = self.spec or sidecar_for(path)
+        return configured if spec is None else self.get(spec)
+
+
+def _fix_target(args: argparse.Namespace, target: Target, geometries: _GeometryCache,
+                totals: _Totals) -> None:
+    from airlint import fixer
+
+    path = (args.stdin_filename or "-") if target.path == "-" else target.path
+    try:
+        lint = lint_options(args, target.path)
+        lint = replace(lint, geometry=geometries.for_path(path, lint.geometry), named=target.named)
+    except UsageError as error:
+        totals.errors.append(f"{path}: {error}; not fixed")
+        return
+    options = fixer.FixOptions(lint, unsafe=args.unsafe_fixes)
+    try:
+        if target.path == "-":
+            outcome = _fix_stdin(args, path, options)
+        else:
+            with fixer.locked(target.path) as locked:
+                fixer.remove_stale_temps(target.path)
+                outcome = fixer.fix_bytes(locked.data, path, options)
+                if outcome.changed and not args.diff:
+                    fixer.write_atomic(locked, outcome.data)
+    except fixer.WriteError as error:
+        totals.errors.append(f"{path}: not fixed: {error}; the original is unchanged")
+        return
+    except OSError as error:
+        totals.errors.append(f"{path}: {error.strerror or error}")
+        return
+    totals.outcomes.append(outcome)
+    totals.levels[outcome.report.path] = fail_level(args, target.path)
+    if outcome.error is not None:
+        totals.errors.append(f"{path}: {outcome.error}; the file is unchanged")
+    if outcome.changed:
+        totals.changed += 1
+        if args.diff:
+            _write_stdout(fixer.unified_diff(outcome.original, outcome.data, path))
+
+
+def _fix_stdin(args: argparse.Namespace, path: str, options: FixOptions) -> FixOutcome:
+    from airlint import fixer
+
+    outcome = fixer.fix_bytes(sys.stdin.buffer.read(), path, options)
+    if not args.diff:
+        _write_stdout(outcome.data)
+    return outcome
+
+
+def _write_stdout(data: bytes) -> None:
+    sys.stdout.flush()
+    sys.stdout.buffer.write(data)
+    sys.stdout.buffer.flush()
+
+
+def _report(args: argparse.Namespace, targets: list[Target], totals: _Totals) -> None:
+    """Fixes applied (--show-fixes), remaining findings, errors and a summary line."""
+    from airlint import reporters
+    from airlint.runner import RunResult
+
+    to_stdout = not args.diff and not any(target.path == "-" for target in targets)
+    stream = sys.stdout if to_stdout else sys.stderr
+    if args.show_fixes:
+        for outcome in totals.outcomes:
+            for applied in outcome.applied:
+                print(f"{outcome.path}:{applied.line}: {applied.codes} {applied.fix.message}",
+                      file=stream)
+    if not args.diff:
+        result = RunResult([outcome.report for outcome in totals.outcomes])
+        reporters.get("text")(result, stream, stream.isatty() and "NO_COLOR" not in os.environ)
+    for message in totals.errors:
+        print(f"airlint: error: {message}", file=sys.stderr)
+    fixed = sum(len(applied.findings) for o in totals.outcomes for applied in o.applied)
+    verb = "Would fix" if args.diff else "Fixed"
+    line = f"airlint: {verb} {fixed} finding{'s' if fixed != 1 else ''} in {totals.changed} " \
+        f"file{'s' if totals.changed != 1 else ''}"
+    hidden = sum(outcome.hidden_unsafe for outcome in totals.outcomes)
+    if hidden:
+        line += f"; {hidden} unsafe fix{'es' if hidden != 1 else ''} left out (--unsafe-fixes)"
+    print(line, file=sys.stderr)

@@ -12,7 +12,8 @@ import re
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Optional, Sequence
 
-from airlint.findings import Edit, Fix, Severity
+from airlint.edits import replace_entry
+from airlint.findings import Fix, Severity
 from airlint.mixing import ARRAY_NAMES, MixingTable, mixing_tables
 from airlint.rules import Rule
 
@@ -270,15 +271,14 @@ def _check_table(context: Context, columns: _Columns, declared: Optional[Geometr
         _check_declared(context, columns, declared)
         return
     best = _best_fit(columns, readback)
-    consistent = (
-        best is not None
-        and best.max_error <= implied_tolerance(columns.values)
-        and (readback.uniform_thrust or readback.thrust_uniformity <= YAW_UNIFORMITY_LIMIT)
+    consistent = best is not None and best.max_error <= implied_tolerance(
+        columns.values, columns.scale
     )
     repaired = _check_sums(context, columns, consistent)
-    _check_spins(context, columns, readback.spins, "implied")
-    if not readback.hover_feasible:
-        _report_hover(context, columns, "implied")
+    if consistent:  # the implied layout is only worth judging when the table fits it
+        _check_spins(context, columns, readback.spins, "implied")
+        if not readback.hover_feasible:
+            _report_hover(context, columns, "implied")
     if consistent or repaired:
         return  # a fitting table, or one whose cause AL202 has named
     if readback.yaw_uniformity > YAW_UNIFORMITY_LIMIT:
@@ -307,14 +307,16 @@ def _report_yaw(context: Context, columns: _Columns, uniformity: float) -> None:
     )
 
 
-def implied_tolerance(values: Sequence[Sequence[int]]) -> float:
+def implied_tolerance(values: Sequence[Sequence[int]], scale: int) -> float:
     """How far a table may be from its refit to the layout read back from it.
 
-    Rounding each entry by up to 0.5 perturbs the implied layout too, the more so the smaller the
-    column's entries are next to the largest entry of the table; the bound grows accordingly.
+    Rounding each entry by up to 0.5 perturbs the implied layout too: the more so the smaller a
+    column's entries are next to the largest entry of the table, and the worse the layout is
+    conditioned, which a slack of 1% of SCALE covers. A sign typo or a hand-edited entry is off
+    by tens of units.
     """
     peaks = [max(abs(v) for v in column) for column in values[:3]]
-    return 1.0 + 0.5 * max(peaks) / max(min(peaks), 1)
+    return 1.0 + 0.5 * max(peaks) / max(min(peaks), 1) + 0.01 * scale
 
 
 def _axes_outside_mixer(context: Context) -> set[int]:
@@ -417,7 +419,7 @@ def _single_entry_repair(columns: _Columns, axis: int, total: int) -> Optional[t
         if (
             readback.rank == 3
             and readback.fits
-            and readback.fits[0].max_error <= implied_tolerance(candidate)
+            and readback.fits[0].max_error <= implied_tolerance(candidate, columns.scale)
         ):
             return index, value - total
     return None
@@ -456,7 +458,7 @@ def _check_thrust(context: Context, columns: _Columns) -> None:
         return
     uniform = mixmath.read_back(roll, pitch, yaw, [scale] * len(thrust), scale)
     define = columns.table.entry_define("THRUST_COEF")
-    if uniform.fits and uniform.fits[0].max_error <= implied_tolerance(columns.values):
+    if uniform.fits and uniform.fits[0].max_error <= implied_tolerance(columns.values, columns.scale):
         wrong = ", ".join(f"THRUST_COEF[{i}] is {v}" for i, v in enumerate(thrust) if v != scale)
         message = (
             f"{wrong}; roll, pitch and yaw fit a layout of identical rotors with uniform thrust, "
@@ -489,8 +491,6 @@ def _check_declared(context: Context, columns: _Columns, declared: Geometry) -> 
     _check_spins(context, columns, declared.spins, "declared")
     if not mixmath.hover_feasible(declared.xs, declared.ys, declared.spins):
         _report_hover(context, columns, "declared")
-    if declared.normalization is not None:
-        fits = [fit for fit in fits if fit.normalization == declared.normalization] or fits
     if not fits or fits[0].max_error <= TOLERANCE:
         return
     # the file's convention: the one that most entries agree with (a typo spoils the max error)
@@ -519,31 +519,15 @@ def _check_declared(context: Context, columns: _Columns, declared: Geometry) -> 
             f"{name}[{index}] is {entry.text}, the layout implies {value}"
             for index, entry, value in zip(wrong, entries, expected)
         )
-        edits = tuple(
-            _entry_edit(context, entry.start, entry.end, str(value))
-            for entry, value in zip(entries, expected)
-        )
+        fix = None
+        if columns.table.preset_name is None:  # arrays a TYPE overrides are AL103's business
+            edits = tuple(replace_entry(context.document, e, v) for e, v in zip(entries, expected))
+            plural = "y" if len(wrong) == 1 else "ies"
+            fix = Fix("safe", f"set {len(wrong)} {name} entr{plural} from {source}", edits)
         context.report(
             TableGeometryMismatch,
             entries[0].start,
             entries[-1].end,
             f"{listed} (from {source}, {convention})",
-            Fix(
-                "safe",
-                f"set {len(wrong)} {name} entr{'y' if len(wrong) == 1 else 'ies'} from {source}",
-                edits,
-            ),
+            fix,
         )
-
-
-def _entry_edit(context: Context, start: int, end: int, text: str) -> Edit:
-    """Replace an entry, taking spaces before it to keep the column width when the value fits."""
-    data = context.document.data
-    new = text.encode("ascii")
-    pad_start = start
-    while pad_start > 0 and data[pad_start - 1 : pad_start] == b" " and end - pad_start < len(new):
-        pad_start -= 1
-    width = end - pad_start
-    if len(new) <= width:
-        return Edit(pad_start, end, new.rjust(width))
-    return Edit(start, end, new)

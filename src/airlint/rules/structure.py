@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections import Counter
 from typing import TYPE_CHECKING
 
+from airlint import migrate
 from airlint.coefs import CoefArray
 from airlint.edits import remove_element, replace_value
 from airlint.findings import Fix, Severity
@@ -279,6 +280,7 @@ def _check_legacy(context: Context, table: MixingTable) -> None:
             element.end,
             "SUPERVISION_ section is dead since Paparazzi v5.0; migrate it to "
             'name="MIXING" prefix="MOTOR_MIXING_"',
+            migrate.supervision_fix(context.document, context.airframe, table),
         )
         return
     for name in REMOVED_DEFINES:
@@ -336,12 +338,15 @@ def _check_type(context: Context, table: MixingTable) -> None:
     overridden = table.explicit_arrays() + [
         d for d in (table.section.lookup("NB_MOTOR"), table.section.lookup("SCALE")) if d
     ]
+    prefer = migrate.current_request().prefer
+    fix = migrate.prefer_fix(context.document, context.airframe, table, prefer)
     for item in sorted(overridden, key=lambda d: d.element.start):
         context.report(
             TypeOverridesTable,
             item.element.start,
             item.element.end,
             f"{item.name} is ignored: TYPE {value} redefines it (the preset wins)",
+            fix,
         )
 
 
@@ -462,4 +467,5 @@ def _check_entries(context: Context, table: MixingTable) -> None:
                 beyond[0][1].start,
                 beyond[-1][1].end,
                 f"{listed}: beyond SCALE {scale:g}",
+                migrate.scale_fix(context.document, table),
             )

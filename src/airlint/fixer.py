@@ -1,0 +1,503 @@
+"""Apply fixes byte-exactly, verify the result, and write it atomically.
+
+:func:`fix_bytes` loops like ruff: lint, take the applicable fixes whose edits do not overlap
+an already accepted fix, splice them into the bytes, lint again; at most :data:`MAX_ROUNDS`
+rounds. After every round it checks that (a) the new bytes differ from the old only inside the
+applied edits, computed two independent ways, (b) the findings the fixes claimed are gone and
+(c) no new AL001/AL002 appeared. If any check fails, nothing is changed and the outcome says why.
+
+:func:`write_atomic` writes through a temporary file in the same folder (fsync, then
+``os.replace``), so a file is always either the original or the whole result; :func:`locked`
+serializes airlint processes on one file with ``flock``.
+"""
+
+from __future__ import annotations
+
+import difflib
+import errno
+import os
+import re
+import stat
+import tempfile
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Optional, Union
+
+from airlint.engine import FileReport, LintOptions, lint_bytes
+from airlint.findings import Edit, Finding, Fix
+from airlint.suppressions import apply as apply_suppressions
+
+MAX_ROUNDS = 10
+TEMP_MARKER = ".airlint-tmp-"
+"""Temporary files are ``.<name>.airlint-tmp-<random>`` beside the file they replace."""
+
+
+@dataclass(frozen=True)
+class FixOptions:
+    """How to lint (rules, severities, geometry) and which fixes to apply."""
+
+    lint: LintOptions = field(default_factory=LintOptions)
+    unsafe: bool = False
+
+
+@dataclass(frozen=True)
+class Applied:
+    """A fix that was applied and the findings it fixed.
+
+    ``line`` (1-based) and ``spans`` (``[start, end)`` of each edit) are in the original file;
+    the fix's own edits are in offsets of the bytes of its ``round``.
+    """
+
+    fix: Fix
+    findings: tuple[Finding, ...]
+    round: int
+    line: int
+    spans: tuple[tuple[int, int], ...]
+
+    @property
+    def codes(self) -> str:
+        return ",".join(dict.fromkeys(finding.code for finding in self.findings))
+
+
+@dataclass
+class FixOutcome:
+    """The result of fixing one file's bytes.
+
+    ``changes`` are the net edits in offsets of the original: ``splice(original, changes) ==
+    data``; outside their spans ``data`` equals ``original`` byte for byte.
+    """
+
+    path: str
+    original: bytes
+    data: bytes
+    applied: list[Applied]
+    changes: tuple[Edit, ...]
+    report: FileReport  # the result linted, with the enabled rules only
+    hidden_unsafe: int = 0  # unsafe fixes left out because unsafe fixes were not enabled
+    error: Optional[str] = None  # why nothing was changed although fixes were found
+
+    @property
+    def changed(self) -> bool:
+        return self.data != self.original
+
+
+def splice(data: bytes, edits: Sequence[Edit]) -> bytes:
+    """Apply non-overlapping edits (sorted by start, ties in the given order) to ``data``."""
+    parts, cursor = [], 0
+    for edit in edits:
+        parts += [data[cursor : edit.start], edit.content]
+        cursor = edit.end
+    parts.append(data[cursor:])
+    return b"".join(parts)
+
+
+class _Lint:
+    """One lint of some bytes: every rule's findings, and those the user sees.
+
+    ``raw`` has all rules and no suppression (for the AL001/AL002 check); ``visible`` has the
+    enabled rules, suppression comments applied (and AL900): only its fixes are applied.
+    """
+
+    def __init__(self, data: bytes, path: str, options: LintOptions) -> None:
+        self.raw = lint_bytes(data, path, replace(options, enabled=lambda code: True))
+        shown = apply_suppressions(self.raw, options)
+        self.visible = replace(shown, findings=[f for f in shown.findings if options.enabled(f.code)])
+
+
+def fix_bytes(data: bytes, path: str, options: Optional[FixOptions] = None) -> FixOutcome:
+    """Fix one file's bytes in memory. Never raises for any input."""
+    options = options or FixOptions()
+    current, pieces = data, _Pieces(len(data))
+    lint = first = _Lint(current, path, options.lint)
+    applied: list[Applied] = []
+    seen = {current}
+    for round_number in range(1, MAX_ROUNDS + 1):
+        accepted = _select(lint.visible.findings, options.unsafe)
+        if not accepted:
+            break
+        edits = sorted((e for fix in accepted for e in fix.edits), key=lambda e: e.start)
+        new = splice(current, edits)
+        new_lint = _Lint(new, path, options.lint)
+        problem = _verify(current, new, edits, accepted, lint, new_lint)
+        if problem is not None:
+            return _outcome(path, data, data, [], (), first.visible, options.unsafe,
+                            f"{problem}; no fix was applied")
+        for fix, findings in accepted.items():
+            line = data.count(b"\n", 0, pieces.original_offset(findings[0].start, False)) + 1
+            spans = tuple(
+                (pieces.original_offset(e.start, False), pieces.original_offset(e.end, True))
+                for e in fix.edits
+            )
+            applied.append(Applied(fix, tuple(findings), round_number, line, spans))
+        pieces = pieces.apply(edits)
+        current, lint = new, new_lint
+        if current in seen:
+            break  # fixes that undo each other
+        seen.add(current)
+    changes = pieces.changes(data)
+    if splice(data, changes) != current:  # the composed edits must explain every changed byte
+        return _outcome(path, data, data, [], (), first.visible, options.unsafe,
+                        "internal error: the edits do not compose; no fix was applied")
+    return _outcome(path, data, current, applied, changes, lint.visible, options.unsafe)
+
+
+def _outcome(path: str, original: bytes, data: bytes, applied: list[Applied],
+             changes: tuple[Edit, ...], report: FileReport, unsafe: bool,
+             error: Optional[str] = None) -> FixOutcome:
+    hidden = {
+        f.fix for f in report.findings if f.fix and f.fix.applicability == "unsafe" and not unsafe
+    }
+    return FixOutcome(path, original, data, applied, changes, report, len(hidden), error)
+
+
+def _select(findings: Sequence[Finding], unsafe: bool) -> dict[Fix, list[Finding]]:
+    """Applicable fixes whose edits conflict with no earlier accepted fix.
+
+    Safe fixes go first: unsafe ones are taken only in a round without safe fixes, so that they
+    see the file with its facts (NB_MOTOR, duplicates, wrong entries) repaired.
+    """
+    return _choose(findings, "safe") or (_choose(findings, "unsafe") if unsafe else {})
+
+
+def _choose(findings: Sequence[Finding], applicability: str) -> dict[Fix, list[Finding]]:
+    accepted: dict[Fix, list[Finding]] = {}
+    taken: list[Edit] = []
+    for finding in findings:
+        fix = finding.fix
+        if fix is None or not fix.edits or fix.applicability != applicability:
+            continue
+        if fix in accepted:
+            accepted[fix].append(finding)
+            continue
+        if not _well_formed(fix.edits) or any(_conflict(a, b) for a in fix.edits for b in taken):
+            continue  # a conflicting fix is offered again in the next round
+        accepted[fix] = [finding]
+        taken.extend(fix.edits)
+    return accepted
+
+
+def _well_formed(edits: Sequence[Edit]) -> bool:
+    ordered = sorted(edits, key=lambda edit: edit.start)
+    if any(edit.start < 0 or edit.end < edit.start for edit in ordered):
+        return False
+    return all(a.end <= b.start for a, b in zip(ordered, ordered[1:]))
+
+
+def _conflict(a: Edit, b: Edit) -> bool:
+    """Edits of two fixes conflict when they overlap or when an insertion touches the other."""
+    if a.start == a.end:
+        return b.start <= a.start <= b.end
+    if b.start == b.end:
+        return a.start <= b.start <= a.end
+    return a.start < b.end and b.start < a.end
+
+
+def _map(edits: Sequence[Edit], offset: int, at_end: bool) -> int:
+    """Where a start (or end) ``offset`` of the old bytes lands in the new bytes.
+
+    An offset inside a replaced span goes to the start (or end) of its replacement.
+    """
+    delta = 0
+    for edit in edits:
+        if offset < edit.start or (at_end and offset == edit.start):
+            break
+        if offset < edit.end or (at_end and offset == edit.end):
+            return edit.start + delta + (len(edit.content) if at_end else 0)
+        delta += len(edit.content) - (edit.end - edit.start)
+    return offset + delta
+
+
+def _overlaps(finding: Finding, start: int, end: int) -> bool:
+    """Whether a new finding lies on the mapped span ``[start, end)`` of an old one."""
+    if finding.start == finding.end:
+        return start <= finding.start <= end
+    if start == end:
+        return finding.start < start < finding.end
+    return finding.start < end and start < finding.end
+
+
+def _verify(old: bytes, new: bytes, edits: Sequence[Edit], accepted: dict[Fix, list[Finding]],
+            before: _Lint, after: _Lint) -> Optional[str]:
+    if not _only_inside(old, new, edits):
+        return "internal error: bytes outside the fixes' edits changed"
+    for fix, findings in accepted.items():
+        for finding in findings:
+            start, end = _map(edits, finding.start, False), _map(edits, finding.end, True)
+            if any(f.code == finding.code and _overlaps(f, start, end)
+                   for f in after.visible.findings):
+                return f"the fix {fix.message!r} did not remove {finding.code}"
+    kept = {_map(edits, f.start, False) for f in before.raw.findings if f.code == "AL001"}
+    for finding in after.raw.findings:
+        if finding.code == "AL002" or (finding.code == "AL001" and finding.start not in kept):
+            return f"the fixes would introduce {finding.code}: {finding.message}"
+    return None
+
+
+def _only_inside(old: bytes, new: bytes, edits: Sequence[Edit]) -> bool:
+    """Whether ``new`` keeps every byte of ``old`` outside the edits, in order and in place.
+
+    Independent of :func:`splice`: walks both byte strings and compares the kept runs.
+    """
+    position, cursor = 0, 0
+    for edit in edits:
+        run = old[cursor : edit.start]
+        if new[position : position + len(run)] != run:
+            return False
+        position += len(run) + len(edit.content)
+        cursor = edit.end
+    tail = old[cursor:]
+    return new[position:] == tail and len(new) == position + len(tail)
+
+
+_Piece = Union[tuple[int, int], bytes]
+
+
+class _Pieces:
+    """The current bytes as runs of the original (``(start, end)``) and new bytes."""
+
+    def __init__(self, length: int, pieces: Optional[list[_Piece]] = None) -> None:
+        self.length = length
+        self.pieces: list[_Piece] = [(0, length)] if pieces is None else pieces
+
+    @staticmethod
+    def _size(piece: _Piece) -> int:
+        return piece[1] - piece[0] if isinstance(piece, tuple) else len(piece)
+
+    def _slice(self, start: int, end: int) -> list[_Piece]:
+        out: list[_Piece] = []
+        position = 0
+        for piece in self.pieces:
+            size = self._size(piece)
+            low, high = max(start, position), min(end, position + size)
+            if low < high:
+                skip = low - position
+                out.append((piece[0] + skip, piece[0] + skip + high - low)
+                           if isinstance(piece, tuple) else piece[skip : skip + high - low])
+            position += size
+        return out
+
+    def apply(self, edits: Sequence[Edit]) -> _Pieces:
+        total = sum(self._size(piece) for piece in self.pieces)
+        out: list[_Piece] = []
+        cursor = 0
+        for edit in edits:
+            out += self._slice(cursor, edit.start)
+            if edit.content:
+                out.append(edit.content)
+            cursor = edit.end
+        out += self._slice(cursor, total)
+        return _Pieces(self.length, out)
+
+    def changes(self, original: bytes) -> tuple[Edit, ...]:
+        """The net edits in original offsets, trimmed to the bytes that really differ."""
+        raw: list[Edit] = []
+        cursor, pending = 0, b""
+        for piece in self.pieces:
+            if isinstance(piece, bytes):
+                pending += piece
+                continue
+            if piece[0] != cursor or pending:
+                raw.append(Edit(cursor, piece[0], pending))
+            cursor, pending = piece[1], b""
+        if cursor != self.length or pending:
+            raw.append(Edit(cursor, self.length, pending))
+        return tuple(edit for edit in (_trim(original, e) for e in raw) if edit is not None)
+
+    def original_offset(self, offset: int, at_end: bool) -> int:
+        """The original offset that a current ``offset`` comes from.
+
+        Inside new bytes it is the start (for an end offset: the end) of the original span
+        they replaced.
+        """
+        position, before = 0, 0
+        for index, piece in enumerate(self.pieces):
+            size = self._size(piece)
+            inside = position <= offset < position + size or (at_end and offset == position + size)
+            if isinstance(piece, tuple):
+                if inside:
+                    return piece[0] + offset - position
+                before = piece[1]
+            elif inside:
+                if not at_end:
+                    return before
+                after = (p for p in self.pieces[index + 1 :] if isinstance(p, tuple))
+                return next(after, (self.length, self.length))[0]
+            position += size
+        return before
+
+
+def _trim(original: bytes, edit: Edit) -> Optional[Edit]:
+    old, new = original[edit.start : edit.end], edit.content
+    head = 0
+    while head < min(len(old), len(new)) and old[head] == new[head]:
+        head += 1
+    tail = 0
+    while tail < min(len(old), len(new)) - head and old[-1 - tail] == new[-1 - tail]:
+        tail += 1
+    if head == len(old) == len(new):
+        return None
+    return Edit(edit.start + head, edit.end - tail, new[head : len(new) - tail])
+
+
+# --- diffs ---------------------------------------------------------------------------------------
+
+_LINE_RE = re.compile(rb"[^\n]*\n|[^\n]+")
+
+
+def unified_diff(original: bytes, new: bytes, path: str) -> bytes:
+    """A unified diff that ``git apply`` accepts: ``a/`` and ``b/`` prefixes, path relative to cwd."""
+    name = _diff_path(path)
+    lines = difflib.diff_bytes(
+        difflib.unified_diff,
+        _LINE_RE.findall(original),
+        _LINE_RE.findall(new),
+        b"a/" + name,
+        b"b/" + name,
+        lineterm=b"\n",
+    )
+    out = []
+    for line in lines:
+        out.append(line)
+        if not line.endswith(b"\n"):
+            out.append(b"\n\\ No newline at end of file\n")
+    return b"".join(out)
+
+
+def _diff_path(path: str) -> bytes:
+    return os.fsencode(Path(os.path.relpath(path)).as_posix() if path != "-" else path)
+
+
+# --- files ---------------------------------------------------------------------------------------
+
+
+class WriteError(Exception):
+    """The fixed file could not be written; the original is unchanged. One line."""
+
+
+@dataclass
+class Locked:
+    """A file opened and locked for fixing: its bytes as read under the lock."""
+
+    path: str
+    data: bytes
+    mode: int
+
+
+@contextmanager
+def locked(path: str) -> Iterator[Locked]:
+    """Open ``path``, take an exclusive ``flock`` on it and read it; released on exit.
+
+    Another airlint that replaced the file meanwhile leaves this one holding a lock on a
+    dead inode, so the lock is retaken until it is on the file that ``path`` names.
+    """
+    while True:
+        handle = open(path, "rb")
+        try:
+            _flock(handle.fileno())
+            status = os.fstat(handle.fileno())
+            current = os.stat(path)
+            if (status.st_dev, status.st_ino) == (current.st_dev, current.st_ino):
+                data = handle.read()
+                yield Locked(path, data, stat.S_IMODE(status.st_mode))
+                return
+        finally:
+            handle.close()
+
+
+def _flock(fd: int) -> None:
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not on POSIX: no advisory lock
+        return
+    fcntl.flock(fd, fcntl.LOCK_EX)
+
+
+def remove_stale_temps(path: str) -> None:
+    """Remove temporary files a killed airlint left beside ``path`` (call holding its lock)."""
+    target = Path(os.path.realpath(path))
+    for stale in target.parent.glob(f".{glob_escape(target.name)}{TEMP_MARKER}*"):
+        try:
+            stale.unlink()
+        except OSError:
+            pass
+
+
+def glob_escape(name: str) -> str:
+    return re.sub(r"([*?\[])", r"[\1]", name)
+
+
+def write_atomic(locked_file: Locked, data: bytes) -> None:
+    """Replace the locked file's content by ``data``, or raise :class:`WriteError`.
+
+    The file must still hold the bytes read under the lock (another writer is detected), and
+    be writable (its permission bits, not only ``os.access``, so that root respects them too).
+    """
+    real = os.path.realpath(locked_file.path)
+    folder, name = os.path.split(real)
+    status = os.stat(real)
+    if not status.st_mode & 0o222 or not os.access(real, os.W_OK):
+        raise WriteError("the file is read-only")
+    folder_status = os.stat(folder or ".")
+    if not folder_status.st_mode & 0o222 or not os.access(folder or ".", os.W_OK):
+        raise WriteError("its folder is read-only")
+    try:
+        fd, temp = tempfile.mkstemp(prefix=f".{name}{TEMP_MARKER}", dir=folder or ".")
+    except OSError as error:
+        raise WriteError(f"cannot create a temporary file: {error.strerror or error}") from None
+    try:
+        try:
+            _write_all(fd, data)
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+        os.chmod(temp, stat.S_IMODE(status.st_mode))
+        _keep_owner(temp, status)
+        with open(real, "rb") as handle:
+            if handle.read() != locked_file.data:
+                raise WriteError("the file changed on disk while airlint was fixing it")
+        os.replace(temp, real)
+    except BaseException as error:
+        _unlink(temp)
+        if isinstance(error, OSError):
+            raise WriteError(f"cannot write it: {error.strerror or error}") from None
+        raise
+    _fsync_folder(folder or ".")
+
+
+def _write_all(fd: int, data: bytes) -> None:
+    view = memoryview(data)
+    while view:
+        written = os.write(fd, view)
+        if written <= 0:
+            raise OSError(errno.EIO, "short write")
+        view = view[written:]
+
+
+def _keep_owner(temp: str, status: os.stat_result) -> None:
+    if hasattr(os, "chown"):
+        try:
+            os.chown(temp, status.st_uid, status.st_gid)
+        except OSError:
+            pass  # not allowed to give it away: it stays ours
+
+
+def _unlink(path: str) -> None:
+    try:
+        os.unlink(path)
+    except OSError:
+        pass
+
+
+def _fsync_folder(folder: str) -> None:
+    try:
+        fd = os.open(folder, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
