@@ -9,6 +9,7 @@ the migration also lists every step it left undone. What ``airlint fix`` was ask
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 from collections.abc import Iterator, Sequence
@@ -305,6 +306,7 @@ def _table_change(table: Table, preset: str, reverse: bool) -> str:
 # --- AL601 / AL603: presets and explicit tables -------------------------------------------------
 
 
+@functools.lru_cache(maxsize=None)
 def preset_table(name: str, reverse: bool = False) -> Table:
     """The table a preset compiles to (SCALE 256), yaw flipped by REVERSE."""
     from airlint import mixmath

@@ -70,11 +70,17 @@ class MixingTable:
 
 
 def mixing_tables(airframe: Airframe) -> list[MixingTable]:
-    """Every MOTOR_MIXING_ and SUPERVISION_ section of the airframe, in document order."""
-    tables = []
-    for section in airframe.mixing_sections():
-        arrays = {name: section.array(name) for name in ARRAY_NAMES}
-        tables.append(
-            MixingTable(section, arrays, section.number("NB_MOTOR"), section.number("SCALE"))
-        )
+    """Every MOTOR_MIXING_ and SUPERVISION_ section of the airframe, in document order.
+
+    Parsed once per airframe: every rule family asks for them.
+    """
+    tables: list[MixingTable] | None = airframe.__dict__.get("_mixing_tables")
+    if tables is None:
+        tables = []
+        for section in airframe.mixing_sections():
+            arrays = {name: section.array(name) for name in ARRAY_NAMES}
+            tables.append(
+                MixingTable(section, arrays, section.number("NB_MOTOR"), section.number("SCALE"))
+            )
+        airframe.__dict__["_mixing_tables"] = tables
     return tables

@@ -44,7 +44,19 @@ class Section:
     name: str | None
     prefix: str
     element: Element
-    defines: list[Define] = field(default_factory=list)
+
+    @property
+    def defines(self) -> list[Define]:
+        """The section's ``<define>`` children with a name, in order (read on first use)."""
+        defines: list[Define] | None = self.__dict__.get("_defines")
+        if defines is None:
+            defines = []
+            for child in self.element.find_all("define"):
+                name_attr = child.attr("name")
+                if name_attr is not None:
+                    defines.append(Define(name_attr.value, child, name_attr, child.attr("value")))
+            self.__dict__["_defines"] = defines
+        return defines
 
     def lookup(self, name: str) -> Define | None:
         """The define that wins for ``name`` (the last one, as in C)."""
@@ -172,10 +184,15 @@ class Airframe:
         return self.sections_with_prefix(MIXING_PREFIX, SUPERVISION_PREFIX)
 
     def servo(self, name: str) -> Servo | None:
-        for servo in self.servos:
-            if servo.name == name:
-                return servo
-        return None
+        """The first servo called ``name``; an index built once keeps each lookup O(1)."""
+        cached: tuple[int, dict[str, Servo]] | None = self.__dict__.get("_servo_index")
+        if cached is None or cached[0] != len(self.servos):
+            index: dict[str, Servo] = {}
+            for servo in self.servos:
+                index.setdefault(servo.name, servo)
+            cached = (len(self.servos), index)
+            self.__dict__["_servo_index"] = cached
+        return cached[1].get(name)
 
     def has_module(self, name: str) -> bool:
         return any(module.name == name for module in self.modules)
@@ -230,12 +247,7 @@ _LAW_KINDS = ("set", "call", "let", "ratelimit")
 
 
 def _section(element: Element) -> Section:
-    section = Section(element.get("name"), element.get("prefix") or "", element)
-    for child in element.find_all("define"):
-        name_attr = child.attr("name")
-        if name_attr is not None:
-            section.defines.append(Define(name_attr.value, child, name_attr, child.attr("value")))
-    return section
+    return Section(element.get("name"), element.get("prefix") or "", element)
 
 
 _FIRMWARE_ITEMS = ("module", "subsystem", "load", "configure", "define")
