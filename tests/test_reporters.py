@@ -330,7 +330,7 @@ def test_markdown_help_fences_examples() -> None:
 
 def test_progress_only_on_a_terminal(capsys: pytest.CaptureFixture[str]) -> None:
     items = list(range(50))
-    assert list(with_progress(items)) == items
+    assert list(with_progress(items, len(items))) == items
     assert capsys.readouterr().err == ""
 
 
@@ -348,3 +348,12 @@ def test_plain_check_does_not_import_rich() -> None:
     imported = {line.rsplit("|", 1)[-1].strip() for line in completed.stderr.splitlines()}
     assert "airlint.cli" in imported
     assert not {"rich", "numpy"} & imported
+
+
+def test_parallel_run_reports_the_same_in_the_same_order(capsys: pytest.CaptureFixture[str]) -> None:
+    """``-j 2`` forks workers over a folder; the output equals the serial run's, byte for byte."""
+    serial = run_cli(capsys, "check", "--format", "json", "-j", "1", str(FIXTURES))
+    parallel = run_cli(capsys, "check", "--format", "json", "-j", "2", str(FIXTURES))
+    assert len(list(FIXTURES.glob("*.xml"))) >= 16  # enough files for the pool to be used
+    assert serial == parallel
+    assert '"findings": [' in serial[1]

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Callable, Optional
 from airlint.findings import Finding, Fix, Severity
 from airlint.model import Airframe, build
 from airlint.rules import Rule
-from airlint.scanner import Document, scan
+from airlint.scanner import Document, Source, scan
 
 if TYPE_CHECKING:
     from airlint.geometry import Geometry
@@ -30,11 +30,24 @@ class LintOptions:
 
 @dataclass
 class FileReport:
+    """One file's findings; ``source`` quotes the file, ``document`` and ``airframe`` are the
+    scanned tree and model, kept only in the process that linted it."""
+
     path: str
     findings: list[Finding]
     skipped: bool = False
     document: Optional[Document] = None
     airframe: Optional[Airframe] = None
+    source: Optional[Source] = None
+
+    def __post_init__(self) -> None:
+        if self.source is None:
+            self.source = self.document
+
+    def detached(self) -> FileReport:
+        """The report without its tree: small to send from a worker process."""
+        source = self.document.source() if self.document is not None else self.source
+        return FileReport(self.path, self.findings, self.skipped, source=source)
 
 
 class Context:

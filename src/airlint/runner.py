@@ -6,7 +6,7 @@ import os
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Iterator, Optional, Sequence, TypeVar
+from typing import TYPE_CHECKING, Callable, Iterable, Iterator, Optional, Sequence, TypeVar
 
 from airlint.engine import FileReport, LintOptions, lint_bytes
 from airlint.errors import UsageError
@@ -139,16 +139,73 @@ def load_geometry_spec(spec: str) -> Geometry:
         raise UsageError(str(error)) from None
 
 
-def with_progress(items: Sequence[T], description: str = "checking") -> Iterator[T]:
+def with_progress(items: Iterable[T], total: int, description: str = "checking") -> Iterator[T]:
     """Iterate, drawing a progress bar on stderr for long runs on an interactive terminal."""
-    if len(items) <= PROGRESS_THRESHOLD or not sys.stderr.isatty() or os.environ.get("CI"):
+    if total <= PROGRESS_THRESHOLD or not sys.stderr.isatty() or os.environ.get("CI"):
         yield from items
         return
     from rich.console import Console
     from rich.progress import Progress
 
     with Progress(console=Console(stderr=True), transient=True) as progress:
-        task = progress.add_task(description, total=len(items))
+        task = progress.add_task(description, total=total)
         for item in items:
             yield item
             progress.advance(task)
+
+
+PARALLEL_THRESHOLD = 16
+"""Fewer files than this are linted in the calling process: a pool costs more than it saves."""
+Job = Callable[[Target], FileReport]
+_job: Optional[Job] = None  # what each forked worker runs, inherited from the parent
+
+
+def default_jobs() -> int:
+    return os.cpu_count() or 1
+
+
+def lint_all(
+    targets: Sequence[Target], job: Job, jobs: int, keep_trees: bool = False
+) -> Iterator[tuple[Target, Optional[FileReport], Optional[str]]]:
+    """Run ``job`` on every target, in ``jobs`` processes for big runs; results in input order.
+
+    Yields the target with its report, or with the one-line reason it could not be read.
+    Reports come without their scanned trees (so memory stays bounded over big trees) unless
+    ``keep_trees``, which also keeps the run in this process. Workers are forked, so they
+    inherit the configuration already loaded.
+    """
+    import multiprocessing
+
+    global _job
+    parallel = (
+        not keep_trees
+        and jobs > 1
+        and len(targets) >= PARALLEL_THRESHOLD
+        and all(target.path != "-" for target in targets)
+        and "fork" in multiprocessing.get_all_start_methods()
+    )
+    if not parallel:
+        for target in targets:
+            yield (target, *_run(job, target, detach=not keep_trees))
+        return
+    _job = job
+    try:
+        with multiprocessing.get_context("fork").Pool(min(jobs, len(targets))) as pool:
+            outcomes = pool.imap(_run_forked, targets, chunksize=4)
+            for target, outcome in zip(targets, outcomes):
+                yield (target, *outcome)
+    finally:
+        _job = None
+
+
+def _run(job: Job, target: Target, detach: bool) -> tuple[Optional[FileReport], Optional[str]]:
+    try:
+        report = job(target)
+    except OSError as error:
+        return None, f"{target.path}: {error.strerror or error}"
+    return (report.detached() if detach else report), None
+
+
+def _run_forked(target: Target) -> tuple[Optional[FileReport], Optional[str]]:
+    assert _job is not None
+    return _run(_job, target, detach=True)

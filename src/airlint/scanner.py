@@ -16,7 +16,7 @@ import re
 from bisect import bisect_right
 from collections import Counter
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import NamedTuple
 
 _NAME = rb"[A-Za-z_:][-A-Za-z0-9_:.]*"
@@ -43,6 +43,8 @@ _TAG_CLOSE_RE = re.compile(rb"\s*(/?)>")
 _END_NAME_RE = re.compile(rb"</(" + _NAME + rb")")
 _XML_DECL_ENCODING_RE = re.compile(rb"""^<\?xml[^>]*?encoding\s*=\s*["']([A-Za-z0-9._-]+)["']""")
 _BOM = b"\xef\xbb\xbf"
+_MARK_BYTES = 4096
+_CHARACTER_START_RE = re.compile(rb"[^\x80-\xbf]")  # any byte but a UTF-8 continuation byte
 
 
 class Token(NamedTuple):
@@ -78,19 +80,35 @@ class Attribute(NamedTuple):
     value: str
 
 
-@dataclass
 class Element:
     """An element: ``start``/``end`` span its start tag; ``close`` spans its end tag, if any."""
 
-    name: str
-    start: int
-    end: int
-    document: Document = field(repr=False)
-    parent: Element | None = field(default=None, repr=False)
-    children: list[Element] = field(default_factory=list, repr=False)
-    self_closing: bool = False
-    close: tuple[int, int] | None = None
-    _attributes: list[Attribute] | None = field(default=None, repr=False)
+    __slots__ = (
+        "name", "start", "end", "document", "parent", "children", "self_closing", "close",
+        "_attributes",
+    )  # fmt: skip
+
+    def __init__(
+        self,
+        name: str,
+        start: int,
+        end: int,
+        document: Document,
+        parent: Element | None = None,
+        self_closing: bool = False,
+    ) -> None:
+        self.name = name
+        self.start = start
+        self.end = end
+        self.document = document
+        self.parent = parent
+        self.children: list[Element] = []
+        self.self_closing = self_closing
+        self.close: tuple[int, int] | None = None
+        self._attributes: list[Attribute] | None = None
+
+    def __repr__(self) -> str:
+        return f"Element({self.name!r}, {self.start}, {self.end})"
 
     @property
     def attributes(self) -> list[Attribute]:
@@ -129,25 +147,24 @@ class Element:
         return [child for child in self.children if child.name == name]
 
 
-class Document:
-    """The scanned file: the original bytes, its tokens, its element tree and its problems."""
+class Source:
+    """A file's bytes with its encoding, lines and columns: what a report needs to quote it."""
 
     def __init__(self, data: bytes) -> None:
         self.data = data
-        self.tokens: list[Token] = []
-        self.problems: list[Problem] = []
-        self.roots: list[Element] = []
         self.bom = data.startswith(_BOM)
         self.encoding = _detect_encoding(data)
         self._line_starts: list[int] | None = None
-        _Builder(self).run()
+        self._one_byte = self.encoding == "latin-1" or data.isascii()  # a byte is a character
+        self._marks: dict[int, tuple[list[int], list[int]]] = {}  # long lines: (offsets, columns)
 
-    @property
-    def root(self) -> Element | None:
-        return self.roots[0] if self.roots else None
-
-    def comments(self) -> Iterator[Token]:
-        return (token for token in self.tokens if token.kind == "comment")
+    def source(self) -> Source:
+        """Just the text part, without a scanned tree: cheap to send to another process."""
+        source = Source.__new__(Source)
+        source.__dict__.update(
+            (key, value) for key, value in self.__dict__.items() if key in _SOURCE_FIELDS
+        )
+        return source
 
     def text(self, start: int, end: int) -> str:
         """Decode the bytes ``[start, end)`` in the file's encoding."""
@@ -171,7 +188,32 @@ class Document:
         begin = starts[line]
         if line == 0 and self.bom:
             begin = min(len(_BOM), offset)
-        return line + 1, len(self.data[begin:offset].decode(self.encoding, "replace")) + 1
+        return line + 1, self._characters(begin, offset) + 1
+
+    def _characters(self, begin: int, offset: int) -> int:
+        """How many characters the bytes ``[begin, offset)`` of one line decode to.
+
+        Constant time when a byte is a character; otherwise a long line keeps a mark every
+        :data:`_MARK_BYTES` bytes (at a character start, where decoding can be split exactly),
+        so each call decodes at most that much: no quadratic time on megabyte lines.
+        """
+        data, offset = self.data, min(offset, len(self.data))
+        if offset <= begin:
+            return 0
+        if self._one_byte:
+            return offset - begin
+        if offset - begin <= _MARK_BYTES:
+            return len(data[begin:offset].decode(self.encoding, "replace"))
+        offsets, columns = self._marks.setdefault(begin, ([begin], [0]))
+        while offsets[-1] + _MARK_BYTES < offset:
+            mark = _CHARACTER_START_RE.search(data, offsets[-1] + _MARK_BYTES, offset)
+            if mark is None:
+                break
+            at = mark.start()
+            columns.append(columns[-1] + len(data[offsets[-1] : at].decode(self.encoding, "replace")))
+            offsets.append(at)
+        index = bisect_right(offsets, offset) - 1
+        return columns[index] + len(data[offsets[index] : offset].decode(self.encoding, "replace"))
 
     def line_text(self, line: int) -> str:
         """The text of 1-based ``line`` without its line ending."""
@@ -179,6 +221,28 @@ class Document:
         begin = starts[line - 1]
         end = starts[line] if line < len(starts) else len(self.data)
         return self.text(begin, end).rstrip("\r\n")
+
+
+
+_SOURCE_FIELDS = ("data", "bom", "encoding", "_line_starts", "_one_byte", "_marks")
+
+
+class Document(Source):
+    """The scanned file: the original bytes, its tokens, its element tree and its problems."""
+
+    def __init__(self, data: bytes) -> None:
+        super().__init__(data)
+        self.tokens: list[Token] = []
+        self.problems: list[Problem] = []
+        self.roots: list[Element] = []
+        _Builder(self).run()
+
+    @property
+    def root(self) -> Element | None:
+        return self.roots[0] if self.roots else None
+
+    def comments(self) -> Iterator[Token]:
+        return (token for token in self.tokens if token.kind == "comment")
 
     def parse_attributes(self, element: Element) -> list[Attribute]:
         attributes, _ = _parse_tag_attributes(

@@ -15,6 +15,8 @@ from airlint.findings import Severity
 
 if TYPE_CHECKING:
     from airlint.config import Config, Resolver
+    from airlint.engine import FileReport
+    from airlint.runner import Target
     from airlint.geometry import Geometry
     from airlint.runner import RunResult
 
@@ -41,6 +43,13 @@ def register(subparsers: Any) -> None:
     )
     parser.add_argument(
         "--strict", action="store_true", help="warnings fail the run too (= --fail-on warning)"
+    )
+    parser.add_argument(
+        "-j",
+        "--jobs",
+        type=int,
+        metavar="N",
+        help="lint in N processes (default: one per core, for runs of 16 files or more)",
     )
     parser.add_argument(
         "--add-suppressions",
@@ -159,19 +168,30 @@ def output_format(args: argparse.Namespace) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from airlint import reporters
-    from airlint.runner import RunResult, discover, lint_target, with_progress
+    from airlint.runner import (
+        RunResult,
+        default_jobs,
+        discover,
+        lint_all,
+        lint_target,
+        with_progress,
+    )
 
     format_name = output_format(args)
     if args.add_suppressions and "-" in args.paths:
         raise UsageError("--add-suppressions cannot rewrite standard input")
     result = RunResult()
     levels: dict[str, Severity] = {}
-    for target in with_progress(discover(args.paths, result.errors)):
+    targets = discover(args.paths, result.errors)
+
+    def job(target: Target) -> FileReport:
         options = lint_options(args, target.path)
-        try:
-            report = lint_target(target, options, args.geometry, args.stdin_filename)
-        except OSError as error:
-            result.errors.append(f"{target.path}: {error.strerror or error}")
+        return lint_target(target, options, args.geometry, args.stdin_filename)
+
+    outcomes = lint_all(targets, job, args.jobs or default_jobs(), keep_trees=args.add_suppressions)
+    for target, report, error in with_progress(outcomes, len(targets)):
+        if report is None:
+            result.errors.append(error or target.path)
             continue
         result.reports.append(report)
         levels[report.path] = fail_level(args, target.path)

@@ -65,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
     geometries = _GeometryCache(args.geometry)
     request = migrate.FixRequest(args.normalization, args.prefer, args.expand_type)
     with migrate.requesting(request):
-        for target in with_progress(targets, "fixing"):
+        for target in with_progress(targets, len(targets), "fixing"):
             _fix_target(args, target, geometries, totals)
     _report(args, targets, totals)
     if totals.errors:

@@ -51,11 +51,9 @@ def display_path(path: str, root: Path) -> str:
 def located(result: RunResult) -> Iterator[tuple[Finding, str]]:
     """Every finding with the text of its first source line (empty when unknown)."""
     for report in result.checked:
-        document = report.document
+        source = report.source
         for finding in report.findings:
-            text = (
-                document.line_text(finding.line) if document is not None and document.data else ""
-            )
+            text = source.line_text(finding.line) if source is not None and source.data else ""
             yield finding, text
 
 

@@ -10,12 +10,12 @@ from typing import TextIO
 
 from airlint.findings import Finding
 from airlint.runner import RunResult
-from airlint.scanner import Document
+from airlint.scanner import Source
 
 _STYLES = {"error": "bold red", "warning": "yellow", "info": "cyan"}
 
 
-def snippet(document: Document, finding: Finding) -> tuple[str, str]:
+def snippet(document: Source, finding: Finding) -> tuple[str, str]:
     """The finding's first source line and a caret line under its span on that line."""
     text = document.line_text(finding.line).expandtabs(1)
     width = (
@@ -51,8 +51,8 @@ def _lines(result: RunResult, full: bool) -> list[tuple[str, str]]:
                     _STYLES[label],
                 )
             )
-            if full and file_report.document is not None and file_report.document.data:
-                source, caret = snippet(file_report.document, finding)
+            if full and file_report.source is not None and file_report.source.data:
+                source, caret = snippet(file_report.source, finding)
                 lines.append((f"  {source}", ""))
                 lines.append((f"  {caret}", _STYLES[label]))
     if full:
