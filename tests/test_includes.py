@@ -91,3 +91,29 @@ def test_resolve_refuses_paths_outside(tree: Path) -> None:
     assert resolve("/etc/passwd", tree).kind == "escapes"
     assert resolve("conf/../../x.xml", tree).kind == "escapes"
     assert resolve("conf/mag/site.xml", tree).kind == "ok"
+
+
+def test_paparazzi_home_option_beats_the_tree(
+    tree: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``--paparazzi-home`` resolves includes against another tree than the one around the file."""
+    from tests.conftest import run_cli
+
+    other = tmp_path / "other"
+    (other / "conf" / "mag").mkdir(parents=True)
+    (other / "conf" / "mag" / "only_here.xml").write_bytes(b"<airframe/>")
+    path = tree / "conf" / "airframes" / "lab" / "quad.xml"
+    path.write_bytes(airframe_with("conf/mag/only_here.xml"))
+    status, out, _ = run_cli(capsys, "check", "--isolated", "--format", "concise", str(path))
+    assert "AL003" in out and status == 0
+    status, out, _ = run_cli(
+        capsys,
+        "check",
+        "--isolated",
+        "--format",
+        "concise",
+        "--paparazzi-home",
+        str(other),
+        str(path),
+    )
+    assert "AL003" not in out and status == 0

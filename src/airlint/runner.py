@@ -174,15 +174,13 @@ def lint_all(
     ``keep_trees``, which also keeps the run in this process. Workers are forked, so they
     inherit the configuration already loaded.
     """
-    import multiprocessing
-
     global _job
     parallel = (
         not keep_trees
         and jobs > 1
         and len(targets) >= PARALLEL_THRESHOLD
         and all(target.path != "-" for target in targets)
-        and "fork" in multiprocessing.get_all_start_methods()
+        and _can_fork()
     )
     if not parallel:
         for target in targets:
@@ -190,12 +188,20 @@ def lint_all(
         return
     _job = job
     try:
+        import multiprocessing
+
         with multiprocessing.get_context("fork").Pool(min(jobs, len(targets))) as pool:
             outcomes = pool.imap(_run_forked, targets, chunksize=4)
             for target, outcome in zip(targets, outcomes):
                 yield (target, *outcome)
     finally:
         _job = None
+
+
+def _can_fork() -> bool:
+    import multiprocessing
+
+    return "fork" in multiprocessing.get_all_start_methods()
 
 
 def _run(job: Job, target: Target, detach: bool) -> tuple[Optional[FileReport], Optional[str]]:

@@ -82,6 +82,12 @@ def add_lint_arguments(parser: argparse.ArgumentParser) -> None:
         help="override a configuration key (TOML value), or use this configuration file",
     )
     parser.add_argument("--isolated", action="store_true", help="ignore configuration files")
+    parser.add_argument(
+        "--paparazzi-home",
+        metavar="DIR",
+        help="the Paparazzi tree includes resolve against (default: PAPARAZZI_HOME, else the "
+        "nearest folder above the airframe that holds conf/airframes)",
+    )
 
 
 @dataclass
@@ -132,7 +138,9 @@ def lint_options(args: argparse.Namespace, path: str) -> LintOptions:
         severities=expand_severities(config.severity, rule_codes()) if config.severity else {},
         enabled=lambda code: selection.enabled(code, ignored),
         normalization=config.normalization,
-        paparazzi_home=config.paparazzi_home,
+        paparazzi_home=os.path.abspath(args.paparazzi_home)
+        if args.paparazzi_home
+        else config.paparazzi_home,
     )
     spec = next((spec for glob, spec in config.geometry or () if glob.matches(file)), None)
     if spec is not None:
