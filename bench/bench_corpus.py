@@ -5,7 +5,8 @@ Prints, for the shared Paparazzi corpus (``../shared/corpus/paparazzi``, relativ
 - the median wall time of ``airlint check`` and of ``xmllint --noout`` over the same file list,
   runs alternated, and their ratio (target: at most 1.5);
 - the start-up cost of ``airlint check`` on one small airframe over ``python -c pass``
-  (target: at most 100 ms);
+  (target: at most 100 ms), for an airframe without a mixing table and for one with a table
+  (which needs numpy);
 - airlint's peak memory on the whole corpus (target: at most 150 MB);
 - the time for a tree of 10 copies of the corpus over the time for one (target: at most 11).
 
@@ -27,7 +28,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 CORPUS = ROOT.parent / "shared" / "corpus" / "paparazzi" / "conf" / "airframes"
-SMALL = ROOT / "fixtures" / "airframes" / "AL101_coef_count_pass.xml"
+SMALL_PLAIN = ROOT / "fixtures" / "airframes" / "AL001_xml_not_well_formed_pass.xml"
+SMALL_TABLE = ROOT / "fixtures" / "airframes" / "AL101_coef_count_pass.xml"
 
 
 def wall(command: list[str]) -> float:
@@ -79,11 +81,23 @@ def main() -> int:
     print(f"corpus: airlint {medians['airlint']:.3f} s, xmllint --noout {medians['xmllint']:.3f} s, "
           f"ratio {ratio:.2f} (target <= 1.5)")
 
-    start_up = alternate({"airlint": airlint + [str(SMALL)], "python": [sys.executable, "-c", "pass"]}, args.runs * 2)
-    overhead = (start_up["airlint"] - start_up["python"]) * 1000
-    print(f"one small airframe: {overhead:.0f} ms over python -c pass (target <= 100 ms)")
+    serial = alternate({"airlint -j 1": airlint + ["-j", "1"] + files}, args.runs)["airlint -j 1"]
+    print(f"corpus in one process (-j 1): {serial:.3f} s, ratio {serial / medians['xmllint']:.2f}")
 
-    print(f"peak memory on the corpus: {peak_memory_mb(airlint + files):.0f} MB (target <= 150 MB)")
+    start_up = alternate(
+        {
+            "plain": airlint + [str(SMALL_PLAIN)],
+            "table": airlint + [str(SMALL_TABLE)],
+            "python": [sys.executable, "-c", "pass"],
+        },
+        args.runs * 2,
+    )
+    for name, what in (("plain", "without a mixing table"), ("table", "with a mixing table")):
+        overhead = (start_up[name] - start_up["python"]) * 1000
+        print(f"one small airframe {what}: {overhead:.0f} ms over python -c pass (target <= 100 ms)")
+
+    memory = peak_memory_mb(airlint + ["-j", "1"] + files)
+    print(f"peak memory on the corpus, one process: {memory:.0f} MB (target <= 150 MB)")
 
     with tempfile.TemporaryDirectory() as folder:
         tree = Path(folder)

@@ -114,7 +114,7 @@ PRESET_NUMBERS: dict[int, str] = {p.number: p.name for p in PRESETS.values()}
 def find_preset(spec: str) -> Preset | None:
     """The preset named ``spec`` (case-insensitive) or numbered ``spec`` (1–6), else None."""
     text = spec.strip()
-    if text.isdigit():
+    if text.isascii() and text.isdigit():
         name = PRESET_NUMBERS.get(int(text))
         return PRESETS[name] if name else None
     return PRESETS.get(text.upper())

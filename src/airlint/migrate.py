@@ -618,7 +618,7 @@ class _Migration:
         by_channel: dict[int, list[Servo]] = {}
         for servo in self.airframe.servos:
             number = (servo.field("no") or "").strip()
-            if number.isdigit():
+            if number.isascii() and number.isdigit():
                 by_channel.setdefault(int(number), []).append(servo)
         servos = [by_channel.get(index, []) for index in range(count)]
         if any(len(found) != 1 for found in servos):
@@ -752,12 +752,12 @@ class _Migration:
 
 def _literal_index(index: str, airframe: Airframe) -> Optional[int]:
     text = index.strip()
-    if text.isdigit():
+    if text.isascii() and text.isdigit():
         return int(text)
     if text.startswith("SERVO_"):
         servo = airframe.servo(text[len("SERVO_") :])
         number = (servo.field("no") or "").strip() if servo else ""
-        return int(number) if number.isdigit() else None
+        return int(number) if number.isascii() and number.isdigit() else None
     return None
 
 

@@ -56,7 +56,10 @@ def discover(paths: list[str], errors: list[str]) -> list[Target]:
         if path == "-":
             targets.append(Target("-", True))
         elif os.path.isdir(path):
+            before = len(errors)
             found = sorted(str(file) for file in _walk_xml(Path(path), errors) if file.is_file())
+            if not found and len(errors) == before:  # an unreadable folder says so already
+                errors.append(f"{path}: no XML files in this folder")
             targets.extend(Target(file, False) for file in found)
         elif os.path.exists(path):
             targets.append(Target(path, True))
@@ -66,7 +69,10 @@ def discover(paths: list[str], errors: list[str]) -> list[Target]:
 
 
 def _walk_xml(root: Path, errors: list[str]) -> Iterator[Path]:
+    """``*.xml`` files under ``root``, following symlinks only while they stay inside it: a
+    link to a file or folder elsewhere (``x.xml -> /proc/self/environ``) is never read."""
     seen: set[tuple[int, int]] = set()
+    inside = os.path.realpath(root)
 
     def onerror(error: OSError) -> None:
         errors.append(f"{error.filename}: {error.strerror or error}")
@@ -81,10 +87,15 @@ def _walk_xml(root: Path, errors: list[str]) -> Iterator[Path]:
             dirs[:] = []  # a symlink loop
             continue
         seen.add(key)
-        dirs.sort()
+        dirs[:] = sorted(d for d in dirs if _within(os.path.join(folder, d), inside))
         for name in files:
-            if name.endswith(".xml"):
+            if name.endswith(".xml") and _within(os.path.join(folder, name), inside):
                 yield Path(folder) / name
+
+
+def _within(path: str, root: str) -> bool:
+    real = os.path.realpath(path)
+    return real == root or real.startswith(root.rstrip(os.sep) + os.sep)
 
 
 def sidecar_for(path: str) -> Optional[str]:

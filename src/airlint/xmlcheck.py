@@ -25,6 +25,8 @@ def first_error(data: bytes) -> tuple[int, str] | None:
     except expat.ExpatError as error:
         message = expat.ErrorString(error.code) or str(error)
         return max(parser.ErrorByteIndex, 0), message
+    except (LookupError, ValueError) as error:  # a declared encoding Python cannot give expat
+        return 0, f"the declared encoding cannot be used: {error}"
     return None
 
 

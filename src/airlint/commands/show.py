@@ -281,7 +281,7 @@ def _servo_map(airframe: Airframe, legacy: bool, macros: Sequence[str]
             continue
         if ("supervision" in (law.value or "")) != legacy:
             continue
-        index = int(raw) if raw.isdigit() else (macros.index(raw) if raw in macros else None)
+        index = int(raw) if raw.isascii() and raw.isdigit() else (macros.index(raw) if raw in macros else None)
         if index is not None:
             servos.setdefault(index, []).append(law.servo)
             spans.append((law.element.start, law.element.outer_end))

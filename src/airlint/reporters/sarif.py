@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 from typing import Any, TextIO
 from urllib.parse import quote
@@ -56,7 +57,7 @@ def rule_descriptors() -> list[dict[str, Any]]:
 def _location(finding: Finding, root: Path) -> dict[str, Any]:
     relative = relative_path(finding.path, root)
     if relative is not None:
-        artifact = {"uri": quote(relative), "uriBaseId": SRCROOT}
+        artifact = {"uri": quote(os.fsencode(relative)), "uriBaseId": SRCROOT}
     else:
         artifact = {
             "uri": Path(finding.path).resolve().as_uri() if finding.path != "-" else "stdin"

@@ -15,15 +15,37 @@ from airlint.scanner import Source
 _STYLES = {"error": "bold red", "warning": "yellow", "info": "cyan"}
 
 
+SNIPPET_CONTEXT = 60
+"""Characters of a long source line shown before and after a finding's span."""
+_CONTROL = {code: "\ufffd" for code in (*range(0x20), 0x7F, *range(0x80, 0xA0)) if code != 0x09}
+
+
+def printable(text: str) -> str:
+    """``text`` with control characters (escape sequences, BEL, CR, C1) shown as U+FFFD, so a
+    file cannot drive the terminal it is reported on; one character each, columns stay."""
+    return text.translate(_CONTROL)
+
+
 def snippet(document: Source, finding: Finding) -> tuple[str, str]:
-    """The finding's first source line and a caret line under its span on that line."""
-    text = document.line_text(finding.line).expandtabs(1)
+    """The finding's first source line and a caret line under its span on that line.
+
+    A long line is cut to the span and :data:`SNIPPET_CONTEXT` characters around it, so the
+    output stays proportional to the findings, not to findings times line length.
+    """
+    text = printable(document.line_text(finding.line).expandtabs(1))
+    start = finding.column - 1
     width = (
         finding.end_column - finding.column
         if finding.end_line == finding.line
         else len(text) - finding.column + 1
     )
-    return text, " " * (finding.column - 1) + "^" + "~" * max(width - 1, 0)
+    width = max(min(width, len(text) - start, 2 * SNIPPET_CONTEXT), 1)
+    begin = max(start - SNIPPET_CONTEXT, 0)
+    end = min(start + width + SNIPPET_CONTEXT, len(text))
+    head = "…" if begin > 0 else ""
+    tail = "…" if end < len(text) else ""
+    shown = head + text[begin:end] + tail
+    return shown, " " * (start - begin + len(head)) + "^" + "~" * (width - 1)
 
 
 def summary(result: RunResult) -> str:
@@ -47,7 +69,10 @@ def _lines(result: RunResult, full: bool) -> list[tuple[str, str]]:
             label = finding.severity.label
             lines.append(
                 (
-                    f"{finding.path}:{finding.line}:{finding.column}: {finding.code} [{label}] {finding.message}",
+                    printable(
+                        f"{finding.path}:{finding.line}:{finding.column}: "
+                        f"{finding.code} [{label}] {finding.message}"
+                    ),
                     _STYLES[label],
                 )
             )

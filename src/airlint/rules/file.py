@@ -212,7 +212,8 @@ def check_includes(context: Context) -> None:
     if home is None:
         return
     own = Path(context.path).resolve() if context.path != "-" else None
-    for include in context.airframe.includes:
+    followed: set[Path] = set()  # each file is read and followed once: a lattice of includes
+    for include in context.airframe.includes:  # (each including the next twice) is not exponential
         pending: list[tuple[str, tuple[Path, ...]]] = [(include.href, (own,) if own else ())]
         while pending:
             href, chain = pending.pop()
@@ -229,6 +230,9 @@ def check_includes(context: Context) -> None:
                 )
                 continue
             assert resolution.path is not None
+            if resolution.path in followed:
+                continue  # already followed, its problems reported; a cycle is caught above
+            followed.add(resolution.path)
             data = read_include(resolution.path)
             if data is None:
                 continue
