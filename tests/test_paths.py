@@ -13,7 +13,7 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
-from typing import Union
+from typing import Any, Union
 
 import pytest
 
@@ -247,3 +247,24 @@ def test_every_failing_path_at_once(tmp_path: Path, good: str) -> None:
     for named in ("missing.xml", "loop.xml", "notes"):
         assert sum(named in line for line in errors) == 1, err
     assert "good.xml" in out and "AL101" in out
+
+
+def test_an_internal_error_is_one_line_and_the_other_files_are_checked(
+    tmp_path: Path, good: str, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A defect that raises on one file costs that file only: exit 2, one line, the rest checked."""
+    import airlint.engine
+
+    real = airlint.engine.lint_bytes
+
+    def failing(data: bytes, path: str, options: Any = None) -> Any:
+        if path.endswith("boom.xml"):
+            raise ZeroDivisionError("division by zero")
+        return real(data, path, options)
+
+    monkeypatch.setattr("airlint.runner.lint_bytes", failing)
+    (tmp_path / "boom.xml").write_bytes(b"<airframe/>")
+    monkeypatch.chdir(tmp_path)
+    status, out, err = run_cli(capsys, "check", "--isolated", "boom.xml", good)
+    assert_one_error_line(status, out, err, "boom.xml")
+    assert "internal error (ZeroDivisionError" in err

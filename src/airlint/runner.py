@@ -63,6 +63,8 @@ def discover(paths: list[str], errors: list[str]) -> list[Target]:
             targets.extend(Target(file, False) for file in found)
         elif os.path.exists(path):
             targets.append(Target(path, True))
+        elif os.path.islink(path):
+            errors.append(f"{path}: a symlink that leads nowhere (dangling, or a loop)")
         else:
             errors.append(f"{path}: no such file or folder")
     return targets
@@ -198,6 +200,7 @@ def lint_all(
             yield (target, *_run(job, target, detach=not keep_trees))
         return
     _job = job
+    _preload()
     try:
         import multiprocessing
 
@@ -207,6 +210,13 @@ def lint_all(
                 yield (target, *outcome)
     finally:
         _job = None
+
+
+def _preload() -> None:
+    """Import the rule families and the math once, before forking, rather than in each worker."""
+    from airlint import engine, mixmath  # noqa: F401
+
+    engine.rule_families()
 
 
 def _can_fork() -> bool:
@@ -220,6 +230,11 @@ def _run(job: Job, target: Target, detach: bool) -> tuple[Optional[FileReport], 
         report = job(target)
     except OSError as error:
         return None, f"{target.path}: {error.strerror or error}"
+    except (UsageError, KeyboardInterrupt):
+        raise
+    except Exception as error:  # a defect of airlint's: report it, check the other files
+        kind = type(error).__name__
+        return None, f"{target.path}: internal error ({kind}: {error}); please report it"
     return (report.detached() if detach else report), None
 
 

@@ -738,12 +738,12 @@ def _check_servos(context: Context) -> None:
             )
     if airframe.includes:
         return  # an included file may declare the servos
-    names = [servo.name for servo in airframe.servos]
+    names = {servo.name for servo in airframe.servos}
     for law in airframe.laws:
         attribute = law.element.attr("servo")
         if law.kind != "set" or attribute is None or attribute.value in names:
             continue
-        hint = next((n for n in names if n.lower() == attribute.value.lower()), None)
+        hint = next((n for n in sorted(names) if n.lower() == attribute.value.lower()), None)
         context.report(
             UndeclaredServo,
             attribute.value_start,
