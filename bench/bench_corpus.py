@@ -76,10 +76,14 @@ def main() -> int:
         airlint += ["-j", str(args.jobs)]
     print(f"machine: {os.cpu_count()} cores, Python {sys.version.split()[0]}, {len(files)} files")
 
-    medians = alternate({"airlint": airlint + files, "xmllint": [xmllint, "--noout", *files]}, args.runs)
+    medians = alternate(
+        {"airlint": airlint + files, "xmllint": [xmllint, "--noout", *files]}, args.runs
+    )
     ratio = medians["airlint"] / medians["xmllint"]
-    print(f"corpus: airlint {medians['airlint']:.3f} s, xmllint --noout {medians['xmllint']:.3f} s, "
-          f"ratio {ratio:.2f} (target <= 1.5)")
+    print(
+        f"corpus: airlint {medians['airlint']:.3f} s, xmllint --noout {medians['xmllint']:.3f} s, "
+        f"ratio {ratio:.2f} (target <= 1.5)"
+    )
 
     serial = alternate({"airlint -j 1": airlint + ["-j", "1"] + files}, args.runs)["airlint -j 1"]
     print(f"corpus in one process (-j 1): {serial:.3f} s, ratio {serial / medians['xmllint']:.2f}")
@@ -94,7 +98,9 @@ def main() -> int:
     )
     for name, what in (("plain", "without a mixing table"), ("table", "with a mixing table")):
         overhead = (start_up[name] - start_up["python"]) * 1000
-        print(f"one small airframe {what}: {overhead:.0f} ms over python -c pass (target <= 100 ms)")
+        print(
+            f"one small airframe {what}: {overhead:.0f} ms over python -c pass (target <= 100 ms)"
+        )
 
     memory = peak_memory_mb(airlint + ["-j", "1"] + files)
     print(f"peak memory on the corpus, one process: {memory:.0f} MB (target <= 150 MB)")
@@ -103,7 +109,10 @@ def main() -> int:
         tree = Path(folder)
         for copy in range(10):
             shutil.copytree(CORPUS, tree / f"copy{copy}")
-        scaled = alternate({"one": airlint + [str(tree / "copy0")], "ten": airlint + [str(tree)]}, max(3, args.runs // 2))
+        scaled = alternate(
+            {"one": airlint + [str(tree / "copy0")], "ten": airlint + [str(tree)]},
+            max(3, args.runs // 2),
+        )
         print(f"10 copies / 1 copy: {scaled['ten'] / scaled['one']:.2f} (target <= 11)")
     return 0
 

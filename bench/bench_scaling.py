@@ -36,8 +36,11 @@ def dense(n: int) -> bytes:
 
 
 def nested(n: int) -> bytes:
-    return b'<airframe name="n"><firmware name="f">' + b"<a>" * n + b"</a>" * n + (
-        b"</firmware>" + MIXING + b"</airframe>"
+    return (
+        b'<airframe name="n"><firmware name="f">'
+        + b"<a>" * n
+        + b"</a>" * n
+        + (b"</firmware>" + MIXING + b"</airframe>")
     )
 
 
@@ -53,28 +56,45 @@ def motors(n: int) -> bytes:
     pitch = [round(256 * math.cos(2 * math.pi * i / n)) for i in range(n)]
     yaw = [128 if i % 2 else -128 for i in range(n)]
     roll[1] = -roll[1] + 1000  # a typo, so that the geometry rules do their deepest work
-    servos = b"".join(b'<servo name="M%d" no="%d" min="1" neutral="2" max="3"/>\n' % (i, i)
-                      for i in range(n))
-    laws = b"".join(b'<set servo="M%d" value="motor_mixing.commands[%d]"/>\n' % (i, i)
-                    for i in range(n))
+    servos = b"".join(
+        b'<servo name="M%d" no="%d" min="1" neutral="2" max="3"/>\n' % (i, i) for i in range(n)
+    )
+    laws = b"".join(
+        b'<set servo="M%d" value="motor_mixing.commands[%d]"/>\n' % (i, i) for i in range(n)
+    )
     return (
-        b'<airframe name="m"><servos>' + servos + b"</servos><command_laws>" + laws
+        b'<airframe name="m"><servos>'
+        + servos
+        + b"</servos><command_laws>"
+        + laws
         + b'</command_laws><section name="MIXING" prefix="MOTOR_MIXING_">'
         + b'<define name="NB_MOTOR" value="%d"/><define name="SCALE" value="256"/>' % n
-        + b'<define name="ROLL_COEF" value="' + array(roll) + b'"/>'
-        + b'<define name="PITCH_COEF" value="' + array(pitch) + b'"/>'
-        + b'<define name="YAW_COEF" value="' + array(yaw) + b'"/>'
-        + b'<define name="THRUST_COEF" value="' + array([256] * n) + b'"/></section></airframe>'
+        + b'<define name="ROLL_COEF" value="'
+        + array(roll)
+        + b'"/>'
+        + b'<define name="PITCH_COEF" value="'
+        + array(pitch)
+        + b'"/>'
+        + b'<define name="YAW_COEF" value="'
+        + array(yaw)
+        + b'"/>'
+        + b'<define name="THRUST_COEF" value="'
+        + array([256] * n)
+        + b'"/></section></airframe>'
     )
 
 
 def long_line(n: int, text: bytes = b"ascii") -> bytes:
     array = b"{" + b",".join(b"X" if i % 50 == 0 else b"100" for i in range(n)) + b"}"
     return (
-        b'<airframe name="l"><!-- ' + text + b' --><section name="M" prefix="MOTOR_MIXING_">'
+        b'<airframe name="l"><!-- '
+        + text
+        + b' --><section name="M" prefix="MOTOR_MIXING_">'
         + b'<define name="NB_MOTOR" value="%d"/><define name="SCALE" value="256"/>' % n
-        + b"".join(b'<define name="%s" value="%s"/>' % (name, array)
-                   for name in (b"ROLL_COEF", b"PITCH_COEF", b"YAW_COEF", b"THRUST_COEF"))
+        + b"".join(
+            b'<define name="%s" value="%s"/>' % (name, array)
+            for name in (b"ROLL_COEF", b"PITCH_COEF", b"YAW_COEF", b"THRUST_COEF")
+        )
         + b"</section></airframe>\n"
     )
 
@@ -88,8 +108,11 @@ def repeated(unit: bytes) -> Callable[[int], bytes]:
 
 
 def attributes(n: int) -> bytes:
-    return b"<airframe " + b" ".join(b'a%d="%d"' % (i, i) for i in range(n)) + b">" + (
-        MIXING + b"</airframe>"
+    return (
+        b"<airframe "
+        + b" ".join(b'a%d="%d"' % (i, i) for i in range(n))
+        + b">"
+        + (MIXING + b"</airframe>")
     )
 
 
@@ -135,8 +158,10 @@ def main(argv: list[str]) -> int:
         size = max(1, int(base * args.scale))
         times = [measure(make(size * factor), what) for factor in (1, 2, 4)]
         ratios = [t / times[0] if times[0] > 0 else math.nan for t in times[1:]]
-        print(f"{name:22} {len(make(size)):12,} {times[0]:8.3f} {ratios[0]:6.2f} {ratios[1]:6.2f}",
-              flush=True)
+        print(
+            f"{name:22} {len(make(size)):12,} {times[0]:8.3f} {ratios[0]:6.2f} {ratios[1]:6.2f}",
+            flush=True,
+        )
     return 0
 
 

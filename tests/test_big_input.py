@@ -107,9 +107,16 @@ def big_airframe(size: int) -> bytes:
     comments = comment * (rest // 3 // len(comment))
     blob = b"x" * max(rest - len(description) - len(comments), 0)
     return (
-        b'<?xml version="1.0"?>\n<airframe name="big">\n' + MIXING + dense
-        + b"  <description>\n" + description + b"  </description>\n" + comments
-        + b'  <section name="BLOB"><define name="DATA" value="' + blob + b'"/></section>\n'
+        b'<?xml version="1.0"?>\n<airframe name="big">\n'
+        + MIXING
+        + dense
+        + b"  <description>\n"
+        + description
+        + b"  </description>\n"
+        + comments
+        + b'  <section name="BLOB"><define name="DATA" value="'
+        + blob
+        + b'"/></section>\n'
         + b"</airframe>\n"
     )
 
@@ -133,8 +140,9 @@ def test_big_airframe_work_is_linear() -> None:
         return len(scan(big_airframe(size)).tokens)
 
     assert_linear(tokens, 2 * MB)
-    assert_linear(lambda size: python_work(lambda: lint_bytes(big_airframe(size), "b.xml")),
-                  200_000)
+    assert_linear(
+        lambda size: python_work(lambda: lint_bytes(big_airframe(size), "b.xml")), 200_000
+    )
 
 
 # --- 100 000 nested elements ------------------------------------------------------------
@@ -146,8 +154,12 @@ def nested(depth: int, close: bytes = b"</a>") -> bytes:
     """``depth`` nested elements inside the firmware of an airframe, closed by ``close``."""
     return (
         b'<airframe name="deep">\n<firmware name="rotorcraft">'
-        + b"<a>" * depth + b'<module name="motor_mixing"/>' + close * depth
-        + b"</firmware>\n" + MIXING + b"</airframe>\n"
+        + b"<a>" * depth
+        + b'<module name="motor_mixing"/>'
+        + close * depth
+        + b"</firmware>\n"
+        + MIXING
+        + b"</airframe>\n"
     )
 
 
@@ -167,9 +179,9 @@ def test_hundred_thousand_nested_elements() -> None:
 
 
 @pytest.mark.parametrize(
-    "close", [b"</a>", b"</b>", b"", b"</a   >", b"</firmware>"], ids=["closed", "stray",
-                                                                       "unclosed", "spaced",
-                                                                       "outer"]
+    "close",
+    [b"</a>", b"</b>", b"", b"</a   >", b"</firmware>"],
+    ids=["closed", "stray", "unclosed", "spaced", "outer"],
 )
 def test_nesting_depth_never_recurses(close: bytes) -> None:
     data = nested(DEPTH, close)
@@ -199,7 +211,9 @@ def many_motors(count: int, typo: bool = True) -> bytes:
         [math.cos(2 * math.pi * i / count) for i in range(count)],
         [math.sin(2 * math.pi * i / count) for i in range(count)],
         [1 if i % 2 else -1 for i in range(count)],
-        "paparazzi", 256, "3dof",
+        "paparazzi",
+        256,
+        "3dof",
     )
     roll, yaw = list(table.roll), list(table.yaw)
     if typo:
@@ -277,8 +291,9 @@ def test_small_tables_still_get_the_single_entry_repair(read_backs: list[int]) -
 def test_many_motors_work_is_linear(monkeypatch: pytest.MonkeyPatch) -> None:
     """Everything but the numpy math, which is linear in the motor count for a bounded number
     of read-backs (above): servo lookups were a linear scan per law, O(n^2) in all."""
-    assert_linear(lambda count: python_work(lambda: build(scan(many_motors(count))).servo("M1")),
-                  500)
+    assert_linear(
+        lambda count: python_work(lambda: build(scan(many_motors(count))).servo("M1")), 500
+    )
     from airlint.model import Airframe
 
     lookups = 0
@@ -306,8 +321,10 @@ def one_line_airframe(entries: int, text: str = "") -> bytes:
     return (
         f'<airframe name="line"><!-- {text} --><section name="MIXING" prefix="MOTOR_MIXING_">'
         f'<define name="NB_MOTOR" value="{entries}"/><define name="SCALE" value="256"/>'
-        + "".join(f'<define name="{name}" value="{array}"/>'
-                  for name in ("ROLL_COEF", "PITCH_COEF", "YAW_COEF", "THRUST_COEF"))
+        + "".join(
+            f'<define name="{name}" value="{array}"/>'
+            for name in ("ROLL_COEF", "PITCH_COEF", "YAW_COEF", "THRUST_COEF")
+        )
         + "</section></airframe>\n"
     ).encode()
 
@@ -337,8 +354,9 @@ def test_megabyte_line(text: str) -> None:
         assert finding.end_column == reference_column(data, encoding, finding.end)
 
 
-@pytest.mark.parametrize("format_name", ["text", "concise", "json", "sarif", "github",
-                                         "gitlab", "junit", "json-lines"])
+@pytest.mark.parametrize(
+    "format_name", ["text", "concise", "json", "sarif", "github", "gitlab", "junit", "json-lines"]
+)
 def test_output_on_a_long_line_is_linear(format_name: str) -> None:
     """Each finding may quote its source line, but not a whole megabyte line: 400 findings on
     an 80 kB line must not print 400 copies of the line (a 600-fold flood of a CI log)."""
@@ -382,15 +400,31 @@ def test_columns_on_a_long_line_decode_little(text: str) -> None:
 
 
 _ODD_BYTES = st.lists(
-    st.sampled_from([b"a", b"\n", b"\xc3\xa9", b"\xe2\x82\xac", b"\xf0\x9f\x9a\x81", b"\xc3",
-                     b"\x80", b"\xff", b"\xef\xbb\xbf", b"<a>", b" "]),
+    st.sampled_from(
+        [
+            b"a",
+            b"\n",
+            b"\xc3\xa9",
+            b"\xe2\x82\xac",
+            b"\xf0\x9f\x9a\x81",
+            b"\xc3",
+            b"\x80",
+            b"\xff",
+            b"\xef\xbb\xbf",
+            b"<a>",
+            b" ",
+        ]
+    ),
     max_size=200,
 ).map(b"".join)
 
 
 @settings(max_examples=200, deadline=None, database=None, derandomize=True)
-@given(_ODD_BYTES, st.sampled_from([b"", b"\xef\xbb\xbf", b"<?xml encoding='latin-1'?>"]),
-       st.integers(1, 40))
+@given(
+    _ODD_BYTES,
+    st.sampled_from([b"", b"\xef\xbb\xbf", b"<?xml encoding='latin-1'?>"]),
+    st.integers(1, 40),
+)
 @example(b"\xc3\xa9" * 50, b"", 3)
 @example(b"\x80" * 100 + b"a", b"\xef\xbb\xbf", 5)
 def test_positions_match_the_definition(body: bytes, head: bytes, mark_bytes: int) -> None:
@@ -413,8 +447,21 @@ def test_positions_match_the_definition(body: bytes, head: bytes, mark_bytes: in
 
 @pytest.mark.parametrize(
     "unit",
-    [b"<!DOCTYPE", b"<!DOCTYPE [", b"<!--", b"<![CDATA[", b"<?", b'<a x="', b"<a x='",
-     b'<a x="\\', b'<a x="1" ', b"</", b"<", b"&", b"<a b='-->"],
+    [
+        b"<!DOCTYPE",
+        b"<!DOCTYPE [",
+        b"<!--",
+        b"<![CDATA[",
+        b"<?",
+        b'<a x="',
+        b"<a x='",
+        b'<a x="\\',
+        b'<a x="1" ',
+        b"</",
+        b"<",
+        b"&",
+        b"<a b='-->",
+    ],
     ids=lambda unit: unit.decode(),
 )
 def test_unterminated_constructs_repeated(unit: bytes) -> None:

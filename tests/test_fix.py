@@ -49,7 +49,9 @@ def assert_exact(outcome: FixOutcome) -> None:
     assert splice(outcome.original, outcome.changes) == outcome.data
     spans = sorted(span for applied in outcome.applied for span in applied.spans)
     for change in outcome.changes:
-        assert any(start <= change.start and change.end <= end for start, end in _merge(spans)), change
+        assert any(start <= change.start and change.end <= end for start, end in _merge(spans)), (
+            change
+        )
 
 
 def _merge(spans: list[tuple[int, int]]) -> list[tuple[int, int]]:
@@ -222,9 +224,12 @@ def test_normalization_change_gives_the_gain_factors() -> None:
     declared = fix(data, unsafe=True, geometry=str(SEED_GEOMETRY), request=request)
     assert_exact(declared)
     assert codes(declared) == ["AL602"]
-    assert re.search(r"from wiki to paparazzi \(.*seed_hexa.toml, 4dof model, SCALE 256\): "
-                     r"multiply the stabilization gains by roll x0.379, pitch x0.381, yaw x2 to "
-                     r"keep the loop gains", declared.applied[0].fix.message)
+    assert re.search(
+        r"from wiki to paparazzi \(.*seed_hexa.toml, 4dof model, SCALE 256\): "
+        r"multiply the stabilization gains by roll x0.379, pitch x0.381, yaw x2 to "
+        r"keep the loop gains",
+        declared.applied[0].fix.message,
+    )
     roll = ", ".join(f"{v:4d}" for v in exact.roll)
     assert f'"ROLL_COEF"   value="{{ {roll} }}"'.encode() in declared.data
     assert _columns(declared.data) == [list(column) for column in exact.columns]
@@ -242,8 +247,9 @@ def test_normalization_is_not_guessed_when_the_implied_layout_does_not_decide_it
     from airlint.commands.mix import format_xml
     from airlint.geometry import Geometry, Rotor
 
-    h_quad = Geometry((Rotor(0.2, -0.35, -1), Rotor(0.2, 0.35, 1), Rotor(-0.2, 0.35, -1),
-                       Rotor(-0.2, -0.35, 1)))
+    h_quad = Geometry(
+        (Rotor(0.2, -0.35, -1), Rotor(0.2, 0.35, 1), Rotor(-0.2, 0.35, -1), Rotor(-0.2, -0.35, 1))
+    )
     table = mixmath.table_for(h_quad, "per-axis", 256, "4dof")  # the aspect ratio is lost
     data = f"<airframe>\n{format_xml(table.columns, 256, [])}\n</airframe>\n".encode()
     with migrate.requesting(migrate.FixRequest(normalization="paparazzi")):
@@ -258,7 +264,12 @@ def test_migration_checks_clean_apart_from_what_it_left_undone(tmp_path: Path) -
         "AL301": "load the motor_mixing module",
         "AL202": None,  # the seed's typo: fixed by AL204 with the declared layout only
     }
-    for name in ("fix_legacy_servos.xml", "fix_crlf.xml", "fix_tabs.xml", "seed_supervision_typo.xml"):
+    for name in (
+        "fix_legacy_servos.xml",
+        "fix_crlf.xml",
+        "fix_tabs.xml",
+        "seed_supervision_typo.xml",
+    ):
         outcome = fix((FIXTURES / name).read_bytes(), unsafe=True)
         (migration,) = [a for a in outcome.applied if a.codes == "AL109"]
         undone = migration.fix.message.partition("left undone: ")[2]
@@ -292,7 +303,10 @@ def test_migration_without_servos_comments_out_stop_motor() -> None:
     no_servos = re.sub(rb"  <servos.*?</servos>\n", b"", data, flags=re.S)
     outcome = fix(no_servos, unsafe=True, enabled={"AL109"})
     assert_exact(outcome)
-    assert b'<!-- airlint: set the motor servos\' min from <define name="STOP_MOTOR" value="1000"/> -->' in outcome.data
+    assert (
+        b'<!-- airlint: set the motor servos\' min from <define name="STOP_MOTOR" value="1000"/> -->'
+        in outcome.data
+    )
     assert b'<define name="MIN_MOTOR"  value="1100"/>' in outcome.data  # #error until moved
     message = outcome.applied[0].fix.message
     assert "the motor servos are unknown (no <servos> declare the motors)" in message
@@ -311,7 +325,10 @@ def test_overlapping_fixes_wait_for_the_next_round_and_safe_ones_go_first() -> N
     touching_insert = Fix("safe", "c", (Edit(4, 4, b"z"),))
     apart = Fix("safe", "d", (Edit(6, 7, b"w"),))
     unsafe = Fix("unsafe", "e", (Edit(9, 9, b"u"),))
-    findings = [_finding("AL101", i, f) for i, f in enumerate([first, overlapping, touching_insert, apart, unsafe])]
+    findings = [
+        _finding("AL101", i, f)
+        for i, f in enumerate([first, overlapping, touching_insert, apart, unsafe])
+    ]
     findings.append(_finding("AL107", 5, first))  # the same fix for another finding
     chosen = fixer._select(findings, unsafe=True)
     assert list(chosen) == [first, apart] and len(chosen[first]) == 2
@@ -348,27 +365,36 @@ def test_a_fix_that_does_not_fix_is_refused(monkeypatch: pytest.MonkeyPatch) -> 
 def test_only_enabled_rules_are_fixed() -> None:
     data = (FIXTURES / "fix_latin1.xml").read_bytes()
     outcome = fix(data, unsafe=True, enabled={"AL106"})
-    assert codes(outcome) == ["AL106"] and b'"TRIM_YAW" value="0"/>\n    <define name="TRIM_YAW"' in outcome.data
+    assert (
+        codes(outcome) == ["AL106"]
+        and b'"TRIM_YAW" value="0"/>\n    <define name="TRIM_YAW"' in outcome.data
+    )
     assert [f.code for f in outcome.report.findings] == []  # AL107 is disabled, not reported
 
 
 # --- the command ---------------------------------------------------------------------------------
 
 
-def test_fix_writes_in_place_and_reports(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_fix_writes_in_place_and_reports(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     path = copy(tmp_path, "fix_latin1.xml")
     original = path.read_bytes()
     status, out, err = run_cli(capsys, "fix", "--show-fixes", str(path))
     assert status == 0
     assert out.splitlines()[0] == f"{path}:8: AL107 remove the earlier TRIM_YAW"
     assert "1 unsafe fix left out (--unsafe-fixes)" in err
-    assert path.read_bytes() == original.replace(b'    <define name="TRIM_YAW" value="0"/>\n', b"", 1)
+    assert path.read_bytes() == original.replace(
+        b'    <define name="TRIM_YAW" value="0"/>\n', b"", 1
+    )
     status, out, err = run_cli(capsys, "fix", "--unsafe-fixes", "--exit-non-zero-on-fix", str(path))
     assert status == 1 and b'"SCALE" value="256"' in path.read_bytes()
     assert run_cli(capsys, "fix", "--unsafe-fixes", "--exit-non-zero-on-fix", str(path))[0] == 0
 
 
-def test_exit_status_follows_check_on_the_result(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_exit_status_follows_check_on_the_result(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     path = copy(tmp_path, "seed_supervision_typo.xml")
     status, out, _ = run_cli(capsys, "fix", str(path), "--geometry", str(SEED_GEOMETRY))
     assert status == 0 and "AL109" in out  # the typo is fixed; the warning remains
@@ -378,7 +404,9 @@ def test_exit_status_follows_check_on_the_result(tmp_path: Path, capsys: pytest.
 
 @pytest.mark.parametrize("name", ["fix_crlf.xml", "fix_latin1.xml", "fix_tabs.xml"])
 def test_diff_is_accepted_by_git_apply(
-    tmp_path: Path, capfdbinary: pytest.CaptureFixture[bytes], monkeypatch: pytest.MonkeyPatch,
+    tmp_path: Path,
+    capfdbinary: pytest.CaptureFixture[bytes],
+    monkeypatch: pytest.MonkeyPatch,
     name: str,
 ) -> None:
     from airlint.cli import main
@@ -409,10 +437,12 @@ def test_diff_keeps_bytes_and_marks_a_missing_final_newline(tmp_path: Path) -> N
     data = path.read_bytes()
     diff = fixer.unified_diff(data, fix(data).data, str(path))
     assert b"d'\xe9cole" not in diff  # unchanged lines far from the edit are not in the hunk
-    assert b"-    <define name=\"TRIM_YAW\" value=\"0\"/>\n" in diff
+    assert b'-    <define name="TRIM_YAW" value="0"/>\n' in diff
 
 
-def test_stdin_is_fixed_to_stdout(monkeypatch: pytest.MonkeyPatch, capfdbinary: pytest.CaptureFixture[bytes]) -> None:
+def test_stdin_is_fixed_to_stdout(
+    monkeypatch: pytest.MonkeyPatch, capfdbinary: pytest.CaptureFixture[bytes]
+) -> None:
     import io
     import sys
 
@@ -430,10 +460,13 @@ def test_stdin_is_fixed_to_stdout(monkeypatch: pytest.MonkeyPatch, capfdbinary: 
 # --- configuration and suppression comments ------------------------------------------------------
 
 
-def test_suppressed_findings_are_not_fixed(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_suppressed_findings_are_not_fixed(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     path = copy(tmp_path, "fix_single_quotes.xml")
     data = path.read_bytes().replace(
-        b"    <define name='NB_MOTOR'", b"    <!-- airlint: disable=AL101 kept on purpose -->\n    <define name='NB_MOTOR'"
+        b"    <define name='NB_MOTOR'",
+        b"    <!-- airlint: disable=AL101 kept on purpose -->\n    <define name='NB_MOTOR'",
     )
     path.write_bytes(data)
     assert run_cli(capsys, "fix", str(path))[0] == 0
@@ -442,7 +475,9 @@ def test_suppressed_findings_are_not_fixed(tmp_path: Path, capsys: pytest.Captur
     path.write_bytes(stale)
     status, out, _ = run_cli(capsys, "fix", "--show-fixes", str(path))
     assert status == 0 and "AL900 remove the suppression" in out
-    assert path.read_bytes() == stale.replace(b"    <!-- airlint: disable=AL101 kept on purpose -->\n", b"")
+    assert path.read_bytes() == stale.replace(
+        b"    <!-- airlint: disable=AL101 kept on purpose -->\n", b""
+    )
 
 
 def test_configured_normalization_geometry_and_fail_level(
@@ -456,10 +491,15 @@ def test_configured_normalization_geometry_and_fail_level(
         'normalization = "paparazzi"\nfail-on = "warning"\n[geometry]\n"hexa.xml" = "hexa.toml"\n'
     )
     status, out, _ = run_cli(capsys, "check", "hexa.xml")
-    assert status == 0 and "AL602 [info] the table follows the wiki normalization, not paparazzi" in out
+    assert (
+        status == 0
+        and "AL602 [info] the table follows the wiki normalization, not paparazzi" in out
+    )
     status, out, _ = run_cli(capsys, "fix", "--unsafe-fixes", "--show-fixes", "hexa.xml")
     assert status == 0, out
-    assert re.search(r"hexa.xml:4: AL602 re-normalize the table from wiki to paparazzi \(\S*hexa.toml, 4dof", out)
+    assert re.search(
+        r"hexa.xml:4: AL602 re-normalize the table from wiki to paparazzi \(\S*hexa.toml, 4dof", out
+    )
     assert run_cli(capsys, "check", "hexa.xml")[:2] == (0, "no problems in 1 file\n")
     status, out, _ = run_cli(capsys, "fix", "latin.xml")  # AL106 (a warning) is left: fails here
     assert status == 1 and "AL106" in out
@@ -468,7 +508,9 @@ def test_configured_normalization_geometry_and_fail_level(
 
 def test_migration_rewrites_references_to_its_defines() -> None:
     data = (FIXTURES / "fix_legacy_servos.xml").read_bytes()
-    data = data.replace(b'"{    0, -256,    0,  256 }"', b'"{    0, -SUPERVISION_SCALE, 0, SUPERVISION_SCALE }"')
+    data = data.replace(
+        b'"{    0, -256,    0,  256 }"', b'"{    0, -SUPERVISION_SCALE, 0, SUPERVISION_SCALE }"'
+    )
     data = data.replace(
         b"  <firmware",
         b'  <section name="OTHER" prefix="OTHER_">\n'
@@ -478,6 +520,10 @@ def test_migration_rewrites_references_to_its_defines() -> None:
     outcome = fix(data, unsafe=True, enabled={"AL109"})
     assert_exact(outcome)
     assert b'"{    0, -MOTOR_MIXING_SCALE, 0, MOTOR_MIXING_SCALE }"' in outcome.data
-    assert b'value="MOTOR_MIXING_TRIM_ROLL + SUPERVISION_STOP_MOTOR + SUPERVISION_X"' in outcome.data
+    assert (
+        b'value="MOTOR_MIXING_TRIM_ROLL + SUPERVISION_STOP_MOTOR + SUPERVISION_X"' in outcome.data
+    )
     message = outcome.applied[0].fix.message
-    assert "left undone: SUPERVISION_STOP_MOTOR is still referenced but no longer defined" in message
+    assert (
+        "left undone: SUPERVISION_STOP_MOTOR is still referenced but no longer defined" in message
+    )

@@ -65,7 +65,9 @@ def test_fix_bytes_over_the_corpus(unsafe: bool, request: pytest.FixtureRequest)
             changed += 1
             again = fix_bytes(outcome.data, str(path), options)
             assert not again.changed and again.error is None, path
-    print(f"fix{' --unsafe-fixes' if unsafe else ''}: {changed} of {len(outcomes)} corpus files changed")
+    print(
+        f"fix{' --unsafe-fixes' if unsafe else ''}: {changed} of {len(outcomes)} corpus files changed"
+    )
     assert changed > (50 if unsafe else 0)
 
 
@@ -87,4 +89,6 @@ def test_fix_command_over_a_corpus_copy(
     status, out, err = run_cli(capsys, "fix", "--unsafe-fixes", "--diff", str(tree))
     assert (status, out) == (0, ""), err  # a second run changes nothing
     assert not [p for p in tree.rglob("*") if ".airlint-tmp-" in p.name]
-    print(f"airlint fix --unsafe-fixes changed {changed} of {len(unsafe_outcomes)} files in the copy")
+    print(
+        f"airlint fix --unsafe-fixes changed {changed} of {len(unsafe_outcomes)} files in the copy"
+    )

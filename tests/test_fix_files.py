@@ -98,7 +98,9 @@ def _two_files(tmp_path: Path) -> tuple[Path, Path, bytes]:
     return bad, good, bad.read_bytes()
 
 
-def _assert_refused(status: int, err: str, bad: Path, good: Path, original: bytes, why: str) -> None:
+def _assert_refused(
+    status: int, err: str, bad: Path, good: Path, original: bytes, why: str
+) -> None:
     assert status == 2
     lines = [line for line in err.splitlines() if line.startswith("airlint: error:")]
     assert lines == [f"airlint: error: {bad}: not fixed: {why}; the original is unchanged"]
@@ -158,7 +160,9 @@ def test_a_failed_rename_leaves_the_original(
 
     monkeypatch.setattr(os, "replace", replace)
     status, _, err = run_cli(capsys, "fix", str(bad), str(good))
-    _assert_refused(status, err, bad, good, original, f"cannot write it: {os.strerror(errno.EXDEV)}")
+    _assert_refused(
+        status, err, bad, good, original, f"cannot write it: {os.strerror(errno.EXDEV)}"
+    )
 
 
 def test_a_file_changed_on_disk_meanwhile_is_not_overwritten(

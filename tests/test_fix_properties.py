@@ -50,8 +50,11 @@ def broken_text(text: str, width: int, choice: int) -> str:
     return str(-value).rjust(width)
 
 
-@settings(max_examples=80, deadline=None,
-          suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
+@settings(
+    max_examples=80,
+    deadline=None,
+    suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow],
+)
 @given(
     layout=layouts(),
     normalization=st.sampled_from(mixmath.NORMALIZATIONS),
@@ -61,8 +64,12 @@ def broken_text(text: str, width: int, choice: int) -> str:
     choice=st.integers(0, 100),
 )
 def test_a_broken_entry_is_fixed_back_to_the_exact_bytes(
-    layout: tuple[list[float], list[float], list[int]], normalization: str, scale: int,
-    column: int, index: int, choice: int,
+    layout: tuple[list[float], list[float], list[int]],
+    normalization: str,
+    scale: int,
+    column: int,
+    index: int,
+    choice: int,
 ) -> None:
     xs, ys, spins = layout
     with tempfile.TemporaryDirectory() as folder:
@@ -86,7 +93,7 @@ def test_a_broken_entry_is_fixed_back_to_the_exact_bytes(
     lines = original.split("\n")
     row = 4 + column  # NB_MOTOR, SCALE, then the four arrays
     head, _, values = lines[row].partition("{ ")
-    fields = values[: -len(" }\"/>")].split(", ")
+    fields = values[: -len(' }"/>')].split(", ")
     assert fields[index].strip() == str(old)
     fields[index] = new_text.rjust(len(fields[index]))
     lines[row] = head + "{ " + ", ".join(fields) + ' }"/>'
@@ -100,8 +107,9 @@ def test_a_broken_entry_is_fixed_back_to_the_exact_bytes(
     assert outcome.changes[0].end - outcome.changes[0].start == len(outcome.changes[0].content)
 
 
-def _the_layout_decides(geometry: object, table: mixmath.Table, column: int, index: int,
-                        delta: int) -> bool:
+def _the_layout_decides(
+    geometry: object, table: mixmath.Table, column: int, index: int, delta: int
+) -> bool:
     """Every other convention either rounds to the same table or misses the other entries by
     more than the broken one misses the true convention, so the best fit is unambiguous."""
     from airlint.geometry import Geometry
@@ -113,10 +121,12 @@ def _the_layout_decides(geometry: object, table: mixmath.Table, column: int, ind
     for normalization in mixmath.NORMALIZATIONS:
         for model in mixmath.MODELS:
             try:
-                exact = mixmath.exact_table(geometry.xs, geometry.ys, geometry.spins,
-                                            normalization, table.scale, model)
-                rounded = mixmath.compute_table(geometry.xs, geometry.ys, geometry.spins,
-                                                normalization, table.scale, model)
+                exact = mixmath.exact_table(
+                    geometry.xs, geometry.ys, geometry.spins, normalization, table.scale, model
+                )
+                rounded = mixmath.compute_table(
+                    geometry.xs, geometry.ys, geometry.spins, normalization, table.scale, model
+                )
             except mixmath.LayoutError:
                 continue
             if rounded == table:

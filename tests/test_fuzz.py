@@ -56,25 +56,112 @@ SEED_BYTES = [path.read_bytes() for path in SEEDS]
 CRASHES = sorted(FIXTURES.glob("crash_*.xml"))
 
 XMLISH = [
-    b"<", b">", b"/>", b"</", b"<!--", b"-->", b"--", b"<![CDATA[", b"]]>", b"<?", b"?>",
-    b"<?xml version='1.0' encoding='latin-1'?>", b"<?xml version='1.0' encoding='x-none'?>",
-    b'<?xml version="1.0" encoding="shift_jis"?>', b"<?xml encoding='idna'?>",
-    b"<?xml encoding='utf-16'?>", b"<!DOCTYPE airframe [", b"<!ENTITY a 'b'>",
-    b"]>", b"[", b"]", b'"', b"'", b"\\", b'\\"', b"&", b"&amp;", b"&lt;", b"&#0;", b"=", b" ",
-    b"\n", b"\r", b"\r\n", b"\t", b"\x00", b"\xff", b"\xe9", b"\xef\xbb\xbf", b"\xc3\xa9",
-    b"\xe2\x82", b"<airframe>", b"</airframe>", b"<airframe name='x'>", b"<section ", b"</section>",
-    b'<section name="MIXING" prefix="MOTOR_MIXING_">', b'prefix="SUPERVISION_"', b"<define ",
-    b'<define name="TYPE" value="QUAD_X"/>', b'name="', b'value="', b"<servos>", b"</servos>",
-    b'<servo name="FRONT" no="0" min="0" neutral="1" max="2"/>', b"<command_laws>",
-    b'<set servo="FRONT" value="motor_mixing.commands[0]"/>', b"<include href='", b"$AC_ID",
-    b"motor_mixing.commands[", b"actuators_pprz[", b"<!-- airlint: disable=AL101 -->",
-    b"<!-- noqa -->", b"<firmware name='rotorcraft'>", b"<module name='motor_mixing'/>",
+    b"<",
+    b">",
+    b"/>",
+    b"</",
+    b"<!--",
+    b"-->",
+    b"--",
+    b"<![CDATA[",
+    b"]]>",
+    b"<?",
+    b"?>",
+    b"<?xml version='1.0' encoding='latin-1'?>",
+    b"<?xml version='1.0' encoding='x-none'?>",
+    b'<?xml version="1.0" encoding="shift_jis"?>',
+    b"<?xml encoding='idna'?>",
+    b"<?xml encoding='utf-16'?>",
+    b"<!DOCTYPE airframe [",
+    b"<!ENTITY a 'b'>",
+    b"]>",
+    b"[",
+    b"]",
+    b'"',
+    b"'",
+    b"\\",
+    b'\\"',
+    b"&",
+    b"&amp;",
+    b"&lt;",
+    b"&#0;",
+    b"=",
+    b" ",
+    b"\n",
+    b"\r",
+    b"\r\n",
+    b"\t",
+    b"\x00",
+    b"\xff",
+    b"\xe9",
+    b"\xef\xbb\xbf",
+    b"\xc3\xa9",
+    b"\xe2\x82",
+    b"<airframe>",
+    b"</airframe>",
+    b"<airframe name='x'>",
+    b"<section ",
+    b"</section>",
+    b'<section name="MIXING" prefix="MOTOR_MIXING_">',
+    b'prefix="SUPERVISION_"',
+    b"<define ",
+    b'<define name="TYPE" value="QUAD_X"/>',
+    b'name="',
+    b'value="',
+    b"<servos>",
+    b"</servos>",
+    b'<servo name="FRONT" no="0" min="0" neutral="1" max="2"/>',
+    b"<command_laws>",
+    b'<set servo="FRONT" value="motor_mixing.commands[0]"/>',
+    b"<include href='",
+    b"$AC_ID",
+    b"motor_mixing.commands[",
+    b"actuators_pprz[",
+    b"<!-- airlint: disable=AL101 -->",
+    b"<!-- noqa -->",
+    b"<firmware name='rotorcraft'>",
+    b"<module name='motor_mixing'/>",
 ]
 COEF_TOKENS = [
-    b"0", b"-0", b"1", b"256", b"-256", b"181", b"-128", b"1e999", b"-1e999", b"1e-999", b"nan",
-    b"inf", b"(", b")", b"*", b"/", b"/0", b"+", b"-", b"--", b"MAX_PPRZ", b"MOTOR_MIXING_SCALE",
-    b"\xb9", b"\xc2\xb2", b"\xd9\xa1", b"\xef\xbc\x91",  # digits str.isdigit() likes and int() may not
-    b"SCALE", b"0.5", b"1.", b".5", b"9" * 40, b"0x10", b"1f", b"", b" ", b",", b"{", b"}", b"\"",
+    b"0",
+    b"-0",
+    b"1",
+    b"256",
+    b"-256",
+    b"181",
+    b"-128",
+    b"1e999",
+    b"-1e999",
+    b"1e-999",
+    b"nan",
+    b"inf",
+    b"(",
+    b")",
+    b"*",
+    b"/",
+    b"/0",
+    b"+",
+    b"-",
+    b"--",
+    b"MAX_PPRZ",
+    b"MOTOR_MIXING_SCALE",
+    b"\xb9",
+    b"\xc2\xb2",
+    b"\xd9\xa1",
+    b"\xef\xbc\x91",  # digits str.isdigit() likes and int() may not
+    b"SCALE",
+    b"0.5",
+    b"1.",
+    b".5",
+    b"9" * 40,
+    b"0x10",
+    b"1f",
+    b"",
+    b" ",
+    b",",
+    b"{",
+    b"}",
+    b'"',
 ]
 _ARRAY_RE = re.compile(rb"\{[^{}\"']*\}")
 
@@ -85,9 +172,11 @@ def mutated_airframes(draw: st.DrawFn) -> bytes:
     duplicated, deleted or swapped lines, and edits of coefficient arrays."""
     data = bytearray(draw(st.sampled_from(SEED_BYTES)))
     for _ in range(draw(st.integers(1, 6))):
-        kind = draw(st.sampled_from(
-            ["flip", "insert", "delete", "truncate", "lines", "coef", "coef", "coef"]
-        ))
+        kind = draw(
+            st.sampled_from(
+                ["flip", "insert", "delete", "truncate", "lines", "coef", "coef", "coef"]
+            )
+        )
         size = len(data)
         if kind == "flip" and size:
             at = draw(st.integers(0, size - 1))
@@ -305,8 +394,21 @@ def test_crash_unary_minus_gives_findings() -> None:
 
 @pytest.mark.parametrize(
     "encoding",
-    ["ISO-4429-1", "x", "shift_jis", "utf-7", "utf-32", "rot13", "base64", "idna", "punycode",
-     "undefined", "utf-16", "cp037", "cp1252"],
+    [
+        "ISO-4429-1",
+        "x",
+        "shift_jis",
+        "utf-7",
+        "utf-32",
+        "rot13",
+        "base64",
+        "idna",
+        "punycode",
+        "undefined",
+        "utf-16",
+        "cp037",
+        "cp1252",
+    ],
 )
 def test_any_declared_encoding_gives_a_finding_not_a_crash(encoding: str) -> None:
     """expat raised LookupError, ValueError or UnicodeError (not ExpatError) for encodings that
@@ -357,9 +459,20 @@ def test_fuzz_harness_fallback_loop_runs() -> None:
     """``fuzz/fuzz_lint.py`` without atheris: a plain random loop, for a few seconds."""
     harness = ROOT / "fuzz" / "fuzz_lint.py"
     done = subprocess.run(
-        [sys.executable, str(harness), "--no-atheris", "--iterations", "300", "--seconds", "4",
-         "--seed", "1"],
-        capture_output=True, timeout=300, cwd=ROOT,
+        [
+            sys.executable,
+            str(harness),
+            "--no-atheris",
+            "--iterations",
+            "300",
+            "--seconds",
+            "4",
+            "--seed",
+            "1",
+        ],
+        capture_output=True,
+        timeout=300,
+        cwd=ROOT,
     )
     assert done.returncode == 0, done.stderr.decode(errors="replace")
     assert b"fuzz_lint: " in done.stdout and b"inputs, no crash" in done.stdout

@@ -21,26 +21,53 @@ ALTERNATING_4 = (-128, 128) * 2
 ALTERNATING_6 = (-128, 128) * 3
 ALTERNATING_8 = (-128, 128) * 4
 PRESET_TABLES = {
-    "QUAD_PLUS": (1, "FRONT RIGHT BACK LEFT",
-                  (0, -256, 0, 256), (256, 0, -256, 0), ALTERNATING_4),
-    "QUAD_X": (2, "FRONT_LEFT FRONT_RIGHT BACK_RIGHT BACK_LEFT",
-               (181, -181, -181, 181), (181, 181, -181, -181), ALTERNATING_4),
-    "HEXA_X": (3, "FRONT_LEFT FRONT_RIGHT RIGHT BACK_RIGHT BACK_LEFT LEFT",
-               (128, -128, -256, -128, 128, 256), (222, 222, 0, -222, -222, 0), ALTERNATING_6),
-    "HEXA_PLUS": (4, "FRONT FRONT_RIGHT BACK_RIGHT BACK BACK_LEFT FRONT_LEFT",
-                  (0, -222, -222, 0, 222, 222), (256, 128, -128, -256, -128, 128),
-                  ALTERNATING_6),
-    "OCTO_X": (5, "FRONT_LEFT1 FRONT_RIGHT1 FRONT_RIGHT2 BACK_RIGHT1 BACK_RIGHT2 BACK_LEFT1 "
-               "BACK_LEFT2 FRONT_LEFT2",
-               (98, -98, -237, -237, -98, 98, 237, 237), (237, 237, 98, -98, -237, -237, -98, 98),
-               ALTERNATING_8),
-    "OCTO_PLUS": (6, "FRONT FRONT_RIGHT RIGHT BACK_RIGHT BACK BACK_LEFT LEFT FRONT_LEFT",
-                  (0, -181, -256, -181, 0, 181, 256, 181), (256, 181, 0, -181, -256, -181, 0, 181),
-                  ALTERNATING_8),
+    "QUAD_PLUS": (1, "FRONT RIGHT BACK LEFT", (0, -256, 0, 256), (256, 0, -256, 0), ALTERNATING_4),
+    "QUAD_X": (
+        2,
+        "FRONT_LEFT FRONT_RIGHT BACK_RIGHT BACK_LEFT",
+        (181, -181, -181, 181),
+        (181, 181, -181, -181),
+        ALTERNATING_4,
+    ),
+    "HEXA_X": (
+        3,
+        "FRONT_LEFT FRONT_RIGHT RIGHT BACK_RIGHT BACK_LEFT LEFT",
+        (128, -128, -256, -128, 128, 256),
+        (222, 222, 0, -222, -222, 0),
+        ALTERNATING_6,
+    ),
+    "HEXA_PLUS": (
+        4,
+        "FRONT FRONT_RIGHT BACK_RIGHT BACK BACK_LEFT FRONT_LEFT",
+        (0, -222, -222, 0, 222, 222),
+        (256, 128, -128, -256, -128, 128),
+        ALTERNATING_6,
+    ),
+    "OCTO_X": (
+        5,
+        "FRONT_LEFT1 FRONT_RIGHT1 FRONT_RIGHT2 BACK_RIGHT1 BACK_RIGHT2 BACK_LEFT1 "
+        "BACK_LEFT2 FRONT_LEFT2",
+        (98, -98, -237, -237, -98, 98, 237, 237),
+        (237, 237, 98, -98, -237, -237, -98, 98),
+        ALTERNATING_8,
+    ),
+    "OCTO_PLUS": (
+        6,
+        "FRONT FRONT_RIGHT RIGHT BACK_RIGHT BACK BACK_LEFT LEFT FRONT_LEFT",
+        (0, -181, -256, -181, 0, 181, 256, 181),
+        (256, 181, 0, -181, -256, -181, 0, 181),
+        ALTERNATING_8,
+    ),
 }
 
-SEED_ROTORS = [(-0.35, -0.17, -1), (-0.35, 0.17, 1), (0.0, -0.25, 1), (0.0, 0.25, -1),
-               (0.35, -0.33, -1), (0.35, 0.33, 1)]
+SEED_ROTORS = [
+    (-0.35, -0.17, -1),
+    (-0.35, 0.17, 1),
+    (0.0, -0.25, 1),
+    (0.0, 0.25, -1),
+    (0.35, -0.33, -1),
+    (0.35, 0.33, 1),
+]
 
 GOOD_ROTORS = """
 [[rotor]]
@@ -64,8 +91,14 @@ spin = "CCW"
 
 
 def test_preset_names_numbers_and_macros() -> None:
-    assert list(geo.PRESETS) == ["QUAD_PLUS", "QUAD_X", "HEXA_X", "HEXA_PLUS", "OCTO_X",
-                                 "OCTO_PLUS"]
+    assert list(geo.PRESETS) == [
+        "QUAD_PLUS",
+        "QUAD_X",
+        "HEXA_X",
+        "HEXA_PLUS",
+        "OCTO_X",
+        "OCTO_PLUS",
+    ]
     for name, (number, macros, *_rest) in PRESET_TABLES.items():
         preset = geo.PRESETS[name]
         assert preset.name == name and preset.number == number
@@ -99,10 +132,14 @@ def test_presets_match_presets_json() -> None:
             assert rotor.x == pytest.approx(expected["x"], abs=1e-6)
             assert rotor.y == pytest.approx(expected["y"], abs=1e-6)
             assert geo.spin_name(rotor.spin) == expected["spin"]
-        columns = tuple(tuple(entry[k]) for k in ("ROLL_COEF", "PITCH_COEF", "YAW_COEF",
-                                                  "THRUST_COEF"))
-        json_layout = ([r["x"] for r in entry["rotors"]], [r["y"] for r in entry["rotors"]],
-                       [1 if r["spin"] == "CCW" else -1 for r in entry["rotors"]])
+        columns = tuple(
+            tuple(entry[k]) for k in ("ROLL_COEF", "PITCH_COEF", "YAW_COEF", "THRUST_COEF")
+        )
+        json_layout = (
+            [r["x"] for r in entry["rotors"]],
+            [r["y"] for r in entry["rotors"]],
+            [1 if r["spin"] == "CCW" else -1 for r in entry["rotors"]],
+        )
         for model in mm.MODELS:
             assert mm.table_for(preset.geometry, "paparazzi", 256, model).columns == columns
             assert mm.compute_table(*json_layout, "paparazzi", 256, model).columns == columns
@@ -123,14 +160,17 @@ def test_load_seed_fixture() -> None:
 
 def test_parse_options_and_lenient_spellings() -> None:
     g = geo.parse_geometry_toml(
-        ('normalization = "per-axis"\nscale = 1024\n' + GOOD_ROTORS).encode(), "quad.toml")
+        ('normalization = "per-axis"\nscale = 1024\n' + GOOD_ROTORS).encode(), "quad.toml"
+    )
     assert g.normalization == "per-axis" and g.scale == 1024
     assert g.spins == (-1, 1, -1, 1) and g.rotors[0].name == "FRONT"
     assert isinstance(g.rotors[0].x, float) and g.rotors[1].name is None
     table = mm.table_for(g)
     assert table.scale == 1024 and max(table.roll) == 1024 and max(table.yaw) == 1024
-    assert mm.table_for(g, "paparazzi", 256).columns == mm.table_for(
-        geo.PRESETS["QUAD_PLUS"].geometry).columns
+    assert (
+        mm.table_for(g, "paparazzi", 256).columns
+        == mm.table_for(geo.PRESETS["QUAD_PLUS"].geometry).columns
+    )
 
 
 def test_rotor_on_cg_is_fine_when_not_degenerate() -> None:
@@ -187,14 +227,20 @@ def test_bad_fixture_files(fixture: str, expected: str) -> None:
         (GOOD_ROTORS.replace("x = 1\n", "x = 1e6\n"), "rotor 1: x = 1e+06 is implausible"),
         (GOOD_ROTORS.replace('spin = "Ccw"', "spin = 1"), "rotor 2: bad spin 1"),
         (GOOD_ROTORS.replace('"FRONT"', '"FRONT LEFT"'), "rotor 1: bad name 'FRONT LEFT'"),
-        (GOOD_ROTORS + '[[rotor]]\nx = 0.5\ny = 0.5\nspin = "CW"\nname = "FRONT"\n',
-         "rotor 5: duplicate name 'FRONT' (also rotor 1)"),
-        ('[[rotor]]\nx = 1\ny = 0\nspin = "CW"\n[[rotor]]\nx = 0\ny = 1e-7\nspin = "CCW"\n'
-         '[[rotor]]\nx = -1\ny = 0\nspin = "CW"\n[[rotor]]\nx = 0.5\ny = -1e-7\nspin = "CCW"\n',
-         "ill-conditioned"),
-        ('[[rotor]]\nx = 1\ny = 1\nspin = "CW"\n[[rotor]]\nx = 1\ny = -1\nspin = "CW"\n'
-         '[[rotor]]\nx = -1\ny = 1\nspin = "CCW"\n[[rotor]]\nx = -1\ny = -1\nspin = "CCW"\n',
-         "linear function of position"),
+        (
+            GOOD_ROTORS + '[[rotor]]\nx = 0.5\ny = 0.5\nspin = "CW"\nname = "FRONT"\n',
+            "rotor 5: duplicate name 'FRONT' (also rotor 1)",
+        ),
+        (
+            '[[rotor]]\nx = 1\ny = 0\nspin = "CW"\n[[rotor]]\nx = 0\ny = 1e-7\nspin = "CCW"\n'
+            '[[rotor]]\nx = -1\ny = 0\nspin = "CW"\n[[rotor]]\nx = 0.5\ny = -1e-7\nspin = "CCW"\n',
+            "ill-conditioned",
+        ),
+        (
+            '[[rotor]]\nx = 1\ny = 1\nspin = "CW"\n[[rotor]]\nx = 1\ny = -1\nspin = "CW"\n'
+            '[[rotor]]\nx = -1\ny = 1\nspin = "CCW"\n[[rotor]]\nx = -1\ny = -1\nspin = "CCW"\n',
+            "linear function of position",
+        ),
     ],
 )
 def test_bad_geometry_messages(text: str, expected: str) -> None:

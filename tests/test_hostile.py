@@ -56,7 +56,8 @@ def billion_laughs() -> bytes:
     )
     return (
         '<?xml version="1.0"?>\n<!DOCTYPE airframe [\n  <!ENTITY lol "lol">\n' + levels + "]>\n"
-        '<airframe name="&lol9;">\n  <description>&lol9;</description>\n' + _MIXING
+        '<airframe name="&lol9;">\n  <description>&lol9;</description>\n'
+        + _MIXING
         + "</airframe>\n"
     ).encode()
 
@@ -88,7 +89,8 @@ def hostile_files(secret: Path) -> dict[str, bytes]:
             '<?xml version="1.0"?>\n<!DOCTYPE airframe [\n'
             f'  <!ENTITY leak SYSTEM "{uri}">\n]>\n'
             '<airframe name="&leak;">\n  <description>&leak;</description>\n'
-            + _MIXING + "</airframe>\n"
+            + _MIXING
+            + "</airframe>\n"
         ),
         "xxe_parameter.xml": (
             f'<!DOCTYPE airframe [\n  <!ENTITY % dtd SYSTEM "{uri}">\n  %dtd;\n]>\n'
@@ -96,7 +98,8 @@ def hostile_files(secret: Path) -> dict[str, bytes]:
         ),
         "external_dtd.xml": (
             f'<!DOCTYPE airframe SYSTEM "{uri}">\n<airframe name="&fromdtd;">\n'
-            + _MIXING + "</airframe>\n"
+            + _MIXING
+            + "</airframe>\n"
         ),
         "remote_dtd.xml": (
             '<!DOCTYPE airframe PUBLIC "-//airlint//x//EN" "http://127.0.0.1:9/airframe.dtd">\n'
@@ -110,14 +113,12 @@ def hostile_files(secret: Path) -> dict[str, bytes]:
             '<airframe name="xi" xmlns:xi="http://www.w3.org/2001/XInclude">\n'
             f'  <xi:include href="{uri}" parse="text"/>\n'
             f'  <xi:include href="{secret}" parse="xml"/>\n'
-            '  <xi:include href="http://127.0.0.1:9/leak.xml"/>\n'
-            + _MIXING + "</airframe>\n"
+            '  <xi:include href="http://127.0.0.1:9/leak.xml"/>\n' + _MIXING + "</airframe>\n"
         ),
         "stylesheet.xml": (
             f'<?xml-stylesheet type="text/xsl" href="{uri}"?>\n'
             '<airframe name="xsl" xsi:schemaLocation="x http://127.0.0.1:9/s.xsd" '
-            'xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance">\n'
-            + _MIXING + "</airframe>\n"
+            'xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance">\n' + _MIXING + "</airframe>\n"
         ),
     }
     out = {name: text.encode() for name, text in files.items()}
@@ -224,8 +225,10 @@ def test_entity_bombs_give_findings_in_bounded_memory(make: Any) -> None:
     assert peak < 64 * len(data) + 4_000_000  # the expansions would be 10**9 or 2.5 * 10**9 bytes
     codes = {finding.code for finding in report.findings}
     assert "AL001" in codes  # the DTD is reported, not obeyed
-    assert any(f.message.endswith("entity declarations are not allowed in an airframe")
-               for f in report.findings)
+    assert any(
+        f.message.endswith("entity declarations are not allowed in an airframe")
+        for f in report.findings
+    )
     assert fixed.error is None and fixed.changed  # the mixing section is still fixed
     assert fixed.data.count(b"&") == data.count(b"&")  # the entity references are kept as written
 
@@ -243,14 +246,18 @@ def test_entity_references_stay_raw_in_the_model(tmp_path: Path) -> None:
 # --- nothing is read beyond the named files and their includes, nothing leaks ----------------
 
 
-@pytest.mark.parametrize("format_name", ["text", "concise", "json", "json-lines", "sarif",
-                                         "github", "gitlab", "junit"])
+@pytest.mark.parametrize(
+    "format_name", ["text", "concise", "json", "json-lines", "sarif", "github", "gitlab", "junit"]
+)
 def test_the_secret_never_appears_in_any_output(
-    world: dict[str, Any], no_network: list[str], capsys: pytest.CaptureFixture[str],
+    world: dict[str, Any],
+    no_network: list[str],
+    capsys: pytest.CaptureFixture[str],
     format_name: str,
 ) -> None:
-    status, out, err = run_cli(capsys, "check", "--isolated", "--format", format_name,
-                               str(world["airframes"]))
+    status, out, err = run_cli(
+        capsys, "check", "--isolated", "--format", format_name, str(world["airframes"])
+    )
     assert status == 1, err  # findings, and no path error
     assert out.strip()
     _assert_secret_absent(out, err)
@@ -259,7 +266,9 @@ def test_the_secret_never_appears_in_any_output(
 
 @pytest.mark.parametrize("format_name", ["text", "concise", "github", "json-lines"])
 def test_terminal_control_sequences_are_not_echoed(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
     format_name: str,
 ) -> None:
     """Escape sequences in a file (clear the screen, set the title, move the cursor) must not
@@ -270,8 +279,7 @@ def test_terminal_control_sequences_are_not_echoed(
         b"<!-- \x1b]0;owned\x07\x1b[2J\x1b[1A\r\x08 -->"
         b'<define name="TYPE" value="\x1b[31mQUAD_XX\x9b2J"/></section>\n</airframe>\n'
     )
-    status, out, err = run_cli(capsys, "check", "--isolated", "--format", format_name,
-                               "ansi.xml")
+    status, out, err = run_cli(capsys, "check", "--isolated", "--format", format_name, "ansi.xml")
     assert status == 1
     for control in ("\x1b", "\x07", "\x08", "\r", "\x9b"):
         assert control not in out and control not in err, (control, out)
@@ -281,19 +289,27 @@ def test_hostile_includes_are_refused(world: dict[str, Any]) -> None:
     path = world["airframes"] / "includes.xml"
     report = lint_bytes(path.read_bytes(), str(path), LintOptions())
     include_findings = sorted(
-        (finding.line, finding.code) for finding in report.findings
+        (finding.line, finding.code)
+        for finding in report.findings
         if finding.code in ("AL003", "AL004")
     )
     # absolute path, '..', '..' after a folder, a symlink out of the root: AL004; file:// URI
     # does not name a file in the root: AL003. The in-root include is followed silently.
-    assert include_findings == [(2, "AL004"), (3, "AL004"), (4, "AL004"), (5, "AL004"),
-                                (6, "AL003")]
+    assert include_findings == [
+        (2, "AL004"),
+        (3, "AL004"),
+        (4, "AL004"),
+        (5, "AL004"),
+        (6, "AL003"),
+    ]
     _assert_secret_absent(*(finding.message for finding in report.findings))
 
 
 @pytest.mark.parametrize("format_name", ["text", "json", "sarif"])
 def test_a_symlink_out_of_a_named_folder_is_not_read(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str],
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
     format_name: str,
 ) -> None:
     """A pull request can add ``conf/airframes/x.xml -> /proc/self/environ`` (or a key file):
@@ -318,8 +334,9 @@ def test_a_symlink_out_of_a_named_folder_is_not_read(
         return real_open(file, *args, **kwargs)
 
     monkeypatch.setattr(builtins, "open", recording)
-    status, out, err = run_cli(capsys, "check", "--isolated", "--format", format_name,
-                               "repo/conf/airframes")
+    status, out, err = run_cli(
+        capsys, "check", "--isolated", "--format", format_name, "repo/conf/airframes"
+    )
     _assert_secret_absent(out, err)
     assert os.path.realpath(secret) not in opened
     assert os.path.realpath(folder / "good.xml") in opened
@@ -360,8 +377,9 @@ def test_check_and_fix_use_no_network(
     before = {path: path.read_bytes() for path in world["files"]}
     status, out, err = run_cli(capsys, "check", "--isolated", str(world["airframes"]))
     assert status == 1, err
-    status, out, err = run_cli(capsys, "fix", "--isolated", "--unsafe-fixes", "--show-fixes",
-                               str(world["airframes"]))
+    status, out, err = run_cli(
+        capsys, "fix", "--isolated", "--unsafe-fixes", "--show-fixes", str(world["airframes"])
+    )
     assert status in (0, 1), err
     _assert_secret_absent(out, err)
     changed = [path for path in world["files"] if path.read_bytes() != before[path]]
@@ -422,7 +440,10 @@ def test_audit_hook_sees_no_access_beyond_the_named_files(world: dict[str, Any])
     env = {key: value for key, value in os.environ.items() if key != "PAPARAZZI_HOME"}
     done = subprocess.run(
         [sys.executable, "-c", _AUDITED_RUN, json.dumps(runs), str(log)],
-        cwd=tmp, env=env, capture_output=True, timeout=600,
+        cwd=tmp,
+        env=env,
+        capture_output=True,
+        timeout=600,
     )
     assert done.returncode == 0, done.stderr.decode(errors="replace")
     _assert_secret_absent(done.stdout, done.stderr)

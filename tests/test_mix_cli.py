@@ -93,8 +93,9 @@ def test_seed_wiki_3dof_xml(capsys: pytest.CaptureFixture[str]) -> None:
 
 def test_seed_wiki_json_both_models(capsys: pytest.CaptureFixture[str]) -> None:
     for model in mm.MODELS:
-        status, out, err = run(capsys, SEED, "--normalization", "wiki", "--model", model,
-                               "--format", "json")
+        status, out, err = run(
+            capsys, SEED, "--normalization", "wiki", "--model", model, "--format", "json"
+        )
         assert status == 0 and err == ""  # symmetric layout: the models agree, no note
         data = json.loads(out)
         assert list(data) == KEYS
@@ -140,8 +141,9 @@ def test_preset_xml_names_the_motors(capsys: pytest.CaptureFixture[str]) -> None
     assert "FRONT_LEFT" in out.splitlines()[1] and "CW" in out.splitlines()[1]
 
 
-def test_precedence_command_line_file_defaults(capsys: pytest.CaptureFixture[str],
-                                               tmp_path: Path) -> None:
+def test_precedence_command_line_file_defaults(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
     path = tmp_path / "seed_wiki.toml"
     path.write_text('normalization = "wiki"\nscale = 512\n' + Path(SEED).read_text())
     _, out, _ = run(capsys, str(path), "--format", "json")
@@ -157,8 +159,9 @@ def test_precedence_command_line_file_defaults(capsys: pytest.CaptureFixture[str
     assert data["SCALE"] == 256 and max(data["YAW_COEF"]) == 128 and max(data["ROLL_COEF"]) == 256
 
 
-def test_asymmetric_layout_notes_model_difference(capsys: pytest.CaptureFixture[str],
-                                                  tmp_path: Path) -> None:
+def test_asymmetric_layout_notes_model_difference(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
     path = tmp_path / "penta.toml"
     path.write_text(PENTA)
     for model, other in (("4dof", "3dof"), ("3dof", "4dof")):
@@ -172,11 +175,14 @@ def test_asymmetric_layout_notes_model_difference(capsys: pytest.CaptureFixture[
         assert (len(set(thrust)) > 1) == (model == "4dof")
 
 
-def test_three_rotors_need_the_3dof_model(capsys: pytest.CaptureFixture[str],
-                                          tmp_path: Path) -> None:
+def test_three_rotors_need_the_3dof_model(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
     path = tmp_path / "tri.toml"
-    path.write_text('[[rotor]]\nx = 0.4\ny = -0.3\nspin = "CW"\n[[rotor]]\nx = 0.4\ny = 0.3\n'
-                    'spin = "CCW"\n[[rotor]]\nx = -0.5\ny = 0.0\nspin = "CW"\n')
+    path.write_text(
+        '[[rotor]]\nx = 0.4\ny = -0.3\nspin = "CW"\n[[rotor]]\nx = 0.4\ny = 0.3\n'
+        'spin = "CCW"\n[[rotor]]\nx = -0.5\ny = 0.0\nspin = "CW"\n'
+    )
     status, out, err = run(capsys, str(path))
     assert status == 2 and out == ""
     assert err.count("\n") == 1 and "--model 3dof" in err and str(path) in err
@@ -201,8 +207,9 @@ BAD_FIXTURES = [
 
 
 @pytest.mark.parametrize(("fixture", "rotor", "problem"), BAD_FIXTURES)
-def test_bad_geometry_exits_2_with_one_line(capsys: pytest.CaptureFixture[str], fixture: str,
-                                            rotor: str, problem: str) -> None:
+def test_bad_geometry_exits_2_with_one_line(
+    capsys: pytest.CaptureFixture[str], fixture: str, rotor: str, problem: str
+) -> None:
     path = str(FIXTURES / fixture)
     status, out, err = run(capsys, path)
     assert status == 2 and out == ""
@@ -230,11 +237,14 @@ def test_bad_arguments(capsys: pytest.CaptureFixture[str], argv: list[str], prob
 
 
 def test_subprocess_has_no_traceback_and_imports_stay_light() -> None:
-    bad = subprocess.run([sys.executable, "-m", "airlint", "mix", str(FIXTURES / "bad_nan.toml")],
-                         capture_output=True, text=True, check=False)
+    bad = subprocess.run(
+        [sys.executable, "-m", "airlint", "mix", str(FIXTURES / "bad_nan.toml")],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert bad.returncode == 2 and "Traceback" not in bad.stderr
     assert bad.stderr.count("\n") == 1
     code = "import sys, airlint.commands.mix; print('numpy' in sys.modules)"
-    light = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                           check=True)
+    light = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert light.stdout.strip() == "False"

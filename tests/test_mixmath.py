@@ -65,11 +65,24 @@ def test_rounding_rules_on_exact_ties() -> None:
     for model in mm.MODELS:
         # paparazzi rounds half to even, per-axis half away from zero
         assert mm.compute_table(*hexa, "paparazzi", 257, model).pitch == (
-            257, 128, -128, -257, -128, 128)
+            257,
+            128,
+            -128,
+            -257,
+            -128,
+            128,
+        )
         assert mm.compute_table(*hexa, "per-axis", 257, model).pitch == (
-            257, 129, -129, -257, -129, 129)
-    np.testing.assert_array_equal(mm.round_half_away([0.5, -0.5, 1.5, -2.5, 2.4]),
-                                  [1, -1, 2, -3, 2])
+            257,
+            129,
+            -129,
+            -257,
+            -129,
+            129,
+        )
+    np.testing.assert_array_equal(
+        mm.round_half_away([0.5, -0.5, 1.5, -2.5, 2.4]), [1, -1, 2, -3, 2]
+    )
 
 
 def test_negative_zero_is_zero() -> None:
@@ -96,7 +109,8 @@ def test_wiki_depends_on_arm_length_relative_to_k() -> None:
     assert mm.compute_table(x2, y2, SEED_SPIN, "wiki", k=2 * mm.YAW_RATIO) == seed
     for normalization in ("paparazzi", "per-axis"):
         assert mm.compute_table(x2, y2, SEED_SPIN, normalization) == mm.compute_table(
-            SEED_X, SEED_Y, SEED_SPIN, normalization)
+            SEED_X, SEED_Y, SEED_SPIN, normalization
+        )
 
 
 @pytest.mark.parametrize(
@@ -112,8 +126,9 @@ def test_wiki_depends_on_arm_length_relative_to_k() -> None:
         ((1, 0, -1, 0.5), (0, 1e-6, 0, -1e-6), (-1, 1, -1, 1), "3dof", "ill-conditioned"),
     ],
 )
-def test_layout_errors(x: tuple[float, ...], y: tuple[float, ...], spin: tuple[int, ...],
-                       model: str, reason: str) -> None:
+def test_layout_errors(
+    x: tuple[float, ...], y: tuple[float, ...], spin: tuple[int, ...], model: str, reason: str
+) -> None:
     with pytest.raises(mm.LayoutError, match=reason):
         mm.mixing_matrix(x, y, spin, model)
     with pytest.raises(mm.LayoutError):
@@ -148,8 +163,9 @@ def test_read_back_seed_table() -> None:
     best = rb.fits[0]
     assert best.normalization == "wiki" and best.max_error <= 1
     assert best.expected.shape == (6, 4)
-    np.testing.assert_allclose(best.errors, np.array([SEED_ROLL, SEED_PITCH, SEED_YAW,
-                                                      SEED_THRUST]).T - best.expected)
+    np.testing.assert_allclose(
+        best.errors, np.array([SEED_ROLL, SEED_PITCH, SEED_YAW, SEED_THRUST]).T - best.expected
+    )
 
 
 def test_seed_typo_is_one_entry_against_the_declared_layout() -> None:
@@ -191,8 +207,9 @@ def test_gain_factors() -> None:
     assert mm.gain_factors(seed, seed) == pytest.approx((1, 1, 1))
     doubled = mm.Table(*(tuple(2 * v for v in c) for c in seed.columns), 512)
     assert mm.gain_factors(seed, doubled) == pytest.approx((1, 1, 1))
-    halved = mm.Table(*(tuple(v // 2 for v in c) for c in seed.columns[:2]),
-                      seed.yaw, seed.thrust, 256)
+    halved = mm.Table(
+        *(tuple(v // 2 for v in c) for c in seed.columns[:2]), seed.yaw, seed.thrust, 256
+    )
     roll, pitch, yaw = mm.gain_factors(seed, halved)
     assert roll == pytest.approx(2, rel=0.02) and pitch == pytest.approx(2, rel=0.02)
     assert yaw == pytest.approx(1)
@@ -212,10 +229,12 @@ def ring_layouts(draw: st.DrawFn, balanced: bool = False) -> tuple[np.ndarray, .
         n += n % 2
     jitter = st.floats(-0.3, 0.3)
     offset = draw(st.floats(0, 2 * math.pi))
-    angles = offset + 2 * math.pi * (np.arange(n) + draw(st.lists(jitter, min_size=n,
-                                                                  max_size=n))) / n
-    radius = draw(st.floats(0.1, 2.0)) * (1 + np.array(draw(st.lists(jitter, min_size=n,
-                                                                      max_size=n))) / 2)
+    angles = (
+        offset + 2 * math.pi * (np.arange(n) + draw(st.lists(jitter, min_size=n, max_size=n))) / n
+    )
+    radius = draw(st.floats(0.1, 2.0)) * (
+        1 + np.array(draw(st.lists(jitter, min_size=n, max_size=n))) / 2
+    )
     if balanced:
         spin = np.array([(-1) ** i for i in range(n)])
     else:
@@ -270,8 +289,9 @@ def test_tables_invariant_to_uniform_scaling(layout: tuple[np.ndarray, ...], s: 
                 continue
             scaled = mm.exact_table(s * x, s * y, spin, normalization, 256, model, k)
             assume(_no_ties(base, scaled))
-            assert mm.compute_table(s * x, s * y, spin, normalization, 256, model, k) == \
-                mm.compute_table(x, y, spin, normalization, 256, model)
+            assert mm.compute_table(
+                s * x, s * y, spin, normalization, 256, model, k
+            ) == mm.compute_table(x, y, spin, normalization, 256, model)
 
 
 @PROPERTY
@@ -305,8 +325,9 @@ def test_hover_feasible_on_rings(layout: tuple[np.ndarray, ...], dx: float, dy: 
 
 @PROPERTY
 @given(ring_layouts(), st.floats(1.01, 5))
-def test_hover_infeasible_when_all_rotors_on_one_side(layout: tuple[np.ndarray, ...],
-                                                      shift: float) -> None:
+def test_hover_infeasible_when_all_rotors_on_one_side(
+    layout: tuple[np.ndarray, ...], shift: float
+) -> None:
     x, y, spin = layout
     reach = float(np.hypot(x, y).max())
     assert not mm.hover_feasible(x + shift * reach, y, spin)  # all ahead of the CG

@@ -31,7 +31,10 @@ def airlint(cwd: Path, *argv: PathArg) -> tuple[int, str, str]:
     env["LC_ALL"] = "C.UTF-8"
     env.pop("PYTHONIOENCODING", None)
     done = subprocess.run(
-        [sys.executable, "-m", "airlint", *argv], cwd=cwd, env=env, capture_output=True,
+        [sys.executable, "-m", "airlint", *argv],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
         timeout=300,
     )
     return (
@@ -91,7 +94,9 @@ def test_permission_denied(tmp_path: Path, good: str) -> None:
 
 
 def test_permission_denied_simulated(
-    tmp_path: Path, good: str, monkeypatch: pytest.MonkeyPatch,
+    tmp_path: Path,
+    good: str,
+    monkeypatch: pytest.MonkeyPatch,
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     """The same failure where root reads everything: opening the file raises EACCES."""
@@ -132,7 +137,9 @@ def test_permission_denied_folder(tmp_path: Path, good: str) -> None:
 
 
 def test_permission_denied_folder_simulated(
-    tmp_path: Path, good: str, monkeypatch: pytest.MonkeyPatch,
+    tmp_path: Path,
+    good: str,
+    monkeypatch: pytest.MonkeyPatch,
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     """Listing the folder raises EACCES, as it does for a user without read permission."""
@@ -206,14 +213,16 @@ def test_missing_non_utf8_name(tmp_path: Path, good: str) -> None:
     assert_one_error_line(status, out, err, "gone")
 
 
-@pytest.mark.parametrize("format_name", ["text", "concise", "json", "json-lines", "sarif",
-                                         "github", "gitlab", "junit"])
+@pytest.mark.parametrize(
+    "format_name", ["text", "concise", "json", "json-lines", "sarif", "github", "gitlab", "junit"]
+)
 def test_existing_non_utf8_name_is_checked(tmp_path: Path, good: str, format_name: str) -> None:
     """A file whose name is not UTF-8 is checked like any other, in every format."""
     _non_utf8_names_supported(tmp_path)
     shutil.copy(os.fsencode(FIXTURES / GOOD), os.path.join(os.fsencode(tmp_path), NON_UTF8))
-    status, out, err = airlint(tmp_path, "check", "--isolated", "--format", format_name,
-                               NON_UTF8, good)
+    status, out, err = airlint(
+        tmp_path, "check", "--isolated", "--format", format_name, NON_UTF8, good
+    )
     assert "Traceback" not in err, err
     assert status == 1, err
     assert out.count("AL101") >= 2, out  # both files reported
@@ -227,8 +236,7 @@ def test_non_utf8_name_in_a_folder(tmp_path: Path, good: str) -> None:
     folder = os.path.join(os.fsencode(tmp_path), b"dir")
     os.mkdir(folder)
     shutil.copy(os.fsencode(FIXTURES / GOOD), os.path.join(folder, NON_UTF8))
-    status, out, err = airlint(tmp_path, "check", "--isolated", "--format", "concise", "dir",
-                               good)
+    status, out, err = airlint(tmp_path, "check", "--isolated", "--format", "concise", "dir", good)
     assert "Traceback" not in err, err
     assert status == 1, err
     assert out.count("AL101") == 2, out
@@ -238,8 +246,9 @@ def test_every_failing_path_at_once(tmp_path: Path, good: str) -> None:
     """All the failures in one run: one line for each, and the good file still checked."""
     (tmp_path / "loop.xml").symlink_to("loop.xml")
     (tmp_path / "notes").mkdir()
-    status, out, err = airlint(tmp_path, "check", "--isolated", "missing.xml", "loop.xml",
-                               "notes", good)
+    status, out, err = airlint(
+        tmp_path, "check", "--isolated", "missing.xml", "loop.xml", "notes", good
+    )
     assert status == 2
     assert "Traceback" not in err
     errors = [line for line in err.splitlines() if line.startswith("airlint: error:")]

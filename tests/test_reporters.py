@@ -350,7 +350,9 @@ def test_plain_check_does_not_import_rich() -> None:
     assert not {"rich", "numpy"} & imported
 
 
-def test_parallel_run_reports_the_same_in_the_same_order(capsys: pytest.CaptureFixture[str]) -> None:
+def test_parallel_run_reports_the_same_in_the_same_order(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
     """``-j 2`` forks workers over a folder; the output equals the serial run's, byte for byte."""
     serial = run_cli(capsys, "check", "--format", "json", "-j", "1", str(FIXTURES))
     parallel = run_cli(capsys, "check", "--format", "json", "-j", "2", str(FIXTURES))

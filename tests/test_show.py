@@ -106,8 +106,10 @@ def test_typo_against_declared_layout(capsys: pytest.CaptureFixture[str]) -> Non
 def test_sidecar_geometry_is_declared(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     airframe = tmp_path / "quad.xml"
     airframe.write_bytes(SWAPPED.read_bytes())
-    rotors = "".join(f'[[rotor]]\nx = {r.x!r}\ny = {r.y!r}\nspin = "{spin_name(r.spin)}"\n'
-                     for r in PRESETS["QUAD_X"].geometry.rotors)
+    rotors = "".join(
+        f'[[rotor]]\nx = {r.x!r}\ny = {r.y!r}\nspin = "{spin_name(r.spin)}"\n'
+        for r in PRESETS["QUAD_X"].geometry.rotors
+    )
     (tmp_path / "quad.geometry.toml").write_text(rotors)
     status, out, _ = run_cli(capsys, "show", str(airframe))
     assert status == 1
@@ -162,8 +164,9 @@ def test_console_rendering_is_plain() -> None:
         ((str(SEED), "--geometry", "no-such.toml"), "no such file or preset"),
     ],
 )
-def test_usage_errors(capsys: pytest.CaptureFixture[str], argv: tuple[str, ...], message: str
-                      ) -> None:
+def test_usage_errors(
+    capsys: pytest.CaptureFixture[str], argv: tuple[str, ...], message: str
+) -> None:
     status, _, err = run_cli(capsys, "show", *argv)
     assert status == 2
     assert message in err
@@ -171,9 +174,11 @@ def test_usage_errors(capsys: pytest.CaptureFixture[str], argv: tuple[str, ...],
 
 def test_tables_that_cannot_be_shown(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     path = tmp_path / "broken.xml"
-    path.write_text('<airframe name="broken"><section name="MIXING" prefix="MOTOR_MIXING_">'
-                    '<define name="NB_MOTOR" value="4"/><define name="SCALE" value="256"/>'
-                    '<define name="ROLL_COEF" value="{1, 2, 3, 4}"/></section></airframe>')
+    path.write_text(
+        '<airframe name="broken"><section name="MIXING" prefix="MOTOR_MIXING_">'
+        '<define name="NB_MOTOR" value="4"/><define name="SCALE" value="256"/>'
+        '<define name="ROLL_COEF" value="{1, 2, 3, 4}"/></section></airframe>'
+    )
     status, out, err = run_cli(capsys, "show", str(path), "--svg", str(tmp_path / "x.svg"))
     assert status == 1
     assert "cannot evaluate: PITCH_COEF is missing" in out
@@ -193,8 +198,13 @@ def _svg(capsys: pytest.CaptureFixture[str], tmp_path: Path, *argv: str) -> str:
 
 @pytest.mark.parametrize(
     "argv",
-    [("--preset", "OCTO_X"), (str(SEED),), (str(SEED), "--geometry", str(SEED_GEOMETRY)),
-     (str(SWAPPED), "--geometry", "QUAD_X"), (str(TYPE_HEXA),)],
+    [
+        ("--preset", "OCTO_X"),
+        (str(SEED),),
+        (str(SEED), "--geometry", str(SEED_GEOMETRY)),
+        (str(SWAPPED), "--geometry", "QUAD_X"),
+        (str(TYPE_HEXA),),
+    ],
 )
 def test_svg_is_well_formed_and_deterministic(
     capsys: pytest.CaptureFixture[str], tmp_path: Path, argv: tuple[str, ...]
@@ -210,8 +220,11 @@ def test_svg_is_well_formed_and_deterministic(
 
 def test_svg_marks_disagreeing_rotors(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     root = ET.fromstring(_svg(capsys, tmp_path, str(SWAPPED), "--geometry", "QUAD_X"))
-    rings = [c for c in root.iter(f"{SVG_NS}circle")
-             if c.get("stroke") == picture.MARK and c.get("stroke-width") == "4"]
+    rings = [
+        c
+        for c in root.iter(f"{SVG_NS}circle")
+        if c.get("stroke") == picture.MARK and c.get("stroke-width") == "4"
+    ]
     assert len(rings) == 2
     texts = [t.text or "" for t in root.iter(f"{SVG_NS}text")]
     assert "show_quad_swapped" in texts and "BACK_RIGHT" in texts
@@ -232,8 +245,11 @@ def test_picture_colours_and_spins() -> None:
 
 
 def test_picture_escapes_names() -> None:
-    rotors = (picture.Rotor(0, 1.0, 0.0, 9, 9, 1, label='<&">\x01'),
-              picture.Rotor(1, -0.5, 0.87, -9, 9, -1), picture.Rotor(2, -0.5, -0.87, 9, -9, 1))
+    rotors = (
+        picture.Rotor(0, 1.0, 0.0, 9, 9, 1, label='<&">\x01'),
+        picture.Rotor(1, -0.5, 0.87, -9, 9, -1),
+        picture.Rotor(2, -0.5, -0.87, 9, -9, 1),
+    )
     text = picture.svg(picture.Diagram('a <b> & "c"', "\x00sub", rotors))
     root = ET.fromstring(text)
     assert root.find(f"{SVG_NS}title") is not None
@@ -246,9 +262,9 @@ def _png_facts(data: bytes) -> tuple[int, int, int]:
     width, height = struct.unpack(">II", data[16:24])
     position, idat = 8, b""
     while position < len(data):
-        length, kind = struct.unpack(">I4s", data[position:position + 8])
+        length, kind = struct.unpack(">I4s", data[position : position + 8])
         if kind == b"IDAT":
-            idat += data[position + 8:position + 8 + length]
+            idat += data[position + 8 : position + 8 + length]
         position += 12 + length
     return width, height, len(set(zlib.decompress(idat)))
 
@@ -276,8 +292,11 @@ def test_png_of_every_preset(tmp_path: Path) -> None:
 
 def _doc_commands() -> list[list[str]]:
     doc = (ROOT / "docs" / "show.md").read_text(encoding="utf-8")
-    return [shlex.split(line)[1:] for line in doc.splitlines()
-            if line.startswith("airlint show ") and "docs/img/" in line]
+    return [
+        shlex.split(line)[1:]
+        for line in doc.splitlines()
+        if line.startswith("airlint show ") and "docs/img/" in line
+    ]
 
 
 def test_committed_pictures_regenerate_byte_identically(
@@ -308,7 +327,8 @@ def test_findings_are_narrowed_to_the_section_and_its_laws() -> None:
     def finding(start: int) -> Finding:
         return Finding("f", "AL999", "test", Severity.ERROR, "m", start, start + 1, 1, 1, 1, 2)
 
-    shown = show.explain_table(mixing_tables(airframe)[0], airframe, None,
-                               [finding(law), finding(servos)])
+    shown = show.explain_table(
+        mixing_tables(airframe)[0], airframe, None, [finding(law), finding(servos)]
+    )
     assert [f.start for f in shown.findings] == [law]
     assert not show._ok(shown)

@@ -103,7 +103,9 @@ class _Lint:
     def __init__(self, data: bytes, path: str, options: LintOptions) -> None:
         self.raw = lint_bytes(data, path, replace(options, enabled=lambda code: True))
         shown = apply_suppressions(self.raw, options)
-        self.visible = replace(shown, findings=[f for f in shown.findings if options.enabled(f.code)])
+        self.visible = replace(
+            shown, findings=[f for f in shown.findings if options.enabled(f.code)]
+        )
 
 
 def fix_bytes(data: bytes, path: str, options: Optional[FixOptions] = None) -> FixOutcome:
@@ -122,8 +124,16 @@ def fix_bytes(data: bytes, path: str, options: Optional[FixOptions] = None) -> F
         new_lint = _Lint(new, path, options.lint)
         problem = _verify(current, new, edits, accepted, lint, new_lint)
         if problem is not None:
-            return _outcome(path, data, data, [], (), first.visible, options.unsafe,
-                            f"{problem}; no fix was applied")
+            return _outcome(
+                path,
+                data,
+                data,
+                [],
+                (),
+                first.visible,
+                options.unsafe,
+                f"{problem}; no fix was applied",
+            )
         for fix, findings in accepted.items():
             line = data.count(b"\n", 0, pieces.original_offset(findings[0].start, False)) + 1
             spans = tuple(
@@ -138,14 +148,29 @@ def fix_bytes(data: bytes, path: str, options: Optional[FixOptions] = None) -> F
         seen.add(current)
     changes = pieces.changes(data)
     if splice(data, changes) != current:  # the composed edits must explain every changed byte
-        return _outcome(path, data, data, [], (), first.visible, options.unsafe,
-                        "internal error: the edits do not compose; no fix was applied")
+        return _outcome(
+            path,
+            data,
+            data,
+            [],
+            (),
+            first.visible,
+            options.unsafe,
+            "internal error: the edits do not compose; no fix was applied",
+        )
     return _outcome(path, data, current, applied, changes, lint.visible, options.unsafe)
 
 
-def _outcome(path: str, original: bytes, data: bytes, applied: list[Applied],
-             changes: tuple[Edit, ...], report: FileReport, unsafe: bool,
-             error: Optional[str] = None) -> FixOutcome:
+def _outcome(
+    path: str,
+    original: bytes,
+    data: bytes,
+    applied: list[Applied],
+    changes: tuple[Edit, ...],
+    report: FileReport,
+    unsafe: bool,
+    error: Optional[str] = None,
+) -> FixOutcome:
     hidden = {
         f.fix for f in report.findings if f.fix and f.fix.applicability == "unsafe" and not unsafe
     }
@@ -218,15 +243,22 @@ def _overlaps(finding: Finding, start: int, end: int) -> bool:
     return finding.start < end and start < finding.end
 
 
-def _verify(old: bytes, new: bytes, edits: Sequence[Edit], accepted: dict[Fix, list[Finding]],
-            before: _Lint, after: _Lint) -> Optional[str]:
+def _verify(
+    old: bytes,
+    new: bytes,
+    edits: Sequence[Edit],
+    accepted: dict[Fix, list[Finding]],
+    before: _Lint,
+    after: _Lint,
+) -> Optional[str]:
     if not _only_inside(old, new, edits):
         return "internal error: bytes outside the fixes' edits changed"
     for fix, findings in accepted.items():
         for finding in findings:
             start, end = _map(edits, finding.start, False), _map(edits, finding.end, True)
-            if any(f.code == finding.code and _overlaps(f, start, end)
-                   for f in after.visible.findings):
+            if any(
+                f.code == finding.code and _overlaps(f, start, end) for f in after.visible.findings
+            ):
                 return f"the fix {fix.message!r} did not remove {finding.code}"
     kept = {_map(edits, f.start, False) for f in before.raw.findings if f.code == "AL001"}
     for finding in after.raw.findings:
@@ -273,8 +305,11 @@ class _Pieces:
             low, high = max(start, position), min(end, position + size)
             if low < high:
                 skip = low - position
-                out.append((piece[0] + skip, piece[0] + skip + high - low)
-                           if isinstance(piece, tuple) else piece[skip : skip + high - low])
+                out.append(
+                    (piece[0] + skip, piece[0] + skip + high - low)
+                    if isinstance(piece, tuple)
+                    else piece[skip : skip + high - low]
+                )
             position += size
         return out
 

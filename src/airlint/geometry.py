@@ -89,8 +89,11 @@ def _preset(name: str, number: int, offset_deg: float, positions: str) -> Preset
     rotors = []
     for i, macro in enumerate(macros):
         angle = math.radians(offset_deg + i * 360.0 / n)
-        rotors.append(Rotor(math.cos(angle), math.sin(angle), CW if i % 2 == 0 else CCW,
-                            macro[len("MOTOR_"):]))
+        rotors.append(
+            Rotor(
+                math.cos(angle), math.sin(angle), CW if i % 2 == 0 else CCW, macro[len("MOTOR_") :]
+            )
+        )
     return Preset(name, number, macros, Geometry(tuple(rotors), source=name))
 
 
@@ -100,12 +103,17 @@ PRESETS: dict[str, Preset] = {
         _preset("QUAD_PLUS", 1, 0.0, "FRONT RIGHT BACK LEFT"),
         _preset("QUAD_X", 2, -45.0, "FRONT_LEFT FRONT_RIGHT BACK_RIGHT BACK_LEFT"),
         _preset("HEXA_X", 3, -30.0, "FRONT_LEFT FRONT_RIGHT RIGHT BACK_RIGHT BACK_LEFT LEFT"),
-        _preset("HEXA_PLUS", 4, 0.0,
-                "FRONT FRONT_RIGHT BACK_RIGHT BACK BACK_LEFT FRONT_LEFT"),
-        _preset("OCTO_X", 5, -22.5, "FRONT_LEFT1 FRONT_RIGHT1 FRONT_RIGHT2 BACK_RIGHT1 "
-                "BACK_RIGHT2 BACK_LEFT1 BACK_LEFT2 FRONT_LEFT2"),
-        _preset("OCTO_PLUS", 6, 0.0,
-                "FRONT FRONT_RIGHT RIGHT BACK_RIGHT BACK BACK_LEFT LEFT FRONT_LEFT"),
+        _preset("HEXA_PLUS", 4, 0.0, "FRONT FRONT_RIGHT BACK_RIGHT BACK BACK_LEFT FRONT_LEFT"),
+        _preset(
+            "OCTO_X",
+            5,
+            -22.5,
+            "FRONT_LEFT1 FRONT_RIGHT1 FRONT_RIGHT2 BACK_RIGHT1 "
+            "BACK_RIGHT2 BACK_LEFT1 BACK_LEFT2 FRONT_LEFT2",
+        ),
+        _preset(
+            "OCTO_PLUS", 6, 0.0, "FRONT FRONT_RIGHT RIGHT BACK_RIGHT BACK BACK_LEFT LEFT FRONT_LEFT"
+        ),
     )
 }
 PRESET_NUMBERS: dict[int, str] = {p.number: p.name for p in PRESETS.values()}
@@ -173,6 +181,7 @@ def _rotor(entry: Any, index: int, source: str) -> Rotor:
 
 def parse_geometry_toml(data: bytes, source: str) -> Geometry:
     """Parse and validate a TOML geometry file; raise :class:`GeometryError` on any problem."""
+
     def fail(problem: str) -> NoReturn:
         raise GeometryError(f"{source}: {problem}")
 
@@ -189,8 +198,9 @@ def parse_geometry_toml(data: bytes, source: str) -> Geometry:
     if normalization is not None and normalization not in mixmath.NORMALIZATIONS:
         fail(f"bad normalization {normalization!r} ({', '.join(mixmath.NORMALIZATIONS)})")
     scale = doc.get("scale")
-    if scale is not None and (isinstance(scale, bool) or not isinstance(scale, int)
-                              or not 1 <= scale <= MAX_SCALE):
+    if scale is not None and (
+        isinstance(scale, bool) or not isinstance(scale, int) or not 1 <= scale <= MAX_SCALE
+    ):
         fail(f"bad scale {scale!r} (an integer from 1 to {MAX_SCALE})")
     entries = doc.get("rotor")
     if not isinstance(entries, list):
@@ -211,13 +221,17 @@ def validate(geometry: Geometry) -> None:
     for i, rotor in enumerate(rotors, 1):
         if rotor.name is not None:
             if rotor.name in seen_names:
-                raise GeometryError(f"{source}: rotor {i}: duplicate name {rotor.name!r} "
-                                    f"(also rotor {seen_names[rotor.name]})")
+                raise GeometryError(
+                    f"{source}: rotor {i}: duplicate name {rotor.name!r} "
+                    f"(also rotor {seen_names[rotor.name]})"
+                )
             seen_names[rotor.name] = i
         for j, other in enumerate(seen, 1):
             if math.hypot(rotor.x - other.x, rotor.y - other.y) <= 1e-9 * reach:
-                raise GeometryError(f"{source}: rotor {i}: same position as rotor {j} "
-                                    "(coaxial rotors are not supported)")
+                raise GeometryError(
+                    f"{source}: rotor {i}: same position as rotor {j} "
+                    "(coaxial rotors are not supported)"
+                )
         seen.append(rotor)
     try:
         mixmath.check_layout(geometry.xs, geometry.ys, geometry.spins, "3dof")

@@ -102,7 +102,11 @@ def _indent_unit(document: Document) -> bytes:
             for child in parent.children[:1]:
                 outer = line_indent(document, parent.start)
                 inner = line_indent(document, child.start)
-                if _starts_line(document, child.start) and inner.startswith(outer) and inner != outer:
+                if (
+                    _starts_line(document, child.start)
+                    and inner.startswith(outer)
+                    and inner != outer
+                ):
                     return inner[len(outer) :]
     return b"  "
 
@@ -142,7 +146,9 @@ def append_children(document: Document, parent: Element, lines: Sequence[str]) -
     if parent.close is None:  # <command_laws/>: open it
         name = parent.name.encode("ascii")
         body = b"".join(eol + line for line in children)
-        return Edit(parent.start, parent.end, b"<" + name + b">" + body + eol + indent + b"</" + name + b">")
+        return Edit(
+            parent.start, parent.end, b"<" + name + b">" + body + eol + indent + b"</" + name + b">"
+        )
     close = parent.close[0]
     if _starts_line(document, close):
         line_start = document.data.rfind(b"\n", 0, close) + 1
@@ -232,8 +238,10 @@ def scale_fix(document: Document, table: MixingTable) -> Optional[Fix]:
     thrust = set(old.thrust)
     if peak <= old.scale or not (thrust == {peak} or peak == PRESET_SCALE):
         return None
-    evidence = "every THRUST_COEF entry and the largest entry" if thrust == {peak} else (
-        "the largest entry, Paparazzi's usual SCALE"
+    evidence = (
+        "every THRUST_COEF entry and the largest entry"
+        if thrust == {peak}
+        else ("the largest entry, Paparazzi's usual SCALE")
     )
     factor = peak / old.scale
     return Fix(
@@ -342,7 +350,10 @@ def preset_fix(document: Document, table: MixingTable, preset: str, reverse: boo
     lines = [style.element("define", ("name", "TYPE"), ("value", preset))]
     if reverse:
         lines.append(style.element("define", ("name", "REVERSE"), ("value", "TRUE")))
-    edits = [replace_element(document, defines[0].element, lines), *_remove_all(document, defines[1:])]
+    edits = [
+        replace_element(document, defines[0].element, lines),
+        *_remove_all(document, defines[1:]),
+    ]
     return Fix(
         "unsafe",
         f"replace the explicit table by TYPE {preset}{' with REVERSE TRUE' if reverse else ''}: "
@@ -441,7 +452,9 @@ def renormalize(
                 mixmath.compute_table(vx, vy, spins, target, old.scale, fit.model) != new
                 for vx, vy in layouts
             ):
-                doubt = f"as a {fit.normalization} table ({fit.model}) it gives another {target} table"
+                doubt = (
+                    f"as a {fit.normalization} table ({fit.model}) it gives another {target} table"
+                )
                 break
     except mixmath.LayoutError as error:
         return Renormalization(current, None, f"the layout has no {target} table: {error}")
@@ -472,7 +485,9 @@ def _array(table: MixingTable, name: str) -> CoefArray:
     return array
 
 
-def _unknowns(normalization: str, xs: list[float], ys: list[float]) -> list[tuple[list[float], list[float]]]:
+def _unknowns(
+    normalization: str, xs: list[float], ys: list[float]
+) -> list[tuple[list[float], list[float]]]:
     """Other layouts that the same table could come from under ``normalization``."""
     if normalization == "wiki":
         return []
@@ -527,7 +542,9 @@ class _Migration:
         name = element.attr("name")
         if name is None:
             q = prefix.quote.decode("ascii")
-            self.edits.append(Edit(prefix.start, prefix.start, f"name={q}MIXING{q} ".encode("ascii")))
+            self.edits.append(
+                Edit(prefix.start, prefix.start, f"name={q}MIXING{q} ".encode("ascii"))
+            )
         elif name.value != "MIXING":
             self.edits.append(replace_value(self.document, name, "MIXING"))
         self.done.append('section renamed to name="MIXING" prefix="MOTOR_MIXING_"')
@@ -549,7 +566,9 @@ class _Migration:
                 base = attribute.value_start
                 referenced = referenced or _MIXER_REF_RE.search(raw) is not None
                 for match in _LEGACY_REF_RE.finditer(raw):
-                    self.edits.append(Edit(base + match.start(), base + match.end(), b"motor_mixing"))
+                    self.edits.append(
+                        Edit(base + match.start(), base + match.end(), b"motor_mixing")
+                    )
                     count += 1
                 for match in _COMMANDS_RE.finditer(raw):
                     index = match.group(1).decode("ascii", "replace")
@@ -559,7 +578,9 @@ class _Migration:
                         self.edits.append(Edit(start, end, str(number).encode("ascii")))
                         count += 1
         if count:
-            self.done.append("command laws: supervision -> motor_mixing, SERVO_<NAME> indices -> the servo's no")
+            self.done.append(
+                "command laws: supervision -> motor_mixing, SERVO_<NAME> indices -> the servo's no"
+            )
         return referenced
 
     def rewrite_references(self) -> None:
@@ -567,7 +588,10 @@ class _Migration:
         alone defines X; references to the defines moved into the servos are listed."""
         own = {d.name: d for d in self.section.defines}
         elsewhere = {
-            s.prefix + d.name for s in self.airframe.sections if s is not self.section for d in s.defines
+            s.prefix + d.name
+            for s in self.airframe.sections
+            if s is not self.section
+            for d in s.defines
         }
         root, data = self.document.root, self.document.data
         stale: dict[str, None] = {}
@@ -705,7 +729,9 @@ class _Migration:
             return
         style = _style(self.document, motors[0].element)
         lines = [style.element("call", ("fun", MOTOR_MIXING_CALL))] + [
-            style.element("set", ("servo", servo.name), ("value", f"motor_mixing.commands[{index}]"))
+            style.element(
+                "set", ("servo", servo.name), ("value", f"motor_mixing.commands[{index}]")
+            )
             for index, servo in enumerate(motors)
         ]
         if laws_elements:
@@ -724,7 +750,9 @@ class _Migration:
         return Edit(servos.outer_end, servos.outer_end, b"".join(eol + line for line in block))
 
     def notes(self) -> None:
-        if any(m.name == "actuators" and m.type == "pwm_supervision" for m in self.airframe.modules):
+        if any(
+            m.name == "actuators" and m.type == "pwm_supervision" for m in self.airframe.modules
+        ):
             self.undone.append(
                 'replace the actuators subsystem type="pwm_supervision" by the motor_mixing module '
                 'and actuators "pwm"'
@@ -733,8 +761,10 @@ class _Migration:
             self.undone.append("load the motor_mixing module")
         for law in self.airframe.laws:
             fun = (law.fun or "").replace(" ", "")
-            if law.kind == "call" and fun.startswith("supervision_run(") and (
-                "autopilot_get_motors_on()" not in fun
+            if (
+                law.kind == "call"
+                and fun.startswith("supervision_run(")
+                and ("autopilot_get_motors_on()" not in fun)
             ):
                 self.undone.append(
                     f"the call keeps its arguments ({law.fun}); today's first one is "
@@ -763,6 +793,9 @@ def _literal_index(index: str, airframe: Airframe) -> Optional[int]:
 
 def supervision_fix(document: Document, airframe: Airframe, table: MixingTable) -> Optional[Fix]:
     """Migrate a SUPERVISION_ section per paparazzi-airframes.md §3.2 (None if MOTOR_MIXING_ exists)."""
-    if airframe.sections_with_prefix(MIXING_PREFIX) or len(airframe.sections_with_prefix(SUPERVISION_PREFIX)) > 1:
+    if (
+        airframe.sections_with_prefix(MIXING_PREFIX)
+        or len(airframe.sections_with_prefix(SUPERVISION_PREFIX)) > 1
+    ):
         return None  # which section the build would keep is a decision for the user
     return _Migration(document, airframe, table).run()

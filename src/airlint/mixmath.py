@@ -48,7 +48,10 @@ def _check_model(model: str) -> None:
 
 
 def effectiveness(
-    x: npt.ArrayLike, y: npt.ArrayLike, spin: npt.ArrayLike, model: str = "3dof",
+    x: npt.ArrayLike,
+    y: npt.ArrayLike,
+    spin: npt.ArrayLike,
+    model: str = "3dof",
     k: float = YAW_RATIO,
 ) -> FloatArray:
     """The effectiveness matrix ``[-y; x; k*d]`` (3×n), with a row of ones for ``4dof``."""
@@ -71,7 +74,10 @@ def rank_and_condition(matrix: npt.ArrayLike) -> tuple[int, float]:
 
 
 def check_layout(
-    x: npt.ArrayLike, y: npt.ArrayLike, spin: npt.ArrayLike, model: str = "4dof",
+    x: npt.ArrayLike,
+    y: npt.ArrayLike,
+    spin: npt.ArrayLike,
+    model: str = "4dof",
 ) -> None:
     """Raise :class:`LayoutError` unless the layout has a well-conditioned mixer under ``model``."""
     _check_model(model)
@@ -102,12 +108,18 @@ def check_layout(
         raise LayoutError(f"rank {rank} < {need} in the {model} model: {why}{cg_note}")
     for c, what in ((pcond, "rotors nearly collinear"), (cond, "spins nearly tied to position")):
         if c > COND_LIMIT:
-            raise LayoutError(f"ill-conditioned ({what}: condition number {c:.3g} > "
-                              f"{COND_LIMIT:.0g}, huge gains){cg_note}")
+            raise LayoutError(
+                f"ill-conditioned ({what}: condition number {c:.3g} > "
+                f"{COND_LIMIT:.0g}, huge gains){cg_note}"
+            )
 
 
 def mixing_matrix(
-    x: npt.ArrayLike, y: npt.ArrayLike, spin: npt.ArrayLike, model: str, k: float = YAW_RATIO,
+    x: npt.ArrayLike,
+    y: npt.ArrayLike,
+    spin: npt.ArrayLike,
+    model: str,
+    k: float = YAW_RATIO,
 ) -> FloatArray:
     """``pinv`` of the effectiveness matrix: n×3 (``3dof``) or n×4 (``4dof``)."""
     check_layout(x, y, spin, model)
@@ -127,8 +139,13 @@ def _round(values: FloatArray, normalization: str) -> FloatArray:
 
 
 def exact_table(
-    x: npt.ArrayLike, y: npt.ArrayLike, spin: npt.ArrayLike, normalization: str, scale: float,
-    model: str, k: float = YAW_RATIO,
+    x: npt.ArrayLike,
+    y: npt.ArrayLike,
+    spin: npt.ArrayLike,
+    normalization: str,
+    scale: float,
+    model: str,
+    k: float = YAW_RATIO,
 ) -> FloatArray:
     """The n×4 (roll, pitch, yaw, thrust) table before rounding (mixing-math.md §3).
 
@@ -197,8 +214,13 @@ class Table:
 
 
 def compute_table(
-    x: npt.ArrayLike, y: npt.ArrayLike, spin: npt.ArrayLike, normalization: str = "paparazzi",
-    scale: int = 256, model: str = "4dof", k: float = YAW_RATIO,
+    x: npt.ArrayLike,
+    y: npt.ArrayLike,
+    spin: npt.ArrayLike,
+    normalization: str = "paparazzi",
+    scale: int = 256,
+    model: str = "4dof",
+    k: float = YAW_RATIO,
 ) -> Table:
     """The rounded integer table of a layout."""
     exact = exact_table(x, y, spin, normalization, scale, model, k)
@@ -206,12 +228,15 @@ def compute_table(
 
 
 def table_for(
-    geometry: Geometry, normalization: str | None = None, scale: int | None = None,
+    geometry: Geometry,
+    normalization: str | None = None,
+    scale: int | None = None,
     model: str = "4dof",
 ) -> Table:
     """The table of a geometry; options default to the geometry's, then paparazzi and 256."""
     return compute_table(
-        [r.x for r in geometry.rotors], [r.y for r in geometry.rotors],
+        [r.x for r in geometry.rotors],
+        [r.y for r in geometry.rotors],
         [r.spin for r in geometry.rotors],
         normalization or geometry.normalization or "paparazzi",
         scale if scale is not None else (geometry.scale if geometry.scale is not None else 256),
@@ -276,7 +301,10 @@ class Fit:
 
 
 def fits_for(
-    table: Table, x: npt.ArrayLike, y: npt.ArrayLike, spin: npt.ArrayLike,
+    table: Table,
+    x: npt.ArrayLike,
+    y: npt.ArrayLike,
+    spin: npt.ArrayLike,
     k: float = YAW_RATIO,
 ) -> list[Fit]:
     """Compare a table with a layout under every normalization × model, best fit first.
@@ -356,7 +384,10 @@ def _arm_scale(cols: FloatArray, shape: FloatArray, spins: tuple[int, ...], mode
 
 
 def read_back(
-    roll: Sequence[int], pitch: Sequence[int], yaw: Sequence[int], thrust: Sequence[int],
+    roll: Sequence[int],
+    pitch: Sequence[int],
+    yaw: Sequence[int],
+    thrust: Sequence[int],
     scale: int,
 ) -> Readback:
     """Implied geometry and best-fitting conventions of an integer table.
@@ -374,8 +405,17 @@ def read_back(
     sums = (sum(table.roll), sum(table.pitch), sum(table.yaw))
     if rank < 3:
         spins = tuple(int(s) for s in np.sign(rpy[:, 2])) if n else ()
-        return Readback(np.full((n, 2), np.nan), spins, float("nan"), sum(spins), sums, False,
-                        rank, cond, uniform)
+        return Readback(
+            np.full((n, 2), np.nan),
+            spins,
+            float("nan"),
+            sum(spins),
+            sums,
+            False,
+            rank,
+            cond,
+            uniform,
+        )
     cols = arr if not uniform and rank_and_condition(arr)[0] == 4 else rpy
     implied = np.asarray(np.linalg.pinv(cols), dtype=np.float64)
     d = implied[2]
@@ -388,9 +428,16 @@ def read_back(
     uniformity = _uniformity(d)
     xs, ys = positions[:, 0], positions[:, 1]
     return Readback(
-        positions=positions, spins=spins, yaw_uniformity=uniformity, spin_sum=sum(spins),
-        column_sums=sums, hover_feasible=hover_feasible(xs, ys, spins), rank=rank,
-        condition=cond, uniform_thrust=uniform, fits=fits_for(table, xs, ys, spins),
+        positions=positions,
+        spins=spins,
+        yaw_uniformity=uniformity,
+        spin_sum=sum(spins),
+        column_sums=sums,
+        hover_feasible=hover_feasible(xs, ys, spins),
+        rank=rank,
+        condition=cond,
+        uniform_thrust=uniform,
+        fits=fits_for(table, xs, ys, spins),
     )
 
 

@@ -253,7 +253,9 @@ def _section(element: Element) -> Section:
 _FIRMWARE_ITEMS = ("module", "subsystem", "load", "configure", "define")
 
 
-def _collect_modules(element: Element, modules: list[Module], configures: dict[str, Element]) -> None:
+def _collect_modules(
+    element: Element, modules: list[Module], configures: dict[str, Element]
+) -> None:
     for child in element.iter():
         kind = child.name
         if child is element or kind not in _FIRMWARE_ITEMS:

@@ -72,7 +72,7 @@ def colour(roll: int, pitch: int) -> str:
 
 def _tint(value: str, amount: float = 0.35) -> str:
     """``value`` (``#RRGGBB``) blended with white: an opaque light fill."""
-    channels = (int(value[i:i + 2], 16) for i in (1, 3, 5))
+    channels = (int(value[i : i + 2], 16) for i in (1, 3, 5))
     return "#" + "".join(f"{round(255 - (255 - c) * amount):02X}" for c in channels)
 
 
@@ -86,11 +86,20 @@ def _clean(text: str) -> str:
     return "".join(c for c in text if c in "\t\n" or (" " <= c and c not in "\ufffe\uffff"))
 
 
-def _text(x: float, y: float, content: str, size: float = 12, anchor: str = "start",
-          fill: str = INK, bold: bool = False) -> str:
+def _text(
+    x: float,
+    y: float,
+    content: str,
+    size: float = 12,
+    anchor: str = "start",
+    fill: str = INK,
+    bold: bool = False,
+) -> str:
     weight = ' font-weight="bold"' if bold else ""
-    return (f'<text x="{_n(x)}" y="{_n(y)}" font-size="{_n(size)}" text-anchor="{anchor}" '
-            f'fill="{fill}"{weight}>{escape(_clean(content))}</text>')
+    return (
+        f'<text x="{_n(x)}" y="{_n(y)}" font-size="{_n(size)}" text-anchor="{anchor}" '
+        f'fill="{fill}"{weight}>{escape(_clean(content))}</text>'
+    )
 
 
 def _screen(x: float, y: float) -> tuple[float, float]:
@@ -100,8 +109,10 @@ def _screen(x: float, y: float) -> tuple[float, float]:
 def _spin_arrow(cx: float, cy: float, radius: float, spin: int, width: float) -> list[str]:
     """A 300° arc with an arrowhead, clockwise on the page for CW; a dashed circle if unknown."""
     if spin == 0:
-        return [f'<circle cx="{_n(cx)}" cy="{_n(cy)}" r="{_n(radius)}" fill="none" '
-                f'stroke="{INK}" stroke-width="{_n(width)}" stroke-dasharray="3,3"/>']
+        return [
+            f'<circle cx="{_n(cx)}" cy="{_n(cy)}" r="{_n(radius)}" fill="none" '
+            f'stroke="{INK}" stroke-width="{_n(width)}" stroke-dasharray="3,3"/>'
+        ]
     end = math.radians(-90.0)  # the head at the top: pointing right for CW, left for CCW
     start = end - math.radians(300.0) * (1 if spin < 0 else -1)  # page angles: + is clockwise
     x0, y0 = cx + radius * math.cos(start), cy + radius * math.sin(start)
@@ -110,19 +121,26 @@ def _spin_arrow(cx: float, cy: float, radius: float, spin: int, width: float) ->
     tx, ty = (-math.sin(end), math.cos(end)) if spin < 0 else (math.sin(end), -math.cos(end))
     nx, ny = math.cos(end), math.sin(end)
     head, half = radius * 0.6, radius * 0.34
-    points = [(x1 + tx * head, y1 + ty * head), (x1 + nx * half, y1 + ny * half),
-              (x1 - nx * half, y1 - ny * half)]
+    points = [
+        (x1 + tx * head, y1 + ty * head),
+        (x1 + nx * half, y1 + ny * half),
+        (x1 - nx * half, y1 - ny * half),
+    ]
     return [
         f'<path d="M {_n(x0)} {_n(y0)} A {_n(radius)} {_n(radius)} 0 1 {sweep} {_n(x1)} {_n(y1)}" '
         f'fill="none" stroke="{INK}" stroke-width="{_n(width)}"/>',
-        '<polygon points="' + " ".join(f"{_n(px)},{_n(py)}" for px, py in points)
+        '<polygon points="'
+        + " ".join(f"{_n(px)},{_n(py)}" for px, py in points)
         + f'" fill="{INK}"/>',
     ]
 
 
 def _rotor_radius(rotors: tuple[Rotor, ...]) -> float:
-    gaps = [math.hypot(a.x - b.x, a.y - b.y) * ARM
-            for i, a in enumerate(rotors) for b in rotors[i + 1:]]
+    gaps = [
+        math.hypot(a.x - b.x, a.y - b.y) * ARM
+        for i, a in enumerate(rotors)
+        for b in rotors[i + 1 :]
+    ]
     return max(12.0, min(34.0, 0.4 * min(gaps, default=100.0)))
 
 
@@ -131,10 +149,14 @@ def _rotor(rotor: Rotor, radius: float) -> list[str]:
     fill = colour(rotor.roll, rotor.pitch)
     out = []
     if rotor.mark:
-        out.append(f'<circle cx="{_n(sx)}" cy="{_n(sy)}" r="{_n(radius + 6)}" fill="none" '
-                   f'stroke="{MARK}" stroke-width="4"/>')
-    out.append(f'<circle cx="{_n(sx)}" cy="{_n(sy)}" r="{_n(radius)}" fill="{_tint(fill)}" '
-               f'stroke="{fill}" stroke-width="3"/>')
+        out.append(
+            f'<circle cx="{_n(sx)}" cy="{_n(sy)}" r="{_n(radius + 6)}" fill="none" '
+            f'stroke="{MARK}" stroke-width="4"/>'
+        )
+    out.append(
+        f'<circle cx="{_n(sx)}" cy="{_n(sy)}" r="{_n(radius)}" fill="{_tint(fill)}" '
+        f'stroke="{fill}" stroke-width="3"/>'
+    )
     out += _spin_arrow(sx, sy, radius * 0.7, rotor.spin, max(1.5, radius / 14))
     size = max(9.0, radius * 0.55)
     out.append(_text(sx, sy + size * 0.36, str(rotor.index), size, "middle", bold=True))
@@ -151,20 +173,34 @@ def _rotor(rotor: Rotor, radius: float) -> list[str]:
 def _arrow(x0: float, y0: float, x1: float, y1: float) -> list[str]:
     length = math.hypot(x1 - x0, y1 - y0)
     ux, uy = (x1 - x0) / length, (y1 - y0) / length
-    points = [(x1, y1), (x1 - ux * 9 - uy * 4, y1 - uy * 9 + ux * 4),
-              (x1 - ux * 9 + uy * 4, y1 - uy * 9 - ux * 4)]
-    return [f'<line x1="{_n(x0)}" y1="{_n(y0)}" x2="{_n(x1 - ux * 8)}" y2="{_n(y1 - uy * 8)}" '
-            f'stroke="{INK}" stroke-width="2"/>',
-            '<polygon points="' + " ".join(f"{_n(px)},{_n(py)}" for px, py in points)
-            + f'" fill="{INK}"/>']
+    points = [
+        (x1, y1),
+        (x1 - ux * 9 - uy * 4, y1 - uy * 9 + ux * 4),
+        (x1 - ux * 9 + uy * 4, y1 - uy * 9 - ux * 4),
+    ]
+    return [
+        f'<line x1="{_n(x0)}" y1="{_n(y0)}" x2="{_n(x1 - ux * 8)}" y2="{_n(y1 - uy * 8)}" '
+        f'stroke="{INK}" stroke-width="2"/>',
+        '<polygon points="'
+        + " ".join(f"{_n(px)},{_n(py)}" for px, py in points)
+        + f'" fill="{INK}"/>',
+    ]
 
 
 def _body() -> list[str]:
-    points = [(CX, CY - 26), (CX + 12, CY - 10), (CX + 12, CY + 18), (CX - 12, CY + 18),
-              (CX - 12, CY - 10)]
-    return ['<polygon points="' + " ".join(f"{_n(x)},{_n(y)}" for x, y in points)
-            + f'" fill="#DDDDDD" stroke="{INK}" stroke-width="1.5"/>',
-            _text(CX, CY + 6, "CG", 9, "middle")]
+    points = [
+        (CX, CY - 26),
+        (CX + 12, CY - 10),
+        (CX + 12, CY + 18),
+        (CX - 12, CY + 18),
+        (CX - 12, CY - 10),
+    ]
+    return [
+        '<polygon points="'
+        + " ".join(f"{_n(x)},{_n(y)}" for x, y in points)
+        + f'" fill="#DDDDDD" stroke="{INK}" stroke-width="1.5"/>',
+        _text(CX, CY + 6, "CG", 9, "middle"),
+    ]
 
 
 def _wrapped(x: float, y: float, lines: Iterable[str], width: int = 34) -> tuple[list[str], float]:
@@ -182,28 +218,36 @@ def _legend(diagram: Diagram) -> list[str]:
     entries = [(value, text) for _, value, text in QUADRANTS] + [(GREY, "a zero roll or pitch")]
     for value, text in entries:
         y += 20
-        out.append(f'<rect x="{_n(x)}" y="{_n(y - 11)}" width="14" height="14" '
-                   f'fill="{_tint(value)}" stroke="{value}" stroke-width="2"/>')
+        out.append(
+            f'<rect x="{_n(x)}" y="{_n(y - 11)}" width="14" height="14" '
+            f'fill="{_tint(value)}" stroke="{value}" stroke-width="2"/>'
+        )
         out.append(_text(x + 22, y, text, 11))
     y += 32
     out.append(_text(x, y, "Spin, seen from above", 12, bold=True))
     for spin, text in ((-1, "CW: YAW_COEF < 0"), (1, "CCW: YAW_COEF > 0")):
         y += 26
-        out.append(f'<circle cx="{_n(x + 9)}" cy="{_n(y - 4)}" r="10" fill="none" '
-                   f'stroke="{GREY}" stroke-width="1"/>')
+        out.append(
+            f'<circle cx="{_n(x + 9)}" cy="{_n(y - 4)}" r="10" fill="none" '
+            f'stroke="{GREY}" stroke-width="1"/>'
+        )
         out += _spin_arrow(x + 9, y - 4, 7.0, spin, 1.5)
         out.append(_text(x + 28, y, text, 11))
     if diagram.compared:
         y += 32
         out.append(_text(x, y, "Marks", 12, bold=True))
         y += 24
-        out.append(f'<circle cx="{_n(x + 9)}" cy="{_n(y - 4)}" r="9" fill="none" '
-                   f'stroke="{MARK}" stroke-width="3"/>')
+        out.append(
+            f'<circle cx="{_n(x + 9)}" cy="{_n(y - 4)}" r="9" fill="none" '
+            f'stroke="{MARK}" stroke-width="3"/>'
+        )
         out.append(_text(x + 28, y, "disagrees with the declared", 11))
         out.append(_text(x + 28, y + 14, "layout (why, in red)", 11))
         y += 34
-        out.append(f'<circle cx="{_n(x + 9)}" cy="{_n(y - 4)}" r="9" fill="none" '
-                   f'stroke="{INK}" stroke-width="1.5" stroke-dasharray="3,3"/>')
+        out.append(
+            f'<circle cx="{_n(x + 9)}" cy="{_n(y - 4)}" r="9" fill="none" '
+            f'stroke="{INK}" stroke-width="1.5" stroke-dasharray="3,3"/>'
+        )
         out.append(_text(x + 28, y, "where the table puts it", 11))
     notes, _ = _wrapped(x, y + 34, (diagram.placement, *diagram.notes))
     axes = _arrow(x + 10, 615, x + 10, 550) + _arrow(x + 10, 615, x + 75, 615)
@@ -226,17 +270,23 @@ def svg(diagram: Diagram) -> str:
     ]
     for rotor in rotors:
         sx, sy = _screen(rotor.x, rotor.y)
-        out.append(f'<line x1="{_n(CX)}" y1="{_n(CY)}" x2="{_n(sx)}" y2="{_n(sy)}" '
-                   f'stroke="{FRAME}" stroke-width="5" stroke-linecap="round"/>')
+        out.append(
+            f'<line x1="{_n(CX)}" y1="{_n(CY)}" x2="{_n(sx)}" y2="{_n(sy)}" '
+            f'stroke="{FRAME}" stroke-width="5" stroke-linecap="round"/>'
+        )
     out += _body()
     for rotor in rotors:
         if rotor.ghost is not None and all(math.isfinite(v) for v in rotor.ghost):
             sx, sy = _screen(rotor.x, rotor.y)
             gx, gy = _screen(*rotor.ghost)
-            out.append(f'<line x1="{_n(sx)}" y1="{_n(sy)}" x2="{_n(gx)}" y2="{_n(gy)}" '
-                       f'stroke="{MARK}" stroke-width="1.5" stroke-dasharray="2,4"/>')
-            out.append(f'<circle cx="{_n(gx)}" cy="{_n(gy)}" r="{_n(radius)}" fill="none" '
-                       f'stroke="{INK}" stroke-width="1.5" stroke-dasharray="4,4"/>')
+            out.append(
+                f'<line x1="{_n(sx)}" y1="{_n(sy)}" x2="{_n(gx)}" y2="{_n(gy)}" '
+                f'stroke="{MARK}" stroke-width="1.5" stroke-dasharray="2,4"/>'
+            )
+            out.append(
+                f'<circle cx="{_n(gx)}" cy="{_n(gy)}" r="{_n(radius)}" fill="none" '
+                f'stroke="{INK}" stroke-width="1.5" stroke-dasharray="4,4"/>'
+            )
             out.append(_text(gx, gy + 4, str(rotor.index), 11, "middle"))
     for rotor in rotors:
         out += _rotor(rotor, radius)

@@ -210,7 +210,9 @@ class Source:
             if mark is None:
                 break
             at = mark.start()
-            columns.append(columns[-1] + len(data[offsets[-1] : at].decode(self.encoding, "replace")))
+            columns.append(
+                columns[-1] + len(data[offsets[-1] : at].decode(self.encoding, "replace"))
+            )
             offsets.append(at)
         index = bisect_right(offsets, offset) - 1
         return columns[index] + len(data[offsets[index] : offset].decode(self.encoding, "replace"))
@@ -221,7 +223,6 @@ class Source:
         begin = starts[line - 1]
         end = starts[line] if line < len(starts) else len(self.data)
         return self.text(begin, end).rstrip("\r\n")
-
 
 
 _SOURCE_FIELDS = ("data", "bom", "encoding", "_line_starts", "_one_byte", "_marks")

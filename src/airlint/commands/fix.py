@@ -28,22 +28,41 @@ def register(subparsers: Any) -> None:
         "Unsafe fixes (which change behaviour; each message says how) need --unsafe-fixes.",
     )
     add_lint_arguments(parser)
-    parser.add_argument("--unsafe-fixes", action="store_true",
-                        help="also apply unsafe fixes (migrations, SCALE, TYPE versus table, ...)")
-    parser.add_argument("--diff", action="store_true",
-                        help="write nothing; print a unified diff (for git apply); exit 1 if "
-                        "there is one")
-    parser.add_argument("--show-fixes", action="store_true",
-                        help="list the fixes applied, as path:line: CODE message")
-    parser.add_argument("--exit-non-zero-on-fix", action="store_true",
-                        help="exit 1 when a file was changed")
-    parser.add_argument("--normalization", choices=_NORMALIZATIONS,
-                        help="re-normalize explicit tables to this convention (unsafe, AL602)")
-    parser.add_argument("--prefer", choices=("type", "table"), default="type",
-                        help="for TYPE together with a table (AL103): keep TYPE, what the build "
-                        "uses (default), or keep the table")
-    parser.add_argument("--expand-type", action="store_true",
-                        help="write a preset TYPE out as its explicit table (unsafe, AL603)")
+    parser.add_argument(
+        "--unsafe-fixes",
+        action="store_true",
+        help="also apply unsafe fixes (migrations, SCALE, TYPE versus table, ...)",
+    )
+    parser.add_argument(
+        "--diff",
+        action="store_true",
+        help="write nothing; print a unified diff (for git apply); exit 1 if there is one",
+    )
+    parser.add_argument(
+        "--show-fixes",
+        action="store_true",
+        help="list the fixes applied, as path:line: CODE message",
+    )
+    parser.add_argument(
+        "--exit-non-zero-on-fix", action="store_true", help="exit 1 when a file was changed"
+    )
+    parser.add_argument(
+        "--normalization",
+        choices=_NORMALIZATIONS,
+        help="re-normalize explicit tables to this convention (unsafe, AL602)",
+    )
+    parser.add_argument(
+        "--prefer",
+        choices=("type", "table"),
+        default="type",
+        help="for TYPE together with a table (AL103): keep TYPE, what the build "
+        "uses (default), or keep the table",
+    )
+    parser.add_argument(
+        "--expand-type",
+        action="store_true",
+        help="write a preset TYPE out as its explicit table (unsafe, AL603)",
+    )
     parser.set_defaults(func=run, fail_on=None, strict=False)  # fail level: the configuration's
 
 
@@ -101,8 +120,9 @@ class _GeometryCache:
         return configured if spec is None else self.get(spec)
 
 
-def _fix_target(args: argparse.Namespace, target: Target, geometries: _GeometryCache,
-                totals: _Totals) -> None:
+def _fix_target(
+    args: argparse.Namespace, target: Target, geometries: _GeometryCache, totals: _Totals
+) -> None:
     from airlint import fixer
 
     path = (args.stdin_filename or "-") if target.path == "-" else target.path
@@ -163,8 +183,10 @@ def _report(args: argparse.Namespace, targets: list[Target], totals: _Totals) ->
     if args.show_fixes:
         for outcome in totals.outcomes:
             for applied in outcome.applied:
-                print(f"{outcome.path}:{applied.line}: {applied.codes} {applied.fix.message}",
-                      file=stream)
+                print(
+                    f"{outcome.path}:{applied.line}: {applied.codes} {applied.fix.message}",
+                    file=stream,
+                )
     if not args.diff:
         result = RunResult([outcome.report for outcome in totals.outcomes])
         reporters.get("text")(result, stream, stream.isatty() and "NO_COLOR" not in os.environ)
@@ -172,8 +194,10 @@ def _report(args: argparse.Namespace, targets: list[Target], totals: _Totals) ->
         print(f"airlint: error: {message}", file=sys.stderr)
     fixed = sum(len(applied.findings) for o in totals.outcomes for applied in o.applied)
     verb = "Would fix" if args.diff else "Fixed"
-    line = f"airlint: {verb} {fixed} finding{'s' if fixed != 1 else ''} in {totals.changed} " \
+    line = (
+        f"airlint: {verb} {fixed} finding{'s' if fixed != 1 else ''} in {totals.changed} "
         f"file{'s' if totals.changed != 1 else ''}"
+    )
     hidden = sum(outcome.hidden_unsafe for outcome in totals.outcomes)
     if hidden:
         line += f"; {hidden} unsafe fix{'es' if hidden != 1 else ''} left out (--unsafe-fixes)"

@@ -40,20 +40,29 @@ def _asymmetry(xs: tuple[float, ...], ys: tuple[float, ...], spins: tuple[int, .
 
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
-        "mix", help="compute a MOTOR_MIXING section from a rotor layout",
+        "mix",
+        help="compute a MOTOR_MIXING section from a rotor layout",
         description="Compute the MOTOR_MIXING_ coefficients of a preset (QUAD_X, ..., or 1-6) "
         "or of a TOML geometry file ([[rotor]] tables with x, y in metres and spin CW/CCW).",
     )
     parser.add_argument("geometry", metavar="GEOMETRY", help="preset name or number, or TOML file")
-    parser.add_argument("--normalization", choices=_NORMALIZATIONS,
-                        help="coefficient scaling (default: the file's, else paparazzi)")
-    parser.add_argument("--scale", type=_scale, metavar="N",
-                        help="SCALE (default: the file's, else 256)")
-    parser.add_argument("--model", choices=_MODELS, default="4dof",
-                        help="4dof decouples thrust from roll/pitch/yaw; 3dof is the seed's "
-                        "(default: 4dof)")
-    parser.add_argument("--format", choices=("xml", "json"), default="xml",
-                        help="output format (default: xml)")
+    parser.add_argument(
+        "--normalization",
+        choices=_NORMALIZATIONS,
+        help="coefficient scaling (default: the file's, else paparazzi)",
+    )
+    parser.add_argument(
+        "--scale", type=_scale, metavar="N", help="SCALE (default: the file's, else 256)"
+    )
+    parser.add_argument(
+        "--model",
+        choices=_MODELS,
+        default="4dof",
+        help="4dof decouples thrust from roll/pitch/yaw; 3dof is the seed's (default: 4dof)",
+    )
+    parser.add_argument(
+        "--format", choices=("xml", "json"), default="xml", help="output format (default: xml)"
+    )
     parser.set_defaults(func=run)
 
 
@@ -66,8 +75,10 @@ def format_xml(columns: tuple[tuple[int, ...], ...], scale: int, comments: list[
     pad = max(len(name) for name, _ in defines)
     lines = ['<section name="MIXING" prefix="MOTOR_MIXING_">']
     lines += [f"  <!-- {c} -->" for c in comments]
-    lines += [f'  <define name="{name}"{" " * (pad - len(name))} value="{value}"/>'
-              for name, value in defines]
+    lines += [
+        f'  <define name="{name}"{" " * (pad - len(name))} value="{value}"/>'
+        for name, value in defines
+    ]
     lines.append("</section>")
     return "\n".join(lines)
 
@@ -95,16 +106,24 @@ def run(args: argparse.Namespace) -> int:
     try:
         other = mixmath.table_for(geometry, normalization, scale, other_model)
     except mixmath.LayoutError as error:
-        print(f"airlint: note: used the {args.model} model; the {other_model} model has no "
-              f"mixer for this layout: {error}", file=sys.stderr)
+        print(
+            f"airlint: note: used the {args.model} model; the {other_model} model has no "
+            f"mixer for this layout: {error}",
+            file=sys.stderr,
+        )
     else:
         if other.columns != table.columns:
-            print(f"airlint: note: used the {args.model} model; the {other_model} table differs"
-                  f"{_asymmetry(xs, ys, spins)}", file=sys.stderr)
+            print(
+                f"airlint: note: used the {args.model} model; the {other_model} table differs"
+                f"{_asymmetry(xs, ys, spins)}",
+                file=sys.stderr,
+            )
     if not mixmath.hover_feasible(xs, ys, spins):
-        print("airlint: warning: no non-negative thrusts hover this layout "
-              "(the CG is outside the rotors' support or the spins cannot balance)",
-              file=sys.stderr)
+        print(
+            "airlint: warning: no non-negative thrusts hover this layout "
+            "(the CG is outside the rotors' support or the spins cannot balance)",
+            file=sys.stderr,
+        )
 
     if args.format == "json":
         keys = ("ROLL_COEF", "PITCH_COEF", "YAW_COEF", "THRUST_COEF")

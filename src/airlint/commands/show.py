@@ -71,19 +71,26 @@ class Explanation:
 
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
-        "show", help="explain a mixing table and draw the airframe it implies",
+        "show",
+        help="explain a mixing table and draw the airframe it implies",
         description="Explain each MOTOR_MIXING_ or SUPERVISION_ table: per motor its servo, "
         "coefficients, implied position and spin, and deviation from the best-fitting layout; "
         "optionally draw a top view as SVG or PNG.",
     )
-    parser.add_argument("airframe", nargs="?", metavar="AIRFRAME",
-                        help="airframe file ('-' for stdin)")
-    parser.add_argument("--preset", metavar="NAME",
-                        help="show a preset (QUAD_X, ..., or 1-6) instead of a file")
-    parser.add_argument("--geometry", metavar="FILE|PRESET",
-                        help="declared rotor layout (default: a sidecar <stem>.geometry.toml)")
-    parser.add_argument("--table", type=int, metavar="N",
-                        help="only the N-th mixing table of the file (1-based)")
+    parser.add_argument(
+        "airframe", nargs="?", metavar="AIRFRAME", help="airframe file ('-' for stdin)"
+    )
+    parser.add_argument(
+        "--preset", metavar="NAME", help="show a preset (QUAD_X, ..., or 1-6) instead of a file"
+    )
+    parser.add_argument(
+        "--geometry",
+        metavar="FILE|PRESET",
+        help="declared rotor layout (default: a sidecar <stem>.geometry.toml)",
+    )
+    parser.add_argument(
+        "--table", type=int, metavar="N", help="only the N-th mixing table of the file (1-based)"
+    )
     parser.add_argument("--svg", metavar="FILE", help="write a top view as SVG")
     parser.add_argument("--png", metavar="FILE", help="write a top view as PNG (needs cairosvg)")
     parser.set_defaults(func=run)
@@ -108,8 +115,9 @@ def run(args: argparse.Namespace) -> int:
     if args.svg or args.png:
         chosen = next((e for e in explanations if e.drawable), None)
         if chosen is None:
-            print("airlint: error: nothing to draw: no table gives rotor positions",
-                  file=sys.stderr)
+            print(
+                "airlint: error: nothing to draw: no table gives rotor positions", file=sys.stderr
+            )
             return 1
         text = svg_for(name, chosen)
         if args.svg:
@@ -140,8 +148,9 @@ def _renderer() -> Any:
     try:
         return importlib.import_module("cairosvg")
     except (ImportError, OSError) as error:  # OSError: the cairo library itself is missing
-        raise UsageError(f"--png needs cairosvg and libcairo (pip install 'airlint[render]'): "
-                         f"{error}") from None
+        raise UsageError(
+            f"--png needs cairosvg and libcairo (pip install 'airlint[render]'): {error}"
+        ) from None
 
 
 def render_png(svg_text: str, scale: float = 2.0) -> bytes:
@@ -188,8 +197,9 @@ def explain_preset(spec: str, declared: Optional[Geometry] = None) -> Explanatio
     return explanation
 
 
-def explain_file(path: str, geometry_spec: Optional[str], only: Optional[int] = None
-                 ) -> tuple[str, list[Explanation]]:
+def explain_file(
+    path: str, geometry_spec: Optional[str], only: Optional[int] = None
+) -> tuple[str, list[Explanation]]:
     """The airframe's name and an explanation of each of its mixing tables (or the ``only``-th)."""
     from airlint.engine import LintOptions, lint_bytes
     from airlint.mixing import mixing_tables
@@ -218,8 +228,12 @@ def explain_file(path: str, geometry_spec: Optional[str], only: Optional[int] = 
     return name, [explain_table(t, airframe, geometry, report.findings) for t in tables]
 
 
-def explain_table(table: MixingTable, airframe: Airframe, geometry: Optional[Geometry],
-                  findings: Sequence[Finding] = ()) -> Explanation:
+def explain_table(
+    table: MixingTable,
+    airframe: Airframe,
+    geometry: Optional[Geometry],
+    findings: Sequence[Finding] = (),
+) -> Explanation:
     """Explain one table; ``findings`` of the whole file are narrowed to its section and laws."""
     from airlint import mixmath
     from airlint.geometry import PRESETS
@@ -250,8 +264,9 @@ def explain_table(table: MixingTable, airframe: Airframe, geometry: Optional[Geo
         explanation.problem = "SCALE is missing or not a positive integer"
     else:
         if table.nb_motor is not None and table.nb_motor != len(values[0]):
-            explanation.facts.append(("NB_MOTOR", f"{table.nb_motor:g}, but the arrays have "
-                                                  f"{len(values[0])} entries"))
+            explanation.facts.append(
+                ("NB_MOTOR", f"{table.nb_motor:g}, but the arrays have {len(values[0])} entries")
+            )
         _analyse(explanation, values, int(scale), geometry, servos)
     return explanation
 
@@ -270,8 +285,9 @@ def _columns_problem(table: MixingTable) -> str:
     return f"the arrays have different lengths ({lengths})"
 
 
-def _servo_map(airframe: Airframe, legacy: bool, macros: Sequence[str]
-               ) -> tuple[dict[int, list[str]], list[tuple[int, int]]]:
+def _servo_map(
+    airframe: Airframe, legacy: bool, macros: Sequence[str]
+) -> tuple[dict[int, list[str]], list[tuple[int, int]]]:
     """Servo names by motor index, through the ``<set>`` laws, and the spans of those laws."""
     servos: dict[int, list[str]] = {}
     spans = []
@@ -281,7 +297,11 @@ def _servo_map(airframe: Airframe, legacy: bool, macros: Sequence[str]
             continue
         if ("supervision" in (law.value or "")) != legacy:
             continue
-        index = int(raw) if raw.isascii() and raw.isdigit() else (macros.index(raw) if raw in macros else None)
+        index = (
+            int(raw)
+            if raw.isascii() and raw.isdigit()
+            else (macros.index(raw) if raw in macros else None)
+        )
         if index is not None:
             servos.setdefault(index, []).append(law.servo)
             spans.append((law.element.start, law.element.outer_end))
@@ -333,8 +353,13 @@ def _fit_text(fits: Sequence[Fit]) -> str:
     return text
 
 
-def _analyse(explanation: Explanation, columns: list[list[int]], scale: int,
-             declared: Optional[Geometry], servos: dict[int, list[str]]) -> None:
+def _analyse(
+    explanation: Explanation,
+    columns: list[list[int]],
+    scale: int,
+    declared: Optional[Geometry],
+    servos: dict[int, list[str]],
+) -> None:
     """Fill ``explanation`` from the four columns: rows, implied layout, facts, declared layout."""
     import numpy as np
 
@@ -353,16 +378,25 @@ def _analyse(explanation: Explanation, columns: list[list[int]], scale: int,
         explanation.problem = f"the table cannot be read back: {error}"
         return
     if readback.rank < 3:
-        facts.append(("implied layout", f"none: the roll, pitch and yaw columns have rank "
-                                        f"{readback.rank} < 3"))
+        facts.append(
+            (
+                "implied layout",
+                f"none: the roll, pitch and yaw columns have rank {readback.rank} < 3",
+            )
+        )
     elif readback.fits and readback.fits[0].max_error > TOLERANCE:
         repair = _repair(columns, scale)
         if repair is not None:
             axis, index, value, readback = repair
-            facts.append(("note", f"{ARRAYS[axis]}[{index}] = {columns[axis][index]} looks like "
-                                   f"a typo for {value}: no layout fits the table as written, "
-                                   "one fits it exactly with that change; implied positions, "
-                                   "spins and deviations are those of that layout"))
+            facts.append(
+                (
+                    "note",
+                    f"{ARRAYS[axis]}[{index}] = {columns[axis][index]} looks like "
+                    f"a typo for {value}: no layout fits the table as written, "
+                    "one fits it exactly with that change; implied positions, "
+                    "spins and deviations are those of that layout",
+                )
+            )
     actual = np.array(columns, dtype=np.float64).T
     positions = _unit([(float(x), float(y)) for x, y in readback.positions])
     for motor, (x, y), spin in zip(explanation.motors, positions, readback.spins):
@@ -376,18 +410,36 @@ def _analyse(explanation: Explanation, columns: list[list[int]], scale: int,
         facts.append(("best fit", _fit_text(readback.fits) + verdict))
     sums = [sum(c) for c in columns[:3]]
     coupled = [f"{ARRAYS[a]} sums to {s}" for a, s in enumerate(sums) if abs(s) > count / 2]
-    facts.append(("thrust", "coupled: " + ", ".join(coupled) if coupled else
-                  "decoupled: the roll, pitch and yaw columns sum to "
-                  + ", ".join(str(s) for s in sums)))
+    facts.append(
+        (
+            "thrust",
+            "coupled: " + ", ".join(coupled)
+            if coupled
+            else "decoupled: the roll, pitch and yaw columns sum to "
+            + ", ".join(str(s) for s in sums),
+        )
+    )
     rank, condition = mixmath.rank_and_condition(actual[:, :3])
     facts.append(("rank", f"{rank}, condition number {condition:.3g}"))
     spins = [m.spin for m in explanation.motors]
     cw, ccw, unknown = spins.count(-1), spins.count(1), spins.count(0)
-    facts.append(("spins", f"{cw} CW, {ccw} CCW, {unknown} unknown (zero YAW_COEF)" if unknown
-                  else f"{cw} CW, {ccw} CCW: {'balanced' if cw == ccw else 'unbalanced'}"))
-    hover = "feasible" if readback.hover_feasible else (
-        "infeasible: no non-negative thrusts balance the implied layout" if readback.rank >= 3
-        else "unknown (no implied layout)")
+    facts.append(
+        (
+            "spins",
+            f"{cw} CW, {ccw} CCW, {unknown} unknown (zero YAW_COEF)"
+            if unknown
+            else f"{cw} CW, {ccw} CCW: {'balanced' if cw == ccw else 'unbalanced'}",
+        )
+    )
+    hover = (
+        "feasible"
+        if readback.hover_feasible
+        else (
+            "infeasible: no non-negative thrusts balance the implied layout"
+            if readback.rank >= 3
+            else "unknown (no implied layout)"
+        )
+    )
     facts.append(("hover", hover))
     if declared is not None:
         _compare(explanation, actual, scale, declared)
@@ -400,8 +452,12 @@ def _compare(explanation: Explanation, actual: Any, scale: int, declared: Geomet
     explanation.declared_source = source
     count = len(explanation.motors)
     if len(declared.rotors) != count:
-        explanation.facts.append(("declared", f"{source} has {len(declared.rotors)} rotors, the "
-                                              f"table {count}: not compared"))
+        explanation.facts.append(
+            (
+                "declared",
+                f"{source} has {len(declared.rotors)} rotors, the table {count}: not compared",
+            )
+        )
         return
     table = mixmath.Table.from_array(actual, scale)
     fits = mixmath.fits_for(table, declared.xs, declared.ys, declared.spins)
@@ -412,15 +468,20 @@ def _compare(explanation: Explanation, actual: Any, scale: int, declared: Geomet
         if motor.spin and motor.spin != rotor.spin:
             reasons.append(f"spin {_spin(motor.spin)} (declared {_spin(rotor.spin)})")
         if fits:
-            reasons += [f"{AXES[a]} {e:+.0f}" for a, e in enumerate(fits[0].errors[i])
-                        if abs(e) > TOLERANCE]
+            reasons += [
+                f"{AXES[a]} {e:+.0f}" for a, e in enumerate(fits[0].errors[i]) if abs(e) > TOLERANCE
+            ]
         motor.mismatch = ", ".join(reasons)
     wrong = [f"{m.index} ({m.mismatch})" for m in explanation.motors if m.mismatch]
-    verdict = f"disagrees at rotor{'s' if len(wrong) > 1 else ''} {', '.join(wrong)}" \
-        if wrong else "agrees"
+    verdict = (
+        f"disagrees at rotor{'s' if len(wrong) > 1 else ''} {', '.join(wrong)}"
+        if wrong
+        else "agrees"
+    )
     fit = _fit_text(fits) + "; " if fits else ""
-    hover = "" if mixmath.hover_feasible(declared.xs, declared.ys, declared.spins) else \
-        "; cannot hover"
+    hover = (
+        "" if mixmath.hover_feasible(declared.xs, declared.ys, declared.spins) else "; cannot hover"
+    )
     explanation.facts.append(("declared", f"{source}: {fit}{verdict}{hover}"))
 
 
@@ -458,26 +519,37 @@ def print_explanation(console: Console, name: str, explanation: Explanation) -> 
         console.print(Text(f"  cannot evaluate: {explanation.problem}"))
     if explanation.motors:
         declared = any(m.declared is not None for m in explanation.motors)
-        table = Table(box=box.SIMPLE_HEAD, pad_edge=False, collapse_padding=True,
-                      caption_justify="left")
+        table = Table(
+            box=box.SIMPLE_HEAD, pad_edge=False, collapse_padding=True, caption_justify="left"
+        )
         headers = ["#", "servo", "roll", "pitch", "yaw", "thrust", "implied", "deviation"]
         if declared:
             headers.append("declared")
         for header in headers:
             position = header in ("implied", "declared")
-            table.add_column(header, justify="left" if position or header[0] in "sd" else "right",
-                             no_wrap=position)
+            table.add_column(
+                header,
+                justify="left" if position or header[0] in "sd" else "right",
+                no_wrap=position,
+            )
         for m in explanation.motors:
-            row = [str(m.index), ", ".join(m.servos) or "-", *(str(v) for v in m.coefs),
-                   _position(m.x, m.y, m.spin), _deviation(m.deviation)]
+            row = [
+                str(m.index),
+                ", ".join(m.servos) or "-",
+                *(str(v) for v in m.coefs),
+                _position(m.x, m.y, m.spin),
+                _deviation(m.deviation),
+            ]
             if declared:
                 dx, dy, dspin = m.declared or (math.nan, math.nan, 0)
                 row.append(_position(dx, dy, dspin) + (" ✗" if m.mismatch else ""))
             table.add_row(*(Text(cell) for cell in row), style="red" if m.mismatch else None)
         columns = "implied, declared" if declared else "implied"
-        table.caption = (f"{columns}: angle clockwise from the nose, arm relative to the longest, "
-                         "spin seen from above; deviation: table minus the best-fitting layout's "
-                         "exact table (within ±1 is rounding)")
+        table.caption = (
+            f"{columns}: angle clockwise from the nose, arm relative to the longest, "
+            "spin seen from above; deviation: table minus the best-fitting layout's "
+            "exact table (within ±1 is rounding)"
+        )
         console.print(table)
         console.print()
     if explanation.facts:
@@ -493,8 +565,9 @@ def print_explanation(console: Console, name: str, explanation: Explanation) -> 
         grid.add_column(justify="right")
         grid.add_column()
         for f in explanation.findings:
-            grid.add_row(Text(f"    {f.line}:{f.column}"),
-                         Text(f"{f.code} [{f.severity.label}] {f.message}"))
+            grid.add_row(
+                Text(f"    {f.line}:{f.column}"), Text(f"{f.code} [{f.severity.label}] {f.message}")
+            )
         console.print(grid)
     console.print()
 
@@ -511,14 +584,26 @@ def diagram(name: str, explanation: Explanation) -> Diagram:
             x, y = m.declared[0], m.declared[1]
             moved = _finite(m.x, m.y) and math.hypot(m.x - x, m.y - y) > GHOST_DISTANCE
             ghost = (m.x, m.y) if m.mismatch and moved else None
-        rotors.append(picture.Rotor(m.index, x, y, m.coefs[0], m.coefs[1], m.spin,
-                                    ", ".join(m.servos), m.mismatch, ghost))
+        rotors.append(
+            picture.Rotor(
+                m.index,
+                x,
+                y,
+                m.coefs[0],
+                m.coefs[1],
+                m.spin,
+                ", ".join(m.servos),
+                m.mismatch,
+                ghost,
+            )
+        )
     parts = [p for p in (explanation.title, explanation.origin, explanation.fit) if p]
     parts.append(f"SCALE {explanation.scale}")
     placement = "Positions and spins: implied by the table."
     if compared:
-        placement = (f"Positions: declared ({explanation.declared_source}); "
-                     "spins and colours: the table.")
+        placement = (
+            f"Positions: declared ({explanation.declared_source}); spins and colours: the table."
+        )
     notes = tuple(f"{label}: {text}" for label, text in explanation.facts if label == "note")
     return picture.Diagram(name, " · ".join(parts), tuple(rotors), placement, notes, compared)
 

@@ -458,7 +458,9 @@ def _check_thrust(context: Context, columns: _Columns) -> None:
         return
     uniform = mixmath.read_back(roll, pitch, yaw, [scale] * len(thrust), scale)
     define = columns.table.entry_define("THRUST_COEF")
-    if uniform.fits and uniform.fits[0].max_error <= implied_tolerance(columns.values, columns.scale):
+    if uniform.fits and uniform.fits[0].max_error <= implied_tolerance(
+        columns.values, columns.scale
+    ):
         wrong = ", ".join(f"THRUST_COEF[{i}] is {v}" for i, v in enumerate(thrust) if v != scale)
         message = (
             f"{wrong}; roll, pitch and yaw fit a layout of identical rotors with uniform thrust, "

@@ -306,7 +306,11 @@ def _check_duplicates(context: Context, table: MixingTable) -> None:
             first_line = document.position(earlier.element.start)[0]
             fix = None
             if earlier.value == later.value:
-                fix = Fix("safe", f"remove the earlier {name}", (remove_element(document, earlier.element),))
+                fix = Fix(
+                    "safe",
+                    f"remove the earlier {name}",
+                    (remove_element(document, earlier.element),),
+                )
             context.report(
                 DuplicateDefine,
                 later.element.start,
