@@ -130,11 +130,18 @@ def lint_target(
     from dataclasses import replace
 
     path, data = read_target(target, stdin_filename)
-    spec = geometry_spec or sidecar_for(
-        target.path if target.path != "-" else (stdin_filename or "-")
-    )
-    geometry = base.geometry if spec is None else load_geometry_spec(spec)
+    judged = target.path if target.path != "-" else (stdin_filename or "-")
+    geometry = declared_geometry(judged, geometry_spec, base.geometry)
     return lint_data(data, path, replace(base, geometry=geometry, named=target.named))
+
+
+def declared_geometry(
+    path: str, spec: Optional[str], configured: Optional[Geometry]
+) -> Optional[Geometry]:
+    """The declared layout of ``path``: ``spec`` (``--geometry``), else the sidecar
+    ``<stem>.geometry.toml``, else ``configured`` (from the configuration)."""
+    chosen = spec or sidecar_for(path)
+    return configured if chosen is None else load_geometry_spec(chosen)
 
 
 def lint_data(data: bytes, path: str, options: LintOptions) -> FileReport:

@@ -6,7 +6,7 @@ import argparse
 import os
 import sys
 from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING, Any, Optional
+from typing import TYPE_CHECKING, Any
 
 from airlint.commands.check import add_lint_arguments, fail_level, lint_options
 from airlint.errors import UsageError
@@ -14,7 +14,6 @@ from airlint.findings import Severity
 
 if TYPE_CHECKING:
     from airlint.fixer import FixOptions, FixOutcome
-    from airlint.geometry import Geometry
     from airlint.runner import Target
 
 _NORMALIZATIONS = ("paparazzi", "wiki", "per-axis")  # = mixmath.NORMALIZATIONS (kept light)
@@ -77,15 +76,16 @@ class _Totals:
 def run(args: argparse.Namespace) -> int:
     from airlint import migrate
     from airlint.commands.check import exit_status
-    from airlint.runner import RunResult, discover, with_progress
+    from airlint.runner import RunResult, discover, load_geometry_spec, with_progress
 
     totals = _Totals()
     targets = discover(args.paths, totals.errors)
-    geometries = _GeometryCache(args.geometry)
+    if args.geometry is not None:
+        load_geometry_spec(args.geometry)  # a bad --geometry is a usage error up front
     request = migrate.FixRequest(args.normalization, args.prefer, args.expand_type)
     with migrate.requesting(request):
         for target in with_progress(targets, len(targets), "fixing"):
-            _fix_target(args, target, geometries, totals)
+            _fix_target(args, target, totals)
     _report(args, targets, totals)
     if totals.errors:
         return 2
@@ -95,40 +95,15 @@ def run(args: argparse.Namespace) -> int:
     return exit_status(result, Severity.ERROR, totals.levels)
 
 
-class _GeometryCache:
-    """The declared layout of a file as ``check`` finds it: ``--geometry``, else the sidecar
-    ``<stem>.geometry.toml``, else the configuration. Each spec is loaded once; a bad
-    ``--geometry`` is a usage error up front."""
-
-    def __init__(self, spec: Optional[str]) -> None:
-        self.spec = spec
-        self.loaded: dict[str, Geometry] = {}
-        if spec is not None:
-            self.get(spec)
-
-    def get(self, spec: str) -> Geometry:
-        from airlint.runner import load_geometry_spec
-
-        if spec not in self.loaded:
-            self.loaded[spec] = load_geometry_spec(spec)
-        return self.loaded[spec]
-
-    def for_path(self, path: str, configured: Optional[Geometry]) -> Optional[Geometry]:
-        from airlint.runner import sidecar_for
-
-        spec = self.spec or sidecar_for(path)
-        return configured if spec is None else self.get(spec)
-
-
-def _fix_target(
-    args: argparse.Namespace, target: Target, geometries: _GeometryCache, totals: _Totals
-) -> None:
+def _fix_target(args: argparse.Namespace, target: Target, totals: _Totals) -> None:
     from airlint import fixer
+    from airlint.runner import declared_geometry
 
     path = (args.stdin_filename or "-") if target.path == "-" else target.path
     try:
         lint = lint_options(args, target.path)
-        lint = replace(lint, geometry=geometries.for_path(path, lint.geometry), named=target.named)
+        geometry = declared_geometry(path, args.geometry, lint.geometry)
+        lint = replace(lint, geometry=geometry, named=target.named)
     except UsageError as error:
         totals.errors.append(f"{path}: {error}; not fixed")
         return
