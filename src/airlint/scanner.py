@@ -435,12 +435,3 @@ class _Builder:
             self.problem(
                 element.start, element.end, f"element <{element.name}> is closed by </{name}>"
             )
-
-
-def element_index(document: Document) -> dict[str, list[Element]]:
-    """All elements of the document grouped by tag name, in document order."""
-    index: dict[str, list[Element]] = {}
-    for root in document.roots:
-        for element in root.iter():
-            index.setdefault(element.name, []).append(element)
-    return index
