@@ -8,7 +8,8 @@ Prints, for the shared Paparazzi corpus (``../shared/corpus/paparazzi``, relativ
   (target: at most 100 ms), for an airframe without a mixing table and for one with a table
   (which needs numpy);
 - airlint's peak memory on the whole corpus (target: at most 150 MB);
-- the time for a tree of 10 copies of the corpus over the time for one (target: at most 11).
+- the time for a tree of 10 copies of the corpus over the time for one (target: at most 11);
+- apart from those cold runs, the corpus with a warm result cache.
 
 Usage: ``python bench/bench_corpus.py [--runs N] [--jobs N]``. Needs ``xmllint`` (Debian package
 ``libxml2-utils``). The copies for the scaling run are made in a temporary folder.
@@ -71,7 +72,7 @@ def main() -> int:
         print("xmllint not found (install libxml2-utils)")
         return 1
     files = sorted(str(path) for path in CORPUS.rglob("*.xml"))
-    airlint = [sys.executable, "-m", "airlint", "check", "--format", "concise"]
+    airlint = [sys.executable, "-m", "airlint", "check", "--no-cache", "--format", "concise"]
     if args.jobs is not None:
         airlint += ["-j", str(args.jobs)]
     print(f"machine: {os.cpu_count()} cores, Python {sys.version.split()[0]}, {len(files)} files")
@@ -104,6 +105,16 @@ def main() -> int:
 
     memory = peak_memory_mb(airlint + ["-j", "1"] + files)
     print(f"peak memory on the corpus, one process: {memory:.0f} MB (target <= 150 MB)")
+
+    with tempfile.TemporaryDirectory() as folder:
+        cached = [arg for arg in airlint if arg != "--no-cache"]
+        os.environ["AIRLINT_CACHE_DIR"] = str(Path(folder) / "cache")
+        wall(cached + files)  # fill the cache
+        warm = alternate({"warm": cached + files}, args.runs)["warm"]
+        print(
+            f"corpus with a warm cache: {warm:.3f} s, ratio {warm / medians['xmllint']:.2f} "
+            "(reported apart: the targets are for cold runs)"
+        )
 
     with tempfile.TemporaryDirectory() as folder:
         tree = Path(folder)

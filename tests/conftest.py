@@ -15,6 +15,16 @@ SHARED = ROOT.parent / "shared"
 CORPUS = SHARED / "corpus" / "paparazzi" / "conf" / "airframes"
 
 
+@pytest.fixture(autouse=True)
+def private_cache(
+    tmp_path_factory: pytest.TempPathFactory, monkeypatch: pytest.MonkeyPatch
+) -> Path:
+    """Each test gets a result cache of its own, so no test sees another's results."""
+    folder = tmp_path_factory.mktemp("airlint_cache")
+    monkeypatch.setenv("AIRLINT_CACHE_DIR", str(folder))
+    return folder
+
+
 def corpus_files() -> list[Path]:
     """Every file of the shared Paparazzi corpus; skips the test when it is absent."""
     if not CORPUS.is_dir():

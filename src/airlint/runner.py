@@ -14,6 +14,7 @@ from airlint.findings import Finding
 from airlint.suppressions import apply as apply_suppressions
 
 if TYPE_CHECKING:
+    from airlint.cache import Cache
     from airlint.geometry import Geometry
 
 T = TypeVar("T")
@@ -120,6 +121,7 @@ def lint_target(
     base: LintOptions,
     geometry_spec: Optional[str],
     stdin_filename: Optional[str] = None,
+    cache: Optional[Cache] = None,
 ) -> FileReport:
     """Read and lint one target, suppression comments applied.
 
@@ -132,7 +134,18 @@ def lint_target(
     path, data = read_target(target, stdin_filename)
     judged = target.path if target.path != "-" else (stdin_filename or "-")
     geometry = declared_geometry(judged, geometry_spec, base.geometry)
-    return lint_data(data, path, replace(base, geometry=geometry, named=target.named))
+    options = replace(base, geometry=geometry, named=target.named)
+    key = cache.key(data, path, options) if cache is not None else None
+    if key is not None:
+        assert cache is not None
+        cached = cache.get(key, data)
+        if cached is not None:
+            return cached
+    report = lint_data(data, path, options)
+    if key is not None:
+        assert cache is not None
+        cache.put(key, report)
+    return report
 
 
 def declared_geometry(

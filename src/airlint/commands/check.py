@@ -52,6 +52,11 @@ def register(subparsers: Any) -> None:
         help="lint in N processes (default: one per core, for runs of 16 files or more)",
     )
     parser.add_argument(
+        "--no-cache",
+        action="store_true",
+        help="neither read nor write the result cache (.airlint_cache, or AIRLINT_CACHE_DIR)",
+    )
+    parser.add_argument(
         "--add-suppressions",
         action="store_true",
         help="insert a suppression comment for every current finding",
@@ -192,9 +197,15 @@ def run(args: argparse.Namespace) -> int:
     levels: dict[str, Severity] = {}
     targets = discover(args.paths, result.errors)
 
+    cache = None
+    if not (args.no_cache or args.add_suppressions):
+        from airlint.cache import Cache, cache_dir
+
+        cache = Cache(cache_dir())
+
     def job(target: Target) -> FileReport:
         options = lint_options(args, target.path)
-        return lint_target(target, options, args.geometry, args.stdin_filename)
+        return lint_target(target, options, args.geometry, args.stdin_filename, cache)
 
     outcomes = lint_all(targets, job, args.jobs or default_jobs(), keep_trees=args.add_suppressions)
     for target, report, error in with_progress(outcomes, len(targets)):
