@@ -2,11 +2,19 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 from airlint.cli import main
+
+settings.register_profile("deterministic", derandomize=True, database=None)
+settings.register_profile("random")
+settings.load_profile(os.environ.get("AIRLINT_HYPOTHESIS_PROFILE", "deterministic"))
+"""Property tests draw the same examples on every run, so CI cannot fail by chance; set
+``AIRLINT_HYPOTHESIS_PROFILE=random`` to explore new ones (a failure prints how to replay it)."""
 
 ROOT = Path(__file__).resolve().parents[1]
 FIXTURES = ROOT / "fixtures" / "airframes"
