@@ -1,0 +1,90 @@
+"""The airframe model: sections and defines with spans, arrays entry by entry, servos, laws."""
+
+from __future__ import annotations
+
+from airlint.coefs import parse_array
+from airlint.mixing import mixing_tables
+from airlint.model import build
+from airlint.scanner import scan
+
+AIRFRAME = b"""<airframe name="quad">
+  <servos driver="Pwm">
+    <servo name="FL" no="0" min="1000" neutral="1100" max="1900"/>
+  </servos>
+  <command_laws>
+    <call fun="motor_mixing_run(autopilot_get_motors_on(),FALSE,values)"/>
+    <let var="t" value="@THRUST"/>
+    <set servo="FL" value="motor_mixing.commands[ MOTOR_FRONT_LEFT ]"/>
+  </command_laws>
+  <section name="MIXING" prefix="MOTOR_MIXING_">
+    <define name="SCALE" value="256"/>
+    <define name="NB_MOTOR" value="4"/>
+    <define name="ROLL_COEF" value="{ 25, -25, 97.0, -0 }"/>
+    <define name="YAW_COEF" value="{ -MOTOR_MIXING_SCALE, MOTOR_MIXING_SCALE/2, (1+1)*3, MAX_PPRZ, }"/>
+    <define name="PITCH_COEF" value="{ GAIN, , 1e999, 7.9 }"/>
+    <define name="MAX_RATE" value="300" unit="deg/s" type="float"/>
+  </section>
+  <firmware name="rotorcraft">
+    <target name="ap" board="lisa"><configure name="INDI_NUM_ACT" value="4"/></target>
+    <module name="motor_mixing"/>
+  </firmware>
+  <include href="conf/mag/site.xml"/>
+</airframe>
+"""
+
+
+def test_defines_keep_their_raw_value_span_unit_and_type() -> None:
+    airframe = build(scan(AIRFRAME))
+    section = airframe.mixing_sections()[0]
+    rate = section.lookup("MAX_RATE")
+    assert rate is not None and rate.value == "300"
+    assert (rate.unit, rate.type) == ("deg/s", "float")
+    attribute = rate.value_attr
+    assert attribute is not None and AIRFRAME[attribute.value_start : attribute.value_end] == b"300"
+    assert section.number("SCALE") == 256 and section.number("NB_MOTOR") == 4
+
+
+def test_entries_keep_value_text_and_span() -> None:
+    section = build(scan(AIRFRAME)).mixing_sections()[0]
+    roll = section.array("ROLL_COEF")
+    assert roll is not None and roll.braced
+    assert [(e.text, e.value, e.c_value) for e in roll.entries] == [
+        ("25", 25.0, 25), ("-25", -25.0, -25), ("97.0", 97.0, 97), ("-0", -0.0, 0),
+    ]  # fmt: skip
+    assert all(AIRFRAME[e.start : e.end].decode() == e.text for e in roll.entries)
+
+
+def test_symbolic_entries_resolve_from_the_section() -> None:
+    section = build(scan(AIRFRAME)).mixing_sections()[0]
+    yaw = section.array("YAW_COEF")
+    assert yaw is not None
+    assert yaw.values() == [-256, 128, 6, 9600]  # a trailing comma, as C allows
+
+
+def test_entries_that_cannot_be_evaluated_are_none() -> None:
+    section = build(scan(AIRFRAME)).mixing_sections()[0]
+    pitch = section.array("PITCH_COEF")
+    assert pitch is not None
+    assert [e.value for e in pitch.entries] == [None, None, None, 7.9]
+    assert [e.c_value for e in pitch.entries][-1] == 7  # floats truncate toward zero
+    assert pitch.values() is None
+
+
+def test_arrays_without_braces_and_unbalanced_ones() -> None:
+    plain = parse_array(b" 1, 2 ,3", 100, lambda name: None)
+    assert plain is not None and not plain.braced
+    assert [(e.start, e.end) for e in plain.entries] == [(101, 102), (104, 105), (107, 108)]
+    assert parse_array(b"{ 1, 2", 0, lambda name: None) is None
+    assert parse_array(b"{ {1}, {2} }", 0, lambda name: None) is None
+
+
+def test_servos_laws_modules_and_includes() -> None:
+    airframe = build(scan(AIRFRAME))
+    servo = airframe.servo("FL")
+    assert servo is not None and servo.driver == "Pwm" and servo.field("neutral") == "1100"
+    assert [law.kind for law in airframe.laws] == ["call", "let", "set"]
+    assert airframe.laws[2].motor_index() == "MOTOR_FRONT_LEFT"
+    assert airframe.has_module("motor_mixing")
+    assert airframe.configures["INDI_NUM_ACT"].get("value") == "4"
+    assert [include.href for include in airframe.includes] == ["conf/mag/site.xml"]
+    assert [table.nb_motor for table in mixing_tables(airframe)] == [4]
