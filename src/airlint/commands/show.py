@@ -321,22 +321,16 @@ def _unit(points: Sequence[tuple[float, float]]) -> list[tuple[float, float]]:
 def _repair(columns: list[list[int]], scale: int) -> Optional[tuple[int, int, int, Readback]]:
     """One entry whose change balances its column and makes the table fit a layout exactly:
     ``(column, index, value, readback)``, or None."""
-    from airlint import mixmath
+    from airlint.rules.geometry import single_entry_repairs
 
     count = len(columns[0])
     for axis in range(3):
         total = sum(columns[axis])
         if abs(total) <= count / 2:
             continue
-        for index, value in enumerate(columns[axis]):
-            candidate = [list(c) for c in columns]
-            candidate[axis][index] = value - total
-            try:
-                readback = mixmath.read_back(*_four(candidate), scale)
-            except ValueError:
-                continue
-            if readback.rank >= 3 and readback.fits and readback.fits[0].max_error <= TOLERANCE:
-                return axis, index, value - total, readback
+        for index, value, _, readback in single_entry_repairs(columns, scale, axis, total):
+            if readback.fits[0].max_error <= TOLERANCE:
+                return axis, index, value, readback
     return None
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Optional, Sequence
+from typing import TYPE_CHECKING, Iterator, Optional, Sequence
 
 from airlint.edits import replace_entry
 from airlint.findings import Fix, Severity
@@ -405,24 +405,32 @@ def _check_sums(context: Context, columns: _Columns, consistent: bool) -> bool:
 
 def _single_entry_repair(columns: _Columns, axis: int, total: int) -> Optional[tuple[int, int]]:
     """The one entry whose change balances the column and makes the table fit a layout."""
+    for index, value, candidate, readback in single_entry_repairs(
+        columns.values, columns.scale, axis, total
+    ):
+        if readback.fits[0].max_error <= implied_tolerance(candidate, columns.scale):
+            return index, value
+    return None
+
+
+def single_entry_repairs(
+    values: Sequence[Sequence[int]], scale: int, axis: int, total: int
+) -> Iterator[tuple[int, int, list[list[int]], Readback]]:
+    """For each entry of column ``axis`` (which sums to ``total``): the value that balances the
+    column, the table with it, and that table's read-back, when it has rank 3 and fits."""
     from airlint import mixmath
 
-    for index, value in enumerate(columns.values[axis]):
-        candidate = [list(column) for column in columns.values]
+    for index, value in enumerate(values[axis]):
+        candidate = [list(column) for column in values]
         candidate[axis][index] = value - total
         try:
             readback = mixmath.read_back(
-                candidate[0], candidate[1], candidate[2], candidate[3], columns.scale
+                candidate[0], candidate[1], candidate[2], candidate[3], scale
             )
-        except (ValueError, mixmath.LayoutError):
+        except ValueError:  # mixmath.LayoutError included
             continue
-        if (
-            readback.rank == 3
-            and readback.fits
-            and readback.fits[0].max_error <= implied_tolerance(candidate, columns.scale)
-        ):
-            return index, value - total
-    return None
+        if readback.rank == 3 and readback.fits:
+            yield index, value - total, candidate, readback
 
 
 def _check_spins(context: Context, columns: _Columns, spins: Sequence[int], source: str) -> None:
