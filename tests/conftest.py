@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from pathlib import Path
 
 import pytest
 from hypothesis import settings
 
 from airlint.cli import main
+from airlint.findings import Edit
 
 settings.register_profile("deterministic", derandomize=True, database=None)
 settings.register_profile("random")
@@ -38,6 +40,21 @@ def corpus_files() -> list[Path]:
     if not CORPUS.is_dir():
         pytest.skip("the shared Paparazzi corpus is not present")
     return sorted(path for path in CORPUS.rglob("*") if path.is_file())
+
+
+def assert_only_inside_edits(original: bytes, new: bytes, changes: Sequence[Edit]) -> None:
+    """Independent of the fixer's own check: walk both byte strings run by run."""
+    ordered = sorted(changes, key=lambda edit: edit.start)
+    assert all(a.end <= b.start for a, b in zip(ordered, ordered[1:]))
+    position = cursor = 0
+    for edit in ordered:
+        kept = original[cursor : edit.start]
+        assert new[position : position + len(kept)] == kept
+        position += len(kept)
+        assert new[position : position + len(edit.content)] == edit.content
+        position += len(edit.content)
+        cursor = edit.end
+    assert new[position:] == original[cursor:]
 
 
 def run_cli(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:

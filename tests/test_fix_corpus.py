@@ -10,7 +10,7 @@ import pytest
 
 from airlint.engine import LintOptions
 from airlint.fixer import FixOptions, FixOutcome, fix_bytes, splice
-from tests.conftest import CORPUS, corpus_files, run_cli
+from tests.conftest import CORPUS, assert_only_inside_edits, corpus_files, run_cli
 
 
 def _inside_reported_spans(outcome: FixOutcome) -> bool:
@@ -32,14 +32,7 @@ def _check_exact(original: bytes, outcome: FixOutcome) -> None:
     assert outcome.error is None, outcome.error
     assert outcome.original == original
     assert splice(original, outcome.changes) == outcome.data  # byte for byte
-    position = 0
-    cursor = 0
-    for change in outcome.changes:  # and walked independently: kept runs are identical
-        run = original[cursor : change.start]
-        assert outcome.data[position : position + len(run)] == run
-        position += len(run) + len(change.content)
-        cursor = change.end
-    assert outcome.data[position:] == original[cursor:]
+    assert_only_inside_edits(original, outcome.data, outcome.changes)  # walked independently
     assert _inside_reported_spans(outcome)
 
 

@@ -24,7 +24,6 @@ import os
 import re
 import subprocess
 import sys
-from collections.abc import Sequence
 from pathlib import Path
 
 import pytest
@@ -32,7 +31,6 @@ from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from airlint.engine import FileReport, LintOptions, lint_bytes
-from airlint.findings import Edit
 from airlint.fixer import FixOptions, fix_bytes, splice
 from airlint.model import build, law_references
 from airlint.reporters import FORMATS, get
@@ -40,7 +38,7 @@ from airlint.runner import RunResult
 from airlint.scanner import scan
 from airlint.suppressions import apply as apply_suppressions
 from airlint.xmlcheck import first_error
-from tests.conftest import FIXTURES, ROOT
+from tests.conftest import FIXTURES, ROOT, assert_only_inside_edits
 
 EXAMPLES = int(os.environ.get("AIRLINT_FUZZ_EXAMPLES", "150"))
 FUZZ = settings(
@@ -278,21 +276,6 @@ def assert_findings_or_clear_error(data: bytes, report: FileReport) -> None:
         return
     if first_error(data) is not None:
         assert "AL001" in codes
-
-
-def assert_only_inside_edits(original: bytes, new: bytes, changes: Sequence[Edit]) -> None:
-    """Independent of the fixer's own check: walk both byte strings run by run."""
-    ordered = sorted(changes, key=lambda edit: edit.start)
-    assert all(a.end <= b.start for a, b in zip(ordered, ordered[1:]))
-    position = cursor = 0
-    for edit in ordered:
-        kept = original[cursor : edit.start]
-        assert new[position : position + len(kept)] == kept
-        position += len(kept)
-        assert new[position : position + len(edit.content)] == edit.content
-        position += len(edit.content)
-        cursor = edit.end
-    assert new[position:] == original[cursor:]
 
 
 def assert_fix_properties(data: bytes, unsafe: bool) -> None:

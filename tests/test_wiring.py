@@ -8,6 +8,7 @@ import pytest
 
 from airlint.engine import Context, LintOptions, lint_bytes
 from airlint.findings import Finding, Severity
+from airlint.fixer import splice
 from airlint.geometry import CCW, CW, PRESETS, Geometry, Rotor
 from airlint.rules import indi, nps, wiring
 from airlint.scanner import scan
@@ -39,9 +40,7 @@ def codes_and_lines(findings: list[Finding]) -> list[tuple[str, int]]:
 
 def apply(data: bytes, finding: Finding) -> bytes:
     assert finding.fix is not None
-    for edit in sorted(finding.fix.edits, key=lambda edit: edit.start, reverse=True):
-        data = data[: edit.start] + edit.content + data[edit.end :]
-    return data
+    return splice(data, sorted(finding.fix.edits, key=lambda edit: edit.start))
 
 
 @pytest.mark.parametrize("preset", sorted(PRESETS))
