@@ -17,8 +17,8 @@ import sys
 import time
 from typing import Callable
 
-from airlint.engine import lint_bytes
-from airlint.scanner import scan
+from airlint.rules.engine import lint_bytes
+from airlint.source.scanner import scan
 
 MIXING = b"""<section name="MIXING" prefix="MOTOR_MIXING_">
   <define name="NB_MOTOR" value="6"/><define name="SCALE" value="256"/>

@@ -20,13 +20,14 @@ import argparse
 import hashlib
 import importlib
 import os
+import pkgutil
 import random
 import sys
 import time
 import traceback
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Callable, Optional
+from typing import Any, Callable
 
 HERE = Path(__file__).resolve().parent
 FIXTURES = HERE.parent / "fixtures" / "airframes"
@@ -93,15 +94,17 @@ def _airlint() -> dict[str, Any]:
         import airlint  # noqa: F401
     except ImportError:  # a checkout that is not installed: use its src folder
         sys.path.insert(0, str(HERE.parent / "src"))
-    from airlint.engine import LintOptions, lint_bytes
-    from airlint.fixer import FixOptions, fix_bytes, splice
-    from airlint.rules import load_all
-    from airlint.scanner import scan
-    from airlint.suppressions import apply
+    from airlint.fixes.engine import FixOptions, fix_bytes, splice
+    from airlint.rules.base import LintOptions, load_all
+    from airlint.rules.engine import lint_bytes
+    from airlint.rules.suppressions import apply
+    from airlint.source.scanner import scan
 
     load_all()  # the rule families are imported on first use: import them now, instrumented
-    for name in ("coefs", "geometry", "includes", "migrate", "mixing", "mixmath", "xmlcheck"):
-        importlib.import_module(f"airlint.{name}")
+    for name in ("model", "math", "migrations", "source"):  # every module of these layers
+        package = importlib.import_module(f"airlint.{name}")
+        for module in pkgutil.iter_modules(package.__path__):
+            importlib.import_module(f"airlint.{name}.{module.name}")
 
     return {
         "LintOptions": LintOptions,
@@ -200,7 +203,7 @@ def parse(argv: Sequence[str]) -> tuple[argparse.Namespace, list[str]]:
     return parser.parse_known_args(argv)
 
 
-def main(argv: Optional[Sequence[str]] = None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     args, rest = parse(sys.argv[1:] if argv is None else argv)
     atheris: Any = None
     if not args.no_atheris:

@@ -15,18 +15,19 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from types import FrameType
-from typing import Any, Callable, Optional
+from typing import Any, Callable
 
 import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 import airlint
-from airlint import mixmath, scanner
-from airlint.engine import FileReport, lint_bytes
-from airlint.fixer import FixOptions, fix_bytes
-from airlint.model import build
-from airlint.scanner import scan
+from airlint.fixes.engine import FixOptions, fix_bytes
+from airlint.math import mixmath
+from airlint.model.airframe import build
+from airlint.rules.engine import FileReport, lint_bytes
+from airlint.source import scanner
+from airlint.source.scanner import scan
 
 MB = 1_000_000
 PACKAGE = str(Path(airlint.__file__).resolve().parent)
@@ -50,7 +51,7 @@ def python_work(function: Callable[[], Any]) -> int:
     count = 0
     cache: dict[str, bool] = {}
 
-    def tracer(frame: FrameType, event: str, arg: Any) -> Optional[Callable[..., Any]]:
+    def tracer(frame: FrameType, event: str, arg: Any) -> Callable[..., Any] | None:
         nonlocal count
         filename = frame.f_code.co_filename
         inside = cache.get(filename)
@@ -294,7 +295,7 @@ def test_many_motors_work_is_linear(monkeypatch: pytest.MonkeyPatch) -> None:
     assert_linear(
         lambda count: python_work(lambda: build(scan(many_motors(count))).servo("M1")), 500
     )
-    from airlint.model import Airframe
+    from airlint.model.airframe import Airframe
 
     lookups = 0
     original = Airframe.servo
@@ -363,7 +364,7 @@ def test_output_on_a_long_line_is_linear(format_name: str) -> None:
     import io
 
     from airlint.reporters import get
-    from airlint.runner import RunResult
+    from airlint.reporters.result import RunResult
 
     data = one_line_airframe(5_000)
     report = lint_bytes(data, "line.xml")

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from airlint import runner
+from airlint.run import runner
 from tests.conftest import FIXTURES, run_cli
 
 

@@ -12,9 +12,9 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from airlint.cli import main
-from airlint.engine import lint_bytes
 from airlint.findings import Severity
-from airlint.mixmath import NORMALIZATIONS, LayoutError, check_layout, hover_feasible
+from airlint.math.mixmath import NORMALIZATIONS, LayoutError, check_layout, hover_feasible
+from airlint.rules.engine import lint_bytes
 
 PROPERTY_SETTINGS = settings(
     max_examples=100, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]

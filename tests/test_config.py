@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 
 from airlint.commands import check as check_command
-from airlint.config import Glob
 from airlint.findings import Severity
+from airlint.run.config import Glob
 from tests.conftest import FIXTURES, run_cli
 
 STABLE = "AL0,AL1,AL2,AL9"  # the families these tests use; others may add findings

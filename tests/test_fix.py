@@ -6,15 +6,17 @@ import re
 import shutil
 import subprocess
 from pathlib import Path
-from typing import Optional
 
 import pytest
 
-from airlint import fixer, migrate
-from airlint.engine import LintOptions, lint_bytes
 from airlint.findings import Edit, Finding, Fix, Severity
-from airlint.fixer import FixOptions, FixOutcome, fix_bytes, splice
-from airlint.scanner import Document
+from airlint.fixes import engine as fixer
+from airlint.fixes.engine import FixOptions, FixOutcome, fix_bytes, splice
+from airlint.migrations.request import FixRequest
+from airlint.rules import structure
+from airlint.rules.base import LintOptions
+from airlint.rules.engine import lint_bytes
+from airlint.source.scanner import Document
 from tests.conftest import FIXTURES, GEOMETRIES, run_cli
 
 FIX_FIXTURES = sorted(FIXTURES.glob("fix_*.xml")) + [FIXTURES / "seed_supervision_typo.xml"]
@@ -30,17 +32,19 @@ def copy(tmp_path: Path, name: str) -> Path:
 def fix(
     data: bytes,
     unsafe: bool = False,
-    geometry: Optional[str] = None,
-    request: Optional[migrate.FixRequest] = None,
-    enabled: Optional[set[str]] = None,
+    geometry: str | None = None,
+    request: FixRequest | None = None,
+    enabled: set[str] | None = None,
 ) -> FixOutcome:
-    from airlint.geometry import load_geometry
+    from airlint.math.geometry import load_geometry
 
-    options = LintOptions(geometry=load_geometry(geometry) if geometry else None)
+    options = LintOptions(
+        geometry=load_geometry(geometry) if geometry else None,
+        fix_request=request or FixRequest(),
+    )
     if enabled is not None:
         options.enabled = enabled.__contains__
-    with migrate.requesting(request or migrate.FixRequest()):
-        return fix_bytes(data, "x.xml", FixOptions(options, unsafe))
+    return fix_bytes(data, "x.xml", FixOptions(options, unsafe))
 
 
 def assert_exact(outcome: FixOutcome) -> None:
@@ -111,7 +115,7 @@ def test_crlf_survives_and_inserted_lines_use_crlf() -> None:
 
 def test_tabs_survive_and_new_lines_are_indented_with_tabs() -> None:
     data = (FIXTURES / "fix_tabs.xml").read_bytes()
-    outcome = fix(data, unsafe=True, request=migrate.FixRequest(prefer="table"))
+    outcome = fix(data, unsafe=True, request=FixRequest(prefer="table"))
     assert_exact(outcome)
     assert codes(outcome) == ["AL107", "AL109"]  # --prefer table keeps tables equal to a preset
     new = outcome.data
@@ -169,7 +173,7 @@ def test_prefer_type_drops_the_ignored_table() -> None:
 
 def test_prefer_table_drops_type_and_numbers_the_motor_macros() -> None:
     data = (FIXTURES / "fix_type_and_table.xml").read_bytes()
-    outcome = fix(data, unsafe=True, request=migrate.FixRequest(prefer="table"), enabled={"AL103"})
+    outcome = fix(data, unsafe=True, request=FixRequest(prefer="table"), enabled={"AL103"})
     assert_exact(outcome)
     new = outcome.data.decode()
     assert "TYPE" not in new and "REVERSE" not in new
@@ -185,7 +189,7 @@ def test_table_equal_to_preset_becomes_type_and_expand_type_reverses_it() -> Non
     migrated = fix(data, unsafe=True)
     assert codes(migrated) == ["AL109", "AL601"]
     assert b'<define name="TYPE" value="QUAD_PLUS"/>' in migrated.data
-    expanded = fix(migrated.data, unsafe=True, request=migrate.FixRequest(expand_type=True))
+    expanded = fix(migrated.data, unsafe=True, request=FixRequest(expand_type=True))
     assert_exact(expanded)
     assert codes(expanded) == ["AL603"]
     assert (
@@ -196,13 +200,13 @@ def test_table_equal_to_preset_becomes_type_and_expand_type_reverses_it() -> Non
         b'    <define name="YAW_COEF"    value="{ -128,  128, -128,  128 }"/>\n'
         b'    <define name="THRUST_COEF" value="{  256,  256,  256,  256 }"/>\n'
     ) in expanded.data
-    assert not fix(expanded.data, unsafe=True, request=migrate.FixRequest(expand_type=True)).changed
+    assert not fix(expanded.data, unsafe=True, request=FixRequest(expand_type=True)).changed
 
 
 def test_expand_type_numbers_the_motor_macros() -> None:
     data = (FIXTURES / "fix_type_only.xml").read_bytes()
     assert not fix(data, unsafe=True).changed  # AL603 only on request
-    outcome = fix(data, unsafe=True, request=migrate.FixRequest(expand_type=True))
+    outcome = fix(data, unsafe=True, request=FixRequest(expand_type=True))
     assert_exact(outcome)
     new = outcome.data.decode()
     assert "MOTOR_FRONT" not in new and 'servo="LEFT"  value="motor_mixing.commands[3]"' in new
@@ -215,11 +219,11 @@ def _columns(data: bytes) -> list[list[int]]:
 
 
 def test_normalization_change_gives_the_gain_factors() -> None:
-    from airlint import mixmath
-    from airlint.geometry import load_geometry
+    from airlint.math import mixmath
+    from airlint.math.geometry import load_geometry
 
     data = (FIXTURES / "fix_wiki_hexa.xml").read_bytes()
-    request = migrate.FixRequest(normalization="paparazzi")
+    request = FixRequest(normalization="paparazzi")
     exact = mixmath.table_for(load_geometry(str(SEED_GEOMETRY)), "paparazzi", 256, "4dof")
     declared = fix(data, unsafe=True, geometry=str(SEED_GEOMETRY), request=request)
     assert_exact(declared)
@@ -243,17 +247,18 @@ def test_normalization_change_gives_the_gain_factors() -> None:
 
 
 def test_normalization_is_not_guessed_when_the_implied_layout_does_not_decide_it() -> None:
-    from airlint import mixmath
-    from airlint.commands.mix import format_xml
-    from airlint.geometry import Geometry, Rotor
+    from airlint.math import mixmath
+    from airlint.math.layout import Geometry, Rotor
+    from airlint.migrations.style import section_xml
 
     h_quad = Geometry(
         (Rotor(0.2, -0.35, -1), Rotor(0.2, 0.35, 1), Rotor(-0.2, 0.35, -1), Rotor(-0.2, -0.35, 1))
     )
     table = mixmath.table_for(h_quad, "per-axis", 256, "4dof")  # the aspect ratio is lost
-    data = f"<airframe>\n{format_xml(table.columns, 256, [])}\n</airframe>\n".encode()
-    with migrate.requesting(migrate.FixRequest(normalization="paparazzi")):
-        report = lint_bytes(data, "x.xml")
+    data = f"<airframe>\n{section_xml(table.columns, 256, [])}\n</airframe>\n".encode()
+    report = lint_bytes(
+        data, "x.xml", LintOptions(fix_request=FixRequest(normalization="paparazzi"))
+    )
     (finding,) = [f for f in report.findings if f.code == "AL602"]
     assert finding.fix is None and "declare the layout with --geometry" in finding.message
 
@@ -315,7 +320,7 @@ def test_migration_without_servos_comments_out_stop_motor() -> None:
 # --- the fixer's guarantees ----------------------------------------------------------------------
 
 
-def _finding(code: str, start: int, fix_: Optional[Fix]) -> Finding:
+def _finding(code: str, start: int, fix_: Fix | None) -> Finding:
     return Finding("x", code, "n", Severity.ERROR, "m", start, start + 1, 1, 1, 1, 2, fix_)
 
 
@@ -343,7 +348,7 @@ def test_a_fix_that_breaks_the_file_is_refused(monkeypatch: pytest.MonkeyPatch) 
         start = document.data.index(b"</section>")
         return Fix("unsafe", "break it", (Edit(start, start + 2, b""),))
 
-    monkeypatch.setattr(migrate, "scale_fix", broken)
+    monkeypatch.setattr(structure, "scale_fix", broken)
     outcome = fix(data, unsafe=True)
     assert outcome.data == data and not outcome.changed and outcome.applied == []
     assert outcome.error is not None and "introduce AL002" in outcome.error
@@ -356,7 +361,7 @@ def test_a_fix_that_does_not_fix_is_refused(monkeypatch: pytest.MonkeyPatch) -> 
         start = document.data.index(b"<!--") + 4
         return Fix("unsafe", "touch a comment", (Edit(start, start, b" "),))
 
-    monkeypatch.setattr(migrate, "scale_fix", useless)
+    monkeypatch.setattr(structure, "scale_fix", useless)
     outcome = fix(data, unsafe=True)
     assert not outcome.changed and outcome.error is not None
     assert "'touch a comment' did not remove AL106" in outcome.error

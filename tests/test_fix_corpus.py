@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from airlint.engine import LintOptions
-from airlint.fixer import FixOptions, FixOutcome, fix_bytes, splice
+from airlint.fixes.engine import FixOptions, FixOutcome, fix_bytes, splice
+from airlint.rules.base import LintOptions
 from tests.conftest import CORPUS, assert_only_inside_edits, corpus_files, run_cli
 
 

@@ -15,9 +15,9 @@ from pathlib import Path
 
 import pytest
 
-from airlint import fixer
-from airlint.engine import LintOptions
-from airlint.fixer import FixOptions, fix_bytes
+from airlint.fixes import engine as fixer
+from airlint.fixes.engine import FixOptions, fix_bytes
+from airlint.rules.base import LintOptions
 from tests.conftest import FIXTURES, run_cli
 
 NAMES = sorted(path.name for path in FIXTURES.glob("fix_*.xml"))

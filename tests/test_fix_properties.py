@@ -10,11 +10,11 @@ import numpy as np
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from airlint import mixmath
-from airlint.commands.mix import format_xml
-from airlint.engine import LintOptions
-from airlint.fixer import FixOptions, fix_bytes, splice
-from airlint.geometry import GeometryError, load_geometry
+from airlint.fixes.engine import FixOptions, fix_bytes, splice
+from airlint.math import mixmath
+from airlint.math.geometry import GeometryError, load_geometry
+from airlint.migrations.style import section_xml
+from airlint.rules.base import LintOptions
 from tests.conftest import FIXTURES
 
 COORDINATE = st.floats(-1.0, 1.0, allow_nan=False).map(lambda v: round(v, 3))
@@ -82,7 +82,7 @@ def test_a_broken_entry_is_fixed_back_to_the_exact_bytes(
             assume(False)
             return
     index %= len(xs)
-    original = f'<airframe name="prop">\n{format_xml(table.columns, scale, [])}\n</airframe>\n'
+    original = f'<airframe name="prop">\n{section_xml(table.columns, scale, [])}\n</airframe>\n'
     width = max(len(str(v)) for col in table.columns for v in col)
     old = table.columns[column][index]
     new_text = broken_text(str(old), width, choice)
@@ -112,7 +112,7 @@ def _the_layout_decides(
 ) -> bool:
     """Every other convention either rounds to the same table or misses the other entries by
     more than the broken one misses the true convention, so the best fit is unambiguous."""
-    from airlint.geometry import Geometry
+    from airlint.math.layout import Geometry
 
     assert isinstance(geometry, Geometry)
     original = table.as_array()

@@ -30,14 +30,15 @@ import pytest
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
-from airlint.engine import FileReport, LintOptions, lint_bytes
-from airlint.fixer import FixOptions, fix_bytes, splice
-from airlint.model import build, law_references
+from airlint.fixes.engine import FixOptions, fix_bytes, splice
+from airlint.model.airframe import build, law_references
 from airlint.reporters import FORMATS, get
-from airlint.runner import RunResult
-from airlint.scanner import scan
-from airlint.suppressions import apply as apply_suppressions
-from airlint.xmlcheck import first_error
+from airlint.reporters.result import RunResult
+from airlint.rules.base import LintOptions
+from airlint.rules.engine import FileReport, lint_bytes
+from airlint.rules.suppressions import apply as apply_suppressions
+from airlint.source.scanner import scan
+from airlint.source.xmlcheck import first_error
 from tests.conftest import FIXTURES, ROOT, assert_only_inside_edits
 
 EXAMPLES = int(os.environ.get("AIRLINT_FUZZ_EXAMPLES", "150"))
@@ -368,7 +369,7 @@ def test_crash_unary_minus_gives_findings() -> None:
     data = (FIXTURES / "crash_unary_minus.xml").read_bytes()
     report = lint_bytes(data, "crash_unary_minus.xml")
     assert report.findings
-    from airlint.coefs import evaluate
+    from airlint.model.coefs import evaluate
 
     assert evaluate(b"-" * 100_001 + b"1", lambda name: None) == -1.0
     assert evaluate(b"-" * 100_000 + b"1", lambda name: None) == 1.0
@@ -429,7 +430,7 @@ def test_crash_unknown_encoding_is_reported() -> None:
 
 
 def test_deep_parentheses_are_refused_not_recursed() -> None:
-    from airlint.coefs import evaluate
+    from airlint.model.coefs import evaluate
 
     assert evaluate(b"(" * 100_000 + b"1" + b")" * 100_000, lambda name: None) is None
     assert evaluate(b"(" * 10 + b"-1" + b")" * 10, lambda name: None) == -1.0

@@ -8,8 +8,9 @@ from pathlib import Path
 
 import pytest
 
-from airlint import geometry as geo
-from airlint import mixmath as mm
+from airlint.math import geometry as geo
+from airlint.math import mixmath as mm
+from airlint.math.layout import CW
 
 REPO = Path(__file__).resolve().parents[1]
 FIXTURES = REPO / "fixtures" / "geometry"
@@ -105,7 +106,7 @@ def test_preset_names_numbers_and_macros() -> None:
         assert geo.PRESET_NUMBERS[number] == name
         assert preset.motor_macros == tuple(f"MOTOR_{m}" for m in macros.split())
         spins = preset.geometry.spins
-        assert spins[0] == geo.CW and all(a == -b for a, b in zip(spins, spins[1:]))
+        assert spins[0] == CW and all(a == -b for a, b in zip(spins, spins[1:]))
         assert preset.geometry.source == name
 
 

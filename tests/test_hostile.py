@@ -22,9 +22,10 @@ from typing import Any, NoReturn
 
 import pytest
 
-from airlint.engine import LintOptions, lint_bytes
-from airlint.fixer import FixOptions, fix_bytes
-from airlint.xmlcheck import first_error
+from airlint.fixes.engine import FixOptions, fix_bytes
+from airlint.rules.base import LintOptions
+from airlint.rules.engine import lint_bytes
+from airlint.source.xmlcheck import first_error
 from tests.conftest import run_cli
 
 SECRET = "AIRLINT-SECRET-4f1c9e27"
@@ -347,7 +348,7 @@ def test_a_lattice_of_includes_is_followed_once_per_file(
 ) -> None:
     """Twenty files, each including the next three times: 3**16 paths, 20 files. Every path
     used to be followed, reading and scanning the same files ~10**7 times: a hang."""
-    import airlint.includes
+    import airlint.model.includes
 
     monkeypatch.delenv("PAPARAZZI_HOME", raising=False)
     airframes = tmp_path / "conf" / "airframes"
@@ -357,13 +358,13 @@ def test_a_lattice_of_includes_is_followed_once_per_file(
         (airframes / f"l{level}.xml").write_text(f'<airframe name="l{level}">{nested}</airframe>')
     (airframes / "l20.xml").write_text('<airframe name="end"/>')
     reads: list[Path] = []
-    original = airlint.includes.read_include
+    original = airlint.model.includes.read_include
 
     def counting(path: Path) -> bytes | None:
         reads.append(path)
         return original(path)
 
-    monkeypatch.setattr(airlint.includes, "read_include", counting)
+    monkeypatch.setattr(airlint.model.includes, "read_include", counting)
     top = airframes / "l0.xml"
     report = lint_bytes(top.read_bytes(), str(top), LintOptions(paparazzi_home=str(tmp_path)))
     assert len(reads) == len(set(reads)) <= 20

@@ -7,10 +7,10 @@ from pathlib import Path
 
 import pytest
 
-from airlint.engine import Context, LintOptions
-from airlint.includes import find_home, resolve
+from airlint.model.includes import find_home, resolve
+from airlint.rules.base import Context, LintOptions
 from airlint.rules.file import check_includes
-from airlint.scanner import scan
+from airlint.source.scanner import scan
 
 
 def airframe_with(href: str) -> bytes:

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from airlint.engine import lint_bytes
-from airlint.geometry import CCW, CW, Geometry, Rotor
+from airlint.math.layout import CCW, CW, Geometry, Rotor
+from airlint.rules.engine import lint_bytes
 from tests.conftest import FIXTURES
 from tests.test_wiring import apply, codes_and_lines, line_of, lint
 

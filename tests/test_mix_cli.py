@@ -11,9 +11,9 @@ from pathlib import Path
 
 import pytest
 
-from airlint import geometry as geo
-from airlint import mixmath as mm
 from airlint.cli import main
+from airlint.math import geometry as geo
+from airlint.math import mixmath as mm
 
 FIXTURES = Path(__file__).resolve().parents[1] / "fixtures" / "geometry"
 SEED = str(FIXTURES / "seed_hexa.toml")

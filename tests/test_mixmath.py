@@ -9,7 +9,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from airlint import mixmath as mm
+from airlint.math import mixmath as mm
 
 # The seed's H hexarotor in airlint's signs (mixing-math.md §1) and its published results.
 SEED_X = (-0.35, -0.35, 0.0, 0.0, 0.35, 0.35)

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from airlint.coefs import parse_array
-from airlint.mixing import mixing_tables
-from airlint.model import build
-from airlint.scanner import scan
+from airlint.model.airframe import build
+from airlint.model.coefs import parse_array
+from airlint.model.mixing import mixing_tables
+from airlint.source.scanner import scan
 
 AIRFRAME = b"""<airframe name="quad">
   <servos driver="Pwm">

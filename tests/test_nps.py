@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from airlint.geometry import PRESETS
-from airlint.model import build
+from airlint.math.geometry import PRESETS
+from airlint.model.airframe import build
 from airlint.rules.nps import actuator_names, nps_define
-from airlint.scanner import scan
+from airlint.source.scanner import scan
 from tests.conftest import FIXTURES
 from tests.test_wiring import codes_and_lines, line_of, lint
 

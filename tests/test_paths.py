@@ -262,16 +262,16 @@ def test_an_internal_error_is_one_line_and_the_other_files_are_checked(
     tmp_path: Path, good: str, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """A defect that raises on one file costs that file only: exit 2, one line, the rest checked."""
-    import airlint.engine
+    import airlint.rules.engine
 
-    real = airlint.engine.lint_bytes
+    real = airlint.rules.engine.lint_bytes
 
     def failing(data: bytes, path: str, options: Any = None) -> Any:
         if path.endswith("boom.xml"):
             raise ZeroDivisionError("division by zero")
         return real(data, path, options)
 
-    monkeypatch.setattr("airlint.runner.lint_bytes", failing)
+    monkeypatch.setattr("airlint.run.runner.lint_bytes", failing)
     (tmp_path / "boom.xml").write_bytes(b"<airframe/>")
     monkeypatch.chdir(tmp_path)
     status, out, err = run_cli(capsys, "check", "--isolated", "boom.xml", good)

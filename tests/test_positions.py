@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-from typing import Optional
-
 import pytest
 
-from airlint.geometry import CCW, CW, PRESETS, Geometry, Rotor
-from airlint.positions import Namer, Position, from_signs, name_position
+from airlint.math.geometry import PRESETS
+from airlint.math.layout import CCW, CW, Geometry, Rotor
+from airlint.model.positions import Namer, Position, from_signs, name_position
 
 FRONT, BACK, LEFT, RIGHT = Position(1, 0), Position(-1, 0), Position(0, -1), Position(0, 1)
 FL, FR, BL, BR = Position(1, -1), Position(1, 1), Position(-1, -1), Position(-1, 1)
@@ -129,9 +128,7 @@ def test_contradiction_is_an_axis_pointing_both_ways() -> None:
         (None, -1.5, BACK),
     ],
 )
-def test_from_signs(
-    roll: Optional[float], pitch: Optional[float], expected: Optional[Position]
-) -> None:
+def test_from_signs(roll: float | None, pitch: float | None, expected: Position | None) -> None:
     assert from_signs(roll, pitch) == expected
 
 

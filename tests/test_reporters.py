@@ -15,8 +15,8 @@ import pytest
 from airlint.commands import check as check_command
 from airlint.findings import Severity
 from airlint.reporters import FORMATS, base, github
-from airlint.rules import load_all
-from airlint.runner import with_progress
+from airlint.rules.base import load_all
+from airlint.run.runner import with_progress
 from tests.conftest import FIXTURES, ROOT, SHARED, run_cli
 
 STABLE = "AL0,AL1,AL2,AL9"  # the families these tests are about; others may add findings
@@ -181,10 +181,10 @@ def test_sarif_fingerprints_ignore_line_numbers(
 
 
 def test_sarif_fingerprints_number_repeats(tmp_path: Path) -> None:
-    from airlint.engine import FileReport
     from airlint.findings import Finding
-    from airlint.runner import RunResult
-    from airlint.scanner import scan
+    from airlint.reporters.result import RunResult
+    from airlint.rules.engine import FileReport
+    from airlint.source.scanner import scan
 
     data = b"<airframe>\n  <x/>\n  <x/>\n</airframe>\n"
     findings = [

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from airlint.rules import load_all
+from airlint.rules.base import load_all
 from tests.conftest import run_cli
 
 SECTIONS = ("What it does:", "Why it matters:", "Failing example", "Passing example", "Fix safety:")

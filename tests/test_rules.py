@@ -13,10 +13,10 @@ from pathlib import Path
 
 import pytest
 
-from airlint.engine import LintOptions, lint_bytes
 from airlint.findings import Severity
-from airlint.rules import load_all
-from airlint.runner import Target, lint_target
+from airlint.rules.base import LintOptions, load_all
+from airlint.rules.engine import lint_bytes
+from airlint.run.runner import Target, lint_target
 from tests.conftest import FIXTURES, GEOMETRIES
 
 MARKER_RE = re.compile(rb"<!-- expect ((?:AL\d{3} ?)+) -->")
@@ -75,7 +75,7 @@ def test_passing_fixture(path: Path) -> None:
 def test_seed_typo_with_its_geometry() -> None:
     """The seed's SUPERVISION section with the seed's layout declared: AL204 names entry 5."""
     data = (FIXTURES / "seed_supervision_typo.xml").read_bytes()
-    from airlint.geometry import load_geometry
+    from airlint.math.geometry import load_geometry
 
     geometry = load_geometry(str(GEOMETRIES / "seed_hexa.toml"))
     report = lint_bytes(data, "seed.xml", LintOptions(geometry=geometry))

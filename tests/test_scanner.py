@@ -5,7 +5,7 @@ from __future__ import annotations
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from airlint.scanner import scan
+from airlint.source.scanner import scan
 from tests.conftest import corpus_files
 
 XML_ALPHABET = st.sampled_from(

@@ -12,9 +12,9 @@ from pathlib import Path
 
 import pytest
 
-from airlint import picture
 from airlint.commands import show
-from airlint.geometry import PRESETS, spin_name
+from airlint.math.geometry import PRESETS, spin_name
+from airlint.reporters import picture
 from tests.conftest import FIXTURES, GEOMETRIES, ROOT, run_cli
 
 SVG_NS = "{http://www.w3.org/2000/svg}"
@@ -315,9 +315,9 @@ def test_committed_pictures_regenerate_byte_identically(
 
 def test_findings_are_narrowed_to_the_section_and_its_laws() -> None:
     from airlint.findings import Finding, Severity
-    from airlint.mixing import mixing_tables
-    from airlint.model import build
-    from airlint.scanner import scan
+    from airlint.model.airframe import build
+    from airlint.model.mixing import mixing_tables
+    from airlint.source.scanner import scan
 
     data = SWAPPED.read_bytes()
     airframe = build(scan(data))

@@ -12,8 +12,8 @@ from typing import Any
 
 import pytest
 
-from airlint.scanner import scan
-from airlint.suppressions import parse
+from airlint.rules.suppressions import parse
+from airlint.source.scanner import scan
 from tests.conftest import CORPUS, FIXTURES, corpus_files, run_cli
 
 STABLE = "AL0,AL1,AL2,AL9"  # the families these tests use; others may add findings

@@ -2,22 +2,22 @@
 
 from __future__ import annotations
 
-from typing import Optional
-
 import pytest
 
-from airlint.engine import Context, LintOptions, lint_bytes
 from airlint.findings import Finding, Severity
-from airlint.fixer import splice
-from airlint.geometry import CCW, CW, PRESETS, Geometry, Rotor
+from airlint.fixes.engine import splice
+from airlint.math.geometry import PRESETS
+from airlint.math.layout import CCW, CW, Geometry, Rotor
 from airlint.rules import indi, nps, wiring
-from airlint.scanner import scan
+from airlint.rules.base import Context, LintOptions
+from airlint.rules.engine import lint_bytes
+from airlint.source.scanner import scan
 from tests.conftest import FIXTURES, corpus_files
 
 CROSS_CHECK_PREFIXES = ("AL3", "AL4", "AL5")
 
 
-def lint(name: str, geometry: Optional[Geometry] = None) -> list[Finding]:
+def lint(name: str, geometry: Geometry | None = None) -> list[Finding]:
     """The cross-check findings (AL3xx, AL4xx, AL5xx) of a fixture."""
     path = FIXTURES / name
     report = lint_bytes(path.read_bytes(), str(path), LintOptions(geometry=geometry))
@@ -164,7 +164,7 @@ def test_servo_name_contradicts_explicit_table() -> None:
     assert "ROLL_COEF[1] = 256" in found[1].message
 
 
-def _quad_x(names: tuple[Optional[str], ...]) -> Geometry:
+def _quad_x(names: tuple[str | None, ...]) -> Geometry:
     rotors = PRESETS["QUAD_X"].geometry.rotors
     return Geometry(
         tuple(Rotor(r.x, r.y, r.spin, n) for r, n in zip(rotors, names)), source="frame.toml"

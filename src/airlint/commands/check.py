@@ -7,18 +7,18 @@ import os
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Optional
+from typing import TYPE_CHECKING, Any
 
-from airlint.engine import LintOptions
 from airlint.errors import UsageError
 from airlint.findings import Severity
+from airlint.rules.base import LintOptions
 
 if TYPE_CHECKING:
-    from airlint.config import Config, Resolver
-    from airlint.engine import FileReport
-    from airlint.runner import Target
-    from airlint.geometry import Geometry
-    from airlint.runner import RunResult
+    from airlint.math.layout import Geometry
+    from airlint.reporters.result import RunResult
+    from airlint.rules.engine import FileReport
+    from airlint.run.config import Config, Resolver
+    from airlint.run.runner import Target
 
 FORMATS_HELP = "text, concise, json, json-lines, sarif, github, gitlab or junit"
 
@@ -100,15 +100,15 @@ class _State:
     """What one invocation resolves once: configurations, selections and loaded geometries."""
 
     resolver: Resolver
-    select: Optional[tuple[str, ...]]
+    select: tuple[str, ...] | None
     ignore: tuple[str, ...]
     geometries: dict[str, Geometry] = field(default_factory=dict)
 
 
 def _state(args: argparse.Namespace) -> _State:
-    state: Optional[_State] = getattr(args, "_airlint_state", None)
+    state: _State | None = getattr(args, "_airlint_state", None)
     if state is None:
-        from airlint.config import Resolver, parse_codes
+        from airlint.run.config import Resolver, parse_codes
 
         state = _State(
             Resolver.from_arguments(args.config, args.isolated),
@@ -127,7 +127,7 @@ def _config_for(args: argparse.Namespace, path: str) -> tuple[Config, str]:
 
 def lint_options(args: argparse.Namespace, path: str) -> LintOptions:
     """The lint options for one file: configuration and command line merged."""
-    from airlint.config import Selection, expand_severities, rule_codes
+    from airlint.run.config import Selection, expand_severities, rule_codes
 
     state = _state(args)
     config, where = _config_for(args, path)
@@ -149,7 +149,7 @@ def lint_options(args: argparse.Namespace, path: str) -> LintOptions:
     )
     spec = next((spec for glob, spec in config.geometry or () if glob.matches(file)), None)
     if spec is not None:
-        from airlint.runner import load_geometry_spec
+        from airlint.run.runner import load_geometry_spec
 
         if spec not in state.geometries:
             state.geometries[spec] = load_geometry_spec(spec)
@@ -181,8 +181,8 @@ def output_format(args: argparse.Namespace) -> str:
 
 def run(args: argparse.Namespace) -> int:
     from airlint import reporters
-    from airlint.runner import (
-        RunResult,
+    from airlint.reporters.result import RunResult
+    from airlint.run.runner import (
         default_jobs,
         discover,
         lint_all,
@@ -199,7 +199,7 @@ def run(args: argparse.Namespace) -> int:
 
     cache = None
     if not (args.no_cache or args.add_suppressions):
-        from airlint.cache import Cache, cache_dir
+        from airlint.run.cache import Cache, cache_dir
 
         cache = Cache(cache_dir())
 
@@ -227,7 +227,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _add_suppressions(result: RunResult) -> None:
-    from airlint.suppressions import add_suppressions, write_atomically
+    from airlint.rules.suppressions import add_suppressions, write_atomically
 
     comments = files = 0
     for report in result.checked:
@@ -248,7 +248,7 @@ def _add_suppressions(result: RunResult) -> None:
 
 
 def exit_status(
-    result: RunResult, fail_level: Severity, levels: Optional[dict[str, Severity]] = None
+    result: RunResult, fail_level: Severity, levels: dict[str, Severity] | None = None
 ) -> int:
     """2 when a path could not be read; else 1 when a finding is at or above its file's level."""
     if result.errors:

@@ -13,8 +13,9 @@ from airlint.errors import UsageError
 from airlint.findings import Severity
 
 if TYPE_CHECKING:
-    from airlint.fixer import FixOptions, FixOutcome
-    from airlint.runner import Target
+    from airlint.fixes.engine import FixOptions, FixOutcome
+    from airlint.migrations.request import FixRequest
+    from airlint.run.runner import Target
 
 _NORMALIZATIONS = ("paparazzi", "wiki", "per-axis")  # = mixmath.NORMALIZATIONS (kept light)
 
@@ -74,18 +75,18 @@ class _Totals:
 
 
 def run(args: argparse.Namespace) -> int:
-    from airlint import migrate
     from airlint.commands.check import exit_status
-    from airlint.runner import RunResult, discover, load_geometry_spec, with_progress
+    from airlint.migrations.request import FixRequest
+    from airlint.reporters.result import RunResult
+    from airlint.run.runner import discover, load_geometry_spec, with_progress
 
     totals = _Totals()
     targets = discover(args.paths, totals.errors)
     if args.geometry is not None:
         load_geometry_spec(args.geometry)  # a bad --geometry is a usage error up front
-    request = migrate.FixRequest(args.normalization, args.prefer, args.expand_type)
-    with migrate.requesting(request):
-        for target in with_progress(targets, len(targets), "fixing"):
-            _fix_target(args, target, totals)
+    request = FixRequest(args.normalization, args.prefer, args.expand_type)
+    for target in with_progress(targets, len(targets), "fixing"):
+        _fix_target(args, target, totals, request)
     _report(args, targets, totals)
     if totals.errors:
         return 2
@@ -95,15 +96,17 @@ def run(args: argparse.Namespace) -> int:
     return exit_status(result, Severity.ERROR, totals.levels)
 
 
-def _fix_target(args: argparse.Namespace, target: Target, totals: _Totals) -> None:
-    from airlint import fixer
-    from airlint.runner import declared_geometry
+def _fix_target(
+    args: argparse.Namespace, target: Target, totals: _Totals, request: FixRequest
+) -> None:
+    from airlint.fixes import engine as fixer
+    from airlint.run.runner import declared_geometry
 
     path = (args.stdin_filename or "-") if target.path == "-" else target.path
     try:
         lint = lint_options(args, target.path)
         geometry = declared_geometry(path, args.geometry, lint.geometry)
-        lint = replace(lint, geometry=geometry, named=target.named)
+        lint = replace(lint, geometry=geometry, named=target.named, fix_request=request)
     except UsageError as error:
         totals.errors.append(f"{path}: {error}; not fixed")
         return
@@ -134,7 +137,7 @@ def _fix_target(args: argparse.Namespace, target: Target, totals: _Totals) -> No
 
 
 def _fix_stdin(args: argparse.Namespace, path: str, options: FixOptions) -> FixOutcome:
-    from airlint import fixer
+    from airlint.fixes import engine as fixer
 
     outcome = fixer.fix_bytes(sys.stdin.buffer.read(), path, options)
     if not args.diff:
@@ -151,7 +154,7 @@ def _write_stdout(data: bytes) -> None:
 def _report(args: argparse.Namespace, targets: list[Target], totals: _Totals) -> None:
     """Fixes applied (--show-fixes), remaining findings, errors and a summary line."""
     from airlint import reporters
-    from airlint.runner import RunResult
+    from airlint.reporters.result import RunResult
 
     to_stdout = not args.diff and not any(target.path == "-" for target in targets)
     stream = sys.stdout if to_stdout else sys.stderr

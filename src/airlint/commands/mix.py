@@ -66,28 +66,12 @@ def register(subparsers: Any) -> None:
     parser.set_defaults(func=run)
 
 
-def format_xml(columns: tuple[tuple[int, ...], ...], scale: int, comments: list[str]) -> str:
-    """A paste-ready ``MIXING`` section with the four arrays aligned column by column."""
-    width = max(len(str(v)) for col in columns for v in col)
-    defines = [("NB_MOTOR", str(len(columns[0]))), ("SCALE", str(scale))]
-    for name, col in zip(("ROLL", "PITCH", "YAW", "THRUST"), columns):
-        defines.append((f"{name}_COEF", "{ " + ", ".join(str(v).rjust(width) for v in col) + " }"))
-    pad = max(len(name) for name, _ in defines)
-    lines = ['<section name="MIXING" prefix="MOTOR_MIXING_">']
-    lines += [f"  <!-- {c} -->" for c in comments]
-    lines += [
-        f'  <define name="{name}"{" " * (pad - len(name))} value="{value}"/>'
-        for name, value in defines
-    ]
-    lines.append("</section>")
-    return "\n".join(lines)
-
-
 def run(args: argparse.Namespace) -> int:
     import json
 
-    from airlint import geometry as geo
-    from airlint import mixmath
+    from airlint.math import geometry as geo
+    from airlint.math import mixmath
+    from airlint.migrations.style import section_xml
 
     try:
         geometry = geo.load_geometry(args.geometry)
@@ -136,5 +120,5 @@ def run(args: argparse.Namespace) -> int:
             f"(x {_num(r.x)}, y {_num(r.y)}, {geo.spin_name(r.spin)})"
             for i, r in enumerate(geometry.rotors)
         ]
-        print(format_xml(table.columns, table.scale, comments))
+        print(section_xml(table.columns, table.scale, comments))
     return 0

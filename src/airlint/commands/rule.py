@@ -25,7 +25,7 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from airlint.rules import load_all
+    from airlint.rules.base import load_all
 
     rules = load_all()
     if args.all == (args.code is not None):

@@ -10,9 +10,10 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Optional, Sequence
+from typing import TYPE_CHECKING, Any
 
 from airlint.errors import UsageError
 
@@ -20,11 +21,11 @@ if TYPE_CHECKING:
     from rich.console import Console
 
     from airlint.findings import Finding
-    from airlint.geometry import Geometry
-    from airlint.mixing import MixingTable
-    from airlint.mixmath import Fit, Readback
-    from airlint.model import Airframe
-    from airlint.picture import Diagram
+    from airlint.math.layout import Geometry
+    from airlint.math.mixmath import Fit, Readback
+    from airlint.model.airframe import Airframe
+    from airlint.model.mixing import MixingTable
+    from airlint.reporters.picture import Diagram
 
 TOLERANCE = 1.0 + 1e-6
 """An entry agrees with a layout within ±1 (= rules.geometry.TOLERANCE)."""
@@ -45,8 +46,8 @@ class Motor:
     x: float = math.nan
     y: float = math.nan
     spin: int = 0
-    deviation: Optional[tuple[float, ...]] = None  # table minus the best implied fit
-    declared: Optional[tuple[float, float, int]] = None  # x, y, spin of the declared layout
+    deviation: tuple[float, ...] | None = None  # table minus the best implied fit
+    declared: tuple[float, float, int] | None = None  # x, y, spin of the declared layout
     mismatch: str = ""  # why the row disagrees with the declared layout
 
 
@@ -162,10 +163,10 @@ def render_png(svg_text: str, scale: float = 2.0) -> bytes:
 # Analysis ------------------------------------------------------------------------------------
 
 
-def _cli_geometry(spec: Optional[str]) -> Optional[Geometry]:
+def _cli_geometry(spec: str | None) -> Geometry | None:
     if spec is None:
         return None
-    from airlint.geometry import GeometryError, load_geometry
+    from airlint.math.geometry import GeometryError, load_geometry
 
     try:
         return load_geometry(spec)
@@ -174,20 +175,20 @@ def _cli_geometry(spec: Optional[str]) -> Optional[Geometry]:
 
 
 def _preset_name(spec: str) -> str:
-    from airlint.geometry import find_preset
+    from airlint.math.geometry import find_preset
 
     preset = find_preset(spec)
     if preset is None:
-        from airlint.geometry import PRESETS
+        from airlint.math.geometry import PRESETS
 
         raise UsageError(f"unknown preset {spec!r} (one of {', '.join(PRESETS)} or 1-6)")
     return preset.name
 
 
-def explain_preset(spec: str, declared: Optional[Geometry] = None) -> Explanation:
+def explain_preset(spec: str, declared: Geometry | None = None) -> Explanation:
     """A preset's own table, compared with ``declared`` if given."""
-    from airlint import mixmath
-    from airlint.geometry import PRESETS
+    from airlint.math import mixmath
+    from airlint.math.geometry import PRESETS
 
     preset = PRESETS[_preset_name(spec)]
     table = mixmath.table_for(preset.geometry, "paparazzi", PRESET_SCALE)
@@ -198,12 +199,13 @@ def explain_preset(spec: str, declared: Optional[Geometry] = None) -> Explanatio
 
 
 def explain_file(
-    path: str, geometry_spec: Optional[str], only: Optional[int] = None
+    path: str, geometry_spec: str | None, only: int | None = None
 ) -> tuple[str, list[Explanation]]:
     """The airframe's name and an explanation of each of its mixing tables (or the ``only``-th)."""
-    from airlint.engine import LintOptions, lint_bytes
-    from airlint.mixing import mixing_tables
-    from airlint.runner import Target, read_target, sidecar_for
+    from airlint.model.mixing import mixing_tables
+    from airlint.rules.base import LintOptions
+    from airlint.rules.engine import lint_bytes
+    from airlint.run.runner import Target, read_target, sidecar_for
 
     try:
         shown, data = read_target(Target(path, True), None)
@@ -231,12 +233,12 @@ def explain_file(
 def explain_table(
     table: MixingTable,
     airframe: Airframe,
-    geometry: Optional[Geometry],
+    geometry: Geometry | None,
     findings: Sequence[Finding] = (),
 ) -> Explanation:
     """Explain one table; ``findings`` of the whole file are narrowed to its section and laws."""
-    from airlint import mixmath
-    from airlint.geometry import PRESETS
+    from airlint.math import mixmath
+    from airlint.math.geometry import PRESETS
 
     section = table.section
     explanation = Explanation(f"section {section.name or '?'} (prefix {section.prefix})")
@@ -318,7 +320,7 @@ def _unit(points: Sequence[tuple[float, float]]) -> list[tuple[float, float]]:
     return [(x / reach, y / reach) if reach > 0 else (math.nan, math.nan) for x, y in points]
 
 
-def _repair(columns: list[list[int]], scale: int) -> Optional[tuple[int, int, int, Readback]]:
+def _repair(columns: list[list[int]], scale: int) -> tuple[int, int, int, Readback] | None:
     """One entry whose change balances its column and makes the table fit a layout exactly:
     ``(column, index, value, readback)``, or None."""
     from airlint.rules.geometry import single_entry_repairs
@@ -351,13 +353,13 @@ def _analyse(
     explanation: Explanation,
     columns: list[list[int]],
     scale: int,
-    declared: Optional[Geometry],
+    declared: Geometry | None,
     servos: dict[int, list[str]],
 ) -> None:
     """Fill ``explanation`` from the four columns: rows, implied layout, facts, declared layout."""
     import numpy as np
 
-    from airlint import mixmath
+    from airlint.math import mixmath
 
     count = len(columns[0])
     explanation.scale = scale
@@ -440,7 +442,7 @@ def _analyse(
 
 
 def _compare(explanation: Explanation, actual: Any, scale: int, declared: Geometry) -> None:
-    from airlint import mixmath
+    from airlint.math import mixmath
 
     source = Path(declared.source).name if declared.source else "the declared layout"
     explanation.declared_source = source
@@ -494,7 +496,7 @@ def _position(x: float, y: float, spin: int) -> str:
     return f"{angle:>3}° {math.hypot(x, y):.2f} {_spin(spin)}"
 
 
-def _deviation(deviation: Optional[tuple[float, ...]]) -> str:
+def _deviation(deviation: tuple[float, ...] | None) -> str:
     if deviation is None:
         return "?"
     wrong = [f"{AXES[a]} {e:+.0f}" for a, e in enumerate(deviation) if abs(e) > TOLERANCE]
@@ -568,7 +570,7 @@ def print_explanation(console: Console, name: str, explanation: Explanation) -> 
 
 def diagram(name: str, explanation: Explanation) -> Diagram:
     """The picture of one table: at the declared positions when there are some, else implied."""
-    from airlint import picture
+    from airlint.reporters import picture
 
     compared = any(m.declared is not None for m in explanation.motors)
     rotors = []
@@ -603,6 +605,6 @@ def diagram(name: str, explanation: Explanation) -> Diagram:
 
 
 def svg_for(name: str, explanation: Explanation) -> str:
-    from airlint import picture
+    from airlint.reporters import picture
 
     return picture.svg(diagram(name, explanation))

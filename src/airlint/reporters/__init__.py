@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib
 from typing import Callable, TextIO
 
-from airlint.runner import RunResult
+from airlint.reporters.result import RunResult
 
 Reporter = Callable[[RunResult, TextIO, bool], None]
 

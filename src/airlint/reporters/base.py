@@ -6,11 +6,11 @@ import hashlib
 import os
 import re
 from collections import Counter
+from collections.abc import Iterator
 from pathlib import Path
-from typing import Iterator, Optional
 
 from airlint.findings import Finding, Severity
-from airlint.runner import RunResult
+from airlint.reporters.result import RunResult
 
 LEVELS: dict[str, dict[Severity, str]] = {
     "sarif": {Severity.ERROR: "error", Severity.WARNING: "warning", Severity.INFO: "note"},
@@ -24,7 +24,7 @@ def level(format_name: str, severity: Severity) -> str:
     return LEVELS[format_name][severity]
 
 
-def repository_root(start: Optional[Path] = None) -> Path:
+def repository_root(start: Path | None = None) -> Path:
     """The enclosing git work tree of ``start`` (default: the current folder), else that folder."""
     here = (start or Path.cwd()).resolve()
     for folder in (here, *here.parents):
@@ -33,7 +33,7 @@ def repository_root(start: Optional[Path] = None) -> Path:
     return here
 
 
-def relative_path(path: str, root: Path) -> Optional[str]:
+def relative_path(path: str, root: Path) -> str | None:
     """``path`` relative to ``root`` in POSIX form, or None when it lies outside ``root``."""
     if path == "-":
         return None

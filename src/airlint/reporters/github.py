@@ -15,7 +15,7 @@ from typing import TextIO
 
 from airlint.findings import Finding
 from airlint.reporters.base import by_importance, display_path, level, repository_root
-from airlint.runner import RunResult
+from airlint.reporters.result import RunResult
 
 PER_LEVEL_LIMIT = 10
 TOTAL_LIMIT = 50

@@ -6,7 +6,7 @@ import json
 from typing import Any, TextIO
 
 from airlint.reporters.base import display_path, fingerprints, level, repository_root
-from airlint.runner import RunResult
+from airlint.reporters.result import RunResult
 
 
 def report(result: RunResult, stream: TextIO, color: bool) -> None:

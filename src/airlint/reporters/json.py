@@ -6,7 +6,7 @@ import json
 from typing import Any, TextIO
 
 from airlint.findings import Finding
-from airlint.runner import RunResult
+from airlint.reporters.result import RunResult
 
 
 def finding_dict(finding: Finding) -> dict[str, Any]:

@@ -6,7 +6,7 @@ import json
 from typing import TextIO
 
 from airlint.reporters.json import finding_dict
-from airlint.runner import RunResult
+from airlint.reporters.result import RunResult
 
 
 def report(result: RunResult, stream: TextIO, color: bool) -> None:

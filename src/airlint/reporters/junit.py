@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import TextIO
 from xml.etree import ElementTree
 
-from airlint.runner import RunResult
+from airlint.reporters.result import RunResult
 
 
 def report(result: RunResult, stream: TextIO, color: bool) -> None:

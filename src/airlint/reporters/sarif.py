@@ -19,7 +19,7 @@ from airlint.reporters.base import (
     relative_path,
     repository_root,
 )
-from airlint.runner import RunResult
+from airlint.reporters.result import RunResult
 
 SCHEMA = "https://json.schemastore.org/sarif-2.1.0.json"
 SRCROOT = "%SRCROOT%"
@@ -31,7 +31,7 @@ def _clip(text: str) -> str:
 
 
 def rule_descriptors() -> list[dict[str, Any]]:
-    from airlint.rules import load_all
+    from airlint.rules.base import load_all
 
     descriptors = []
     for code, rule in load_all().items():

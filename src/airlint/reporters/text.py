@@ -9,8 +9,8 @@ from collections import Counter
 from typing import TextIO
 
 from airlint.findings import Finding
-from airlint.runner import RunResult
-from airlint.scanner import Source
+from airlint.reporters.result import RunResult
+from airlint.source.scanner import Source
 
 _STYLES = {"error": "bold red", "warning": "yellow", "info": "cyan"}
 

@@ -5,11 +5,11 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
-from airlint.rules import Rule
-from airlint.xmlcheck import first_error
+from airlint.rules.base import Rule
+from airlint.source.xmlcheck import first_error
 
 if TYPE_CHECKING:
-    from airlint.engine import Context
+    from airlint.rules.base import Context
 
 
 class XmlNotWellFormed(Rule):
@@ -204,9 +204,9 @@ def check_includes(context: Context) -> None:
     """
     from pathlib import Path
 
-    from airlint.includes import find_home, read_include, resolve
-    from airlint.model import build
-    from airlint.scanner import scan
+    from airlint.model.airframe import build
+    from airlint.model.includes import find_home, read_include, resolve
+    from airlint.source.scanner import scan
 
     home = find_home(context.path, context.options.paparazzi_home)
     if home is None:

@@ -9,19 +9,20 @@ that TYPE names) the table is compared with that layout instead.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Iterator, Optional, Sequence
+from typing import TYPE_CHECKING
 
-from airlint.edits import replace_entry
 from airlint.findings import Fix, Severity
-from airlint.mixing import ARRAY_NAMES, MixingTable, mixing_tables
-from airlint.rules import Rule
+from airlint.model.mixing import ARRAY_NAMES, MixingTable, mixing_tables
+from airlint.rules.base import Rule
+from airlint.source.edits import replace_entry
 
 if TYPE_CHECKING:
-    from airlint.coefs import CoefArray
-    from airlint.engine import Context
-    from airlint.geometry import Geometry
-    from airlint.mixmath import FloatArray, Fit, Readback
+    from airlint.math.layout import Geometry
+    from airlint.math.mixmath import Fit, FloatArray, Readback
+    from airlint.model.coefs import CoefArray
+    from airlint.rules.base import Context
 
 TOLERANCE = 1.0 + 1e-6
 """A table agrees with a layout when every entry is within ±1 of the exact value."""
@@ -230,7 +231,7 @@ def check(context: Context) -> None:
         _check_table(context, columns, declared)
 
 
-def _columns(table: MixingTable) -> Optional[_Columns]:
+def _columns(table: MixingTable) -> _Columns | None:
     if table.type_define is not None and table.preset_name is None:
         return None  # AL104
     values = table.columns()
@@ -242,11 +243,12 @@ def _columns(table: MixingTable) -> Optional[_Columns]:
     return _Columns(table, values, int(scale))
 
 
-def _declared_layout(context: Context, table: MixingTable) -> Optional[Geometry]:
+def _declared_layout(context: Context, table: MixingTable) -> Geometry | None:
     if context.geometry is not None:
         return context.geometry
     if table.preset_name is not None:
-        from airlint.geometry import PRESETS, Geometry, Rotor
+        from airlint.math.geometry import PRESETS
+        from airlint.math.layout import Geometry, Rotor
 
         geometry = PRESETS[table.preset_name].geometry
         if table.reverse:
@@ -256,8 +258,8 @@ def _declared_layout(context: Context, table: MixingTable) -> Optional[Geometry]
     return None
 
 
-def _check_table(context: Context, columns: _Columns, declared: Optional[Geometry]) -> None:
-    from airlint import mixmath
+def _check_table(context: Context, columns: _Columns, declared: Geometry | None) -> None:
+    from airlint.math import mixmath
 
     roll, pitch, yaw, thrust = columns.values
     zero = {axis for axis in range(3) if not any(columns.values[axis])}
@@ -330,11 +332,11 @@ def _axes_outside_mixer(context: Context) -> set[int]:
     }
 
 
-def _best_fit(columns: _Columns, readback: Readback) -> Optional[Fit]:
+def _best_fit(columns: _Columns, readback: Readback) -> Fit | None:
     """The best fit over readbacks from all four columns and from roll/pitch/yaw alone."""
-    from airlint import mixmath
-
     import numpy as np
+
+    from airlint.math import mixmath
 
     candidates = list(readback.fits)
     roll, pitch, yaw, thrust = columns.values
@@ -403,7 +405,7 @@ def _check_sums(context: Context, columns: _Columns, consistent: bool) -> bool:
     return repaired
 
 
-def _single_entry_repair(columns: _Columns, axis: int, total: int) -> Optional[tuple[int, int]]:
+def _single_entry_repair(columns: _Columns, axis: int, total: int) -> tuple[int, int] | None:
     """The one entry whose change balances the column and makes the table fit a layout."""
     for index, value, candidate, readback in single_entry_repairs(
         columns.values, columns.scale, axis, total
@@ -418,7 +420,7 @@ def single_entry_repairs(
 ) -> Iterator[tuple[int, int, list[list[int]], Readback]]:
     """For each entry of column ``axis`` (which sums to ``total``): the value that balances the
     column, the table with it, and that table's read-back, when it has rank 3 and fits."""
-    from airlint import mixmath
+    from airlint.math import mixmath
 
     for index, value in enumerate(values[axis]):
         candidate = [list(column) for column in values]
@@ -458,7 +460,7 @@ def _report_hover(context: Context, columns: _Columns, source: str) -> None:
 
 
 def _check_thrust(context: Context, columns: _Columns) -> None:
-    from airlint import mixmath
+    from airlint.math import mixmath
 
     roll, pitch, yaw, thrust = columns.values
     scale = columns.scale
@@ -482,7 +484,7 @@ def _check_thrust(context: Context, columns: _Columns) -> None:
 
 
 def _check_declared(context: Context, columns: _Columns, declared: Geometry) -> None:
-    from airlint import mixmath
+    from airlint.math import mixmath
 
     count = len(columns.values[0])
     source = declared.source or "the declared layout"

@@ -10,19 +10,19 @@ from __future__ import annotations
 
 from collections import Counter
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Optional
+from typing import TYPE_CHECKING
 
-from airlint.coefs import CoefArray, parse_array
-from airlint.edits import replace_value
 from airlint.findings import Fix, Severity
-from airlint.model import INDI_PREFIX, Airframe, Section
-from airlint.positions import Position, from_signs, sign
-from airlint.rules import Rule
+from airlint.model.airframe import INDI_PREFIX, Airframe, Section
+from airlint.model.coefs import CoefArray, parse_array
+from airlint.model.positions import Position, from_signs, sign
+from airlint.rules.base import Rule
 from airlint.rules.wiring import Wiring, motor_label, parse_int
+from airlint.source.edits import replace_value
 
 if TYPE_CHECKING:
-    from airlint.engine import Context
-    from airlint.scanner import Element
+    from airlint.rules.base import Context
+    from airlint.source.scanner import Element
 
 G1_ROWS = ("G1_ROLL", "G1_PITCH", "G1_YAW", "G1_THRUST")
 PER_ACTUATOR = (
@@ -200,20 +200,20 @@ class IndiTable:
     def __init__(
         self,
         arrays: dict[str, IndiArray],
-        num_act: Optional[int],
-        num_act_element: Optional[Element],
+        num_act: int | None,
+        num_act_element: Element | None,
     ) -> None:
         self.arrays = arrays
         self.num_act = num_act
         self.num_act_element = num_act_element
 
-    def value(self, name: str, index: int) -> Optional[float]:
+    def value(self, name: str, index: int) -> float | None:
         found = self.arrays.get(name)
         if found is None or index >= len(found.array.entries):
             return None
         return found.array.entries[index].value
 
-    def is_servo(self, index: int) -> Optional[bool]:
+    def is_servo(self, index: int) -> bool | None:
         """ACT_IS_SERVO[index], or None when the array does not say."""
         flag = self.value("ACT_IS_SERVO", index)
         return None if flag is None else flag != 0
@@ -242,7 +242,7 @@ class IndiTable:
             sign(self.value("G1_YAW", index)),
         )
 
-    def position(self, index: int) -> Optional[Position]:
+    def position(self, index: int) -> Position | None:
         return from_signs(self.value("G1_ROLL", index), self.value("G1_PITCH", index))
 
     def describe(self, index: int) -> str:
@@ -255,7 +255,7 @@ class IndiTable:
         return ", ".join(texts)
 
 
-def indi_table(airframe: Airframe) -> Optional[IndiTable]:
+def indi_table(airframe: Airframe) -> IndiTable | None:
     """The INDI arrays of the airframe, or None when it defines no G1 row."""
     arrays: dict[str, IndiArray] = {}
     for section in airframe.sections_with_prefix(INDI_PREFIX):

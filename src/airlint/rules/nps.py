@@ -4,17 +4,17 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Optional
+from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
-from airlint.rules import Rule
+from airlint.rules.base import Rule
 from airlint.rules.indi import IndiTable, indi_table
 from airlint.rules.wiring import Wiring, run_calls
 
 if TYPE_CHECKING:
-    from airlint.engine import Context
-    from airlint.model import Airframe, Define
-    from airlint.positions import Position
+    from airlint.model.airframe import Airframe, Define
+    from airlint.model.positions import Position
+    from airlint.rules.base import Context
 
 NPS_PREFIX = "NPS_"
 _TRUE = ("TRUE", "true", "1")
@@ -81,7 +81,7 @@ def actuator_names(define: Define) -> list[ActuatorName]:
     ]
 
 
-def nps_define(airframe: Airframe, name: str) -> Optional[Define]:
+def nps_define(airframe: Airframe, name: str) -> Define | None:
     found = None
     for section in airframe.sections_with_prefix(NPS_PREFIX):
         found = section.lookup(name) or found
@@ -145,7 +145,7 @@ def check(context: Context) -> None:
         )
 
 
-def _is_rotor(wiring: Wiring, indi: Optional[IndiTable], array: str, index: int) -> bool:
+def _is_rotor(wiring: Wiring, indi: IndiTable | None, array: str, index: int) -> bool:
     if array == "actuators_pprz":
         return indi is not None and indi.is_rotor(index)
     nb_motor = wiring.nb_motor
@@ -154,11 +154,11 @@ def _is_rotor(wiring: Wiring, indi: Optional[IndiTable], array: str, index: int)
 
 def _output_position(
     wiring: Wiring,
-    indi: Optional[IndiTable],
+    indi: IndiTable | None,
     array: str,
     index: int,
     servo_positions: dict[str, Position],
-) -> Optional[tuple[Position, str]]:
+) -> tuple[Position, str] | None:
     """Where output ``index`` is and what says so: the table's signs first, else a servo's name."""
     if array == "motor_mixing":
         position = wiring.motor_position(index)

@@ -9,14 +9,15 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from airlint import migrate
 from airlint.findings import Severity
-from airlint.mixing import mixing_tables
-from airlint.rules import Rule
+from airlint.migrations.presets import expand_fix, matching_preset, preset_fix
+from airlint.migrations.renormalize import renormalize
+from airlint.model.mixing import mixing_tables
+from airlint.rules.base import Rule
 
 if TYPE_CHECKING:
-    from airlint.engine import Context
-    from airlint.mixing import MixingTable
+    from airlint.model.mixing import MixingTable
+    from airlint.rules.base import Context
 
 
 class TableEqualsPreset(Rule):
@@ -112,7 +113,7 @@ class ExpandableType(Rule):
 
 
 def check(context: Context) -> None:
-    request = migrate.current_request()
+    request = context.options.fix_request
     for table in mixing_tables(context.airframe):
         if table.legacy:
             continue  # AL109 migrates it first
@@ -126,7 +127,7 @@ def check(context: Context) -> None:
 
 
 def _check_preset(context: Context, table: MixingTable) -> None:
-    match = migrate.matching_preset(table)
+    match = matching_preset(table)
     if match is None:
         return
     preset, reverse = match
@@ -138,12 +139,12 @@ def _check_preset(context: Context, table: MixingTable) -> None:
         f"the explicit table equals the {preset} preset"
         + (" with REVERSE TRUE" if reverse else "")
         + f"; TYPE {preset} says the same",
-        migrate.preset_fix(context.document, table, preset, reverse),
+        preset_fix(context.document, table, preset, reverse),
     )
 
 
 def _check_expand(context: Context, table: MixingTable) -> None:
-    fix = migrate.expand_fix(context.document, context.airframe, table)
+    fix = expand_fix(context.document, context.airframe, table)
     define = table.type_define
     if fix is None or define is None:
         return
@@ -157,7 +158,7 @@ def _check_expand(context: Context, table: MixingTable) -> None:
 
 
 def _check_normalization(context: Context, table: MixingTable, target: str) -> None:
-    result = migrate.renormalize(context.document, table, context.geometry, target)
+    result = renormalize(context.document, table, context.geometry, target)
     if result is None:
         return
     element = table.section.element

@@ -5,15 +5,16 @@ from __future__ import annotations
 from collections import Counter
 from typing import TYPE_CHECKING
 
-from airlint import migrate
-from airlint.coefs import CoefArray
-from airlint.edits import remove_element, replace_value
 from airlint.findings import Fix, Severity
-from airlint.mixing import ARRAY_NAMES, PRESET_NAMES, MixingTable, mixing_tables
-from airlint.rules import Rule
+from airlint.migrations.supervision import supervision_fix
+from airlint.migrations.table_fixes import prefer_fix, scale_fix
+from airlint.model.coefs import CoefArray
+from airlint.model.mixing import ARRAY_NAMES, PRESET_NAMES, MixingTable, mixing_tables
+from airlint.rules.base import Rule
+from airlint.source.edits import remove_element, replace_value
 
 if TYPE_CHECKING:
-    from airlint.engine import Context
+    from airlint.rules.base import Context
 
 
 class CoefCountMismatch(Rule):
@@ -280,7 +281,7 @@ def _check_legacy(context: Context, table: MixingTable) -> None:
             element.end,
             "SUPERVISION_ section is dead since Paparazzi v5.0; migrate it to "
             'name="MIXING" prefix="MOTOR_MIXING_"',
-            migrate.supervision_fix(context.document, context.airframe, table),
+            supervision_fix(context.document, context.airframe, table),
         )
         return
     for name in REMOVED_DEFINES:
@@ -342,8 +343,8 @@ def _check_type(context: Context, table: MixingTable) -> None:
     overridden = table.explicit_arrays() + [
         d for d in (table.section.lookup("NB_MOTOR"), table.section.lookup("SCALE")) if d
     ]
-    prefer = migrate.current_request().prefer
-    fix = migrate.prefer_fix(context.document, context.airframe, table, prefer)
+    prefer = context.options.fix_request.prefer
+    fix = prefer_fix(context.document, context.airframe, table, prefer)
     for item in sorted(overridden, key=lambda d: d.element.start):
         context.report(
             TypeOverridesTable,
@@ -471,5 +472,5 @@ def _check_entries(context: Context, table: MixingTable) -> None:
                 beyond[0][1].start,
                 beyond[-1][1].end,
                 f"{listed}: beyond SCALE {scale:g}",
-                migrate.scale_fix(context.document, table),
+                scale_fix(context.document, table),
             )

@@ -7,7 +7,7 @@ because only then is it known which suppressions were used.
 from __future__ import annotations
 
 from airlint.findings import Severity
-from airlint.rules import Rule
+from airlint.rules.base import Rule
 
 
 class UnusedSuppression(Rule):

@@ -13,27 +13,27 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterator
-from typing import TYPE_CHECKING, Optional
+from typing import TYPE_CHECKING
 
-from airlint.coefs import evaluate
-from airlint.edits import line_ending, line_indent, remove_element
 from airlint.findings import Edit, Fix, Severity
-from airlint.mixing import MixingTable, mixing_tables
-from airlint.model import Airframe, Law, Reference, law_references, servo_indices
-from airlint.positions import Namer, Position, from_signs, name_position, sign
-from airlint.rules import Rule
+from airlint.model.airframe import Airframe, Law, Reference, law_references, servo_indices
+from airlint.model.coefs import evaluate
+from airlint.model.mixing import RUN_CALL, MixingTable, mixing_tables
+from airlint.model.positions import Namer, Position, from_signs, name_position, sign
+from airlint.rules.base import Rule
+from airlint.source.edits import line_ending, line_indent, remove_element
 
 if TYPE_CHECKING:
-    from airlint.engine import Context
-    from airlint.geometry import Geometry, Preset
-    from airlint.scanner import Element
+    from airlint.math.geometry import Preset
+    from airlint.math.layout import Geometry
+    from airlint.rules.base import Context
+    from airlint.source.scanner import Element
 
 MOTOR_MACRO_RE = re.compile(rb"\bMOTOR_(?!MIXING_)[A-Z0-9_]+\b")
 SERVO_MACRO_RE = re.compile(rb"\bSERVO_([A-Za-z0-9_]+)\b")
 _INT_RE = re.compile(r"[0-9]+")
 _RUN_RE = re.compile(r"\bmotor_mixing_run\s*\(")
 _SERVO_IDX_RE = re.compile(r"SERVO_(\w+?)_(IDX|DRIVER_NO)\Z")
-RUN_CALL = "motor_mixing_run(autopilot_get_motors_on(),FALSE,values)"
 MAX_MOTORS = 64
 """Larger NB_MOTOR values are taken as unknown rather than checked index by index."""
 
@@ -286,17 +286,17 @@ class MotorIndexUnused(Rule):
 class Wiring:
     """Motor indices and INDI actuators of the command laws, joined to servos and positions."""
 
-    def __init__(self, airframe: Airframe, geometry: Optional[Geometry] = None) -> None:
+    def __init__(self, airframe: Airframe, geometry: Geometry | None = None) -> None:
         self.airframe = airframe
         self.namer = Namer(geometry)
         tables = [table for table in mixing_tables(airframe) if not table.legacy]
-        self.table: Optional[MixingTable] = tables[-1] if tables else None
+        self.table: MixingTable | None = tables[-1] if tables else None
         self.preset = _preset(self.table)
         self.references = law_references(airframe)
         self.servo_idx = servo_indices(airframe)
 
     @property
-    def nb_motor(self) -> Optional[int]:
+    def nb_motor(self) -> int | None:
         if self.preset is not None:
             return len(self.preset.motor_macros)
         if self.table is None or self.table.type_define is not None:
@@ -312,17 +312,17 @@ class Wiring:
     def actuator_references(self) -> list[Reference]:
         return [r for r in self.references if r.array == "actuators_pprz"]
 
-    def motor_index(self, reference: Reference) -> Optional[int]:
+    def motor_index(self, reference: Reference) -> int | None:
         """The motor a ``motor_mixing.commands[...]`` index selects, when it can be told."""
         text = reference.index.strip()
         if self.preset is not None and text in self.preset.motor_macros:
             return self.preset.motor_macros.index(text)
         return self._number(text)
 
-    def actuator_index(self, reference: Reference) -> Optional[int]:
+    def actuator_index(self, reference: Reference) -> int | None:
         return self._number(reference.index.strip())
 
-    def _number(self, text: str) -> Optional[int]:
+    def _number(self, text: str) -> int | None:
         number = parse_int(text)
         if number is not None:
             return number
@@ -350,7 +350,7 @@ class Wiring:
         """Positions of the servos that motor_mixing drives, named as a group (Namer.positions)."""
         return self.namer.positions(s for r in self.motor_references() for s in r.servos)
 
-    def motor_signs(self, index: int) -> Optional[tuple[int, int, int]]:
+    def motor_signs(self, index: int) -> tuple[int, int, int] | None:
         """Signs of motor ``index``'s ROLL, PITCH and YAW coefficients (0 for zero or unknown)."""
         if self.preset is not None:
             rotors = self.preset.geometry.rotors
@@ -371,7 +371,7 @@ class Wiring:
             signs.append(sign(value) if value is not None and abs(value) >= 1 else 0)  # C truncates
         return signs[0], signs[1], signs[2]
 
-    def motor_position(self, index: int) -> Optional[Position]:
+    def motor_position(self, index: int) -> Position | None:
         signs = self.motor_signs(index)
         return None if signs is None else from_signs(signs[0], signs[1])
 
@@ -384,16 +384,16 @@ class Wiring:
         return f"the table (ROLL_COEF[{index}] = {values[0]}, PITCH_COEF[{index}] = {values[1]})"
 
 
-def parse_int(text: Optional[str]) -> Optional[int]:
+def parse_int(text: str | None) -> int | None:
     """A non-negative decimal integer, or None."""
     match = _INT_RE.fullmatch(text.strip()) if text is not None else None
     return int(match.group(0)) if match else None
 
 
-def _preset(table: Optional[MixingTable]) -> Optional[Preset]:
+def _preset(table: MixingTable | None) -> Preset | None:
     if table is None or table.preset_name is None:
         return None
-    from airlint.geometry import PRESETS
+    from airlint.math.geometry import PRESETS
 
     return PRESETS[table.preset_name]
 
@@ -599,7 +599,7 @@ def _check_macros(context: Context, wiring: Wiring) -> None:
             context.report(MotorMacroUndefined, start, end, message, fix)
 
 
-def _index_by_position(wiring: Wiring, macro: str) -> Optional[int]:
+def _index_by_position(wiring: Wiring, macro: str) -> int | None:
     """The one motor of the explicit table whose signs give exactly the macro's position."""
     wanted = name_position(macro)
     nb_motor = wiring.nb_motor
@@ -720,7 +720,7 @@ def _check_ranges(context: Context, wiring: Wiring) -> None:
         )
 
 
-def _number_of(text: Optional[str]) -> Optional[float]:
+def _number_of(text: str | None) -> float | None:
     return None if text is None else evaluate(text.encode("utf-8", "replace"), lambda name: None)
 
 

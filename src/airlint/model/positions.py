@@ -27,10 +27,10 @@ import math
 import re
 from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Optional
+from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from airlint.geometry import Geometry
+    from airlint.math.layout import Geometry
 
 # A word's meaning: (x, y) in the body frame, x > 0 forward, y > 0 right; 0 = not told.
 _FULL_WORDS: dict[str, tuple[int, int]] = {
@@ -116,20 +116,20 @@ class Position:
         return "-".join(word for word in words if word) or "centre"
 
 
-def sign(value: Optional[float]) -> int:
+def sign(value: float | None) -> int:
     """-1, 0 or +1; 0 also for None and NaN."""
     if value is None or value == 0 or math.isnan(value):
         return 0
     return 1 if value > 0 else -1
 
 
-def from_signs(roll: Optional[float], pitch: Optional[float]) -> Optional[Position]:
+def from_signs(roll: float | None, pitch: float | None) -> Position | None:
     """The position roll and pitch signs imply: left rotors roll (> 0), front ones pitch (> 0)."""
     position = Position(sign(pitch), -sign(roll))
     return None if position == Position(0, 0) else position
 
 
-def name_position(name: str) -> Optional[Position]:
+def name_position(name: str) -> Position | None:
     """The position a name states by the conventions above, or None when it states none."""
     chunks = _CHUNK_RE.findall(_CAMEL_RE.sub("_", name).lower())
     if not chunks or any(part in chunk for chunk in chunks for part in _SURFACE_PARTS):
@@ -152,7 +152,7 @@ def _chunk_meaning(chunk: str, has_motor_word: bool) -> list[tuple[int, int]]:
     return _split_words(chunk) or []
 
 
-def _split_words(chunk: str) -> Optional[list[tuple[int, int]]]:
+def _split_words(chunk: str) -> list[tuple[int, int]] | None:
     """``frontleft`` → front, left: the chunk as a sequence of full words, or None."""
     if not chunk:
         return []
@@ -172,7 +172,7 @@ def _split_words(chunk: str) -> Optional[list[tuple[int, int]]]:
 class Namer:
     """Positions of names: from a declared geometry's rotor names if there is one, else guessed."""
 
-    def __init__(self, geometry: Optional[Geometry] = None) -> None:
+    def __init__(self, geometry: Geometry | None = None) -> None:
         self.geometry = geometry
         self._declared: dict[str, Position] = {}
         if geometry is not None:
@@ -184,7 +184,7 @@ class Namer:
                         _snap(rotor.x, tolerance), _snap(rotor.y, tolerance)
                     )
 
-    def __call__(self, name: Optional[str]) -> Optional[Position]:
+    def __call__(self, name: str | None) -> Position | None:
         if not name:
             return None
         if self.geometry is not None:

@@ -13,7 +13,6 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Optional
 
 AC_ID = "$AC_ID"
 MAX_DEPTH = 16
@@ -28,11 +27,11 @@ class Resolution:
     """
 
     kind: str
-    path: Optional[Path] = None
+    path: Path | None = None
     problem: str = ""
 
 
-def find_home(airframe: Optional[str], configured: Optional[str]) -> Optional[Path]:
+def find_home(airframe: str | None, configured: str | None) -> Path | None:
     """The Paparazzi root: configured, then ``PAPARAZZI_HOME``, then the nearest ancestor with
     ``conf/airframes``."""
     for candidate in (configured, os.environ.get("PAPARAZZI_HOME")):
@@ -75,7 +74,7 @@ def _shown(home: Path) -> str:
         return str(home)
 
 
-def read_include(path: Path) -> Optional[bytes]:
+def read_include(path: Path) -> bytes | None:
     """The bytes of an included file, or None if it cannot be read or is unreasonably large."""
     try:
         if path.stat().st_size > MAX_INCLUDE_BYTES:

@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Optional
 
-from airlint.coefs import CoefArray
-from airlint.model import SUPERVISION_PREFIX, Airframe, Define, Section
+from airlint.model.airframe import SUPERVISION_PREFIX, Airframe, Define, Section
+from airlint.model.coefs import CoefArray
 
 ARRAY_NAMES = ("ROLL_COEF", "PITCH_COEF", "YAW_COEF", "THRUST_COEF")
+TABLE_NAMES = ("NB_MOTOR", "SCALE", *ARRAY_NAMES)
+"""The defines that make up an explicit table."""
+RUN_CALL = "motor_mixing_run(autopilot_get_motors_on(),FALSE,values)"
+"""The command-law call that runs the mixer, as Paparazzi's own airframes write it."""
 PRESET_NAMES = ("QUAD_PLUS", "QUAD_X", "HEXA_X", "HEXA_PLUS", "OCTO_X", "OCTO_PLUS")
 
 
@@ -17,20 +20,20 @@ class MixingTable:
     """One mixing section with its arrays parsed and its scalars evaluated."""
 
     section: Section
-    arrays: dict[str, Optional[CoefArray]]
-    nb_motor: Optional[float]
-    scale: Optional[float]
+    arrays: dict[str, CoefArray | None]
+    nb_motor: float | None
+    scale: float | None
 
     @property
     def legacy(self) -> bool:
         return self.section.prefix == SUPERVISION_PREFIX
 
     @property
-    def type_define(self) -> Optional[Define]:
+    def type_define(self) -> Define | None:
         return None if self.legacy else self.section.lookup("TYPE")
 
     @property
-    def preset_name(self) -> Optional[str]:
+    def preset_name(self) -> str | None:
         """The preset that TYPE selects (by name or number), or None."""
         define = self.type_define
         if define is None or define.value is None:
@@ -50,7 +53,7 @@ class MixingTable:
     def explicit_arrays(self) -> list[Define]:
         return [d for d in (self.section.lookup(name) for name in ARRAY_NAMES) if d is not None]
 
-    def columns(self) -> Optional[list[list[int]]]:
+    def columns(self) -> list[list[int]] | None:
         """ROLL, PITCH, YAW and THRUST values when all four evaluate and have the same length."""
         columns = []
         for name in ARRAY_NAMES:

@@ -4,18 +4,19 @@ from __future__ import annotations
 
 import os
 import sys
-from dataclasses import dataclass, field
+from collections.abc import Iterable, Iterator, Sequence
+from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable, Iterable, Iterator, Optional, Sequence, TypeVar
+from typing import TYPE_CHECKING, Callable, TypeVar
 
-from airlint.engine import FileReport, LintOptions, lint_bytes
 from airlint.errors import UsageError
-from airlint.findings import Finding
-from airlint.suppressions import apply as apply_suppressions
+from airlint.rules.base import LintOptions
+from airlint.rules.engine import FileReport, lint_bytes
+from airlint.rules.suppressions import apply as apply_suppressions
 
 if TYPE_CHECKING:
-    from airlint.cache import Cache
-    from airlint.geometry import Geometry
+    from airlint.math.layout import Geometry
+    from airlint.run.cache import Cache
 
 T = TypeVar("T")
 PROGRESS_THRESHOLD = 20
@@ -30,24 +31,6 @@ class Target:
 
     path: str
     named: bool
-
-
-@dataclass
-class RunResult:
-    reports: list[FileReport] = field(default_factory=list)
-    errors: list[str] = field(default_factory=list)  # one line per path that could not be read
-
-    @property
-    def checked(self) -> list[FileReport]:
-        return [report for report in self.reports if not report.skipped]
-
-    @property
-    def files_skipped(self) -> int:
-        return sum(1 for report in self.reports if report.skipped)
-
-    def findings(self) -> Iterator[Finding]:
-        for report in self.checked:
-            yield from report.findings
 
 
 def discover(paths: list[str], errors: list[str]) -> list[Target]:
@@ -101,7 +84,7 @@ def _within(path: str, root: str) -> bool:
     return real == root or real.startswith(root.rstrip(os.sep) + os.sep)
 
 
-def sidecar_for(path: str) -> Optional[str]:
+def sidecar_for(path: str) -> str | None:
     """The ``<stem>.geometry.toml`` beside an airframe, if it exists."""
     if path == "-":
         return None
@@ -109,7 +92,7 @@ def sidecar_for(path: str) -> Optional[str]:
     return candidate if os.path.isfile(candidate) else None
 
 
-def read_target(target: Target, stdin_filename: Optional[str]) -> tuple[str, bytes]:
+def read_target(target: Target, stdin_filename: str | None) -> tuple[str, bytes]:
     if target.path == "-":
         return stdin_filename or "-", sys.stdin.buffer.read()
     with open(target.path, "rb") as handle:
@@ -119,9 +102,9 @@ def read_target(target: Target, stdin_filename: Optional[str]) -> tuple[str, byt
 def lint_target(
     target: Target,
     base: LintOptions,
-    geometry_spec: Optional[str],
-    stdin_filename: Optional[str] = None,
-    cache: Optional[Cache] = None,
+    geometry_spec: str | None,
+    stdin_filename: str | None = None,
+    cache: Cache | None = None,
 ) -> FileReport:
     """Read and lint one target, suppression comments applied.
 
@@ -148,9 +131,7 @@ def lint_target(
     return report
 
 
-def declared_geometry(
-    path: str, spec: Optional[str], configured: Optional[Geometry]
-) -> Optional[Geometry]:
+def declared_geometry(path: str, spec: str | None, configured: Geometry | None) -> Geometry | None:
     """The declared layout of ``path``: ``spec`` (``--geometry``), else the sidecar
     ``<stem>.geometry.toml``, else ``configured`` (from the configuration)."""
     chosen = spec or sidecar_for(path)
@@ -164,7 +145,7 @@ def lint_data(data: bytes, path: str, options: LintOptions) -> FileReport:
 
 def load_geometry_spec(spec: str) -> Geometry:
     """A preset or geometry file; UsageError (one line) when it is bad."""
-    from airlint.geometry import GeometryError, load_geometry
+    from airlint.math.geometry import GeometryError, load_geometry
 
     try:
         return load_geometry(spec)
@@ -190,7 +171,7 @@ def with_progress(items: Iterable[T], total: int, description: str = "checking")
 PARALLEL_THRESHOLD = 16
 """Fewer files than this are linted in the calling process: a pool costs more than it saves."""
 Job = Callable[[Target], FileReport]
-_job: Optional[Job] = None  # what each forked worker runs, inherited from the parent
+_job: Job | None = None  # what each forked worker runs, inherited from the parent
 
 
 def default_jobs() -> int:
@@ -199,7 +180,7 @@ def default_jobs() -> int:
 
 def lint_all(
     targets: Sequence[Target], job: Job, jobs: int, keep_trees: bool = False
-) -> Iterator[tuple[Target, Optional[FileReport], Optional[str]]]:
+) -> Iterator[tuple[Target, FileReport | None, str | None]]:
     """Run ``job`` on every target, in ``jobs`` processes for big runs; results in input order.
 
     Yields the target with its report, or with the one-line reason it could not be read.
@@ -234,9 +215,10 @@ def lint_all(
 
 def _preload() -> None:
     """Import the rule families and the math once, before forking, rather than in each worker."""
-    from airlint import engine, mixmath  # noqa: F401
+    from airlint.math import mixmath  # noqa: F401
+    from airlint.rules.base import load_all
 
-    engine.rule_families()
+    load_all()
 
 
 def _can_fork() -> bool:
@@ -245,7 +227,7 @@ def _can_fork() -> bool:
     return "fork" in multiprocessing.get_all_start_methods()
 
 
-def _run(job: Job, target: Target, detach: bool) -> tuple[Optional[FileReport], Optional[str]]:
+def _run(job: Job, target: Target, detach: bool) -> tuple[FileReport | None, str | None]:
     try:
         report = job(target)
     except OSError as error:
@@ -258,6 +240,6 @@ def _run(job: Job, target: Target, detach: bool) -> tuple[Optional[FileReport], 
     return (report.detached() if detach else report), None
 
 
-def _run_forked(target: Target) -> tuple[Optional[FileReport], Optional[str]]:
+def _run_forked(target: Target) -> tuple[FileReport | None, str | None]:
     assert _job is not None
     return _run(_job, target, detach=True)

@@ -9,8 +9,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 
-from airlint.coefs import CoefArray, evaluate, parse_array
-from airlint.scanner import Attribute, Document, Element
+from airlint.model.coefs import CoefArray, evaluate, parse_array
+from airlint.source.scanner import Attribute, Document, Element
 
 MIXING_PREFIX = "MOTOR_MIXING_"
 SUPERVISION_PREFIX = "SUPERVISION_"

@@ -15,12 +15,13 @@ import json
 import os
 import tempfile
 from pathlib import Path
-from typing import Any, Optional
+from typing import Any
 
 from airlint import __version__
-from airlint.engine import FileReport, LintOptions
 from airlint.findings import Edit, Finding, Fix, Severity
-from airlint.scanner import Source
+from airlint.rules.base import LintOptions
+from airlint.rules.engine import FileReport
+from airlint.source.scanner import Source
 
 CACHE_DIR_NAME = ".airlint_cache"
 _FORMAT = "1"
@@ -37,11 +38,11 @@ class Cache:
         self.folder = folder
         self._code = _code_fingerprint()
 
-    def key(self, data: bytes, path: str, options: LintOptions) -> Optional[str]:
+    def key(self, data: bytes, path: str, options: LintOptions) -> str | None:
         """The entry's key, or None when the file must not be cached."""
         if b"<include" in data:
             return None
-        from airlint.rules import load_all
+        from airlint.rules.base import load_all
 
         digest = hashlib.sha256()
         for part in (
@@ -57,7 +58,7 @@ class Cache:
         digest.update(data)
         return digest.hexdigest()
 
-    def get(self, key: str, data: bytes) -> Optional[FileReport]:
+    def get(self, key: str, data: bytes) -> FileReport | None:
         try:
             entry = json.loads((self.folder / key[:2] / f"{key}.json").read_text("utf-8"))
             findings = [_finding(item) for item in entry["findings"]]

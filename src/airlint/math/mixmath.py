@@ -14,7 +14,7 @@ import numpy as np
 import numpy.typing as npt
 
 if TYPE_CHECKING:
-    from airlint.geometry import Geometry
+    from airlint.math.layout import Geometry
 
 FloatArray = npt.NDArray[np.float64]
 

@@ -20,16 +20,14 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, NoReturn
 
-from airlint import mixmath
+from airlint.math import mixmath
+from airlint.math.layout import CCW, CW, Geometry, Rotor, Spin
 
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover
     import tomli as tomllib  # type: ignore[import-not-found, unused-ignore]
 
-Spin = int  # +1 CCW, -1 CW (as seen from above)
-CCW: Spin = 1
-CW: Spin = -1
 MAX_SCALE = 55924
 """Largest SCALE that keeps ``motor_mixing_run``'s int32 sums from overflowing."""
 MAX_COORDINATE = 1000.0
@@ -40,34 +38,6 @@ _ROTOR_KEYS = ("x", "y", "spin", "name")
 
 class GeometryError(ValueError):
     """A bad geometry; ``str(e)`` is one line naming the source, the rotor and the problem."""
-
-
-@dataclass(frozen=True)
-class Rotor:
-    x: float
-    y: float
-    spin: Spin
-    name: str | None = None
-
-
-@dataclass(frozen=True)
-class Geometry:
-    rotors: tuple[Rotor, ...]
-    normalization: str | None = None
-    scale: int | None = None
-    source: str = ""  # file path or preset name, for messages
-
-    @property
-    def xs(self) -> tuple[float, ...]:
-        return tuple(r.x for r in self.rotors)
-
-    @property
-    def ys(self) -> tuple[float, ...]:
-        return tuple(r.y for r in self.rotors)
-
-    @property
-    def spins(self) -> tuple[Spin, ...]:
-        return tuple(r.spin for r in self.rotors)
 
 
 @dataclass(frozen=True)

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from airlint.coefs import Entry
+from typing import Protocol
+
 from airlint.findings import Edit
-from airlint.scanner import Attribute, Document, Element
+from airlint.source.scanner import Attribute, Document, Element
 
 
 def replace_value(document: Document, attribute: Attribute, text: str) -> Edit:
@@ -40,7 +41,17 @@ def line_ending(document: Document) -> bytes:
     return b"\r\n" if first > 0 and document.data[first - 1 : first] == b"\r" else b"\n"
 
 
-def replace_entry(document: Document, entry: Entry, value: int) -> Edit:
+class Span(Protocol):
+    """Anything with a byte span of the original file, such as an array entry."""
+
+    @property
+    def start(self) -> int: ...
+
+    @property
+    def end(self) -> int: ...
+
+
+def replace_entry(document: Document, entry: Span, value: int) -> Edit:
     """Replace an array entry by ``value``, keeping its column width when the value fits.
 
     A longer number takes spaces from before the entry, but one space after the separator

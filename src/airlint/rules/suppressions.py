@@ -13,17 +13,19 @@ import re
 import stat
 import tempfile
 from bisect import bisect_right
+from collections.abc import Iterable
 from contextlib import suppress
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Iterable, Optional
+from typing import TYPE_CHECKING
 
-from airlint.edits import line_ending, line_indent
 from airlint.findings import Edit, Finding, Fix
 from airlint.rules.suppression import UnusedSuppression
+from airlint.source.edits import line_ending, line_indent
 
 if TYPE_CHECKING:
-    from airlint.engine import FileReport, LintOptions
-    from airlint.scanner import Document, Token
+    from airlint.rules.base import LintOptions
+    from airlint.rules.engine import FileReport
+    from airlint.source.scanner import Document, Token
 
 FILE_LEVEL_CODES = ("AL001", "AL002")
 """Findings about the file as a whole: ``--add-suppressions`` disables them file-wide."""
@@ -140,7 +142,7 @@ def _unused_findings(
     malformed: list[Token],
     options: LintOptions,
 ) -> Iterable[Finding]:
-    from airlint.rules import load_all
+    from airlint.rules.base import load_all
 
     known = load_all()
     for token in malformed:
@@ -185,7 +187,7 @@ def _finding(
     options: LintOptions,
     token: Token,
     message: str,
-    fix: Optional[Fix],
+    fix: Fix | None,
 ) -> Finding:
     rule = UnusedSuppression
     line, column = document.position(token.start)
@@ -276,7 +278,7 @@ def add_suppressions(document: Document, findings: Iterable[Finding]) -> tuple[b
 
 
 def _file_insertion(
-    document: Document, declaration: Optional[int], content: int, codes: set[str], eol: bytes
+    document: Document, declaration: int | None, content: int, codes: set[str], eol: bytes
 ) -> tuple[int, int, bytes]:
     """A ``disable-file`` comment on the line after the XML declaration, else at the top."""
     text = comment(codes, file_wide=True) + eol

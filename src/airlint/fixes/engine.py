@@ -23,11 +23,12 @@ from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Optional, Union
+from typing import Union
 
-from airlint.engine import FileReport, LintOptions, lint_bytes
 from airlint.findings import Edit, Finding, Fix
-from airlint.suppressions import apply as apply_suppressions
+from airlint.rules.base import LintOptions
+from airlint.rules.engine import FileReport, lint_bytes
+from airlint.rules.suppressions import apply as apply_suppressions
 
 MAX_ROUNDS = 10
 TEMP_MARKER = ".airlint-tmp-"
@@ -76,7 +77,7 @@ class FixOutcome:
     changes: tuple[Edit, ...]
     report: FileReport  # the result linted, with the enabled rules only
     hidden_unsafe: int = 0  # unsafe fixes left out because unsafe fixes were not enabled
-    error: Optional[str] = None  # why nothing was changed although fixes were found
+    error: str | None = None  # why nothing was changed although fixes were found
 
     @property
     def changed(self) -> bool:
@@ -108,7 +109,7 @@ class _Lint:
         )
 
 
-def fix_bytes(data: bytes, path: str, options: Optional[FixOptions] = None) -> FixOutcome:
+def fix_bytes(data: bytes, path: str, options: FixOptions | None = None) -> FixOutcome:
     """Fix one file's bytes in memory. Never raises for any input."""
     options = options or FixOptions()
     current, pieces = data, _Pieces(len(data))
@@ -169,7 +170,7 @@ def _outcome(
     changes: tuple[Edit, ...],
     report: FileReport,
     unsafe: bool,
-    error: Optional[str] = None,
+    error: str | None = None,
 ) -> FixOutcome:
     hidden = {
         f.fix for f in report.findings if f.fix and f.fix.applicability == "unsafe" and not unsafe
@@ -250,7 +251,7 @@ def _verify(
     accepted: dict[Fix, list[Finding]],
     before: _Lint,
     after: _Lint,
-) -> Optional[str]:
+) -> str | None:
     if not _only_inside(old, new, edits):
         return "internal error: bytes outside the fixes' edits changed"
     for fix, findings in accepted.items():
@@ -289,7 +290,7 @@ _Piece = Union[tuple[int, int], bytes]
 class _Pieces:
     """The current bytes as runs of the original (``(start, end)``) and new bytes."""
 
-    def __init__(self, length: int, pieces: Optional[list[_Piece]] = None) -> None:
+    def __init__(self, length: int, pieces: list[_Piece] | None = None) -> None:
         self.length = length
         self.pieces: list[_Piece] = [(0, length)] if pieces is None else pieces
 
@@ -363,7 +364,7 @@ class _Pieces:
         return before
 
 
-def _trim(original: bytes, edit: Edit) -> Optional[Edit]:
+def _trim(original: bytes, edit: Edit) -> Edit | None:
     old, new = original[edit.start : edit.end], edit.content
     head = 0
     while head < min(len(old), len(new)) and old[head] == new[head]:

@@ -13,9 +13,9 @@ import os
 import re
 import sys
 from dataclasses import dataclass, field, replace
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
-from typing import Any, Callable, Optional
+from typing import Any, Callable
 
 from airlint.errors import UsageError
 from airlint.findings import Severity
@@ -63,15 +63,15 @@ class Config:
     """One configuration file (or the overrides); ``None`` and empty fields are unset."""
 
     source: str = "defaults"
-    select: Optional[tuple[str, ...]] = None
-    ignore: Optional[tuple[str, ...]] = None
-    per_file_ignores: Optional[tuple[tuple[Glob, tuple[str, ...]], ...]] = None
-    severity: Optional[dict[str, Severity]] = None
-    fail_on: Optional[Severity] = None
-    paparazzi_home: Optional[str] = None
-    normalization: Optional[str] = None
-    geometry: Optional[tuple[tuple[Glob, str], ...]] = None  # glob -> preset name or file path
-    format: Optional[str] = None
+    select: tuple[str, ...] | None = None
+    ignore: tuple[str, ...] | None = None
+    per_file_ignores: tuple[tuple[Glob, tuple[str, ...]], ...] | None = None
+    severity: dict[str, Severity] | None = None
+    fail_on: Severity | None = None
+    paparazzi_home: str | None = None
+    normalization: str | None = None
+    geometry: tuple[tuple[Glob, str], ...] | None = None  # glob -> preset name or file path
+    format: str | None = None
 
     def merged(self, overrides: Config) -> Config:
         """This configuration with every key that ``overrides`` sets replaced."""
@@ -87,7 +87,7 @@ class Config:
 class Selection:
     """Which rules run: each layer's ``select`` (if set) restarts the set, its ``ignore`` removes."""
 
-    layers: list[tuple[Optional[tuple[str, ...]], tuple[str, ...]]] = field(default_factory=list)
+    layers: list[tuple[tuple[str, ...] | None, tuple[str, ...]]] = field(default_factory=list)
 
     def enabled(self, code: str, ignored: tuple[str, ...] = ()) -> bool:
         on = True
@@ -103,7 +103,7 @@ def _matches(code: str, selectors: tuple[str, ...]) -> bool:
     return any(selector == "ALL" or code.startswith(selector) for selector in selectors)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _glob_regex(pattern: str) -> re.Pattern[str]:
     """``**/`` is any folders, ``*`` and ``?`` stay within one path component, ``[..]`` a set."""
     parts, index = [], 0
@@ -147,7 +147,7 @@ def expand_severities(table: dict[str, Severity], codes: list[str]) -> dict[str,
 
 
 def rule_codes() -> list[str]:
-    from airlint.rules import load_all
+    from airlint.rules.base import load_all
 
     return list(load_all())
 
@@ -168,7 +168,7 @@ def parse_codes(text: str, where: str) -> tuple[str, ...]:
     return codes
 
 
-def find_config(folder: Path) -> Optional[Path]:
+def find_config(folder: Path) -> Path | None:
     """The closest configuration file at or above ``folder``."""
     for candidate in (folder, *folder.parents):
         for name in CONFIG_NAMES:
@@ -328,7 +328,7 @@ class Resolver:
     """Finds and caches the configuration of each file of a run."""
 
     overrides: Config = field(default_factory=Config)
-    config_file: Optional[Path] = None  # --config FILE: used for every path
+    config_file: Path | None = None  # --config FILE: used for every path
     isolated: bool = False
     _by_folder: dict[Path, Config] = field(default_factory=dict)
     _by_file: dict[Path, Config] = field(default_factory=dict)

@@ -1,0 +1,1 @@
+"""The fix engine: apply findings' edits, verify, and write files atomically."""

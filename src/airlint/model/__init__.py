@@ -1,0 +1,1 @@
+"""What an airframe says: sections, defines, coefficient arrays, mixing tables, command laws, INDI, includes."""

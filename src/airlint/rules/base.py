@@ -1,0 +1,158 @@
+"""What a rule is, what it sees of a file (its context and options), and the catalog by code.
+
+A rule is a class in a module of its own under its family's package
+(``airlint/rules/<family>/al304_servo_name_contradicts_table.py``). Its docstring is its
+documentation (what it does, why it matters, failing and passing examples, fix safety); its
+class attributes give its stable code, name, default severity and fix availability; its
+:meth:`Rule.check` reports findings through :meth:`airlint.rules.engine.Context.report`.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import TYPE_CHECKING, Any, Callable, ClassVar, TypeVar
+
+from airlint.findings import Applicability, Finding, Fix, Severity
+from airlint.migrations.request import FixRequest
+from airlint.model.airframe import Airframe, build
+from airlint.source.scanner import Document
+
+if TYPE_CHECKING:
+    from airlint.math.layout import Geometry
+
+T = TypeVar("T")
+
+FAMILIES = ("file", "structure", "geometry", "wiring", "indi", "nps", "presets", "suppression")
+"""Rule families in the order they run; ``file`` decides whether the others run at all, and
+``suppression`` is judged after every other family (by :mod:`airlint.rules.suppressions`)."""
+
+
+class FixAvailability(Enum):
+    """Whether a rule's findings come with a fix: never, on some findings, or on every one."""
+
+    NEVER = "never"
+    SOMETIMES = "sometimes"
+    ALWAYS = "always"
+
+
+class Rule:
+    """Base class of all rules; subclasses are registered in :data:`RULES` by code."""
+
+    code: ClassVar[str] = ""
+    name: ClassVar[str] = ""
+    severity: ClassVar[Severity] = Severity.WARNING
+    fix_availability: ClassVar[FixAvailability] = FixAvailability.NEVER
+    fix_applicability: ClassVar[Applicability | None] = None
+    """How safe the rule's fix is, when it has one; for display only (each fix carries its own)."""
+
+    def __init_subclass__(cls) -> None:
+        super().__init_subclass__()
+        if cls.code in RULES:
+            raise ValueError(f"duplicate rule code {cls.code}")
+        RULES[cls.code] = cls
+
+    @classmethod
+    def check(cls, context: Context) -> None:
+        """Report this rule's findings on one airframe."""
+        raise NotImplementedError(f"{cls.code} is checked by its family")
+
+    @classmethod
+    def documentation(cls) -> str:
+        return inspect.cleandoc(cls.__doc__ or "")
+
+    @classmethod
+    def summary(cls) -> str:
+        """The first line of the documentation: what the rule reports, in one sentence."""
+        return cls.documentation().split("\n", 1)[0]
+
+    @classmethod
+    def family(cls) -> str:
+        """The family package (or, for rules not yet in a room of their own, module) of the rule."""
+        return cls.__module__.split(".")[2]
+
+
+RULES: dict[str, type[Rule]] = {}
+
+
+@dataclass
+class LintOptions:
+    """What a lint run of one file knows besides its bytes."""
+
+    geometry: Geometry | None = None
+    named: bool = True  # named on the command line: a non-airframe is reported, not skipped
+    severities: dict[str, Severity] = field(default_factory=dict)
+    enabled: Callable[[str], bool] = lambda code: True
+    normalization: str | None = None  # configured normalization (paparazzi, wiki, per-axis)
+    paparazzi_home: str | None = None  # configured Paparazzi tree, as an absolute path
+    fix_request: FixRequest = field(default_factory=FixRequest)  # what `fix` asked beyond defaults
+
+
+class Context:
+    """What a rule family sees: the file, its model, the declared layout, and a way to report."""
+
+    def __init__(self, path: str, document: Document, options: LintOptions) -> None:
+        self.path = path
+        self.document = document
+        self.options = options
+        self.airframe = build(document)
+        self.included: list[Airframe] = []  # airframes its includes bring, once resolved
+        self.findings: list[Finding] = []
+        self._shared: dict[Callable[[Context], Any], Any] = {}
+
+    def shared(self, compute: Callable[[Context], T]) -> T:
+        """``compute(self)``, computed once per file: how rules share an analysis."""
+        if compute not in self._shared:
+            self._shared[compute] = compute(self)
+        value: T = self._shared[compute]
+        return value
+
+    @property
+    def geometry(self) -> Geometry | None:
+        return self.options.geometry
+
+    def report(
+        self,
+        rule: type[Rule],
+        start: int,
+        end: int,
+        message: str,
+        fix: Fix | None = None,
+    ) -> None:
+        if not self.options.enabled(rule.code):
+            return
+        line, column = self.document.position(start)
+        end_line, end_column = self.document.position(max(end, start))
+        self.findings.append(
+            Finding(
+                path=self.path,
+                code=rule.code,
+                name=rule.name,
+                severity=self.options.severities.get(rule.code, rule.severity),
+                message=message,
+                start=start,
+                end=end,
+                line=line,
+                column=column,
+                end_line=end_line,
+                end_column=end_column,
+                fix=fix,
+            )
+        )
+
+
+def load_all() -> dict[str, type[Rule]]:
+    """Import every family so that all rules are registered; returns the catalog by code."""
+    for family in FAMILIES:
+        importlib.import_module(f"airlint.rules.{family}")
+    return dict(sorted(RULES.items()))
+
+
+def family_rules(family: str) -> list[type[Rule]]:
+    """The registered rules of one family, by code."""
+    importlib.import_module(f"airlint.rules.{family}")
+    return sorted(
+        (rule for rule in RULES.values() if rule.family() == family), key=lambda r: r.code
+    )

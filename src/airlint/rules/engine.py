@@ -1,0 +1,70 @@
+"""Lint one file: bytes -> scanner -> model -> rule families -> findings."""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, TypeVar
+
+from airlint.findings import Finding
+from airlint.model.airframe import Airframe
+from airlint.rules import file as file_rules
+from airlint.rules.base import FAMILIES, Context, LintOptions, Rule, family_rules
+from airlint.source.scanner import Document, Source, scan
+
+if TYPE_CHECKING:
+    pass
+
+T = TypeVar("T")
+
+
+@dataclass
+class FileReport:
+    """One file's findings; ``source`` quotes the file, ``document`` and ``airframe`` are the
+    scanned tree and model, kept only in the process that linted it."""
+
+    path: str
+    findings: list[Finding]
+    skipped: bool = False
+    document: Document | None = None
+    airframe: Airframe | None = None
+    source: Source | None = None
+
+    def __post_init__(self) -> None:
+        if self.source is None:
+            self.source = self.document
+
+    def detached(self) -> FileReport:
+        """The report without its tree: small to send from a worker process."""
+        source = self.document.source() if self.document is not None else self.source
+        return FileReport(self.path, self.findings, self.skipped, source=source)
+
+
+def rules_to_run(options: LintOptions) -> list[tuple[str, list[type[Rule]]]]:
+    """The families after ``file`` that have an enabled rule, each with its enabled rules."""
+    plan = []
+    for family in FAMILIES[1:-1]:
+        enabled = [rule for rule in family_rules(family) if options.enabled(rule.code)]
+        if enabled:
+            plan.append((family, enabled))
+    return plan
+
+
+def lint_bytes(data: bytes, path: str, options: LintOptions | None = None) -> FileReport:
+    """Lint one file's bytes. Never raises for any input."""
+    options = options or LintOptions()
+    document = scan(data)
+    context = Context(path, document, options)
+    if not file_rules.check(context):
+        skipped = not options.named and not context.findings
+        return FileReport(path, context.findings, skipped, document, context.airframe)
+    for family, rules in rules_to_run(options):
+        module = importlib.import_module(f"airlint.rules.{family}")
+        family_check = getattr(module, "check", None)
+        if family_check is not None:  # a family whose rules share one pass
+            family_check(context)
+            continue
+        for rule in rules:
+            rule.check(context)
+    context.findings.sort(key=lambda finding: (finding.start, finding.code))
+    return FileReport(path, context.findings, False, document, context.airframe)
