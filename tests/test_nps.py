@@ -6,7 +6,7 @@ import pytest
 
 from airlint.math.geometry import PRESETS
 from airlint.model.airframe import build
-from airlint.rules.nps import actuator_names, nps_define
+from airlint.model.nps import actuator_names, nps_define
 from airlint.source.scanner import scan
 from tests.conftest import FIXTURES
 from tests.test_wiring import codes_and_lines, line_of, lint

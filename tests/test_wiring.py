@@ -8,8 +8,7 @@ from airlint.findings import Finding, Severity
 from airlint.fixes.engine import splice
 from airlint.math.geometry import PRESETS
 from airlint.math.layout import CCW, CW, Geometry, Rotor
-from airlint.rules import indi, nps, wiring
-from airlint.rules.base import Context, LintOptions
+from airlint.rules.base import Context, LintOptions, family_rules
 from airlint.rules.engine import lint_bytes
 from airlint.source.scanner import scan
 from tests.conftest import FIXTURES, corpus_files
@@ -250,6 +249,7 @@ def test_cross_check_families_run_on_every_corpus_file() -> None:
     files = corpus_files()
     for path in files:
         context = Context(str(path), scan(path.read_bytes()), LintOptions())
-        for family in (wiring, indi, nps):
-            family.check(context)
+        for family in ("wiring", "indi", "nps"):
+            for rule in family_rules(family):
+                rule.check(context)
     assert len(files) > 900

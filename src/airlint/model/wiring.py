@@ -1,0 +1,188 @@
+"""The command laws as wiring: which servo each mixing index and INDI actuator drives, and where.
+
+The command laws are the only link between a mixing index and a physical motor: ``<set
+servo="S" value="motor_mixing.commands[i]"/>`` sends motor i's command to servo S. Three things
+give index i a place on the frame: the preset's ``MOTOR_<POS>`` macro, the coefficient signs
+(left ⇒ ROLL_COEF > 0, front ⇒ PITCH_COEF > 0), and, heuristically, the name of the servo it
+drives (see :mod:`airlint.model.positions`; with a declared geometry, only the geometry's rotor
+names).
+
+:class:`Wiring` is that link, shared by the command-law, INDI and simulator rules and by ``show``.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import TYPE_CHECKING
+
+from airlint.model.airframe import Airframe, Law, Reference, law_references, servo_indices
+from airlint.model.mixing import MixingTable, mixing_tables
+from airlint.model.positions import Namer, Position, from_signs, sign
+
+if TYPE_CHECKING:
+    from airlint.math.geometry import Preset
+    from airlint.math.layout import Geometry
+
+MOTOR_MACRO_RE = re.compile(rb"\bMOTOR_(?!MIXING_)[A-Z0-9_]+\b")
+SERVO_MACRO_RE = re.compile(rb"\bSERVO_([A-Za-z0-9_]+)\b")
+_INT_RE = re.compile(r"[0-9]+")
+_RUN_RE = re.compile(r"\bmotor_mixing_run\s*\(")
+_SERVO_IDX_RE = re.compile(r"SERVO_(\w+?)_(IDX|DRIVER_NO)\Z")
+MAX_MOTORS = 64
+"""Larger NB_MOTOR values are taken as unknown rather than checked index by index."""
+
+
+class Wiring:
+    """Motor indices and INDI actuators of the command laws, joined to servos and positions."""
+
+    def __init__(self, airframe: Airframe, geometry: Geometry | None = None) -> None:
+        self.airframe = airframe
+        self.namer = Namer(geometry)
+        tables = [table for table in mixing_tables(airframe) if not table.legacy]
+        self.table: MixingTable | None = tables[-1] if tables else None
+        self.preset = _preset(self.table)
+        self.references = law_references(airframe)
+        self.servo_idx = servo_indices(airframe)
+
+    @property
+    def nb_motor(self) -> int | None:
+        if self.preset is not None:
+            return len(self.preset.motor_macros)
+        if self.table is None or self.table.type_define is not None:
+            return None
+        number = self.table.nb_motor
+        if number is None or not 1 <= number <= MAX_MOTORS or number != int(number):
+            return None
+        return int(number)
+
+    def motor_references(self) -> list[Reference]:
+        return [r for r in self.references if r.array == "motor_mixing"]
+
+    def actuator_references(self) -> list[Reference]:
+        return [r for r in self.references if r.array == "actuators_pprz"]
+
+    def motor_index(self, reference: Reference) -> int | None:
+        """The motor a ``motor_mixing.commands[...]`` index selects, when it can be told."""
+        text = reference.index.strip()
+        if self.preset is not None and text in self.preset.motor_macros:
+            return self.preset.motor_macros.index(text)
+        return self._number(text)
+
+    def actuator_index(self, reference: Reference) -> int | None:
+        return self._number(reference.index.strip())
+
+    def _number(self, text: str) -> int | None:
+        number = parse_int(text)
+        if number is not None:
+            return number
+        macro = _SERVO_IDX_RE.match(text)
+        if macro is None:
+            return None
+        name, kind = macro.groups()
+        if kind == "IDX":
+            return None if self.airframe.includes else self.servo_idx.get(name)
+        servo = self.airframe.servo(name)
+        return parse_int(servo.field("no")) if servo is not None else None
+
+    def servos_of(self, array: str, index: int) -> list[str]:
+        """The servos that motor ``index`` (``motor_mixing``) or INDI actuator ``index`` drives."""
+        resolve = self.motor_index if array == "motor_mixing" else self.actuator_index
+        servos = [
+            servo
+            for reference in self.references
+            if reference.array == array and resolve(reference) == index
+            for servo in reference.servos
+        ]
+        return list(dict.fromkeys(servos))
+
+    def servos_by_motor(self) -> dict[int, list[str]]:
+        """The servos each resolved ``motor_mixing.commands`` index drives, by index, in the order
+        of the command laws (unresolved indices are left out)."""
+        servos: dict[int, list[str]] = {}
+        for reference in self.motor_references():
+            index = self.motor_index(reference)
+            if index is None:
+                continue
+            driven = servos.setdefault(index, [])
+            driven.extend(servo for servo in reference.servos if servo not in driven)
+        return servos
+
+    def motor_servo_positions(self) -> dict[str, Position]:
+        """Positions of the servos that motor_mixing drives, named as a group (Namer.positions)."""
+        return self.namer.positions(s for r in self.motor_references() for s in r.servos)
+
+    def motor_signs(self, index: int) -> tuple[int, int, int] | None:
+        """Signs of motor ``index``'s ROLL, PITCH and YAW coefficients (0 for zero or unknown)."""
+        if self.preset is not None:
+            rotors = self.preset.geometry.rotors
+            if index >= len(rotors):
+                return None
+            rotor = rotors[index]
+            yaw = -rotor.spin if self.table is not None and self.table.reverse else rotor.spin
+            return -_snapped(rotor.y), _snapped(rotor.x), yaw
+        if self.table is None or self.table.type_define is not None:
+            return None
+        signs = []
+        for name in ("ROLL_COEF", "PITCH_COEF", "YAW_COEF"):
+            array = self.table.arrays.get(name)
+            entry = (
+                array.entries[index] if array is not None and index < len(array.entries) else None
+            )
+            value = entry.value if entry is not None else None
+            signs.append(sign(value) if value is not None and abs(value) >= 1 else 0)  # C truncates
+        return signs[0], signs[1], signs[2]
+
+    def motor_position(self, index: int) -> Position | None:
+        signs = self.motor_signs(index)
+        return None if signs is None else from_signs(signs[0], signs[1])
+
+    def motor_source(self, index: int) -> str:
+        """What places motor ``index``, for messages."""
+        if self.preset is not None:
+            return f"{self.preset.name} ({self.preset.motor_macros[index]})"
+        assert self.table is not None
+        values = [_entry_text(self.table, name, index) for name in ("ROLL_COEF", "PITCH_COEF")]
+        return f"the table (ROLL_COEF[{index}] = {values[0]}, PITCH_COEF[{index}] = {values[1]})"
+
+
+def parse_int(text: str | None) -> int | None:
+    """A non-negative decimal integer, or None."""
+    match = _INT_RE.fullmatch(text.strip()) if text is not None else None
+    return int(match.group(0)) if match else None
+
+
+def _preset(table: MixingTable | None) -> Preset | None:
+    if table is None or table.preset_name is None:
+        return None
+    from airlint.math.geometry import PRESETS
+
+    return PRESETS[table.preset_name]
+
+
+def _entry_text(table: MixingTable, name: str, index: int) -> str:
+    array = table.arrays.get(name)
+    return array.entries[index].text if array is not None and index < len(array.entries) else "?"
+
+
+def _snapped(value: float) -> int:
+    return 0 if abs(value) < 1e-9 else sign(value)
+
+
+def run_calls(airframe: Airframe) -> list[Law]:
+    """The ``<call fun="motor_mixing_run(...)"/>`` laws, in document order."""
+    return [law for law in airframe.laws if law.kind == "call" and _RUN_RE.search(law.fun or "")]
+
+
+def mixing_loaded(airframe: Airframe) -> bool:
+    """``<module name="motor_mixing"/>``, or the old ``<subsystem>`` and ``<load>`` forms."""
+    return any(
+        module.name.strip().lower() in ("motor_mixing", "motor_mixing.xml")
+        for module in airframe.modules
+    )
+
+
+def motor_label(wiring: Wiring, index: int) -> str:
+    """``2 (MOTOR_BACK_RIGHT)`` with a preset, else ``2``."""
+    if wiring.preset is not None and index < len(wiring.preset.motor_macros):
+        return f"{index} ({wiring.preset.motor_macros[index]})"
+    return str(index)

@@ -1,0 +1,102 @@
+"""AL305 removed-servo-macro: ``SERVO_<name>`` in a command law, removed in Paparazzi #3206."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from airlint.findings import Edit, Fix, Severity
+from airlint.model.wiring import SERVO_MACRO_RE, Wiring, parse_int
+from airlint.rules.base import Rule
+from airlint.rules.wiring.shared import wiring_of
+
+if TYPE_CHECKING:
+    from airlint.rules.base import Context
+
+
+class RemovedServoMacro(Rule):
+    """``SERVO_<name>`` in a command law: the macro was removed in 2023-12 and no longer compiles.
+
+    What it does: reports ``SERVO_X`` where X is a declared servo, e.g.
+    ``motor_mixing.commands[SERVO_FRONT]``. Since Paparazzi #3206 the generator emits only
+    ``SERVO_X_DRIVER_NO``, ``SERVO_X_IDX`` and the range macros.
+
+    Why it matters: the build fails. ``SERVO_X`` was the servo's channel number ``no``; airframes
+    converted from SUPERVISION_ used it because the table was then in channel order.
+
+    Failing example::
+
+        <servo name="FRONT" no="0" min="0" neutral="20" max="255"/>
+        <set servo="FRONT" value="motor_mixing.commands[SERVO_FRONT]"/>
+
+    Passing example::
+
+        <set servo="FRONT" value="motor_mixing.commands[0]"/>
+
+    Fix safety: the macro is replaced by the servo's ``no``, which keeps the old meaning. The fix
+    is safe for a motor index when NB_MOTOR is known and the resulting index is below it and
+    drives no other servo; otherwise it is unsafe.
+    """
+
+    code = "AL305"
+    name = "removed-servo-macro"
+    severity = Severity.ERROR
+
+    @classmethod
+    def check(cls, context: Context) -> None:
+        _check_removed_macros(context, context.shared(wiring_of))
+
+
+def _check_removed_macros(context: Context, wiring: Wiring) -> None:
+    airframe = context.airframe
+    data = context.document.data
+    for law in airframe.laws:
+        attribute = law.element.attr("fun" if law.kind == "call" else "value")
+        if attribute is None:
+            continue
+        raw = data[attribute.value_start : attribute.value_end]
+        for match in SERVO_MACRO_RE.finditer(raw):
+            name = match.group(1).decode("ascii")
+            servo = airframe.servo(name)
+            if servo is None:
+                continue
+            number = parse_int(servo.field("no"))
+            start, end = attribute.value_start + match.start(), attribute.value_start + match.end()
+            message = (
+                f"SERVO_{name} no longer exists (removed in Paparazzi #3206, 2023-12) and "
+                "does not compile"
+            )
+            fix = None
+            if number is not None:
+                message += (
+                    f"; it was servo {name}'s channel number: use {number} to keep the old meaning"
+                )
+                safe = _removed_macro_fix_is_safe(wiring, start, number, name)
+                fix = Fix(
+                    "safe" if safe else "unsafe",
+                    f"replace SERVO_{name} with {number}",
+                    (Edit(start, end, str(number).encode("ascii")),),
+                )
+            context.report(RemovedServoMacro, start, end, message, fix)
+
+
+def _removed_macro_fix_is_safe(wiring: Wiring, start: int, number: int, name: str) -> bool:
+    """Safe when the macro is a whole motor index and its number is a free, valid motor index."""
+    nb_motor = wiring.nb_motor
+    reference = next((r for r in wiring.motor_references() if r.start == start), None)
+    if (
+        reference is None
+        or nb_motor is None
+        or number >= nb_motor
+        or reference.index != f"SERVO_{name}"
+    ):
+        return False
+    for other in wiring.motor_references():
+        if other is reference:
+            continue
+        index = wiring.motor_index(other)
+        if index is None and other.index.startswith("SERVO_"):
+            servo = wiring.airframe.servo(other.index[len("SERVO_") :])
+            index = parse_int(servo.field("no")) if servo is not None else None
+        if index == number and set(other.servos) != set(reference.servos):
+            return False
+    return True

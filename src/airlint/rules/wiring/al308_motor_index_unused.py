@@ -1,0 +1,74 @@
+"""AL308 motor-index-unused: a motor index below NB_MOTOR that drives no servo."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from airlint.findings import Severity
+from airlint.model.wiring import Wiring, motor_label
+from airlint.rules.base import Rule
+from airlint.rules.wiring.shared import wiring_of
+
+if TYPE_CHECKING:
+    from airlint.rules.base import Context
+
+
+class MotorIndexUnused(Rule):
+    """A motor index 0…NB_MOTOR-1 drives no servo.
+
+    What it does: when every ``motor_mixing.commands`` index of the command laws can be
+    resolved, it lists the indices below NB_MOTOR that none of them uses.
+
+    Why it matters: the mixer computes a command for that motor, but no ESC receives it; often a
+    typo that sends another index twice (AL302).
+
+    Failing example (QUAD_X has 4 motors; MOTOR_BACK_LEFT = 3 drives nothing)::
+
+        <define name="TYPE" value="QUAD_X"/>
+        <set servo="FL" value="motor_mixing.commands[0]"/>
+        <set servo="FR" value="motor_mixing.commands[1]"/>
+        <set servo="BR" value="motor_mixing.commands[2]"/>
+        <set servo="BL" value="motor_mixing.commands[2]"/>
+
+    Passing example::
+
+        <set servo="BL" value="motor_mixing.commands[3]"/>
+
+    The rule is a separate code from AL302 so that its default severity can be a warning.
+
+    Fix safety: no automatic fix.
+    """
+
+    code = "AL308"
+    name = "motor-index-unused"
+    severity = Severity.WARNING
+
+    @classmethod
+    def check(cls, context: Context) -> None:
+        _check_unused(context, context.shared(wiring_of))
+
+
+def _check_unused(context: Context, wiring: Wiring) -> None:
+    nb_motor = wiring.nb_motor
+    drivers: set[int] = set()
+    for reference in wiring.motor_references():
+        index = wiring.motor_index(reference)
+        if index is None:
+            return  # an index that cannot be told may be any of them
+        if nb_motor is None or index < nb_motor:
+            drivers.add(index)
+    if nb_motor is None or not drivers or not context.airframe.laws_elements:
+        return
+    unused = [index for index in range(nb_motor) if index not in drivers]
+    if unused:
+        listed = ", ".join(motor_label(wiring, index) for index in unused)
+        element = context.airframe.laws_elements[0]
+        one = len(unused) == 1
+        context.report(
+            MotorIndexUnused,
+            element.start,
+            element.end,
+            f"motor {'index' if one else 'indices'} {listed} of NB_MOTOR {nb_motor} "
+            f"{'drives' if one else 'drive'} no servo: the mixer's command for "
+            f"{'it' if one else 'them'} goes nowhere",
+        )
