@@ -1,4 +1,4 @@
-"""Simulator cross-check (AL501)."""
+"""AL501 nps-actuator-order."""
 
 from __future__ import annotations
 
@@ -8,8 +8,7 @@ from airlint.math.geometry import PRESETS
 from airlint.model.airframe import build
 from airlint.model.nps import actuator_names, nps_define
 from airlint.source.scanner import scan
-from tests.conftest import FIXTURES
-from tests.test_wiring import codes_and_lines, line_of, lint
+from tests.rules.crosscheck import codes_and_lines, column_of, line_of, lint
 
 
 @pytest.mark.parametrize(
@@ -24,10 +23,6 @@ from tests.test_wiring import codes_and_lines, line_of, lint
 )
 def test_simulators_in_output_order_pass(name: str) -> None:
     assert [f for f in lint(name) if f.code == "AL501"] == []
-
-
-def column_of(name: str, line: int, text: str) -> int:
-    return (FIXTURES / name).read_text().splitlines()[line - 1].index(text) + 1
 
 
 def test_names_out_of_preset_order() -> None:
