@@ -120,7 +120,10 @@ class Context:
         end: int,
         message: str,
         fix: Fix | None = None,
+        severity: Severity | None = None,
     ) -> None:
+        """Report a finding of ``rule``; ``severity`` lowers or raises this one finding from the
+        rule's default (a severity configured for the code still wins)."""
         if not self.options.enabled(rule.code):
             return
         line, column = self.document.position(start)
@@ -130,7 +133,9 @@ class Context:
                 path=self.path,
                 code=rule.code,
                 name=rule.name,
-                severity=self.options.severities.get(rule.code, rule.severity),
+                severity=self.options.severities.get(
+                    rule.code, rule.severity if severity is None else severity
+                ),
                 message=message,
                 start=start,
                 end=end,

@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from airlint.findings import Edit, Fix, Severity
+from airlint.model.era import old_era_marker
 from airlint.model.wiring import SERVO_MACRO_RE, Wiring, parse_int
 from airlint.rules.base import Rule
 from airlint.rules.wiring.shared import wiring_of
@@ -18,10 +19,14 @@ class RemovedServoMacro(Rule):
 
     What it does: reports ``SERVO_X`` where X is a declared servo, e.g.
     ``motor_mixing.commands[SERVO_FRONT]``. Since Paparazzi #3206 the generator emits only
-    ``SERVO_X_DRIVER_NO``, ``SERVO_X_IDX`` and the range macros.
+    ``SERVO_X_DRIVER_NO``, ``SERVO_X_IDX`` and the range macros. In a file of the era before
+    Paparazzi v6 (``<subsystem>`` or ``<load>`` elements, ``subsystems/`` paths, the
+    ``autopilot_motors_on`` variable) the macro was that era's idiom and compiled: the finding is
+    then only informational, since such a file fails on current Paparazzi for older causes first.
 
-    Why it matters: the build fails. ``SERVO_X`` was the servo's channel number ``no``; airframes
-    converted from SUPERVISION_ used it because the table was then in channel order.
+    Why it matters: the build fails on Paparazzi since #3206. ``SERVO_X`` was the servo's channel
+    number ``no``; airframes converted from SUPERVISION_ used it because the table was then in
+    channel order.
 
     Failing example::
 
@@ -39,7 +44,7 @@ class RemovedServoMacro(Rule):
 
     code = "AL305"
     name = "removed-servo-macro"
-    severity = Severity.ERROR
+    severity = Severity.WARNING
 
     @classmethod
     def check(cls, context: Context) -> None:
@@ -49,6 +54,7 @@ class RemovedServoMacro(Rule):
 def _check_removed_macros(context: Context, wiring: Wiring) -> None:
     airframe = context.airframe
     data = context.document.data
+    era = old_era_marker(data)
     for law in airframe.laws:
         attribute = law.element.attr("fun" if law.kind == "call" else "value")
         if attribute is None:
@@ -62,8 +68,10 @@ def _check_removed_macros(context: Context, wiring: Wiring) -> None:
             number = parse_int(servo.field("no"))
             start, end = attribute.value_start + match.start(), attribute.value_start + match.end()
             message = (
-                f"SERVO_{name} no longer exists (removed in Paparazzi #3206, 2023-12) and "
-                "does not compile"
+                f"SERVO_{name} does not compile on Paparazzi since #3206 (2023-12), which removed it"
+                if era is None
+                else f"SERVO_{name} only compiles with Paparazzi before #3206 (2023-12); this file "
+                f"is of an older era ({era})"
             )
             fix = None
             if number is not None:
@@ -76,7 +84,8 @@ def _check_removed_macros(context: Context, wiring: Wiring) -> None:
                     f"replace SERVO_{name} with {number}",
                     (Edit(start, end, str(number).encode("ascii")),),
                 )
-            context.report(RemovedServoMacro, start, end, message, fix)
+            severity = Severity.INFO if era is not None else None
+            context.report(RemovedServoMacro, start, end, message, fix, severity)
 
 
 def _removed_macro_fix_is_safe(wiring: Wiring, start: int, number: int, name: str) -> bool:
