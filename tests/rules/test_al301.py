@@ -50,3 +50,11 @@ def test_includes_make_loading_and_servo_checks_conservative() -> None:
 
 def test_old_subsystem_form_and_explicit_table_pass() -> None:
     assert lint("wiring_subsystem_form.xml") == []
+
+
+def test_a_fragment_without_firmware_is_not_missing_the_module() -> None:
+    # The same laws in a file with <firmware> that does not load motor_mixing are reported.
+    assert codes_and_lines(lint("AL301_mixing_not_loaded_fail.xml")) == [
+        ("AL301", line_of("AL301_mixing_not_loaded_fail.xml", '<set servo="FRONT"'))
+    ]
+    assert lint("AL301_fragment_without_firmware_pass.xml") == []

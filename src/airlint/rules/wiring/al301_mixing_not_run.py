@@ -23,8 +23,9 @@ class MixingNotRun(Rule):
     no ``<call fun="motor_mixing_run(...)"/>`` exists, a call that comes after the first such
     set, a second call, and command laws that use motor_mixing while the module is not loaded
     (``<module name="motor_mixing"/>``, or the old ``<subsystem>`` and ``<load>`` forms). When the
-    airframe has ``<include>``s the module may be loaded by an included file, so the not-loaded
-    case is then not reported.
+    airframe has ``<include>``s the module may be loaded by an included file, and a file without
+    ``<firmware>`` is a fragment that other airframes include (they load the modules), so the
+    not-loaded case is then not reported.
 
     Why it matters: the laws are emitted in document order. Without the call the commands stay
     at 0, which is idle even when disarmed; after the sets, the sets use the previous cycle's
@@ -122,9 +123,10 @@ def _check_run(context: Context, wiring: Wiring) -> None:
 
 
 def _check_loaded(context: Context, user: Element) -> None:
-    """The module must be loaded, unless an included file may load it."""
+    """The module must be loaded, unless an included file may load it or the file is a fragment
+    (no ``<firmware>``: the airframes that include it load the modules)."""
     airframe = context.airframe
-    if mixing_loaded(airframe) or airframe.includes:
+    if mixing_loaded(airframe) or airframe.includes or not airframe.firmware_elements:
         return
     context.report(
         MixingNotRun,
