@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 
+from airlint.findings import Severity
 from airlint.rules.engine import lint_bytes
 from tests.conftest import FIXTURES
 from tests.rules.crosscheck import apply, codes_and_lines, line_of, lint
@@ -41,3 +42,8 @@ def test_indi_num_act_disagrees_with_all_arrays() -> None:
     fixed = apply((FIXTURES / name).read_bytes(), found[0])
     assert b'<configure name="INDI_NUM_ACT" value="4"/>' in fixed
     assert not [f for f in lint_bytes(fixed, name).findings if f.code == "AL401"]
+
+
+def test_count_mismatch_is_a_warning_the_build_passes() -> None:
+    found = lint("indi_count_mismatch.xml") + lint("indi_num_act_mismatch.xml")
+    assert found and {f.severity for f in found} == {Severity.WARNING}

@@ -24,7 +24,8 @@ class IndiCountMismatch(Rule):
     another.
 
     Why it matters: they initialise ``float x[INDI_NUM_ACT]``: missing entries are silently zero,
-    so an actuator gets no effectiveness (or a zero preference or rate limit).
+    so an actuator gets no effectiveness (or a zero preference or rate limit); extra entries are
+    dropped with a compiler warning. The build passes either way, hence a warning.
 
     Failing example::
 
@@ -43,7 +44,7 @@ class IndiCountMismatch(Rule):
 
     code = "AL401"
     name = "indi-count-mismatch"
-    severity = Severity.ERROR
+    severity = Severity.WARNING
 
     @classmethod
     def check(cls, context: Context) -> None:
