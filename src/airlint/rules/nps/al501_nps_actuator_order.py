@@ -7,13 +7,15 @@ from typing import TYPE_CHECKING
 from airlint.findings import Severity
 from airlint.model.indi import IndiTable
 from airlint.model.nps import actuator_names, nps_define, without_mixing
-from airlint.model.wiring import Wiring
+from airlint.analysis.crosswiring import contradicts
+from airlint.model.positions import Position
+from airlint.model.wiring import Wiring, parse_int
 from airlint.rules.base import Rule
 from airlint.rules.indi.shared import indi_of
-from airlint.rules.wiring.shared import wiring_of
+from airlint.rules.wiring.shared import crosswiring_of, wiring_of
 
 if TYPE_CHECKING:
-    from airlint.model.positions import Position
+    from airlint.model.airframe import Airframe
     from airlint.rules.base import Context
 
 
@@ -25,9 +27,18 @@ class NpsActuatorOrder(Rule):
     ``actuators_pprz[i]`` when ``NPS_NO_MOTOR_MIXING`` is set or motor_mixing_run is never called.
     Its position comes from the preset (``MOTOR_<POS>``) or the table's roll and pitch signs
     (INDI: G1_ROLL and G1_PITCH), else from the name of the servo it drives. The position of
-    ``nw_motor``, ``front_motor``, ``FL`` … comes from the name (see :mod:`airlint.positions`).
-    With motor mixing it also reports a name count that differs from NB_MOTOR (NPS_COMMANDS_NB
-    must equal it), and then compares no positions.
+    ``nw_motor``, ``front_motor``, ``FL`` … comes from the name (see
+    :mod:`airlint.model.positions`). On a ``+`` table (every row has exactly one non-zero of
+    ROLL_COEF and PITCH_COEF) a zero is information: ``back_motor`` fed a row with PITCH_COEF = 0
+    is on the roll axis, not at the back (diagonal names are not judged this way).
+
+    With motor mixing it also reports fewer names than NB_MOTOR (or than NPS_COMMANDS_NB when
+    set: NPS then reads past the list), and then compares no positions; names beyond it are
+    never read and are not reported. A name that follows the servo its output drives, where
+    that servo is itself wired against the table, is the servo's defect: AL304 reports it once,
+    and says that the simulator follows the same wiring. Without a ``<target name="nps">`` (or
+    the older ``sim``) in the firmware, the section is never compiled: the findings are then
+    informational.
 
     With a declared geometry (``--geometry`` or a sidecar ``<stem>.geometry.toml``) names are
     only given positions by the geometry's rotor ``name``s (case-insensitive); other names are
@@ -64,18 +75,18 @@ class NpsActuatorOrder(Rule):
         if array == "actuators_pprz" and indi is None:
             return
         names = actuator_names(define)
-        if (
-            array == "motor_mixing"
-            and wiring.nb_motor is not None
-            and len(names) != wiring.nb_motor
-        ):
+        severity = None if _has_nps_target(airframe) else Severity.INFO
+        dead = "" if severity is None else " (no nps target compiles this section)"
+        expected = _commands_nb(airframe) or wiring.nb_motor
+        if array == "motor_mixing" and expected is not None and len(names) < expected:
             context.report(
                 NpsActuatorOrder,
                 define.value_attr.value_start,
                 define.value_attr.value_end,
-                f"ACTUATOR_NAMES has {len(names)} names but the mixer has {wiring.nb_motor} motors: "
-                "NPS feeds motor_mixing.commands[i] to the i-th name, so the simulator model does not "
-                "fit this airframe",
+                f"ACTUATOR_NAMES has {len(names)} names but the mixer has {expected} motors: "
+                "NPS feeds motor_mixing.commands[i] to the i-th name, so the simulator model "
+                "does not fit this airframe" + dead,
+                severity=severity,
             )
             return
         rotors = [i for i in range(len(names)) if _is_rotor(wiring, indi, array, i)]
@@ -85,23 +96,64 @@ class NpsActuatorOrder(Rule):
             if indi is not None and array == "actuators_pprz"
             else wiring.motor_servo_positions()
         )
+        crosswiring = context.shared(crosswiring_of)
+        wrong_servos = crosswiring.wrong_servos() if array == "motor_mixing" else set()
         for index in rotors:
             name = names[index]
             named = named_positions.get(name.text)
             if named is None:
                 continue
             where = _output_position(wiring, indi, array, index, servo_positions)
-            if where is None or not where[0].contradicts(named):
+            if where is None:
                 continue
+            exact = crosswiring.axis_aligned and where[2]
+            if not contradicts(named, where[0], exact):
+                continue
+            if _mirrors_wrong_servo(wiring, index, named, servo_positions, wrong_servos):
+                continue  # the servo wiring has the same defect: AL304 reports it
             output = "motor_mixing.commands" if array == "motor_mixing" else "actuators_pprz"
             context.report(
                 NpsActuatorOrder,
                 name.start,
                 name.end,
                 f"ACTUATOR_NAMES[{index}] is {name.text} ({named.label}), but output {index} "
-                f"({output}[{index}]) is {where[0].label} by {where[1]}: the simulator applies it "
-                "to another rotor",
+                f"({output}[{index}]) is {where[0].label} by {where[1]}: the simulator applies "
+                "it to another rotor" + dead,
+                severity=severity,
             )
+
+
+def _has_nps_target(airframe: Airframe) -> bool:
+    """A ``<target name="nps">`` (or the older ``sim``) in the firmware, or includes that may
+    bring one."""
+    if airframe.includes:
+        return True
+    return any(
+        (target.get("name") or "").strip() in ("nps", "sim")
+        for element in airframe.firmware_elements
+        for target in element.find_all("target")
+    )
+
+
+def _commands_nb(airframe: Airframe) -> int | None:
+    """NPS_COMMANDS_NB when the airframe sets it (it defaults to NB_MOTOR)."""
+    define = nps_define(airframe, "COMMANDS_NB")
+    return parse_int(define.value) if define is not None else None
+
+
+def _mirrors_wrong_servo(
+    wiring: Wiring,
+    index: int,
+    named: Position,
+    servo_positions: dict[str, Position],
+    wrong_servos: set[str],
+) -> bool:
+    """The name follows the servo that output ``index`` drives, and that servo is wired against
+    the table: one cause, reported at the servo."""
+    servos = [s for s in wiring.servos_of("motor_mixing", index) if s in servo_positions]
+    return bool(servos) and all(
+        s in wrong_servos and not servo_positions[s].contradicts(named) for s in servos
+    )
 
 
 def _is_rotor(wiring: Wiring, indi: IndiTable | None, array: str, index: int) -> bool:
@@ -117,17 +169,18 @@ def _output_position(
     array: str,
     index: int,
     servo_positions: dict[str, Position],
-) -> tuple[Position, str] | None:
-    """Where output ``index`` is and what says so: the table's signs first, else a servo's name."""
+) -> tuple[Position, str, bool] | None:
+    """Where output ``index`` is, what says so and whether it is the mixing table (whose zeros
+    are exact on an axis-aligned frame): the table's signs first, else a servo's name."""
     if array == "motor_mixing":
         position = wiring.motor_position(index)
         if position is not None:
-            return position, wiring.motor_source(index)
+            return position, wiring.motor_source(index), True
     elif indi is not None:
         position = indi.position(index)
         if position is not None:
-            return position, f"INDI ({indi.describe(index)})"
+            return position, f"INDI ({indi.describe(index)})", False
     for servo in wiring.servos_of(array, index):
         if servo in servo_positions:
-            return servo_positions[servo], f"the name of servo {servo} it drives"
+            return servo_positions[servo], f"the name of servo {servo} it drives", False
     return None

@@ -5,9 +5,10 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
+from airlint.model.nps import actuator_names, nps_define, without_mixing
 from airlint.model.wiring import Wiring
-from airlint.rules.base import Rule
-from airlint.rules.wiring.shared import wiring_of
+from airlint.rules.base import FixAvailability, Rule
+from airlint.rules.wiring.shared import crosswiring_of, wiring_of
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context
@@ -18,15 +19,30 @@ class ServoNameContradictsTable(Rule):
 
     What it does: for each ``<set servo="S" value="motor_mixing.commands[i]"/>`` it reads the
     position from S's name (``FRONT_LEFT``, ``FL``, ``NW``, ``TOP_LEFT``, … see
-    :mod:`airlint.positions`) and compares it with the signs of motor i's coefficients (the
-    preset's table with a TYPE): a left motor has ROLL_COEF > 0, a right one < 0, a front motor
-    PITCH_COEF > 0, a back one < 0. Zero coefficients contradict nothing, and neither do names
-    without a position.
+    :mod:`airlint.model.positions`) and compares it with the signs of motor i's coefficients
+    (the preset's table with a TYPE): a left motor has ROLL_COEF > 0, a right one < 0, a front
+    motor PITCH_COEF > 0, a back one < 0. On a ``+`` frame (every row has exactly one non-zero
+    of ROLL_COEF and PITCH_COEF) a zero is information: ``BACK`` driven by a row with
+    PITCH_COEF = 0 is on the roll axis, not at the back. Diagonal names on a ``+`` frame are not
+    judged by its zeros (a frame flown 45° rotated), and neither are names without a position.
+    On a quad or an octo, two servos named opposite whose motors spin opposite ways (YAW_COEF)
+    are cross-wired too.
 
-    Names are a convention, not a law: tail-sitters and rotated frames name motors in another
-    frame. Declare the layout instead of silencing the rule: with ``--geometry`` or a sidecar
-    ``<stem>.geometry.toml``, a servo's position comes from the rotor of that ``name``
-    (case-insensitive) and servos the geometry does not name are not judged by their names.
+    One cause gives one finding (see :mod:`airlint.analysis.crosswiring`): two servos that fit
+    each other's motor are reported as a swap (with an unsafe fix when each one's right index is
+    its channel ``no``: the table is then in channel order); servos wired round a cycle once; a
+    ROLL_COEF or PITCH_COEF column opposite to every name once. When one rotation (90°, 180°,
+    270°) or a tail-sitter's TOP/BOTTOM front/back exchange maps every name onto its motor, the
+    names are in another frame: one finding at info. The AscTec v2 driver's FRONT/BACK/LEFT/RIGHT
+    are bus slots, not positions, on a frame that is not ``+``; with the MKK drivers the rotor is
+    ``ACTUATORS_MKK_ADDR[no]``, so a name is only a label (info) unless the spins disagree too.
+    When the NPS ACTUATOR_NAMES follow the same wiring, the message says so (AL501 then stays
+    silent on those names).
+
+    Names are a convention, not a law. Declare the layout instead of silencing the rule: with
+    ``--geometry`` or a sidecar ``<stem>.geometry.toml``, a servo's position comes from the rotor
+    of that ``name`` (case-insensitive) and servos the geometry does not name are not judged by
+    their names.
 
     Why it matters: a servo plugged into the wrong mixing index flips the vehicle on take-off.
 
@@ -34,40 +50,67 @@ class ServoNameContradictsTable(Rule):
 
         <set servo="FRONT_LEFT" value="motor_mixing.commands[1]"/>
 
+    Failing example (a ``+`` table in channel order, F R B L, with sets of an F B R L template)::
+
+        <define name="ROLL_COEF" value="{ 0, -256, 0, 256 }"/>
+        <define name="PITCH_COEF" value="{ 256, 0, -256, 0 }"/>
+        <set servo="BACK" value="motor_mixing.commands[1]"/>
+        <set servo="RIGHT" value="motor_mixing.commands[2]"/>
+
     Passing example::
 
         <set servo="FRONT_LEFT" value="motor_mixing.commands[MOTOR_FRONT_LEFT]"/>
 
-    Fix safety: no automatic fix: either the name or the wiring is wrong.
+    Fix safety: a swap whose right indices are the servos' channel numbers gets an unsafe fix
+    that exchanges the two indices. Otherwise no automatic fix: either the name or the wiring is
+    wrong.
     """
 
     code = "AL304"
     name = "servo-name-contradicts-table"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.SOMETIMES
+    fix_applicability = "unsafe"
 
     @classmethod
     def check(cls, context: Context) -> None:
-        _check_names(context, context.shared(wiring_of))
+        _check_names(context)
 
 
-def _check_names(context: Context, wiring: Wiring) -> None:
-    positions = wiring.motor_servo_positions()
-    seen: set[tuple[int, str]] = set()
-    for reference in wiring.motor_references():
-        index = wiring.motor_index(reference)
-        if index is None or (reference.start, reference.index) in seen:
-            continue
-        seen.add((reference.start, reference.index))
-        where = wiring.motor_position(index)
-        if where is None:
-            continue
-        for servo in reference.servos:
-            named = positions.get(servo)
-            if named is not None and named.contradicts(where):
-                context.report(
-                    ServoNameContradictsTable,
-                    reference.start,
-                    reference.end,
-                    f"servo {servo} is {named.label} {wiring.namer.source}, but it is driven by "
-                    f"motor {index}, which {wiring.motor_source(index)} places {where.label}",
-                )
+def _check_names(context: Context) -> None:
+    wiring = context.shared(wiring_of)
+    mirrored = _nps_mirrors(context, wiring)
+    for cause in context.shared(crosswiring_of).causes:
+        anchor = cause.anchor
+        message = cause.message
+        indices = {judged.index for judged in cause.servos}
+        if cause.severity >= Severity.WARNING and indices <= mirrored:
+            message += (
+                "; NPS ACTUATOR_NAMES follow the same wiring, so the simulator flies it the "
+                "same way"
+            )
+        context.report(
+            ServoNameContradictsTable,
+            anchor.start,
+            anchor.end,
+            message,
+            cause.fix,
+            cause.severity,
+        )
+
+
+def _nps_mirrors(context: Context, wiring: Wiring) -> set[int]:
+    """Motor indices whose NPS ACTUATOR_NAMES entry is named like the servo the motor drives."""
+    define = nps_define(context.airframe, "ACTUATOR_NAMES")
+    if define is None or without_mixing(context.airframe):
+        return set()
+    names = actuator_names(define)
+    named = wiring.namer.positions(name.text for name in names)
+    servos = wiring.motor_servo_positions()
+    mirrored = set()
+    for index, name in enumerate(names):
+        position = named.get(name.text)
+        driven = [servos[s] for s in wiring.servos_of("motor_mixing", index) if s in servos]
+        if position is not None and driven and not any(position.contradicts(d) for d in driven):
+            mirrored.add(index)
+    return mirrored

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from airlint.analysis.crosswiring import Crosswiring, analyse
 from airlint.model.wiring import Wiring
 
 if TYPE_CHECKING:
@@ -18,3 +19,8 @@ def wiring_of(context: Context) -> Wiring:
 def line_of(context: Context, offset: int) -> int:
     """The 1-based line of ``offset``, for messages."""
     return context.document.position(offset)[0]
+
+
+def crosswiring_of(context: Context) -> Crosswiring:
+    """The causes of motor servo names that disagree with the table (AL304, AL501)."""
+    return analyse(context.shared(wiring_of))
