@@ -5,8 +5,6 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
-import pytest
-
 import airlint
 
 PACKAGE = Path(airlint.__file__).parent
@@ -78,9 +76,6 @@ def test_imports_point_down() -> None:
     assert upward == []
 
 
-@pytest.mark.xfail(
-    strict=True, reason="rules.indi and rules.wiring share Wiring until it moves into the model"
-)
 def test_no_import_cycles() -> None:
     modules = graph()
     # a package's __init__ is imported with any of its modules; only module-to-module edges count
