@@ -195,12 +195,15 @@ def _error(text: str, source: str = "g.toml") -> str:
         ("bad_spin.toml", "rotor 2: bad spin 'clockwise'"),
         ("bad_nan.toml", "rotor 3: x is nan"),
         ("bad_inf.toml", "rotor 2: y is inf"),
-        ("bad_duplicate.toml", "rotor 4: same position as rotor 2"),
+        (
+            "bad_duplicate.toml",
+            "rotor 4: same position and same spin (CCW) as rotor 2: a duplicate",
+        ),
         ("bad_two_rotors.toml", "fewer than 3 rotors"),
         ("bad_collinear.toml", "collinear"),
         ("bad_on_cg.toml", "rotor 2 is on the CG"),
         ("bad_syntax.toml", "unreadable TOML"),
-        ("bad_unknown_key.toml", "rotor 1: unknown key 'z'"),
+        ("bad_unknown_key.toml", "rotor 1: unknown key 'axis'"),
         ("bad_unknown_top_key.toml", "unknown key 'normalisation'"),
     ],
 )

@@ -6,7 +6,12 @@ import argparse
 import sys
 from typing import Any
 
+from typing import TYPE_CHECKING
+
 from airlint.errors import UsageError
+
+if TYPE_CHECKING:
+    from airlint.math.layout import Geometry
 
 _NORMALIZATIONS = ("paparazzi", "wiki", "per-axis")  # = mixmath.NORMALIZATIONS (kept light)
 _MODELS = ("4dof", "3dof")
@@ -27,25 +32,51 @@ def _num(value: float) -> str:
     return f"{round(value, 6) + 0.0:g}"
 
 
-def _asymmetry(xs: tuple[float, ...], ys: tuple[float, ...], spins: tuple[int, ...]) -> str:
+def _asymmetry(geometry: Geometry) -> str:
     """Why the 3dof and 4dof tables differ: ``": reason and reason"`` or ``""``."""
+    xs, ys, spins = geometry.xs, geometry.ys, geometry.spins
     tol = 1e-9 * max(abs(v) for v in xs + ys) * len(xs)
     reasons = []
     if abs(sum(xs)) > tol or abs(sum(ys)) > tol:
         reasons.append("the rotor centroid is off the CG")
     if sum(spins) != 0:
         reasons.append(f"the spins are unbalanced ({spins.count(-1)} CW, {spins.count(1)} CCW)")
+    if geometry.weighted:
+        reasons.append("the rotors' thrust or torque factors differ")
     return f": {' and '.join(reasons)}" if reasons else ""
+
+
+def _rotor_comment(geometry: Geometry, index: int) -> str:
+    """``motor i: NAME (x, y, spin[, level, coaxial with motor j][, factors])``."""
+    from airlint.math.geometry import spin_name
+
+    rotor = geometry.rotors[index]
+    details = [f"x {_num(rotor.x)}", f"y {_num(rotor.y)}", spin_name(rotor.spin)]
+    partner = geometry.partner(index)
+    if partner is not None:
+        if rotor.level:
+            details.append(f"{rotor.level}, coaxial with motor {partner}")
+        else:
+            details.append(f"coaxial with motor {partner}, level not declared")
+    if rotor.thrust != 1.0:
+        details.append(f"thrust {_num(rotor.thrust)}")
+    if rotor.torque != 1.0:
+        details.append(f"torque {_num(rotor.torque)}")
+    return f"motor {index}: {rotor.name + ' ' if rotor.name else ''}({', '.join(details)})"
 
 
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "mix",
         help="compute a MOTOR_MIXING section from a rotor layout",
-        description="Compute the MOTOR_MIXING_ coefficients of a preset (QUAD_X, ..., or 1-6) "
-        "or of a TOML geometry file ([[rotor]] tables with x, y in metres and spin CW/CCW).",
+        description="Compute the MOTOR_MIXING_ coefficients of a preset (QUAD_X, ..., or 1-6), "
+        "a coaxial layout (X8, Y6) or a TOML geometry file ([[rotor]] tables with x, y in "
+        "metres and spin CW/CCW; optional level, z, thrust and torque; see "
+        "docs/geometry-files.md).",
     )
-    parser.add_argument("geometry", metavar="GEOMETRY", help="preset name or number, or TOML file")
+    parser.add_argument(
+        "geometry", metavar="GEOMETRY", help="preset name or number, X8, Y6, or TOML file"
+    )
     parser.add_argument(
         "--normalization",
         choices=_NORMALIZATIONS,
@@ -86,7 +117,6 @@ def run(args: argparse.Namespace) -> int:
         hint = f" (try --model {other_model})" if args.model == "4dof" else ""
         raise UsageError(f"{geometry.source}: no {args.model} mixer: {error}{hint}") from None
 
-    xs, ys, spins = geometry.xs, geometry.ys, geometry.spins
     try:
         other = mixmath.table_for(geometry, normalization, scale, other_model)
     except mixmath.LayoutError as error:
@@ -99,10 +129,11 @@ def run(args: argparse.Namespace) -> int:
         if other.columns != table.columns:
             print(
                 f"airlint: note: used the {args.model} model; the {other_model} table differs"
-                f"{_asymmetry(xs, ys, spins)}",
+                f"{_asymmetry(geometry)}",
                 file=sys.stderr,
             )
-    if not mixmath.hover_feasible(xs, ys, spins):
+    _, km = mixmath.geometry_factors(geometry)
+    if not mixmath.hover_feasible(geometry.xs, geometry.ys, geometry.spins, km=km):
         print(
             "airlint: warning: no non-negative thrusts hover this layout "
             "(the CG is outside the rotors' support or the spins cannot balance)",
@@ -115,10 +146,6 @@ def run(args: argparse.Namespace) -> int:
         out.update({key: list(col) for key, col in zip(keys, table.columns)})
         print(json.dumps(out))
     else:
-        comments = [
-            f"motor {i}: {r.name + ' ' if r.name else ''}"
-            f"(x {_num(r.x)}, y {_num(r.y)}, {geo.spin_name(r.spin)})"
-            for i, r in enumerate(geometry.rotors)
-        ]
+        comments = [_rotor_comment(geometry, i) for i in range(len(geometry.rotors))]
         print(section_xml(table.columns, table.scale, comments))
     return 0

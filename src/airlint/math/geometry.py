@@ -1,6 +1,7 @@
-"""Rotor layouts: the six Paparazzi presets and TOML geometry files, validated.
+"""Rotor layouts: the six Paparazzi presets, the coaxial layouts X8 and Y6, and TOML geometry
+files, validated.
 
-A geometry file::
+A geometry file (docs/geometry-files.md)::
 
     normalization = "paparazzi"   # optional: paparazzi | wiki | per-axis
     scale = 256                   # optional
@@ -9,6 +10,13 @@ A geometry file::
     y = -0.33         # metres right of the CG
     spin = "CW"       # as seen from above: CW or CCW
     name = "FRONT_LEFT"   # optional
+    level = "upper"   # optional, coaxial rotors only: upper | lower
+    z = -0.05         # optional, metres below the CG (down positive); orders a coaxial pair
+    thrust = 1.0      # optional thrust factor (PX4 CA_ROTORn_CT relative to nominal)
+    torque = 1.0      # optional torque-per-thrust factor (PX4 |CA_ROTORn_KM| relative)
+
+Two rotors may share one position when they spin opposite ways (a coaxial pair); the same
+position with the same spin is a duplicate.
 """
 
 from __future__ import annotations
@@ -17,11 +25,11 @@ import math
 import re
 import sys
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, NoReturn
 
 from airlint.math import mixmath
-from airlint.math.layout import CCW, CW, Geometry, Rotor, Spin
+from airlint.math.layout import CCW, CW, LEVELS, LOWER, UPPER, Geometry, Rotor, Spin, same_position
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -33,7 +41,10 @@ MAX_SCALE = 55924
 MAX_COORDINATE = 1000.0
 _NAME_RE = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _TOP_KEYS = ("normalization", "scale", "rotor")
-_ROTOR_KEYS = ("x", "y", "spin", "name")
+_ROTOR_KEYS = ("x", "y", "spin", "name", "level", "z", "thrust", "torque")
+MIN_FACTOR = 0.1
+MAX_FACTOR = 10.0
+"""Accepted range of a rotor's thrust and torque factors (relative to a nominal rotor)."""
 
 
 class GeometryError(ValueError):
@@ -89,6 +100,38 @@ PRESETS: dict[str, Preset] = {
 PRESET_NUMBERS: dict[int, str] = {p.number: p.name for p in PRESETS.values()}
 
 
+def _coaxial(name: str, offset_deg: float, arms: str, upper_spins: tuple[Spin, ...]) -> Geometry:
+    """Coaxial pairs on the unit circle, arms clockwise from above at ``offset + i*360/n``
+    degrees: first the upper rotors (``upper_spins``), then the lower ones in the same arm order
+    with the opposite spins. Names are ``<ARM>_UPPER`` and ``<ARM>_LOWER``."""
+    names = arms.split()
+    rotors = []
+    for level, sign in ((UPPER, 1), (LOWER, -1)):
+        for i, arm in enumerate(names):
+            angle = math.radians(offset_deg + i * 360.0 / len(names))
+            rotors.append(
+                Rotor(
+                    math.cos(angle),
+                    math.sin(angle),
+                    sign * upper_spins[i],
+                    f"{arm}_{level.upper()}",
+                    level,
+                )
+            )
+    return Geometry(tuple(rotors), source=name)
+
+
+COAXIAL_LAYOUTS: dict[str, Geometry] = {
+    # X8: QUAD_X's arms; the upper rotors spin as QUAD_X's, the lower ones the other way
+    "X8": _coaxial("X8", -45.0, "FRONT_LEFT FRONT_RIGHT BACK_RIGHT BACK_LEFT", (CW, CCW, CW, CCW)),
+    # Y6: two front arms and one back arm; all upper rotors CW, all lower CCW (ArduPilot's Y6B)
+    "Y6": _coaxial("Y6", -60.0, "FRONT_LEFT FRONT_RIGHT BACK", (CW, CW, CW)),
+}
+"""Layouts that ``mix``, ``--geometry`` and ``show`` accept by name. Unlike :data:`PRESETS`
+they are not ``MOTOR_MIXING_TYPE`` values: Paparazzi has no coaxial preset. Their TOML is in
+docs/presets/."""
+
+
 def find_preset(spec: str) -> Preset | None:
     """The preset named ``spec`` (case-insensitive) or numbered ``spec`` (1–6), else None."""
     text = spec.strip()
@@ -98,30 +141,53 @@ def find_preset(spec: str) -> Preset | None:
     return PRESETS.get(text.upper())
 
 
-def load_geometry(spec: str) -> Geometry:
-    """A preset (name or number) or a TOML geometry file."""
+def find_layout(spec: str) -> Geometry | None:
+    """A preset's geometry or a named coaxial layout (case-insensitive), else None."""
     preset = find_preset(spec)
     if preset is not None:
         return preset.geometry
+    return COAXIAL_LAYOUTS.get(spec.strip().upper())
+
+
+def load_geometry(spec: str) -> Geometry:
+    """A preset (name or number), a coaxial layout (X8, Y6) or a TOML geometry file."""
+    layout = find_layout(spec)
+    if layout is not None:
+        return layout
     try:
         with open(spec, "rb") as handle:
             data = handle.read()
     except FileNotFoundError:
-        names = ", ".join(PRESETS)
+        names = ", ".join([*PRESETS, *COAXIAL_LAYOUTS])
         raise GeometryError(f"{spec}: no such file or preset (presets: {names})") from None
     except OSError as error:
         raise GeometryError(f"{spec}: cannot read: {error.strerror or error}") from None
     return parse_geometry_toml(data, spec)
 
 
-def _number(value: Any, what: str, fail: Callable[[str], NoReturn]) -> float:
+def _finite(value: Any, what: str, fail: Callable[[str], NoReturn]) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         fail(f"{what} must be a number, not {type(value).__name__} {value!r}")
     number = float(value)
     if not math.isfinite(number):
         fail(f"{what} is {number!r}; it must be finite")
+    return number
+
+
+def _number(value: Any, what: str, fail: Callable[[str], NoReturn]) -> float:
+    number = _finite(value, what, fail)
     if abs(number) > MAX_COORDINATE:
         fail(f"{what} = {number:g} is implausible (more than {MAX_COORDINATE:g} m from the CG)")
+    return number
+
+
+def _factor(value: Any, what: str, fail: Callable[[str], NoReturn]) -> float:
+    number = _finite(value, what, fail)
+    if not MIN_FACTOR <= number <= MAX_FACTOR:
+        fail(
+            f"{what} = {number:g} is out of range (a factor from {MIN_FACTOR:g} to "
+            f"{MAX_FACTOR:g} relative to a nominal rotor; remove a rotor that gives no thrust)"
+        )
     return number
 
 
@@ -146,7 +212,15 @@ def _rotor(entry: Any, index: int, source: str) -> Rotor:
     name = entry.get("name")
     if name is not None and (not isinstance(name, str) or not _NAME_RE.match(name)):
         fail(f"bad name {name!r} (letters, digits and _, not starting with a digit)")
-    return Rotor(x, y, spin, name)
+    level = entry.get("level")
+    if level is not None:
+        if not isinstance(level, str) or level.strip().lower() not in LEVELS:
+            fail(f"bad level {level!r} ({' or '.join(LEVELS)}, for a coaxial rotor)")
+        level = level.strip().lower()
+    z = _number(entry["z"], "z", fail) if "z" in entry else None
+    thrust = _factor(entry["thrust"], "thrust", fail) if "thrust" in entry else 1.0
+    torque = _factor(entry["torque"], "torque", fail) if "torque" in entry else 1.0
+    return Rotor(x, y, spin, name, level, z, thrust, torque)
 
 
 def parse_geometry_toml(data: bytes, source: str) -> Geometry:
@@ -178,16 +252,17 @@ def parse_geometry_toml(data: bytes, source: str) -> Geometry:
     rotors = tuple(_rotor(entry, i, source) for i, entry in enumerate(entries or [], 1))
     geometry = Geometry(rotors, normalization, scale, source)
     validate(geometry)
-    return geometry
+    return with_levels(geometry)
 
 
 def validate(geometry: Geometry) -> None:
-    """Reject duplicate names and positions and layouts without a 3dof mixer."""
+    """Reject duplicate names, duplicate rotors (same position and spin), contradictory coaxial
+    levels and layouts without a 3dof mixer. Coaxial pairs (same position, opposite spins) pass."""
     source = geometry.source
     rotors = geometry.rotors
     reach = max((math.hypot(r.x, r.y) for r in rotors), default=0.0)
     seen_names: dict[str, int] = {}
-    seen: list[Rotor] = []
+    partners: dict[int, int] = {}
     for i, rotor in enumerate(rotors, 1):
         if rotor.name is not None:
             if rotor.name in seen_names:
@@ -196,14 +271,74 @@ def validate(geometry: Geometry) -> None:
                     f"(also rotor {seen_names[rotor.name]})"
                 )
             seen_names[rotor.name] = i
-        for j, other in enumerate(seen, 1):
-            if math.hypot(rotor.x - other.x, rotor.y - other.y) <= 1e-9 * reach:
+        for j, other in enumerate(rotors[: i - 1], 1):
+            if not same_position(rotor, other, reach):
+                continue
+            if rotor.spin == other.spin:
                 raise GeometryError(
-                    f"{source}: rotor {i}: same position as rotor {j} "
-                    "(coaxial rotors are not supported)"
+                    f"{source}: rotor {i}: same position and same spin ({spin_name(rotor.spin)}) "
+                    f"as rotor {j}: a duplicate (coaxial rotors share a position but spin "
+                    "opposite ways)"
                 )
-        seen.append(rotor)
+            partners[i], partners[j] = j, i
+    for i, rotor in enumerate(rotors, 1):
+        if rotor.level is not None and i not in partners:
+            raise GeometryError(
+                f"{source}: rotor {i}: level = {rotor.level!r} but no other rotor shares its "
+                "position (level is for coaxial pairs)"
+            )
+        j = partners.get(i, 0)
+        if j > i:
+            _check_levels(source, i, rotor, j, rotors[j - 1])
+    ct, km = mixmath.geometry_factors(geometry)
     try:
-        mixmath.check_layout(geometry.xs, geometry.ys, geometry.spins, "3dof")
+        mixmath.check_layout(geometry.xs, geometry.ys, geometry.spins, "3dof", ct=ct, km=km)
     except mixmath.LayoutError as error:
         raise GeometryError(f"{source}: {error}") from None
+
+
+def _check_levels(source: str, i: int, a: Rotor, j: int, b: Rotor) -> None:
+    """A coaxial pair's levels must differ, its z values too, and agree with each other."""
+    if a.level is not None and a.level == b.level:
+        raise GeometryError(
+            f"{source}: rotor {j}: level = {b.level!r}, the same as coaxial rotor {i}'s "
+            "(one is upper, the other lower)"
+        )
+    if a.z is None or b.z is None:
+        return
+    if a.z == b.z:
+        raise GeometryError(
+            f"{source}: rotor {j}: z = {b.z:g}, the same as coaxial rotor {i}'s "
+            "(the upper rotor has the smaller z: down is positive)"
+        )
+    upper_by_z = i if a.z < b.z else j
+    for index, rotor in ((i, a), (j, b)):
+        if rotor.level is not None and (rotor.level == UPPER) != (index == upper_by_z):
+            raise GeometryError(
+                f"{source}: rotor {index}: level = {rotor.level!r} contradicts z "
+                f"(rotor {upper_by_z} has the smaller z, so it is the upper one: down is positive)"
+            )
+
+
+def with_levels(geometry: Geometry) -> Geometry:
+    """The geometry with each coaxial pair's levels filled in from the one given or from z.
+
+    A pair with neither levels nor both z values keeps ``level=None`` (which is which is unknown).
+    """
+    rotors = list(geometry.rotors)
+    for i, j in geometry.coaxial_pairs():
+        a, b = rotors[i], rotors[j]
+        upper: int | None = None
+        if a.level is not None:
+            upper = i if a.level == UPPER else j
+        elif b.level is not None:
+            upper = j if b.level == UPPER else i
+        elif a.z is not None and b.z is not None and a.z != b.z:
+            upper = i if a.z < b.z else j
+        if upper is not None:
+            lower = j if upper == i else i
+            rotors[upper] = replace(rotors[upper], level=UPPER)
+            rotors[lower] = replace(rotors[lower], level=LOWER)
+    if rotors == list(geometry.rotors):
+        return geometry
+    return replace(geometry, rotors=tuple(rotors))

@@ -2,6 +2,12 @@
 
 Conventions (body frame FRD, spins seen from above): a rotor at ``(x, y)`` with spin ``d``
 (+1 CCW, -1 CW) makes roll ``-y``, pitch ``+x`` and yaw ``k*d`` per unit thrust. Pure numpy, no I/O.
+
+Per-rotor factors (keyword arguments ``ct`` and ``km``, default 1 for every rotor; PX4's
+``CA_ROTORn_CT`` and ``KM`` relative to a nominal rotor) weight the effectiveness matrix: rotor i's
+column is ``ct_i * (-y_i, x_i, k*km_i*d_i[, 1])``. ``ct`` is the thrust per unit command, ``km``
+the reaction torque per unit thrust. A lower coaxial rotor in the upper one's wake has ``ct`` of
+about 0.7-0.85.
 """
 
 from __future__ import annotations
@@ -42,6 +48,22 @@ def _arrays(x: npt.ArrayLike, y: npt.ArrayLike, spin: npt.ArrayLike) -> tuple[Fl
     return xa, ya, np.sign(da)
 
 
+MAX_FACTOR = 10.0
+"""Largest accepted thrust or torque factor (and 1/MAX_FACTOR the smallest)."""
+
+
+def factors(n: int, values: npt.ArrayLike | None, what: str = "factor") -> FloatArray:
+    """Per-rotor factors as an array of ``n`` positive finite floats (ones for ``None``)."""
+    if values is None:
+        return np.ones(n)
+    f = np.asarray(values, dtype=np.float64).reshape(-1)
+    if f.size != n:
+        raise ValueError(f"{what}s: {f.size} values for {n} rotors")
+    if not (np.all(np.isfinite(f)) and np.all(f > 0)):
+        raise ValueError(f"{what}s must be finite and positive")
+    return f
+
+
 def _check_model(model: str) -> None:
     if model not in MODELS:
         raise ValueError(f"unknown model {model!r} (one of {', '.join(MODELS)})")
@@ -53,12 +75,21 @@ def effectiveness(
     spin: npt.ArrayLike,
     model: str = "3dof",
     k: float = YAW_RATIO,
+    *,
+    ct: npt.ArrayLike | None = None,
+    km: npt.ArrayLike | None = None,
 ) -> FloatArray:
-    """The effectiveness matrix ``[-y; x; k*d]`` (3×n), with a row of ones for ``4dof``."""
+    """The effectiveness matrix ``[-y; x; k*d]`` (3×n), with a row of ones for ``4dof``;
+    each rotor's column times its thrust factor, its yaw entry also times its torque factor."""
     _check_model(model)
     xa, ya, da = _arrays(x, y, spin)
     rows = [-ya, xa, k * da] + ([np.ones_like(xa)] if model == "4dof" else [])
-    return np.vstack(rows)
+    a = np.vstack(rows)
+    if ct is None and km is None:
+        return a
+    a[2] *= factors(xa.size, km, "torque factor")
+    weighted: FloatArray = a * factors(xa.size, ct, "thrust factor")
+    return weighted
 
 
 def rank_and_condition(matrix: npt.ArrayLike) -> tuple[int, float]:
@@ -78,8 +109,15 @@ def check_layout(
     y: npt.ArrayLike,
     spin: npt.ArrayLike,
     model: str = "4dof",
+    *,
+    ct: npt.ArrayLike | None = None,
+    km: npt.ArrayLike | None = None,
 ) -> None:
-    """Raise :class:`LayoutError` unless the layout has a well-conditioned mixer under ``model``."""
+    """Raise :class:`LayoutError` unless the layout has a well-conditioned mixer under ``model``.
+
+    Coaxial rotors (one position, opposite spins) are fine: duplicate positions add nothing to
+    the position matrix, and the opposite spins keep yaw apart from thrust.
+    """
     _check_model(model)
     xa, ya, da = _arrays(x, y, spin)
     n, need = xa.size, (4 if model == "4dof" else 3)
@@ -96,7 +134,7 @@ def check_layout(
     prank, pcond = rank_and_condition(np.vstack([xa / reach, ya / reach, np.ones(n)]))
     if prank < 3:
         raise LayoutError(f"rotors are collinear{cg_note}")
-    a = effectiveness(xa, ya, da, model)
+    a = effectiveness(xa, ya, da, model, ct=ct, km=km)
     a = a / np.linalg.norm(a, axis=1, keepdims=True)  # row equilibration: scale-free condition
     rank, cond = rank_and_condition(a)
     if rank < need:
@@ -120,10 +158,14 @@ def mixing_matrix(
     spin: npt.ArrayLike,
     model: str,
     k: float = YAW_RATIO,
+    *,
+    ct: npt.ArrayLike | None = None,
+    km: npt.ArrayLike | None = None,
 ) -> FloatArray:
-    """``pinv`` of the effectiveness matrix: n×3 (``3dof``) or n×4 (``4dof``)."""
-    check_layout(x, y, spin, model)
-    return np.asarray(np.linalg.pinv(effectiveness(x, y, spin, model, k)), dtype=np.float64)
+    """``pinv`` of the (weighted) effectiveness matrix: n×3 (``3dof``) or n×4 (``4dof``)."""
+    check_layout(x, y, spin, model, ct=ct, km=km)
+    a = effectiveness(x, y, spin, model, k, ct=ct, km=km)
+    return np.asarray(np.linalg.pinv(a), dtype=np.float64)
 
 
 def round_half_away(values: npt.ArrayLike) -> FloatArray:
@@ -146,14 +188,19 @@ def exact_table(
     scale: float,
     model: str,
     k: float = YAW_RATIO,
+    *,
+    ct: npt.ArrayLike | None = None,
+    km: npt.ArrayLike | None = None,
 ) -> FloatArray:
     """The n×4 (roll, pitch, yaw, thrust) table before rounding (mixing-math.md §3).
 
-    Values are cleaned to 9 decimals so that floating noise does not decide rounding ties.
+    Values are cleaned to 9 decimals so that floating noise does not decide rounding ties. With
+    factors, the table is the pseudo-inverse of the weighted effectiveness matrix, normalized as
+    without them (the paparazzi lever arms use unit directions, which factors do not change).
     """
     if normalization not in NORMALIZATIONS:
         raise ValueError(f"unknown normalization {normalization!r} ({', '.join(NORMALIZATIONS)})")
-    b4 = mixing_matrix(x, y, spin, model, k)
+    b4 = mixing_matrix(x, y, spin, model, k, ct=ct, km=km)
     b = b4[:, :3]
     if normalization == "wiki":
         top = float(b.max())
@@ -221,9 +268,12 @@ def compute_table(
     scale: int = 256,
     model: str = "4dof",
     k: float = YAW_RATIO,
+    *,
+    ct: npt.ArrayLike | None = None,
+    km: npt.ArrayLike | None = None,
 ) -> Table:
     """The rounded integer table of a layout."""
-    exact = exact_table(x, y, spin, normalization, scale, model, k)
+    exact = exact_table(x, y, spin, normalization, scale, model, k, ct=ct, km=km)
     return Table.from_array(_round(exact, normalization), scale)
 
 
@@ -233,7 +283,9 @@ def table_for(
     scale: int | None = None,
     model: str = "4dof",
 ) -> Table:
-    """The table of a geometry; options default to the geometry's, then paparazzi and 256."""
+    """The table of a geometry (with its rotors' thrust and torque factors); options default to
+    the geometry's, then paparazzi and 256."""
+    ct, km = geometry_factors(geometry)
     return compute_table(
         [r.x for r in geometry.rotors],
         [r.y for r in geometry.rotors],
@@ -241,7 +293,18 @@ def table_for(
         normalization or geometry.normalization or "paparazzi",
         scale if scale is not None else (geometry.scale if geometry.scale is not None else 256),
         model,
+        ct=ct,
+        km=km,
     )
+
+
+def geometry_factors(
+    geometry: Geometry,
+) -> tuple[tuple[float, ...] | None, tuple[float, ...] | None]:
+    """``(ct, km)`` of a geometry for the keyword arguments here: ``None`` where all are 1."""
+    ct = geometry.thrusts if any(v != 1.0 for v in geometry.thrusts) else None
+    km = geometry.torques if any(v != 1.0 for v in geometry.torques) else None
+    return ct, km
 
 
 def _nnls(m: FloatArray, b: FloatArray, tol: float = 1e-12) -> tuple[FloatArray, float]:
@@ -273,12 +336,21 @@ HOVER_MIN_SHARE = 1e-3
 stop (the zero entry of a 4-row thrust column, mixing-math.md §4) leaves no margin to control."""
 
 
-def hover_feasible(x: npt.ArrayLike, y: npt.ArrayLike, spin: npt.ArrayLike) -> bool:
+def hover_feasible(
+    x: npt.ArrayLike,
+    y: npt.ArrayLike,
+    spin: npt.ArrayLike,
+    *,
+    km: npt.ArrayLike | None = None,
+) -> bool:
     """Whether thrusts ``t > 0``, ``sum(t) = 1`` exist with zero roll, pitch and yaw moment.
 
-    Solved as NNLS on ``t = floor + s, s >= 0``, with ``floor`` a small share of ``1/n``.
+    Solved as NNLS on ``t = floor + s, s >= 0``, with ``floor`` a small share of ``1/n``. Thrust
+    factors do not matter (any positive thrust is reachable); torque factors weight the yaw row.
     """
     xa, ya, da = _arrays(x, y, spin)
+    if km is not None:
+        da = da * factors(xa.size, km, "torque factor")
     reach = float(np.hypot(xa, ya).max()) if xa.size else 0.0
     if reach == 0:
         return bool(xa.size and np.any(da > 0) and np.any(da < 0))
@@ -306,8 +378,12 @@ def fits_for(
     y: npt.ArrayLike,
     spin: npt.ArrayLike,
     k: float = YAW_RATIO,
+    *,
+    ct: npt.ArrayLike | None = None,
+    km: npt.ArrayLike | None = None,
 ) -> list[Fit]:
-    """Compare a table with a layout under every normalization × model, best fit first.
+    """Compare a table with a layout (and its rotors' factors) under every normalization × model,
+    best fit first.
 
     Combinations that have no mixer for the layout are left out.
     """
@@ -316,7 +392,9 @@ def fits_for(
     for normalization in NORMALIZATIONS:
         for model in MODELS:
             try:
-                expected = exact_table(x, y, spin, normalization, table.scale, model, k)
+                expected = exact_table(
+                    x, y, spin, normalization, table.scale, model, k, ct=ct, km=km
+                )
             except LayoutError:
                 continue
             if expected.shape != actual.shape:
