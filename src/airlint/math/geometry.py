@@ -124,7 +124,7 @@ def _coaxial(name: str, offset_deg: float, arms: str, upper_spins: tuple[Spin, .
 COAXIAL_LAYOUTS: dict[str, Geometry] = {
     # X8: QUAD_X's arms; the upper rotors spin as QUAD_X's, the lower ones the other way
     "X8": _coaxial("X8", -45.0, "FRONT_LEFT FRONT_RIGHT BACK_RIGHT BACK_LEFT", (CW, CCW, CW, CCW)),
-    # Y6: two front arms and one back arm; all upper rotors CW, all lower CCW (ArduPilot's Y6B)
+    # Y6: two front arms and one back arm; all upper rotors CW, all lower CCW
     "Y6": _coaxial("Y6", -60.0, "FRONT_LEFT FRONT_RIGHT BACK", (CW, CW, CW)),
 }
 """Layouts that ``mix``, ``--geometry`` and ``show`` accept by name. Unlike :data:`PRESETS`

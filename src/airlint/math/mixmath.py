@@ -448,12 +448,20 @@ def _snap_rows(cols: FloatArray, rows: FloatArray, known: FloatArray) -> FloatAr
     return snapped
 
 
-def _arm_scale(cols: FloatArray, shape: FloatArray, spins: tuple[int, ...], model: str) -> float:
+def _arm_scale(
+    cols: FloatArray,
+    shape: FloatArray,
+    spins: tuple[int, ...],
+    model: str,
+    *,
+    ct: npt.ArrayLike | None = None,
+    km: npt.ArrayLike | None = None,
+) -> float:
     """The layout scale, relative to ``YAW_RATIO``, that best explains the yaw column's size
     relative to the roll and pitch columns (columns ``B * (a, a, b)`` give a scale ``b / a``).
     """
     try:
-        b = mixing_matrix(shape[:, 0], shape[:, 1], spins, model)[:, :3]
+        b = mixing_matrix(shape[:, 0], shape[:, 1], spins, model, ct=ct, km=km)[:, :3]
     except LayoutError:
         return 1.0
     a_rp = float(np.sum(cols[:, :2] * b[:, :2]) / np.sum(b[:, :2] ** 2))
@@ -517,6 +525,145 @@ def read_back(
         uniform_thrust=uniform,
         fits=fits_for(table, xs, ys, spins),
     )
+
+
+FACTOR_TOLERANCE = 0.03
+"""Implied factors within this of 1 count as a nominal rotor: rounding a table to integers moves
+them by about 1/SCALE of the largest entry relative to the smallest."""
+PAIR_TOLERANCE = 0.03
+"""Implied positions closer than this share of the layout's reach are one (coaxial) position."""
+
+
+@dataclass(frozen=True)
+class ImpliedRotors:
+    """The rotors a table implies when each may have its own thrust and torque factor.
+
+    Rotor i's column of the weighted effectiveness matrix is ``ct_i * (-y_i, x_i, k*km_i*d_i,
+    1)``, and ``pinv`` of a table gives those rows back up to one scale per row (mixing-math.md
+    §4). From four columns (a non-uniform THRUST_COEF) the thrust row gives ``ct`` and so
+    separates thrust from arm length and torque (``separable``). From three columns (a uniform
+    THRUST_COEF) only ``ct*position`` and ``ct*km`` are known per rotor. Two rotors of opposite
+    spin whose arms point the same way are then read as a coaxial pair, so that their thrust
+    ratio is their arm-length ratio, with the torque per thrust nominal on average over the
+    pair; a rotor outside a pair is read with a nominal torque per thrust. Other splits of
+    ``ct*km`` explain such a table equally well.
+
+    ``thrust`` is relative to the strongest rotor (1.0); ``torque`` relative to the median
+    rotor. ``positions`` are arms divided by the thrust factors, scaled as in
+    :class:`Readback`, with each coaxial pair (opposite spins, within ``PAIR_TOLERANCE`` of the
+    reach of each other) at its mean position. ``fits`` compare the table with that layout and
+    those factors, best first.
+    """
+
+    separable: bool
+    positions: FloatArray
+    spins: tuple[int, ...]
+    thrust: tuple[float, ...]
+    torque: tuple[float, ...]
+    pairs: tuple[tuple[int, int], ...]
+    fits: list[Fit]
+
+    def differing(self, tolerance: float = FACTOR_TOLERANCE) -> tuple[int, ...]:
+        """Rotors (0-based) whose thrust factor is more than ``tolerance`` below 1 or whose torque
+        factor is more than ``tolerance`` away from the median rotor's."""
+        return tuple(
+            i
+            for i, (t, q) in enumerate(zip(self.thrust, self.torque))
+            if t < 1 - tolerance or abs(q - 1) > tolerance
+        )
+
+    @property
+    def identical(self) -> bool:
+        """Whether every rotor is nominal (all factors within ``FACTOR_TOLERANCE`` of 1)."""
+        return not self.differing()
+
+
+def implied_rotors(
+    roll: Sequence[int],
+    pitch: Sequence[int],
+    yaw: Sequence[int],
+    thrust: Sequence[int],
+    scale: int,
+) -> ImpliedRotors | None:
+    """Positions, spins and per-rotor thrust and torque factors an integer table implies.
+
+    ``None`` when the table has rank < 3 or implies a rotor with no thrust or no torque (a zero
+    factor is no rotor: :func:`read_back` says more about such tables).
+    """
+    r, p, w, t = (tuple(int(v) for v in c) for c in (roll, pitch, yaw, thrust))
+    table = Table(r, p, w, t, int(scale))
+    arr = table.as_array()
+    rpy = arr[:, :3]
+    if rank_and_condition(rpy)[0] < 3:
+        return None
+    separable = len(set(table.thrust)) > 1 and rank_and_condition(arr)[0] == 4
+    implied = np.asarray(np.linalg.pinv(arr if separable else rpy), dtype=np.float64)
+    if separable and not np.all(implied[3] > 0):
+        separable = False
+        implied = np.asarray(np.linalg.pinv(rpy), dtype=np.float64)
+    spins = tuple(1 if v > 0 else -1 for v in implied[2])
+    arms = np.column_stack([implied[1], -implied[0]])
+    torque_thrust = np.abs(implied[2])  # ct * km, up to one scale
+    lengths = np.hypot(arms[:, 0], arms[:, 1])
+    if float(torque_thrust.min()) <= float(torque_thrust.max()) * 1e-6:
+        return None
+    if separable:
+        ct = implied[3].copy()
+        pairs = _pairs(arms / ct[:, None], spins)
+    else:
+        ct = torque_thrust.copy()
+        directions = arms / np.where(lengths > 0, lengths, np.inf)[:, None]
+        pairs = _pairs(directions, spins)
+        for i, j in pairs:  # one position: thrusts in the ratio of the arms
+            share = (torque_thrust[i] + torque_thrust[j]) / (lengths[i] + lengths[j])
+            ct[i], ct[j] = lengths[i] * share, lengths[j] * share
+    if float(ct.min()) <= float(ct.max()) * 1e-6:
+        return None
+    ct = ct / float(ct.max())
+    km = torque_thrust / ct
+    km = km / float(np.median(km))
+    shape = arms / ct[:, None]
+    shape /= float(np.hypot(shape[:, 0], shape[:, 1]).max())
+    for i, j in pairs:
+        shape[i] = shape[j] = (shape[i] + shape[j]) / 2
+    model = "4dof" if separable else "3dof"
+    cols = arr if separable else rpy
+    positions = shape * _arm_scale(cols, shape, spins, model, ct=ct, km=km)
+    try:
+        fits = fits_for(table, positions[:, 0], positions[:, 1], spins, ct=ct, km=km)
+    except ValueError:
+        fits = []
+    return ImpliedRotors(
+        separable=separable,
+        positions=positions,
+        spins=spins,
+        thrust=tuple(float(v) for v in ct),
+        torque=tuple(float(v) for v in km),
+        pairs=pairs,
+        fits=fits,
+    )
+
+
+def _pairs(points: FloatArray, spins: tuple[int, ...]) -> tuple[tuple[int, int], ...]:
+    """Rotors of opposite spin at (nearly) one point, scaled to the largest, closest first."""
+    n = points.shape[0]
+    reach = float(np.hypot(points[:, 0], points[:, 1]).max()) if n else 0.0
+    candidates = sorted(
+        (float(np.hypot(*(points[i] - points[j]))), i, j)
+        for i in range(n)
+        for j in range(i + 1, n)
+        if spins[i] != spins[j]
+    )
+    used: set[int] = set()
+    pairs = []
+    for distance, i, j in candidates:
+        if distance > PAIR_TOLERANCE * reach:
+            break
+        if i in used or j in used:
+            continue
+        used.update((i, j))
+        pairs.append((i, j))
+    return tuple(sorted(pairs))
 
 
 def _uniformity(row: FloatArray) -> float:
