@@ -355,6 +355,27 @@ def test_identical_rotor_read_back_cannot_explain_a_weighted_table() -> None:
     assert [round(v, 2) for v in implied.thrust] == [1.0] * 4 + [0.8] * 4
 
 
+def test_coaxial_explained_is_structural() -> None:
+    """Free factors explain many tables (the seed's typo fits exactly); only weaker rotors of
+    coaxial pairs with nominal partners and torques are believed."""
+    for name, model in (("X8 lower 0.8", "4dof"), ("X8 lower 0.8", "3dof")):
+        table = mm.table_for(LAYOUTS[name], "paparazzi", 256, model)
+        implied = mm.implied_rotors(*table.columns, 256)
+        assert implied is not None and implied.coaxial_explained()
+    plain = mm.table_for(X8, "paparazzi", 256, "4dof")
+    implied = mm.implied_rotors(*plain.columns, 256)
+    assert implied is not None and not implied.coaxial_explained()  # nothing weaker
+    yaw = list(plain.yaw)
+    yaw[5] //= 2  # a damaged entry, not a rotor in a wake
+    implied = mm.implied_rotors(plain.roll, plain.pitch, yaw, plain.thrust, 256)
+    assert implied is not None and not implied.coaxial_explained()
+    # the seed's hexa with its ROLL_COEF[5] typo: no pairs, odd factors
+    seed = ((25, -25, 97, -97, 72, 72), (-75, -75, 0, 0, 75, 75), (-154, 154, 256, -256, -115, 115))
+    implied = mm.implied_rotors(*seed, [256] * 6, 256)
+    assert implied is not None and implied.fits[0].max_error <= 1  # it "fits" ...
+    assert implied.pairs == () and not implied.coaxial_explained()  # ... but not as pairs
+
+
 def test_implied_rotors_none_without_a_mixer() -> None:
     assert mm.implied_rotors([1, 1, 1], [2, 2, 2], [0, 0, 0], [256] * 3, 256) is None
 

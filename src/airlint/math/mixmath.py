@@ -530,6 +530,9 @@ def read_back(
 FACTOR_TOLERANCE = 0.03
 """Implied factors within this of 1 count as a nominal rotor: rounding a table to integers moves
 them by about 1/SCALE of the largest entry relative to the smallest."""
+MIN_IMPLIED_THRUST = 0.5
+"""The weakest thrust factor :meth:`ImpliedRotors.coaxial_explained` believes: a lower coaxial
+rotor typically gives 70-85% of the upper one's thrust."""
 PAIR_TOLERANCE = 0.03
 """Implied positions closer than this share of the layout's reach are one (coaxial) position."""
 
@@ -553,6 +556,10 @@ class ImpliedRotors:
     :class:`Readback`, with each coaxial pair (opposite spins, within ``PAIR_TOLERANCE`` of the
     reach of each other) at its mean position. ``fits`` compare the table with that layout and
     those factors, best first.
+
+    With a free factor per rotor many tables fit (the seed's hexa with its sign typo fits
+    exactly): a fit alone is no evidence of real factors, a typo reads back as odd factors. :meth:`coaxial_explained` is the structural test: the weaker
+    rotors are one rotor of each of their coaxial pairs, and every torque is nominal.
     """
 
     separable: bool
@@ -576,6 +583,23 @@ class ImpliedRotors:
     def identical(self) -> bool:
         """Whether every rotor is nominal (all factors within ``FACTOR_TOLERANCE`` of 1)."""
         return not self.differing()
+
+    def coaxial_explained(
+        self, tolerance: float = FACTOR_TOLERANCE, min_thrust: float = MIN_IMPLIED_THRUST
+    ) -> bool:
+        """Whether the factors look like coaxial rotors in a wake rather than a damaged table:
+        some rotor is weaker, every weaker rotor has a nominal coaxial partner and at least
+        ``min_thrust`` of its thrust, and no torque factor is off nominal."""
+        weak = [i for i, t in enumerate(self.thrust) if t < 1 - tolerance]
+        if not weak or any(abs(q - 1) > tolerance for q in self.torque):
+            return False
+        partner = {i: j for pair in self.pairs for i, j in (pair, pair[::-1])}
+        return all(
+            i in partner
+            and self.thrust[partner[i]] >= 1 - tolerance
+            and self.thrust[i] >= min_thrust
+            for i in weak
+        )
 
 
 def implied_rotors(
