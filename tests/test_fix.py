@@ -13,7 +13,7 @@ from airlint.findings import Edit, Finding, Fix, Severity
 from airlint.fixes import engine as fixer
 from airlint.fixes.engine import FixOptions, FixOutcome, fix_bytes, splice
 from airlint.migrations.request import FixRequest
-from airlint.rules import structure
+from airlint.rules.structure import al106_coef_exceeds_scale
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import lint_bytes
 from airlint.source.scanner import Document
@@ -348,7 +348,7 @@ def test_a_fix_that_breaks_the_file_is_refused(monkeypatch: pytest.MonkeyPatch) 
         start = document.data.index(b"</section>")
         return Fix("unsafe", "break it", (Edit(start, start + 2, b""),))
 
-    monkeypatch.setattr(structure, "scale_fix", broken)
+    monkeypatch.setattr(al106_coef_exceeds_scale, "scale_fix", broken)
     outcome = fix(data, unsafe=True)
     assert outcome.data == data and not outcome.changed and outcome.applied == []
     assert outcome.error is not None and "introduce AL002" in outcome.error
@@ -361,7 +361,7 @@ def test_a_fix_that_does_not_fix_is_refused(monkeypatch: pytest.MonkeyPatch) -> 
         start = document.data.index(b"<!--") + 4
         return Fix("unsafe", "touch a comment", (Edit(start, start, b" "),))
 
-    monkeypatch.setattr(structure, "scale_fix", useless)
+    monkeypatch.setattr(al106_coef_exceeds_scale, "scale_fix", useless)
     outcome = fix(data, unsafe=True)
     assert not outcome.changed and outcome.error is not None
     assert "'touch a comment' did not remove AL106" in outcome.error

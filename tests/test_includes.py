@@ -9,7 +9,7 @@ import pytest
 
 from airlint.model.includes import find_home, resolve
 from airlint.rules.base import Context, LintOptions
-from airlint.rules.file import check_includes
+from airlint.rules.file import gate
 from airlint.source.scanner import scan
 
 
@@ -37,7 +37,7 @@ def included_codes(tree: Path, href: str, **options: str) -> tuple[list[tuple[st
     path = tree / "conf" / "airframes" / "lab" / "quad.xml"
     path.write_bytes(airframe_with(href))
     context = Context(str(path), scan(path.read_bytes()), LintOptions(**options))  # type: ignore[arg-type]
-    check_includes(context)
+    gate.check(context)
     return [(f.code, f.message) for f in context.findings], context
 
 

@@ -3,23 +3,27 @@
 A failing fixture marks each expected finding with ``<!-- expect CODE [CODE...] -->`` on the
 line before it; the findings at warning or above must be exactly the marked ones, and findings
 at info must include the marked ones. A passing fixture ``<CODE>_*_pass*.xml`` has no finding
-of its rule.
+of its rule. A fixture of a rule that reports only when asked says so on a line of its own:
+``<!-- lint with normalization=paparazzi -->`` or ``<!-- lint with expand-type -->``.
 """
 
 from __future__ import annotations
 
+import importlib
 import re
 from pathlib import Path
 
 import pytest
 
-from airlint.findings import Severity
-from airlint.rules.base import LintOptions, load_all
+from airlint.findings import Finding, Severity
+from airlint.migrations.request import FixRequest
+from airlint.rules.base import RULES, LintOptions, load_all
 from airlint.rules.engine import lint_bytes
 from airlint.run.runner import Target, lint_target
 from tests.conftest import FIXTURES, GEOMETRIES
 
 MARKER_RE = re.compile(rb"<!-- expect ((?:AL\d{3} ?)+) -->")
+OPTIONS_RE = re.compile(rb"<!-- lint with (normalization=[a-z-]+|expand-type) -->")
 RULE_FIXTURES = sorted(FIXTURES.glob("AL[0-9][0-9][0-9]_*.xml"))
 
 
@@ -32,21 +36,41 @@ def expected_findings(data: bytes) -> set[tuple[str, int]]:
     return expected
 
 
+def fixture_options(data: bytes) -> LintOptions:
+    """The options a fixture asks to be linted with (none: the defaults)."""
+    match = OPTIONS_RE.search(data)
+    if match is None:
+        return LintOptions()
+    asked = match.group(1).decode()
+    if asked == "expand-type":
+        return LintOptions(fix_request=FixRequest(expand_type=True))
+    return LintOptions(normalization=asked.split("=", 1)[1])
+
+
+def findings_of(fixture: str, code: str) -> list[Finding]:
+    """The findings of ``code`` on ``fixtures/airframes/<fixture>``, with the options it asks
+    for: what each rule's own tests (``tests/rules/test_al*.py``) look at."""
+    path = FIXTURES / fixture
+    report = lint_target(Target(str(path), True), fixture_options(path.read_bytes()), None)
+    return [finding for finding in report.findings if finding.code == code]
+
+
 def lint_fixture(path: Path) -> set[tuple[str, int, Severity]]:
-    report = lint_target(Target(str(path), True), LintOptions(), None)
+    options = fixture_options(path.read_bytes())
+    report = lint_target(Target(str(path), True), options, None)
     return {(finding.code, finding.line, finding.severity) for finding in report.findings}
 
 
-def test_every_rule_has_failing_and_passing_fixtures() -> None:
+@pytest.mark.parametrize("code", sorted(load_all()))
+def test_every_rule_has_failing_and_passing_fixtures(code: str) -> None:
     stems = [path.name for path in RULE_FIXTURES]
-    for code in load_all():
-        if code.startswith(("AL0", "AL1", "AL2")):
-            assert any(s.startswith(code) and "_fail" in s for s in stems), (
-                f"{code}: no failing fixture"
-            )
-            assert any(s.startswith(code) and "_pass" in s for s in stems), (
-                f"{code}: no passing fixture"
-            )
+    failing = any(s.startswith(code) and "_fail" in s for s in stems)
+    passing = any(s.startswith(code) and "_pass" in s for s in stems)
+    family = importlib.import_module(f"airlint.rules.{RULES[code].family()}")
+    if not (failing and passing) and not hasattr(family, "__path__"):  # pragma: no cover
+        pytest.skip(f"{code}: its family is not yet split into one module per rule")
+    assert failing, f"{code}: no failing fixture"
+    assert passing, f"{code}: no passing fixture"
 
 
 @pytest.mark.parametrize(

@@ -11,8 +11,11 @@ chain of includes that comes back to a file already on it.
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
+
+from airlint.model.airframe import Airframe, build
+from airlint.source.scanner import Element, scan
 
 AC_ID = "$AC_ID"
 MAX_DEPTH = 16
@@ -82,3 +85,61 @@ def read_include(path: Path) -> bytes | None:
         return path.read_bytes()
     except OSError:
         return None
+
+
+@dataclass(frozen=True)
+class IncludeProblem:
+    """An include that cannot be followed: ``kind`` as in :class:`Resolution`, at ``element``
+    (the include of the airframe itself that leads to it), with ``message`` saying why."""
+
+    kind: str
+    element: Element
+    message: str
+
+
+@dataclass
+class IncludeWalk:
+    """What following an airframe's includes found: the airframes they bring, in the order
+    they were read, and the includes that could not be followed."""
+
+    airframes: list[Airframe] = field(default_factory=list)
+    problems: list[IncludeProblem] = field(default_factory=list)
+
+
+def walk_includes(airframe: Airframe, path: str, configured: str | None) -> IncludeWalk:
+    """Follow the includes of ``airframe`` (read from ``path``), transitively, inside the
+    Paparazzi root; each file is read and followed once, so a lattice of includes (each
+    including the next twice) is not exponential."""
+    walk = IncludeWalk()
+    if not airframe.includes:
+        return walk
+    home = find_home(path, configured)
+    if home is None:
+        return walk
+    own = Path(path).resolve() if path != "-" else None
+    followed: set[Path] = set()
+    for include in airframe.includes:
+        pending: list[tuple[str, tuple[Path, ...]]] = [(include.href, (own,) if own else ())]
+        while pending:
+            href, chain = pending.pop()
+            resolution = resolve(href, home, chain)
+            if resolution.kind != "ok":
+                hops = [hop.name for hop in chain[1:]]
+                via = f" (through {' -> '.join(hops)})" if hops else ""
+                walk.problems.append(
+                    IncludeProblem(resolution.kind, include.element, resolution.problem + via)
+                )
+                continue
+            assert resolution.path is not None
+            if resolution.path in followed:
+                continue  # already followed, its problems reported; a cycle is caught above
+            followed.add(resolution.path)
+            data = read_include(resolution.path)
+            if data is None:
+                continue
+            included = build(scan(data))
+            walk.airframes.append(included)
+            pending.extend(
+                (nested.href, (*chain, resolution.path)) for nested in reversed(included.includes)
+            )
+    return walk

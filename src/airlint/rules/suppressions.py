@@ -19,7 +19,7 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 from airlint.findings import Edit, Finding, Fix
-from airlint.rules.suppression import UnusedSuppression
+from airlint.rules.suppression.al900_unused_suppression import UnusedSuppression
 from airlint.source.edits import line_ending, line_indent
 
 if TYPE_CHECKING:
@@ -101,7 +101,7 @@ def _last_covered_line(document: Document, index: int) -> int:
 
 
 def fully_linted(document: Document) -> bool:
-    """Whether every family ran on the file (as :func:`airlint.rules.file.check` decides)."""
+    """Whether every family ran on the file (as :func:`airlint.rules.file.gate.check` decides)."""
     root = document.root
     return (
         bool(document.data.strip())

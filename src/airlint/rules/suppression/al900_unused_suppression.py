@@ -1,7 +1,7 @@
-"""Suppression rules (AL9xx): the ``<!-- airlint: ... -->`` comments themselves.
+"""AL900: a suppression comment that suppresses nothing, names no rule, or cannot be read.
 
-These findings are made by :func:`airlint.suppressions.apply` after the other families have run,
-because only then is it known which suppressions were used.
+The findings are made by :func:`airlint.rules.suppressions.apply` after the other families have
+run, because only then is it known which suppressions were used.
 """
 
 from __future__ import annotations

@@ -1,0 +1,20 @@
+"""File rules (AL0xx): can the file be read, by strict XML tools and by Paparazzi's parser?
+
+:mod:`airlint.rules.file.gate` runs them first and decides whether the other families run.
+"""
+
+from airlint.rules.file import (
+    al001_xml_not_well_formed,
+    al002_unreadable_airframe,
+    al003_include_not_found,
+    al004_include_escapes_root,
+    al005_include_uses_ac_id,
+)
+
+__all__ = [
+    "al001_xml_not_well_formed",
+    "al002_unreadable_airframe",
+    "al003_include_not_found",
+    "al004_include_escapes_root",
+    "al005_include_uses_ac_id",
+]

@@ -1,0 +1,51 @@
+"""AL002: the file is not an airframe that Paparazzi's parser can read."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from airlint.findings import Severity
+from airlint.rules.file.reading import readability
+from airlint.rules.base import Rule
+
+if TYPE_CHECKING:
+    from airlint.rules.base import Context
+
+
+class UnreadableAirframe(Rule):
+    """The file is not an airframe that Paparazzi's parser can read.
+
+    What it does: reports an empty file, a file whose root element is not ``<airframe>``, and
+    syntax that xml-light rejects too: mismatched or unclosed tags, an unterminated tag or
+    comment, a ``<`` that starts no tag. airlint reads nothing else from such a file.
+
+    Why it matters: the build stops on it, and no rule can judge a table it cannot read
+    faithfully.
+
+    Failing example::
+
+        <airframe name="quad">
+          <firmware name="rotorcraft">
+            <module name="motor_mixing">
+          </firmware>
+        </airframe>
+
+    Passing example::
+
+        <airframe name="quad">
+          <firmware name="rotorcraft">
+            <module name="motor_mixing"/>
+          </firmware>
+        </airframe>
+
+    Fix safety: no automatic fix; the file is left alone.
+    """
+
+    code = "AL002"
+    name = "unreadable-airframe"
+    severity = Severity.ERROR
+
+    @classmethod
+    def check(cls, context: Context) -> None:
+        for start, end, message in context.shared(readability).problems:
+            context.report(cls, start, end, message)

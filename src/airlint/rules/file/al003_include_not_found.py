@@ -1,0 +1,44 @@
+"""AL003: an include names a file that is not in the Paparazzi root."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from airlint.findings import Severity
+from airlint.rules.file.reading import include_walk
+from airlint.rules.base import Rule
+
+if TYPE_CHECKING:
+    from airlint.rules.base import Context
+
+
+class IncludeNotFound(Rule):
+    """An ``<include href>`` names a file that is not in the Paparazzi root.
+
+    What it does: resolves each include relative to the Paparazzi root (``--paparazzi-home``,
+    ``PAPARAZZI_HOME``, or the nearest folder above the airframe that holds ``conf/airframes``),
+    as the build does, and reports the ones that are missing.
+
+    Why it matters: the build stops with ``File not found``; airlint cannot see the servos or
+    sections the include would bring.
+
+    Failing example::
+
+        <include href="conf/airframes/mine/calib/imu_missing.xml"/>
+
+    Passing example::
+
+        <include href="conf/airframes/mine/calib/imu_present.xml"/>
+
+    Fix safety: no automatic fix.
+    """
+
+    code = "AL003"
+    name = "include-not-found"
+    severity = Severity.WARNING
+
+    @classmethod
+    def check(cls, context: Context) -> None:
+        for problem in context.shared(include_walk).problems:
+            if problem.kind in ("missing",):
+                context.report(cls, problem.element.start, problem.element.end, problem.message)

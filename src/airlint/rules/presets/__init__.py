@@ -1,0 +1,14 @@
+"""Preset and convention rules (AL6xx): tables that equal a preset, TYPE expansion, normalization.
+
+AL602 reports only when a normalization is configured (``normalization = "paparazzi"``) or
+asked for (``airlint fix --normalization``), AL603 only with ``airlint fix --expand-type``; both
+carry the unsafe fixes that do it.
+"""
+
+from airlint.rules.presets import (
+    al601_table_equals_preset,
+    al602_other_normalization,
+    al603_expandable_type,
+)
+
+__all__ = ["al601_table_equals_preset", "al602_other_normalization", "al603_expandable_type"]

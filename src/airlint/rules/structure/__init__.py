@@ -1,0 +1,25 @@
+"""Mixing-structure rules (AL1xx): the defines of MOTOR_MIXING_ and SUPERVISION_ sections."""
+
+from airlint.rules.structure import (
+    al101_coef_count_mismatch,
+    al102_mixing_define_missing,
+    al103_type_overrides_table,
+    al104_unknown_mixing_type,
+    al105_removed_define,
+    al106_coef_exceeds_scale,
+    al107_duplicate_define,
+    al108_unevaluated_coef,
+    al109_legacy_supervision_section,
+)
+
+__all__ = [
+    "al101_coef_count_mismatch",
+    "al102_mixing_define_missing",
+    "al103_type_overrides_table",
+    "al104_unknown_mixing_type",
+    "al105_removed_define",
+    "al106_coef_exceeds_scale",
+    "al107_duplicate_define",
+    "al108_unevaluated_coef",
+    "al109_legacy_supervision_section",
+]

@@ -1,0 +1,66 @@
+"""AL108: a coefficient entry airlint cannot evaluate."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from airlint.findings import Severity
+from airlint.analysis.scale import thrust_spreads_around_scale
+from airlint.model.mixing import mixing_tables
+from airlint.rules.base import Rule
+
+if TYPE_CHECKING:
+    from airlint.rules.base import Context
+
+
+class UnevaluatedCoef(Rule):
+    """A coefficient entry is an expression airlint cannot evaluate.
+
+    What it does: reports entries that are neither numbers nor simple expressions of numbers,
+    the section's own defines (``MOTOR_MIXING_SCALE``) and ``MAX_PPRZ``.
+
+    Why it matters: airlint cannot check a table it cannot evaluate; the geometry rules skip it.
+
+    Failing example::
+
+        <define name="ROLL_COEF" value="{ MY_ROLL_GAIN, -256, 0, 256 }"/>
+
+    Passing example::
+
+        <define name="ROLL_COEF" value="{ MOTOR_MIXING_SCALE, -256, 0, 256 }"/>
+
+    Fix safety: no automatic fix.
+    """
+
+    code = "AL108"
+    name = "unevaluated-coef"
+    severity = Severity.INFO
+
+    @classmethod
+    def check(cls, context: Context) -> None:
+        for table in mixing_tables(context.airframe):
+            if table.type_define is not None and table.preset_name is not None:
+                continue  # the arrays are ignored (AL103)
+            for name, array in table.arrays.items():
+                if name == "THRUST_COEF" and thrust_spreads_around_scale(array, table.scale):
+                    continue  # a thrust-decoupled column (AL106 leaves it alone too)
+                define = table.section.lookup(name)
+                if define is None or define.value_attr is None:
+                    continue
+                if array is None:
+                    attribute = define.value_attr
+                    context.report(
+                        cls,
+                        attribute.value_start,
+                        attribute.value_end,
+                        f"{name} is not a C array initialiser",
+                    )
+                    continue
+                for index, entry in enumerate(array.entries):
+                    if entry.value is None:
+                        context.report(
+                            cls,
+                            entry.start,
+                            entry.end,
+                            f"{name}[{index}] {entry.text!r} cannot be evaluated",
+                        )
