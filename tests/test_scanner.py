@@ -5,6 +5,7 @@ from __future__ import annotations
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from airlint.model.airframe import build
 from airlint.source.scanner import scan
 from tests.conftest import corpus_files
 
@@ -103,3 +104,27 @@ def test_encodings_keep_bytes_and_count_characters() -> None:
     assert document.encoding == "utf-8" and document.bom
     assert document.position(len(bom) - 3) == (1, 19)
     assert joined(bom) == bom
+
+
+def test_the_first_of_duplicate_attributes_wins_as_in_xml_light() -> None:
+    """xml-light 2.4's ``Xml.attrib`` returns the first match, case-insensitively: a typo such
+    as ``value="1000" value="mA"`` (for ``unit="mA"``) leaves the build reading 1000."""
+    data = b'<airframe><define name="MILLIAMP" value="1000" value="mA"/><d VALUE="1" value="2"/></airframe>'
+    root = scan(data).root
+    assert root is not None
+    define, other = root.children
+    assert define.get("value") == "1000"
+    assert other.get("value") == "1"
+
+
+def test_the_model_reads_the_value_paparazzi_reads() -> None:
+
+    data = (
+        b'<airframe><section name="BAT" prefix="BAT_">'
+        b'<define name="MILLIAMP_AT_IDLE_THROTTLE" value="1000" value="mA"/>'
+        b"</section></airframe>"
+    )
+    (section,) = build(scan(data)).sections
+    define = section.lookup("MILLIAMP_AT_IDLE_THROTTLE")
+    assert define is not None and define.value == "1000"
+    assert section.number("MILLIAMP_AT_IDLE_THROTTLE") == 1000

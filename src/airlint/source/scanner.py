@@ -117,13 +117,14 @@ class Element:
         return self._attributes
 
     def attr(self, name: str) -> Attribute | None:
-        """The attribute called ``name``, looked up case-insensitively as xml-light does (last wins)."""
+        """The attribute called ``name``, looked up as xml-light's ``Xml.attrib`` does:
+        case-insensitively, and the first of duplicates wins (``value="1000" value="mA"``
+        reads 1000)."""
         wanted = name.lower()
-        found = None
         for attribute in self.attributes:
             if attribute.name.lower() == wanted:
-                found = attribute
-        return found
+                return attribute
+        return None
 
     def get(self, name: str, default: str | None = None) -> str | None:
         attribute = self.attr(name)
