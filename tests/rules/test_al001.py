@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import pytest
+
+from airlint.rules.engine import lint_bytes
 from tests.test_rules import findings_of
 
 CODE = "AL001"
@@ -14,3 +17,21 @@ def test_failing_fixture() -> None:
 
 def test_passing_fixture() -> None:
     assert findings_of("AL001_xml_not_well_formed_pass.xml", CODE) == []
+
+
+@pytest.mark.parametrize(
+    ("body", "hint"),
+    [
+        (b'<set servo="A" value="$roll < 0"/>', "a raw '<' in an attribute value"),
+        (b'<set servo="A" value="x && y"/>', "a raw '&' in an attribute value"),
+        (b'<define name="M" value="F&S 1.1"/>', "a raw '&' in an attribute value"),
+        (b'<define name="H" value="\\"host\\""/>', "a backslash-escaped quote"),
+        (b"<!-- a -- b -->", "'--' inside a comment"),
+        (b'<define name="N" value="caf\xe9"/>', "bytes that are not UTF-8"),
+    ],
+)
+def test_the_hint_names_the_cause_at_the_offending_byte(body: bytes, hint: str) -> None:
+    data = b'<airframe name="a">\n  ' + body + b"\n</airframe>\n"
+    found = [f for f in lint_bytes(data, "a.xml").findings if f.code == CODE]
+    assert len(found) == 1 and f"({hint}" in found[0].message
+
