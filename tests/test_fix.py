@@ -344,8 +344,10 @@ def test_overlapping_fixes_wait_for_the_next_round_and_safe_ones_go_first() -> N
 def test_a_fix_that_breaks_the_file_is_refused(monkeypatch: pytest.MonkeyPatch) -> None:
     data = (FIXTURES / "fix_latin1.xml").read_bytes()
 
-    def broken(document: Document, table: object) -> Fix:
-        start = document.data.index(b"</section>")
+    def broken(document: Document, table: object) -> Fix | None:
+        start = document.data.find(b"</section>")
+        if start < 0:  # the broken file, linted again: its intact parts still are
+            return None
         return Fix("unsafe", "break it", (Edit(start, start + 2, b""),))
 
     monkeypatch.setattr(al106_coef_exceeds_scale, "scale_fix", broken)

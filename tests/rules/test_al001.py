@@ -35,3 +35,9 @@ def test_the_hint_names_the_cause_at_the_offending_byte(body: bytes, hint: str) 
     found = [f for f in lint_bytes(data, "a.xml").findings if f.code == CODE]
     assert len(found) == 1 and f"({hint}" in found[0].message
 
+
+def test_attributes_without_a_blank_are_strict_xml_only() -> None:
+    data = b'<airframe name="a">\n  <define name="A" value="0.08"unit="rad"/>\n</airframe>\n'
+    found = lint_bytes(data, "a.xml").findings
+    assert [f.code for f in found] == [CODE]
+    assert found[0].message == "strict XML parsers reject this: not well-formed (invalid token)"

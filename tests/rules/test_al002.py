@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from airlint.rules.engine import lint_bytes
 from tests.test_rules import findings_of
 
 CODE = "AL002"
@@ -14,3 +15,48 @@ def test_failing_fixture() -> None:
 
 def test_passing_fixture() -> None:
     assert findings_of("AL002_unreadable_pass.xml", CODE) == []
+
+
+def test_a_file_without_its_airframe_start_tag_is_one_finding() -> None:
+    data = (
+        b'<?xml version="1.0"?>\n<firmware name="rotorcraft"/>\n'
+        b'<section name="MIXING" prefix="MOTOR_MIXING_"/>\n<servos/>\n</airframe>\n'
+    )
+    found = lint_bytes(data, "a.xml").findings
+    assert [(f.code, f.line) for f in found] == [(CODE, 5)]
+    assert "no <airframe> start tag" in found[0].message
+
+
+def test_an_end_tag_in_another_case_is_one_finding() -> None:
+    data = b'<airframe name="a">\n  <servos>\n  </SERVOS>\n</airframe>\n'
+    found = lint_bytes(data, "a.xml").findings
+    assert [(f.code, f.line) for f in found] == [(CODE, 3)]
+    assert "in another case" in found[0].message
+
+
+def test_an_intact_mixing_section_is_still_linted_and_says_repair_first() -> None:
+    data = (
+        b'<airframe name="a">\n'
+        b'  <section name="MIXING" prefix="MOTOR_MIXING_">\n'
+        b'    <define name="TYPE" value="QUAD_X_CCW"/>\n'
+        b"  </section>\n"
+        b'  <firmware name="rotorcraft">\n'
+        b'    <module name="motor_mixing">\n'
+        b"  </firmware>\n"
+        b'  <servos><servo name="A" no="0" min="0" neutral="1" max="2"/></servos>\n'
+        b"</airframe>\n"
+    )
+    found = lint_bytes(data, "a.xml").findings
+    assert [f.code for f in found] == ["AL104", CODE]
+    assert "repair the file first" in found[0].message and found[0].fix is None
+
+
+def test_a_section_with_a_structural_error_inside_is_not_linted() -> None:
+    data = (
+        b'<airframe name="a">\n'
+        b'  <section name="MIXING" prefix="MOTOR_MIXING_">\n'
+        b'    <define name="TYPE" value="QUAD_X_CCW"/> />\n'
+        b"  </section>\n"
+        b"</airframe>\n"
+    )
+    assert [f.code for f in lint_bytes(data, "a.xml").findings] == [CODE]

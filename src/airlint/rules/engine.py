@@ -66,5 +66,6 @@ def lint_bytes(data: bytes, path: str, options: LintOptions | None = None) -> Fi
             continue
         for rule in rules:
             rule.check(context)
+    file_rules.settle(context)
     context.findings.sort(key=lambda finding: (finding.start, finding.code))
     return FileReport(path, context.findings, False, document, context.airframe)

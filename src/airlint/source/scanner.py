@@ -5,9 +5,11 @@ inside attribute values, single or double quotes, and ``\\"`` escapes in quoted 
 decodes entities. Every byte of the input belongs to exactly one token, in order, so
 ``b"".join(data[t.start:t.end] for t in tokens) == data`` for any input whatsoever.
 
-Structural problems that xml-light rejects too (mismatched or unclosed tags, a stray ``<``, an
-unterminated comment or tag, no root element) are reported as :class:`Problem` data; strict XML
-well-formedness is judged separately by :mod:`airlint.xmlcheck`.
+Structural problems that xml-light rejects too (mismatched or unclosed tags, an end tag in
+another case, a stray ``<``, an unterminated comment or tag, text outside the root element, a
+``>`` or a ``&`` that starts no entity in text, no root element) are reported as
+:class:`Problem` data; strict XML well-formedness is judged separately by
+:mod:`airlint.source.xmlcheck`.
 """
 
 from __future__ import annotations
@@ -20,9 +22,12 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 _NAME = rb"[A-Za-z_:][-A-Za-z0-9_:.]*"
+# Attributes are separated by blanks, or follow a closing quote directly, as xml-light allows
+# (``value="0.08"unit="rad"``; strict XML rejects that, which AL001 reports).
+_ATTR_GAP = rb"""(?:\s+|(?<=["']))"""
 # A start tag whose quoted values hold no backslash: the common case, matched in one go.
 # Each repetition is deterministic, so a failing match costs linear time.
-_FAST_ATTR = rb"\s+" + _NAME + rb"""\s*=\s*(?:"[^"\\]*"|'[^'\\]*')"""
+_FAST_ATTR = _ATTR_GAP + _NAME + rb"""\s*=\s*(?:"[^"\\]*"|'[^'\\]*')"""
 _TOKEN_RE = re.compile(
     rb"(?P<text>[^<]+)"
     rb"|(?P<start><" + _NAME + rb"(?:" + _FAST_ATTR + rb")*\s*/?>)"
@@ -37,8 +42,11 @@ _TOKEN_RE = re.compile(
     re.DOTALL,
 )
 _NAME_RE = re.compile(_NAME)
-_PLAIN_ATTR_RE = re.compile(rb"""\s+(""" + _NAME + rb""")\s*=\s*(?:"([^"\\]*)"|'([^'\\]*)')""")
-_ATTR_HEAD_RE = re.compile(rb"(\s+)(" + _NAME + rb")\s*=\s*([\"'])")
+_PLAIN_ATTR_RE = re.compile(
+    _ATTR_GAP + rb"""(""" + _NAME + rb""")\s*=\s*(?:"([^"\\]*)"|'([^'\\]*)')"""
+)
+_ATTR_HEAD_RE = re.compile(rb"(" + _ATTR_GAP + rb")(" + _NAME + rb")\s*=\s*([\"'])")
+_BARE_AMPERSAND_RE = re.compile(rb"&(?!#?[A-Za-z0-9_:][-A-Za-z0-9_:.]*;)")
 _TAG_CLOSE_RE = re.compile(rb"\s*(/?)>")
 _END_NAME_RE = re.compile(rb"</(" + _NAME + rb")")
 _XML_DECL_ENCODING_RE = re.compile(rb"""^<\?xml[^>]*?encoding\s*=\s*["']([A-Za-z0-9._-]+)["']""")
@@ -361,6 +369,7 @@ class _Builder:
         self.document = document
         self.stack: list[Element] = []
         self.open_names: Counter[str] = Counter()  # names on the stack: O(1) end-tag matching
+        self.broken_tag = False  # the last token was bytes that form no construct
 
     def run(self) -> None:
         document, data = self.document, self.document.data
@@ -388,6 +397,8 @@ class _Builder:
                     self.open(position, end, name_end, closing[1])
             elif kind == "end":
                 self.close(position, end)
+            elif kind == "text":
+                self.text(position, end)
             elif kind == "unterminated":
                 kind = "error"
                 problem(position, min(end, position + 4), "construct is not terminated")
@@ -395,6 +406,7 @@ class _Builder:
                 kind = "error"
                 problem(position, end, "'<' does not start a tag")
             tokens.append(Token(kind, position, end))
+            self.broken_tag = kind == "error"
             position = end
         for element in reversed(self.stack):
             problem(element.start, element.end, f"element <{element.name}> is never closed")
@@ -406,6 +418,27 @@ class _Builder:
 
     def problem(self, start: int, end: int, message: str) -> None:
         self.document.problems.append(Problem(start, end, message))
+
+    def text(self, start: int, end: int) -> None:
+        """Character data: xml-light rejects any outside the root element, a ``>`` and a ``&``
+        that starts no entity."""
+        data = self.document.data
+        if self.broken_tag:  # the rest of a tag already reported: one cause, one problem
+            return
+        if start == 0 and data.startswith(_BOM):
+            start = len(_BOM)
+        if not self.stack:
+            if data[start:end].strip():
+                offset = start + len(data[start:end]) - len(data[start:end].lstrip())
+                self.problem(offset, offset + 1, "text outside the root element")
+            return
+        greater = data.find(b">", start, end)
+        if greater >= 0:
+            self.problem(greater, greater + 1, "'>' outside a tag (a stray '>' or '/>'?)")
+        ampersand = _BARE_AMPERSAND_RE.search(data, start, end)
+        if ampersand is not None:
+            at = ampersand.start()
+            self.problem(at, at + 1, "'&' in text starts no entity (write &amp;)")
 
     def open(self, start: int, end: int, name_end: int, self_closing: bool) -> None:
         document = self.document
@@ -425,6 +458,14 @@ class _Builder:
         assert head is not None
         name = head.group(1).decode("ascii")
         if not self.open_names[name]:
+            if self.stack and self.stack[-1].name.lower() == name.lower():
+                element = self.stack.pop()  # read as meant, so that one cause is one problem
+                self.open_names[element.name] -= 1
+                element.close = (start, end)
+                self.problem(
+                    start, end, f"end tag </{name}> closes <{element.name}> in another case"
+                )
+                return
             self.problem(start, end, f"end tag </{name}> matches no open element")
             return
         while self.stack:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 from airlint.rules.file.al001_xml_not_well_formed import XmlNotWellFormed
@@ -9,7 +10,8 @@ from airlint.rules.file.al002_unreadable_airframe import UnreadableAirframe
 from airlint.rules.file.al003_include_not_found import IncludeNotFound
 from airlint.rules.file.al004_include_escapes_root import IncludeEscapesRoot
 from airlint.rules.file.al005_include_uses_ac_id import IncludeUsesAcId
-from airlint.rules.file.reading import include_walk, readability
+from airlint.rules.base import RULES
+from airlint.rules.file.reading import include_walk, intact_sections, readability
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context
@@ -22,8 +24,12 @@ def check(context: Context) -> bool:
     families read what they bring from ``context.included``.
     """
     UnreadableAirframe.check(context)
-    if not context.shared(readability).lint:
+    readable = context.shared(readability)
+    if not readable.lint:
         return False
+    if readable.damaged:  # strict XML and includes would only repeat or guess: AL002 first
+        context.included = context.shared(include_walk).airframes
+        return True
     enabled = context.options.enabled
     if enabled(XmlNotWellFormed.code):
         XmlNotWellFormed.check(context)
@@ -32,3 +38,35 @@ def check(context: Context) -> bool:
         if enabled(rule.code):
             rule.check(context)
     return True
+
+
+READ_FROM_DAMAGED_FILE = (
+    " (read from a section that is intact in a file with a structural error: repair the file"
+    " first, see AL002)"
+)
+MIXING_FAMILIES = ("structure", "geometry", "presets")
+"""The families that judge a mixing section on its own, so that an intact section of a damaged
+file still tells them all they read."""
+
+
+def settle(context: Context) -> None:
+    """After a structural error (AL002), keep only the findings read without ambiguity.
+
+    These are the findings of the mixing families inside an intact ``<section>``; they say that
+    the file must be repaired first and carry no fix. Called by the engine after every family.
+    """
+    if not context.shared(readability).damaged:
+        return
+    intact = intact_sections(context)
+    kept = []
+    for finding in context.findings:
+        family = RULES[finding.code].family()
+        if family == "file":
+            kept.append(finding)
+        elif family in MIXING_FAMILIES and any(
+            start <= finding.start and finding.end <= end for start, end in intact
+        ):
+            kept.append(
+                replace(finding, message=finding.message + READ_FROM_DAMAGED_FILE, fix=None)
+            )
+    context.findings[:] = kept

@@ -22,10 +22,12 @@ MAX_STRUCTURE_PROBLEMS = 5
 @dataclass(frozen=True)
 class Readability:
     """Whether the other families may lint the file, and the AL002 findings ``(start, end,
-    message)`` that say why not."""
+    message)`` that say why not. ``damaged``: the file has structural errors but its root is
+    ``<airframe>``, so the other families lint what was read without ambiguity."""
 
     lint: bool
     problems: list[tuple[int, int, str]] = field(default_factory=list)
+    damaged: bool = False
 
 
 def readability(context: Context) -> Readability:
@@ -33,12 +35,27 @@ def readability(context: Context) -> Readability:
     document, data = context.document, context.document.data
     if not data.strip():
         return Readability(False, [(0, len(data), "the file is empty")])
-    if document.problems:
-        return Readability(
-            False,
-            [(p.start, p.end, p.message) for p in document.problems[:MAX_STRUCTURE_PROBLEMS]],
-        )
     root = document.root
+    if document.problems:
+        if not any(element.name == "airframe" for element in document.roots):
+            orphan = next(
+                (p for p in document.problems if p.message.startswith(_ORPHAN_AIRFRAME_END)),
+                None,
+            )
+            if orphan is not None:  # one cause: the many roots and the stray end tag follow
+                return Readability(
+                    False,
+                    [
+                        (
+                            orphan.start,
+                            orphan.end,
+                            "the file has no <airframe> start tag: this </airframe> closes nothing",
+                        )
+                    ],
+                )
+        problems = [(p.start, p.end, p.message) for p in document.problems[:MAX_STRUCTURE_PROBLEMS]]
+        damaged = root is not None and root.name == "airframe"
+        return Readability(damaged, problems, damaged)
     assert root is not None  # a document without problems has a root
     if root.name != "airframe":
         problems = []
@@ -52,6 +69,26 @@ def readability(context: Context) -> Readability:
             )
         return Readability(False, problems)
     return Readability(True)
+
+
+_ORPHAN_AIRFRAME_END = "end tag </airframe> matches no open element"
+
+
+def intact_sections(context: Context) -> list[tuple[int, int]]:
+    """The spans of the ``<section>`` elements of a damaged file that were read without
+    ambiguity: closed by their own end tag, with no structural problem inside."""
+    document = context.document
+    root = document.root
+    if root is None:
+        return []
+    problems = [problem.start for problem in document.problems]
+    return [
+        (section.start, section.outer_end)
+        for section in root.children
+        if section.name == "section"
+        and (section.self_closing or section.close is not None)
+        and not any(section.start <= at < section.outer_end for at in problems)
+    ]
 
 
 def include_walk(context: Context) -> IncludeWalk:
