@@ -143,6 +143,8 @@ def world(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> dict[str, Any]:
     airframes.mkdir(parents=True)
     calib = root / "conf" / "calib"
     calib.mkdir()
+    (root / "conf" / "modules").mkdir()  # a whole tree, where a missing include is reported
+    (root / "sw").mkdir()
     (calib / "imu.xml").write_text('<airframe name="imu"><servos/></airframe>\n')
     link = calib / "link.xml"
     link.symlink_to(secret)

@@ -22,6 +22,8 @@ def tree(tmp_path: Path) -> Path:
     """A Paparazzi root with conf/airframes, one airframe folder and one included file."""
     root = tmp_path / "paparazzi"
     (root / "conf" / "airframes" / "lab").mkdir(parents=True)
+    (root / "conf" / "modules").mkdir()  # a whole tree: a missing include stops the build
+    (root / "sw").mkdir()
     (root / "conf" / "mag").mkdir()
     (root / "conf" / "mag" / "site.xml").write_bytes(
         b'<airframe><include href="conf/mag/deeper.xml"/></airframe>'
@@ -101,11 +103,13 @@ def test_paparazzi_home_option_beats_the_tree(
 
     other = tmp_path / "other"
     (other / "conf" / "mag").mkdir(parents=True)
+    (other / "conf" / "modules").mkdir()
+    (other / "sw").mkdir()
     (other / "conf" / "mag" / "only_here.xml").write_bytes(b"<airframe/>")
     path = tree / "conf" / "airframes" / "lab" / "quad.xml"
     path.write_bytes(airframe_with("conf/mag/only_here.xml"))
     status, out, _ = run_cli(capsys, "check", "--isolated", "--format", "concise", str(path))
-    assert "AL003" in out and status == 0
+    assert "AL003 [error]" in out and status == 1
     status, out, _ = run_cli(
         capsys,
         "check",
@@ -117,3 +121,39 @@ def test_paparazzi_home_option_beats_the_tree(
         str(path),
     )
     assert "AL003" not in out and status == 0
+
+
+def test_a_partial_tree_reports_no_missing_include_and_says_so_once(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A copy of conf/airframes alone: its includes may well exist in Paparazzi."""
+    from tests.conftest import run_cli
+
+    monkeypatch.delenv("PAPARAZZI_HOME", raising=False)
+    folder = tmp_path / "copy" / "conf" / "airframes"
+    folder.mkdir(parents=True)
+    for name in ("a.xml", "b.xml"):
+        (folder / name).write_bytes(airframe_with("conf/simulator/gazebo/airframes/bebop.xml"))
+    status, out, err = run_cli(capsys, "check", "--isolated", "--format", "concise", str(folder))
+    assert out == "" and status == 0
+    notes = [line for line in err.splitlines() if line.startswith("airlint: note:")]
+    assert len(notes) == 1
+    root = os.path.join(str((tmp_path / "copy").resolve()), "")
+    assert f"resolved against {root} (found as the nearest folder" in notes[0]
+    assert "partial Paparazzi tree" in notes[0] and "--paparazzi-home" in notes[0]
+
+
+def test_no_note_without_includes_or_in_a_whole_tree(
+    tree: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from tests.conftest import run_cli
+
+    path = tree / "conf" / "airframes" / "lab" / "quad.xml"
+    path.write_bytes(airframe_with("conf/mag/site.xml"))
+    _, _, err = run_cli(capsys, "check", "--isolated", str(path))
+    assert "note" not in err
+    plain = tmp_path / "copy" / "conf" / "airframes"
+    plain.mkdir(parents=True)
+    (plain / "a.xml").write_bytes(b'<airframe name="a"/>\n')
+    _, _, err = run_cli(capsys, "check", "--isolated", str(plain))
+    assert "note" not in err

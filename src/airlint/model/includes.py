@@ -26,7 +26,9 @@ MAX_INCLUDE_BYTES = 64 * 1024 * 1024
 class Resolution:
     """Where an include leads: ``path`` when it can be followed, else ``problem`` says why.
 
-    ``kind`` is ``ok``, ``ac-id``, ``missing``, ``escapes`` or ``cycle``.
+    ``kind`` is ``ok``, ``ac-id``, ``missing``, ``escapes`` or ``cycle``. A missing include
+    is reported only in a complete tree (:attr:`Home.complete`): in a partial one it may well
+    exist in Paparazzi, and :func:`walk_includes` leaves it out.
     """
 
     kind: str
@@ -34,24 +36,49 @@ class Resolution:
     problem: str = ""
 
 
-def find_home(airframe: str | None, configured: str | None) -> Path | None:
+@dataclass(frozen=True)
+class Home:
+    """A Paparazzi root and how it was found (``how``: "given by PAPARAZZI_HOME", ...)."""
+
+    path: Path
+    how: str
+
+    @property
+    def complete(self) -> bool:
+        """Whether it looks like a whole Paparazzi tree (``conf/modules`` and ``sw``), in
+        which a missing include really stops the build; the shared corpora and many
+        checkouts of airframes alone hold only ``conf/airframes``."""
+        return (self.path / "conf" / "modules").is_dir() and (self.path / "sw").is_dir()
+
+
+def locate_home(airframe: str | None, configured: str | None) -> Home | None:
     """The Paparazzi root: configured, then ``PAPARAZZI_HOME``, then the nearest ancestor with
     ``conf/airframes``."""
-    for candidate in (configured, os.environ.get("PAPARAZZI_HOME")):
-        if candidate:
-            return Path(candidate).resolve()
+    if configured:
+        return Home(Path(configured).resolve(), "given by --paparazzi-home or the configuration")
+    environment = os.environ.get("PAPARAZZI_HOME")
+    if environment:
+        return Home(Path(environment).resolve(), "given by PAPARAZZI_HOME")
     if not airframe or airframe == "-":
         return None
     folder = Path(airframe).resolve().parent
     for parent in (folder, *folder.parents):
         if (parent / "conf" / "airframes").is_dir():
-            return parent
+            return Home(
+                parent, "found as the nearest folder above the airframe that holds conf/airframes"
+            )
     return None
+
+
+def find_home(airframe: str | None, configured: str | None) -> Path | None:
+    """The path of :func:`locate_home`."""
+    home = locate_home(airframe, configured)
+    return None if home is None else home.path
 
 
 def resolve(href: str, home: Path, chain: tuple[Path, ...] = ()) -> Resolution:
     """Resolve one ``href`` under ``home``; ``chain`` holds the files that led here."""
-    shown = _shown(home)
+    shown_home = shown(home)
     if AC_ID in href:
         return Resolution(
             "ac-id", problem=f"{href!r} depends on $AC_ID, which only the build knows"
@@ -59,22 +86,21 @@ def resolve(href: str, home: Path, chain: tuple[Path, ...] = ()) -> Resolution:
     root = home.resolve()
     target = (root / href).resolve()
     if root not in (target, *target.parents):
-        return Resolution("escapes", problem=f"{href!r} leads outside the Paparazzi root {shown}")
+        return Resolution(
+            "escapes", problem=f"{href!r} leads outside the Paparazzi root {shown_home}"
+        )
     if target in chain:
         return Resolution("cycle", target, f"{href!r} comes back to {target.name}: a cycle")
     if len(chain) >= MAX_DEPTH:
         return Resolution("cycle", target, f"{href!r} is nested more than {MAX_DEPTH} deep")
     if not target.is_file():
-        return Resolution("missing", target, f"{href!r} is not in the Paparazzi root {shown}")
+        return Resolution("missing", target, f"{href!r} is not in the Paparazzi root {shown_home}")
     return Resolution("ok", target)
 
 
-def _shown(home: Path) -> str:
-    """The root as the user would name it: relative to the working folder when inside it."""
-    try:
-        return os.path.relpath(home) + os.sep
-    except ValueError:  # another drive
-        return str(home)
+def shown(home: Path) -> str:
+    """The root as messages show it: an absolute path, ending with a separator."""
+    return os.path.join(str(home), "")
 
 
 def read_include(path: Path) -> bytes | None:
@@ -113,9 +139,10 @@ def walk_includes(airframe: Airframe, path: str, configured: str | None) -> Incl
     walk = IncludeWalk()
     if not airframe.includes:
         return walk
-    home = find_home(path, configured)
-    if home is None:
+    located = locate_home(path, configured)
+    if located is None:
         return walk
+    home, complete = located.path, located.complete
     own = Path(path).resolve() if path != "-" else None
     followed: set[Path] = set()
     for include in airframe.includes:
@@ -123,6 +150,8 @@ def walk_includes(airframe: Airframe, path: str, configured: str | None) -> Incl
         while pending:
             href, chain = pending.pop()
             resolution = resolve(href, home, chain)
+            if resolution.kind == "missing" and not complete:
+                continue  # not in this partial tree: the command says so once per run
             if resolution.kind != "ok":
                 hops = [hop.name for hop in chain[1:]]
                 via = f" (through {' -> '.join(hops)})" if hops else ""

@@ -17,10 +17,14 @@ class IncludeNotFound(Rule):
 
     What it does: resolves each include relative to the Paparazzi root (``--paparazzi-home``,
     ``PAPARAZZI_HOME``, or the nearest folder above the airframe that holds ``conf/airframes``),
-    as the build does, and reports the ones that are missing.
+    as the build does, and reports the ones that are missing. It reports them only when the root
+    is a whole Paparazzi tree (it has ``conf/modules`` and ``sw``): in a partial one, such as a
+    copy of ``conf/airframes`` alone, most missing includes exist in Paparazzi, so ``airlint
+    check`` says once on standard error which root it used and that it looks partial instead.
 
-    Why it matters: the build stops with ``File not found``; airlint cannot see the servos or
-    sections the include would bring.
+    Why it matters: the build stops with ``File not found`` (gen_airframe's include reads the
+    file with ExtXml.parse_file); airlint cannot see the servos or sections the include would
+    bring.
 
     Failing example::
 
@@ -35,7 +39,7 @@ class IncludeNotFound(Rule):
 
     code = "AL003"
     name = "include-not-found"
-    severity = Severity.WARNING
+    severity = Severity.ERROR
 
     @classmethod
     def check(cls, context: Context) -> None:
