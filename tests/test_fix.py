@@ -508,7 +508,9 @@ def test_configured_normalization_geometry_and_fail_level(
         r"hexa.xml:4: AL602 re-normalize the table from wiki to paparazzi \(\S*hexa.toml, 4dof", out
     )
     assert run_cli(capsys, "check", "hexa.xml")[:2] == (0, "no problems in 1 file\n")
-    status, out, _ = run_cli(capsys, "fix", "latin.xml")  # AL106 (a warning) is left: fails here
+    # AL106 (info: 256 with SCALE 255) is left: fails at fail-on info only
+    assert run_cli(capsys, "fix", "latin.xml")[0] == 0
+    status, out, _ = run_cli(capsys, "fix", "--config", "fail-on='info'", "latin.xml")
     assert status == 1 and "AL106" in out
     assert run_cli(capsys, "fix", "--config", "fail-on='error'", "latin.xml")[0] == 0
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
@@ -15,23 +16,28 @@ if TYPE_CHECKING:
 
 
 class CoefExceedsScale(Rule):
-    """A coefficient's magnitude is larger than SCALE.
+    """Coefficients of a table are larger than its SCALE.
 
-    What it does: compares every entry of the four arrays with SCALE.
+    What it does: compares every entry of the four arrays with SCALE and gives one finding per
+    table, at SCALE, naming every entry beyond it. It is a warning when the entries stick out of
+    entries of the same array that stay within SCALE (a typo, or a column normalized to another
+    SCALE), or reach twice SCALE; it is info when they exceed SCALE by 1% at most (256 with
+    SCALE 255, the stock ARDrone2 and Bebop tables), when every nonzero entry of their axes is
+    scaled alike (the axis gain is simply higher), or when only entries beyond NB_MOTOR, which
+    nothing reads, exceed it.
 
-    Why it matters: a normalized table never exceeds SCALE. An entry beyond it usually means the
-    table was normalized to another SCALE (e.g. entries of 256 with SCALE 255), which changes the
-    loop gain and can saturate the motor.
+    Why it matters: a normalized table never exceeds SCALE. Entries beyond it raise the loop
+    gain by their ratio to SCALE and can saturate the motor.
 
     Failing example::
 
-        <define name="SCALE" value="255"/>
-        <define name="ROLL_COEF" value="{ 256, -256, -256, 256 }"/>
+        <define name="SCALE" value="256"/>
+        <define name="ROLL_COEF" value="{ 128, -128, -256, -128, 300, 256 }"/>
 
     Passing example::
 
         <define name="SCALE" value="256"/>
-        <define name="ROLL_COEF" value="{ 256, -256, -256, 256 }"/>
+        <define name="ROLL_COEF" value="{ 128, -128, -256, -128, 128, 256 }"/>
 
     Fix safety: unsafe; setting SCALE to the value the table was normalized to changes the gains.
     """
@@ -63,28 +69,81 @@ def _roll_pitch_yaw_peak(table: MixingTable) -> float | None:
     return max(max(v) for v in evaluated if v)
 
 
+SMALL_EXCESS = 1.01
+"""Entries at most 1% beyond SCALE (256 with SCALE 255, the stock ARDrone2 and Bebop tables)
+raise the gain by that much only: harmless."""
+DOUBLED = 2.0
+"""Entries twice SCALE or more: the table was normalized to another SCALE and the gain is
+doubled."""
+
+
 def _check_table(context: Context, table: MixingTable) -> None:
     scale = table.scale
-    if scale is None or scale <= 0:
+    define = table.section.lookup("SCALE")
+    if scale is None or scale <= 0 or define is None or define.value_attr is None:
         return
     peak = _roll_pitch_yaw_peak(table)
+    read = int(table.nb_motor) if table.nb_motor is not None and table.nb_motor > 0 else None
+    listed: list[str] = []
+    read_beyond: list[float] = []
+    sticking_out: list[str] = []
     for name, array in table.arrays.items():
         if name == "THRUST_COEF" and thrust_spreads_around_scale(array, scale):
             continue  # a thrust-decoupled column: entries spread around SCALE by design
-        define = table.section.lookup(name)
-        if array is None or define is None or define.value_attr is None:
+        if array is None or table.section.lookup(name) is None:
             continue
         beyond = [
             (index, entry)
             for index, entry in enumerate(array.entries)
             if entry.value is not None and _beyond_scale(entry.value, scale, peak)
         ]
-        if beyond:
-            listed = ", ".join(f"{name}[{index}] is {entry.text}" for index, entry in beyond)
-            context.report(
-                CoefExceedsScale,
-                beyond[0][1].start,
-                beyond[-1][1].end,
-                f"{listed}: beyond SCALE {scale:g}",
-                scale_fix(context.document, table),
-            )
+        if not beyond:
+            continue
+        listed.append(f"{name} ({', '.join(entry.text for _, entry in beyond)})")
+        used = [entry for index, entry in beyond if read is None or index < read]
+        read_beyond.extend(abs(entry.value) for entry in used if entry.value is not None)
+        within = [
+            entry
+            for index, entry in enumerate(array.entries)
+            if (read is None or index < read) and entry.value and abs(entry.value) <= scale
+        ]
+        if used and within:
+            sticking_out.append(name)
+    if not listed:
+        return
+    text = f"{', '.join(listed)} beyond SCALE {scale:g}"
+    ratio = max(read_beyond) / scale if read_beyond else 0.0
+    loud = False
+    if not read_beyond:
+        text += f"; only in entries beyond NB_MOTOR {read}, which nothing reads"
+    elif ratio <= SMALL_EXCESS:
+        text += f"; by {100 * (ratio - 1):.1f}%, which raises the gain that much only"
+    elif ratio >= DOUBLED:
+        loud = True
+        text += (
+            f"; up to {ratio:.2f}x SCALE: the table was normalized to another SCALE, and the "
+            "gain is that much higher"
+        )
+    elif sticking_out:
+        loud = True
+        text += (
+            f"; in {', '.join(sticking_out)} they stick out of entries that stay within SCALE:"
+            " a typo, or a table normalized to another SCALE?"
+        )
+    else:
+        text += (
+            f"; every nonzero entry of those axes is {ratio:.2f}x SCALE, so their gain is {ratio:.2f}x"
+            " and the motors saturate sooner"
+        )
+    before = len(context.findings)
+    attribute = define.value_attr
+    context.report(
+        CoefExceedsScale,
+        attribute.value_start,
+        attribute.value_end,
+        text,
+        scale_fix(context.document, table),
+    )
+    configured = CoefExceedsScale.code in context.options.severities
+    if not loud and not configured and len(context.findings) > before:
+        context.findings[-1] = replace(context.findings[-1], severity=Severity.INFO)
