@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+from dataclasses import replace
 from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
@@ -10,13 +12,19 @@ from airlint.model.mixing import mixing_tables
 from airlint.rules.base import Rule
 
 if TYPE_CHECKING:
+    from airlint.model.airframe import Airframe
+    from airlint.model.mixing import MixingTable
     from airlint.rules.base import Context
 
 
 class LegacySupervisionSection(Rule):
     """A SUPERVISION_ section, which nothing has read since Paparazzi v5.0.
 
-    What it does: reports ``prefix="SUPERVISION_"`` sections.
+    What it does: reports ``prefix="SUPERVISION_"`` sections. A section that only holds the
+    trims of an AscTec v1 driver (which mixes on the speed controllers and read nothing else),
+    or that no driver of the airframe ran even in its era (heli actuators, a passthrough
+    firmware, and no NPS target running supervision), is info: there is nothing to migrate,
+    and the message says to delete it.
 
     Why it matters: the supervision code was replaced by motor_mixing in 2012; its defines are
     dead, so the aircraft flies with whatever MOTOR_MIXING_ settings it has, or fails to build.
@@ -31,7 +39,7 @@ class LegacySupervisionSection(Rule):
 
     Fix safety: unsafe; ``airlint fix --unsafe-fixes`` migrates the section (TRIM_A/E/R to
     TRIM_ROLL/PITCH/YAW, MIN/MAX/STOP_MOTOR into the motor servos, command laws rewritten) and
-    lists every step it could not prove.
+    lists every step it could not prove. The sections that are info have no fix.
     """
 
     code = "AL109"
@@ -41,8 +49,12 @@ class LegacySupervisionSection(Rule):
     @classmethod
     def check(cls, context: Context) -> None:
         for table in mixing_tables(context.airframe):
-            if table.legacy:
-                element = table.section.element
+            if not table.legacy:
+                continue
+            element = table.section.element
+            dead = _dead_in_its_era(context.airframe, table)
+            before = len(context.findings)
+            if dead is None:
                 context.report(
                     cls,
                     element.start,
@@ -51,3 +63,77 @@ class LegacySupervisionSection(Rule):
                     'name="MIXING" prefix="MOTOR_MIXING_"',
                     supervision_fix(context.document, context.airframe, table),
                 )
+                continue
+            context.report(
+                cls,
+                element.start,
+                element.end,
+                f"SUPERVISION_ section {dead}; MOTOR_MIXING_ has no equivalent: delete it "
+                "rather than migrate it",
+            )
+            configured = cls.code in context.options.severities
+            if not configured and len(context.findings) > before:
+                context.findings[-1] = replace(context.findings[-1], severity=Severity.INFO)
+
+
+_TABLE_DEFINES = ("NB_MOTOR", "FRONT_ROTOR_CW")
+_ASCTEC_V1_RE = re.compile(r"booz2_actuators_asctec\.makefile|\bactuators_asctec\.c\b")
+_NPS_RE = re.compile(r"simulator_nps\.makefile|\bnps\b", re.IGNORECASE)
+
+
+def _makefile_text(airframe: Airframe) -> str:
+    """The raw ``<makefile>`` text of the airframe, its ``#`` comment lines left out."""
+    root = airframe.root
+    if root is None:
+        return ""
+    document = airframe.document
+    parts: list[str] = []
+    for element in root.find_all("makefile"):
+        if element.close is not None:
+            text = document.text(element.end, element.close[0])
+            parts.extend(line for line in text.splitlines() if not line.lstrip().startswith("#"))
+    return "\n".join(parts)
+
+
+def _dead_in_its_era(airframe: Airframe, table: MixingTable) -> str | None:
+    """Why the section was read by nothing even before v5.0 (None when its driver read it).
+
+    Only the trims of an AscTec v1 driver, which mixes on the speed controllers and read
+    SUPERVISION_TRIM_A/E/R alone (until 2012); or no actuators driver that ran supervision at
+    all (heli, or a passthrough firmware) and no NPS target that ran it.
+    """
+    names = [define.name for define in table.section.defines]
+    has_table = any(name in _TABLE_DEFINES or name.endswith("_COEF") for name in names)
+    makefile = _makefile_text(airframe)
+    actuators = [module for module in airframe.modules if module.name == "actuators"]
+    if not has_table:
+        asctec_v1 = any((module.type or "").lower() == "asctec" for module in actuators) or bool(
+            _ASCTEC_V1_RE.search(makefile)
+        )
+        if asctec_v1 and "ASCTEC_V2" not in makefile.upper():
+            return "holds only trims for the AscTec v1 driver, which mixes on the speed controllers"
+    if "NPS_NO_SUPERVISION" not in makefile and _runs_nps(airframe, makefile):
+        return None  # the booz-era simulator ran supervision
+    firmwares = {(element.get("name") or "").lower() for element in airframe.firmware_elements}
+    if actuators and all((module.type or "").lower() == "heli" for module in actuators):
+        return "was read by nothing even in its era: the heli actuators never ran supervision"
+    if not actuators and "actuators" not in makefile and firmwares & _NO_MIXER_FIRMWARES:
+        return "was read by nothing even in its era: its firmware runs no mixer"
+    return None
+
+
+_NO_MIXER_FIRMWARES = {"lisa_passthrough", "fixedwing"}
+
+
+def _runs_nps(airframe: Airframe, makefile: str) -> bool:
+    """Whether a target of the airframe is the NPS simulator."""
+    if _NPS_RE.search(makefile):
+        return True
+    root = airframe.root
+    if root is None:
+        return False
+    return any(
+        (element.get("name") or "").lower() == "nps" or (element.get("type") or "") == "nps"
+        for element in root.iter()
+        if element.name in ("target", "subsystem", "module")
+    )
