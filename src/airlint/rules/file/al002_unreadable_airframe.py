@@ -16,10 +16,16 @@ class UnreadableAirframe(Rule):
     """The file is not an airframe that Paparazzi's parser can read.
 
     What it does: reports an empty file, a file whose root element is not ``<airframe>``, and
-    syntax that xml-light rejects too: mismatched or unclosed tags, an unterminated tag or
-    comment, a ``<`` that starts no tag. airlint reads nothing else from such a file.
+    what xml-light 2.4 rejects too: mismatched or unclosed tags, an end tag in another case, an
+    unterminated tag or comment, a ``<`` that starts no tag, an unquoted attribute value, text
+    outside the root element, a ``>`` in text (a stray ``/>``), and a ``&`` in text that starts
+    no entity. A file that lacks its ``<airframe>`` start tag is one finding, at the
+    ``</airframe>`` that closes nothing. After a structural error the other rules still judge
+    the ``<section>`` elements that were read without ambiguity (closed by their own end tag,
+    with no error inside); their findings say that the file must be repaired first and carry no
+    fix.
 
-    Why it matters: the build stops on it, and no rule can judge a table it cannot read
+    Why it matters: the build stops on it, and no rule can judge what it cannot read
     faithfully.
 
     Failing example::
