@@ -13,7 +13,7 @@ from airlint.findings import Edit, Finding, Fix, Severity
 from airlint.fixes import engine as fixer
 from airlint.fixes.engine import FixOptions, FixOutcome, fix_bytes, splice
 from airlint.migrations.request import FixRequest
-from airlint.rules import structure
+from airlint.rules.structure import al106_coef_exceeds_scale
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import lint_bytes
 from airlint.source.scanner import Document
@@ -344,11 +344,13 @@ def test_overlapping_fixes_wait_for_the_next_round_and_safe_ones_go_first() -> N
 def test_a_fix_that_breaks_the_file_is_refused(monkeypatch: pytest.MonkeyPatch) -> None:
     data = (FIXTURES / "fix_latin1.xml").read_bytes()
 
-    def broken(document: Document, table: object) -> Fix:
-        start = document.data.index(b"</section>")
+    def broken(document: Document, table: object) -> Fix | None:
+        start = document.data.find(b"</section>")
+        if start < 0:  # the broken file, linted again: its intact parts still are
+            return None
         return Fix("unsafe", "break it", (Edit(start, start + 2, b""),))
 
-    monkeypatch.setattr(structure, "scale_fix", broken)
+    monkeypatch.setattr(al106_coef_exceeds_scale, "scale_fix", broken)
     outcome = fix(data, unsafe=True)
     assert outcome.data == data and not outcome.changed and outcome.applied == []
     assert outcome.error is not None and "introduce AL002" in outcome.error
@@ -361,7 +363,7 @@ def test_a_fix_that_does_not_fix_is_refused(monkeypatch: pytest.MonkeyPatch) -> 
         start = document.data.index(b"<!--") + 4
         return Fix("unsafe", "touch a comment", (Edit(start, start, b" "),))
 
-    monkeypatch.setattr(structure, "scale_fix", useless)
+    monkeypatch.setattr(al106_coef_exceeds_scale, "scale_fix", useless)
     outcome = fix(data, unsafe=True)
     assert not outcome.changed and outcome.error is not None
     assert "'touch a comment' did not remove AL106" in outcome.error
@@ -506,7 +508,9 @@ def test_configured_normalization_geometry_and_fail_level(
         r"hexa.xml:4: AL602 re-normalize the table from wiki to paparazzi \(\S*hexa.toml, 4dof", out
     )
     assert run_cli(capsys, "check", "hexa.xml")[:2] == (0, "no problems in 1 file\n")
-    status, out, _ = run_cli(capsys, "fix", "latin.xml")  # AL106 (a warning) is left: fails here
+    # AL106 (info: 256 with SCALE 255) is left: fails at fail-on info only
+    assert run_cli(capsys, "fix", "latin.xml")[0] == 0
+    status, out, _ = run_cli(capsys, "fix", "--config", "fail-on='info'", "latin.xml")
     assert status == 1 and "AL106" in out
     assert run_cli(capsys, "fix", "--config", "fail-on='error'", "latin.xml")[0] == 0
 

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, TypeVar
 
 from airlint.findings import Finding
 from airlint.model.airframe import Airframe
-from airlint.rules import file as file_rules
+from airlint.rules.file import gate as file_rules
 from airlint.rules.base import FAMILIES, Context, LintOptions, Rule, family_rules
 from airlint.source.scanner import Document, Source, scan
 
@@ -66,5 +66,6 @@ def lint_bytes(data: bytes, path: str, options: LintOptions | None = None) -> Fi
             continue
         for rule in rules:
             rule.check(context)
+    file_rules.settle(context)
     context.findings.sort(key=lambda finding: (finding.start, finding.code))
     return FileReport(path, context.findings, False, document, context.airframe)

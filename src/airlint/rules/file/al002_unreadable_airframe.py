@@ -1,0 +1,57 @@
+"""AL002: the file is not an airframe that Paparazzi's parser can read."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from airlint.findings import Severity
+from airlint.rules.file.reading import readability
+from airlint.rules.base import Rule
+
+if TYPE_CHECKING:
+    from airlint.rules.base import Context
+
+
+class UnreadableAirframe(Rule):
+    """The file is not an airframe that Paparazzi's parser can read.
+
+    What it does: reports an empty file, a file whose root element is not ``<airframe>``, and
+    what xml-light 2.4 rejects too: mismatched or unclosed tags, an end tag in another case, an
+    unterminated tag or comment, a ``<`` that starts no tag, an unquoted attribute value, text
+    outside the root element, a ``>`` in text (a stray ``/>``), and a ``&`` in text that starts
+    no entity. A file that lacks its ``<airframe>`` start tag is one finding, at the
+    ``</airframe>`` that closes nothing. After a structural error the other rules still judge
+    the ``<section>`` elements that were read without ambiguity (closed by their own end tag,
+    with no error inside); their findings say that the file must be repaired first and carry no
+    fix.
+
+    Why it matters: the build stops on it, and no rule can judge what it cannot read
+    faithfully.
+
+    Failing example::
+
+        <airframe name="quad">
+          <firmware name="rotorcraft">
+            <module name="motor_mixing">
+          </firmware>
+        </airframe>
+
+    Passing example::
+
+        <airframe name="quad">
+          <firmware name="rotorcraft">
+            <module name="motor_mixing"/>
+          </firmware>
+        </airframe>
+
+    Fix safety: no automatic fix; the file is left alone.
+    """
+
+    code = "AL002"
+    name = "unreadable-airframe"
+    severity = Severity.ERROR
+
+    @classmethod
+    def check(cls, context: Context) -> None:
+        for start, end, message in context.shared(readability).problems:
+            context.report(cls, start, end, message)
