@@ -106,7 +106,7 @@ def test_crlf_survives_and_inserted_lines_use_crlf() -> None:
     assert b"trailing spaces kept here:   \r\n" in new
     assert (
         b"  <command_laws>\r\n"
-        b'    <call fun="motor_mixing_run(autopilot_get_motors_on(),FALSE,values)"/>\r\n'
+        b'    <call fun="motor_mixing_run(autopilot_motors_on,FALSE,values)"/>\r\n'
         b'    <set servo="NW" value="motor_mixing.commands[0]"/>\r\n'
     ) in new
     assert b'<servo name="SE" no="2" min="1000" neutral="1100" max="1900"/>\r\n' in new
@@ -264,29 +264,24 @@ def test_normalization_is_not_guessed_when_the_implied_layout_does_not_decide_it
 
 
 def test_migration_checks_clean_apart_from_what_it_left_undone(tmp_path: Path) -> None:
-    explained = {  # code left after the migration -> the undone step that explains it
-        "AL105": "not moved into the motor servos",
-        "AL301": "load the motor_mixing module",
-        "AL202": None,  # the seed's typo: fixed by AL204 with the declared layout only
-    }
-    for name in (
-        "fix_legacy_servos.xml",
-        "fix_crlf.xml",
-        "fix_tabs.xml",
-        "seed_supervision_typo.xml",
-    ):
-        outcome = fix((FIXTURES / name).read_bytes(), unsafe=True)
+    """Every finding check reports after the migration was there before it or is a step the
+    message names by its code ("[AL105]"); see tests/test_migration.py for the corpus run."""
+    for name in ("fix_legacy_servos.xml", "fix_crlf.xml", "fix_tabs.xml", "fix_legacy_laws.xml"):
+        data = (FIXTURES / name).read_bytes()
+        before = {f.code for f in fix(data).report.findings} - {"AL109"}
+        outcome = fix(data, unsafe=True)
         (migration,) = [a for a in outcome.applied if a.codes == "AL109"]
-        undone = migration.fix.message.partition("left undone: ")[2]
+        named = set(re.findall(r"\[(AL\d{3})\]", migration.fix.message))
         for finding in outcome.report.findings:
-            assert finding.code in explained, (name, finding.message)
-            reason = explained[finding.code]
-            assert reason is None or reason in undone, (name, finding.message, undone)
+            assert finding.code in before | named, (name, finding.message)
     clean = fix((FIXTURES / "fix_legacy_servos.xml").read_bytes(), unsafe=True)
-    assert clean.report.findings == [] and "left undone" not in clean.applied[0].fix.message
+    assert clean.report.findings == []
+    assert "[AL" not in clean.applied[0].fix.message  # nothing left that check would report
     seed = fix((FIXTURES / "seed_supervision_typo.xml").read_bytes(), True, str(SEED_GEOMETRY))
-    assert codes(seed) == ["AL204", "AL109"]
-    assert sorted(f.code for f in seed.report.findings) == ["AL105", "AL105"]
+    assert codes(seed) == ["AL204"]  # no driver in the file: the migration is refused
+    (refusal,) = [f for f in seed.report.findings if f.code == "AL109"]
+    assert refusal.fix is not None and refusal.fix.edits == ()
+    assert refusal.fix.message.startswith("no migration: the flight targets load no actuators")
 
 
 def test_migration_rewrites_existing_laws_and_lists_what_it_cannot_prove() -> None:
@@ -299,7 +294,7 @@ def test_migration_rewrites_existing_laws_and_lists_what_it_cannot_prove() -> No
     assert '<servo name="BACK"  no="1" min="0" neutral="3" max="200"/>' in new
     assert '<define name="MIN_MOTOR_STARTUP" value="10"/>' in new
     message = outcome.applied[0].fix.message
-    for undone in ("pwm_supervision", "MIN_MOTOR_STARTUP 10 was kept", "autopilot_get_motors_on()"):
+    for undone in ("MIN_MOTOR_STARTUP 10 was kept", "autopilot_get_motors_on()"):
         assert undone in message.partition("left undone:")[2]
 
 
@@ -309,7 +304,7 @@ def test_migration_without_servos_comments_out_stop_motor() -> None:
     outcome = fix(no_servos, unsafe=True, enabled={"AL109"})
     assert_exact(outcome)
     assert (
-        b'<!-- airlint: set the motor servos\' min from <define name="STOP_MOTOR" value="1000"/> -->'
+        b'<!-- not migrated, set the motor servos\' min from <define name="STOP_MOTOR" value="1000"/> -->'
         in outcome.data
     )
     assert b'<define name="MIN_MOTOR"  value="1100"/>' in outcome.data  # #error until moved
@@ -403,8 +398,10 @@ def test_exit_status_follows_check_on_the_result(
     path = copy(tmp_path, "seed_supervision_typo.xml")
     status, out, _ = run_cli(capsys, "fix", str(path), "--geometry", str(SEED_GEOMETRY))
     assert status == 0 and "AL109" in out  # the typo is fixed; the warning remains
+    fixed = path.read_bytes()
     status, out, _ = run_cli(capsys, "fix", "--unsafe-fixes", str(path))
-    assert status == 1 and "AL105" in out  # MIN/MAX_MOTOR could not be moved: errors remain
+    assert status == 0 and "AL109" in out  # no driver shown: the migration is refused
+    assert path.read_bytes() == fixed
 
 
 @pytest.mark.parametrize("name", ["fix_crlf.xml", "fix_latin1.xml", "fix_tabs.xml"])

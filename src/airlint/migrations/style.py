@@ -135,6 +135,51 @@ def remove_all(document: Document, defines: Sequence[Define]) -> list[Edit]:
     return [remove_element(document, define.element) for define in defines]
 
 
+_TRAILING_COMMENT_RE = re.compile(rb"[ \t]*<!--(?:(?!-->)[^\n])*-->[ \t]*\r?(?:\n|\Z)")
+
+
+def remove_define(document: Document, element: Element) -> Edit:
+    """Remove a define and what only described it: a comment after it on its own line goes with
+    it, and where it shares a line, the blank before it too (no orphaned comment, no double
+    space)."""
+    data = document.data
+    start, end = element.start, element.outer_end
+    line_start = data.rfind(b"\n", 0, start) + 1
+    alone_before = not data[line_start:start].strip()
+    trailing = _TRAILING_COMMENT_RE.match(data, end)
+    if alone_before and trailing is not None:
+        return Edit(line_start, trailing.end(0), b"")
+    removal = remove_element(document, element)
+    if (removal.start, removal.end) != (start, end):
+        return removal  # whole lines
+    blank = start
+    while blank > line_start and data[blank - 1] in b" \t":
+        blank -= 1
+    if alone_before:  # text follows on the line: drop the blank after instead
+        after = end
+        while after < len(data) and data[after] in b" \t":
+            after += 1
+        return Edit(start, after, b"")
+    return Edit(blank, end, b"")
+
+
+def rename_name(document: Document, define: Define, new: str) -> Edit:
+    """Rename a define, taking the length change out of the spaces after its name attribute so
+    that the values stay in their column (at least one space is kept)."""
+    attribute = define.name_attr
+    data = document.data
+    after = attribute.end
+    while after < len(data) and data[after] == 0x20:
+        after += 1
+    spaces = after - attribute.end
+    growth = len(new) - len(attribute.value)
+    if spaces == 0 or after >= len(data) or data[after] in b"/>":
+        return Edit(attribute.value_start, attribute.value_end, new.encode(document.encoding))
+    kept = max(1, spaces - growth)
+    content = new.encode(document.encoding) + attribute.quote + b" " * kept
+    return Edit(attribute.value_start, after, content)
+
+
 def named_defines(table: MixingTable, names: Sequence[str]) -> list[Define]:
     """Every define (duplicates included) of ``names`` in the section, in document order."""
     return [define for define in table.section.defines if define.name in names]

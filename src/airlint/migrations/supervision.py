@@ -1,72 +1,243 @@
-"""The SUPERVISION_ -> MOTOR_MIXING_ migration (AL109)."""
+"""The SUPERVISION_ -> MOTOR_MIXING_ migration (AL109).
+
+What the legacy code did, read in the Paparazzi sources of each era (docs/migration-review.md):
+
+- ``supervision.c`` (``booz_supervision.c`` in the booz2 tree) ran the table only where the
+  actuators driver built it: MKK, AscTec v2 (``ACTUATORS_ASCTEC_V2_PROTOCOL``) and
+  ``pwm_supervision``. AscTec v1 (``actuators_asctec.c`` without that define) sends the attitude
+  commands to the AscTec board, which mixes; there ``SUPERVISION_TRIM_*`` were trims on the
+  attitude commands and the table was never read.
+- ``supervision.commands[i] = (coef * command + trim) / SCALE`` was bounded to
+  ``MIN_MOTOR..MAX_MOTOR`` and written straight to the driver: the limits and the trims are in
+  driver units (µs for PWM, 0..255 for MKK and AscTec). ``motor_mixing`` writes 0..9600 and the
+  ``<set>`` laws map that onto the servo's neutral..max.
+- ``actuators_pwm_supervision.c`` multiplied roll, pitch and yaw by 2 and mapped the thrust as
+  ``thrust * ((MAX_MOTOR - MIN_MOTOR) / 200) + MIN_MOTOR`` before mixing.
+- ``FRONT_ROTOR_CW`` chose the hard-coded plus mixer of ``booz2_supervision.h`` (2008-2009).
+
+The result targets the first Paparazzi releases with MOTOR_MIXING_: v5.0 (2013-06) until the
+autopilot refactor of 2017-02, the releases that still build ``<subsystem>`` firmware. The call
+written is the one of that era, ``motor_mixing_run(autopilot_motors_on,FALSE,values)``.
+"""
 
 from __future__ import annotations
 
 import re
-from typing import TYPE_CHECKING
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
 
 from airlint.findings import Edit, Fix
 from airlint.migrations.style import (
     append_children,
     child_indent,
     encode_lines,
-    remove_all,
+    factor_text,
+    remove_define,
+    rename_name,
     style_of,
 )
 from airlint.model.airframe import MIXING_PREFIX, SUPERVISION_PREFIX, Airframe, Define, Servo
 from airlint.model.mixing import RUN_CALL, MixingTable
-from airlint.source.edits import (
-    line_ending,
-    line_indent,
-    replace_value,
-)
+from airlint.model.positions import from_signs, name_position
+from airlint.source.edits import line_ending, line_indent, replace_value
 from airlint.source.scanner import Document, Element
-
-if TYPE_CHECKING:
-    pass
 
 TRIMS = {"TRIM_A": "TRIM_ROLL", "TRIM_E": "TRIM_PITCH", "TRIM_R": "TRIM_YAW"}
 MOVED = (("MIN_MOTOR", "neutral"), ("MAX_MOTOR", "max"), ("STOP_MOTOR", "min"))
 DRIVER_UNIT_DEFINES = ("MIN_MOTOR_STARTUP", "MAX_NEGATIVE_MOTOR_STEP", "MAX_POSITIVE_MOTOR_STEP")
+
+TARGET = (
+    "Paparazzi v5.0 (2013-06) to the 2017-02 autopilot refactor, the releases with MOTOR_MIXING_ "
+    "that still build <subsystem> firmware"
+)
+ERA_CALL = "motor_mixing_run(autopilot_motors_on,FALSE,values)"
+"""The call of the target era; from 2017-02 on the first argument is autopilot_get_motors_on()."""
+TARGET_NOW = "today's Paparazzi (the firmware already loads motor_mixing as a <module>)"
+MIXER_ERA = "motor_mixing firmware"
+
+SUPERVISION_DRIVERS = ("pwm_supervision", "mkk", "asctec_v2")
+"""Drivers whose build ran supervision.c over the table."""
+DRIVER_UNITS = {"pwm_supervision": "µs", "pwm": "µs", "mkk": "0..255", "asctec_v2": "0..255"}
+MIXER_DRIVERS = ("pwm", "mkk", "asctec_v2")
+"""Servo drivers of a firmware that already runs motor_mixing."""
+V5_DRIVER = {"pwm_supervision": "pwm", "mkk": "mkk", "asctec_v2": "asctec_v2"}
+_NOT_FLIGHT_TARGETS = ("sim", "nps", "hitl", "jsbsim")
+
 _LEGACY_REF_RE = re.compile(rb"\bsupervision(?=\s*\.\s*commands\b|_run\b)")
 _MIXER_REF_RE = re.compile(rb"\b(?:supervision|motor_mixing)(?:_run\b|\s*\.\s*commands\b)")
 _SUPERVISION_NAME_RE = re.compile(rb"\bSUPERVISION_([A-Za-z0-9_]+)")
 _COMMANDS_RE = re.compile(rb"\b(?:supervision|motor_mixing)\s*\.\s*commands\s*\[\s*([^\]]*?)\s*\]")
+_NUMBER_RE = re.compile(r"-?\d+(\.\d*)?")
+_MAKEFILE_DRIVERS = (  # the first that matches a line wins: v2 before v1
+    (re.compile(rb"actuators_pwm_supervision"), "pwm_supervision"),
+    (re.compile(rb"actuators_asctec_v2|ACTUATORS_ASCTEC_V2_PROTOCOL"), "asctec_v2"),
+    (re.compile(rb"actuators_mkk"), "mkk"),
+    (re.compile(rb"actuators_asctec"), "asctec"),
+    (re.compile(rb"actuators_buss"), "buss"),
+)
+_C_NAMES_RE = re.compile(rb"\bSUPERVISION_[A-Z][A-Z0-9_]*|\bsupervision(?:\s*\.\s*\w+|_run\w*)")
+
+UNREPORTED = "[check does not report this]"
+
+
+@dataclass(frozen=True)
+class Driver:
+    """The actuators driver of the flight target, and the text that shows it."""
+
+    name: str
+    evidence: str
+    era: str  # "booz2 <makefile> (2008-2010)" or "<firmware> with <subsystem> (2010-2012)"
+
+
+def legacy_drivers(document: Document, airframe: Airframe) -> list[Driver]:
+    """The actuators drivers the flight targets build (sim/nps targets are left out)."""
+    found: dict[str, Driver] = {}
+    for element in airframe.firmware_elements:
+        for item in _flight_items(element):
+            if item.name in ("subsystem", "module") and item.get("name") == "actuators":
+                kind = (item.get("type") or "").strip()
+                evidence = f'<{item.name} name="actuators" type="{kind}"/>'
+                found.setdefault(kind, Driver(kind, evidence, "<firmware> with <subsystem>"))
+    root = document.root
+    for element in root.iter("makefile") if root is not None else ():
+        for name, evidence in _makefile_drivers(document, element):
+            found.setdefault(name, Driver(name, evidence, "booz2 <makefile>"))
+    return list(found.values())
+
+
+def _flight_items(element: Element) -> Iterator[Element]:
+    for child in element.children:
+        if child.name == "target" and (child.get("name") or "").strip() in _NOT_FLIGHT_TARGETS:
+            continue
+        yield child
+        yield from _flight_items(child)
+
+
+def _makefile_drivers(document: Document, element: Element) -> Iterator[tuple[str, str]]:
+    if element.close is None:
+        return
+    for raw in document.data[element.end : element.close[0]].splitlines():
+        line = raw.strip()
+        if line.startswith(b"#") or not (line.startswith(b"include") or line.startswith(b"ap.")):
+            continue
+        for pattern, name in _MAKEFILE_DRIVERS:
+            if pattern.search(line):
+                yield name, line.decode("ascii", "replace")
+                break
+
+
+class _Refused(Exception):
+    """The whole migration is refused; the text says why."""
 
 
 class _Migration:
-    """Collects the edits, the steps done and the steps left undone of one section's migration."""
+    """Collects the edits, the steps done, refused and left undone of one section's migration."""
 
-    def __init__(self, document: Document, airframe: Airframe, table: MixingTable) -> None:
+    def __init__(
+        self, document: Document, airframe: Airframe, table: MixingTable, home: Path | None
+    ) -> None:
         self.document = document
         self.airframe = airframe
         self.table = table
         self.section = table.section
+        self.home = home
         self.edits: list[Edit] = []
         self.done: list[str] = []
+        self.refused: list[str] = []
         self.undone: list[str] = []
         self.gone: set[int] = set()  # starts of the defines removed or commented out
+        self.limits: tuple[float, float] | None = None  # MIN_MOTOR, MAX_MOTOR once moved
+        self.driver = Driver("", "", "")
+        self.modern = False  # the firmware already loads motor_mixing as a <module>
+        self.call = ERA_CALL
 
     def run(self) -> Fix:
+        try:
+            self.driver = self.check_driver()
+        except _Refused as refusal:
+            return Fix("unsafe", f"no migration: {refusal}", ())
         self.rename_section()
-        self.rename_trims()
         referenced = self.rewrite_laws()
         motors, why = self.motor_servos(referenced)
         if why and (not referenced or any(self.section.all(name) for name, _ in MOVED)):
             laws = "" if referenced else ", so no command laws were added"
             self.undone.append(f"the motor servos are unknown ({why}){laws}")
         self.move_limits(motors)
+        self.convert_trims()
+        wired = referenced
         if not referenced and motors:
-            self.add_laws(motors)
+            wired = self.add_laws(motors)
+        if wired and motors:
+            self.name_notes(motors)
         self.rewrite_references()
-        self.notes()
-        message = (
-            "migrate SUPERVISION_ to MOTOR_MIXING_ (the dead section becomes the mixer's "
-            "configuration): " + "; ".join(self.done)
+        self.notes(wired)
+        target = TARGET_NOW if self.modern else TARGET
+        message = f"migrate SUPERVISION_ to MOTOR_MIXING_ for {target}; did: " + "; ".join(
+            self.done
         )
+        if self.refused:
+            message += "; refused: " + "; ".join(self.refused)
         if self.undone:
             message += "; left undone: " + "; ".join(self.undone)
         return Fix("unsafe", message, tuple(sorted(self.edits, key=lambda edit: edit.start)))
+
+    # --- what the legacy build did with the section ----------------------------------------------
+
+    def check_driver(self) -> Driver:
+        rotor_cw = self.section.lookup("FRONT_ROTOR_CW")
+        if rotor_cw is not None:
+            raise _Refused(
+                "FRONT_ROTOR_CW selected the hard-coded plus mixer of booz2_supervision.h "
+                "(2008-2009; front, right, back, left with the front rotor clockwise), which has "
+                "no MOTOR_MIXING_ counterpart; renaming it would give a define nothing reads. "
+                "Write the table for the real layout (TYPE QUAD_PLUS, or --geometry) by hand"
+            )
+        drivers = legacy_drivers(self.document, self.airframe)
+        names = sorted({driver.name for driver in drivers})
+        board = [d for d in drivers if d.name == "asctec"]
+        if board:
+            raise _Refused(
+                f"{board[0].evidence} is AscTec v1: the attitude commands go to the AscTec "
+                "board, which mixes; only actuators_asctec_v2 defines "
+                "ACTUATORS_ASCTEC_V2_PROTOCOL and builds supervision.c, so this table never ran "
+                "and motor_mixing must not be wired in. Its TRIM_A/E/R are trims on the attitude "
+                "commands (actuators_asctec.c added SUPERVISION_TRIM_* to the commands until "
+                "2012-10), not mixer settings"
+            )
+        if not drivers:
+            raise _Refused(
+                "the flight targets load no actuators driver, so nothing shows that "
+                "supervision.c ran this table (MKK, AscTec v2 and pwm_supervision build it)"
+            )
+        converted = self._mixer_firmware(drivers)
+        if converted is not None:
+            return converted
+        unknown = [d for d in drivers if d.name not in SUPERVISION_DRIVERS]
+        if unknown:
+            raise _Refused(
+                f"{unknown[0].evidence}: that driver is not one known to run supervision.c "
+                "(MKK, AscTec v2, pwm_supervision), so the file does not show what read this table"
+            )
+        if len(names) > 1:
+            raise _Refused(
+                f"the flight targets build several drivers ({', '.join(names)}), whose units "
+                "for MIN/MAX_MOTOR differ; which one the section was written for is the user's call"
+            )
+        return drivers[0]
+
+    def _mixer_firmware(self, drivers: list[Driver]) -> Driver | None:
+        """The driver of a firmware that already loads motor_mixing (the section was left
+        behind when it was converted): its table is what the mixer was meant to read."""
+        mixer = [m for m in self.airframe.modules if m.name == "motor_mixing"]
+        if not mixer or len(drivers) != 1 or drivers[0].name not in MIXER_DRIVERS:
+            return None
+        self.modern = mixer[0].element.name == "module"
+        if self.modern:
+            self.call = RUN_CALL
+        return Driver(drivers[0].name, drivers[0].evidence, MIXER_ERA)
+
+    # --- the section ------------------------------------------------------------------------------
 
     def rename_section(self) -> None:
         element = self.section.element
@@ -81,15 +252,49 @@ class _Migration:
             )
         elif name.value != "MIXING":
             self.edits.append(replace_value(self.document, name, "MIXING"))
-        self.done.append('section renamed to name="MIXING" prefix="MOTOR_MIXING_"')
+        self.done.append(
+            f'section renamed to name="MIXING" prefix="MOTOR_MIXING_" (driver {self.driver.name}, '
+            f"from {self.driver.evidence})"
+        )
 
-    def rename_trims(self) -> None:
-        renamed = [d for d in self.section.defines if d.name in TRIMS]
-        for define in renamed:
-            self.edits.append(replace_value(self.document, define.name_attr, TRIMS[define.name]))
+    def convert_trims(self) -> None:
+        """TRIM_A/E/R were added at supervision.c's output, in driver units: a zero is renamed,
+        another value is scaled into pprz units by 9600 / (MAX_MOTOR - MIN_MOTOR)."""
+        renamed: list[str] = []
+        for define in (d for d in self.section.defines if d.name in TRIMS):
+            new = TRIMS[define.name]
+            value = (define.value or "").strip()
+            number = _number(value)
+            if number == 0:
+                self.edits.append(rename_name(self.document, define, new))
+                renamed.append(f"{define.name} -> {new}")
+                continue
+            self.gone.add(define.element.start)
+            if number is None or self.limits is None or define.value_attr is None:
+                why = (
+                    f"{value!r} is not a number"
+                    if number is None
+                    else "MIN/MAX_MOTOR were not moved, so the scale is unknown"
+                )
+                self.edits.append(self._comment_out(define, f"{new} (pprz units)"))
+                self.refused.append(
+                    f"{define.name} {value} became a comment: it is in driver units, {new} is in "
+                    f"pprz units (x9600 / (MAX_MOTOR - MIN_MOTOR)) and {why}"
+                )
+                continue
+            low, high = self.limits
+            factor = 9600 / (high - low)
+            scaled = round(number * factor)
+            self.edits.append(rename_name(self.document, define, new))
+            self.edits.append(replace_value(self.document, define.value_attr, str(scaled)))
+            self.done.append(
+                f"{define.name} {value} -> {new} {scaled} (driver units to pprz: "
+                f"x{factor_text(factor)} = 9600 / (MAX_MOTOR {_text(high)} - MIN_MOTOR {_text(low)}))"
+            )
         if renamed:
-            names = dict.fromkeys(f"{d.name} -> {TRIMS[d.name]}" for d in renamed)
-            self.done.append(", ".join(names))
+            self.done.append(", ".join(dict.fromkeys(renamed)) + " (0 in any unit)")
+
+    # --- command laws -----------------------------------------------------------------------------
 
     def rewrite_laws(self) -> bool:
         """Rename supervision references in the command laws; whether any law uses the mixer."""
@@ -155,7 +360,11 @@ class _Migration:
             self.done.append("SUPERVISION_<NAME> references -> MOTOR_MIXING_<NAME>")
         if stale:
             verb = "is" if len(stale) == 1 else "are"
-            self.undone.append(f"{', '.join(stale)} {verb} still referenced but no longer defined")
+            self.undone.append(
+                f"{', '.join(stale)} {verb} still referenced but no longer defined {UNREPORTED}"
+            )
+
+    # --- the motor servos -------------------------------------------------------------------------
 
     def motor_count(self) -> int | None:
         columns = self.table.columns()
@@ -204,26 +413,38 @@ class _Migration:
         return [mapping[index] for index in range(count)], ""
 
     def move_limits(self, motors: list[Servo]) -> None:
-        """MIN/MAX/STOP_MOTOR (driver units) become the motor servos' neutral, max and min."""
+        """MIN/MAX/STOP_MOTOR (driver units) become the motor servos' neutral, max and min, where
+        their values and the servos' are in the driver's units."""
+        values = {}
+        for name, _ in MOVED:
+            define = self.section.lookup(name)
+            if define is not None:
+                values[name] = (define.value or "").strip()
+        mismatch = self._unit_mismatch(motors, values) if motors else None
+        if mismatch:
+            self.refused.append(mismatch)
+        usable = bool(motors) and mismatch is None
         kept = []
         for name, field in MOVED:
             defines = self.section.all(name)
             if not defines:
                 continue
-            value = (defines[-1].value or "").strip()
-            reason = f" ({value!r} is not a number)" if motors else ""
+            value = values[name]
+            reason = f" ({value!r} is not a number)" if usable else ""
             self.gone.update(define.element.start for define in defines)
-            if motors and re.fullmatch(r"-?\d+(\.\d*)?", value):
+            if usable and _NUMBER_RE.fullmatch(value):
                 for servo in motors:
                     self._set_field(servo, field, value)
-                self.edits += remove_all(self.document, defines)
+                self.edits += [remove_define(self.document, d.element) for d in defines]
                 names = ", ".join(servo.name for servo in motors)
                 self.done.append(f"{name} {value} -> {field} of {names}")
             elif name == "STOP_MOTOR":  # kept, it would be read in pprz units: a spinning stop
-                self.edits += [self._comment_out(define, field) for define in defines]
+                self.edits += [
+                    self._comment_out(define, f"motor servos' {field}") for define in defines
+                ]
                 self.undone.append(
                     f"STOP_MOTOR {value} (driver units) became a comment: set it as the motor "
-                    f"servos' min{reason}"
+                    f"servos' min{reason} {UNREPORTED}"
                 )
             else:
                 kept.append((name, value, field, reason))
@@ -232,8 +453,33 @@ class _Migration:
             fields = " and ".join(field for _, _, field, _ in kept)
             self.undone.append(
                 f"{listed} not moved into the motor servos' {fields}{kept[0][3]}: "
-                "the build stops with #error until they are"
+                "the build stops with #error until they are [AL105]"
             )
+        low = _number(values.get("MIN_MOTOR", ""))
+        high = _number(values.get("MAX_MOTOR", ""))
+        if usable and low is not None and high is not None and high > low:
+            self.limits = (low, high)
+
+    def _unit_mismatch(self, motors: list[Servo], values: dict[str, str]) -> str | None:
+        """Why the limits cannot be copied into these servos, or None."""
+        unit = DRIVER_UNITS[self.driver.name]
+        for name, value in values.items():
+            number = _number(value)
+            if number is not None and _unit_of(number) not in (unit, "both"):
+                return (
+                    f"MIN/MAX/STOP_MOTOR not moved: {name} {value} is not in {unit}, the unit of "
+                    f"driver {self.driver.name}"
+                )
+        for servo in motors:
+            for field in ("min", "neutral", "max"):
+                number = _number((servo.field(field) or "").strip())
+                if number is not None and _unit_of(number) not in (unit, "both"):
+                    return (
+                        f"MIN/MAX/STOP_MOTOR not moved: servo {servo.name} has {field} "
+                        f"{_text(number)}, not in {unit} like driver {self.driver.name}'s "
+                        "MIN/MAX_MOTOR; copying across units would set a wrong idle"
+                    )
+        return None
 
     def _set_field(self, servo: Servo, field: str, value: str) -> None:
         attribute = servo.element.attr(field)
@@ -245,24 +491,29 @@ class _Migration:
         elif attribute.value.strip() != value:
             self.edits.append(replace_value(self.document, attribute, value))
 
-    def _comment_out(self, define: Define, field: str) -> Edit:
+    def _comment_out(self, define: Define, what: str) -> Edit:
+        """A comment that keeps the define; it does not start with ``airlint:`` (a suppression)."""
         element = define.element
         original = self.document.data[element.start : element.outer_end].replace(b"--", b"- -")
-        text = f"<!-- airlint: set the motor servos' {field} from ".encode("ascii")
+        text = f"<!-- not migrated, set the {what} from ".encode("ascii")
         return Edit(element.start, element.outer_end, text + original + b" -->")
 
-    def add_laws(self, motors: list[Servo]) -> None:
+    def add_laws(self, motors: list[Servo]) -> bool:
         """Old output i went to channel i: call the mixer and set servo ``no`` i from output i."""
         laws_elements = self.airframe.laws_elements
         servos_elements = self.airframe.servos_elements
         if laws_elements and laws_elements[0].start < servos_elements[0].start:
-            self.undone.append("no command laws were added: <command_laws> comes before <servos>")
-            return
+            self.undone.append(
+                "no command laws were added: <command_laws> comes before <servos> [AL307]"
+            )
+            return False
         if len(laws_elements) > 1:
-            self.undone.append("no command laws were added: there are several <command_laws>")
-            return
+            self.undone.append(
+                f"no command laws were added: there are several <command_laws> {UNREPORTED}"
+            )
+            return False
         style = style_of(self.document, motors[0].element)
-        lines = [style.element("call", ("fun", RUN_CALL))] + [
+        lines = [style.element("call", ("fun", self.call))] + [
             style.element(
                 "set", ("servo", servo.name), ("value", f"motor_mixing.commands[{index}]")
             )
@@ -273,8 +524,9 @@ class _Migration:
         else:
             self.edits.append(self._new_laws(servos_elements[-1], lines))
         self.done.append(
-            f"command laws: motor_mixing_run and motor i -> the servo with no i ({len(motors)} motors)"
+            f"command laws: {self.call} and motor i -> the servo with no i ({len(motors)} motors)"
         )
+        return True
 
     def _new_laws(self, servos: Element, lines: list[str]) -> Edit:
         eol = line_ending(self.document)
@@ -283,35 +535,192 @@ class _Migration:
         block = [indent + b"<command_laws>", *inner, indent + b"</command_laws>"]
         return Edit(servos.outer_end, servos.outer_end, b"".join(eol + line for line in block))
 
-    def notes(self) -> None:
-        if any(
-            m.name == "actuators" and m.type == "pwm_supervision" for m in self.airframe.modules
-        ):
+    def name_notes(self, motors: list[Servo]) -> None:
+        """Names the old build never compared with the table, and that check now compares."""
+        columns = self.table.columns()
+        if columns is None:
+            return
+        roll, pitch = columns[0], columns[1]
+        where = [
+            from_signs(roll[i], pitch[i]) if i < len(roll) else None for i in range(len(motors))
+        ]
+        wrong = []
+        for index, servo in enumerate(motors):
+            named, placed = name_position(servo.name), where[index]
+            if named is not None and placed is not None and named.contradicts(placed):
+                wrong.append(f"{servo.name} (motor {index}, {placed.label} by the table)")
+        if wrong:
             self.undone.append(
-                'replace the actuators subsystem type="pwm_supervision" by the motor_mixing module '
-                'and actuators "pwm"'
+                "the old driver never read the servo names, and these contradict the table: "
+                f"{', '.join(wrong)}; the wiring by channel is kept, rename the servos or fix "
+                "the table [AL304]"
             )
-        elif not self.airframe.has_module("motor_mixing"):
-            self.undone.append("load the motor_mixing module")
+        names = None
+        for section in self.airframe.sections_with_prefix("NPS_"):
+            define = section.lookup("ACTUATOR_NAMES")
+            if define is not None and define.value:
+                names = [n.strip() for n in define.value.strip().strip("{}").split(",")]
+        if names is None:
+            return
+        clash = [
+            f"{name} (output {index})"
+            for index, name in enumerate(names[: len(motors)])
+            if (pos := name_position(name)) is not None
+            and where[index] is not None
+            and pos.contradicts(where[index])  # type: ignore[arg-type]
+        ]
+        if len(names) != len(motors) or clash:
+            detail = ", ".join(clash) if clash else f"{len(names)} names for {len(motors)} motors"
+            self.undone.append(
+                f"NPS ACTUATOR_NAMES now follow the mixer's outputs and do not match: {detail} "
+                "[AL501]"
+            )
+
+    # --- what is left -----------------------------------------------------------------------------
+
+    def notes(self, wired: bool) -> None:
+        if self.driver.era.startswith("booz2"):
+            self.undone.append(
+                f"the build is a raw booz2 <makefile> ({self.driver.evidence}, 2008-2010): "
+                'rewrite it as <firmware name="rotorcraft"> with <subsystem> entries, which the '
+                f"target needs {UNREPORTED}"
+            )
+        elif self.driver.name == "pwm_supervision":
+            self.undone.append(
+                'replace <subsystem name="actuators" type="pwm_supervision"/> by type="pwm" '
+                f"{UNREPORTED}"
+            )
+        if not self.airframe.has_module("motor_mixing"):
+            code = "[AL301]" if wired else UNREPORTED  # AL301 looks at laws that read the mixer
+            self.undone.append(f'load the mixer: <subsystem name="motor_mixing"/> {code}')
         for law in self.airframe.laws:
             fun = (law.fun or "").replace(" ", "")
-            if (
-                law.kind == "call"
-                and fun.startswith("supervision_run(")
-                and ("autopilot_get_motors_on()" not in fun)
-            ):
+            flag = self.call.partition("(")[2].partition(",")[0]
+            if law.kind == "call" and fun.startswith("supervision_run(") and flag not in fun:
                 self.undone.append(
-                    f"the call keeps its arguments ({law.fun}); today's first one is "
-                    "autopilot_get_motors_on()"
+                    f"the call keeps its arguments ({law.fun}); the target's first one is "
+                    f"{flag} {UNREPORTED}"
                 )
         for name in DRIVER_UNIT_DEFINES:
             define = self.section.lookup(name)
             if define is not None:
                 self.undone.append(
-                    f"{name} {define.value} was kept, but its unit changes from driver units to pprz [0, 9600]"
+                    f"{name} {define.value} was kept, but its unit changes from driver units to "
+                    f"pprz [0, 9600] {UNREPORTED}"
                 )
         if self.motor_count() is None and not self.table.explicit_arrays():
-            self.undone.append("the section has no coefficient table: set TYPE or the table")
+            self.undone.append(
+                "the section has no coefficient table: set TYPE or the table [AL102]"
+            )
+        if wired and self.driver.era != MIXER_ERA:
+            self.undone.append(self.gain_note())
+        self.undone.append(self.module_note())
+        if not self.modern:
+            self.undone.append(
+                "for Paparazzi from 2017-02 on, the call's first argument is "
+                f"autopilot_get_motors_on() and <subsystem> entries become <module> {UNREPORTED}"
+            )
+
+    def gain_note(self) -> str:
+        """The per-axis factor the gains absorb (mixing-math §5): supervision wrote driver units,
+        motor_mixing writes 0..9600 mapped onto neutral..max."""
+        if self.limits is None:
+            return (
+                "the loop gains change (supervision wrote driver units, motor_mixing writes "
+                "0..9600 over the servo's neutral..max), by a factor the file cannot give "
+                f"without MIN/MAX_MOTOR moved {UNREPORTED}"
+            )
+        low, high = self.limits
+        span = high - low
+        prescale = 2 if self.driver.name == "pwm_supervision" else 1
+        axis = prescale * 9600 / span
+        if self.driver.name == "pwm_supervision":
+            thrust = 9600 * ((high - low) // 200) / span
+            how = (
+                "actuators_pwm_supervision.c doubled roll, pitch and yaw and mapped the thrust "
+                "through (MAX_MOTOR - MIN_MOTOR) / 200 + MIN_MOTOR"
+            )
+            thrust_text = f"thrust x{factor_text(thrust)}"
+        else:
+            how = "supervision.c wrote coef x command / SCALE straight to the driver"
+            thrust_text = f"thrust x{factor_text(9600 / span)} above MIN_MOTOR"
+        era = (
+            "as in every booz2 <makefile> airframe"
+            if self.driver.era.startswith("booz2")
+            else "if the file predates 2012-03-22, when the commands moved to +-9600 (the file "
+            "does not show its date)"
+        )
+        return (
+            f"the loop gains change: {how}; motor_mixing maps 0..9600 onto neutral..max "
+            f"({_text(low)}..{_text(high)}), so with commands in driver units, {era}, multiply "
+            f"the stabilization gains by roll x{factor_text(axis)}, pitch x{factor_text(axis)}, "
+            f"yaw x{factor_text(axis)} and the {thrust_text} {UNREPORTED}"
+        )
+
+    def module_note(self) -> str:
+        if self.home is None:
+            return (
+                "modules that read SUPERVISION_* or supervision.* were not searched: no "
+                f"Paparazzi tree given (--paparazzi-home) {UNREPORTED}"
+            )
+        airborne = self.home / "sw" / "airborne"
+        if not airborne.is_dir():
+            return (
+                f"modules that read SUPERVISION_* or supervision.* were not searched: "
+                f"{self.home} has no sw/airborne {UNREPORTED}"
+            )
+        readers = modules_reading_supervision(self.airframe, self.home)
+        if not readers:
+            return (
+                f"no loaded module's C reads SUPERVISION_* or supervision.* (searched {airborne})"
+            )
+        listed = "; ".join(
+            f"{module} ({', '.join(names)} in {path})" for module, path, names in readers
+        )
+        return f"loaded modules read the old names and stop compiling: {listed} {UNREPORTED}"
+
+
+def modules_reading_supervision(airframe: Airframe, home: Path) -> list[tuple[str, str, list[str]]]:
+    """(module, file, names) for each loaded module whose C sources use SUPERVISION_* or
+    supervision.* names, found through conf/modules/<name>.xml under ``home``."""
+    found = []
+    airborne = home / "sw" / "airborne"
+    for module in airframe.modules:
+        name = module.name.strip().removesuffix(".xml")
+        if module.name == "actuators" or not re.fullmatch(r"[A-Za-z0-9_]+", name):
+            continue
+        spec = home / "conf" / "modules" / f"{name}.xml"
+        try:
+            text = spec.read_bytes()
+        except OSError:
+            continue
+        folders = [m.decode() for m in re.findall(rb'\bdir="([^"]+)"', text)] or [name]
+        files = [m.decode() for m in re.findall(rb'<(?:file|header)[^>]*\bname="([^"]+)"', text)]
+        for folder in folders:
+            for file in files:
+                path = airborne / "modules" / folder / file
+                try:
+                    source = path.read_bytes()
+                except OSError:
+                    continue
+                names = sorted({m.decode() for m in _C_NAMES_RE.findall(source)})
+                if names:
+                    found.append((name, str(path.relative_to(home)), names))
+    return found
+
+
+def _unit_of(value: float) -> str | None:
+    """Which driver units a limit can be in: µs (PWM), 0..255 (MKK, AscTec), or both."""
+    pwm, byte = 500 <= value <= 2500, 0 <= value <= 255
+    return "both" if pwm and byte else "µs" if pwm else "0..255" if byte else None
+
+
+def _number(text: str) -> float | None:
+    return float(text) if _NUMBER_RE.fullmatch(text.strip()) else None
+
+
+def _text(value: float) -> str:
+    return str(int(value)) if value == int(value) else str(value)
 
 
 def _literal_index(index: str, airframe: Airframe) -> int | None:
@@ -325,11 +734,19 @@ def _literal_index(index: str, airframe: Airframe) -> int | None:
     return None
 
 
-def supervision_fix(document: Document, airframe: Airframe, table: MixingTable) -> Fix | None:
-    """Migrate a SUPERVISION_ section per paparazzi-airframes.md §3.2 (None if MOTOR_MIXING_ exists)."""
+def supervision_fix(
+    document: Document,
+    airframe: Airframe,
+    table: MixingTable,
+    paparazzi_home: str | Path | None = None,
+) -> Fix | None:
+    """Migrate a SUPERVISION_ section per paparazzi-airframes.md §3.2 (None if MOTOR_MIXING_
+    exists). Where the legacy build did not run the table, the fix has no edits and its message
+    says why. ``paparazzi_home`` lets it search the loaded modules for the old names."""
     if (
         airframe.sections_with_prefix(MIXING_PREFIX)
         or len(airframe.sections_with_prefix(SUPERVISION_PREFIX)) > 1
     ):
         return None  # which section the build would keep is a decision for the user
-    return _Migration(document, airframe, table).run()
+    home = Path(paparazzi_home) if paparazzi_home else None
+    return _Migration(document, airframe, table, home).run()
