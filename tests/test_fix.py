@@ -276,7 +276,8 @@ def test_migration_checks_clean_apart_from_what_it_left_undone(tmp_path: Path) -
             assert finding.code in before | named, (name, finding.message)
     clean = fix((FIXTURES / "fix_legacy_servos.xml").read_bytes(), unsafe=True)
     assert clean.report.findings == []
-    assert "[AL" not in clean.applied[0].fix.message  # nothing left that check would report
+    named = set(re.findall(r"\[(AL\d{3})\]", clean.applied[0].fix.message))
+    assert named == {"AL601"} and codes(clean) == ["AL109", "AL601"]  # its safe fix follows
     seed = fix((FIXTURES / "seed_supervision_typo.xml").read_bytes(), True, str(SEED_GEOMETRY))
     assert codes(seed) == ["AL204"]  # no driver in the file: the migration is refused
     (refusal,) = [f for f in seed.report.findings if f.code == "AL109"]

@@ -22,23 +22,26 @@ written is the one of that era, ``motor_mixing_run(autopilot_motors_on,FALSE,val
 
 from __future__ import annotations
 
+import html
 import re
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
 from airlint.findings import Edit, Fix
+from airlint.migrations.presets import preset_table
 from airlint.migrations.style import (
     append_children,
     child_indent,
     encode_lines,
     factor_text,
+    integer_table,
     remove_define,
     rename_name,
     style_of,
 )
 from airlint.model.airframe import MIXING_PREFIX, SUPERVISION_PREFIX, Airframe, Define, Servo
-from airlint.model.mixing import RUN_CALL, MixingTable
+from airlint.model.mixing import PRESET_NAMES, RUN_CALL, MixingTable
 from airlint.model.positions import from_signs, name_position
 from airlint.source.edits import line_ending, line_indent, replace_value
 from airlint.source.scanner import Document, Element
@@ -62,6 +65,14 @@ DRIVER_UNITS = {"pwm_supervision": "µs", "pwm": "µs", "mkk": "0..255", "asctec
 MIXER_DRIVERS = ("pwm", "mkk", "asctec_v2")
 """Servo drivers of a firmware that already runs motor_mixing."""
 V5_DRIVER = {"pwm_supervision": "pwm", "mkk": "mkk", "asctec_v2": "asctec_v2"}
+OTHER_DRIVERS = {
+    "skiron": "actuators_skiron.c runs supervision.c but sends output i to byte "
+    "ACTUATORS_SKIRON_IDX[i] of one I2C frame; no servo driver is known that keeps that mapping "
+    "under motor_mixing, so which servo each motor becomes cannot be proven",
+    "heli": "actuators_heli.c sets the actuators from the command laws (SetActuatorsFromCommands) "
+    "and never runs supervision.c: the table was not read",
+}
+"""Drivers whose sources were read and that the migration cannot carry over."""
 _NOT_FLIGHT_TARGETS = ("sim", "nps", "hitl", "jsbsim")
 
 _LEGACY_REF_RE = re.compile(rb"\bsupervision(?=\s*\.\s*commands\b|_run\b)")
@@ -214,6 +225,9 @@ class _Migration:
         if converted is not None:
             return converted
         unknown = [d for d in drivers if d.name not in SUPERVISION_DRIVERS]
+        for driver in unknown:
+            if driver.name in OTHER_DRIVERS:
+                raise _Refused(f"{driver.evidence}: {OTHER_DRIVERS[driver.name]}")
         if unknown:
             raise _Refused(
                 f"{unknown[0].evidence}: that driver is not one known to run supervision.c "
@@ -420,7 +434,7 @@ class _Migration:
             define = self.section.lookup(name)
             if define is not None:
                 values[name] = (define.value or "").strip()
-        mismatch = self._unit_mismatch(motors, values) if motors else None
+        mismatch = self._unit_mismatch(motors, values)
         if mismatch:
             self.refused.append(mismatch)
         usable = bool(motors) and mismatch is None
@@ -455,10 +469,31 @@ class _Migration:
                 f"{listed} not moved into the motor servos' {fields}{kept[0][3]}: "
                 "the build stops with #error until they are [AL105]"
             )
+        if usable and "STOP_MOTOR" not in values:
+            self.check_stopped(motors)
         low = _number(values.get("MIN_MOTOR", ""))
         high = _number(values.get("MAX_MOTOR", ""))
         if usable and low is not None and high is not None and high > low:
             self.limits = (low, high)
+
+    def check_stopped(self, motors: list[Servo]) -> None:
+        """Disarmed, supervision.c wrote 0 (pwm_supervision: PWM_OFF 1000 µs); motor_mixing
+        writes STOP_MOTOR -9600, which the laws map to the servo's min."""
+        if self.driver.era == MIXER_ERA:
+            return
+        stopped = 1000.0 if self.driver.name == "pwm_supervision" else 0.0
+        other = [
+            f"{servo.name} min {_text(number)}"
+            for servo in motors
+            if (number := _number((servo.field("min") or "").strip())) is not None
+            and number != stopped
+        ]
+        if other:
+            self.undone.append(
+                f"disarmed motors got {_text(stopped)} from the old driver and now get the servo "
+                f"min: {', '.join(other)}; set min to {_text(stopped)} to keep them stopped "
+                f"{UNREPORTED}"
+            )
 
     def _unit_mismatch(self, motors: list[Servo], values: dict[str, str]) -> str | None:
         """Why the limits cannot be copied into these servos, or None."""
@@ -559,7 +594,8 @@ class _Migration:
         for section in self.airframe.sections_with_prefix("NPS_"):
             define = section.lookup("ACTUATOR_NAMES")
             if define is not None and define.value:
-                names = [n.strip() for n in define.value.strip().strip("{}").split(",")]
+                text = html.unescape(define.value).strip().strip("{}")
+                names = [n.strip().strip('"').strip() for n in text.split(",")]
         if names is None:
             return
         clash = [
@@ -611,6 +647,13 @@ class _Migration:
         if self.motor_count() is None and not self.table.explicit_arrays():
             self.undone.append(
                 "the section has no coefficient table: set TYPE or the table [AL102]"
+            )
+        preset = _equal_preset(self.table)
+        if preset is not None:
+            reverse = " with REVERSE" if preset[1] else ""
+            self.undone.append(
+                f"the table equals the {preset[0]} preset{reverse}: TYPE says the same in one "
+                "line [AL601]"
             )
         if wired and self.driver.era != MIXER_ERA:
             self.undone.append(self.gain_note())
@@ -707,6 +750,18 @@ def modules_reading_supervision(airframe: Airframe, home: Path) -> list[tuple[st
                 if names:
                     found.append((name, str(path.relative_to(home)), names))
     return found
+
+
+def _equal_preset(table: MixingTable) -> tuple[str, bool] | None:
+    """The preset the table equals once it is a MOTOR_MIXING_ table (what AL601 will see)."""
+    values = integer_table(table)
+    if values is None or (table.nb_motor is not None and table.nb_motor != values.nb_motor):
+        return None
+    for name in PRESET_NAMES:
+        for reverse in (False, True):
+            if preset_table(name, reverse) == values:
+                return name, reverse
+    return None
 
 
 def _unit_of(value: float) -> str | None:

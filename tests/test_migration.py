@@ -1,0 +1,293 @@
+"""The SUPERVISION_ -> MOTOR_MIXING_ migration (AL109's unsafe fix), point by point, and its
+reviewed run over the legacy airframes of the shared corpus (docs/migration-review.md)."""
+
+from __future__ import annotations
+
+import re
+import tomllib
+from collections import Counter
+from pathlib import Path
+
+import pytest
+
+from airlint.findings import Fix
+from airlint.fixes.engine import FixOptions, FixOutcome, fix_bytes
+from airlint.migrations.supervision import supervision_fix
+from airlint.model.airframe import SUPERVISION_PREFIX, build
+from airlint.model.mixing import mixing_tables
+from airlint.rules.base import LintOptions
+from airlint.rules.engine import lint_bytes
+from airlint.source.scanner import Document
+from tests.conftest import CORPUS, FIXTURES, ROOT
+
+OUTCOMES = ROOT / "tests" / "corpus" / "migration_outcomes.toml"
+NAMED_CODE = re.compile(r"\[(AL\d{3})\]")
+
+
+def migration(data: bytes, home: str | Path | None = None) -> Fix:
+    """The AL109 fix of the file's SUPERVISION_ section."""
+    document = Document(data)
+    airframe = build(document)
+    (table,) = [t for t in mixing_tables(airframe) if t.section.prefix == SUPERVISION_PREFIX]
+    fix = supervision_fix(document, airframe, table, home)
+    assert fix is not None
+    return fix
+
+
+def migrate(data: bytes) -> FixOutcome:
+    options = LintOptions()
+    options.enabled = {"AL109"}.__contains__
+    return fix_bytes(data, "x.xml", FixOptions(options, unsafe=True))
+
+
+def fixture(name: str) -> bytes:
+    return (FIXTURES / f"migration_{name}.xml").read_bytes()
+
+
+def section(message: str, part: str) -> str:
+    """The ``did``, ``refused`` or ``left undone`` part of a migration message."""
+    match = re.search(rf"(?:^|; ){part}: (.*?)(?=; (?:did|refused|left undone): |$)", message)
+    return match.group(1) if match else ""
+
+
+def assert_check_promise(data: bytes, fix: Fix, new: bytes) -> None:
+    """check reports nothing after the migration that was not there before or is named."""
+    before = Counter(f.code for f in lint_bytes(data, "x.xml", LintOptions()).findings)
+    after = Counter(f.code for f in lint_bytes(new, "x.xml", LintOptions()).findings)
+    named = set(NAMED_CODE.findall(fix.message))
+    unexplained = {code for code in after - before if code not in named}
+    assert not unexplained, (unexplained, fix.message)
+
+
+# --- 1. drivers that mix on the ESC board ----------------------------------------------------------
+
+
+def test_asctec_v1_is_refused_and_its_trims_are_attitude_trims() -> None:
+    for name in ("asctec_v1", "asctec_v1_trims"):
+        fix = migration(fixture(name))
+        assert fix.edits == ()
+        assert fix.message.startswith("no migration: ")
+        assert "AscTec v1" in fix.message and "board, which mixes" in fix.message
+        assert "trims on the attitude commands" in fix.message
+        assert (
+            "load the motor_mixing" not in fix.message
+            and "motor_mixing.commands" not in fix.message
+        )
+        outcome = migrate(fixture(name))
+        assert outcome.applied == [] and outcome.data == fixture(name)
+
+
+def test_sim_targets_do_not_decide_the_driver() -> None:
+    # the asctec_v1 fixture builds mkk for its sim target only: the flight driver decides
+    assert "AscTec v1" in migration(fixture("asctec_v1")).message
+
+
+# --- 2. values across units ------------------------------------------------------------------------
+
+
+def test_limits_are_not_copied_across_units() -> None:
+    data = fixture("units")
+    outcome = migrate(data)
+    (applied,) = outcome.applied
+    message = applied.fix.message
+    assert b'neutral="3"' not in outcome.data and b'max="200"' not in outcome.data
+    assert "MIN_MOTOR 3 is not in µs, the unit of driver pwm_supervision" in section(
+        message, "refused"
+    )
+    assert "[AL105]" in section(message, "left undone")
+    assert_check_promise(data, applied.fix, outcome.data)
+
+
+def test_pwm_servos_refuse_byte_limits_of_an_mkk_driver() -> None:
+    data = fixture("units").replace(b'type="pwm_supervision"', b'type="mkk"')
+    message = migration(data).message
+    assert "servo FRONT has min 1000, not in 0..255 like driver mkk's MIN/MAX_MOTOR" in message
+
+
+def test_non_zero_trims_are_scaled_into_pprz_units_with_the_factor() -> None:
+    data = fixture("mkk_trims")
+    outcome = migrate(data)
+    (applied,) = outcome.applied
+    did = section(applied.fix.message, "did")
+    assert "TRIM_A 6 -> TRIM_ROLL 277 (driver units to pprz: x46.2 = 9600 / (MAX_MOTOR 210" in did
+    assert "TRIM_E -3 -> TRIM_PITCH -138" in did
+    assert b'<define name="TRIM_ROLL"   value="277"/>' in outcome.data
+    assert_check_promise(data, applied.fix, outcome.data)
+
+
+def test_a_trim_without_a_known_scale_becomes_a_comment() -> None:
+    outcome = migrate(fixture("units"))
+    assert (
+        b'<!-- not migrated, set the TRIM_ROLL (pprz units) from <define name="TRIM_A" '
+        b'value="40"/> -->'
+    ) in outcome.data
+    refused = section(outcome.applied[0].fix.message, "refused")
+    assert "TRIM_A 40 became a comment" in refused and "the scale is unknown" in refused
+
+
+# --- 3. defines with an old meaning ----------------------------------------------------------------
+
+
+def test_front_rotor_cw_is_not_renamed() -> None:
+    fix = migration(fixture("front_rotor_cw"))
+    assert fix.edits == ()
+    assert "FRONT_ROTOR_CW selected the hard-coded plus mixer of booz2_supervision.h" in fix.message
+    assert b"MOTOR_MIXING_FRONT_ROTOR_CW" not in migrate(fixture("front_rotor_cw")).data
+
+
+# --- 4. old drivers pre-scaled the commands --------------------------------------------------------
+
+
+def test_pwm_supervision_gives_the_per_axis_gain_factor() -> None:
+    message = migration(fixture("pwm_supervision")).message
+    undone = section(message, "left undone")
+    assert "actuators_pwm_supervision.c doubled roll, pitch and yaw" in undone
+    # 2 x 9600 / (1900 - 1100) for the attitude axes; 9600 x ((1900 - 1100) / 200) / 800
+    assert "roll x24, pitch x24, yaw x24 and the thrust x48" in undone
+    assert "if the file predates 2012-03-22" in undone  # a <subsystem> file does not show its date
+
+
+def test_a_booz2_makefile_airframe_is_from_before_the_pprz_range() -> None:
+    message = migration(fixture("booz2_mkk")).message
+    undone = section(message, "left undone")
+    assert "as in every booz2 <makefile> airframe" in undone
+    assert "roll x46.2, pitch x46.2, yaw x46.2" in undone  # 9600 / (210 - 2)
+    assert 'rewrite it as <firmware name="rotorcraft">' in undone
+    assert "driver mkk, from include $(CFG_BOOZ)/subsystems/booz2_actuators_mkk.makefile" in message
+
+
+def test_a_commented_out_makefile_line_is_not_the_driver() -> None:
+    assert "booz2_actuators_asctec" not in migration(fixture("booz2_mkk")).message
+
+
+# --- 5. modules that read the old names ------------------------------------------------------------
+
+
+def test_without_a_paparazzi_tree_the_modules_are_said_unsearched() -> None:
+    message = migration(fixture("pwm_supervision")).message
+    assert "were not searched: no Paparazzi tree given (--paparazzi-home)" in message
+
+
+def test_modules_reading_the_old_names_are_listed(tmp_path: Path) -> None:
+    assert "has no sw/airborne" in migration(fixture("pwm_supervision"), tmp_path).message
+    (tmp_path / "conf" / "modules").mkdir(parents=True)
+    (tmp_path / "conf" / "modules" / "gps_reader.xml").write_text(
+        '<module name="gps_reader" dir="gps"><makefile><file name="gps_reader.c"/>'
+        "</makefile></module>"
+    )
+    source = tmp_path / "sw" / "airborne" / "modules" / "gps"
+    source.mkdir(parents=True)
+    (source / "gps_reader.c").write_text(
+        "int n = SUPERVISION_NB_MOTOR;\nint c = supervision.commands[0];\n"
+    )
+    message = migration(fixture("pwm_supervision"), tmp_path).message
+    assert (
+        "loaded modules read the old names and stop compiling: gps_reader (SUPERVISION_NB_MOTOR, "
+        "supervision.commands in sw/airborne/modules/gps/gps_reader.c)"
+    ) in message
+    (source / "gps_reader.c").write_text("int n = MOTOR_MIXING_NB_MOTOR;\n")
+    assert "no loaded module's C reads" in migration(fixture("pwm_supervision"), tmp_path).message
+
+
+# --- 6. which Paparazzi the result targets ---------------------------------------------------------
+
+
+def test_a_subsystem_firmware_gets_the_call_of_its_era() -> None:
+    outcome = migrate(fixture("pwm_supervision"))
+    message = outcome.applied[0].fix.message
+    assert message.startswith(
+        "migrate SUPERVISION_ to MOTOR_MIXING_ for Paparazzi v5.0 (2013-06) to the 2017-02 "
+        "autopilot refactor"
+    )
+    assert b'<call fun="motor_mixing_run(autopilot_motors_on,FALSE,values)"/>' in outcome.data
+    assert "from 2017-02 on, the call's first argument is autopilot_get_motors_on()" in message
+    assert 'replace <subsystem name="actuators" type="pwm_supervision"/> by type="pwm"' in message
+
+
+def test_a_module_firmware_gets_todays_call() -> None:
+    outcome = migrate((FIXTURES / "fix_legacy_servos.xml").read_bytes())
+    message = outcome.applied[0].fix.message
+    assert "for today's Paparazzi" in message and "2017-02" not in message
+    assert b"motor_mixing_run(autopilot_get_motors_on(),FALSE,values)" in outcome.data
+    assert "loop gains" not in message  # the firmware already ran motor_mixing
+
+
+# --- 7. the fixer's own output -----------------------------------------------------------------------
+
+
+def test_the_marker_comment_is_not_a_suppression() -> None:
+    data = re.sub(
+        rb"  <servos.*?</servos>\n", b"", fixture("pwm_supervision"), flags=re.S
+    )  # no servos: STOP_MOTOR becomes a comment
+    outcome = migrate(data)
+    assert b"<!-- not migrated, set the motor servos' min from" in outcome.data
+    after = lint_bytes(outcome.data, "x.xml", LintOptions())
+    assert "AL900" not in {f.code for f in after.findings}
+
+
+# --- 9. cosmetics ------------------------------------------------------------------------------------
+
+
+def test_a_removed_define_takes_its_comment_and_renames_keep_the_column() -> None:
+    outcome = migrate(fixture("pwm_supervision"))
+    assert b"send 1 ms pulses" not in outcome.data  # the comment went with STOP_MOTOR
+    assert b"\n  <define" not in outcome.data and b"  \n" not in outcome.data
+    new = migrate(fixture("mkk_trims")).data.decode()
+    columns = {line.index("value=") for line in new.splitlines() if "<define name=" in line}
+    assert columns == {31}  # as before: TRIM_ROLL, TRIM_PITCH, TRIM_YAW took up the padding
+    assert "<!-- idle -->" not in new
+
+
+def test_every_fixture_keeps_the_check_promise() -> None:
+    for path in sorted(FIXTURES.glob("migration_*.xml")):
+        data = path.read_bytes()
+        outcome = migrate(data)
+        for applied in outcome.applied:
+            assert_check_promise(data, applied.fix, outcome.data)
+
+
+# --- the reviewed corpus run --------------------------------------------------------------------------
+
+
+def _outcomes() -> list[dict[str, str]]:
+    with OUTCOMES.open("rb") as stream:
+        return list(tomllib.load(stream)["file"])
+
+
+def _outcome_of(fix: Fix) -> str:
+    if not fix.edits:
+        return "refused"
+    return "partial" if "the motor servos are unknown" in fix.message else "migrated"
+
+
+def test_recorded_outcomes_are_complete_and_reviewed() -> None:
+    recorded = _outcomes()
+    assert len({entry["path"] for entry in recorded}) == len(recorded)
+    for entry in recorded:
+        assert entry["verdict"] in ("right", "refused rightly", "wrong"), entry
+        assert entry["outcome"] in ("migrated", "partial", "refused"), entry
+        assert (entry["outcome"] == "refused") == (entry["verdict"] == "refused rightly"), entry
+    if CORPUS.is_dir():
+        legacy = {
+            str(path.relative_to(CORPUS))
+            for path in CORPUS.rglob("*.xml")
+            if b'prefix="SUPERVISION_"' in path.read_bytes()
+        }
+        assert legacy == {entry["path"] for entry in recorded}
+
+
+@pytest.mark.parametrize("entry", _outcomes(), ids=lambda entry: entry["path"])
+def test_corpus_migration_matches_its_review(entry: dict[str, str]) -> None:
+    path = CORPUS / entry["path"]
+    if not path.is_file():
+        pytest.skip("the shared Paparazzi corpus is not present")
+    data = path.read_bytes()
+    fix = migration(data)
+    assert _outcome_of(fix) == entry["outcome"], fix.message
+    assert entry["expect"] in fix.message, fix.message
+    assert entry["verdict"] != "wrong"
+    if fix.edits:
+        outcome = migrate(data)
+        (applied,) = outcome.applied
+        assert applied.fix == fix
+        assert_check_promise(data, fix, outcome.data)
