@@ -160,6 +160,16 @@ def test_a_commented_out_makefile_line_is_not_the_driver() -> None:
     assert "booz2_actuators_asctec" not in migration(fixture("booz2_mkk")).message
 
 
+def test_a_makefile_with_the_v2_protocol_define_is_asctec_v2() -> None:
+    data = fixture("booz2_mkk").replace(
+        b"include $(CFG_BOOZ)/subsystems/booz2_actuators_mkk.makefile",
+        b"ap.CFLAGS += -DACTUATORS_ASCTEC_V2_PROTOCOL\n"
+        b"ap.srcs += $(SRC_FIRMWARE)/actuators/actuators_asctec.c",
+    )
+    message = migration(data).message
+    assert "driver asctec_v2, from ap.CFLAGS += -DACTUATORS_ASCTEC_V2_PROTOCOL" in message
+
+
 # --- 5. modules that read the old names ------------------------------------------------------------
 
 

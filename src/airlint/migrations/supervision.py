@@ -64,7 +64,6 @@ SUPERVISION_DRIVERS = ("pwm_supervision", "mkk", "asctec_v2")
 DRIVER_UNITS = {"pwm_supervision": "µs", "pwm": "µs", "mkk": "0..255", "asctec_v2": "0..255"}
 MIXER_DRIVERS = ("pwm", "mkk", "asctec_v2")
 """Servo drivers of a firmware that already runs motor_mixing."""
-V5_DRIVER = {"pwm_supervision": "pwm", "mkk": "mkk", "asctec_v2": "asctec_v2"}
 OTHER_DRIVERS = {
     "skiron": "actuators_skiron.c runs supervision.c but sends output i to byte "
     "ACTUATORS_SKIRON_IDX[i] of one I2C frame; no servo driver is known that keeps that mapping "
@@ -111,9 +110,14 @@ def legacy_drivers(document: Document, airframe: Airframe) -> list[Driver]:
                 evidence = f'<{item.name} name="actuators" type="{kind}"/>'
                 found.setdefault(kind, Driver(kind, evidence, "<firmware> with <subsystem>"))
     root = document.root
+    raw: dict[str, Driver] = {}
     for element in root.iter("makefile") if root is not None else ():
         for name, evidence in _makefile_drivers(document, element):
-            found.setdefault(name, Driver(name, evidence, "booz2 <makefile>"))
+            raw.setdefault(name, Driver(name, evidence, "booz2 <makefile>"))
+    if "asctec_v2" in raw:  # -DACTUATORS_ASCTEC_V2_PROTOCOL next to actuators_asctec.c
+        raw.pop("asctec", None)
+    for name, driver in raw.items():
+        found.setdefault(name, driver)
     return list(found.values())
 
 
