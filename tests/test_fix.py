@@ -281,8 +281,8 @@ def test_migration_checks_clean_apart_from_what_it_left_undone(tmp_path: Path) -
     seed = fix((FIXTURES / "seed_supervision_typo.xml").read_bytes(), True, str(SEED_GEOMETRY))
     assert codes(seed) == ["AL204"]  # no driver in the file: the migration is refused
     (refusal,) = [f for f in seed.report.findings if f.code == "AL109"]
-    assert refusal.fix is not None and refusal.fix.edits == ()
-    assert refusal.fix.message.startswith("no migration: the flight targets load no actuators")
+    assert refusal.fix is None
+    assert "by hand (no migration: the flight targets load no actuators" in refusal.message
 
 
 def test_migration_rewrites_existing_laws_and_lists_what_it_cannot_prove() -> None:

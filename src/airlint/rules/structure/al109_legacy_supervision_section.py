@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
 from airlint.migrations.supervision import supervision_fix
+from airlint.model.includes import find_home
 from airlint.model.mixing import mixing_tables
 from airlint.rules.base import Rule
 
@@ -37,9 +38,14 @@ class LegacySupervisionSection(Rule):
 
         <section name="MIXING" prefix="MOTOR_MIXING_">
 
-    Fix safety: unsafe; ``airlint fix --unsafe-fixes`` migrates the section (TRIM_A/E/R to
-    TRIM_ROLL/PITCH/YAW, MIN/MAX/STOP_MOTOR into the motor servos, command laws rewritten) and
-    lists every step it could not prove. The sections that are info have no fix.
+    Fix safety: unsafe, and only where the file shows the legacy build ran the table (its
+    actuators driver is one whose table the migration knows); ``airlint fix --unsafe-fixes``
+    then migrates the section (TRIM_A/E/R to TRIM_ROLL/PITCH/YAW with the unit factor,
+    MIN/MAX/STOP_MOTOR into the motor servos when the units agree, command laws rewritten) and
+    lists every step it did, refused or left undone, each with the code ``check`` will report
+    for it. Where the migration is refused (a driver that mixes on the speed controllers,
+    ``FRONT_ROTOR_CW``, an unknown driver), the message says why and there is no fix. The
+    sections that are info have no fix.
     """
 
     code = "AL109"
@@ -55,14 +61,15 @@ class LegacySupervisionSection(Rule):
             dead = _dead_in_its_era(context.airframe, table)
             before = len(context.findings)
             if dead is None:
-                context.report(
-                    cls,
-                    element.start,
-                    element.end,
+                message = (
                     "SUPERVISION_ section is dead since Paparazzi v5.0; migrate it to "
-                    'name="MIXING" prefix="MOTOR_MIXING_"',
-                    supervision_fix(context.document, context.airframe, table),
+                    'name="MIXING" prefix="MOTOR_MIXING_"'
                 )
+                home = find_home(context.path, context.options.paparazzi_home)
+                fix = supervision_fix(context.document, context.airframe, table, home)
+                if fix is not None and not fix.edits:  # a refusal: its reason, and no fix
+                    message, fix = f"{message} by hand ({fix.message})", None
+                context.report(cls, element.start, element.end, message, fix)
                 continue
             context.report(
                 cls,
