@@ -6,7 +6,7 @@ import pytest
 
 from airlint.math.geometry import PRESETS
 from airlint.math.layout import CCW, CW, Geometry, Rotor
-from airlint.model.positions import Namer, Position, from_signs, name_position
+from airlint.model.positions import Namer, Position, from_signs, is_surface, name_position
 
 FRONT, BACK, LEFT, RIGHT = Position(1, 0), Position(-1, 0), Position(0, -1), Position(0, 1)
 FL, FR, BL, BR = Position(1, -1), Position(1, 1), Position(-1, -1), Position(-1, 1)
@@ -161,3 +161,10 @@ def test_namer_judges_names_as_a_group() -> None:
         )
     )
     assert declared.positions(["UR", "BR", "BL", "UL"]) == {"UR": FR, "BR": BR, "BL": BL}
+
+
+def test_surfaces_are_told_from_motors() -> None:
+    for name in ("AIL_LEFT", "FLAP_RIGHT", "ELEVON_L", "ELE", "RUDDER", "TILT_FRONT", "VTAIL_L"):
+        assert is_surface(name), name
+    for name in ("FRONT_LEFT", "M1", "MOTOR_0", "tailRotor", "ELEC", "select"):
+        assert not is_surface(name), name

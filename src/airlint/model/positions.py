@@ -96,6 +96,20 @@ _SURFACE_PARTS = (
     "skew",
 )
 """Parts of names of control surfaces and other non-rotors: ``AIL_LEFT``, ``VTAIL_LEFT``."""
+_CONTROL_SURFACES = (
+    "ail",
+    "flap",
+    "elev",
+    "rud",
+    "tilt",
+    "canard",
+    "spoil",
+    "vtail",
+    "htail",
+    "ruddervator",
+)
+"""Starts of words that name a control surface or a tilt servo: ``AIL_LEFT``, ``ELEVON_R``,
+``FLAPERON``, ``RUDDER``, ``TILT_FRONT``, ``VTAIL_LEFT``; also the bare ``ELE``."""
 _CHUNK_RE = re.compile(r"[a-z]+")
 _CAMEL_RE = re.compile(r"(?<=[a-z])(?=[A-Z])")
 
@@ -142,6 +156,12 @@ def name_position(name: str) -> Position | None:
                 return None  # FRONT_BACK and the like say nothing
             x, y = x or dx, y or dy
     return None if (x, y) == (0, 0) else Position(x, y)
+
+
+def is_surface(name: str) -> bool:
+    """Whether a servo name names a control surface or tilt servo rather than a motor."""
+    chunks = _CHUNK_RE.findall(_CAMEL_RE.sub("_", name).lower())
+    return any(chunk == "ele" or chunk.startswith(_CONTROL_SURFACES) for chunk in chunks)
 
 
 def _chunk_meaning(chunk: str, has_motor_word: bool) -> list[tuple[int, int]]:

@@ -13,11 +13,12 @@ names).
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from airlint.model.airframe import Airframe, Law, Reference, law_references, servo_indices
 from airlint.model.mixing import MixingTable, mixing_tables
-from airlint.model.positions import Namer, Position, from_signs, sign
+from airlint.model.positions import Namer, Position, from_signs, is_surface, sign
 
 if TYPE_CHECKING:
     from airlint.math.geometry import Preset
@@ -30,6 +31,21 @@ _RUN_RE = re.compile(r"\bmotor_mixing_run\s*\(")
 _SERVO_IDX_RE = re.compile(r"SERVO_(\w+?)_(IDX|DRIVER_NO)\Z")
 MAX_MOTORS = 64
 """Larger NB_MOTOR values are taken as unknown rather than checked index by index."""
+
+
+@dataclass(frozen=True)
+class Grouping:
+    """Servos driven in groups from shared motor indices: a design (a test rig, ganged rotors),
+    not a slip of one index.
+
+    ``groups`` are the indices that drive several servos, with those servos in law order;
+    ``surfaces`` the control surfaces that read motor_mixing.commands, with their index;
+    ``unused`` the indices below NB_MOTOR that drive nothing.
+    """
+
+    groups: dict[int, tuple[str, ...]]
+    surfaces: dict[str, int]
+    unused: tuple[int, ...]
 
 
 class Wiring:
@@ -107,9 +123,55 @@ class Wiring:
             driven.extend(servo for servo in reference.servos if servo not in driven)
         return servos
 
+    def grouping(self) -> Grouping | None:
+        """The servos grouped on shared motor indices, when that is a pattern: two indices or more
+        each drive several servos, or one drives three or more. One index driving two servos
+        is left to be reported as a slip."""
+        nb_motor = self.nb_motor
+        by_motor = self.servos_by_motor()
+        groups = {
+            index: tuple(servos)
+            for index, servos in by_motor.items()
+            if len(servos) >= 2 and (nb_motor is None or index < nb_motor)
+        }
+        if len(groups) < 2 and not any(len(servos) >= 3 for servos in groups.values()):
+            return None
+        surfaces = {
+            servo: index
+            for index, servos in by_motor.items()
+            for servo in servos
+            if is_surface(servo)
+        }
+        unused = tuple(i for i in range(nb_motor or 0) if i not in by_motor)
+        return Grouping(groups, surfaces, unused)
+
+    def not_a_mixer(self) -> str | None:
+        """Why the laws that read motor_mixing.commands are not a mixer's, or None when they are:
+        a motor index that drives several servos, or a control surface that reads one."""
+        by_motor = self.servos_by_motor()
+        repeated = [index for index, servos in by_motor.items() if len(servos) >= 2]
+        surfaces = [s for servos in by_motor.values() for s in servos if is_surface(s)]
+        reasons = []
+        if repeated:
+            listed = ", ".join(str(index) for index in repeated)
+            one = len(repeated) == 1
+            reasons.append(
+                f"motor {'index' if one else 'indices'} {listed} {'drives' if one else 'drive'} several servos"
+            )
+        if surfaces:
+            one = len(surfaces) == 1
+            reasons.append(
+                f"{'surface' if one else 'surfaces'} {', '.join(surfaces)} "
+                f"{'reads' if one else 'read'} motor_mixing.commands"
+            )
+        return " and ".join(reasons) or None
+
     def motor_servo_positions(self) -> dict[str, Position]:
-        """Positions of the servos that motor_mixing drives, named as a group (Namer.positions)."""
-        return self.namer.positions(s for r in self.motor_references() for s in r.servos)
+        """Positions of the motor servos that motor_mixing drives, named as a group
+        (Namer.positions); control surfaces that read a command are not motors and are left out."""
+        return self.namer.positions(
+            s for r in self.motor_references() for s in r.servos if not is_surface(s)
+        )
 
     def motor_signs(self, index: int) -> tuple[int, int, int] | None:
         """Signs of motor ``index``'s ROLL, PITCH and YAW coefficients (0 for zero or unknown)."""
@@ -179,6 +241,11 @@ def mixing_loaded(airframe: Airframe) -> bool:
         module.name.strip().lower() in ("motor_mixing", "motor_mixing.xml")
         for module in airframe.modules
     )
+
+
+def servo_label(name: str) -> str:
+    """``surface AIL_LEFT`` for a control surface or tilt servo, else ``servo M1``."""
+    return f"{'surface' if is_surface(name) else 'servo'} {name}"
 
 
 def motor_label(wiring: Wiring, index: int) -> str:

@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
-from airlint.model.wiring import Wiring
+from airlint.model.wiring import Grouping, Wiring, run_calls, servo_label
 from airlint.rules.base import Rule
 from airlint.rules.wiring.shared import wiring_of
 
@@ -20,6 +20,13 @@ class MotorIndexInvalid(Rule):
     ``SERVO_<name>_IDX`` or ``SERVO_<name>_DRIVER_NO``) and compares it with NB_MOTOR (the
     preset's motor count with a TYPE). It also reports an index that drives more than one servo.
     Indices that drive no servo are AL308.
+
+    Servos driven in groups (two indices or more each driving several servos, or one index
+    driving three or more, as on a test rig that runs twelve motors from three commands) are
+    one design choice, reported once: at info when motor_mixing_run is not called (something
+    else writes the commands), else as a warning. The unused indices and the control surfaces
+    that read motor_mixing.commands are then listed in that finding, and AL308 stays silent.
+    Control surfaces (ailerons, flaps, elevons, rudders, tilt servos) are called surfaces.
 
     Why it matters: ``commands[NB_MOTOR]`` reads past the array; a motor index sent to two ESCs
     means some other motor gets no command.
@@ -47,6 +54,9 @@ class MotorIndexInvalid(Rule):
 
 def _check_indices(context: Context, wiring: Wiring) -> None:
     nb_motor = wiring.nb_motor
+    grouping = wiring.grouping()
+    if grouping is not None:
+        _report_grouping(context, wiring, grouping)
     drivers: dict[int, list[str]] = {}
     for reference in wiring.motor_references():
         index = wiring.motor_index(reference)
@@ -57,9 +67,11 @@ def _check_indices(context: Context, wiring: Wiring) -> None:
                 MotorIndexInvalid,
                 reference.start,
                 reference.end,
-                f"motor_mixing.commands[{reference.index}] is index {index}, beyond NB_MOTOR "
-                f"{nb_motor} (valid: 0 to {nb_motor - 1})",
+                f"motor_mixing.commands[{reference.index}]{_read_for(reference.servos)} is index "
+                f"{index}, beyond NB_MOTOR {nb_motor} (valid: 0 to {nb_motor - 1})",
             )
+            continue
+        if grouping is not None:
             continue
         servos = drivers.setdefault(index, [])
         for servo in reference.servos:
@@ -68,8 +80,50 @@ def _check_indices(context: Context, wiring: Wiring) -> None:
                     MotorIndexInvalid,
                     reference.start,
                     reference.end,
-                    f"motor index {index} drives servo {servo} and also servo {servos[0]}: each "
-                    "motor should drive exactly one servo",
+                    f"motor index {index} drives {servo_label(servo)} and also "
+                    f"{servo_label(servos[0])}: each motor should drive exactly one servo",
                 )
             if servo not in servos:
                 servos.append(servo)
+
+
+def _read_for(servos: tuple[str, ...]) -> str:
+    return f" (read for {', '.join(servo_label(s) for s in servos)})" if servos else ""
+
+
+def _report_grouping(context: Context, wiring: Wiring, grouping: Grouping) -> None:
+    """One finding for servos driven in groups: the design, with what it leaves undriven."""
+    references = [r for r in wiring.motor_references() if wiring.motor_index(r) in grouping.groups]
+    anchor = references[0]
+    groups = "; ".join(
+        f"index {index} drives {', '.join(servos)}" for index, servos in grouping.groups.items()
+    )
+    parts = [f"the command laws drive servos in groups from shared motor indices: {groups}"]
+    if grouping.surfaces:
+        listed = ", ".join(f"{s} (index {i})" for s, i in grouping.surfaces.items())
+        one = len(grouping.surfaces) == 1
+        parts.append(
+            f"{'surface' if one else 'surfaces'} {listed} {'reads' if one else 'read'} "
+            "motor_mixing.commands too"
+        )
+    if grouping.unused:
+        listed = ", ".join(str(index) for index in grouping.unused)
+        one = len(grouping.unused) == 1
+        parts.append(
+            f"{'index' if one else 'indices'} {listed} of NB_MOTOR {wiring.nb_motor} "
+            f"{'drives' if one else 'drive'} nothing"
+        )
+    message = "; ".join(parts) + ". Each group moves as one: this is one design choice"
+    if run_calls(context.airframe):
+        message += (
+            " (a test rig, ganged rotors); on a vehicle the mixer flies, each motor should drive "
+            "exactly one servo"
+        )
+        severity = Severity.WARNING
+    else:
+        message += (
+            ", and motor_mixing_run is not called, so something else must write "
+            "motor_mixing.commands (the file cannot show what)"
+        )
+        severity = Severity.INFO
+    context.report(MotorIndexInvalid, anchor.start, anchor.end, message, severity=severity)

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 from airlint.findings import Severity
 from airlint.model.coefs import evaluate
 from airlint.model.indi import indi_table
+from airlint.model.positions import is_surface
 from airlint.model.wiring import Wiring
 from airlint.rules.base import Rule
 from airlint.rules.wiring.shared import wiring_of
@@ -21,7 +22,9 @@ class ServoRangeOrder(Rule):
 
     What it does: for servos that a set drives with ``motor_mixing.commands`` or with an INDI
     thrust actuator (``actuators_pprz[j]`` where ACT_IS_SERVO[j] is not set), it checks
-    min ≤ neutral < max, or the fully reversed min ≥ neutral > max.
+    min ≤ neutral < max, or the fully reversed min ≥ neutral > max. Control surfaces and tilt
+    servos (``AIL_LEFT``, ``FLAP_RIGHT``, ``TILT_FRONT`` …) that read such a command are not
+    motors (their neutral is mid-travel) and are not judged.
 
     Why it matters: motor_mixing maps disarmed to min, zero thrust to neutral and full thrust to
     max. With neutral = max the motor never gets more than idle; with neutral outside min…max
@@ -59,6 +62,8 @@ def _motor_servos(context: Context, wiring: Wiring) -> Iterator[str]:
 
 def _check_ranges(context: Context, wiring: Wiring) -> None:
     for name in dict.fromkeys(_motor_servos(context, wiring)):
+        if is_surface(name):
+            continue
         servo = context.airframe.servo(name)
         if servo is None:
             continue

@@ -34,6 +34,9 @@ class MotorIndexUnused(Rule):
 
         <set servo="BL" value="motor_mixing.commands[3]"/>
 
+    When the servos are driven in groups (a test rig; see AL302), the unused indices are part of
+    that design and AL302 lists them in its one finding.
+
     The rule is a separate code from AL302 so that its default severity can be a warning.
 
     Fix safety: no automatic fix.
@@ -58,6 +61,8 @@ def _check_unused(context: Context, wiring: Wiring) -> None:
         if nb_motor is None or index < nb_motor:
             drivers.add(index)
     if nb_motor is None or not drivers or not context.airframe.laws_elements:
+        return
+    if wiring.grouping() is not None:
         return
     unused = [index for index in range(nb_motor) if index not in drivers]
     if unused:
