@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from airlint.findings import Severity
 from airlint.rules.engine import lint_bytes
 from tests.conftest import FIXTURES
 from tests.rules.crosscheck import apply, codes_and_lines, line_of, lint
@@ -20,6 +21,25 @@ def test_mixing_not_run() -> None:
         b'    <call fun="motor_mixing_run(autopilot_get_motors_on(),FALSE,values)"/>\n'
         b'    <set servo="FRONT"' in fixed
     )
+    assert "instead of 0" in found[0].fix.message  # says how behaviour changes
+
+
+def test_no_call_proposed_where_the_laws_are_not_a_mixers() -> None:
+    # A surface reads motor_mixing.commands: running the mixer would move it.
+    name = "AL301_not_a_mixer_no_fix_fail.xml"
+    found = lint(name)
+    assert codes_and_lines([f for f in found if f.code == "AL301"]) == [
+        ("AL301", line_of(name, '<set servo="FRONT"'))
+    ]
+    assert found[0].fix is None and found[0].severity == Severity.WARNING
+    assert "surface AIL_LEFT reads motor_mixing.commands" in found[0].message
+
+
+def test_servos_in_groups_are_one_finding_not_an_al301_too() -> None:
+    # The rig: 12 motors from 3 commands, the call commented out on purpose; AL302 says it once.
+    found = lint("AL302_channel_grouping_rig_fail.xml")
+    assert [f.code for f in found] == ["AL302"]
+    assert found[0].severity == Severity.INFO
 
 
 def test_mixing_call_after_sets_and_twice() -> None:

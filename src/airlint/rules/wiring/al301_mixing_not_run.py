@@ -45,8 +45,15 @@ class MixingNotRun(Rule):
           <set servo="FRONT" value="motor_mixing.commands[MOTOR_FRONT]"/>
         </command_laws>
 
-    Fix safety: unsafe: a missing call is inserted before the first set (its ``motors_on``
-    argument depends on the Paparazzi version); a late call is moved before the first set; a
+    Where the laws are not a mixer's (a motor index drives several servos, or a control surface
+    reads ``motor_mixing.commands``, as on a test rig whose own module writes the commands) a
+    missing call is reported as a warning with no fix: running the mixer there would drive
+    those servos with the table's motor commands. Servos driven in groups are reported once, by
+    AL302.
+
+    Fix safety: unsafe: a missing call is inserted before the first set, only where the laws are
+    a mixer's (its ``motors_on`` argument depends on the Paparazzi version; the motors then get
+    the mixer's commands instead of 0); a late call is moved before the first set; a
     repeated identical call is removed.
     """
 
@@ -72,19 +79,7 @@ def _check_run(context: Context, wiring: Wiring) -> None:
     reads = wiring.motor_references()
     first = reads[0].law.element if reads else None
     if first is not None and not calls:
-        call = f'<call fun="{RUN_CALL}"/>'.encode("ascii")
-        context.report(
-            MixingNotRun,
-            first.start,
-            first.end,
-            "motor_mixing.commands is read but motor_mixing_run(...) is never called: the motors "
-            f'get 0 (idle, even disarmed); add <call fun="{RUN_CALL}"/> before the sets',
-            Fix(
-                "unsafe",
-                "call motor_mixing_run before the first set",
-                (_insert_before(context, first.start, call),),
-            ),
-        )
+        _report_not_called(context, wiring, first)
     if first is not None and calls and calls[0].element.start > first.start:
         call_element = calls[0].element
         moved = context.document.data[call_element.start : call_element.outer_end]
@@ -120,6 +115,41 @@ def _check_run(context: Context, wiring: Wiring) -> None:
     user = first if first is not None else (calls[0].element if calls else None)
     if user is not None:
         _check_loaded(context, user)
+
+
+def _report_not_called(context: Context, wiring: Wiring, first: Element) -> None:
+    """No call: a fix where the laws are a mixer's, else no fix and at most a warning."""
+    not_a_mixer = wiring.not_a_mixer()
+    if not_a_mixer is None:
+        call = f'<call fun="{RUN_CALL}"/>'.encode("ascii")
+        context.report(
+            MixingNotRun,
+            first.start,
+            first.end,
+            "motor_mixing.commands is read but motor_mixing_run(...) is never called: the motors "
+            f'get 0 (idle, even disarmed); add <call fun="{RUN_CALL}"/> before the sets',
+            Fix(
+                "unsafe",
+                "call motor_mixing_run before the first set: the motors then get the mixer's "
+                "commands (the table's mix of roll, pitch, yaw and thrust, and spin when armed) "
+                "instead of 0; its motors_on argument, autopilot_get_motors_on(), needs "
+                "Paparazzi 2017 or later",
+                (_insert_before(context, first.start, call),),
+            ),
+        )
+        return
+    if wiring.grouping() is not None:
+        return  # AL302 reports the grouped design once, and says that the mixer does not run
+    context.report(
+        MixingNotRun,
+        first.start,
+        first.end,
+        "motor_mixing.commands is read but motor_mixing_run(...) is never called, and these "
+        f"laws are not a mixer's ({not_a_mixer}): unless something else writes "
+        "motor_mixing.commands (the file cannot show it), the servos get 0; no call is proposed, "
+        "since running the mixer would drive those servos with the table's motor commands",
+        severity=Severity.WARNING,
+    )
 
 
 def _check_loaded(context: Context, user: Element) -> None:
