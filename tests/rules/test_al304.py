@@ -95,7 +95,7 @@ def test_a_swap_on_a_plus_frame_is_told_by_the_zero_coefficients() -> None:
     after = lint_bytes(fixed, name).findings
     assert not [f for f in after if f.code == "AL304"]
     # With the servos right, the NPS names are what is left wrong: AL501 reports them now.
-    assert [f.code for f in after if f.code == "AL501"] == ["AL501", "AL501"]
+    assert [f.code for f in after if f.code == "AL501"] == ["AL501"]
     assert lint("AL304_plus_frame_pass.xml") == []
 
 

@@ -29,34 +29,69 @@ def test_simulators_in_output_order_pass(name: str) -> None:
 
 
 def test_names_out_of_preset_order() -> None:
+    # Four names out of order: one finding per define, with the one order that fits, and the
+    # names are in the servos' channel order (FR no 0, BR 1, BL 2, FL 3).
     name = "nps_order_mixing.xml"
     found = lint(name)
     line = line_of(name, "ACTUATOR_NAMES")
-    assert codes_and_lines(found) == [("AL501", line)] * 4
-    assert [f.column for f in found] == [
-        column_of(name, line, text) for text in ("ne_motor", "se_motor", "sw_motor", "nw_motor")
-    ]
-    assert found[0].message == (
-        "ACTUATOR_NAMES[0] is ne_motor (front-right), but output 0 (motor_mixing.commands[0]) is "
-        "front-left by QUAD_X (MOTOR_FRONT_LEFT): the simulator applies it to another rotor"
+    assert codes_and_lines(found) == [("AL501", line)]
+    assert found[0].column == column_of(name, line, "ne_motor")
+    message = found[0].message
+    assert message.startswith(
+        "4 of the ACTUATOR_NAMES are out of order for motor_mixing.commands: [0] ne_motor "
+        "(front-right) gets output 0, front-left; "
     )
+    assert "(by QUAD_X)" in message
+    assert message.endswith(
+        "the order that fits is nw_motor, ne_motor, se_motor, sw_motor (names in channel order? "
+        "each name is at its servo's channel no)"
+    )
+
+
+def test_one_name_out_of_place_is_reported_at_that_name() -> None:
+    data = (FIXTURES / "nps_order_mixing.xml").read_bytes()
+    data = data.replace(
+        b"ne_motor, se_motor, sw_motor, nw_motor", b"nw_motor, ne_motor, se_motor, ne_motor"
+    )
+    found = [f for f in lint_bytes(data, "one.xml").findings if f.code == "AL501"]
+    assert len(found) == 1
+    assert found[0].message == (
+        "ACTUATOR_NAMES[3] is ne_motor (front-right), but output 3 (motor_mixing.commands[3]) is "
+        "back-left by QUAD_X (MOTOR_BACK_LEFT): the simulator applies it to another rotor"
+    )
+
+
+def test_several_orders_that_fit_are_all_named() -> None:
+    name = "AL501_several_orders_fail.xml"
+    found = lint(name)
+    line = line_of(name, "ACTUATOR_NAMES")
+    assert codes_and_lines(found) == [("AL501", line)]
+    assert found[0].column == column_of(name, line, "back_motor")
+    message = found[0].message
+    assert "3 of the ACTUATOR_NAMES are out of order" in message
+    assert "2 orders of the names fit by sign only" in message
+    assert "the names are a + frame's and the table's rotors are diagonal" in message
+    assert "the file cannot tell which one is meant" in message
+    assert "order that fits is" not in message and "channel order" not in message
 
 
 def test_quoted_names_against_an_explicit_table() -> None:
     name = "nps_order_table.xml"
     found = lint(name)
     line = line_of(name, "ACTUATOR_NAMES")
-    assert codes_and_lines(found) == [("AL501", line)] * 2
-    assert [f.column for f in found] == [
-        column_of(name, line, t) for t in ("right_motor", "left_motor")
-    ]
+    assert codes_and_lines(found) == [("AL501", line)]
+    assert found[0].column == column_of(name, line, "right_motor")
+    assert "the order that fits is front_motor, back_motor, left_motor, right_motor" in (
+        found[0].message
+    )
 
 
 def test_names_against_indi_actuators() -> None:
     name = "nps_order_indi.xml"
     found = lint(name)
-    assert codes_and_lines(found) == [("AL501", line_of(name, "ACTUATOR_NAMES"))] * 4
-    assert "output 0 (actuators_pprz[0]) is front-right by INDI" in found[0].message
+    assert codes_and_lines(found) == [("AL501", line_of(name, "ACTUATOR_NAMES"))]
+    assert "[0] nw_motor (front-left) gets output 0, front-right" in found[0].message
+    assert "for actuators_pprz" in found[0].message and "(by INDI)" in found[0].message
 
 
 def test_name_count_differs_from_nb_motor() -> None:
@@ -96,11 +131,9 @@ def test_names_on_the_perpendicular_axis_of_a_plus_frame() -> None:
     name = "AL501_plus_frame_fail.xml"
     found = lint(name)
     line = line_of(name, "ACTUATOR_NAMES")
-    assert codes_and_lines(found) == [("AL501", line)] * 2
-    assert [f.column for f in found] == [
-        column_of(name, line, text) for text in ("back_motor", "right_motor")
-    ]
-    assert "is right by the table (ROLL_COEF[1] = -256, PITCH_COEF[1] = 0)" in found[0].message
+    assert codes_and_lines(found) == [("AL501", line)]
+    assert found[0].column == column_of(name, line, "back_motor")
+    assert "[1] back_motor (back) gets output 1, right" in found[0].message
 
 
 def test_names_beyond_nb_motor_are_never_read() -> None:
@@ -114,7 +147,7 @@ def test_names_beyond_nb_motor_are_never_read() -> None:
 
 def test_a_simulator_section_without_an_nps_target_is_information() -> None:
     found = lint("AL501_no_nps_target_fail.xml")
-    assert [(f.code, f.severity) for f in found] == [("AL501", Severity.INFO)] * 2
+    assert [(f.code, f.severity) for f in found] == [("AL501", Severity.INFO)]
     assert found[0].message.endswith("(no nps target compiles this section)")
 
 

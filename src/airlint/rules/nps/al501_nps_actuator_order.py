@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from airlint.analysis.crosswiring import contradicts
 from airlint.findings import Severity
 from airlint.model.indi import IndiTable
-from airlint.model.nps import actuator_names, nps_define, without_mixing
-from airlint.analysis.crosswiring import contradicts
+from airlint.model.nps import ActuatorName, actuator_names, nps_define, without_mixing
 from airlint.model.positions import Position
 from airlint.model.wiring import Wiring, parse_int
 from airlint.rules.base import Rule
@@ -32,6 +34,14 @@ class NpsActuatorOrder(Rule):
     ROLL_COEF and PITCH_COEF) a zero is information: ``back_motor`` fed a row with PITCH_COEF = 0
     is on the roll axis, not at the back (diagonal names are not judged this way).
 
+    Several names out of order are one cause, reported once per define, at the first of them:
+    the message lists them and the orders of the names that fit the outputs (each name exactly
+    on its rotor, else by sign only). One order: it is named, with "names in channel order?"
+    when the names are listed by the servos' channel ``no`` (a common slip: the names follow
+    the physical wiring rather than the mixer's indices). Several: they are named (up to
+    three) and the message says that the file cannot tell which is meant. None: the model
+    may be of another frame.
+
     With motor mixing it also reports fewer names than NB_MOTOR (or than NPS_COMMANDS_NB when
     set: NPS then reads past the list), and then compares no positions; names beyond it are
     never read and are not reported. A name that follows the servo its output drives, where
@@ -47,7 +57,8 @@ class NpsActuatorOrder(Rule):
     Why it matters: the simulated vehicle then applies motor i's command to another rotor and
     flips at take-off, or flies while the real one would not.
 
-    Failing example (QUAD_X order is FL, FR, BR, BL)::
+    Failing example (QUAD_X order is FL, FR, BR, BL; one finding, "the order that fits is
+    nw_motor, ne_motor, se_motor, sw_motor")::
 
         <define name="TYPE" value="QUAD_X"/>
         <define name="ACTUATOR_NAMES" value="ne_motor,se_motor,sw_motor,nw_motor" type="string[]"/>
@@ -98,29 +109,140 @@ class NpsActuatorOrder(Rule):
         )
         crosswiring = context.shared(crosswiring_of)
         wrong_servos = crosswiring.wrong_servos() if array == "motor_mixing" else set()
+        slots: list[_Slot] = []
         for index in rotors:
             name = names[index]
             named = named_positions.get(name.text)
-            if named is None:
-                continue
             where = _output_position(wiring, indi, array, index, servo_positions)
-            if where is None:
+            if named is None or where is None:
                 continue
             exact = crosswiring.axis_aligned and where[2]
-            if not contradicts(named, where[0], exact):
-                continue
-            if _mirrors_wrong_servo(wiring, index, named, servo_positions, wrong_servos):
-                continue  # the servo wiring has the same defect: AL304 reports it
-            output = "motor_mixing.commands" if array == "motor_mixing" else "actuators_pprz"
+            off = contradicts(named, where[0], exact) and not _mirrors_wrong_servo(
+                wiring, index, named, servo_positions, wrong_servos
+            )  # a name that follows a servo wired against the table: AL304 reports it
+            slots.append(_Slot(index, name, named, where[0], where[1], exact, off))
+        wrong = [slot for slot in slots if slot.wrong]
+        output = "motor_mixing.commands" if array == "motor_mixing" else "actuators_pprz"
+        if len(wrong) == 1:
+            slot = wrong[0]
             context.report(
                 NpsActuatorOrder,
-                name.start,
-                name.end,
-                f"ACTUATOR_NAMES[{index}] is {name.text} ({named.label}), but output {index} "
-                f"({output}[{index}]) is {where[0].label} by {where[1]}: the simulator applies "
-                "it to another rotor" + dead,
+                slot.name.start,
+                slot.name.end,
+                f"ACTUATOR_NAMES[{slot.index}] is {slot.name.text} ({slot.named.label}), but "
+                f"output {slot.index} ({output}[{slot.index}]) is {slot.where.label} by "
+                f"{slot.source}: the simulator applies it to another rotor" + dead,
                 severity=severity,
             )
+        elif wrong:
+            first = wrong[0]
+            context.report(
+                NpsActuatorOrder,
+                first.name.start,
+                wrong[-1].name.end,
+                _reorder_message(wiring, array, output, slots, wrong) + dead,
+                severity=severity,
+            )
+
+
+@dataclass(frozen=True)
+class _Slot:
+    """One simulator name and the output it is fed: where each says the rotor is."""
+
+    index: int
+    name: ActuatorName
+    named: Position
+    where: Position
+    source: str
+    exact: bool
+    wrong: bool
+
+
+_MAX_ORDERS = 24
+"""Orders of the names that fit are counted up to this many."""
+
+
+def _reorder_message(
+    wiring: Wiring, array: str, output: str, slots: list[_Slot], wrong: list[_Slot]
+) -> str:
+    """Several names out of order: one message, with the orders of the names that fit."""
+    steps = "; ".join(
+        f"[{slot.index}] {slot.name.text} ({slot.named.label}) gets output {slot.index}, "
+        f"{slot.where.label}"
+        for slot in wrong
+    )
+    sources = list(dict.fromkeys(slot.source.split(" (")[0] for slot in wrong))
+    head = (
+        f"{len(wrong)} of the ACTUATOR_NAMES are out of order for {output}: {steps} (by "
+        f"{', '.join(sources)}); the simulator applies their commands to other rotors"
+    )
+    exact = _orders(slots, lambda name, out: name.named == out.where)
+    if exact:
+        fits, how = exact, ""
+    else:
+        fits = _orders(slots, lambda name, out: not contradicts(name.named, out.where, out.exact))
+        how = " by sign only" + _frames_note(slots)
+    if not fits:
+        return (
+            head
+            + "; no order of these names fits the table: the simulator model may be of another frame"
+        )
+    listed = [", ".join(slots[j].name.text for j in order) for order in fits[:3]]
+    if len(fits) == 1:
+        text = f"; the order that fits{how} is {listed[0]}"
+        if _channel_order(wiring, array, slots, fits[0]):
+            text += " (names in channel order? each name is at its servo's channel no)"
+        return head + text
+    count = f"{len(fits)}" if len(fits) < _MAX_ORDERS else f"{_MAX_ORDERS} or more"
+    return (
+        head + f"; {count} orders of the names fit{how}, so the file cannot tell which one is "
+        f"meant: " + " or ".join(listed) + (" …" if len(fits) > 3 else "")
+    )
+
+
+def _frames_note(slots: list[_Slot]) -> str:
+    """Why no order fits exactly, when the names and the table are of different frames."""
+    names_on_axes = all((slot.named.x == 0) != (slot.named.y == 0) for slot in slots)
+    rotors_diagonal = all(slot.where.x != 0 and slot.where.y != 0 for slot in slots)
+    if names_on_axes and rotors_diagonal:
+        return (
+            " (the names are a + frame's and the table's rotors are diagonal, an X frame: the "
+            "simulator model may be of the other frame)"
+        )
+    return " (no order places every name exactly on its rotor)"
+
+
+def _orders(slots: list[_Slot], fits: Callable[[_Slot, _Slot], bool]) -> list[tuple[int, ...]]:
+    """Orders of the names (order[k] is the slot whose name output slots[k] should have) in
+    which every name fits its output, up to :data:`_MAX_ORDERS`."""
+    found: list[tuple[int, ...]] = []
+    order: list[int] = []
+
+    def place(k: int) -> None:
+        if len(found) >= _MAX_ORDERS:
+            return
+        if k == len(slots):
+            found.append(tuple(order))
+            return
+        for j, candidate in enumerate(slots):
+            if j not in order and fits(candidate, slots[k]):
+                order.append(j)
+                place(k + 1)
+                order.pop()
+
+    place(0)
+    return found
+
+
+def _channel_order(wiring: Wiring, array: str, slots: list[_Slot], order: tuple[int, ...]) -> bool:
+    """The names are listed by servo channel: output k's right name is at the index that is the
+    channel ``no`` of the servo output k drives."""
+    for k, j in enumerate(order):
+        servos = wiring.servos_of(array, slots[k].index)
+        found = wiring.airframe.servo(servos[0]) if len(servos) == 1 else None
+        if found is None or parse_int(found.field("no")) != slots[j].index:
+            return False
+    return True
 
 
 def _has_nps_target(airframe: Airframe) -> bool:
