@@ -6,7 +6,14 @@ import pytest
 
 from airlint.math.geometry import PRESETS
 from airlint.math.layout import CCW, CW, Geometry, Rotor
-from airlint.model.positions import Namer, Position, from_signs, is_surface, name_position
+from airlint.model.positions import (
+    Namer,
+    Position,
+    from_signs,
+    is_surface,
+    name_level,
+    name_position,
+)
 
 FRONT, BACK, LEFT, RIGHT = Position(1, 0), Position(-1, 0), Position(0, -1), Position(0, 1)
 FL, FR, BL, BR = Position(1, -1), Position(1, 1), Position(-1, -1), Position(-1, 1)
@@ -168,3 +175,28 @@ def test_surfaces_are_told_from_motors() -> None:
         assert is_surface(name), name
     for name in ("FRONT_LEFT", "M1", "MOTOR_0", "tailRotor", "ELEC", "select"):
         assert not is_surface(name), name
+
+
+@pytest.mark.parametrize(
+    ("upper", "lower", "position"),
+    [
+        ("A1U", "A1L", None),
+        ("FL_TOP", "FL_BOTTOM", FL),
+        ("FRONT_UPPER", "FRONT_LOWER", FRONT),
+        ("UPPER", "LOWER", None),
+        ("neu", "nel", FR),
+        ("nwu_motor", "nwl_motor", FL),
+        ("flu", "fll", FL),
+    ],
+)
+def test_coaxial_names_are_one_position_with_a_level(
+    upper: str, lower: str, position: Position | None
+) -> None:
+    assert name_position(upper) == name_position(lower) == position
+    assert (name_level(upper), name_level(lower)) == ("upper", "lower")
+
+
+def test_top_and_bottom_alone_are_still_front_and_back() -> None:
+    assert name_position("TOP_LEFT") == FL and name_level("TOP_LEFT") is None
+    assert name_position("BOTTOM_RIGHT") == BR and name_level("BOTTOM_RIGHT") is None
+    assert name_level("FRONT_LEFT") is None and name_level("ne_motor") is None

@@ -149,3 +149,25 @@ def test_diagonal_names_on_a_plus_frame_are_not_judged_by_the_zeros() -> None:
         data = data.replace(old, new)
     data = data.replace(b'"LEFT"', b'"NW"')
     assert not [f for f in lint_bytes(data, "origami.xml").findings if f.code == "AL304"]
+
+
+def test_a_coaxial_x8_in_order_passes() -> None:
+    # FL_TOP/FL_BOTTOM are one position; their opposite spins are by design.
+    assert lint("AL304_coaxial_x8_pass.xml") == []
+
+
+def test_a_swap_of_two_upper_rotors_of_an_x8() -> None:
+    name = "AL304_coaxial_x8_swap_fail.xml"
+    found = lint(name)
+    assert codes_and_lines(found) == [("AL304", line_of(name, '<set servo="FL_TOP"'))]
+    assert "servos FL_TOP and BR_TOP look swapped" in found[0].message
+
+
+def test_a_coaxial_pair_fed_upside_down_is_one_finding() -> None:
+    name = "AL304_coaxial_x8_levels_fail.xml"
+    found = lint(name)
+    assert codes_and_lines(found) == [("AL304", line_of(name, '<set servo="FL_TOP"'))]
+    message = found[0].message
+    assert "coaxial pairs FL_TOP/FL_BOTTOM (front-left) and BR_TOP/BR_BOTTOM" in message
+    assert "upper and lower rotor of one of these pairs look exchanged" in message
+    assert "NPS ACTUATOR_NAMES follow the same wiring" not in message  # nwl is the lower one

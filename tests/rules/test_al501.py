@@ -154,3 +154,15 @@ def test_a_simulator_section_without_an_nps_target_is_information() -> None:
 def test_names_that_follow_a_wrong_servo_wiring_are_reported_once_at_the_servo() -> None:
     found = lint("AL304_plus_frame_swap_fail.xml")
     assert [f.code for f in found] == ["AL304"]
+
+
+def test_coaxial_names_out_of_order_are_placed_by_the_servos_levels() -> None:
+    data = (FIXTURES / "AL304_coaxial_x8_pass.xml").read_bytes()
+    data = data.replace(
+        b"nwu, neu, seu, swu, nwl, nel, sel, swl", b"neu, seu, swu, nwu, nel, sel, swl, nwl"
+    )
+    found = [f for f in lint_bytes(data, "x8.xml").findings if f.code == "AL501"]
+    assert len(found) == 1
+    assert found[0].message.endswith(
+        "the order that fits is nwu, neu, seu, swu, nwl, nel, sel, swl"
+    )

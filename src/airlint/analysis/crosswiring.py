@@ -12,7 +12,10 @@ groups the disagreements by cause, so that a rule reports each cause once:
   rotors ``NE`` … on a ``+`` table on purpose.
 * **Spins of opposite rotors.** On a quad (and an octo) the rotors opposite each other spin the
   same way, so two servos named opposite (``FRONT``/``BACK``, ``FL``/``BR``) whose motors have
-  YAW_COEF of opposite signs are cross-wired, whatever frame the names are in.
+  YAW_COEF of opposite signs are cross-wired, whatever frame the names are in. On a coaxial
+  frame (an X8: ``FL_TOP``/``FL_BOTTOM``, see :func:`airlint.model.positions.name_level`) the
+  upper and lower rotor of a pair are one position and spin opposite ways by design: only
+  opposite rotors of one level are compared (upper with upper).
 
 Causes: two servos that each fit the other's motor are one swap (and when each one's right index
 is its channel ``no``, the table is in channel order, the SUPERVISION-era layout, and the repair
@@ -36,7 +39,7 @@ from dataclasses import dataclass, field
 
 from airlint.findings import Edit, Fix, Severity
 from airlint.model.airframe import Reference
-from airlint.model.positions import Position
+from airlint.model.positions import Position, name_level
 from airlint.model.wiring import Wiring, parse_int
 
 _TOP_BOTTOM_RE = re.compile(r"top|bottom", re.IGNORECASE)
@@ -170,7 +173,10 @@ def _spin_pairs(wiring: Wiring, judged: list[Judged]) -> list[tuple[Judged, Judg
         return []
     pairs = []
     for position, a in enumerate(judged):
-        partners = [b for b in judged if _opposite(a.named, b.named)]
+        level = name_level(a.servo)
+        partners = [
+            b for b in judged if _opposite(a.named, b.named) and name_level(b.servo) == level
+        ]
         if len(partners) != 1 or judged.index(partners[0]) < position:
             continue
         b = partners[0]
@@ -258,16 +264,54 @@ def _pairs_and_singles(
     for a, b in spins:
         if a.servo in explained or b.servo in explained:
             continue
+        other = _other_level(spins, a, b, explained)
+        if other is not None:
+            c, d = other
+            explained.update(j.servo for j in (a, b, c, d))
+            causes.append(
+                Cause(
+                    (a, b, c, d),
+                    f"on the coaxial pairs {a.servo}/{c.servo} ({a.named.label}) and "
+                    f"{b.servo}/{d.servo} ({b.named.label}), the opposite {name_level(a.servo)} "
+                    f"rotors spin opposite ways (motors {a.index} and {b.index}) and so do the "
+                    f"{name_level(c.servo)} ones (motors {c.index} and {d.index}): the upper and "
+                    "lower rotor of one of these pairs look exchanged (a coaxial pair itself spins "
+                    "opposite ways by design)",
+                )
+            )
+            continue
         causes.append(
             Cause(
                 (a, b),
                 f"servos {a.servo} and {b.servo} are opposite by their names, but their motors "
                 f"{a.index} and {b.index} spin opposite ways (YAW_COEF signs "
                 f"{_yaw(wiring, a.index):+d} and {_yaw(wiring, b.index):+d}): opposite rotors of "
-                "a quad spin the same way, so one of them is wired to another motor",
+                + (
+                    f"one level ({name_level(a.servo)}) of a coaxial frame"
+                    if name_level(a.servo)
+                    else "a quad"
+                )
+                + " spin the same way, so one of them is wired to another motor",
             )
         )
     return causes
+
+
+def _other_level(
+    spins: list[tuple[Judged, Judged]], a: Judged, b: Judged, explained: set[str]
+) -> tuple[Judged, Judged] | None:
+    """The spin pair of the other level at the same two places: one coaxial pair upside down."""
+    level = name_level(a.servo)
+    if level is None:
+        return None
+    for c, d in spins:
+        if c is a or {c.servo, d.servo} & explained or name_level(c.servo) in (None, level):
+            continue
+        if (c.named, d.named) == (a.named, b.named):
+            return c, d
+        if (c.named, d.named) == (b.named, a.named):
+            return d, c
+    return None
 
 
 def _cycles(singles: list[Judged], aligned: bool) -> list[list[Judged]]:

@@ -9,6 +9,12 @@ ignored (``MOTOR_FRONT_LEFT``, ``FRONT_LEFT1``, ``fl1_motor``). Names without po
 information (``MOTOR_0``, ``A1``, ``B2``, ``FF``) and names of control surfaces (``AIL_LEFT``,
 ``ELEVON_RIGHT``, ``FLAP_LEFT``, ``TILT_LEFT``) give no position.
 
+Coaxial rotors (two at one place, one above the other) are named with a level: ``A1U``/``A1L``,
+``FL_TOP``/``FL_BOTTOM``, ``FRONT_UPPER``/``FRONT_LOWER``, ``neu``/``nwl``. The level word is not
+part of the position (both rotors of a pair are at one place); :func:`name_level` gives it.
+``TOP``/``BOTTOM`` are a level only when the rest of the name already says front or back
+(``FL_TOP``); otherwise they are Parrot's front and back (``TOP_LEFT``).
+
 A position only says what the name says: ``FRONT`` is ahead of the CG and says nothing about
 left or right. Two positions contradict when one axis points opposite ways in both. Names are
 judged as a group (all the motor servos of an airframe): when some of them give no position
@@ -68,6 +74,14 @@ _SHORT: dict[str, tuple[int, int]] = {
     **_COMPASS,
     **{point + level: where for point, where in _COMPASS.items() for level in ("u", "l")},
 }
+_SHORT.update(
+    {short + level: _SHORT[short] for short in ("fl", "fr", "bl", "br") for level in "ul"}
+)
+"""Upper and lower coaxial rotors: ``neu``/``nel``, ``flu``/``fll``."""
+_LEVEL_WORDS = {"upper": "upper", "up": "upper", "lower": "lower", "low": "lower", "down": "lower"}
+_TOP_BOTTOM = {"top": "upper", "bottom": "lower"}
+_LEVEL_AFTER_NUMBER_RE = re.compile(r"[0-9]([ul])(?![a-z])")
+"""``A1U``/``A1L``: a level letter right after a rotor's number."""
 _LETTERS = {
     "f": (1, 0),
     "b": (-1, 0),
@@ -149,6 +163,8 @@ def name_position(name: str) -> Position | None:
     if not chunks or any(part in chunk for chunk in chunks for part in _SURFACE_PARTS):
         return None
     has_motor_word = any(chunk in _MOTOR_WORDS or chunk == "m" for chunk in chunks)
+    if _top_bottom_is_level(chunks, has_motor_word):
+        chunks = [chunk for chunk in chunks if chunk not in _TOP_BOTTOM]
     x = y = 0
     for chunk in chunks:
         for dx, dy in _chunk_meaning(chunk, has_motor_word):
@@ -156,6 +172,32 @@ def name_position(name: str) -> Position | None:
                 return None  # FRONT_BACK and the like say nothing
             x, y = x or dx, y or dy
     return None if (x, y) == (0, 0) else Position(x, y)
+
+
+def name_level(name: str) -> str | None:
+    """``"upper"`` or ``"lower"`` for a coaxial rotor's name (``A1U``, ``FL_BOTTOM``,
+    ``FRONT_UPPER``, ``nwl``), else None. The level is not part of the position."""
+    text = _CAMEL_RE.sub("_", name).lower()
+    chunks = _CHUNK_RE.findall(text)
+    for chunk in chunks:
+        if chunk in _LEVEL_WORDS:
+            return _LEVEL_WORDS[chunk]
+        if len(chunk) == 3 and chunk in _SHORT and chunk[:2] in _SHORT and chunk[2] in "ul":
+            return "upper" if chunk[2] == "u" else "lower"
+    if _top_bottom_is_level(chunks, any(c in _MOTOR_WORDS or c == "m" for c in chunks)):
+        return next(_TOP_BOTTOM[chunk] for chunk in chunks if chunk in _TOP_BOTTOM)
+    match = _LEVEL_AFTER_NUMBER_RE.search(text)
+    if match:
+        return "upper" if match.group(1) == "u" else "lower"
+    return None
+
+
+def _top_bottom_is_level(chunks: list[str], has_motor_word: bool) -> bool:
+    """TOP/BOTTOM name a level when the rest of the name already says front or back."""
+    if not any(chunk in _TOP_BOTTOM for chunk in chunks):
+        return False
+    others = [chunk for chunk in chunks if chunk not in _TOP_BOTTOM]
+    return any(dx for chunk in others for dx, _ in _chunk_meaning(chunk, has_motor_word))
 
 
 def is_surface(name: str) -> bool:

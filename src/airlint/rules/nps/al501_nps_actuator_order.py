@@ -10,7 +10,7 @@ from airlint.analysis.crosswiring import contradicts
 from airlint.findings import Severity
 from airlint.model.indi import IndiTable
 from airlint.model.nps import ActuatorName, actuator_names, nps_define, without_mixing
-from airlint.model.positions import Position
+from airlint.model.positions import Position, name_level
 from airlint.model.wiring import Wiring, parse_int
 from airlint.rules.base import Rule
 from airlint.rules.indi.shared import indi_of
@@ -120,7 +120,9 @@ class NpsActuatorOrder(Rule):
             off = contradicts(named, where[0], exact) and not _mirrors_wrong_servo(
                 wiring, index, named, servo_positions, wrong_servos
             )  # a name that follows a servo wired against the table: AL304 reports it
-            slots.append(_Slot(index, name, named, where[0], where[1], exact, off))
+            levels = {name_level(s) for s in wiring.servos_of(array, index)}
+            level = levels.pop() if len(levels) == 1 else None
+            slots.append(_Slot(index, name, named, where[0], where[1], exact, off, level))
         wrong = [slot for slot in slots if slot.wrong]
         output = "motor_mixing.commands" if array == "motor_mixing" else "actuators_pprz"
         if len(wrong) == 1:
@@ -156,6 +158,7 @@ class _Slot:
     source: str
     exact: bool
     wrong: bool
+    servo_level: str | None = None
 
 
 _MAX_ORDERS = 24
@@ -176,7 +179,7 @@ def _reorder_message(
         f"{len(wrong)} of the ACTUATOR_NAMES are out of order for {output}: {steps} (by "
         f"{', '.join(sources)}); the simulator applies their commands to other rotors"
     )
-    exact = _orders(slots, lambda name, out: name.named == out.where)
+    exact = _orders(slots, lambda name, out: name.named == out.where and _same_level(name, out))
     if exact:
         fits, how = exact, ""
     else:
@@ -193,11 +196,23 @@ def _reorder_message(
         if _channel_order(wiring, array, slots, fits[0]):
             text += " (names in channel order? each name is at its servo's channel no)"
         return head + text
+    if exact and len({tuple(slots[j].named for j in order) for order in fits}) == 1:
+        return head + (
+            f"; the order that fits is {listed[0]}, up to the upper and lower names of a coaxial "
+            "pair, which only the spins (YAW_COEF) tell apart"
+        )
     count = f"{len(fits)}" if len(fits) < _MAX_ORDERS else f"{_MAX_ORDERS} or more"
     return (
         head + f"; {count} orders of the names fit{how}, so the file cannot tell which one is "
         f"meant: " + " or ".join(listed) + (" …" if len(fits) > 3 else "")
     )
+
+
+def _same_level(name: _Slot, output: _Slot) -> bool:
+    """A coaxial name's level (upper, lower) agrees with the servo's that output drives, when
+    both are told."""
+    named, servo = name_level(name.name.text), output.servo_level
+    return named is None or servo is None or named == servo
 
 
 def _frames_note(slots: list[_Slot]) -> str:

@@ -6,6 +6,7 @@ from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
 from airlint.model.nps import actuator_names, nps_define, without_mixing
+from airlint.model.positions import name_level
 from airlint.model.wiring import Wiring
 from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.wiring.shared import crosswiring_of, wiring_of
@@ -26,7 +27,9 @@ class ServoNameContradictsTable(Rule):
     PITCH_COEF = 0 is on the roll axis, not at the back. Diagonal names on a ``+`` frame are not
     judged by its zeros (a frame flown 45° rotated), and neither are names without a position.
     On a quad or an octo, two servos named opposite whose motors spin opposite ways (YAW_COEF)
-    are cross-wired too.
+    are cross-wired too. Coaxial names (``FL_TOP``/``FL_BOTTOM``, ``A1U``/``A1L``, ``neu``/``nwl``)
+    put both rotors of a pair at one position; their spins are opposite by design, so only
+    opposite rotors of one level are compared, and a pair fed upside down is one finding.
 
     One cause gives one finding (see :mod:`airlint.analysis.crosswiring`): two servos that fit
     each other's motor are reported as a swap (with an unsafe fix when each one's right index is
@@ -110,7 +113,12 @@ def _nps_mirrors(context: Context, wiring: Wiring) -> set[int]:
     mirrored = set()
     for index, name in enumerate(names):
         position = named.get(name.text)
-        driven = [servos[s] for s in wiring.servos_of("motor_mixing", index) if s in servos]
+        level = name_level(name.text)
+        driven = [
+            servos[s]
+            for s in wiring.servos_of("motor_mixing", index)
+            if s in servos and name_level(s) in (None, level)
+        ]
         if position is not None and driven and not any(position.contradicts(d) for d in driven):
             mirrored.add(index)
     return mirrored
