@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 from airlint.findings import Fix, Severity
 from airlint.model.indi import IndiTable
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.indi.shared import indi_of
 from airlint.source.edits import replace_value
 
@@ -45,6 +45,8 @@ class IndiCountMismatch(Rule):
     code = "AL401"
     name = "indi-count-mismatch"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.SOMETIMES
+    fix_applicability = "unsafe"
 
     @classmethod
     def check(cls, context: Context) -> None:

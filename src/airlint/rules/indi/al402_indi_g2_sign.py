@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 from airlint.findings import Severity
 from airlint.model.indi import IndiTable
 from airlint.model.positions import sign
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.indi.shared import indi_of
 
 if TYPE_CHECKING:
@@ -41,6 +41,7 @@ class IndiG2Sign(Rule):
     code = "AL402"
     name = "indi-g2-sign"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.NEVER
 
     @classmethod
     def check(cls, context: Context) -> None:

@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
 from airlint.model.indi import IndiTable
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.indi.shared import indi_of
 
 if TYPE_CHECKING:
@@ -38,6 +38,7 @@ class IndiThrustSign(Rule):
     code = "AL403"
     name = "indi-thrust-sign"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.NEVER
 
     @classmethod
     def check(cls, context: Context) -> None:

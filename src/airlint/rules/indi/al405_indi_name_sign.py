@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 from airlint.findings import Severity
 from airlint.model.indi import IndiTable
 from airlint.model.wiring import Wiring
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.indi.shared import indi_of
 from airlint.rules.wiring.shared import wiring_of
 
@@ -45,6 +45,7 @@ class IndiNameSign(Rule):
     code = "AL405"
     name = "indi-name-sign"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.NEVER
 
     @classmethod
     def check(cls, context: Context) -> None:

@@ -12,7 +12,7 @@ from airlint.model.indi import IndiTable
 from airlint.model.nps import ActuatorName, actuator_names, nps_define, without_mixing
 from airlint.model.positions import Position, name_level
 from airlint.model.wiring import Wiring, parse_int
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.indi.shared import indi_of
 from airlint.rules.wiring.shared import crosswiring_of, wiring_of
 
@@ -73,6 +73,7 @@ class NpsActuatorOrder(Rule):
     code = "AL501"
     name = "nps-actuator-order"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.NEVER
 
     @classmethod
     def check(cls, context: Context) -> None:

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 from airlint.findings import Edit, Fix, Severity
 from airlint.model.mixing import RUN_CALL
 from airlint.model.wiring import Wiring, mixing_loaded, run_calls
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.wiring.shared import line_of, wiring_of
 from airlint.source.edits import line_ending, line_indent, remove_element
 
@@ -60,6 +60,8 @@ class MixingNotRun(Rule):
     code = "AL301"
     name = "mixing-not-run"
     severity = Severity.ERROR
+    fix_availability = FixAvailability.SOMETIMES
+    fix_applicability = "unsafe"
 
     @classmethod
     def check(cls, context: Context) -> None:

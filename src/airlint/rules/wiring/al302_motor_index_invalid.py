@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
 from airlint.model.wiring import Grouping, Wiring, run_calls, servo_label
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.wiring.shared import wiring_of
 
 if TYPE_CHECKING:
@@ -46,6 +46,7 @@ class MotorIndexInvalid(Rule):
     code = "AL302"
     name = "motor-index-invalid"
     severity = Severity.ERROR
+    fix_availability = FixAvailability.NEVER
 
     @classmethod
     def check(cls, context: Context) -> None:

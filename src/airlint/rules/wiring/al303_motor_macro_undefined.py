@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 from airlint.findings import Edit, Fix, Severity
 from airlint.model.positions import name_position
 from airlint.model.wiring import MOTOR_MACRO_RE, Wiring
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.wiring.shared import wiring_of
 
 if TYPE_CHECKING:
@@ -42,6 +42,8 @@ class MotorMacroUndefined(Rule):
     code = "AL303"
     name = "motor-macro-undefined"
     severity = Severity.ERROR
+    fix_availability = FixAvailability.SOMETIMES
+    fix_applicability = "unsafe"
 
     @classmethod
     def check(cls, context: Context) -> None:

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 from airlint.findings import Edit, Fix, Severity
 from airlint.model.era import old_era_marker
 from airlint.model.wiring import SERVO_MACRO_RE, Wiring, parse_int
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.wiring.shared import wiring_of
 
 if TYPE_CHECKING:
@@ -45,6 +45,9 @@ class RemovedServoMacro(Rule):
     code = "AL305"
     name = "removed-servo-macro"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.SOMETIMES
+    fix_applicability = "unsafe"
+    """Displayed as unsafe, the least safe of its fixes; each fix says its own (some are safe)."""
 
     @classmethod
     def check(cls, context: Context) -> None:

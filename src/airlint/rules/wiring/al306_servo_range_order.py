@@ -10,7 +10,7 @@ from airlint.model.coefs import evaluate
 from airlint.model.indi import indi_table
 from airlint.model.positions import is_surface
 from airlint.model.wiring import Wiring
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.wiring.shared import wiring_of
 
 if TYPE_CHECKING:
@@ -44,6 +44,7 @@ class ServoRangeOrder(Rule):
     code = "AL306"
     name = "servo-range-order"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.NEVER
 
     @classmethod
     def check(cls, context: Context) -> None:

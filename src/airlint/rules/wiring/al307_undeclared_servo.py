@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.wiring.shared import line_of
 
 if TYPE_CHECKING:
@@ -39,6 +39,7 @@ class UndeclaredServo(Rule):
     code = "AL307"
     name = "undeclared-servo"
     severity = Severity.ERROR
+    fix_availability = FixAvailability.NEVER
 
     @classmethod
     def check(cls, context: Context) -> None:

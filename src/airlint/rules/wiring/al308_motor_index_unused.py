@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
 from airlint.model.wiring import Wiring, motor_label
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.wiring.shared import wiring_of
 
 if TYPE_CHECKING:
@@ -45,6 +45,7 @@ class MotorIndexUnused(Rule):
     code = "AL308"
     name = "motor-index-unused"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.NEVER
 
     @classmethod
     def check(cls, context: Context) -> None:
