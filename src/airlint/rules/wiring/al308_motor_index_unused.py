@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
 from airlint.model.wiring import Wiring, motor_label
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.wiring.shared import wiring_of
 
 if TYPE_CHECKING:
@@ -34,6 +34,9 @@ class MotorIndexUnused(Rule):
 
         <set servo="BL" value="motor_mixing.commands[3]"/>
 
+    When the servos are driven in groups (a test rig; see AL302), the unused indices are part of
+    that design and AL302 lists them in its one finding.
+
     The rule is a separate code from AL302 so that its default severity can be a warning.
 
     Fix safety: no automatic fix.
@@ -42,6 +45,7 @@ class MotorIndexUnused(Rule):
     code = "AL308"
     name = "motor-index-unused"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.NEVER
 
     @classmethod
     def check(cls, context: Context) -> None:
@@ -58,6 +62,8 @@ def _check_unused(context: Context, wiring: Wiring) -> None:
         if nb_motor is None or index < nb_motor:
             drivers.add(index)
     if nb_motor is None or not drivers or not context.airframe.laws_elements:
+        return
+    if wiring.grouping() is not None:
         return
     unused = [index for index in range(nb_motor) if index not in drivers]
     if unused:
