@@ -29,6 +29,8 @@ from airlint.rules.engine import FileReport, lint_bytes
 from airlint.source import scanner
 from airlint.source.scanner import scan
 
+pytestmark = pytest.mark.slow
+
 MB = 1_000_000
 PACKAGE = str(Path(airlint.__file__).resolve().parent)
 

@@ -12,6 +12,8 @@ from airlint.fixes.engine import FixOptions, FixOutcome, fix_bytes, splice
 from airlint.rules.base import LintOptions
 from tests.conftest import CORPUS, assert_only_inside_edits, corpus_files, run_cli
 
+pytestmark = pytest.mark.slow  # fixes every corpus file, safe and unsafe, and a copy of it
+
 
 def _inside_reported_spans(outcome: FixOutcome) -> bool:
     """Every changed byte lies inside the spans of the edits the applied fixes reported."""

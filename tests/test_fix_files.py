@@ -201,6 +201,7 @@ def test_stale_temp_files_of_a_killed_run_are_removed(
 # --- many files, killed or concurrent ------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_sigkill_leaves_every_file_original_or_fully_fixed(tmp_path: Path) -> None:
     tree = make_tree(tmp_path / "tree", 200)
     interrupted = 0
@@ -223,6 +224,7 @@ def test_sigkill_leaves_every_file_original_or_fully_fixed(tmp_path: Path) -> No
     assert interrupted, "every run finished before its kill; the machine is too fast for this test"
 
 
+@pytest.mark.slow
 def test_two_concurrent_runs_lose_no_edit(tmp_path: Path) -> None:
     tree = make_tree(tmp_path / "tree", 120)
     runs = [airlint("--unsafe-fixes", str(tmp_path / "tree")) for _ in range(2)]

@@ -246,6 +246,7 @@ def test_add_suppressions_refuses_stdin(capsys: pytest.CaptureFixture[str]) -> N
     assert status == 2 and "standard input" in err
 
 
+@pytest.mark.slow  # writes a suppression into a copy of every corpus file
 def test_add_suppressions_on_the_corpus(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     """Every real airframe: only insertions, and afterwards nothing is reported."""
     corpus_files()
