@@ -14,7 +14,7 @@ import pytest
 
 from airlint.commands import check as check_command
 from airlint.findings import Severity
-from airlint.reporters import FORMATS, base, github
+from airlint.reporters import FORMATS, base, github, ruledoc
 from airlint.rules.base import load_all
 from airlint.run.runner import with_progress
 from tests.conftest import FIXTURES, ROOT, SHARED, run_cli
@@ -323,7 +323,7 @@ def test_unknown_format_is_a_usage_error(capsys: pytest.CaptureFixture[str]) -> 
 def test_markdown_help_fences_examples() -> None:
     text = "Summary.\n\nFailing example::\n\n    <a/>\n\n    <b/>\n\nFix safety: none."
     assert (
-        base.markdown(text)
+        ruledoc.markdown(text)
         == "Summary.\n\nFailing example:\n\n```xml\n<a/>\n\n<b/>\n```\n\nFix safety: none."
     )
 

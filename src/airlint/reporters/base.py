@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import hashlib
 import os
-import re
 from collections import Counter
 from collections.abc import Iterator
 from pathlib import Path
@@ -74,23 +73,6 @@ def fingerprints(result: RunResult, root: Path) -> Iterator[tuple[Finding, str]]
 def by_importance(findings: list[Finding]) -> list[Finding]:
     """Most severe first, then by file and position."""
     return sorted(findings, key=lambda f: (-f.severity, f.path, f.line, f.column, f.code))
-
-
-_LITERAL_RE = re.compile(r"::\n\n((?:(?: {4}.*)?\n)+)", re.MULTILINE)
-
-
-def markdown(documentation: str) -> str:
-    """A rule docstring in Markdown: ``::`` literal blocks become fenced XML blocks."""
-
-    def fence(match: re.Match[str]) -> str:
-        block = "\n".join(line[4:] for line in match.group(1).rstrip("\n").split("\n"))
-        return f":\n\n```xml\n{block}\n```\n\n"
-
-    return _LITERAL_RE.sub(fence, documentation.rstrip("\n") + "\n").rstrip("\n")
-
-
-def paragraphs(documentation: str) -> list[str]:
-    return [" ".join(part.split()) for part in documentation.split("\n\n") if part.strip()]
 
 
 def information_uri() -> str:

@@ -14,11 +14,10 @@ from airlint.reporters.base import (
     fingerprints,
     information_uri,
     level,
-    markdown,
-    paragraphs,
     relative_path,
     repository_root,
 )
+from airlint.reporters.ruledoc import markdown, paragraphs, plain
 from airlint.reporters.result import RunResult
 
 SCHEMA = "https://json.schemastore.org/sarif-2.1.0.json"
@@ -41,10 +40,10 @@ def rule_descriptors() -> list[dict[str, Any]]:
             {
                 "id": code,
                 "name": rule.name,
-                "shortDescription": {"text": _clip(rule.summary())},
+                "shortDescription": {"text": _clip(plain(rule.summary()))},
                 "fullDescription": {"text": _clip(" ".join(parts[:2]))},
                 "help": {
-                    "text": f"{code} {rule.name}\n\n{documentation}",
+                    "text": f"{code} {rule.name}\n\n{plain(documentation)}",
                     "markdown": f"**{code} `{rule.name}`**\n\n{markdown(documentation)}",
                 },
                 "defaultConfiguration": {"level": level("sarif", rule.severity)},
