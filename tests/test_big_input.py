@@ -8,6 +8,7 @@ twice that size. ``bench/bench_scaling.py`` measures the times at 1x, 2x and 4x 
 
 from __future__ import annotations
 
+import io
 import math
 import sys
 import tracemalloc
@@ -24,7 +25,9 @@ from hypothesis import strategies as st
 import airlint
 from airlint.fixes.engine import FixOptions, fix_bytes
 from airlint.math import mixmath
-from airlint.model.airframe import build
+from airlint.model.airframe import Airframe, build
+from airlint.reporters import get
+from airlint.reporters.result import RunResult
 from airlint.rules.engine import FileReport, lint_bytes
 from airlint.source import scanner
 from airlint.source.scanner import scan
@@ -297,7 +300,6 @@ def test_many_motors_work_is_linear(monkeypatch: pytest.MonkeyPatch) -> None:
     assert_linear(
         lambda count: python_work(lambda: build(scan(many_motors(count))).servo("M1")), 500
     )
-    from airlint.model.airframe import Airframe
 
     lookups = 0
     original = Airframe.servo
@@ -363,10 +365,6 @@ def test_megabyte_line(text: str) -> None:
 def test_output_on_a_long_line_is_linear(format_name: str) -> None:
     """Each finding may quote its source line, but not a whole megabyte line: 400 findings on
     an 80 kB line must not print 400 copies of the line (a 600-fold flood of a CI log)."""
-    import io
-
-    from airlint.reporters import get
-    from airlint.reporters.result import RunResult
 
     data = one_line_airframe(5_000)
     report = lint_bytes(data, "line.xml")

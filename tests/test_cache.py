@@ -7,6 +7,8 @@ from pathlib import Path
 
 import pytest
 
+from airlint.rules.base import LintOptions
+from airlint.rules.engine import FileReport
 from airlint.run import runner
 from tests.conftest import FIXTURES, run_cli
 
@@ -17,7 +19,7 @@ def counted(monkeypatch: pytest.MonkeyPatch) -> list[str]:
     linted: list[str] = []
     real = runner.lint_data
 
-    def counting(data: bytes, path: str, options: runner.LintOptions) -> runner.FileReport:
+    def counting(data: bytes, path: str, options: LintOptions) -> FileReport:
         linted.append(Path(path).name)
         return real(data, path, options)
 

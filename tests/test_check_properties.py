@@ -128,7 +128,9 @@ def test_one_changed_coefficient_is_flagged_on_its_define(
     entries = match.group(1).split(",")
     index %= len(entries)
     value = int(entries[index])
-    assume(abs(value) >= 64 and name != "THRUST_COEF" or name == "THRUST_COEF" and change != "flip")
+    assume(
+        (abs(value) >= 64 and name != "THRUST_COEF") or (name == "THRUST_COEF" and change != "flip")
+    )
     new = {"flip": -value, "up": round(value * 1.3), "down": round(value * 0.7)}[change]
     assume(abs(new - value) > 1)  # a change within rounding is no change
     entries[index] = str(new).rjust(len(entries[index]))

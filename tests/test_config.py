@@ -84,7 +84,7 @@ def test_config_file_option_and_isolated(project: Path, capsys: pytest.CaptureFi
     assert codes(capsys, "--isolated", "--select", STABLE, "airframes")[1] == [
         "error.xml:AL104", "problems.xml:AL107", "problems.xml:AL202",
     ]  # fmt: skip
-    status, out, err = run_cli(capsys, "check", "--isolated", "--config", str(other), "airframes")
+    status, _out, err = run_cli(capsys, "check", "--isolated", "--config", str(other), "airframes")
     assert status == 2 and "cannot be combined" in err
 
 

@@ -2,24 +2,31 @@
 
 from __future__ import annotations
 
+import io
 import re
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 
+from airlint.cli import main
 from airlint.findings import Edit, Finding, Fix, Severity
 from airlint.fixes import engine as fixer
 from airlint.fixes.engine import FixOptions, FixOutcome, fix_bytes, splice
+from airlint.math import mixmath
+from airlint.math.geometry import load_geometry
+from airlint.math.layout import Geometry, Rotor
 from airlint.migrations.request import FixRequest
+from airlint.migrations.style import section_xml
 from airlint.rules import structure
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import lint_bytes
 from airlint.source.scanner import Document
 from tests.conftest import FIXTURES, GEOMETRIES, run_cli
 
-FIX_FIXTURES = sorted(FIXTURES.glob("fix_*.xml")) + [FIXTURES / "seed_supervision_typo.xml"]
+FIX_FIXTURES = [*sorted(FIXTURES.glob("fix_*.xml")), FIXTURES / "seed_supervision_typo.xml"]
 SEED_GEOMETRY = GEOMETRIES / "seed_hexa.toml"
 
 
@@ -36,7 +43,6 @@ def fix(
     request: FixRequest | None = None,
     enabled: set[str] | None = None,
 ) -> FixOutcome:
-    from airlint.math.geometry import load_geometry
 
     options = LintOptions(
         geometry=load_geometry(geometry) if geometry else None,
@@ -219,8 +225,6 @@ def _columns(data: bytes) -> list[list[int]]:
 
 
 def test_normalization_change_gives_the_gain_factors() -> None:
-    from airlint.math import mixmath
-    from airlint.math.geometry import load_geometry
 
     data = (FIXTURES / "fix_wiki_hexa.xml").read_bytes()
     request = FixRequest(normalization="paparazzi")
@@ -247,9 +251,6 @@ def test_normalization_change_gives_the_gain_factors() -> None:
 
 
 def test_normalization_is_not_guessed_when_the_implied_layout_does_not_decide_it() -> None:
-    from airlint.math import mixmath
-    from airlint.math.layout import Geometry, Rotor
-    from airlint.migrations.style import section_xml
 
     h_quad = Geometry(
         (Rotor(0.2, -0.35, -1), Rotor(0.2, 0.35, 1), Rotor(-0.2, 0.35, -1), Rotor(-0.2, -0.35, 1))
@@ -414,7 +415,6 @@ def test_diff_is_accepted_by_git_apply(
     monkeypatch: pytest.MonkeyPatch,
     name: str,
 ) -> None:
-    from airlint.cli import main
 
     if shutil.which("git") is None:
         pytest.skip("git is not installed")
@@ -448,10 +448,6 @@ def test_diff_keeps_bytes_and_marks_a_missing_final_newline(tmp_path: Path) -> N
 def test_stdin_is_fixed_to_stdout(
     monkeypatch: pytest.MonkeyPatch, capfdbinary: pytest.CaptureFixture[bytes]
 ) -> None:
-    import io
-    import sys
-
-    from airlint.cli import main
 
     data = (FIXTURES / "fix_crlf.xml").read_bytes()
     monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(data)))

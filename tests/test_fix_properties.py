@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from airlint.fixes.engine import FixOptions, fix_bytes, splice
 from airlint.math import mixmath
 from airlint.math.geometry import GeometryError, load_geometry
+from airlint.math.layout import Geometry
 from airlint.migrations.style import section_xml
 from airlint.rules.base import LintOptions
 from tests.conftest import FIXTURES
@@ -112,7 +113,6 @@ def _the_layout_decides(
 ) -> bool:
     """Every other convention either rounds to the same table or misses the other entries by
     more than the broken one misses the true convention, so the best fit is unambiguous."""
-    from airlint.math.layout import Geometry
 
     assert isinstance(geometry, Geometry)
     original = table.as_array()

@@ -32,6 +32,7 @@ from hypothesis import strategies as st
 
 from airlint.fixes.engine import FixOptions, fix_bytes, splice
 from airlint.model.airframe import build, law_references
+from airlint.model.coefs import evaluate
 from airlint.reporters import FORMATS, get
 from airlint.reporters.result import RunResult
 from airlint.rules.base import LintOptions
@@ -369,7 +370,6 @@ def test_crash_unary_minus_gives_findings() -> None:
     data = (FIXTURES / "crash_unary_minus.xml").read_bytes()
     report = lint_bytes(data, "crash_unary_minus.xml")
     assert report.findings
-    from airlint.model.coefs import evaluate
 
     assert evaluate(b"-" * 100_001 + b"1", lambda name: None) == -1.0
     assert evaluate(b"-" * 100_000 + b"1", lambda name: None) == 1.0
@@ -430,7 +430,6 @@ def test_crash_unknown_encoding_is_reported() -> None:
 
 
 def test_deep_parentheses_are_refused_not_recursed() -> None:
-    from airlint.model.coefs import evaluate
 
     assert evaluate(b"(" * 100_000 + b"1" + b")" * 100_000, lambda name: None) is None
     assert evaluate(b"(" * 10 + b"-1" + b")" * 10, lambda name: None) == -1.0

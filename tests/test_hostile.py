@@ -11,6 +11,7 @@ hook in the subprocess).
 
 from __future__ import annotations
 
+import builtins
 import json
 import os
 import socket
@@ -22,6 +23,7 @@ from typing import Any, NoReturn
 
 import pytest
 
+import airlint.model.includes
 from airlint.fixes.engine import FixOptions, fix_bytes
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import lint_bytes
@@ -315,7 +317,6 @@ def test_a_symlink_out_of_a_named_folder_is_not_read(
 ) -> None:
     """A pull request can add ``conf/airframes/x.xml -> /proc/self/environ`` (or a key file):
     checking the folder must not print the target's first line in a finding's source line."""
-    import builtins
 
     monkeypatch.delenv("PAPARAZZI_HOME", raising=False)
     monkeypatch.chdir(tmp_path)
@@ -335,7 +336,7 @@ def test_a_symlink_out_of_a_named_folder_is_not_read(
         return real_open(file, *args, **kwargs)
 
     monkeypatch.setattr(builtins, "open", recording)
-    status, out, err = run_cli(
+    _status, out, err = run_cli(
         capsys, "check", "--isolated", "--format", format_name, "repo/conf/airframes"
     )
     _assert_secret_absent(out, err)
@@ -348,7 +349,6 @@ def test_a_lattice_of_includes_is_followed_once_per_file(
 ) -> None:
     """Twenty files, each including the next three times: 3**16 paths, 20 files. Every path
     used to be followed, reading and scanning the same files ~10**7 times: a hang."""
-    import airlint.model.includes
 
     monkeypatch.delenv("PAPARAZZI_HOME", raising=False)
     airframes = tmp_path / "conf" / "airframes"

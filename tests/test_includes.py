@@ -11,6 +11,7 @@ from airlint.model.includes import find_home, resolve
 from airlint.rules.base import Context, LintOptions
 from airlint.rules.file import check_includes
 from airlint.source.scanner import scan
+from tests.conftest import run_cli
 
 
 def airframe_with(href: str) -> bytes:
@@ -97,7 +98,6 @@ def test_paparazzi_home_option_beats_the_tree(
     tree: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """``--paparazzi-home`` resolves includes against another tree than the one around the file."""
-    from tests.conftest import run_cli
 
     other = tmp_path / "other"
     (other / "conf" / "mag").mkdir(parents=True)

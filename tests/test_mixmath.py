@@ -139,7 +139,8 @@ def test_rank_and_condition() -> None:
     assert mm.rank_and_condition(np.eye(3)) == (3, 1.0)
     rank, cond = mm.rank_and_condition([[1, 2, 3], [2, 4, 6], [0, 0, 1]])
     assert rank == 2 and math.isinf(cond)
-    assert mm.rank_and_condition(np.diag([1.0, 10.0])) == (2, pytest.approx(10.0))
+    rank, cond = mm.rank_and_condition(np.diag([1.0, 10.0]))
+    assert rank == 2 and cond == pytest.approx(10.0)
 
 
 def test_hover_feasible_examples() -> None:
@@ -205,11 +206,11 @@ def test_read_back_seven_rotors_uses_four_columns() -> None:
 def test_gain_factors() -> None:
     seed = mm.Table(SEED_ROLL, SEED_PITCH, SEED_YAW, SEED_THRUST, 256)
     assert mm.gain_factors(seed, seed) == pytest.approx((1, 1, 1))
-    doubled = mm.Table(*(tuple(2 * v for v in c) for c in seed.columns), 512)
+    twice = [tuple(2 * v for v in column) for column in seed.columns]
+    doubled = mm.Table(twice[0], twice[1], twice[2], twice[3], 512)
     assert mm.gain_factors(seed, doubled) == pytest.approx((1, 1, 1))
-    halved = mm.Table(
-        *(tuple(v // 2 for v in c) for c in seed.columns[:2]), seed.yaw, seed.thrust, 256
-    )
+    half_roll, half_pitch = (tuple(v // 2 for v in c) for c in (seed.roll, seed.pitch))
+    halved = mm.Table(half_roll, half_pitch, seed.yaw, seed.thrust, 256)
     roll, pitch, yaw = mm.gain_factors(seed, halved)
     assert roll == pytest.approx(2, rel=0.02) and pitch == pytest.approx(2, rel=0.02)
     assert yaw == pytest.approx(1)
@@ -221,8 +222,12 @@ def test_gain_factors() -> None:
 # ---------------------------------------------------------------- properties
 
 
+Layout = tuple[np.ndarray, np.ndarray, np.ndarray]
+"""x, y and spin of each rotor."""
+
+
 @st.composite
-def ring_layouts(draw: st.DrawFn, balanced: bool = False) -> tuple[np.ndarray, ...]:
+def ring_layouts(draw: st.DrawFn, balanced: bool = False) -> Layout:
     """Rotors on a jittered ring around the CG; spins random with both present."""
     n = draw(st.integers(4, 8))
     if balanced:
@@ -253,7 +258,7 @@ PROPERTY = settings(max_examples=60, deadline=None)
 
 @PROPERTY
 @given(ring_layouts())
-def test_mixing_matrix_is_a_right_inverse(layout: tuple[np.ndarray, ...]) -> None:
+def test_mixing_matrix_is_a_right_inverse(layout: Layout) -> None:
     for model in mm.MODELS:
         b = mm.mixing_matrix(*layout, model)
         a = mm.effectiveness(*layout, model)
@@ -262,7 +267,7 @@ def test_mixing_matrix_is_a_right_inverse(layout: tuple[np.ndarray, ...]) -> Non
 
 @PROPERTY
 @given(ring_layouts())
-def test_4dof_columns_sum_to_zero(layout: tuple[np.ndarray, ...]) -> None:
+def test_4dof_columns_sum_to_zero(layout: Layout) -> None:
     for normalization in mm.NORMALIZATIONS:
         try:
             exact = mm.exact_table(*layout, normalization, 256, "4dof")
@@ -278,7 +283,7 @@ def _no_ties(*tables: np.ndarray) -> bool:
 
 @PROPERTY
 @given(ring_layouts(), st.floats(0.05, 20))
-def test_tables_invariant_to_uniform_scaling(layout: tuple[np.ndarray, ...], s: float) -> None:
+def test_tables_invariant_to_uniform_scaling(layout: Layout, s: float) -> None:
     x, y, spin = layout
     for normalization in mm.NORMALIZATIONS:
         k = mm.YAW_RATIO * s if normalization == "wiki" else mm.YAW_RATIO  # wiki: arm vs k
@@ -296,7 +301,7 @@ def test_tables_invariant_to_uniform_scaling(layout: tuple[np.ndarray, ...], s: 
 
 @PROPERTY
 @given(ring_layouts())
-def test_read_back_recovers_spins_and_positions(layout: tuple[np.ndarray, ...]) -> None:
+def test_read_back_recovers_spins_and_positions(layout: Layout) -> None:
     x, y, spin = layout
     truth = np.column_stack([x, y])
     truth /= np.linalg.norm(truth)
@@ -317,7 +322,7 @@ def test_read_back_recovers_spins_and_positions(layout: tuple[np.ndarray, ...]) 
 
 @PROPERTY
 @given(ring_layouts(balanced=True), st.floats(-0.1, 0.1), st.floats(-0.1, 0.1))
-def test_hover_feasible_on_rings(layout: tuple[np.ndarray, ...], dx: float, dy: float) -> None:
+def test_hover_feasible_on_rings(layout: Layout, dx: float, dy: float) -> None:
     x, y, spin = layout
     reach = float(np.hypot(x, y).min())
     assert mm.hover_feasible(x + dx * reach, y + dy * reach, spin)
@@ -325,9 +330,7 @@ def test_hover_feasible_on_rings(layout: tuple[np.ndarray, ...], dx: float, dy: 
 
 @PROPERTY
 @given(ring_layouts(), st.floats(1.01, 5))
-def test_hover_infeasible_when_all_rotors_on_one_side(
-    layout: tuple[np.ndarray, ...], shift: float
-) -> None:
+def test_hover_infeasible_when_all_rotors_on_one_side(layout: Layout, shift: float) -> None:
     x, y, spin = layout
     reach = float(np.hypot(x, y).max())
     assert not mm.hover_feasible(x + shift * reach, y, spin)  # all ahead of the CG

@@ -7,6 +7,8 @@ still checked: its finding appears on stdout.
 
 from __future__ import annotations
 
+import builtins
+import errno
 import json
 import os
 import shutil
@@ -17,6 +19,7 @@ from typing import Any, Union
 
 import pytest
 
+from airlint.rules import engine as rules_engine
 from tests.conftest import FIXTURES, run_cli
 
 GOOD = "AL101_coef_count_fail.xml"
@@ -100,8 +103,6 @@ def test_permission_denied_simulated(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     """The same failure where root reads everything: opening the file raises EACCES."""
-    import builtins
-    import errno
 
     locked = tmp_path / "locked.xml"
     shutil.copy(FIXTURES / GOOD, locked)
@@ -143,7 +144,6 @@ def test_permission_denied_folder_simulated(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     """Listing the folder raises EACCES, as it does for a user without read permission."""
-    import errno
 
     folder = tmp_path / "closed"
     folder.mkdir()
@@ -262,9 +262,8 @@ def test_an_internal_error_is_one_line_and_the_other_files_are_checked(
     tmp_path: Path, good: str, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """A defect that raises on one file costs that file only: exit 2, one line, the rest checked."""
-    import airlint.rules.engine
 
-    real = airlint.rules.engine.lint_bytes
+    real = rules_engine.lint_bytes
 
     def failing(data: bytes, path: str, options: Any = None) -> Any:
         if path.endswith("boom.xml"):

@@ -13,10 +13,13 @@ from xml.etree import ElementTree
 import pytest
 
 from airlint.commands import check as check_command
-from airlint.findings import Severity
+from airlint.findings import Finding, Severity
 from airlint.reporters import FORMATS, base, github, ruledoc
+from airlint.reporters.result import RunResult
 from airlint.rules.base import load_all
+from airlint.rules.engine import FileReport
 from airlint.run.runner import with_progress
+from airlint.source.scanner import scan
 from tests.conftest import FIXTURES, ROOT, SHARED, run_cli
 
 STABLE = "AL0,AL1,AL2,AL9"  # the families these tests are about; others may add findings
@@ -181,10 +184,6 @@ def test_sarif_fingerprints_ignore_line_numbers(
 
 
 def test_sarif_fingerprints_number_repeats(tmp_path: Path) -> None:
-    from airlint.findings import Finding
-    from airlint.reporters.result import RunResult
-    from airlint.rules.engine import FileReport
-    from airlint.source.scanner import scan
 
     data = b"<airframe>\n  <x/>\n  <x/>\n</airframe>\n"
     findings = [
@@ -211,7 +210,6 @@ def test_github_annotations(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_github_escaping_and_notice_level(tmp_path: Path) -> None:
-    from airlint.findings import Finding
 
     finding = Finding(
         "a,b:c.xml",

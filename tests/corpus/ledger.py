@@ -93,8 +93,16 @@ def load_ledger(folder: Path = LEDGER) -> dict[Key, Verdict]:
 def current_findings(corpus: Path) -> list[Current]:
     """``airlint check`` over the whole corpus, without the cache, paths relative to it."""
     done = subprocess.run(
-        [sys.executable, "-m", "airlint", "check", "--no-cache", "--format", "json-lines"]
-        + [str(corpus)],
+        [
+            sys.executable,
+            "-m",
+            "airlint",
+            "check",
+            "--no-cache",
+            "--format",
+            "json-lines",
+            str(corpus),
+        ],
         capture_output=True,
         text=True,
         check=False,

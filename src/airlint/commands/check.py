@@ -9,9 +9,23 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from airlint import reporters
 from airlint.errors import UsageError
 from airlint.findings import Severity
+from airlint.reporters import FORMATS
+from airlint.reporters.result import RunResult
 from airlint.rules.base import LintOptions
+from airlint.rules.suppressions import add_suppressions, write_atomically
+from airlint.run.cache import Cache, cache_dir
+from airlint.run.config import Resolver, Selection, expand_severities, parse_codes, rule_codes
+from airlint.run.runner import (
+    default_jobs,
+    discover,
+    lint_all,
+    lint_target,
+    load_geometry_spec,
+    with_progress,
+)
 
 if TYPE_CHECKING:
     from airlint.math.layout import Geometry
@@ -108,8 +122,6 @@ class _State:
 def _state(args: argparse.Namespace) -> _State:
     state: _State | None = getattr(args, "_airlint_state", None)
     if state is None:
-        from airlint.run.config import Resolver, parse_codes
-
         state = _State(
             Resolver.from_arguments(args.config, args.isolated),
             parse_codes(args.select, "--select") if args.select is not None else None,
@@ -127,7 +139,6 @@ def _config_for(args: argparse.Namespace, path: str) -> tuple[Config, str]:
 
 def lint_options(args: argparse.Namespace, path: str) -> LintOptions:
     """The lint options for one file: configuration and command line merged."""
-    from airlint.run.config import Selection, expand_severities, rule_codes
 
     state = _state(args)
     config, where = _config_for(args, path)
@@ -149,8 +160,6 @@ def lint_options(args: argparse.Namespace, path: str) -> LintOptions:
     )
     spec = next((spec for glob, spec in config.geometry or () if glob.matches(file)), None)
     if spec is not None:
-        from airlint.run.runner import load_geometry_spec
-
         if spec not in state.geometries:
             state.geometries[spec] = load_geometry_spec(spec)
         options.geometry = state.geometries[spec]
@@ -169,7 +178,6 @@ def fail_level(args: argparse.Namespace, path: str) -> Severity:
 
 def output_format(args: argparse.Namespace) -> str:
     """``--format``, else the current folder's configuration, else github in GitHub Actions."""
-    from airlint.reporters import FORMATS
 
     chosen = args.format or _config_for(args, ".")[0].format
     if chosen is None:
@@ -180,15 +188,6 @@ def output_format(args: argparse.Namespace) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from airlint import reporters
-    from airlint.reporters.result import RunResult
-    from airlint.run.runner import (
-        default_jobs,
-        discover,
-        lint_all,
-        lint_target,
-        with_progress,
-    )
 
     format_name = output_format(args)
     if args.add_suppressions and "-" in args.paths:
@@ -199,8 +198,6 @@ def run(args: argparse.Namespace) -> int:
 
     cache = None
     if not (args.no_cache or args.add_suppressions):
-        from airlint.run.cache import Cache, cache_dir
-
         cache = Cache(cache_dir())
 
     def job(target: Target) -> FileReport:
@@ -227,7 +224,6 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _add_suppressions(result: RunResult) -> None:
-    from airlint.rules.suppressions import add_suppressions, write_atomically
 
     comments = files = 0
     for report in result.checked:

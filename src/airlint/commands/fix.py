@@ -8,9 +8,14 @@ import sys
 from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
-from airlint.commands.check import add_lint_arguments, fail_level, lint_options
+from airlint import reporters
+from airlint.commands.check import add_lint_arguments, exit_status, fail_level, lint_options
 from airlint.errors import UsageError
 from airlint.findings import Severity
+from airlint.fixes import engine as fixer
+from airlint.migrations.request import FixRequest
+from airlint.reporters.result import RunResult
+from airlint.run.runner import declared_geometry, discover, load_geometry_spec, with_progress
 
 if TYPE_CHECKING:
     from airlint.fixes.engine import FixOptions, FixOutcome
@@ -75,10 +80,6 @@ class _Totals:
 
 
 def run(args: argparse.Namespace) -> int:
-    from airlint.commands.check import exit_status
-    from airlint.migrations.request import FixRequest
-    from airlint.reporters.result import RunResult
-    from airlint.run.runner import discover, load_geometry_spec, with_progress
 
     totals = _Totals()
     targets = discover(args.paths, totals.errors)
@@ -99,8 +100,6 @@ def run(args: argparse.Namespace) -> int:
 def _fix_target(
     args: argparse.Namespace, target: Target, totals: _Totals, request: FixRequest
 ) -> None:
-    from airlint.fixes import engine as fixer
-    from airlint.run.runner import declared_geometry
 
     path = (args.stdin_filename or "-") if target.path == "-" else target.path
     try:
@@ -137,7 +136,6 @@ def _fix_target(
 
 
 def _fix_stdin(args: argparse.Namespace, path: str, options: FixOptions) -> FixOutcome:
-    from airlint.fixes import engine as fixer
 
     outcome = fixer.fix_bytes(sys.stdin.buffer.read(), path, options)
     if not args.diff:
@@ -153,8 +151,6 @@ def _write_stdout(data: bytes) -> None:
 
 def _report(args: argparse.Namespace, targets: list[Target], totals: _Totals) -> None:
     """Fixes applied (--show-fixes), remaining findings, errors and a summary line."""
-    from airlint import reporters
-    from airlint.reporters.result import RunResult
 
     to_stdout = not args.diff and not any(target.path == "-" for target in targets)
     stream = sys.stdout if to_stdout else sys.stderr

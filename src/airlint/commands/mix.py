@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from typing import Any
 
 from airlint.errors import UsageError
+from airlint.migrations.style import section_xml
 
 _NORMALIZATIONS = ("paparazzi", "wiki", "per-axis")  # = mixmath.NORMALIZATIONS (kept light)
 _MODELS = ("4dof", "3dof")
@@ -67,11 +69,9 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    import json
 
-    from airlint.math import geometry as geo
-    from airlint.math import mixmath
-    from airlint.migrations.style import section_xml
+    from airlint.math import geometry as geo  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy)
 
     try:
         geometry = geo.load_geometry(args.geometry)

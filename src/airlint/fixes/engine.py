@@ -20,7 +20,7 @@ import re
 import stat
 import tempfile
 from collections.abc import Iterator, Sequence
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Union
@@ -429,8 +429,7 @@ def locked(path: str) -> Iterator[Locked]:
     dead inode, so the lock is retaken until it is on the file that ``path`` names.
     """
     while True:
-        handle = open(path, "rb")
-        try:
+        with open(path, "rb") as handle:
             _flock(handle.fileno())
             status = os.fstat(handle.fileno())
             current = os.stat(path)
@@ -438,13 +437,11 @@ def locked(path: str) -> Iterator[Locked]:
                 data = handle.read()
                 yield Locked(path, data, stat.S_IMODE(status.st_mode))
                 return
-        finally:
-            handle.close()
 
 
 def _flock(fd: int) -> None:
     try:
-        import fcntl
+        import fcntl  # noqa: PLC0415 (POSIX only)
     except ImportError:  # pragma: no cover - not on POSIX: no advisory lock
         return
     fcntl.flock(fd, fcntl.LOCK_EX)
@@ -454,10 +451,8 @@ def remove_stale_temps(path: str) -> None:
     """Remove temporary files a killed airlint left beside ``path`` (call holding its lock)."""
     target = Path(os.path.realpath(path))
     for stale in target.parent.glob(f".{glob_escape(target.name)}{TEMP_MARKER}*"):
-        try:
+        with suppress(OSError):
             stale.unlink()
-        except OSError:
-            pass
 
 
 def glob_escape(name: str) -> str:
@@ -513,17 +508,13 @@ def _write_all(fd: int, data: bytes) -> None:
 
 def _keep_owner(temp: str, status: os.stat_result) -> None:
     if hasattr(os, "chown"):
-        try:
+        with suppress(OSError):  # not allowed to give it away: it stays ours
             os.chown(temp, status.st_uid, status.st_gid)
-        except OSError:
-            pass  # not allowed to give it away: it stays ours
 
 
 def _unlink(path: str) -> None:
-    try:
+    with suppress(OSError):
         os.unlink(path)
-    except OSError:
-        pass
 
 
 def _fsync_folder(folder: str) -> None:

@@ -192,7 +192,7 @@ class Table:
     scale: int
 
     @property
-    def columns(self) -> tuple[tuple[int, ...], ...]:
+    def columns(self) -> tuple[tuple[int, ...], tuple[int, ...], tuple[int, ...], tuple[int, ...]]:
         """``(roll, pitch, yaw, thrust)``."""
         return (self.roll, self.pitch, self.yaw, self.thrust)
 

@@ -14,10 +14,11 @@ from airlint.migrations.style import (
     preset_macros,
     remove_all,
     replace_element,
+    section_xml,
     style_of,
 )
 from airlint.model.airframe import Airframe
-from airlint.model.mixing import TABLE_NAMES, MixingTable
+from airlint.model.mixing import PRESET_NAMES, TABLE_NAMES, MixingTable
 from airlint.source.scanner import Document
 
 if TYPE_CHECKING:
@@ -27,8 +28,8 @@ if TYPE_CHECKING:
 @functools.cache
 def preset_table(name: str, reverse: bool = False) -> Table:
     """The table a preset compiles to (SCALE 256), yaw flipped by REVERSE."""
-    from airlint.math import mixmath
-    from airlint.math.geometry import PRESETS
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy)
+    from airlint.math.geometry import PRESETS  # noqa: PLC0415 (numpy, through mixmath)
 
     table = mixmath.table_for(PRESETS[name].geometry, "paparazzi", PRESET_SCALE, "3dof")
     if not reverse:
@@ -39,7 +40,6 @@ def preset_table(name: str, reverse: bool = False) -> Table:
 
 def matching_preset(table: MixingTable) -> tuple[str, bool] | None:
     """The preset (and whether REVERSE) whose table equals this explicit table exactly."""
-    from airlint.model.mixing import PRESET_NAMES
 
     values = integer_table(table)
     if values is None or table.type_define is not None or table.legacy:
@@ -75,7 +75,6 @@ def preset_fix(document: Document, table: MixingTable, preset: str, reverse: boo
 
 def expand_fix(document: Document, airframe: Airframe, table: MixingTable) -> Fix | None:
     """Replace ``TYPE`` (and ``REVERSE``) by the preset's explicit table, in ``airlint mix``'s layout."""
-    from airlint.migrations.style import section_xml
 
     preset, type_define = table.preset_name, table.type_define
     if preset is None or type_define is None or named_defines(table, TABLE_NAMES):

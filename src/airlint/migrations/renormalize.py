@@ -38,7 +38,7 @@ def renormalize(
     under every convention and model the table fits, the new table must be the same. From an
     implied layout, entries carry the source table's rounding: within 1 of the exact ones.
     """
-    from airlint.math import mixmath
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy)
 
     old = integer_table(table)
     if old is None or table.type_define is not None or table.legacy:

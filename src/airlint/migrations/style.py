@@ -141,7 +141,7 @@ def named_defines(table: MixingTable, names: Sequence[str]) -> list[Define]:
 
 
 def integer_table(table: MixingTable) -> Table | None:
-    from airlint.math.mixmath import Table
+    from airlint.math.mixmath import Table  # noqa: PLC0415 (numpy)
 
     columns = table.columns()
     scale = table.scale
@@ -152,7 +152,7 @@ def integer_table(table: MixingTable) -> Table | None:
 
 
 def preset_macros(name: str) -> dict[str, int]:
-    from airlint.math.geometry import PRESETS
+    from airlint.math.geometry import PRESETS  # noqa: PLC0415 (numpy, through mixmath)
 
     return {macro: index for index, macro in enumerate(PRESETS[name].motor_macros)}
 

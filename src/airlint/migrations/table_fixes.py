@@ -106,7 +106,7 @@ def prefer_fix(
 
 
 def _table_change(table: Table, preset: str, reverse: bool) -> str:
-    from airlint.math import mixmath
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy)
 
     reference = preset_table(preset, reverse)
     if reference.nb_motor != table.nb_motor:

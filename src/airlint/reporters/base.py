@@ -6,6 +6,7 @@ import hashlib
 import os
 from collections import Counter
 from collections.abc import Iterator
+from importlib import metadata
 from pathlib import Path
 
 from airlint.findings import Finding, Severity
@@ -77,7 +78,6 @@ def by_importance(findings: list[Finding]) -> list[Finding]:
 
 def information_uri() -> str:
     """The project's home page from the installed metadata, else its package page."""
-    from importlib import metadata
 
     try:
         meta = metadata.metadata("airlint")

@@ -83,7 +83,7 @@ def _n(value: float) -> str:
 
 def _clean(text: str) -> str:
     """Drop characters that XML 1.0 cannot hold."""
-    return "".join(c for c in text if c in "\t\n" or (" " <= c and c not in "\ufffe\uffff"))
+    return "".join(c for c in text if c in "\t\n" or (c >= " " and c not in "\ufffe\uffff"))
 
 
 def _text(

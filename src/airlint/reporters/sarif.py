@@ -17,8 +17,9 @@ from airlint.reporters.base import (
     relative_path,
     repository_root,
 )
-from airlint.reporters.ruledoc import markdown, paragraphs, plain
 from airlint.reporters.result import RunResult
+from airlint.reporters.ruledoc import markdown, paragraphs, plain
+from airlint.rules.base import load_all
 
 SCHEMA = "https://json.schemastore.org/sarif-2.1.0.json"
 SRCROOT = "%SRCROOT%"
@@ -30,7 +31,6 @@ def _clip(text: str) -> str:
 
 
 def rule_descriptors() -> list[dict[str, Any]]:
-    from airlint.rules.base import load_all
 
     descriptors = []
     for code, rule in load_all().items():

@@ -89,8 +89,8 @@ def _write(lines: list[tuple[str, str]], stream: TextIO, color: bool) -> None:
     if not color:
         stream.write("".join(text + "\n" for text, _ in lines))
         return
-    from rich.console import Console
-    from rich.text import Text
+    from rich.console import Console  # noqa: PLC0415 (rich: slow to import)
+    from rich.text import Text  # noqa: PLC0415 (rich: slow to import)
 
     console = Console(file=stream, force_terminal=True, highlight=False, soft_wrap=True)
     for text, style in lines:

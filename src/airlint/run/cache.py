@@ -19,7 +19,7 @@ from typing import Any
 
 from airlint import __version__
 from airlint.findings import Edit, Finding, Fix, Severity
-from airlint.rules.base import LintOptions
+from airlint.rules.base import LintOptions, load_all
 from airlint.rules.engine import FileReport
 from airlint.source.scanner import Source
 
@@ -42,7 +42,6 @@ class Cache:
         """The entry's key, or None when the file must not be cached."""
         if b"<include" in data:
             return None
-        from airlint.rules.base import load_all
 
         digest = hashlib.sha256()
         for part in (

@@ -19,6 +19,8 @@ from typing import Any, Callable
 
 from airlint.errors import UsageError
 from airlint.findings import Severity
+from airlint.reporters import FORMATS
+from airlint.rules.base import load_all
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -147,7 +149,6 @@ def expand_severities(table: dict[str, Severity], codes: list[str]) -> dict[str,
 
 
 def rule_codes() -> list[str]:
-    from airlint.rules.base import load_all
 
     return list(load_all())
 
@@ -262,7 +263,6 @@ def _choice(choices: tuple[str, ...]) -> Callable[[Any, Path, str], str]:
 
 
 def _formats() -> tuple[str, ...]:
-    from airlint.reporters import FORMATS
 
     return FORMATS
 

@@ -5,12 +5,12 @@ from __future__ import annotations
 import os
 import sys
 from collections.abc import Iterable, Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Callable, TypeVar
 
 from airlint.errors import UsageError
-from airlint.rules.base import LintOptions
+from airlint.rules.base import LintOptions, load_all
 from airlint.rules.engine import FileReport, lint_bytes
 from airlint.rules.suppressions import apply as apply_suppressions
 
@@ -112,7 +112,6 @@ def lint_target(
     ``base.geometry`` (from the configuration). Raises OSError if the target cannot be read,
     UsageError on a bad geometry.
     """
-    from dataclasses import replace
 
     path, data = read_target(target, stdin_filename)
     judged = target.path if target.path != "-" else (stdin_filename or "-")
@@ -145,7 +144,7 @@ def lint_data(data: bytes, path: str, options: LintOptions) -> FileReport:
 
 def load_geometry_spec(spec: str) -> Geometry:
     """A preset or geometry file; UsageError (one line) when it is bad."""
-    from airlint.math.geometry import GeometryError, load_geometry
+    from airlint.math.geometry import GeometryError, load_geometry  # noqa: PLC0415 (numpy, through mixmath)
 
     try:
         return load_geometry(spec)
@@ -158,8 +157,8 @@ def with_progress(items: Iterable[T], total: int, description: str = "checking")
     if total <= PROGRESS_THRESHOLD or not sys.stderr.isatty() or os.environ.get("CI"):
         yield from items
         return
-    from rich.console import Console
-    from rich.progress import Progress
+    from rich.console import Console  # noqa: PLC0415 (rich: slow to import)
+    from rich.progress import Progress  # noqa: PLC0415 (rich: slow to import)
 
     with Progress(console=Console(stderr=True), transient=True) as progress:
         task = progress.add_task(description, total=total)
@@ -203,7 +202,7 @@ def lint_all(
     _job = job
     _preload()
     try:
-        import multiprocessing
+        import multiprocessing  # noqa: PLC0415 (only for a worker pool)
 
         with multiprocessing.get_context("fork").Pool(min(jobs, len(targets))) as pool:
             outcomes = pool.imap(_run_forked, targets, chunksize=4)
@@ -215,14 +214,13 @@ def lint_all(
 
 def _preload() -> None:
     """Import the rule families and the math once, before forking, rather than in each worker."""
-    from airlint.math import mixmath  # noqa: F401
-    from airlint.rules.base import load_all
+    from airlint.math import mixmath  # noqa: F401, PLC0415 (numpy)
 
     load_all()
 
 
 def _can_fork() -> bool:
-    import multiprocessing
+    import multiprocessing  # noqa: PLC0415 (only for a worker pool)
 
     return "fork" in multiprocessing.get_all_start_methods()
 

@@ -84,8 +84,15 @@ class Element:
     """An element: ``start``/``end`` span its start tag; ``close`` spans its end tag, if any."""
 
     __slots__ = (
-        "name", "start", "end", "document", "parent", "children", "self_closing", "close",
         "_attributes",
+        "children",
+        "close",
+        "document",
+        "end",
+        "name",
+        "parent",
+        "self_closing",
+        "start",
     )  # fmt: skip
 
     def __init__(
