@@ -14,8 +14,10 @@ def test_rule_prints_its_documentation(capsys: pytest.CaptureFixture[str]) -> No
     status, out, err = run_cli(capsys, "rule", "AL900")
     assert (status, err) == (0, "")
     lines = out.splitlines()
-    assert lines[:3] == ["AL900 unused-suppression", "Default severity: warning", ""]
-    assert lines[3] == load_all()["AL900"].summary()
+    rule = load_all()["AL900"]
+    fix = f"Fix: {rule.fix_availability.value}"
+    assert lines[:4] == ["AL900 unused-suppression", "Default severity: warning", fix, ""]
+    assert lines[4] == rule.summary()
     assert all(section in out for section in SECTIONS)
     assert "    <!-- airlint: disable=AL107 kept from an old table -->" in out
 

@@ -66,6 +66,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
     print(f"{found.code} {found.name}")
     print(f"Default severity: {found.severity.label}")
+    print(f"Fix: {ruledoc.fix_summary(found)}")
     print()
     print(ruledoc.plain(found.documentation()))
     return 0
@@ -75,7 +76,7 @@ def rule_section(rule: type[Rule]) -> str:
     """One rule's part of docs/rules.md."""
     return (
         f"## {rule.code} {rule.name}\n\n"
-        f"Default severity: {rule.severity.label}.\n\n"
+        f"Default severity: {rule.severity.label}. Fix: {ruledoc.fix_summary(rule)}.\n\n"
         f"{ruledoc.markdown(rule.documentation())}\n"
     )
 

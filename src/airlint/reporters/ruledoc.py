@@ -9,6 +9,10 @@ Markdown help get :func:`markdown`.
 from __future__ import annotations
 
 import re
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from airlint.rules.base import Rule
 
 _LITERAL_RE = re.compile(r"::\n\n((?:(?: {4}.*)?\n)+)", re.MULTILINE)
 """A paragraph ending in ``::`` and the indented literal block after it."""
@@ -58,3 +62,11 @@ def markdown(documentation: str) -> str:
 def paragraphs(documentation: str) -> list[str]:
     """The plain-text paragraphs, each on one line (literal blocks included, as they read)."""
     return [" ".join(part.split()) for part in plain(documentation).split("\n\n") if part.strip()]
+
+
+def fix_summary(rule: type[Rule]) -> str:
+    """Whether the rule's findings come with a fix, and how safe it is: ``sometimes (safe)``."""
+    availability = rule.fix_availability.value
+    if rule.fix_applicability is None or availability == "never":
+        return availability
+    return f"{availability} ({rule.fix_applicability})"

@@ -18,7 +18,7 @@ from airlint.reporters.base import (
     repository_root,
 )
 from airlint.reporters.result import RunResult
-from airlint.reporters.ruledoc import markdown, paragraphs, plain
+from airlint.reporters.ruledoc import fix_summary, markdown, paragraphs, plain
 from airlint.rules.base import load_all
 
 SCHEMA = "https://json.schemastore.org/sarif-2.1.0.json"
@@ -36,6 +36,13 @@ def rule_descriptors() -> list[dict[str, Any]]:
     for code, rule in load_all().items():
         documentation = rule.documentation()
         parts = paragraphs(documentation)
+        fix = fix_summary(rule)
+        properties: dict[str, Any] = {
+            "tags": [rule.family()],
+            "fixAvailability": rule.fix_availability.value,
+        }
+        if rule.fix_applicability is not None:
+            properties["fixApplicability"] = rule.fix_applicability
         descriptors.append(
             {
                 "id": code,
@@ -43,11 +50,12 @@ def rule_descriptors() -> list[dict[str, Any]]:
                 "shortDescription": {"text": _clip(plain(rule.summary()))},
                 "fullDescription": {"text": _clip(" ".join(parts[:2]))},
                 "help": {
-                    "text": f"{code} {rule.name}\n\n{plain(documentation)}",
-                    "markdown": f"**{code} `{rule.name}`**\n\n{markdown(documentation)}",
+                    "text": f"{code} {rule.name}\n\nFix: {fix}\n\n{plain(documentation)}",
+                    "markdown": f"**{code} `{rule.name}`**\n\nFix: {fix}\n\n"
+                    f"{markdown(documentation)}",
                 },
                 "defaultConfiguration": {"level": level("sarif", rule.severity)},
-                "properties": {"tags": [rule.family()]},
+                "properties": properties,
             }
         )
     return descriptors
