@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import stat
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -12,10 +13,11 @@ from typing import TYPE_CHECKING, Any
 from airlint import reporters
 from airlint.errors import UsageError
 from airlint.findings import Severity
+from airlint.fixes.writer import write_atomic
 from airlint.reporters import FORMATS
 from airlint.reporters.result import RunResult
 from airlint.rules.base import LintOptions
-from airlint.rules.suppressions import add_suppressions, write_atomically
+from airlint.rules.suppressions import add_suppressions
 from airlint.run.cache import Cache, cache_dir
 from airlint.run.config import Resolver, Selection, expand_severities, parse_codes, rule_codes
 from airlint.run.runner import (
@@ -231,7 +233,8 @@ def _add_suppressions(result: RunResult) -> None:
             continue
         data, added = add_suppressions(report.document, report.findings)
         try:
-            write_atomically(report.path, data)
+            target = os.path.realpath(report.path)
+            write_atomic(target, data, mode=stat.S_IMODE(os.stat(target).st_mode))
         except OSError as error:
             result.errors.append(f"{report.path}: cannot write: {error.strerror or error}")
             continue

@@ -6,19 +6,17 @@ rounds. After every round it checks that (a) the new bytes differ from the old o
 applied edits, computed two independent ways, (b) the findings the fixes claimed are gone and
 (c) no new AL001/AL002 appeared. If any check fails, nothing is changed and the outcome says why.
 
-:func:`write_atomic` writes through a temporary file in the same folder (fsync, then
-``os.replace``), so a file is always either the original or the whole result; :func:`locked`
-serializes airlint processes on one file with ``flock``.
+:func:`write_atomic` writes through :mod:`airlint.fixes.writer` (a temporary file in the same
+folder, fsync, then ``os.replace``), so a file is always either the original or the whole
+result; :func:`locked` serializes airlint processes on one file with ``flock``.
 """
 
 from __future__ import annotations
 
 import difflib
-import errno
 import os
 import re
 import stat
-import tempfile
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager, suppress
 from dataclasses import dataclass, field, replace
@@ -26,13 +24,13 @@ from pathlib import Path
 from typing import Union
 
 from airlint.findings import Edit, Finding, Fix
+from airlint.fixes import writer
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import FileReport, lint_bytes
 from airlint.rules.suppressions import apply as apply_suppressions
 
 MAX_ROUNDS = 10
-TEMP_MARKER = ".airlint-tmp-"
-"""Temporary files are ``.<name>.airlint-tmp-<random>`` beside the file they replace."""
+TEMP_MARKER = writer.TEMP_MARKER
 
 
 @dataclass(frozen=True)
@@ -466,65 +464,24 @@ def write_atomic(locked_file: Locked, data: bytes) -> None:
     be writable (its permission bits, not only ``os.access``, so that root respects them too).
     """
     real = os.path.realpath(locked_file.path)
-    folder, name = os.path.split(real)
+    folder = os.path.dirname(real) or "."
     status = os.stat(real)
     if not status.st_mode & 0o222 or not os.access(real, os.W_OK):
         raise WriteError("the file is read-only")
-    folder_status = os.stat(folder or ".")
-    if not folder_status.st_mode & 0o222 or not os.access(folder or ".", os.W_OK):
+    folder_status = os.stat(folder)
+    if not folder_status.st_mode & 0o222 or not os.access(folder, os.W_OK):
         raise WriteError("its folder is read-only")
-    try:
-        fd, temp = tempfile.mkstemp(prefix=f".{name}{TEMP_MARKER}", dir=folder or ".")
-    except OSError as error:
-        raise WriteError(f"cannot create a temporary file: {error.strerror or error}") from None
-    try:
-        try:
-            _write_all(fd, data)
-            os.fsync(fd)
-        finally:
-            os.close(fd)
-        os.chmod(temp, stat.S_IMODE(status.st_mode))
-        _keep_owner(temp, status)
+
+    def unchanged() -> None:
         with open(real, "rb") as handle:
             if handle.read() != locked_file.data:
                 raise WriteError("the file changed on disk while airlint was fixing it")
-        os.replace(temp, real)
-    except BaseException as error:
-        _unlink(temp)
-        if isinstance(error, OSError):
-            raise WriteError(f"cannot write it: {error.strerror or error}") from None
-        raise
-    _fsync_folder(folder or ".")
 
-
-def _write_all(fd: int, data: bytes) -> None:
-    view = memoryview(data)
-    while view:
-        written = os.write(fd, view)
-        if written <= 0:
-            raise OSError(errno.EIO, "short write")
-        view = view[written:]
-
-
-def _keep_owner(temp: str, status: os.stat_result) -> None:
-    if hasattr(os, "chown"):
-        with suppress(OSError):  # not allowed to give it away: it stays ours
-            os.chown(temp, status.st_uid, status.st_gid)
-
-
-def _unlink(path: str) -> None:
-    with suppress(OSError):
-        os.unlink(path)
-
-
-def _fsync_folder(folder: str) -> None:
     try:
-        fd = os.open(folder, os.O_RDONLY)
-    except OSError:
-        return
-    try:
-        os.fsync(fd)
-    except OSError:
-        pass
-    finally:
-        os.close(fd)
+        writer.write_atomic(
+            real, data, mode=stat.S_IMODE(status.st_mode), owner=status, before_rename=unchanged
+        )
+    except writer.TempFileError as error:
+        raise WriteError(f"cannot create a temporary file: {error.strerror or error}") from None
+    except OSError as error:
+        raise WriteError(f"cannot write it: {error.strerror or error}") from None

@@ -8,13 +8,9 @@ findings. :func:`add_suppressions` inserts comments for current findings, byte-e
 
 from __future__ import annotations
 
-import os
 import re
-import stat
-import tempfile
 from bisect import bisect_right
 from collections.abc import Iterable
-from contextlib import suppress
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
@@ -317,30 +313,3 @@ def _content_start(document: Document) -> int:
         ):
             return token.end
     return start
-
-
-def write_atomically(path: str, data: bytes) -> None:
-    """Replace a file's contents: temp file in its folder, fsync, rename; permissions kept."""
-    target = os.path.realpath(path)
-    folder = os.path.dirname(target)
-    mode = stat.S_IMODE(os.stat(target).st_mode)
-    descriptor, temporary = tempfile.mkstemp(
-        dir=folder, prefix=f".{os.path.basename(target)}.", suffix=".tmp"
-    )
-    try:
-        with os.fdopen(descriptor, "wb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.chmod(temporary, mode)
-        os.replace(temporary, target)
-    except BaseException:
-        with suppress(OSError):
-            os.unlink(temporary)
-        raise
-    with suppress(OSError):  # make the rename itself durable where folders can be opened
-        folder_descriptor = os.open(folder, os.O_RDONLY)
-        try:
-            os.fsync(folder_descriptor)
-        finally:
-            os.close(folder_descriptor)

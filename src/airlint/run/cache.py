@@ -13,12 +13,12 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 from airlint import __version__
 from airlint.findings import Edit, Finding, Fix, Severity
+from airlint.fixes.writer import write_atomic
 from airlint.rules.base import LintOptions, load_all
 from airlint.rules.engine import FileReport
 from airlint.source.scanner import Source
@@ -75,10 +75,7 @@ class Cache:
         try:
             folder.mkdir(parents=True, exist_ok=True)
             _mark(self.folder)
-            handle, temporary = tempfile.mkstemp(dir=folder, suffix=".tmp")
-            with os.fdopen(handle, "w", encoding="utf-8") as stream:
-                json.dump(entry, stream)
-            os.replace(temporary, folder / f"{key}.json")
+            write_atomic(str(folder / f"{key}.json"), json.dumps(entry).encode(), durable=False)
         except OSError:
             pass  # a cache that cannot be written only costs time
 
