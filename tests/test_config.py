@@ -172,12 +172,13 @@ def test_lint_options_for_other_commands(project: Path) -> None:
     parser = argparse.ArgumentParser()
     check_command.add_lint_arguments(parser)
     args = parser.parse_args(["--select", "AL1,AL2", "airframes"])
-    options = check_command.lint_options(args, "airframes/problems.xml")
+    settings = check_command.settings_from(args)
+    options = settings.lint_options("airframes/problems.xml")
     assert options.enabled("AL107") and options.enabled("AL202") and not options.enabled("AL001")
     assert options.severities["AL107"] is Severity.ERROR
     assert options.normalization == "wiki"
     assert options.paparazzi_home == str(project.resolve().parent / "paparazzi")
-    assert not check_command.lint_options(args, "airframes/error.xml").enabled("AL104")
+    assert not settings.lint_options("airframes/error.xml").enabled("AL104")
 
 
 @pytest.mark.parametrize(

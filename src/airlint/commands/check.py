@@ -6,34 +6,28 @@ import argparse
 import os
 import stat
 import sys
-from dataclasses import dataclass, field
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from airlint import reporters
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.fixes.writer import write_atomic
-from airlint.reporters import FORMATS
+from airlint.migrations.request import FixRequest
 from airlint.reporters.result import RunResult
-from airlint.rules.base import LintOptions
 from airlint.rules.suppressions import add_suppressions
 from airlint.run.cache import Cache, cache_dir
-from airlint.run.config import Resolver, Selection, expand_severities, parse_codes, rule_codes
 from airlint.run.runner import (
     default_jobs,
     discover,
     lint_all,
     lint_target,
-    load_geometry_spec,
     with_progress,
 )
+from airlint.run.settings import Settings
 
 if TYPE_CHECKING:
-    from airlint.math.layout import Geometry
     from airlint.reporters.result import RunResult
     from airlint.rules.engine import FileReport
-    from airlint.run.config import Config, Resolver
     from airlint.run.runner import Target
 
 FORMATS_HELP = "text, concise, json, json-lines, sarif, github, gitlab or junit"
@@ -111,116 +105,69 @@ def add_lint_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
-@dataclass
-class _State:
-    """What one invocation resolves once: configurations, selections and loaded geometries."""
-
-    resolver: Resolver
-    select: tuple[str, ...] | None
-    ignore: tuple[str, ...]
-    geometries: dict[str, Geometry] = field(default_factory=dict)
-
-
-def _state(args: argparse.Namespace) -> _State:
-    state: _State | None = getattr(args, "_airlint_state", None)
-    if state is None:
-        state = _State(
-            Resolver.from_arguments(args.config, args.isolated),
-            parse_codes(args.select, "--select") if args.select is not None else None,
-            parse_codes(args.ignore, "--ignore") if args.ignore else (),
-        )
-        args._airlint_state = state
-    return state
-
-
-def _config_for(args: argparse.Namespace, path: str) -> tuple[Config, str]:
-    """The configuration governing ``path`` and the path it is judged by (``-`` → stdin name)."""
-    where = (args.stdin_filename or ".") if path == "-" else path
-    return _state(args).resolver.for_path(where), where
-
-
-def lint_options(args: argparse.Namespace, path: str) -> LintOptions:
-    """The lint options for one file: configuration and command line merged."""
-
-    state = _state(args)
-    config, where = _config_for(args, path)
-    file = Path(os.path.realpath(where))
-    ignored = tuple(
-        code
-        for glob, codes in config.per_file_ignores or ()
-        if glob.matches(file)
-        for code in codes
+def settings_from(args: argparse.Namespace) -> Settings:
+    """The invocation's settings, from the arguments of ``check`` or ``fix``."""
+    return Settings(
+        paths=args.paths,
+        geometry=args.geometry,
+        stdin_filename=args.stdin_filename,
+        select=args.select,
+        ignore=args.ignore,
+        config=args.config,
+        isolated=args.isolated,
+        paparazzi_home=args.paparazzi_home,
+        fail_on=getattr(args, "fail_on", None),
+        strict=getattr(args, "strict", False),
+        format=getattr(args, "format", None),
+        jobs=getattr(args, "jobs", None),
+        no_cache=getattr(args, "no_cache", False),
+        add_suppressions=getattr(args, "add_suppressions", False),
+        unsafe_fixes=getattr(args, "unsafe_fixes", False),
+        diff=getattr(args, "diff", False),
+        show_fixes=getattr(args, "show_fixes", False),
+        exit_non_zero_on_fix=getattr(args, "exit_non_zero_on_fix", False),
+        fix_request=FixRequest(
+            getattr(args, "normalization", None),
+            getattr(args, "prefer", "type"),
+            getattr(args, "expand_type", False),
+        ),
     )
-    selection = Selection([(config.select, config.ignore or ()), (state.select, state.ignore)])
-    options = LintOptions(
-        severities=expand_severities(config.severity, rule_codes()) if config.severity else {},
-        enabled=lambda code: selection.enabled(code, ignored),
-        normalization=config.normalization,
-        paparazzi_home=os.path.abspath(args.paparazzi_home)
-        if args.paparazzi_home
-        else config.paparazzi_home,
-    )
-    spec = next((spec for glob, spec in config.geometry or () if glob.matches(file)), None)
-    if spec is not None:
-        if spec not in state.geometries:
-            state.geometries[spec] = load_geometry_spec(spec)
-        options.geometry = state.geometries[spec]
-    return options
-
-
-def fail_level(args: argparse.Namespace, path: str) -> Severity:
-    """``--fail-on``, else ``--strict``, else the file's ``fail-on``, else error."""
-    if args.fail_on:
-        return Severity.parse(args.fail_on)
-    if args.strict:
-        return Severity.WARNING
-    level = _config_for(args, path)[0].fail_on
-    return Severity.ERROR if level is None else level
-
-
-def output_format(args: argparse.Namespace) -> str:
-    """``--format``, else the current folder's configuration, else github in GitHub Actions."""
-
-    chosen = args.format or _config_for(args, ".")[0].format
-    if chosen is None:
-        chosen = "github" if os.environ.get("GITHUB_ACTIONS") == "true" else "text"
-    if chosen not in FORMATS:
-        raise UsageError(f"unknown format {chosen!r} (choose from {', '.join(FORMATS)})")
-    return chosen
 
 
 def run(args: argparse.Namespace) -> int:
-
-    format_name = output_format(args)
-    if args.add_suppressions and "-" in args.paths:
+    settings = settings_from(args)
+    format_name = settings.output_format()
+    if settings.add_suppressions and "-" in settings.paths:
         raise UsageError("--add-suppressions cannot rewrite standard input")
     result = RunResult()
     levels: dict[str, Severity] = {}
-    targets = discover(args.paths, result.errors)
+    targets = discover(settings.paths, result.errors)
 
     cache = None
-    if not (args.no_cache or args.add_suppressions):
+    if not (settings.no_cache or settings.add_suppressions):
         cache = Cache(cache_dir())
 
     def job(target: Target) -> FileReport:
-        options = lint_options(args, target.path)
-        return lint_target(target, options, args.geometry, args.stdin_filename, cache)
+        options = settings.lint_options(target.path)
+        return lint_target(target, options, settings.geometry, settings.stdin_filename, cache)
 
-    outcomes = lint_all(targets, job, args.jobs or default_jobs(), keep_trees=args.add_suppressions)
+    outcomes = lint_all(
+        targets, job, settings.jobs or default_jobs(), keep_trees=settings.add_suppressions
+    )
     for target, report, error in with_progress(outcomes, len(targets)):
         if report is None:
             result.errors.append(error or target.path)
             continue
         result.reports.append(report)
-        levels[report.path] = fail_level(args, target.path)
-    if args.add_suppressions:
+        levels[report.path] = settings.fail_level(target.path)
+    if settings.add_suppressions:
         _add_suppressions(result)
     else:
         color = sys.stdout.isatty() and "NO_COLOR" not in os.environ
         reporters.get(format_name)(result, sys.stdout, color)
     for message in result.errors:
         print(f"airlint: error: {message}", file=sys.stderr)
-    if args.add_suppressions:
+    if settings.add_suppressions:
         return 2 if result.errors else 0
     return exit_status(result, Severity.ERROR, levels)
 

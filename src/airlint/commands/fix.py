@@ -9,17 +9,16 @@ from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
 from airlint import reporters
-from airlint.commands.check import add_lint_arguments, exit_status, fail_level, lint_options
+from airlint.commands.check import add_lint_arguments, exit_status, settings_from
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.fixes import engine as fixer
-from airlint.migrations.request import FixRequest
 from airlint.reporters.result import RunResult
 from airlint.run.runner import declared_geometry, discover, load_geometry_spec, with_progress
+from airlint.run.settings import Settings
 
 if TYPE_CHECKING:
     from airlint.fixes.engine import FixOptions, FixOutcome
-    from airlint.migrations.request import FixRequest
     from airlint.run.runner import Target
 
 _NORMALIZATIONS = ("paparazzi", "wiki", "per-axis")  # = mixmath.NORMALIZATIONS (kept light)
@@ -80,44 +79,47 @@ class _Totals:
 
 
 def run(args: argparse.Namespace) -> int:
+    return _run(settings_from(args))
+
+
+def _run(settings: Settings) -> int:
 
     totals = _Totals()
-    targets = discover(args.paths, totals.errors)
-    if args.geometry is not None:
-        load_geometry_spec(args.geometry)  # a bad --geometry is a usage error up front
-    request = FixRequest(args.normalization, args.prefer, args.expand_type)
+    targets = discover(settings.paths, totals.errors)
+    if settings.geometry is not None:
+        load_geometry_spec(settings.geometry)  # a bad --geometry is a usage error up front
     for target in with_progress(targets, len(targets), "fixing"):
-        _fix_target(args, target, totals, request)
-    _report(args, targets, totals)
+        _fix_target(settings, target, totals)
+    _report(settings, targets, totals)
     if totals.errors:
         return 2
-    if args.diff or args.exit_non_zero_on_fix:
+    if settings.diff or settings.exit_non_zero_on_fix:
         return 1 if totals.changed else 0
     result = RunResult([outcome.report for outcome in totals.outcomes])
     return exit_status(result, Severity.ERROR, totals.levels)
 
 
-def _fix_target(
-    args: argparse.Namespace, target: Target, totals: _Totals, request: FixRequest
-) -> None:
+def _fix_target(settings: Settings, target: Target, totals: _Totals) -> None:
 
-    path = (args.stdin_filename or "-") if target.path == "-" else target.path
+    path = (settings.stdin_filename or "-") if target.path == "-" else target.path
     try:
-        lint = lint_options(args, target.path)
-        geometry = declared_geometry(path, args.geometry, lint.geometry)
-        lint = replace(lint, geometry=geometry, named=target.named, fix_request=request)
+        lint = settings.lint_options(target.path)
+        geometry = declared_geometry(path, settings.geometry, lint.geometry)
+        lint = replace(
+            lint, geometry=geometry, named=target.named, fix_request=settings.fix_request
+        )
     except UsageError as error:
         totals.errors.append(f"{path}: {error}; not fixed")
         return
-    options = fixer.FixOptions(lint, unsafe=args.unsafe_fixes)
+    options = fixer.FixOptions(lint, unsafe=settings.unsafe_fixes)
     try:
         if target.path == "-":
-            outcome = _fix_stdin(args, path, options)
+            outcome = _fix_stdin(settings, path, options)
         else:
             with fixer.locked(target.path) as locked:
                 fixer.remove_stale_temps(target.path)
                 outcome = fixer.fix_bytes(locked.data, path, options)
-                if outcome.changed and not args.diff:
+                if outcome.changed and not settings.diff:
                     fixer.write_atomic(locked, outcome.data)
     except fixer.WriteError as error:
         totals.errors.append(f"{path}: not fixed: {error}; the original is unchanged")
@@ -126,19 +128,19 @@ def _fix_target(
         totals.errors.append(f"{path}: {error.strerror or error}")
         return
     totals.outcomes.append(outcome)
-    totals.levels[outcome.report.path] = fail_level(args, target.path)
+    totals.levels[outcome.report.path] = settings.fail_level(target.path)
     if outcome.error is not None:
         totals.errors.append(f"{path}: {outcome.error}; the file is unchanged")
     if outcome.changed:
         totals.changed += 1
-        if args.diff:
+        if settings.diff:
             _write_stdout(fixer.unified_diff(outcome.original, outcome.data, path))
 
 
-def _fix_stdin(args: argparse.Namespace, path: str, options: FixOptions) -> FixOutcome:
+def _fix_stdin(settings: Settings, path: str, options: FixOptions) -> FixOutcome:
 
     outcome = fixer.fix_bytes(sys.stdin.buffer.read(), path, options)
-    if not args.diff:
+    if not settings.diff:
         _write_stdout(outcome.data)
     return outcome
 
@@ -149,25 +151,25 @@ def _write_stdout(data: bytes) -> None:
     sys.stdout.buffer.flush()
 
 
-def _report(args: argparse.Namespace, targets: list[Target], totals: _Totals) -> None:
+def _report(settings: Settings, targets: list[Target], totals: _Totals) -> None:
     """Fixes applied (--show-fixes), remaining findings, errors and a summary line."""
 
-    to_stdout = not args.diff and not any(target.path == "-" for target in targets)
+    to_stdout = not settings.diff and not any(target.path == "-" for target in targets)
     stream = sys.stdout if to_stdout else sys.stderr
-    if args.show_fixes:
+    if settings.show_fixes:
         for outcome in totals.outcomes:
             for applied in outcome.applied:
                 print(
                     f"{outcome.path}:{applied.line}: {applied.codes} {applied.fix.message}",
                     file=stream,
                 )
-    if not args.diff:
+    if not settings.diff:
         result = RunResult([outcome.report for outcome in totals.outcomes])
         reporters.get("text")(result, stream, stream.isatty() and "NO_COLOR" not in os.environ)
     for message in totals.errors:
         print(f"airlint: error: {message}", file=sys.stderr)
     fixed = sum(len(applied.findings) for o in totals.outcomes for applied in o.applied)
-    verb = "Would fix" if args.diff else "Fixed"
+    verb = "Would fix" if settings.diff else "Fixed"
     line = (
         f"airlint: {verb} {fixed} finding{'s' if fixed != 1 else ''} in {totals.changed} "
         f"file{'s' if totals.changed != 1 else ''}"
