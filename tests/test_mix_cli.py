@@ -18,7 +18,7 @@ from airlint.math import mixmath as mm
 FIXTURES = Path(__file__).resolve().parents[1] / "fixtures" / "geometry"
 SEED = str(FIXTURES / "seed_hexa.toml")
 
-# mixing-math.md §1 / §3 and paparazzi-airframes.md §2.4
+# docs/design/mixing-math.md §1 / §3 and docs/design/airframe-format.md §2.4
 SEED_WIKI = {
     "ROLL_COEF": [25, -25, 97, -97, 72, -72],
     "PITCH_COEF": [-75, -75, 0, 0, 75, 75],

@@ -11,7 +11,8 @@ from hypothesis import strategies as st
 
 from airlint.math import mixmath as mm
 
-# The seed's H hexarotor in airlint's signs (mixing-math.md §1) and its published results.
+# The seed's H hexarotor in airlint's signs (docs/design/mixing-math.md §1) and its published
+# results.
 SEED_X = (-0.35, -0.35, 0.0, 0.0, 0.35, 0.35)
 SEED_Y = (-0.17, 0.17, -0.25, 0.25, -0.33, 0.33)
 SEED_SPIN = (-1, 1, 1, -1, -1, 1)
@@ -193,12 +194,12 @@ def test_read_back_seven_rotors_uses_four_columns() -> None:
     table = mm.compute_table(x, y, spin, "paparazzi", 256, "4dof")
     rb = mm.read_back(*table.columns, table.scale)
     assert not rb.uniform_thrust
-    assert rb.yaw_uniformity < 1.05  # mixing-math.md §4: about 1.01 with four columns
+    assert rb.yaw_uniformity < 1.05  # docs/design/mixing-math.md §4: about 1.01 with four columns
     assert rb.spins == spin
     by_kind = {(f.normalization, f.model): f.max_error for f in rb.fits}
     assert by_kind["paparazzi", "4dof"] <= 1 and rb.fits[0].max_error <= 1
     assert by_kind["paparazzi", "3dof"] > 10
-    # three columns only give a false non-uniform yaw row (about 1.34, mixing-math.md §4)
+    # three columns only give a false non-uniform yaw row (about 1.34, docs/design/mixing-math.md §4)
     yaw3 = np.abs(np.linalg.pinv(table.as_array()[:, :3])[2])
     assert yaw3.max() / yaw3.min() == pytest.approx(1.34, abs=0.02)
 

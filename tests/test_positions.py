@@ -1,4 +1,4 @@
-"""Servo and actuator names → positions on the frame (paparazzi-airframes.md §4)."""
+"""Servo and actuator names → positions on the frame (docs/design/airframe-format.md §4)."""
 
 from __future__ import annotations
 

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 NORMALIZATIONS = ("paparazzi", "wiki", "per-axis")
-"""How a pseudo-inverse is scaled to integers (mixing-math §3): by the largest entry of the whole
-table, by each column's signed maximum, or by each column's largest magnitude."""
+"""How a pseudo-inverse is scaled to integers (docs/design/mixing-math.md §3): by the largest
+entry of the whole table, by each column's signed maximum, or by each column's largest
+magnitude."""
 
 AXES = ("roll", "pitch", "yaw", "thrust")
 """The columns of a mixing table, in the order of ROLL_COEF, PITCH_COEF, YAW_COEF, THRUST_COEF."""

@@ -147,7 +147,7 @@ def exact_table(
     model: str,
     k: float = YAW_RATIO,
 ) -> FloatArray:
-    """The n×4 (roll, pitch, yaw, thrust) table before rounding (mixing-math.md §3).
+    """The n×4 (roll, pitch, yaw, thrust) table before rounding (docs/design/mixing-math.md §3).
 
     Values are cleaned to 9 decimals so that floating noise does not decide rounding ties.
     """
@@ -270,7 +270,8 @@ def _nnls(m: FloatArray, b: FloatArray, tol: float = 1e-12) -> tuple[FloatArray,
 
 HOVER_MIN_SHARE = 1e-3
 """In hover every rotor must lift at least this share of an even split: a rotor that has to
-stop (the zero entry of a 4-row thrust column, mixing-math.md §4) leaves no margin to control."""
+stop (the zero entry of a 4-row thrust column, docs/design/mixing-math.md §4) leaves no margin
+to control."""
 
 
 def hover_feasible(x: npt.ArrayLike, y: npt.ArrayLike, spin: npt.ArrayLike) -> bool:
@@ -328,7 +329,7 @@ def fits_for(
 
 @dataclass
 class Readback:
-    """What a table implies about its layout (mixing-math.md §4).
+    """What a table implies about its layout (docs/design/mixing-math.md §4).
 
     ``positions`` (x, y per rotor) are scaled so that the yaw column's size relative to the
     roll and pitch columns matches ``YAW_RATIO``: metres for a wiki table; for the others known
@@ -450,7 +451,7 @@ def _uniformity(row: FloatArray) -> float:
 
 def gain_factors(old: Table, new: Table) -> tuple[float, float, float]:
     """Per-axis factors (roll, pitch, yaw) to multiply the stabilization gains by when ``old``
-    is replaced by ``new``, so that each axis keeps its loop gain (mixing-math.md §5).
+    is replaced by ``new``, so that each axis keeps its loop gain (docs/design/mixing-math.md §5).
 
     Each factor is the least-squares ratio of the old to the new moment per command,
     ``coef / SCALE``; NaN when the new column is zero.

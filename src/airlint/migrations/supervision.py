@@ -326,7 +326,8 @@ def _literal_index(index: str, airframe: Airframe) -> int | None:
 
 
 def supervision_fix(document: Document, airframe: Airframe, table: MixingTable) -> Fix | None:
-    """Migrate a SUPERVISION_ section per paparazzi-airframes.md §3.2 (None if MOTOR_MIXING_ exists)."""
+    """Migrate a SUPERVISION_ section per docs/design/airframe-format.md §3.2 (None if a
+    MOTOR_MIXING_ section exists)."""
     if (
         airframe.sections_with_prefix(MIXING_PREFIX)
         or len(airframe.sections_with_prefix(SUPERVISION_PREFIX)) > 1
