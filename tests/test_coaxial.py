@@ -1,6 +1,6 @@
 """Coaxial layouts (X8, Y6) and per-rotor thrust and torque factors.
 
-Every expected table here is computed in the test itself from the formulas of mixing-math.md
+Every expected table here is computed in the test itself from the formulas of docs/design/mixing-math.md
 (pseudo-inverse of the weighted effectiveness matrix, then each normalization written out; the
 paparazzi one as a transcription of ``motor_mixing.py``'s ``calc_coeffs``), never copied from
 what airlint prints.
@@ -32,7 +32,7 @@ DOCS_PRESETS = ROOT / "docs" / "presets"
 CASES = [(n, m) for n in ("paparazzi", "wiki", "per-axis") for m in ("4dof", "3dof")]
 
 
-# --- the reference: mixing-math.md §2-3, written out --------------------------------------------
+# --- the reference: docs/design/mixing-math.md §2-3, written out --------------------------------------------
 
 
 def motor_mixing_calc_coeffs(input_matrix: np.ndarray, scale: int) -> np.ndarray:

@@ -84,7 +84,7 @@ def test_config_file_option_and_isolated(project: Path, capsys: pytest.CaptureFi
     assert codes(capsys, "--isolated", "--select", STABLE, "airframes")[1] == [
         "error.xml:AL104", "problems.xml:AL107", "problems.xml:AL202",
     ]  # fmt: skip
-    status, out, err = run_cli(capsys, "check", "--isolated", "--config", str(other), "airframes")
+    status, _out, err = run_cli(capsys, "check", "--isolated", "--config", str(other), "airframes")
     assert status == 2 and "cannot be combined" in err
 
 
@@ -172,12 +172,13 @@ def test_lint_options_for_other_commands(project: Path) -> None:
     parser = argparse.ArgumentParser()
     check_command.add_lint_arguments(parser)
     args = parser.parse_args(["--select", "AL1,AL2", "airframes"])
-    options = check_command.lint_options(args, "airframes/problems.xml")
+    settings = check_command.settings_from(args)
+    options = settings.lint_options("airframes/problems.xml")
     assert options.enabled("AL107") and options.enabled("AL202") and not options.enabled("AL001")
     assert options.severities["AL107"] is Severity.ERROR
     assert options.normalization == "wiki"
     assert options.paparazzi_home == str(project.resolve().parent / "paparazzi")
-    assert not check_command.lint_options(args, "airframes/error.xml").enabled("AL104")
+    assert not settings.lint_options("airframes/error.xml").enabled("AL104")
 
 
 @pytest.mark.parametrize(

@@ -17,7 +17,7 @@ FIXTURES = REPO / "fixtures" / "geometry"
 SHARED = Path(__file__).resolve().parents[1].parent / "shared"
 PRESETS_JSON = SHARED / "reference" / "presets.json"
 
-# motor_mixing_types.h, as in paparazzi-airframes.md §2.2 and §2.4 (REVERSE=false).
+# motor_mixing_types.h, as in docs/design/airframe-format.md §2.2 and §2.4 (REVERSE=false).
 ALTERNATING_4 = (-128, 128) * 2
 ALTERNATING_6 = (-128, 128) * 3
 ALTERNATING_8 = (-128, 128) * 4

@@ -22,7 +22,7 @@ SEED = FIXTURES / "seed_supervision_typo.xml"
 SEED_GEOMETRY = GEOMETRIES / "seed_hexa.toml"
 SWAPPED = FIXTURES / "show_quad_swapped.xml"
 TYPE_HEXA = FIXTURES / "show_type_hexa_x.xml"
-SEED_SPINS = ["CW", "CCW", "CCW", "CW", "CW", "CCW"]  # mixing-math.md §1
+SEED_SPINS = ["CW", "CCW", "CCW", "CW", "CW", "CCW"]  # docs/design/mixing-math.md §1
 
 
 @pytest.fixture(autouse=True)

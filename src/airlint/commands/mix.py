@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from typing import Any
 
 from typing import TYPE_CHECKING
 
 from airlint.errors import UsageError
+from airlint.migrations.style import section_xml
 
 if TYPE_CHECKING:
     from airlint.math.layout import Geometry
@@ -98,11 +100,9 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    import json
 
-    from airlint.math import geometry as geo
-    from airlint.math import mixmath
-    from airlint.migrations.style import section_xml
+    from airlint.math import geometry as geo  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy)
 
     try:
         geometry = geo.load_geometry(args.geometry)

@@ -192,7 +192,7 @@ def exact_table(
     ct: npt.ArrayLike | None = None,
     km: npt.ArrayLike | None = None,
 ) -> FloatArray:
-    """The n×4 (roll, pitch, yaw, thrust) table before rounding (mixing-math.md §3).
+    """The n×4 (roll, pitch, yaw, thrust) table before rounding (docs/design/mixing-math.md §3).
 
     Values are cleaned to 9 decimals so that floating noise does not decide rounding ties. With
     factors, the table is the pseudo-inverse of the weighted effectiveness matrix, normalized as
@@ -239,7 +239,7 @@ class Table:
     scale: int
 
     @property
-    def columns(self) -> tuple[tuple[int, ...], ...]:
+    def columns(self) -> tuple[tuple[int, ...], tuple[int, ...], tuple[int, ...], tuple[int, ...]]:
         """``(roll, pitch, yaw, thrust)``."""
         return (self.roll, self.pitch, self.yaw, self.thrust)
 
@@ -333,7 +333,8 @@ def _nnls(m: FloatArray, b: FloatArray, tol: float = 1e-12) -> tuple[FloatArray,
 
 HOVER_MIN_SHARE = 1e-3
 """In hover every rotor must lift at least this share of an even split: a rotor that has to
-stop (the zero entry of a 4-row thrust column, mixing-math.md §4) leaves no margin to control."""
+stop (the zero entry of a 4-row thrust column, docs/design/mixing-math.md §4) leaves no margin
+to control."""
 
 
 def hover_feasible(
@@ -406,7 +407,7 @@ def fits_for(
 
 @dataclass
 class Readback:
-    """What a table implies about its layout (mixing-math.md §4).
+    """What a table implies about its layout (docs/design/mixing-math.md §4).
 
     ``positions`` (x, y per rotor) are scaled so that the yaw column's size relative to the
     roll and pitch columns matches ``YAW_RATIO``: metres for a wiki table; for the others known
@@ -542,7 +543,7 @@ class ImpliedRotors:
     """The rotors a table implies when each may have its own thrust and torque factor.
 
     Rotor i's column of the weighted effectiveness matrix is ``ct_i * (-y_i, x_i, k*km_i*d_i,
-    1)``, and ``pinv`` of a table gives those rows back up to one scale per row (mixing-math.md
+    1)``, and ``pinv`` of a table gives those rows back up to one scale per row (docs/design/mixing-math.md
     §4). From four columns (a non-uniform THRUST_COEF) the thrust row gives ``ct`` and so
     separates thrust from arm length and torque (``separable``). From three columns (a uniform
     THRUST_COEF) only ``ct*position`` and ``ct*km`` are known per rotor. Two rotors of opposite
@@ -699,7 +700,7 @@ def _uniformity(row: FloatArray) -> float:
 
 def gain_factors(old: Table, new: Table) -> tuple[float, float, float]:
     """Per-axis factors (roll, pitch, yaw) to multiply the stabilization gains by when ``old``
-    is replaced by ``new``, so that each axis keeps its loop gain (mixing-math.md §5).
+    is replaced by ``new``, so that each axis keeps its loop gain (docs/design/mixing-math.md §5).
 
     Each factor is the least-squares ratio of the old to the new moment per command,
     ``coef / SCALE``; NaN when the new column is zero.

@@ -799,7 +799,7 @@ def supervision_fix(
     table: MixingTable,
     paparazzi_home: str | Path | None = None,
 ) -> Fix | None:
-    """Migrate a SUPERVISION_ section per paparazzi-airframes.md §3.2 (None if MOTOR_MIXING_
+    """Migrate a SUPERVISION_ section per docs/design/airframe-format.md §3.2 (None if MOTOR_MIXING_
     exists). Where the legacy build did not run the table, the fix has no edits and its message
     says why. ``paparazzi_home`` lets it search the loaded modules for the old names."""
     if (

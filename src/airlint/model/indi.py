@@ -1,7 +1,7 @@
 """The INDI effectiveness arrays: the per-actuator rows of the STABILIZATION_INDI_ sections.
 
 Actuator j of INDI is ``actuators_pprz[j]``; the command laws tell which servo it drives (see
-:class:`airlint.model.wiring.Wiring`). Signs follow the body frame FRD (paparazzi-airframes.md
+:class:`airlint.model.wiring.Wiring`). Signs follow the body frame FRD (docs/design/airframe-format.md
 §5, §6): a left rotor has G1_ROLL > 0, a front rotor G1_PITCH > 0, a CCW rotor G1_YAW > 0, every
 rotor G1_THRUST < 0, and G2 has the sign of G1_YAW.
 """

@@ -1,7 +1,7 @@
 """Where on the frame a servo or actuator name puts its rotor, as far as the name tells.
 
 Airframes name motor servos after their place on the frame in several conventions
-(paparazzi-airframes.md §4): full words (``FRONT``, ``BACK_LEFT``, ``REAR_RIGHT``, also run
+(docs/design/airframe-format.md §4): full words (``FRONT``, ``BACK_LEFT``, ``REAR_RIGHT``, also run
 together as ``FRONTLEFT``), short forms (``FL``, ``FR``, ``BR``, ``BL``), compass points with north
 at the nose (``NE``, ``nw_motor``, and ``neu``/``nwl`` for upper and lower coaxial rotors), and
 Parrot's ``TOP_LEFT`` … ``BOTTOM_RIGHT`` (top = front). Words such as ``MOTOR`` and numbers are

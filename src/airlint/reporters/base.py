@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import hashlib
 import os
-import re
 from collections import Counter
 from collections.abc import Iterator
+from importlib import metadata
 from pathlib import Path
 
 from airlint.findings import Finding, Severity
@@ -76,26 +76,8 @@ def by_importance(findings: list[Finding]) -> list[Finding]:
     return sorted(findings, key=lambda f: (-f.severity, f.path, f.line, f.column, f.code))
 
 
-_LITERAL_RE = re.compile(r"::\n\n((?:(?: {4}.*)?\n)+)", re.MULTILINE)
-
-
-def markdown(documentation: str) -> str:
-    """A rule docstring in Markdown: ``::`` literal blocks become fenced XML blocks."""
-
-    def fence(match: re.Match[str]) -> str:
-        block = "\n".join(line[4:] for line in match.group(1).rstrip("\n").split("\n"))
-        return f":\n\n```xml\n{block}\n```\n\n"
-
-    return _LITERAL_RE.sub(fence, documentation.rstrip("\n") + "\n").rstrip("\n")
-
-
-def paragraphs(documentation: str) -> list[str]:
-    return [" ".join(part.split()) for part in documentation.split("\n\n") if part.strip()]
-
-
 def information_uri() -> str:
     """The project's home page from the installed metadata, else its package page."""
-    from importlib import metadata
 
     try:
         meta = metadata.metadata("airlint")

@@ -13,13 +13,13 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 from airlint import __version__
 from airlint.findings import Edit, Finding, Fix, Severity
-from airlint.rules.base import LintOptions
+from airlint.fixes.writer import write_atomic
+from airlint.rules.base import LintOptions, load_all
 from airlint.rules.engine import FileReport
 from airlint.source.scanner import Source
 
@@ -42,7 +42,6 @@ class Cache:
         """The entry's key, or None when the file must not be cached."""
         if b"<include" in data:
             return None
-        from airlint.rules.base import load_all
 
         digest = hashlib.sha256()
         for part in (
@@ -76,10 +75,7 @@ class Cache:
         try:
             folder.mkdir(parents=True, exist_ok=True)
             _mark(self.folder)
-            handle, temporary = tempfile.mkstemp(dir=folder, suffix=".tmp")
-            with os.fdopen(handle, "w", encoding="utf-8") as stream:
-                json.dump(entry, stream)
-            os.replace(temporary, folder / f"{key}.json")
+            write_atomic(str(folder / f"{key}.json"), json.dumps(entry).encode(), durable=False)
         except OSError:
             pass  # a cache that cannot be written only costs time
 
