@@ -10,64 +10,20 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from collections.abc import Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from airlint.analysis import explain
+from airlint.analysis.explain import AXES, Explanation, explain_table, finite, spin_name
+from airlint.analysis.readback import TOLERANCE
 from airlint.errors import UsageError
 
 if TYPE_CHECKING:
     from rich.console import Console
 
-    from airlint.findings import Finding
     from airlint.math.layout import Geometry
-    from airlint.math.mixmath import Fit, Readback
-    from airlint.model.airframe import Airframe
-    from airlint.model.mixing import MixingTable
-    from airlint.reporters.picture import Diagram
 
-TOLERANCE = 1.0 + 1e-6
-"""An entry agrees with a layout within ±1 (= rules.geometry.TOLERANCE)."""
-AXES = ("roll", "pitch", "yaw", "thrust")
-ARRAYS = ("ROLL_COEF", "PITCH_COEF", "YAW_COEF", "THRUST_COEF")
-PRESET_SCALE = 256
-GHOST_DISTANCE = 0.05
-"""Draw where the table puts a disagreeing rotor when that is this far (in arms) from its place."""
-
-
-@dataclass
-class Motor:
-    """One row: positions are in units of the longest arm; spins +1 CCW, -1 CW, 0 unknown."""
-
-    index: int
-    servos: list[str]
-    coefs: tuple[int, int, int, int]
-    x: float = math.nan
-    y: float = math.nan
-    spin: int = 0
-    deviation: tuple[float, ...] | None = None  # table minus the best implied fit
-    declared: tuple[float, float, int] | None = None  # x, y, spin of the declared layout
-    mismatch: str = ""  # why the row disagrees with the declared layout
-
-
-@dataclass
-class Explanation:
-    """What ``show`` says about one table; ``problem`` is why it could not be evaluated."""
-
-    title: str
-    scale: int = 0
-    motors: list[Motor] = field(default_factory=list)
-    facts: list[tuple[str, str]] = field(default_factory=list)
-    findings: list[Finding] = field(default_factory=list)
-    problem: str = ""
-    fit: str = ""  # the best fit's normalization and model, for the picture
-    origin: str = ""  # where the table comes from when not from the arrays (a TYPE preset)
-    declared_source: str = ""
-
-    @property
-    def drawable(self) -> bool:
-        return any(_finite(m.x, m.y) or m.declared is not None for m in self.motors)
+__all__ = ["explain_file", "explain_preset", "explain_table", "print_explanation", "svg_for"]
 
 
 def register(subparsers: Any) -> None:
@@ -160,7 +116,7 @@ def render_png(svg_text: str, scale: float = 2.0) -> bytes:
     return png
 
 
-# Analysis ------------------------------------------------------------------------------------
+# Arguments -----------------------------------------------------------------------------------
 
 
 def _cli_geometry(spec: str | None) -> Geometry | None:
@@ -186,16 +142,8 @@ def _preset_name(spec: str) -> str:
 
 
 def explain_preset(spec: str, declared: Geometry | None = None) -> Explanation:
-    """A preset's own table, compared with ``declared`` if given."""
-    from airlint.math import mixmath
-    from airlint.math.geometry import PRESETS
-
-    preset = PRESETS[_preset_name(spec)]
-    table = mixmath.table_for(preset.geometry, "paparazzi", PRESET_SCALE)
-    servos = {i: [macro] for i, macro in enumerate(preset.motor_macros)}
-    explanation = Explanation(f"preset {preset.name} (TYPE {preset.number})")
-    _analyse(explanation, [list(c) for c in table.columns], PRESET_SCALE, declared, servos)
-    return explanation
+    """A preset's own table (by name or TYPE number), compared with ``declared`` if given."""
+    return explain.explain_preset(_preset_name(spec), declared)
 
 
 def explain_file(
@@ -230,270 +178,15 @@ def explain_file(
     return name, [explain_table(t, airframe, geometry, report.findings) for t in tables]
 
 
-def explain_table(
-    table: MixingTable,
-    airframe: Airframe,
-    geometry: Geometry | None,
-    findings: Sequence[Finding] = (),
-) -> Explanation:
-    """Explain one table; ``findings`` of the whole file are narrowed to its section and laws."""
-    from airlint.math import mixmath
-    from airlint.math.geometry import PRESETS
-
-    section = table.section
-    explanation = Explanation(f"section {section.name or '?'} (prefix {section.prefix})")
-    preset = PRESETS[table.preset_name] if table.preset_name else None
-    servos, spans = _servo_map(airframe, table.legacy, preset.motor_macros if preset else ())
-    spans.append((section.element.start, section.element.outer_end))
-    explanation.findings = [f for f in findings if any(a <= f.start < b for a, b in spans)]
-    if table.type_define is not None and preset is None:
-        explanation.problem = f"TYPE {table.type_define.value!r} is not a preset"
-        return explanation
-    if preset is not None:
-        preset_table = mixmath.table_for(preset.geometry, "paparazzi", PRESET_SCALE)
-        columns = [list(c) for c in preset_table.columns]
-        if table.reverse:
-            columns[2] = [-v for v in columns[2]]
-        explanation.origin = f"TYPE {preset.name}{' with REVERSE' if table.reverse else ''}"
-        note = " (its explicit arrays are ignored)" if table.explicit_arrays() else ""
-        explanation.facts.append(("table", f"{explanation.origin}: the preset's{note}"))
-        _analyse(explanation, columns, PRESET_SCALE, geometry, servos)
-        return explanation
-    values, scale = table.columns(), table.scale
-    if values is None:
-        explanation.problem = _columns_problem(table)
-    elif scale is None or scale <= 0 or scale != int(scale):
-        explanation.problem = "SCALE is missing or not a positive integer"
-    else:
-        if table.nb_motor is not None and table.nb_motor != len(values[0]):
-            explanation.facts.append(
-                ("NB_MOTOR", f"{table.nb_motor:g}, but the arrays have {len(values[0])} entries")
-            )
-        _analyse(explanation, values, int(scale), geometry, servos)
-    return explanation
-
-
-def _columns_problem(table: MixingTable) -> str:
-    for name in ARRAYS:
-        array = table.arrays.get(name)
-        if array is None:
-            missing = table.section.lookup(name) is None
-            return f"{name} is {'missing' if missing else 'not an array initialiser'}"
-        if not array.entries:
-            return f"{name} is empty"
-        if array.values() is None:
-            return f"{name} has entries that do not evaluate to numbers"
-    lengths = ", ".join(str(len(a.entries)) for a in table.arrays.values() if a is not None)
-    return f"the arrays have different lengths ({lengths})"
-
-
-def _servo_map(
-    airframe: Airframe, legacy: bool, macros: Sequence[str]
-) -> tuple[dict[int, list[str]], list[tuple[int, int]]]:
-    """Servo names by motor index, through the ``<set>`` laws, and the spans of those laws."""
-    servos: dict[int, list[str]] = {}
-    spans = []
-    for law in airframe.laws:
-        raw = law.motor_index()
-        if law.kind != "set" or not law.servo or raw is None:
-            continue
-        if ("supervision" in (law.value or "")) != legacy:
-            continue
-        index = (
-            int(raw)
-            if raw.isascii() and raw.isdigit()
-            else (macros.index(raw) if raw in macros else None)
-        )
-        if index is not None:
-            servos.setdefault(index, []).append(law.servo)
-            spans.append((law.element.start, law.element.outer_end))
-    return servos, spans
-
-
-def _finite(*values: float) -> bool:
-    return all(math.isfinite(v) for v in values)
-
-
-def _unit(points: Sequence[tuple[float, float]]) -> list[tuple[float, float]]:
-    """Positions scaled so that the longest arm is 1."""
-    reach = max((math.hypot(x, y) for x, y in points if _finite(x, y)), default=0.0)
-    return [(x / reach, y / reach) if reach > 0 else (math.nan, math.nan) for x, y in points]
-
-
-def _repair(columns: list[list[int]], scale: int) -> tuple[int, int, int, Readback] | None:
-    """One entry whose change balances its column and makes the table fit a layout exactly:
-    ``(column, index, value, readback)``, or None."""
-    from airlint.rules.geometry import single_entry_repairs
-
-    count = len(columns[0])
-    for axis in range(3):
-        total = sum(columns[axis])
-        if abs(total) <= count / 2:
-            continue
-        for index, value, _, readback in single_entry_repairs(columns, scale, axis, total):
-            if readback.fits[0].max_error <= TOLERANCE:
-                return axis, index, value, readback
-    return None
-
-
-def _four(columns: list[list[int]]) -> tuple[list[int], list[int], list[int], list[int]]:
-    return columns[0], columns[1], columns[2], columns[3]
-
-
-def _fit_text(fits: Sequence[Fit]) -> str:
-    best = fits[0]
-    text = f"{best.normalization} normalization, {best.model} model, max error {best.max_error:.2f}"
-    twin = [f for f in fits[1:] if f.normalization == best.normalization and f.model != best.model]
-    if twin and abs(twin[0].max_error - best.max_error) < 1e-6:
-        text += f" (the {twin[0].model} model gives the same)"
-    return text
-
-
-def _analyse(
-    explanation: Explanation,
-    columns: list[list[int]],
-    scale: int,
-    declared: Geometry | None,
-    servos: dict[int, list[str]],
-) -> None:
-    """Fill ``explanation`` from the four columns: rows, implied layout, facts, declared layout."""
-    import numpy as np
-
-    from airlint.math import mixmath
-
-    count = len(columns[0])
-    explanation.scale = scale
-    explanation.motors = [
-        Motor(i, servos.get(i, []), (columns[0][i], columns[1][i], columns[2][i], columns[3][i]))
-        for i in range(count)
-    ]
-    facts = explanation.facts
-    try:
-        readback = mixmath.read_back(*_four(columns), scale)
-    except ValueError as error:  # includes mixmath.LayoutError
-        explanation.problem = f"the table cannot be read back: {error}"
-        return
-    if readback.rank < 3:
-        facts.append(
-            (
-                "implied layout",
-                f"none: the roll, pitch and yaw columns have rank {readback.rank} < 3",
-            )
-        )
-    elif readback.fits and readback.fits[0].max_error > TOLERANCE:
-        repair = _repair(columns, scale)
-        if repair is not None:
-            axis, index, value, readback = repair
-            facts.append(
-                (
-                    "note",
-                    f"{ARRAYS[axis]}[{index}] = {columns[axis][index]} looks like "
-                    f"a typo for {value}: no layout fits the table as written, "
-                    "one fits it exactly with that change; implied positions, "
-                    "spins and deviations are those of that layout",
-                )
-            )
-    actual = np.array(columns, dtype=np.float64).T
-    positions = _unit([(float(x), float(y)) for x, y in readback.positions])
-    for motor, (x, y), spin in zip(explanation.motors, positions, readback.spins):
-        motor.x, motor.y, motor.spin = x, y, int(spin)
-    if readback.fits:
-        best = readback.fits[0]
-        for motor, row in zip(explanation.motors, actual - best.expected):
-            motor.deviation = tuple(float(e) for e in row)
-        explanation.fit = f"{best.normalization} normalization, {best.model} model"
-        verdict = "" if best.max_error <= TOLERANCE else "; no layout of identical rotors fits"
-        facts.append(("best fit", _fit_text(readback.fits) + verdict))
-    sums = [sum(c) for c in columns[:3]]
-    coupled = [f"{ARRAYS[a]} sums to {s}" for a, s in enumerate(sums) if abs(s) > count / 2]
-    facts.append(
-        (
-            "thrust",
-            "coupled: " + ", ".join(coupled)
-            if coupled
-            else "decoupled: the roll, pitch and yaw columns sum to "
-            + ", ".join(str(s) for s in sums),
-        )
-    )
-    rank, condition = mixmath.rank_and_condition(actual[:, :3])
-    facts.append(("rank", f"{rank}, condition number {condition:.3g}"))
-    spins = [m.spin for m in explanation.motors]
-    cw, ccw, unknown = spins.count(-1), spins.count(1), spins.count(0)
-    facts.append(
-        (
-            "spins",
-            f"{cw} CW, {ccw} CCW, {unknown} unknown (zero YAW_COEF)"
-            if unknown
-            else f"{cw} CW, {ccw} CCW: {'balanced' if cw == ccw else 'unbalanced'}",
-        )
-    )
-    hover = (
-        "feasible"
-        if readback.hover_feasible
-        else (
-            "infeasible: no non-negative thrusts balance the implied layout"
-            if readback.rank >= 3
-            else "unknown (no implied layout)"
-        )
-    )
-    facts.append(("hover", hover))
-    if declared is not None:
-        _compare(explanation, actual, scale, declared)
-
-
-def _compare(explanation: Explanation, actual: Any, scale: int, declared: Geometry) -> None:
-    from airlint.math import mixmath
-
-    source = Path(declared.source).name if declared.source else "the declared layout"
-    explanation.declared_source = source
-    count = len(explanation.motors)
-    if len(declared.rotors) != count:
-        explanation.facts.append(
-            (
-                "declared",
-                f"{source} has {len(declared.rotors)} rotors, the table {count}: not compared",
-            )
-        )
-        return
-    table = mixmath.Table.from_array(actual, scale)
-    fits = mixmath.fits_for(table, declared.xs, declared.ys, declared.spins)
-    points = _unit(list(zip(declared.xs, declared.ys)))
-    for i, (motor, rotor, (x, y)) in enumerate(zip(explanation.motors, declared.rotors, points)):
-        motor.declared = (x, y, rotor.spin)
-        reasons = []
-        if motor.spin and motor.spin != rotor.spin:
-            reasons.append(f"spin {_spin(motor.spin)} (declared {_spin(rotor.spin)})")
-        if fits:
-            reasons += [
-                f"{AXES[a]} {e:+.0f}" for a, e in enumerate(fits[0].errors[i]) if abs(e) > TOLERANCE
-            ]
-        motor.mismatch = ", ".join(reasons)
-    wrong = [f"{m.index} ({m.mismatch})" for m in explanation.motors if m.mismatch]
-    verdict = (
-        f"disagrees at rotor{'s' if len(wrong) > 1 else ''} {', '.join(wrong)}"
-        if wrong
-        else "agrees"
-    )
-    fit = _fit_text(fits) + "; " if fits else ""
-    hover = (
-        "" if mixmath.hover_feasible(declared.xs, declared.ys, declared.spins) else "; cannot hover"
-    )
-    explanation.facts.append(("declared", f"{source}: {fit}{verdict}{hover}"))
-
-
 # Output --------------------------------------------------------------------------------------
-
-
-def _spin(spin: int) -> str:
-    return {1: "CCW", -1: "CW"}.get(spin, "?")
 
 
 def _position(x: float, y: float, spin: int) -> str:
     """``angle arm spin``, aligned: degrees clockwise from the nose, arm relative to the longest."""
-    if not _finite(x, y):
-        return f"   ?    ? {_spin(spin)}"
+    if not finite(x, y):
+        return f"   ?    ? {spin_name(spin)}"
     angle = round(math.degrees(math.atan2(y, x))) % 360
-    return f"{angle:>3}° {math.hypot(x, y):.2f} {_spin(spin)}"
+    return f"{angle:>3}° {math.hypot(x, y):.2f} {spin_name(spin)}"
 
 
 def _deviation(deviation: tuple[float, ...] | None) -> str:
@@ -568,43 +261,7 @@ def print_explanation(console: Console, name: str, explanation: Explanation) -> 
     console.print()
 
 
-def diagram(name: str, explanation: Explanation) -> Diagram:
-    """The picture of one table: at the declared positions when there are some, else implied."""
-    from airlint.reporters import picture
-
-    compared = any(m.declared is not None for m in explanation.motors)
-    rotors = []
-    for m in explanation.motors:
-        x, y, ghost = m.x, m.y, None
-        if m.declared is not None:
-            x, y = m.declared[0], m.declared[1]
-            moved = _finite(m.x, m.y) and math.hypot(m.x - x, m.y - y) > GHOST_DISTANCE
-            ghost = (m.x, m.y) if m.mismatch and moved else None
-        rotors.append(
-            picture.Rotor(
-                m.index,
-                x,
-                y,
-                m.coefs[0],
-                m.coefs[1],
-                m.spin,
-                ", ".join(m.servos),
-                m.mismatch,
-                ghost,
-            )
-        )
-    parts = [p for p in (explanation.title, explanation.origin, explanation.fit) if p]
-    parts.append(f"SCALE {explanation.scale}")
-    placement = "Positions and spins: implied by the table."
-    if compared:
-        placement = (
-            f"Positions: declared ({explanation.declared_source}); spins and colours: the table."
-        )
-    notes = tuple(f"{label}: {text}" for label, text in explanation.facts if label == "note")
-    return picture.Diagram(name, " · ".join(parts), tuple(rotors), placement, notes, compared)
-
-
 def svg_for(name: str, explanation: Explanation) -> str:
     from airlint.reporters import picture
 
-    return picture.svg(diagram(name, explanation))
+    return picture.svg(picture.diagram_of(name, explanation))

@@ -11,7 +11,11 @@ import math
 import textwrap
 from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 from xml.sax.saxutils import escape, quoteattr
+
+if TYPE_CHECKING:
+    from airlint.analysis.explain import Explanation
 
 WIDTH, HEIGHT = 800, 640
 CX, CY = 300.0, 350.0
@@ -59,6 +63,46 @@ class Diagram:
     placement: str = "positions implied by the table"
     notes: tuple[str, ...] = ()
     compared: bool = False  # a declared layout was compared: explain the marks
+
+
+GHOST_DISTANCE = 0.05
+"""Draw where the table puts a disagreeing rotor when that is this far (in arms) from its place."""
+
+
+def diagram_of(name: str, explanation: Explanation) -> Diagram:
+    """The picture of one explained table: at the declared positions when there are some, else
+    at the implied ones."""
+    compared = any(m.declared is not None for m in explanation.motors)
+    rotors = []
+    for m in explanation.motors:
+        x, y, ghost = m.x, m.y, None
+        if m.declared is not None:
+            x, y = m.declared[0], m.declared[1]
+            placed = math.isfinite(m.x) and math.isfinite(m.y)
+            moved = placed and math.hypot(m.x - x, m.y - y) > GHOST_DISTANCE
+            ghost = (m.x, m.y) if m.mismatch and moved else None
+        rotors.append(
+            Rotor(
+                m.index,
+                x,
+                y,
+                m.coefs[0],
+                m.coefs[1],
+                m.spin,
+                ", ".join(m.servos),
+                m.mismatch,
+                ghost,
+            )
+        )
+    parts = [p for p in (explanation.title, explanation.origin, explanation.fit) if p]
+    parts.append(f"SCALE {explanation.scale}")
+    placement = "Positions and spins: implied by the table."
+    if compared:
+        placement = (
+            f"Positions: declared ({explanation.declared_source}); spins and colours: the table."
+        )
+    notes = tuple(f"{label}: {text}" for label, text in explanation.facts if label == "note")
+    return Diagram(name, " · ".join(parts), tuple(rotors), placement, notes, compared)
 
 
 def colour(roll: int, pitch: int) -> str:

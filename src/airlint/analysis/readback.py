@@ -1,0 +1,118 @@
+"""How well a table fits the layout read back from it, or the layout declared for it.
+
+A table is judged as mixing-math.md §4 describes: the layout it implies is read back, its spins
+are snapped to ±1, the table is recomputed under every normalization and model, and the best fit
+is kept. With a declared layout the table is compared with that layout instead.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from airlint.analysis.tables import Columns
+    from airlint.math.layout import Geometry
+    from airlint.math.mixmath import Fit, FloatArray, Readback
+
+TOLERANCE = 1.0 + 1e-6
+"""A table agrees with a layout when every entry is within ±1 of the exact value."""
+
+
+def implied_tolerance(values: Sequence[Sequence[int]], scale: int) -> float:
+    """How far a table may be from its refit to the layout read back from it.
+
+    Rounding each entry by up to 0.5 perturbs the implied layout too: the more so the smaller a
+    column's entries are next to the largest entry of the table, and the worse the layout is
+    conditioned, which a slack of 1% of SCALE covers. A sign typo or a hand-edited entry is off
+    by tens of units.
+    """
+    peaks = [max(abs(v) for v in column) for column in values[:3]]
+    return 1.0 + 0.5 * max(peaks) / max(min(peaks), 1) + 0.01 * scale
+
+
+def read_back(values: Sequence[Sequence[int]], scale: int) -> Readback:
+    """The layout the four columns imply (:func:`airlint.math.mixmath.read_back`)."""
+    from airlint.math import mixmath
+
+    return mixmath.read_back(values[0], values[1], values[2], values[3], scale)
+
+
+def best_fit(columns: Columns, readback: Readback) -> Fit | None:
+    """The best fit over readbacks from all four columns and from roll/pitch/yaw alone."""
+    import numpy as np
+
+    from airlint.math import mixmath
+
+    candidates = list(readback.fits)
+    roll, pitch, yaw, thrust = columns.values
+    if len(set(thrust)) > 1:
+        uniform = mixmath.read_back(roll, pitch, yaw, [columns.scale] * len(thrust), columns.scale)
+        for fit in uniform.fits:
+            errors = errors_against(columns.values, fit.expected)
+            candidates.append(
+                mixmath.Fit(
+                    fit.normalization, fit.model, fit.expected, errors, float(np.abs(errors).max())
+                )
+            )
+    return min(candidates, key=lambda fit: fit.max_error, default=None)
+
+
+def errors_against(values: Sequence[Sequence[int]], expected: FloatArray) -> FloatArray:
+    """The table (columns) minus an n×4 ``expected`` table."""
+    import numpy as np
+
+    actual = np.array(values, dtype=float).T
+    return np.asarray(actual - expected, dtype=np.float64)
+
+
+def uniform_thrust_fits(columns: Columns) -> bool:
+    """Whether roll, pitch and yaw fit a layout of identical rotors with uniform thrust."""
+    from airlint.math import mixmath
+
+    roll, pitch, yaw, thrust = columns.values
+    scale = columns.scale
+    uniform = mixmath.read_back(roll, pitch, yaw, [scale] * len(thrust), scale)
+    return bool(uniform.fits) and uniform.fits[0].max_error <= implied_tolerance(
+        columns.values, columns.scale
+    )
+
+
+class Comparison:
+    """A table compared with a declared layout of as many rotors.
+
+    ``best`` is the file's convention: the fit that most entries agree with (a typo spoils the
+    max error), ``rounded`` that fit's integer table, ``wrong`` the entries off by more than
+    :data:`TOLERANCE`, by column.
+    """
+
+    def __init__(self, columns: Columns, declared: Geometry) -> None:
+        from airlint.math import mixmath
+
+        roll, pitch, yaw, thrust = columns.values
+        table = mixmath.Table(tuple(roll), tuple(pitch), tuple(yaw), tuple(thrust), columns.scale)
+        self.fits = mixmath.fits_for(table, declared.xs, declared.ys, declared.spins)
+        self.hover_feasible = mixmath.hover_feasible(declared.xs, declared.ys, declared.spins)
+        self.best: Fit | None = None
+        self.rounded: tuple[tuple[int, ...], ...] = ()
+        self.wrong: list[list[int]] = [[], [], [], []]
+        if not self.fits or self.fits[0].max_error <= TOLERANCE:
+            return
+        natural = "3dof" if len(set(thrust)) == 1 else "4dof"
+        best = min(
+            self.fits,
+            key=lambda fit: (
+                int((abs(fit.errors) > TOLERANCE).sum()),
+                fit.max_error,
+                fit.model != natural,
+            ),
+        )
+        self.best = best
+        self.rounded = mixmath.compute_table(
+            declared.xs, declared.ys, declared.spins, best.normalization, columns.scale, best.model
+        ).columns
+        count = columns.count
+        self.wrong = [
+            [index for index in range(count) if abs(best.errors[index][column]) > TOLERANCE]
+            for column in range(4)
+        ]

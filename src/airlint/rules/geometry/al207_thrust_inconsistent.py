@@ -1,0 +1,60 @@
+"""AL207 thrust-inconsistent."""
+
+from __future__ import annotations
+
+from airlint.analysis.judgements import judge_tables
+from airlint.analysis.readback import uniform_thrust_fits
+from airlint.findings import Severity
+from airlint.rules.base import Context, Rule
+
+
+class ThrustInconsistent(Rule):
+    """THRUST_COEF entries that no layout of identical rotors explains with the other columns.
+
+    What it does: under the uniform-thrust convention every entry must be SCALE; under the 4-row
+    model the thrust column must match the one the implied layout gives. It names the entries
+    that do not, and what they should be.
+
+    Why it matters: a hand-lowered pair (``{256, 256, 230, 230}``) tilts the vehicle at every
+    thrust change and fights the attitude loop.
+
+    Failing example::
+
+        <define name="THRUST_COEF" value="{ 256, 256, 230, 230 }"/>
+
+    Passing example::
+
+        <define name="THRUST_COEF" value="{ 256, 256, 256, 256 }"/>
+
+    Fix safety: no automatic fix without a declared layout.
+    """
+
+    code = "AL207"
+    name = "thrust-inconsistent"
+    severity = Severity.WARNING
+
+    @classmethod
+    def check(cls, context: Context) -> None:
+        for judgement in context.shared(judge_tables):
+            if not judgement.unexplained:
+                continue
+            columns = judgement.columns
+            thrust, scale = columns.values[3], columns.scale
+            if len(set(thrust)) == 1:
+                continue
+            define = columns.table.entry_define("THRUST_COEF")
+            if uniform_thrust_fits(columns):
+                wrong = ", ".join(
+                    f"THRUST_COEF[{i}] is {v}" for i, v in enumerate(thrust) if v != scale
+                )
+                message = (
+                    f"{wrong}; roll, pitch and yaw fit a layout of identical rotors with "
+                    f"uniform thrust, so {'it' if wrong.count(',') == 0 else 'they'} should be "
+                    f"{scale} (SCALE)"
+                )
+            else:
+                message = (
+                    "no layout of identical rotors explains THRUST_COEF together with the other "
+                    "columns"
+                )
+            context.report(cls, define.element.start, define.element.end, message)
