@@ -15,13 +15,27 @@ class SpinImbalance(Rule):
     Why it matters: with unbalanced spins hovering needs a permanent yaw correction, and a 3-row
     table couples yaw with thrust.
 
-    Failing example::
+    Failing example (a hexa with four CW rotors and two CCW, from the 3-row model)::
 
-        <define name="YAW_COEF" value="{ -128, 128, -128, -128 }"/>
+        <section name="MIXING" prefix="MOTOR_MIXING_">
+          <define name="NB_MOTOR" value="6"/>
+          <define name="SCALE" value="256"/>
+          <define name="ROLL_COEF" value="{ 128, -128, -256, -128, 128, 256 }"/>
+          <define name="PITCH_COEF" value="{ 222, 222, 0, -222, -222, 0 }"/>
+          <define name="YAW_COEF" value="{ -128, 128, -128, -128, 128, -128 }"/>
+          <define name="THRUST_COEF" value="{ 256, 256, 256, 256, 256, 256 }"/>
+        </section>
 
     Passing example::
 
-        <define name="YAW_COEF" value="{ -128, 128, -128, 128 }"/>
+        <section name="MIXING" prefix="MOTOR_MIXING_">
+          <define name="NB_MOTOR" value="6"/>
+          <define name="SCALE" value="256"/>
+          <define name="ROLL_COEF" value="{ 128, -128, -256, -128, 128, 256 }"/>
+          <define name="PITCH_COEF" value="{ 222, 222, 0, -222, -222, 0 }"/>
+          <define name="YAW_COEF" value="{ -128, 128, -128, 128, -128, 128 }"/>
+          <define name="THRUST_COEF" value="{ 256, 256, 256, 256, 256, 256 }"/>
+        </section>
 
     Fix safety: no automatic fix.
     """
