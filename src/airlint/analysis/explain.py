@@ -10,8 +10,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from airlint.analysis.judgements import judge_implied
 from airlint.analysis.readback import TOLERANCE, read_back
-from airlint.analysis.repairs import exact_repair
+from airlint.analysis.repairs import alternatives
 from airlint.model.mixing import ARRAY_NAMES
 
 if TYPE_CHECKING:
@@ -208,19 +209,22 @@ def _analyse(
                 f"none: the roll, pitch and yaw columns have rank {readback.rank} < 3",
             )
         )
-    elif readback.fits and readback.fits[0].max_error > TOLERANCE:
-        repair = exact_repair(columns, scale)
-        if repair is not None:
-            axis, index, value, readback = repair
+    else:
+        relevant = judge_implied(columns, scale, readback).relevant_repairs
+        if len(relevant) == 1:
+            repair = relevant[0]
+            readback = repair.readback
             facts.append(
                 (
                     "note",
-                    f"{ARRAYS[axis]}[{index}] = {columns[axis][index]} looks like "
-                    f"a typo for {value}: no layout fits the table as written, "
+                    f"{ARRAYS[repair.column]}[{repair.index}] = {repair.old} looks like "
+                    f"a typo for {repair.value}: no layout fits the table as written, "
                     "one fits it exactly with that change; implied positions, "
                     "spins and deviations are those of that layout",
                 )
             )
+        elif relevant:
+            facts.append(("note", f"no layout fits the table as written; {alternatives(relevant)}"))
     actual = np.array(columns, dtype=np.float64).T
     positions = _unit([(float(x), float(y)) for x, y in readback.positions])
     for motor, (x, y), spin in zip(explanation.motors, positions, readback.spins):

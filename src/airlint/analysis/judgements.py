@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Protocol
 
 from airlint.analysis import readback as fitting
 from airlint.analysis import repairs
+from airlint.analysis.repairs import Repair
 from airlint.analysis.tables import (
     Columns,
     axes_outside_mixer,
@@ -45,8 +46,59 @@ class ColumnSum:
 
     axis: int
     total: int
-    searched: bool  # whether a single-entry repair was searched
-    repair: tuple[int, int] | None  # (index, value) that balances it and fits a layout
+
+
+@dataclass
+class Implied:
+    """A full-rank table judged against the layout read back from it."""
+
+    values: list[list[int]]
+    readback: Readback
+    best: Fit | None
+    consistent: bool  # fits its implied layout within implied_tolerance
+    sums: list[ColumnSum]
+    searched: bool  # whether single-entry repairs were searched
+    repairs: list[Repair] = field(default_factory=list)
+
+    @property
+    def reported_columns(self) -> set[int]:
+        """Columns a finding points at: unbalanced roll/pitch/yaw, and a non-uniform thrust."""
+        columns = {s.axis for s in self.sums}
+        if len(set(self.values[3])) > 1:
+            columns.add(3)
+        return columns
+
+    @property
+    def relevant_repairs(self) -> list[Repair]:
+        """The repairs in columns that a finding points at: those a message can name."""
+        return [r for r in self.repairs if r.column in self.reported_columns]
+
+    @property
+    def unique_repair(self) -> Repair | None:
+        relevant = self.relevant_repairs
+        return relevant[0] if len(relevant) == 1 else None
+
+    @property
+    def unexplained(self) -> bool:
+        """Fits no layout, and no single-entry repair explains why."""
+        return not self.consistent and not self.relevant_repairs
+
+
+def judge_implied(values: list[list[int]], scale: int, readback: Readback) -> Implied:
+    """Judge a full-rank table against its implied layout: fit, column sums, repairs."""
+    best = fitting.best_fit(values, scale, readback)
+    consistent = best is not None and best.max_error <= fitting.implied_tolerance(values, scale)
+    count = len(values[0])
+    sums = [
+        ColumnSum(axis, sum(values[axis]))
+        for axis in range(3)
+        if abs(sum(values[axis])) > count / 2
+    ]
+    searched = not consistent and count <= repairs.MAX_REPAIR_MOTORS
+    implied = Implied(values, readback, best, consistent, sums, searched)
+    if searched and implied.reported_columns:
+        implied.repairs = repairs.search(values, scale)
+    return implied
 
 
 @dataclass
@@ -55,27 +107,11 @@ class TableJudgement:
     declared: Geometry | None
     readback: Readback | None = None  # None: not judged (its zero axes are driven elsewhere)
     comparison: fitting.Comparison | None = None  # with the declared layout, same rotor count
-    best: Fit | None = None
-    consistent: bool = False  # fits its implied layout
-    sums: list[ColumnSum] = field(default_factory=list)
+    implied: Implied | None = None  # with the implied layout, when none is declared
 
     @property
     def full_rank(self) -> bool:
         return self.readback is not None and self.readback.rank >= 3
-
-    @property
-    def implied(self) -> bool:
-        """Judged against its implied layout (no declared one)."""
-        return self.full_rank and self.declared is None
-
-    @property
-    def repaired(self) -> bool:
-        return any(s.repair is not None for s in self.sums)
-
-    @property
-    def unexplained(self) -> bool:
-        """Judged against its implied layout, fits none, and no single-entry repair explains it."""
-        return self.implied and not self.consistent and not self.repaired
 
 
 def judge_tables(subject: Subject) -> list[TableJudgement]:
@@ -108,20 +144,4 @@ def _judge(judgement: TableJudgement) -> None:
         if len(judgement.declared.rotors) == columns.count:
             judgement.comparison = fitting.Comparison(columns, judgement.declared)
         return
-    best = fitting.best_fit(columns, readback)
-    judgement.best = best
-    judgement.consistent = best is not None and best.max_error <= fitting.implied_tolerance(
-        columns.values, columns.scale
-    )
-    count = columns.count
-    for axis in range(3):
-        total = sum(columns.values[axis])
-        if abs(total) <= count / 2:
-            continue
-        searched = not judgement.consistent and count <= repairs.MAX_REPAIR_MOTORS
-        repair = (
-            repairs.balancing_repair(columns.values, columns.scale, axis, total)
-            if searched
-            else None
-        )
-        judgement.sums.append(ColumnSum(axis, total, searched, repair))
+    judgement.implied = judge_implied(columns.values, columns.scale, readback)

@@ -38,18 +38,18 @@ def read_back(values: Sequence[Sequence[int]], scale: int) -> Readback:
     return mixmath.read_back(values[0], values[1], values[2], values[3], scale)
 
 
-def best_fit(columns: Columns, readback: Readback) -> Fit | None:
+def best_fit(values: Sequence[Sequence[int]], scale: int, readback: Readback) -> Fit | None:
     """The best fit over readbacks from all four columns and from roll/pitch/yaw alone."""
     import numpy as np
 
     from airlint.math import mixmath
 
     candidates = list(readback.fits)
-    roll, pitch, yaw, thrust = columns.values
+    roll, pitch, yaw, thrust = values
     if len(set(thrust)) > 1:
-        uniform = mixmath.read_back(roll, pitch, yaw, [columns.scale] * len(thrust), columns.scale)
+        uniform = mixmath.read_back(roll, pitch, yaw, [scale] * len(thrust), scale)
         for fit in uniform.fits:
-            errors = errors_against(columns.values, fit.expected)
+            errors = errors_against(values, fit.expected)
             candidates.append(
                 mixmath.Fit(
                     fit.normalization, fit.model, fit.expected, errors, float(np.abs(errors).max())

@@ -1,64 +1,129 @@
 """Single-entry repairs: one entry of a table changed so that it fits a layout of identical rotors.
 
-A sign typo or a hand-edited entry spoils a table that otherwise comes from a real layout. When
-changing one entry makes the whole table fit, that change is the likely repair.
+A sign typo, an entry zeroed by mistake or a hand-edited entry spoils a table that otherwise comes
+from a real layout. Every entry is tried with its sign changed, set to zero, and set to the value
+that balances its column (to zero for roll, pitch and yaw; to NB_MOTOR x SCALE for thrust). A
+candidate is kept when the changed table fits, within ±1 of every entry, the exact table of the
+layout read back from it under a known normalization and model, that layout can hover (a table
+fits an all-CCW quad too, which no vehicle is), and no entry exceeds SCALE (no normalization
+gives more). One repair found is a claim; several are alternatives the file alone
+cannot choose between.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from airlint.analysis.readback import TOLERANCE, implied_tolerance
+from airlint.analysis.readback import TOLERANCE
+from airlint.findings import Fix
+from airlint.model.mixing import ARRAY_NAMES
+from airlint.source.edits import replace_entry
 
 if TYPE_CHECKING:
+    from airlint.analysis.tables import Columns
     from airlint.math.mixmath import Readback
+    from airlint.source.scanner import Document
 
 MAX_REPAIR_MOTORS = 32
-"""Single-entry repairs (one read-back per entry, quadratic in the motor count) are searched only
-in tables up to this size."""
+"""Single-entry repairs (a few read-backs per entry, quadratic in the motor count) are searched
+only in tables up to this size."""
+MAX_NAMED = 4
+"""More alternatives than this are not listed: the hint would no longer help."""
+_UNIFORMITY_SCREEN = 2.0
+"""A candidate whose implied yaw torques differ by more than this factor cannot fit identical
+rotors; it is dropped before the (costlier) full read-back."""
 
 
-def single_entry_repairs(
-    values: Sequence[Sequence[int]], scale: int, axis: int, total: int
-) -> Iterator[tuple[int, int, list[list[int]], Readback]]:
-    """For each entry of column ``axis`` (which sums to ``total``): the value that balances the
-    column, the table with it, and that table's read-back, when it has rank 3 and fits."""
+@dataclass(frozen=True)
+class Repair:
+    """Entry ``index`` of column ``column`` (0-3: roll, pitch, yaw, thrust) set to ``value``."""
+
+    column: int
+    index: int
+    old: int
+    value: int
+    readback: Readback = field(compare=False, repr=False)
+
+    @property
+    def text(self) -> str:
+        return f"{ARRAY_NAMES[self.column]}[{self.index}] = {self.value}"
+
+
+def _candidates(values: Sequence[Sequence[int]], scale: int) -> list[tuple[int, int, int]]:
+    """``(column, index, value)`` for every single-entry change tried, without duplicates."""
+    count = len(values[0])
+    found = []
+    for column in range(4):
+        target = count * scale if column == 3 else 0
+        excess = sum(values[column]) - target
+        for index, old in enumerate(values[column]):
+            tried = {-old, 0, old - excess} - {old}
+            found += [(column, index, v) for v in sorted(tried) if abs(v) <= scale]
+    return found
+
+
+def _screened(candidate: list[list[int]]) -> bool:
+    """Whether the candidate's implied yaw torques are near enough to one magnitude to try."""
+    import numpy as np
+
+    arr = np.array(candidate, dtype=np.float64).T
+    rpy = arr[:, :3]
+    if np.linalg.matrix_rank(rpy) < 3:
+        return False
+    uniform = len(set(candidate[3])) == 1
+    cols = arr if not uniform and np.linalg.matrix_rank(arr) == 4 else rpy
+    d = np.abs(np.linalg.pinv(cols)[2])
+    low = float(d.min())
+    return low > 0 and float(d.max()) / low <= _UNIFORMITY_SCREEN
+
+
+def search(values: Sequence[Sequence[int]], scale: int) -> list[Repair]:
+    """Every single-entry repair that makes the table fit a layout exactly, in column order."""
     from airlint.math import mixmath
 
-    for index, value in enumerate(values[axis]):
-        candidate = [list(column) for column in values]
-        candidate[axis][index] = value - total
+    repairs = []
+    for column, index, value in _candidates(values, scale):
+        candidate = [list(c) for c in values]
+        candidate[column][index] = value
+        if not _screened(candidate):
+            continue
         try:
             readback = mixmath.read_back(
                 candidate[0], candidate[1], candidate[2], candidate[3], scale
             )
         except ValueError:  # mixmath.LayoutError included
             continue
-        if readback.rank == 3 and readback.fits:
-            yield index, value - total, candidate, readback
+        if (
+            readback.rank == 3
+            and readback.hover_feasible
+            and readback.fits
+            and readback.fits[0].max_error <= TOLERANCE
+        ):
+            repairs.append(Repair(column, index, values[column][index], value, readback))
+    return repairs
 
 
-def balancing_repair(
-    values: Sequence[Sequence[int]], scale: int, axis: int, total: int
-) -> tuple[int, int] | None:
-    """The first entry whose change balances column ``axis`` and makes the table fit a layout
-    within :func:`implied_tolerance`: ``(index, value)``."""
-    for index, value, candidate, readback in single_entry_repairs(values, scale, axis, total):
-        if readback.fits[0].max_error <= implied_tolerance(candidate, scale):
-            return index, value
-    return None
+def alternatives(repairs: Sequence[Repair]) -> str:
+    """The phrase naming several repairs, the same in check and show."""
+    if len(repairs) > MAX_NAMED:
+        return (
+            f"{len(repairs)} different single-entry changes would make it fit a layout, "
+            "so none is named"
+        )
+    listed = ", ".join(r.text for r in repairs)
+    return f"one of {listed} would make it fit a layout exactly (the file alone cannot tell which)"
 
 
-def exact_repair(values: list[list[int]], scale: int) -> tuple[int, int, int, Readback] | None:
-    """One entry whose change balances its column and makes the table fit a layout exactly:
-    ``(column, index, value, readback)``, or None."""
-    count = len(values[0])
-    for axis in range(3):
-        total = sum(values[axis])
-        if abs(total) <= count / 2:
-            continue
-        for index, value, _, readback in single_entry_repairs(values, scale, axis, total):
-            if readback.fits[0].max_error <= TOLERANCE:
-                return axis, index, value, readback
-    return None
+def repair_fix(document: Document, columns: Columns, repair: Repair) -> Fix | None:
+    """The one repair found, as an unsafe fix: the layout it restores is inferred from the table,
+    not declared. None for arrays that a TYPE overrides (AL103's business)."""
+    if columns.table.preset_name is not None:
+        return None
+    entry = columns.array(repair.column).entries[repair.index]
+    return Fix(
+        "unsafe",
+        f"set {repair.text}, the one entry whose change makes the table fit a layout exactly",
+        (replace_entry(document, entry, repair.value),),
+    )

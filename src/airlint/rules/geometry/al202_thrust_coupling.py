@@ -3,19 +3,21 @@
 from __future__ import annotations
 
 from airlint.analysis.judgements import judge_tables
-from airlint.analysis.repairs import MAX_REPAIR_MOTORS
+from airlint.analysis.repairs import MAX_REPAIR_MOTORS, alternatives, repair_fix
 from airlint.analysis.tables import AXES
 from airlint.findings import Severity
 from airlint.model.mixing import ARRAY_NAMES
-from airlint.rules.base import Context, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 
 
 class ThrustCoupling(Rule):
     """A roll, pitch or yaw column does not sum to zero, so that axis changes total thrust.
 
     What it does: sums each of ROLL_COEF, PITCH_COEF and YAW_COEF. Rounding allows half a unit
-    per motor; anything beyond is reported. When changing a single entry balances the column and
-    makes the whole table fit a layout, the message names that entry and value.
+    per motor; anything beyond is reported. When the table fits no layout, every single-entry
+    change (sign, zero, the value that balances the column) is tried: when exactly one makes the
+    whole table fit a layout of identical rotors, the message names it; when several do, it names
+    them all; it never guesses.
 
     Why it matters: a roll command then also climbs or sinks. This is the symptom of a sign typo,
     and also of a 3-row table (the seed's method) for a layout whose rotor centroid is off the CG
@@ -29,39 +31,50 @@ class ThrustCoupling(Rule):
 
         <define name="ROLL_COEF" value="{ 25, -25, 97, -97, 72, -72}"/>
 
-    Fix safety: no automatic fix without a declared layout; with one, AL204 fixes the entries.
+    Fix safety: unsafe, and only when exactly one single-entry change makes the table fit: the
+    layout is inferred from the table, not declared. With a declared layout AL204 fixes the
+    entries (safe).
     """
 
     code = "AL202"
     name = "thrust-coupling"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.SOMETIMES
+    fix_applicability = "unsafe"
 
     @classmethod
     def check(cls, context: Context) -> None:
         for judgement in context.shared(judge_tables):
-            if not judgement.implied:
+            implied = judgement.implied
+            if implied is None:
                 continue
             count = judgement.columns.count
-            for column in judgement.sums:
+            relevant = implied.relevant_repairs
+            for column in implied.sums:
                 name = ARRAY_NAMES[column.axis]
                 define = judgement.columns.table.entry_define(name)
                 message = (
                     f"{name} sums to {column.total}, not 0: a {AXES[column.axis]} command "
                     "changes total thrust"
                 )
-                if column.repair is not None:
-                    index, value = column.repair
-                    message += (
-                        f"; {name}[{index}] = {value} would balance it and fit a layout exactly"
-                    )
-                elif judgement.consistent:
+                fix = None
+                mine = [r for r in relevant if r.column == column.axis]
+                if mine and len(relevant) == 1:
+                    repair = mine[0]
+                    balanced = abs(column.total - repair.old + repair.value) <= count / 2
+                    effect = "balance it and fit" if balanced else "make the table fit"
+                    message += f"; {repair.text} would {effect} a layout exactly"
+                    fix = repair_fix(context.document, judgement.columns, repair)
+                elif mine:
+                    message += "; " + alternatives(relevant)
+                elif implied.consistent:
                     message += (
                         " (a 3-row table of a layout with the centroid off the CG or unbalanced "
                         "spins)"
                     )
-                elif not column.searched:
+                elif not implied.searched:
                     message += (
                         f" (no single-entry repair was searched: the table has {count} motors, "
                         f"more than {MAX_REPAIR_MOTORS})"
                     )
-                context.report(cls, define.element.start, define.element.end, message)
+                context.report(cls, define.element.start, define.element.end, message, fix)

@@ -36,10 +36,10 @@ class InconsistentYaw(Rule):
     @classmethod
     def check(cls, context: Context) -> None:
         for judgement in context.shared(judge_tables):
-            readback = judgement.readback
-            if readback is None or not judgement.unexplained:
+            implied = judgement.implied
+            if implied is None or not implied.unexplained:
                 continue
-            uniformity = readback.yaw_uniformity
+            uniformity = implied.readback.yaw_uniformity
             if uniformity <= YAW_UNIFORMITY_LIMIT:
                 continue
             yaw = judgement.columns.values[2]

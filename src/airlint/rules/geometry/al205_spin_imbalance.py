@@ -49,8 +49,8 @@ class SpinImbalance(Rule):
         for judgement in context.shared(judge_tables):
             if judgement.comparison is not None and judgement.declared is not None:
                 spins, source = judgement.declared.spins, "declared"
-            elif judgement.implied and judgement.consistent and judgement.readback is not None:
-                spins, source = judgement.readback.spins, "implied"
+            elif judgement.implied is not None and judgement.implied.consistent:
+                spins, source = judgement.implied.readback.spins, "implied"
             else:
                 continue
             ccw = sum(1 for spin in spins if spin > 0)

@@ -33,13 +33,13 @@ class HoverInfeasible(Rule):
     @classmethod
     def check(cls, context: Context) -> None:
         for judgement in context.shared(judge_tables):
-            comparison, readback = judgement.comparison, judgement.readback
+            comparison = judgement.comparison
             if comparison is not None:
                 if comparison.hover_feasible:
                     continue
                 source = "declared"
-            elif judgement.implied and judgement.consistent and readback is not None:
-                if readback.hover_feasible:
+            elif judgement.implied is not None and judgement.implied.consistent:
+                if judgement.implied.readback.hover_feasible:
                     continue
                 source = "implied"
             else:

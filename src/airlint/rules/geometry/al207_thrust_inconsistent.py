@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from airlint.analysis.judgements import judge_tables
 from airlint.analysis.readback import uniform_thrust_fits
+from airlint.analysis.repairs import alternatives, repair_fix
 from airlint.findings import Severity
-from airlint.rules.base import Context, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 
 
 class ThrustInconsistent(Rule):
@@ -26,24 +27,44 @@ class ThrustInconsistent(Rule):
 
         <define name="THRUST_COEF" value="{ 256, 256, 256, 256 }"/>
 
-    Fix safety: no automatic fix without a declared layout.
+    Fix safety: unsafe, and only when exactly one single-entry change makes the table fit a
+    layout (see AL202); with a declared layout AL204 fixes the entries (safe).
     """
 
     code = "AL207"
     name = "thrust-inconsistent"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.SOMETIMES
+    fix_applicability = "unsafe"
 
     @classmethod
     def check(cls, context: Context) -> None:
         for judgement in context.shared(judge_tables):
-            if not judgement.unexplained:
+            implied = judgement.implied
+            if implied is None:
                 continue
             columns = judgement.columns
             thrust, scale = columns.values[3], columns.scale
             if len(set(thrust)) == 1:
                 continue
+            relevant = implied.relevant_repairs
+            mine = [r for r in relevant if r.column == 3]
+            if not implied.unexplained and not mine:
+                continue
             define = columns.table.entry_define("THRUST_COEF")
-            if uniform_thrust_fits(columns):
+            fix = None
+            if mine and len(relevant) == 1:
+                repair = mine[0]
+                message = (
+                    f"THRUST_COEF[{repair.index}] is {repair.old}; {repair.text} would make the "
+                    "table fit a layout of identical rotors exactly"
+                )
+                fix = repair_fix(context.document, columns, repair)
+            elif mine:
+                message = "THRUST_COEF fits no layout of identical rotors; " + alternatives(
+                    relevant
+                )
+            elif uniform_thrust_fits(columns):
                 wrong = ", ".join(
                     f"THRUST_COEF[{i}] is {v}" for i, v in enumerate(thrust) if v != scale
                 )
@@ -57,4 +78,4 @@ class ThrustInconsistent(Rule):
                     "no layout of identical rotors explains THRUST_COEF together with the other "
                     "columns"
                 )
-            context.report(cls, define.element.start, define.element.end, message)
+            context.report(cls, define.element.start, define.element.end, message, fix)

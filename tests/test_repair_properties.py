@@ -1,0 +1,83 @@
+"""Single-entry repair hints are right or absent: over every preset, normalization and entry, a
+negated or zeroed entry is either not named, named among alternatives, or named alone when it is
+the one true repair; check and show say the same."""
+
+from __future__ import annotations
+
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from airlint.analysis.explain import explain_table
+from airlint.analysis.judgements import judge_implied, judge_tables
+from airlint.analysis.readback import read_back
+from airlint.math import mixmath
+from airlint.math.geometry import PRESETS
+from airlint.model.airframe import build
+from airlint.model.mixing import ARRAY_NAMES, mixing_tables
+from airlint.rules.engine import lint_bytes
+from airlint.source.scanner import scan
+from tests.rules.mixing import airframe
+
+SCALE = 256
+
+
+@st.composite
+def typos(draw: st.DrawFn) -> tuple[list[list[int]], tuple[int, int, int]]:
+    """A preset's table with one entry negated or zeroed, and the true ``(column, index, value)``."""
+    preset = PRESETS[draw(st.sampled_from(sorted(PRESETS)))]
+    normalization = draw(st.sampled_from(mixmath.NORMALIZATIONS))
+    columns = [list(c) for c in mixmath.table_for(preset.geometry, normalization, SCALE).columns]
+    column = draw(st.integers(0, 3))
+    index = draw(st.integers(0, len(columns[0]) - 1))
+    value = columns[column][index]
+    typo = draw(st.sampled_from((-value, 0)))
+    assume(typo != value)
+    columns[column][index] = typo
+    return columns, (column, index, value)
+
+
+@settings(max_examples=80, deadline=None)
+@given(typos())
+def test_hints_include_the_true_repair_and_a_single_hint_is_it(
+    case: tuple[list[list[int]], tuple[int, int, int]],
+) -> None:
+    columns, truth = case
+    readback = read_back(columns, SCALE)
+    assume(readback.rank >= 3)
+    hints = [
+        (r.column, r.index, r.value)
+        for r in judge_implied(columns, SCALE, readback).relevant_repairs
+    ]
+    if hints:
+        assert truth in hints
+    if len(hints) == 1:
+        assert hints == [truth]
+
+
+@settings(max_examples=25, deadline=None)
+@given(typos())
+def test_check_and_show_name_the_same_repairs(
+    case: tuple[list[list[int]], tuple[int, int, int]],
+) -> None:
+    columns, _ = case
+    data = airframe(columns)
+    report = lint_bytes(data, "t.xml")
+    airframe_model = build(scan(data))
+    judged = [j for j in judge_tables(_Subject(airframe_model)) if j.implied is not None]
+    assume(judged)
+    repairs = judged[0].implied.relevant_repairs if judged[0].implied else []
+    explanation = explain_table(mixing_tables(airframe_model)[0], airframe_model, None)
+    notes = " ".join(text for label, text in explanation.facts if label == "note")
+    messages = " ".join(f.message for f in report.findings if f.code in ("AL202", "AL207"))
+    for repair in repairs:
+        name = f"{ARRAY_NAMES[repair.column]}[{repair.index}]"
+        assert name in messages
+        assert name in notes
+    if not repairs:
+        assert "typo" not in notes and "one of" not in notes and "would" not in messages
+
+
+class _Subject:
+    def __init__(self, airframe_model: object) -> None:
+        self.airframe = airframe_model
+        self.geometry = None
