@@ -86,8 +86,13 @@ class Implied:
 
 def judge_implied(values: list[list[int]], scale: int, readback: Readback) -> Implied:
     """Judge a full-rank table against its implied layout: fit, column sums, repairs."""
+    tolerance = fitting.implied_tolerance(values, scale)
     best = fitting.best_fit(values, scale, readback)
-    consistent = best is not None and best.max_error <= fitting.implied_tolerance(values, scale)
+    if best is None or best.max_error > tolerance:
+        readback = fitting.refined(values, scale, readback)
+        if readback.fits and (best is None or readback.fits[0].max_error < best.max_error):
+            best = readback.fits[0]
+    consistent = best is not None and best.max_error <= tolerance
     count = len(values[0])
     sums = [
         ColumnSum(axis, sum(values[axis]))

@@ -116,3 +116,80 @@ class Comparison:
             [index for index in range(count) if abs(best.errors[index][column]) > TOLERANCE]
             for column in range(4)
         ]
+
+
+REFINE_ITERATIONS = 20
+REFINE_MAX_MOTORS = 32
+"""The refinement's Jacobian has two columns per rotor: bigger tables are not refined."""
+
+
+def refined(values: Sequence[Sequence[int]], scale: int, readback: Readback) -> Readback:
+    """The read-back with its positions refined to fit the table as closely as possible.
+
+    The implied layout comes from the pseudo-inverse of the rounded table; on a badly conditioned
+    layout (rotors bunched on one side, the CG outside them) rounding moves it far enough that
+    even the table it came from no longer fits. A few Levenberg-Marquardt steps on the rotor
+    positions, spins fixed, under the best fit's normalization and model, undo that. Returns
+    ``readback`` itself when it has no fit or the refinement does not improve it.
+    """
+    import dataclasses
+
+    import numpy as np
+
+    from airlint.math import mixmath
+
+    if readback.rank < 3 or not readback.fits or len(values[0]) > REFINE_MAX_MOTORS:
+        return readback
+    start = readback.fits[0]
+    normalization, model = start.normalization, start.model
+    actual = np.array(values, dtype=np.float64).T
+    spins = readback.spins
+    count = actual.shape[0]
+
+    def residual(point: FloatArray) -> FloatArray | None:
+        try:
+            table = mixmath.exact_table(
+                point[:count], point[count:], spins, normalization, scale, model
+            )
+        except ValueError:
+            return None
+        return np.asarray((table - actual).reshape(-1), dtype=np.float64)
+
+    point = np.concatenate([readback.positions[:, 0], readback.positions[:, 1]])
+    current = residual(point)
+    if current is None:
+        return readback
+    damping = 1e-3
+    step = 1e-6 * float(np.abs(point).max() or 1.0)
+    for _ in range(REFINE_ITERATIONS):
+        columns = []
+        for k in range(point.size):
+            moved = point.copy()
+            moved[k] += step
+            value = residual(moved)
+            if value is None:
+                return readback
+            columns.append((value - current) / step)
+        jacobian = np.column_stack(columns)
+        normal = jacobian.T @ jacobian
+        gradient = jacobian.T @ current
+        improved = False
+        for _ in range(8):
+            delta = np.linalg.solve(normal + damping * np.diag(np.diag(normal) + 1e-12), -gradient)
+            trial = residual(point + delta)
+            if trial is not None and float(trial @ trial) < float(current @ current):
+                point, current, damping, improved = point + delta, trial, damping / 3, True
+                break
+            damping *= 10
+        if not improved or float(np.abs(current).max()) <= TOLERANCE / 2:
+            break
+    xs, ys = point[:count], point[count:]
+    fits = mixmath.fits_for(mixmath.Table.from_array(actual, scale), xs, ys, spins)
+    if not fits or fits[0].max_error >= start.max_error:
+        return readback
+    return dataclasses.replace(
+        readback,
+        positions=np.column_stack([xs, ys]),
+        hover_feasible=mixmath.hover_feasible(xs, ys, spins),
+        fits=fits,
+    )
