@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
-from airlint.analysis.judgements import judge_tables
+import math
+
+from airlint.analysis.judgements import Implied, judge_tables
+from airlint.analysis.readback import TOLERANCE
+from airlint.analysis.tables import AXES
 from airlint.findings import Severity
+from airlint.model.mixing import ARRAY_NAMES
 from airlint.rules.base import Context, Rule
 
 YAW_UNIFORMITY_LIMIT = 1.1
@@ -13,7 +18,11 @@ class InconsistentYaw(Rule):
     """The implied yaw row is not of uniform magnitude: no layout of identical rotors gives this table.
 
     What it does: reads the layout back from the table; each rotor's implied reaction torque
-    must have the same magnitude. It reports when it does not and no layout fits the table.
+    must have the same magnitude. When it does not, no layout fits the table and no single-entry
+    repair explains it (AL202 names those), it names the entries that differ from the best fit,
+    and the cross-coupling the table makes on the layout read back. Yaw left on purpose to a
+    subset of the rotors (the other yaw entries 0, the used ones of one magnitude, the yaw column
+    balanced and making no roll or pitch moment) is not reported.
 
     Why it matters: hand-edited yaw entries (a motor given half the yaw authority, a swapped
     pair) make yaw commands leak into roll and pitch.
@@ -39,24 +48,75 @@ class InconsistentYaw(Rule):
             implied = judgement.implied
             if implied is None or not implied.unexplained:
                 continue
-            uniformity = implied.readback.yaw_uniformity
-            if uniformity <= YAW_UNIFORMITY_LIMIT:
+            if implied.readback.yaw_uniformity <= YAW_UNIFORMITY_LIMIT:
                 continue
-            yaw = judgement.columns.values[2]
-            silent = [str(i) for i, value in enumerate(yaw) if value == 0]
-            if silent:
-                one = len(silent) == 1
-                detail = (
-                    f"YAW_COEF[{', '.join(silent)}] {'is' if one else 'are'} 0, so "
-                    f"{'that rotor makes' if one else 'those rotors make'} no reaction torque"
-                )
-            else:
-                factor = f"{uniformity:.2f}" if uniformity < 100 else "more than 100"
-                detail = f"the implied yaw torques differ by a factor {factor} between rotors"
-            define = judgement.columns.table.entry_define("YAW_COEF")
-            context.report(
-                cls,
-                define.element.start,
-                define.element.end,
-                f"{detail}; identical rotors all give the same yaw torque magnitude",
-            )
+            values = judgement.columns.values
+            if yaw_subset(values):
+                continue  # yaw deliberately left to some rotors: not a fault
+            fault = entries_at_fault(implied)
+            if fault is None:
+                continue
+            column, detail = fault
+            define = judgement.columns.table.entry_define(ARRAY_NAMES[column])
+            context.report(cls, define.element.start, define.element.end, detail)
+
+
+def yaw_subset(values: list[list[int]]) -> bool:
+    """Yaw allocated to a subset of the rotors on purpose: the other yaw entries are 0, the
+    non-zero ones share one magnitude, and the yaw column sums to zero and makes no roll or
+    pitch moment (it is orthogonal to the roll and pitch columns)."""
+    roll, pitch, yaw = values[0], values[1], values[2]
+    used = [abs(v) for v in yaw if v != 0]
+    if len(used) == len(yaw) or len(used) < 3 or max(used) - min(used) > 1:
+        return False
+    if abs(sum(yaw)) > len(yaw) / 2:
+        return False
+    norm_yaw = math.sqrt(sum(v * v for v in yaw))
+    for other in (roll, pitch):
+        norm = math.sqrt(sum(v * v for v in other))
+        if norm and abs(sum(a * b for a, b in zip(other, yaw))) > 0.02 * norm * norm_yaw:
+            return False
+    return True
+
+
+def entries_at_fault(implied: Implied) -> tuple[int, str] | None:
+    """The column with the largest deviation from the best fit, and a message naming every entry
+    off by more than ±1, with the cross-coupling the table makes on the layout read back."""
+    import numpy as np
+
+    from airlint.math import mixmath
+
+    best = implied.best
+    if best is None:
+        return None
+    errors = best.errors
+    parts = []
+    for column in range(4):
+        wrong = [i for i in range(errors.shape[0]) if abs(errors[i][column]) > TOLERANCE]
+        if wrong:
+            listed = ", ".join(f"[{i}] {errors[i][column]:+.0f}" for i in wrong)
+            parts.append(f"{ARRAY_NAMES[column]} {listed}")
+    if not parts:
+        return None
+    column = int(np.unravel_index(int(np.abs(errors).argmax()), errors.shape)[1])
+    message = (
+        f"no layout of identical rotors gives this table: the best fit ({best.normalization} "
+        f"normalization, {best.model} model) differs at {'; '.join(parts)}"
+    )
+    readback = implied.readback
+    xs, ys = readback.positions[:, 0], readback.positions[:, 1]
+    moments = (
+        mixmath.effectiveness(xs, ys, readback.spins)
+        @ np.array(implied.values[:3], dtype=np.float64).T
+    )
+    worst = max(
+        ((abs(moments[i][j] / moments[i][i]), i, j) for i in range(3) for j in range(3) if i != j),
+        default=(0.0, 0, 0),
+    )
+    if worst[0] >= 0.05 and all(moments[i][i] > 0 for i in range(3)):
+        share, axis, command = worst
+        message += (
+            f"; on the layout read back, a {AXES[command]} command also makes a {AXES[axis]} "
+            f"moment {share:.0%} of a {AXES[axis]} command's"
+        )
+    return column, message
