@@ -285,7 +285,10 @@ def test_ten_thousand_motors(read_backs: list[int]) -> None:
 def test_small_tables_still_get_the_single_entry_repair(read_backs: list[int]) -> None:
     report = lint_bytes(many_motors(8), "eight.xml")
     coupling = [finding for finding in report.findings if finding.code == "AL202"]
-    assert len(coupling) == 1 and "would balance it" in coupling[0].message
+    # the negated rotor 5 and its mirror image of the same spin, rotor 3, are alternatives
+    assert len(coupling) == 1 and "one of ROLL_COEF[3] = 181, ROLL_COEF[5] = 181" in (
+        coupling[0].message
+    )
     assert len(read_backs) > 1  # the table's, then one per candidate entry until one fits
 
 

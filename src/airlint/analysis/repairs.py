@@ -5,7 +5,7 @@ from a real layout. Every entry is tried with its sign changed, set to zero, and
 that balances its column (to zero for roll, pitch and yaw; to NB_MOTOR x SCALE for thrust). A
 candidate is kept when the changed table fits, within ±1 of every entry, the exact table of the
 layout read back from it under a known normalization and model, that layout can hover (a table
-fits an all-CCW quad too, which no vehicle is), and no entry exceeds SCALE (no normalization
+fits an all-CCW quad too, which no vehicle is) and stacks no two rotors of one spin, and no entry exceeds SCALE (no normalization
 gives more). One repair found is a claim; several are alternatives the file alone
 cannot choose between.
 """
@@ -79,6 +79,28 @@ def _screened(candidate: list[list[int]]) -> bool:
     return low > 0 and float(d.max()) / low <= _UNIFORMITY_SCREEN
 
 
+STACKED_DISTANCE = 0.05
+"""Two rotors closer than this (in longest arms) are at one place."""
+
+
+def _stacked(readback: Readback) -> bool:
+    """Whether two rotors of the same spin sit at one place: no vehicle stacks two rotors that
+    turn the same way (coaxial pairs turn opposite ways), so such a repair is not a layout."""
+    import numpy as np
+
+    positions = readback.positions
+    reach = float(np.hypot(positions[:, 0], positions[:, 1]).max()) or 1.0
+    count = positions.shape[0]
+    for i in range(count):
+        for j in range(i + 1, count):
+            if readback.spins[i] != readback.spins[j]:
+                continue
+            gap = float(np.hypot(*(positions[i] - positions[j])))
+            if gap < STACKED_DISTANCE * reach:
+                return True
+    return False
+
+
 def search(values: Sequence[Sequence[int]], scale: int) -> list[Repair]:
     """Every single-entry repair that makes the table fit a layout exactly, in column order."""
     from airlint.math import mixmath
@@ -100,6 +122,7 @@ def search(values: Sequence[Sequence[int]], scale: int) -> list[Repair]:
             and readback.hover_feasible
             and readback.fits
             and readback.fits[0].max_error <= TOLERANCE
+            and not _stacked(readback)
         ):
             repairs.append(Repair(column, index, values[column][index], value, readback))
     return repairs
