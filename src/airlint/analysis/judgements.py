@@ -1,0 +1,152 @@
+"""The geometry judgements of every mixing table of a file, computed once and shared by the
+AL2xx rules: which stage a table reaches, and what each stage found.
+
+A table whose all-zero axes are all driven by command laws outside the mixer (a tricopter's tail
+servo, a quadshot's elevons) is not judged. A table of rank < 3 is judged no further. A table with
+a declared layout is compared with it; otherwise with the layout read back from it, and only a
+table that fits its implied layout has its spins and hover judged.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Protocol
+
+from airlint.analysis import readback as fitting
+from airlint.analysis import repairs
+from airlint.analysis.repairs import Repair
+from airlint.analysis.tables import (
+    Columns,
+    axes_outside_mixer,
+    columns_of,
+    declared_layout,
+    zero_axes,
+)
+from airlint.model.mixing import mixing_tables
+
+if TYPE_CHECKING:
+    from airlint.math.layout import Geometry
+    from airlint.math.mixmath import Fit, Readback
+    from airlint.model.airframe import Airframe
+
+
+class Subject(Protocol):
+    """What the judgements need of a lint context."""
+
+    @property
+    def airframe(self) -> Airframe: ...
+
+    @property
+    def geometry(self) -> Geometry | None: ...
+
+
+@dataclass
+class ColumnSum:
+    """A roll, pitch or yaw column that does not sum to zero (beyond half a unit per motor)."""
+
+    axis: int
+    total: int
+
+
+@dataclass
+class Implied:
+    """A full-rank table judged against the layout read back from it."""
+
+    values: list[list[int]]
+    readback: Readback
+    best: Fit | None
+    consistent: bool  # fits its implied layout within implied_tolerance
+    sums: list[ColumnSum]
+    searched: bool  # whether single-entry repairs were searched
+    repairs: list[Repair] = field(default_factory=list)
+
+    @property
+    def reported_columns(self) -> set[int]:
+        """Columns a finding points at: unbalanced roll/pitch/yaw, and a non-uniform thrust."""
+        columns = {s.axis for s in self.sums}
+        if len(set(self.values[3])) > 1:
+            columns.add(3)
+        return columns
+
+    @property
+    def relevant_repairs(self) -> list[Repair]:
+        """The repairs in columns that a finding points at: those a message can name."""
+        return [r for r in self.repairs if r.column in self.reported_columns]
+
+    @property
+    def unique_repair(self) -> Repair | None:
+        relevant = self.relevant_repairs
+        return relevant[0] if len(relevant) == 1 else None
+
+    @property
+    def unexplained(self) -> bool:
+        """Fits no layout, and no single-entry repair explains why."""
+        return not self.consistent and not self.relevant_repairs
+
+
+def judge_implied(values: list[list[int]], scale: int, readback: Readback) -> Implied:
+    """Judge a full-rank table against its implied layout: fit, column sums, repairs."""
+    tolerance = fitting.implied_tolerance(values, scale)
+    best = fitting.best_fit(values, scale, readback)
+    if best is None or best.max_error > tolerance:
+        readback = fitting.refined(values, scale, readback)
+        if readback.fits and (best is None or readback.fits[0].max_error < best.max_error):
+            best = readback.fits[0]
+    consistent = best is not None and best.max_error <= tolerance
+    count = len(values[0])
+    sums = [
+        ColumnSum(axis, sum(values[axis]))
+        for axis in range(3)
+        if abs(sum(values[axis])) > count / 2
+    ]
+    searched = not consistent and count <= repairs.MAX_REPAIR_MOTORS
+    implied = Implied(values, readback, best, consistent, sums, searched)
+    if searched and implied.reported_columns:
+        implied.repairs = repairs.search(values, scale)
+    return implied
+
+
+@dataclass
+class TableJudgement:
+    columns: Columns
+    declared: Geometry | None
+    readback: Readback | None = None  # None: not judged (its zero axes are driven elsewhere)
+    comparison: fitting.Comparison | None = None  # with the declared layout, same rotor count
+    implied: Implied | None = None  # with the implied layout, when none is declared
+
+    @property
+    def full_rank(self) -> bool:
+        return self.readback is not None and self.readback.rank >= 3
+
+
+def judge_tables(subject: Subject) -> list[TableJudgement]:
+    """Every judgeable mixing table of the file, in document order."""
+    judgements = []
+    outside: set[int] | None = None
+    for table in mixing_tables(subject.airframe):
+        columns = columns_of(table)
+        if columns is None:
+            continue
+        judgement = TableJudgement(columns, declared_layout(subject.geometry, table))
+        judgements.append(judgement)
+        zero = zero_axes(columns.values)
+        if zero:
+            if outside is None:
+                outside = axes_outside_mixer(subject.airframe)
+            if zero <= outside:
+                continue
+        _judge(judgement)
+    return judgements
+
+
+def _judge(judgement: TableJudgement) -> None:
+    columns = judgement.columns
+    readback = fitting.read_back(columns.values, columns.scale)
+    judgement.readback = readback
+    if readback.rank < 3:
+        return
+    if judgement.declared is not None:
+        if len(judgement.declared.rotors) == columns.count:
+            judgement.comparison = fitting.Comparison(columns, judgement.declared)
+        return
+    judgement.implied = judge_implied(columns.values, columns.scale, readback)

@@ -1,0 +1,81 @@
+"""AL207 thrust-inconsistent."""
+
+from __future__ import annotations
+
+from airlint.analysis.judgements import judge_tables
+from airlint.analysis.readback import uniform_thrust_fits
+from airlint.analysis.repairs import alternatives, repair_fix
+from airlint.findings import Severity
+from airlint.rules.base import Context, FixAvailability, Rule
+
+
+class ThrustInconsistent(Rule):
+    """THRUST_COEF entries that no layout of identical rotors explains with the other columns.
+
+    What it does: under the uniform-thrust convention every entry must be SCALE; under the 4-row
+    model the thrust column must match the one the implied layout gives. It names the entries
+    that do not, and what they should be.
+
+    Why it matters: a hand-lowered pair (``{256, 256, 230, 230}``) tilts the vehicle at every
+    thrust change and fights the attitude loop.
+
+    Failing example::
+
+        <define name="THRUST_COEF" value="{ 256, 256, 230, 230 }"/>
+
+    Passing example::
+
+        <define name="THRUST_COEF" value="{ 256, 256, 256, 256 }"/>
+
+    Fix safety: unsafe, and only when exactly one single-entry change makes the table fit a
+    layout (see AL202); with a declared layout AL204 fixes the entries (safe).
+    """
+
+    code = "AL207"
+    name = "thrust-inconsistent"
+    severity = Severity.WARNING
+    fix_availability = FixAvailability.SOMETIMES
+    fix_applicability = "unsafe"
+
+    @classmethod
+    def check(cls, context: Context) -> None:
+        for judgement in context.shared(judge_tables):
+            implied = judgement.implied
+            if implied is None:
+                continue
+            columns = judgement.columns
+            thrust, scale = columns.values[3], columns.scale
+            if len(set(thrust)) == 1:
+                continue
+            relevant = implied.relevant_repairs
+            mine = [r for r in relevant if r.column == 3]
+            if not implied.unexplained and not mine:
+                continue
+            define = columns.table.entry_define("THRUST_COEF")
+            fix = None
+            if mine and len(relevant) == 1:
+                repair = mine[0]
+                message = (
+                    f"THRUST_COEF[{repair.index}] is {repair.old}; {repair.text} would make the "
+                    "table fit a layout of identical rotors exactly"
+                )
+                fix = repair_fix(context.document, columns, repair)
+            elif mine:
+                message = "THRUST_COEF fits no layout of identical rotors; " + alternatives(
+                    relevant
+                )
+            elif uniform_thrust_fits(columns):
+                wrong = ", ".join(
+                    f"THRUST_COEF[{i}] is {v}" for i, v in enumerate(thrust) if v != scale
+                )
+                message = (
+                    f"{wrong}; roll, pitch and yaw fit a layout of identical rotors with "
+                    f"uniform thrust, so {'it' if wrong.count(',') == 0 else 'they'} should be "
+                    f"{scale} (SCALE)"
+                )
+            else:
+                message = (
+                    "no layout of identical rotors explains THRUST_COEF together with the other "
+                    "columns"
+                )
+            context.report(cls, define.element.start, define.element.end, message, fix)
