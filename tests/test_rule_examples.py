@@ -82,8 +82,6 @@ KNOWN_FAILURES: dict[tuple[str, str], str] = {
     f"{HEXA_PAPARAZZI['ROLL_COEF']}), and one column cannot change the whole table's",
     ("AL203", "fail"): "its yaw column does not sum to zero, so AL202 reports the cause (one "
     "cause, one finding) and AL203 stays silent; the docstring needs a balanced uneven column",
-    ("AL205", "fail"): "its yaw column (three CW, one CCW) does not sum to zero, so AL202 "
-    "reports the cause and AL205 stays silent; the docstring needs another example",
 }
 """Examples that do not do what they say: each is an xfail(strict=True), so fixing the
 docstring (or the rule) makes the test fail until the entry is removed."""
@@ -295,6 +293,8 @@ def _cases() -> list[Any]:
 def lint_example(rule: type[Rule], snippet: str, root: Path) -> tuple[str, set[str]]:
     """Wrap and lint the snippet inside a Paparazzi tree at ``root``; (airframe, codes)."""
     folder = root / "conf" / "airframes" / "mine"
+    for whole_tree in ("conf/modules", "sw"):  # a whole Paparazzi tree: AL003 reports there
+        (root / whole_tree).mkdir(parents=True, exist_ok=True)
     for included in INCLUDED:
         (folder / included).parent.mkdir(parents=True, exist_ok=True)
         (folder / included).write_text('<airframe name="part"/>\n')

@@ -16,6 +16,7 @@ from airlint.migrations.request import FixRequest
 from airlint.reporters.result import RunResult
 from airlint.rules.suppressions import add_suppressions
 from airlint.run.cache import Cache, cache_dir
+from airlint.run.notes import partial_root_notes
 from airlint.run.runner import (
     default_jobs,
     discover,
@@ -165,45 +166,13 @@ def run(args: argparse.Namespace) -> int:
     else:
         color = sys.stdout.isatty() and "NO_COLOR" not in os.environ
         reporters.get(format_name)(result, sys.stdout, color)
-    for note in partial_root_notes(args, result):
+    for note in partial_root_notes(settings, result):
         print(f"airlint: note: {note}", file=sys.stderr)
     for message in result.errors:
         print(f"airlint: error: {message}", file=sys.stderr)
     if settings.add_suppressions:
         return 2 if result.errors else 0
     return exit_status(result, Severity.ERROR, levels)
-
-
-def partial_root_notes(args: argparse.Namespace, result: RunResult) -> list[str]:
-    """Once per run and root: the includes of the linted files were resolved against a root
-    that is not a whole Paparazzi tree, so AL003 did not report the ones missing from it.
-
-    This is said on standard error, not as a finding: it is about where airlint looked, not
-    about a file, and one line per run says it where a finding per include or per file would
-    repeat it hundreds of times over a corpus.
-    """
-    from airlint.model.includes import locate_home, shown
-
-    roots: dict[str, str] = {}
-    looked: set[tuple[str, str | None]] = set()
-    for report in result.checked:
-        source = report.source
-        if source is None or b"<include" not in source.data or report.path == "-":
-            continue
-        configured = lint_options(args, report.path).paparazzi_home
-        folder = os.path.dirname(os.path.abspath(report.path))
-        if (folder, configured) in looked:
-            continue
-        looked.add((folder, configured))
-        home = locate_home(report.path, configured)
-        if home is not None and not home.complete:
-            roots.setdefault(shown(home.path), home.how)
-    return [
-        f"includes were resolved against {root} ({how}); it has no conf/modules or sw/, "
-        "so it looks like a partial Paparazzi tree, and includes missing from it were not "
-        "reported (AL003); give --paparazzi-home a whole Paparazzi checkout to check them"
-        for root, how in roots.items()
-    ]
 
 
 def _add_suppressions(result: RunResult) -> None:

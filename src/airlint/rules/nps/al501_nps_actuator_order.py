@@ -57,8 +57,10 @@ class NpsActuatorOrder(Rule):
     Why it matters: the simulated vehicle then applies motor i's command to another rotor and
     flips at take-off, or flies while the real one would not.
 
-    Failing example (QUAD_X order is FL, FR, BR, BL; one finding, "the order that fits is
-    nw_motor, ne_motor, se_motor, sw_motor")::
+    QUAD_X's order is FL, FR, BR, BL, so the example below gives one finding, which names the
+    order that fits: nw_motor, ne_motor, se_motor, sw_motor.
+
+    Failing example::
 
         <define name="TYPE" value="QUAD_X"/>
         <define name="ACTUATOR_NAMES" value="ne_motor,se_motor,sw_motor,nw_motor" type="string[]"/>

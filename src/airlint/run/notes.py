@@ -1,0 +1,39 @@
+"""What a run says once on standard error besides its findings."""
+
+from __future__ import annotations
+
+import os
+
+from airlint.model.includes import locate_home, shown
+from airlint.reporters.result import RunResult
+from airlint.run.settings import Settings
+
+
+def partial_root_notes(settings: Settings, result: RunResult) -> list[str]:
+    """Once per run and root: the includes of the linted files were resolved against a root
+    that is not a whole Paparazzi tree, so AL003 did not report the ones missing from it.
+
+    This is said on standard error, not as a finding: it is about where airlint looked, not
+    about a file, and one line per run says it where a finding per include or per file would
+    repeat it hundreds of times over a corpus.
+    """
+    roots: dict[str, str] = {}
+    looked: set[tuple[str, str | None]] = set()
+    for report in result.checked:
+        source = report.source
+        if source is None or b"<include" not in source.data or report.path == "-":
+            continue
+        configured = settings.lint_options(report.path).paparazzi_home
+        folder = os.path.dirname(os.path.abspath(report.path))
+        if (folder, configured) in looked:
+            continue
+        looked.add((folder, configured))
+        home = locate_home(report.path, configured)
+        if home is not None and not home.complete:
+            roots.setdefault(shown(home.path), home.how)
+    return [
+        f"includes were resolved against {root} ({how}); it has no conf/modules or sw/, "
+        "so it looks like a partial Paparazzi tree, and includes missing from it were not "
+        "reported (AL003); give --paparazzi-home a whole Paparazzi checkout to check them"
+        for root, how in roots.items()
+    ]
