@@ -78,10 +78,6 @@ CONTEXT: dict[str, dict[str, object]] = {
 """What a failing example's heading says it needs besides the snippet."""
 
 KNOWN_FAILURES: dict[tuple[str, str], str] = {
-    ("AL602", "pass"): "its roll column is no normalization of the wiki hexa (paparazzi gives "
-    f"{HEXA_PAPARAZZI['ROLL_COEF']}), and one column cannot change the whole table's",
-    ("AL203", "fail"): "its yaw column does not sum to zero, so AL202 reports the cause (one "
-    "cause, one finding) and AL203 stays silent; the docstring needs a balanced uneven column",
 }
 """Examples that do not do what they say: each is an xfail(strict=True), so fixing the
 docstring (or the rule) makes the test fail until the entry is removed."""

@@ -8,8 +8,8 @@ from typing import TYPE_CHECKING, TypeVar
 
 from airlint.findings import Finding
 from airlint.model.airframe import Airframe
-from airlint.rules.file import gate as file_rules
 from airlint.rules.base import FAMILIES, Context, LintOptions, Rule, family_rules
+from airlint.rules.file import gate as file_rules
 from airlint.source.scanner import Document, Source, scan
 
 if TYPE_CHECKING:

@@ -7,8 +7,8 @@ from bisect import bisect_right
 from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
-from airlint.source.xmlcheck import first_error
 from airlint.rules.base import Rule
+from airlint.source.xmlcheck import first_error
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context

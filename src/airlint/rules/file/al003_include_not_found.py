@@ -5,8 +5,8 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
-from airlint.rules.file.reading import include_walk
 from airlint.rules.base import Rule
+from airlint.rules.file.reading import include_walk
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context

@@ -5,12 +5,12 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
+from airlint.rules.base import RULES
 from airlint.rules.file.al001_xml_not_well_formed import XmlNotWellFormed
 from airlint.rules.file.al002_unreadable_airframe import UnreadableAirframe
 from airlint.rules.file.al003_include_not_found import IncludeNotFound
 from airlint.rules.file.al004_include_escapes_root import IncludeEscapesRoot
 from airlint.rules.file.al005_include_uses_ac_id import IncludeUsesAcId
-from airlint.rules.base import RULES
 from airlint.rules.file.reading import include_walk, intact_sections, readability
 
 if TYPE_CHECKING:

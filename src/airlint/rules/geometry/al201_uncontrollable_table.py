@@ -5,7 +5,7 @@ from __future__ import annotations
 from airlint.analysis.judgements import judge_tables
 from airlint.findings import Severity
 from airlint.model.mixing import ARRAY_NAMES
-from airlint.rules.base import Context, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 
 
 class UncontrollableTable(Rule):
@@ -30,6 +30,7 @@ class UncontrollableTable(Rule):
     code = "AL201"
     name = "uncontrollable-table"
     severity = Severity.ERROR
+    fix_availability = FixAvailability.NEVER
 
     @classmethod
     def check(cls, context: Context) -> None:

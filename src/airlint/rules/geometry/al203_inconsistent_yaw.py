@@ -9,7 +9,7 @@ from airlint.analysis.readback import TOLERANCE
 from airlint.analysis.tables import AXES
 from airlint.findings import Severity
 from airlint.model.mixing import ARRAY_NAMES
-from airlint.rules.base import Context, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 
 YAW_UNIFORMITY_LIMIT = 1.1
 
@@ -27,13 +27,16 @@ class InconsistentYaw(Rule):
     Why it matters: hand-edited yaw entries (a motor given half the yaw authority, a swapped
     pair) make yaw commands leak into roll and pitch.
 
+    In the failing example, a QUAD_X's back rotors were given half the roll authority by hand;
+    with uniform yaw, no layout of identical rotors gives that table.
+
     Failing example::
 
-        <define name="YAW_COEF" value="{ -128, 128, -64, 128 }"/>
+        <define name="ROLL_COEF" value="{ 181, -181, -90, 90 }"/>
 
     Passing example::
 
-        <define name="YAW_COEF" value="{ -128, 128, -128, 128 }"/>
+        <define name="ROLL_COEF" value="{ 181, -181, -181, 181 }"/>
 
     Fix safety: no automatic fix without a declared layout.
     """
@@ -41,6 +44,7 @@ class InconsistentYaw(Rule):
     code = "AL203"
     name = "inconsistent-yaw"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.NEVER
 
     @classmethod
     def check(cls, context: Context) -> None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 from airlint.analysis.judgements import judge_tables
 from airlint.findings import Fix, Severity
 from airlint.model.mixing import ARRAY_NAMES
-from airlint.rules.base import Context, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.source.edits import replace_entry
 
 
@@ -34,6 +34,8 @@ class TableGeometryMismatch(Rule):
     code = "AL204"
     name = "table-geometry-mismatch"
     severity = Severity.ERROR
+    fix_availability = FixAvailability.SOMETIMES
+    fix_applicability = "safe"
 
     @classmethod
     def check(cls, context: Context) -> None:

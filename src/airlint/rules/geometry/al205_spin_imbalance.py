@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from airlint.analysis.judgements import judge_tables
 from airlint.findings import Severity
-from airlint.rules.base import Context, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 
 
 class SpinImbalance(Rule):
@@ -43,6 +43,7 @@ class SpinImbalance(Rule):
     code = "AL205"
     name = "spin-imbalance"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.NEVER
 
     @classmethod
     def check(cls, context: Context) -> None:

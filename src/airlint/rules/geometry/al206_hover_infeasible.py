@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from airlint.analysis.judgements import judge_tables
 from airlint.findings import Severity
-from airlint.rules.base import Context, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 
 
 class HoverInfeasible(Rule):
@@ -29,6 +29,7 @@ class HoverInfeasible(Rule):
     code = "AL206"
     name = "hover-infeasible"
     severity = Severity.ERROR
+    fix_availability = FixAvailability.NEVER
 
     @classmethod
     def check(cls, context: Context) -> None:

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 from airlint.findings import Severity
 from airlint.migrations.presets import matching_preset, preset_fix
 from airlint.model.mixing import mixing_tables
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context
@@ -44,6 +44,8 @@ class TableEqualsPreset(Rule):
     code = "AL601"
     name = "table-equals-preset"
     severity = Severity.INFO
+    fix_availability = FixAvailability.SOMETIMES
+    fix_applicability = "unsafe"
 
     @classmethod
     def check(cls, context: Context) -> None:

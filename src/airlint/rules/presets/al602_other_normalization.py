@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 from airlint.findings import Severity
 from airlint.migrations.renormalize import renormalize
 from airlint.model.mixing import mixing_tables
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context
@@ -28,9 +28,11 @@ class OtherNormalization(Rule):
 
         <define name="ROLL_COEF" value="{ 25, -25, 97, -97, 72, -72 }"/>
 
-    Passing example::
+    Passing example (the same hexa under the paparazzi normalization)::
 
-        <define name="ROLL_COEF" value="{ 46, -46, 175, -175, 131, -131 }"/>
+        <define name="ROLL_COEF"  value="{  67,  -67, 256, -256, 189, -189 }"/>
+        <define name="PITCH_COEF" value="{ -197, -197,   0,    0, 197,  197 }"/>
+        <define name="YAW_COEF"   value="{ -77,   77, 128, -128, -57,   57 }"/>
 
     Fix safety: unsafe; the message gives the per-axis factors (``roll x1.41, pitch x1.41,
     yaw x0.5``) to multiply the stabilization gains by. There is no fix when the layout is only
@@ -42,6 +44,8 @@ class OtherNormalization(Rule):
     code = "AL602"
     name = "other-normalization"
     severity = Severity.INFO
+    fix_availability = FixAvailability.SOMETIMES
+    fix_applicability = "unsafe"
 
     @classmethod
     def check(cls, context: Context) -> None:

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 from airlint.findings import Severity
 from airlint.migrations.presets import expand_fix
 from airlint.model.mixing import mixing_tables
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context
@@ -39,6 +39,8 @@ class ExpandableType(Rule):
     code = "AL603"
     name = "expandable-type"
     severity = Severity.INFO
+    fix_availability = FixAvailability.SOMETIMES
+    fix_applicability = "unsafe"
 
     @classmethod
     def check(cls, context: Context) -> None:

@@ -7,8 +7,8 @@ from typing import TYPE_CHECKING
 
 from airlint.findings import Fix, Severity
 from airlint.model.mixing import ARRAY_NAMES, MixingTable, mixing_tables
+from airlint.rules.base import FixAvailability, Rule
 from airlint.source.edits import replace_value
-from airlint.rules.base import Rule
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context
@@ -41,6 +41,8 @@ class CoefCountMismatch(Rule):
     code = "AL101"
     name = "coef-count-mismatch"
     severity = Severity.ERROR
+    fix_availability = FixAvailability.SOMETIMES
+    fix_applicability = "safe"
 
     @classmethod
     def check(cls, context: Context) -> None:

@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
 from airlint.model.mixing import ARRAY_NAMES, mixing_tables
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context
@@ -39,6 +39,7 @@ class MixingDefineMissing(Rule):
     code = "AL102"
     name = "mixing-define-missing"
     severity = Severity.ERROR
+    fix_availability = FixAvailability.NEVER
 
     @classmethod
     def check(cls, context: Context) -> None:

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 from airlint.findings import Severity
 from airlint.migrations.table_fixes import prefer_fix
 from airlint.model.mixing import mixing_tables
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context
@@ -38,6 +38,8 @@ class TypeOverridesTable(Rule):
     code = "AL103"
     name = "type-overrides-table"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.SOMETIMES
+    fix_applicability = "unsafe"
 
     @classmethod
     def check(cls, context: Context) -> None:

@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
 from airlint.model.mixing import PRESET_NAMES, mixing_tables
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context
@@ -36,6 +36,7 @@ class UnknownMixingType(Rule):
     code = "AL104"
     name = "unknown-mixing-type"
     severity = Severity.ERROR
+    fix_availability = FixAvailability.NEVER
 
     @classmethod
     def check(cls, context: Context) -> None:

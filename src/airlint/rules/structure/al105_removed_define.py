@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
 from airlint.model.mixing import mixing_tables
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context
@@ -35,6 +35,7 @@ class RemovedDefine(Rule):
     code = "AL105"
     name = "removed-define"
     severity = Severity.ERROR
+    fix_availability = FixAvailability.NEVER
 
     @classmethod
     def check(cls, context: Context) -> None:

@@ -5,11 +5,11 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import TYPE_CHECKING
 
-from airlint.findings import Severity
 from airlint.analysis.scale import thrust_spreads_around_scale
+from airlint.findings import Severity
 from airlint.migrations.table_fixes import scale_fix
 from airlint.model.mixing import ARRAY_NAMES, MixingTable, mixing_tables
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context
@@ -45,6 +45,8 @@ class CoefExceedsScale(Rule):
     code = "AL106"
     name = "coef-exceeds-scale"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.SOMETIMES
+    fix_applicability = "unsafe"
 
     @classmethod
     def check(cls, context: Context) -> None:

@@ -6,9 +6,9 @@ from collections import Counter
 from typing import TYPE_CHECKING
 
 from airlint.findings import Fix, Severity
-from airlint.source.edits import remove_element
 from airlint.model.mixing import mixing_tables
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
+from airlint.source.edits import remove_element
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context
@@ -38,6 +38,8 @@ class DuplicateDefine(Rule):
     code = "AL107"
     name = "duplicate-define"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.SOMETIMES
+    fix_applicability = "safe"
 
     @classmethod
     def check(cls, context: Context) -> None:

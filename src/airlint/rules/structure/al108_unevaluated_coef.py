@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from airlint.findings import Severity
 from airlint.analysis.scale import thrust_spreads_around_scale
+from airlint.findings import Severity
 from airlint.model.mixing import mixing_tables
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context
@@ -35,6 +35,7 @@ class UnevaluatedCoef(Rule):
     code = "AL108"
     name = "unevaluated-coef"
     severity = Severity.INFO
+    fix_availability = FixAvailability.NEVER
 
     @classmethod
     def check(cls, context: Context) -> None:

@@ -10,7 +10,7 @@ from airlint.findings import Severity
 from airlint.migrations.supervision import supervision_fix
 from airlint.model.includes import find_home
 from airlint.model.mixing import mixing_tables
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 
 if TYPE_CHECKING:
     from airlint.model.airframe import Airframe
@@ -51,6 +51,8 @@ class LegacySupervisionSection(Rule):
     code = "AL109"
     name = "legacy-supervision-section"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.SOMETIMES
+    fix_applicability = "unsafe"
 
     @classmethod
     def check(cls, context: Context) -> None:

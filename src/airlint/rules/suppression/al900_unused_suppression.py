@@ -7,7 +7,7 @@ run, because only then is it known which suppressions were used.
 from __future__ import annotations
 
 from airlint.findings import Severity
-from airlint.rules.base import Rule
+from airlint.rules.base import FixAvailability, Rule
 
 
 class UnusedSuppression(Rule):
@@ -40,3 +40,5 @@ class UnusedSuppression(Rule):
     code = "AL900"
     name = "unused-suppression"
     severity = Severity.WARNING
+    fix_availability = FixAvailability.SOMETIMES
+    fix_applicability = "safe"
