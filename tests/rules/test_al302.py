@@ -7,7 +7,7 @@ from tests.rules.crosscheck import codes_and_lines, line_of, lint
 
 
 def test_motor_index_invalid_and_unused() -> None:
-    name = "wiring_motor_index_invalid.xml"
+    name = "AL302_motor_index_invalid_fail.xml"
     found = lint(name)
     assert codes_and_lines(found) == [
         ("AL308", line_of(name, "<command_laws>")),
@@ -21,7 +21,7 @@ def test_motor_index_invalid_and_unused() -> None:
 
 
 def test_servo_idx_and_driver_no_macros_resolve() -> None:
-    assert lint("wiring_servo_idx_macro.xml") == []
+    assert lint("AL302_servo_idx_macro_pass.xml") == []
 
 
 def test_deliberate_channel_grouping_is_one_finding() -> None:
@@ -56,3 +56,7 @@ def test_surfaces_are_called_surfaces() -> None:
     assert "(read for surface ELEVON_RIGHT) is index 4, beyond NB_MOTOR 4" in found[1].message
     assert all("motor AIL" not in f.message and "servo AIL" not in f.message for f in found)
     assert not [f for f in lint(name) if f.code == "AL306"]  # a surface is not a motor range
+
+
+def test_each_motor_on_one_servo_passes() -> None:
+    assert lint("AL302_motor_index_invalid_pass.xml") == []

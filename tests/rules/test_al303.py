@@ -8,7 +8,7 @@ from tests.rules.crosscheck import apply, codes_and_lines, line_of, line_text, l
 
 
 def test_motor_macro_not_defined_by_type() -> None:
-    name = "wiring_macro_wrong_type.xml"
+    name = "AL303_macro_wrong_type_fail.xml"
     found = lint(name)
     assert codes_and_lines(found) == [
         ("AL303", line_of(name, "[MOTOR_FRONT]")),
@@ -19,10 +19,14 @@ def test_motor_macro_not_defined_by_type() -> None:
 
 
 def test_motor_macro_without_type_is_fixed_by_the_table_signs() -> None:
-    name = "wiring_macro_no_type.xml"
+    name = "AL303_macro_no_type_fail.xml"
     found = lint(name)
     assert codes_and_lines(found) == [("AL303", line_of(name, "[MOTOR_FRONT_LEFT]"))]
     assert "selects none" in found[0].message and "index 0" in found[0].message
     fixed = apply((FIXTURES / name).read_bytes(), found[0])
     assert b'value="motor_mixing.commands[0]"' in fixed
     assert [f for f in lint_bytes(fixed, name).findings if f.code.startswith("AL3")] == []
+
+
+def test_macros_of_the_declared_type_pass() -> None:
+    assert lint("AL303_macro_wrong_type_pass.xml") == []

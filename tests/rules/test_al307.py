@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import pytest
+
 from tests.rules.crosscheck import codes_and_lines, line_of, lint
 
 
 def test_undeclared_servo() -> None:
-    name = "wiring_undeclared_servo.xml"
+    name = "AL307_undeclared_servo_fail.xml"
     found = lint(name)
     assert codes_and_lines(found) == [
         ("AL307", line_of(name, 'servo="front"')),
@@ -16,6 +18,13 @@ def test_undeclared_servo() -> None:
 
 
 def test_command_laws_before_servos() -> None:
-    name = "wiring_laws_before_servos.xml"
+    name = "AL307_laws_before_servos_fail.xml"
     found = lint(name)
     assert codes_and_lines(found) == [("AL307", line_of(name, "<command_laws>"))]
+
+
+@pytest.mark.parametrize(
+    "name", ["AL307_undeclared_servo_pass.xml", "AL307_laws_before_servos_pass.xml"]
+)
+def test_declared_servos_pass(name: str) -> None:
+    assert lint(name) == []

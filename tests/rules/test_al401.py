@@ -13,6 +13,7 @@ from tests.rules.crosscheck import apply, codes_and_lines, line_of, lint
 @pytest.mark.parametrize(
     "name",
     [
+        "AL401_count_mismatch_pass.xml",
         "indi_quad_x.xml",
         "indi_fixedwing_throttle.xml",
         "indi_with_mixing.xml",
@@ -24,7 +25,7 @@ def test_consistent_indi_airframes_pass(name: str) -> None:
 
 
 def test_array_lengths_disagree_with_indi_num_act() -> None:
-    name = "indi_count_mismatch.xml"
+    name = "AL401_count_mismatch_fail.xml"
     found = lint(name)
     assert codes_and_lines(found) == [
         ("AL401", line_of(name, 'name="G2"')),
@@ -34,7 +35,7 @@ def test_array_lengths_disagree_with_indi_num_act() -> None:
 
 
 def test_indi_num_act_disagrees_with_all_arrays() -> None:
-    name = "indi_num_act_mismatch.xml"
+    name = "AL401_num_act_mismatch_fail.xml"
     found = lint(name)
     assert codes_and_lines(found) == [("AL401", line_of(name, "INDI_NUM_ACT"))]
     assert "INDI_NUM_ACT is 8, but all INDI arrays" in found[0].message
@@ -45,5 +46,5 @@ def test_indi_num_act_disagrees_with_all_arrays() -> None:
 
 
 def test_count_mismatch_is_a_warning_the_build_passes() -> None:
-    found = lint("indi_count_mismatch.xml") + lint("indi_num_act_mismatch.xml")
+    found = lint("AL401_count_mismatch_fail.xml") + lint("AL401_num_act_mismatch_fail.xml")
     assert found and {f.severity for f in found} == {Severity.WARNING}

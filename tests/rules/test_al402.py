@@ -6,7 +6,7 @@ from tests.rules.crosscheck import codes_and_lines, line_of, lint
 
 
 def test_g2_sign_of_rotors() -> None:
-    name = "indi_rotor_signs.xml"
+    name = "AL402_rotor_signs_fail.xml"
     found = [f for f in lint(name) if f.code == "AL402"]
     assert codes_and_lines(found) == [
         ("AL402", line_of(name, 'name="G2"')),

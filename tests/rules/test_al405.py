@@ -7,7 +7,7 @@ from tests.rules.crosscheck import codes_and_lines, line_of, lint
 
 
 def test_g1_matrix_rows_contradict_servo_names() -> None:
-    name = "indi_name_sign.xml"
+    name = "AL405_name_sign_fail.xml"
     found = lint(name)
     assert codes_and_lines(found) == [
         ("AL405", line_of(name, f'<set servo="{servo}"'))
@@ -17,7 +17,7 @@ def test_g1_matrix_rows_contradict_servo_names() -> None:
 
 
 def test_declared_geometry_tells_a_tail_sitter() -> None:
-    name = "indi_name_sign.xml"
+    name = "AL405_name_sign_fail.xml"
     # Declared in INDI's frame, the rotor called FRONT_LEFT is where G1 says: front-right.
     frame = Geometry(
         (
@@ -29,3 +29,7 @@ def test_declared_geometry_tells_a_tail_sitter() -> None:
         source="tailsitter.toml",
     )
     assert lint(name, frame) == []
+
+
+def test_g1_rows_agreeing_with_servo_names_pass() -> None:
+    assert lint("AL405_name_sign_pass.xml") == []
