@@ -15,7 +15,8 @@ def test_rule_prints_its_documentation(capsys: pytest.CaptureFixture[str]) -> No
     assert (status, err) == (0, "")
     lines = out.splitlines()
     rule = load_all()["AL900"]
-    fix = f"Fix: {rule.fix_availability.value}"
+    assert (rule.fix_availability.value, rule.fix_applicability) == ("sometimes", "safe")
+    fix = "Fix: sometimes (safe)"
     assert lines[:4] == ["AL900 unused-suppression", "Default severity: warning", fix, ""]
     assert lines[4] == rule.summary()
     assert all(section in out for section in SECTIONS)
