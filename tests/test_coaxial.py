@@ -46,11 +46,13 @@ def motor_mixing_calc_coeffs(input_matrix: np.ndarray, scale: int) -> np.ndarray
     y_max = 2 * np.fabs(b[:, 2]).max()
     n = np.array([rp_max, rp_max, y_max])
     b_nt = (b / n).T
-    return np.around(scale * b_nt).astype(int)
+    rounded: np.ndarray = np.around(scale * b_nt).astype(int)
+    return rounded
 
 
 def half_away(v: np.ndarray) -> np.ndarray:
-    return np.sign(v) * np.floor(np.abs(v) + 0.5)
+    rounded: np.ndarray = np.sign(v) * np.floor(np.abs(v) + 0.5)
+    return rounded
 
 
 def reference_table(
@@ -123,6 +125,7 @@ def test_x8_and_y6_layouts() -> None:
             assert (upper.level, lower.level) == (UPPER, LOWER)
             assert upper.spin == -lower.spin
             assert math.hypot(upper.x, upper.y) == pytest.approx(1)
+            assert upper.name is not None and lower.name is not None
             assert upper.name.endswith("_UPPER") and lower.name.endswith("_LOWER")
             assert upper.name.removesuffix("_UPPER") == lower.name.removesuffix("_LOWER")
         geo.validate(g)

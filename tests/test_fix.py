@@ -19,10 +19,10 @@ from airlint.math import mixmath
 from airlint.math.geometry import load_geometry
 from airlint.math.layout import Geometry, Rotor
 from airlint.migrations.request import FixRequest
-from airlint.rules.structure import al106_coef_exceeds_scale
 from airlint.migrations.style import section_xml
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import lint_bytes
+from airlint.rules.structure import al106_coef_exceeds_scale
 from airlint.source.scanner import Document
 from tests.conftest import FIXTURES, GEOMETRIES, run_cli
 

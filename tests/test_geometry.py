@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from pathlib import Path
 
 import pytest
@@ -252,7 +253,7 @@ def test_bad_geometry_messages(text: str, expected: str) -> None:
 
 
 def test_not_utf8() -> None:
-    with pytest.raises(geo.GeometryError, match="g.toml: unreadable TOML: not UTF-8"):
+    with pytest.raises(geo.GeometryError, match=re.escape("g.toml: unreadable TOML: not UTF-8")):
         geo.parse_geometry_toml(b"\xff\xfe[[rotor]]", "g.toml")
 
 

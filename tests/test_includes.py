@@ -127,7 +127,6 @@ def test_a_partial_tree_reports_no_missing_include_and_says_so_once(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """A copy of conf/airframes alone: its includes may well exist in Paparazzi."""
-    from tests.conftest import run_cli
 
     monkeypatch.delenv("PAPARAZZI_HOME", raising=False)
     folder = tmp_path / "copy" / "conf" / "airframes"
@@ -146,7 +145,6 @@ def test_a_partial_tree_reports_no_missing_include_and_says_so_once(
 def test_no_note_without_includes_or_in_a_whole_tree(
     tree: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    from tests.conftest import run_cli
 
     path = tree / "conf" / "airframes" / "lab" / "quad.xml"
     path.write_bytes(airframe_with("conf/mag/site.xml"))

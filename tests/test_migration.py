@@ -4,11 +4,11 @@ reviewed run over the legacy airframes of the shared corpus (docs/migration-revi
 from __future__ import annotations
 
 import re
-import tomllib
 from collections import Counter
 from pathlib import Path
 
 import pytest
+import tomllib
 
 from airlint.findings import Fix
 from airlint.fixes.engine import FixOptions, FixOutcome, fix_bytes

@@ -12,7 +12,8 @@ from airlint.analysis.judgements import judge_implied, judge_tables
 from airlint.analysis.readback import read_back
 from airlint.math import mixmath
 from airlint.math.geometry import PRESETS
-from airlint.model.airframe import build
+from airlint.math.layout import Geometry
+from airlint.model.airframe import Airframe, build
 from airlint.model.mixing import ARRAY_NAMES, mixing_tables
 from airlint.rules.engine import lint_bytes
 from airlint.source.scanner import scan
@@ -78,6 +79,6 @@ def test_check_and_show_name_the_same_repairs(
 
 
 class _Subject:
-    def __init__(self, airframe_model: object) -> None:
+    def __init__(self, airframe_model: Airframe) -> None:
         self.airframe = airframe_model
-        self.geometry = None
+        self.geometry: Geometry | None = None

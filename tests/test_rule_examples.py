@@ -77,8 +77,7 @@ CONTEXT: dict[str, dict[str, object]] = {
 }
 """What a failing example's heading says it needs besides the snippet."""
 
-KNOWN_FAILURES: dict[tuple[str, str], str] = {
-}
+KNOWN_FAILURES: dict[tuple[str, str], str] = {}
 """Examples that do not do what they say: each is an xfail(strict=True), so fixing the
 docstring (or the rule) makes the test fail until the entry is removed."""
 

@@ -28,7 +28,7 @@ RULE_FIXTURES = sorted(FIXTURES.glob("AL[0-9][0-9][0-9]_*.xml"))
 
 
 def expected_findings(data: bytes) -> set[tuple[str, int]]:
-    expected = set()
+    expected: set[tuple[str, int]] = set()
     for number, line in enumerate(data.splitlines(), start=1):
         match = MARKER_RE.search(line)
         if match:
@@ -99,7 +99,7 @@ def test_passing_fixture(path: Path) -> None:
 def test_seed_typo_with_its_geometry() -> None:
     """The seed's SUPERVISION section with the seed's layout declared: AL204 names entry 5."""
     data = (FIXTURES / "seed_supervision_typo.xml").read_bytes()
-    from airlint.math.geometry import load_geometry
+    from airlint.math.geometry import load_geometry  # noqa: PLC0415 (numpy, through mixmath)
 
     geometry = load_geometry(str(GEOMETRIES / "seed_hexa.toml"))
     report = lint_bytes(data, "seed.xml", LintOptions(geometry=geometry))

@@ -13,8 +13,12 @@ from pathlib import Path
 import pytest
 
 from airlint.commands import show
+from airlint.findings import Finding, Severity
 from airlint.math.geometry import PRESETS, spin_name
+from airlint.model.airframe import build
+from airlint.model.mixing import mixing_tables
 from airlint.reporters import picture
+from airlint.source.scanner import scan
 from tests.conftest import FIXTURES, GEOMETRIES, ROOT, run_cli
 
 SVG_NS = "{http://www.w3.org/2000/svg}"
@@ -143,7 +147,7 @@ def test_presets(capsys: pytest.CaptureFixture[str], name: str) -> None:
 
 
 def test_console_rendering_is_plain() -> None:
-    from rich.console import Console
+    from rich.console import Console  # noqa: PLC0415 (rich: slow to import)
 
     console = Console(width=100, no_color=True, force_terminal=False, record=True)
     with console.capture() as capture:
@@ -314,10 +318,6 @@ def test_committed_pictures_regenerate_byte_identically(
 
 
 def test_findings_are_narrowed_to_the_section_and_its_laws() -> None:
-    from airlint.findings import Finding, Severity
-    from airlint.model.airframe import build
-    from airlint.model.mixing import mixing_tables
-    from airlint.source.scanner import scan
 
     data = SWAPPED.read_bytes()
     airframe = build(scan(data))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from airlint.findings import Severity
+from airlint.rules.base import LintOptions
 from airlint.rules.engine import lint_bytes
 from tests.test_rules import findings_of
 
@@ -57,7 +58,6 @@ def test_entries_beyond_nb_motor_are_never_read() -> None:
 
 
 def test_a_configured_severity_is_kept() -> None:
-    from airlint.rules.base import LintOptions
 
     options = LintOptions(severities={CODE: Severity.ERROR})
     found = [f for f in lint_bytes(table("255", "-256, 0, 256, 0"), "a.xml", options).findings]

@@ -30,7 +30,7 @@ def test_half_a_unit_per_motor_is_rounding() -> None:
 
 
 def test_a_declared_layout_leaves_the_sums_to_al204() -> None:
-    from airlint.math.geometry import PRESETS
+    from airlint.math.geometry import PRESETS  # noqa: PLC0415 (numpy, through mixmath)
 
     found = findings([[181, -181, 181, 181], *QUAD_X[1:]], geometry=PRESETS["QUAD_X"].geometry)
     assert codes(found) == ["AL204"]

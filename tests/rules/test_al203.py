@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
+from airlint.rules.engine import lint_bytes
 from tests.conftest import FIXTURES
 from tests.rules.mixing import QUAD_X, airframe, codes, findings
-
-from airlint.rules.engine import lint_bytes
 
 
 def test_hand_tuned_yaw() -> None:

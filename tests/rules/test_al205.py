@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 from airlint.math.layout import Geometry, Rotor
+from airlint.rules.engine import lint_bytes
 from tests.conftest import FIXTURES
 from tests.rules.mixing import QUAD_X, codes, findings
-
-from airlint.rules.engine import lint_bytes
 
 
 def test_implied_spins() -> None:

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-from tests.conftest import FIXTURES
-from tests.rules.mixing import QUAD_X, codes, findings
+import random
 
 from airlint.rules.engine import lint_bytes
+from tests.conftest import FIXTURES
+from tests.rules.mixing import QUAD_X, codes, findings
 
 
 def test_every_rotor_ahead_of_the_cg() -> None:
@@ -21,7 +22,7 @@ def test_a_centred_layout_hovers() -> None:
 def test_a_motor_mixing_table_of_a_layout_beside_the_cg() -> None:
     """A badly conditioned layout: the table motor_mixing.py gives is judged by its layout
     (AL206), not as a table that fits none (AL203)."""
-    from airlint.math import mixmath
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
 
     x, y, spins = [-0.4, -0.2, -0.5, 0.1], [0.7, 1.5, 0.9, 0.5], [1, -1, 1, -1]
     assert not mixmath.hover_feasible(x, y, spins)
@@ -38,9 +39,8 @@ def test_a_motor_mixing_table_of_a_layout_beside_the_cg() -> None:
 def test_refinement_keeps_off_centre_motor_mixing_tables_consistent() -> None:
     """Over layouts bunched on one side of the CG, every motor_mixing.py table fits its layout,
     so hover is judged: AL206 exactly when the layout cannot hover."""
-    import random
 
-    from airlint.math import mixmath
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
 
     rng = random.Random(7)
     judged = 0

@@ -68,8 +68,8 @@ def finite(*values: float) -> bool:
 def explain_preset(name: str, declared: Geometry | None = None) -> Explanation:
     """A preset's own table (``name`` as in :data:`airlint.math.geometry.PRESETS`), compared
     with ``declared`` if given."""
-    from airlint.math import mixmath
-    from airlint.math.geometry import PRESETS
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math.geometry import PRESETS  # noqa: PLC0415 (numpy, through mixmath)
 
     preset = PRESETS[name]
     table = mixmath.table_for(preset.geometry, "paparazzi", PRESET_SCALE)
@@ -86,8 +86,8 @@ def explain_table(
     findings: Sequence[Finding] = (),
 ) -> Explanation:
     """Explain one table; ``findings`` of the whole file are narrowed to its section and laws."""
-    from airlint.math import mixmath
-    from airlint.math.geometry import PRESETS
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math.geometry import PRESETS  # noqa: PLC0415 (numpy, through mixmath)
 
     section = table.section
     explanation = Explanation(f"section {section.name or '?'} (prefix {section.prefix})")
@@ -186,9 +186,9 @@ def _analyse(
     servos: dict[int, list[str]],
 ) -> None:
     """Fill ``explanation`` from the four columns: rows, implied layout, facts, declared layout."""
-    import numpy as np
+    import numpy as np  # noqa: PLC0415 (numpy)
 
-    from airlint.math import mixmath
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
 
     count = len(columns[0])
     explanation.scale = scale
@@ -278,7 +278,7 @@ def spin_name(spin: int) -> str:
 
 
 def _compare(explanation: Explanation, actual: Any, scale: int, declared: Geometry) -> None:
-    from airlint.math import mixmath
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
 
     source = Path(declared.source).name if declared.source else "the declared layout"
     explanation.declared_source = source

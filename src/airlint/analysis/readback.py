@@ -7,6 +7,7 @@ is kept. With a declared layout the table is compared with that layout instead.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
@@ -33,16 +34,16 @@ def implied_tolerance(values: Sequence[Sequence[int]], scale: int) -> float:
 
 def read_back(values: Sequence[Sequence[int]], scale: int) -> Readback:
     """The layout the four columns imply (:func:`airlint.math.mixmath.read_back`)."""
-    from airlint.math import mixmath
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
 
     return mixmath.read_back(values[0], values[1], values[2], values[3], scale)
 
 
 def best_fit(values: Sequence[Sequence[int]], scale: int, readback: Readback) -> Fit | None:
     """The best fit over readbacks from all four columns and from roll/pitch/yaw alone."""
-    import numpy as np
+    import numpy as np  # noqa: PLC0415 (numpy)
 
-    from airlint.math import mixmath
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
 
     candidates = list(readback.fits)
     roll, pitch, yaw, thrust = values
@@ -60,7 +61,7 @@ def best_fit(values: Sequence[Sequence[int]], scale: int, readback: Readback) ->
 
 def errors_against(values: Sequence[Sequence[int]], expected: FloatArray) -> FloatArray:
     """The table (columns) minus an n×4 ``expected`` table."""
-    import numpy as np
+    import numpy as np  # noqa: PLC0415 (numpy)
 
     actual = np.array(values, dtype=float).T
     return np.asarray(actual - expected, dtype=np.float64)
@@ -68,7 +69,7 @@ def errors_against(values: Sequence[Sequence[int]], expected: FloatArray) -> Flo
 
 def uniform_thrust_fits(columns: Columns) -> bool:
     """Whether roll, pitch and yaw fit a layout of identical rotors with uniform thrust."""
-    from airlint.math import mixmath
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
 
     roll, pitch, yaw, thrust = columns.values
     scale = columns.scale
@@ -87,7 +88,7 @@ class Comparison:
     """
 
     def __init__(self, columns: Columns, declared: Geometry) -> None:
-        from airlint.math import mixmath
+        from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
 
         roll, pitch, yaw, thrust = columns.values
         table = mixmath.Table(tuple(roll), tuple(pitch), tuple(yaw), tuple(thrust), columns.scale)
@@ -132,11 +133,10 @@ def refined(values: Sequence[Sequence[int]], scale: int, readback: Readback) -> 
     positions, spins fixed, under the best fit's normalization and model, undo that. Returns
     ``readback`` itself when it has no fit or the refinement does not improve it.
     """
-    import dataclasses
 
-    import numpy as np
+    import numpy as np  # noqa: PLC0415 (numpy)
 
-    from airlint.math import mixmath
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
 
     if readback.rank < 3 or not readback.fits or len(values[0]) > REFINE_MAX_MOTORS:
         return readback

@@ -66,7 +66,7 @@ def _candidates(values: Sequence[Sequence[int]], scale: int) -> list[tuple[int, 
 
 def _screened(candidate: list[list[int]]) -> bool:
     """Whether the candidate's implied yaw torques are near enough to one magnitude to try."""
-    import numpy as np
+    import numpy as np  # noqa: PLC0415 (numpy)
 
     arr = np.array(candidate, dtype=np.float64).T
     rpy = arr[:, :3]
@@ -86,7 +86,7 @@ STACKED_DISTANCE = 0.05
 def _stacked(readback: Readback) -> bool:
     """Whether two rotors of the same spin sit at one place: no vehicle stacks two rotors that
     turn the same way (coaxial pairs turn opposite ways), so such a repair is not a layout."""
-    import numpy as np
+    import numpy as np  # noqa: PLC0415 (numpy)
 
     positions = readback.positions
     reach = float(np.hypot(positions[:, 0], positions[:, 1]).max()) or 1.0
@@ -103,7 +103,7 @@ def _stacked(readback: Readback) -> bool:
 
 def search(values: Sequence[Sequence[int]], scale: int) -> list[Repair]:
     """Every single-entry repair that makes the table fit a layout exactly, in column order."""
-    from airlint.math import mixmath
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
 
     repairs = []
     for column, index, value in _candidates(values, scale):

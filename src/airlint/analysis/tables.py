@@ -53,8 +53,8 @@ def declared_layout(geometry: Geometry | None, table: MixingTable) -> Geometry |
     if geometry is not None:
         return geometry
     if table.preset_name is not None:
-        from airlint.math.geometry import PRESETS
-        from airlint.math.layout import Geometry, Rotor
+        from airlint.math.geometry import PRESETS  # noqa: PLC0415 (numpy, through mixmath)
+        from airlint.math.layout import Geometry, Rotor  # noqa: PLC0415 (numpy, through mixmath)
 
         preset = PRESETS[table.preset_name].geometry
         if table.reverse:

@@ -5,9 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from typing import Any
-
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from airlint.errors import UsageError
 from airlint.migrations.style import section_xml
@@ -50,7 +48,7 @@ def _asymmetry(geometry: Geometry) -> str:
 
 def _rotor_comment(geometry: Geometry, index: int) -> str:
     """``motor i: NAME (x, y, spin[, level, coaxial with motor j][, factors])``."""
-    from airlint.math.geometry import spin_name
+    from airlint.math.geometry import spin_name  # noqa: PLC0415 (numpy, through mixmath)
 
     rotor = geometry.rotors[index]
     details = [f"x {_num(rotor.x)}", f"y {_num(rotor.y)}", spin_name(rotor.spin)]

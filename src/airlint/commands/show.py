@@ -8,6 +8,7 @@ there is nothing to draw; 2 for usage errors and unreadable files or geometries.
 from __future__ import annotations
 
 import argparse
+import importlib
 import math
 import sys
 from pathlib import Path
@@ -17,6 +18,12 @@ from airlint.analysis import explain
 from airlint.analysis.explain import AXES, Explanation, explain_table, finite, spin_name
 from airlint.analysis.readback import TOLERANCE
 from airlint.errors import UsageError
+from airlint.findings import Severity
+from airlint.model.mixing import mixing_tables
+from airlint.reporters import picture
+from airlint.rules.base import LintOptions
+from airlint.rules.engine import lint_bytes
+from airlint.run.runner import Target, read_target, sidecar_for
 
 if TYPE_CHECKING:
     from rich.console import Console
@@ -54,7 +61,7 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from rich.console import Console
+    from rich.console import Console  # noqa: PLC0415 (rich: slow to import)
 
     if (args.airframe is None) == (args.preset is None):
         raise UsageError("show needs an AIRFRAME or --preset NAME (not both)")
@@ -85,7 +92,6 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _ok(explanation: Explanation) -> bool:
-    from airlint.findings import Severity
 
     errors = [f for f in explanation.findings if f.severity >= Severity.ERROR]
     return not explanation.problem and not errors
@@ -100,7 +106,6 @@ def _write(path: str, data: bytes) -> None:
 
 
 def _renderer() -> Any:
-    import importlib
 
     try:
         return importlib.import_module("cairosvg")
@@ -122,7 +127,7 @@ def render_png(svg_text: str, scale: float = 2.0) -> bytes:
 def _cli_geometry(spec: str | None) -> Geometry | None:
     if spec is None:
         return None
-    from airlint.math.geometry import GeometryError, load_geometry
+    from airlint.math.geometry import GeometryError, load_geometry  # noqa: PLC0415 (numpy, through mixmath)
 
     try:
         return load_geometry(spec)
@@ -131,11 +136,11 @@ def _cli_geometry(spec: str | None) -> Geometry | None:
 
 
 def _preset_name(spec: str) -> str:
-    from airlint.math.geometry import find_preset
+    from airlint.math.geometry import find_preset  # noqa: PLC0415 (numpy, through mixmath)
 
     preset = find_preset(spec)
     if preset is None:
-        from airlint.math.geometry import PRESETS
+        from airlint.math.geometry import PRESETS  # noqa: PLC0415 (numpy, through mixmath)
 
         raise UsageError(f"unknown preset {spec!r} (one of {', '.join(PRESETS)} or 1-6)")
     return preset.name
@@ -150,10 +155,6 @@ def explain_file(
     path: str, geometry_spec: str | None, only: int | None = None
 ) -> tuple[str, list[Explanation]]:
     """The airframe's name and an explanation of each of its mixing tables (or the ``only``-th)."""
-    from airlint.model.mixing import mixing_tables
-    from airlint.rules.base import LintOptions
-    from airlint.rules.engine import lint_bytes
-    from airlint.run.runner import Target, read_target, sidecar_for
 
     try:
         shown, data = read_target(Target(path, True), None)
@@ -198,9 +199,9 @@ def _deviation(deviation: tuple[float, ...] | None) -> str:
 
 def print_explanation(console: Console, name: str, explanation: Explanation) -> None:
     """Print one table's rows, facts and findings."""
-    from rich import box
-    from rich.table import Table
-    from rich.text import Text
+    from rich import box  # noqa: PLC0415 (rich: slow to import)
+    from rich.table import Table  # noqa: PLC0415 (rich: slow to import)
+    from rich.text import Text  # noqa: PLC0415 (rich: slow to import)
 
     heading = f"{name}: {explanation.title}" if explanation.title else name
     console.print(Text(heading, style="bold"))
@@ -262,6 +263,5 @@ def print_explanation(console: Console, name: str, explanation: Explanation) -> 
 
 
 def svg_for(name: str, explanation: Explanation) -> str:
-    from airlint.reporters import picture
 
     return picture.svg(picture.diagram_of(name, explanation))

@@ -15,6 +15,7 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 from airlint.findings import Edit, Finding, Fix
+from airlint.rules.base import load_all
 from airlint.rules.suppression.al900_unused_suppression import UnusedSuppression
 from airlint.source.edits import line_ending, line_indent
 
@@ -138,7 +139,6 @@ def _unused_findings(
     malformed: list[Token],
     options: LintOptions,
 ) -> Iterable[Finding]:
-    from airlint.rules.base import load_all
 
     known = load_all()
     for token in malformed:

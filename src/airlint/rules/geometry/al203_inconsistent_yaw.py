@@ -86,9 +86,9 @@ def yaw_subset(values: list[list[int]]) -> bool:
 def entries_at_fault(implied: Implied) -> tuple[int, str] | None:
     """The column with the largest deviation from the best fit, and a message naming every entry
     off by more than ±1, with the cross-coupling the table makes on the layout read back."""
-    import numpy as np
+    import numpy as np  # noqa: PLC0415 (numpy)
 
-    from airlint.math import mixmath
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
 
     best = implied.best
     if best is None:
