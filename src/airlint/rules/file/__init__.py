@@ -9,6 +9,8 @@ from airlint.rules.file import (
     al003_include_not_found,
     al004_include_escapes_root,
     al005_include_uses_ac_id,
+    al006_dtd_rejects,
+    al007_doctype_not_found,
 )
 
 __all__ = [
@@ -17,4 +19,6 @@ __all__ = [
     "al003_include_not_found",
     "al004_include_escapes_root",
     "al005_include_uses_ac_id",
+    "al006_dtd_rejects",
+    "al007_doctype_not_found",
 ]

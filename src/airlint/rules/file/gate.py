@@ -10,6 +10,8 @@ from airlint.rules.file.al002_unreadable_airframe import UnreadableAirframe
 from airlint.rules.file.al003_include_not_found import IncludeNotFound
 from airlint.rules.file.al004_include_escapes_root import IncludeEscapesRoot
 from airlint.rules.file.al005_include_uses_ac_id import IncludeUsesAcId
+from airlint.rules.file.al006_dtd_rejects import DtdRejects
+from airlint.rules.file.al007_doctype_not_found import DoctypeNotFound
 from airlint.rules.base import RULES
 from airlint.rules.file.reading import include_walk, intact_sections, readability
 
@@ -18,7 +20,7 @@ if TYPE_CHECKING:
 
 
 def check(context: Context) -> bool:
-    """Report the file rules (AL001-AL005). Returns whether the file should be linted further.
+    """Report the file rules (AL001-AL007). Returns whether the file should be linted further.
 
     The includes are followed whenever the file is read, whatever rules are enabled: the other
     families read what they bring from ``context.included``.
@@ -34,7 +36,7 @@ def check(context: Context) -> bool:
     if enabled(XmlNotWellFormed.code):
         XmlNotWellFormed.check(context)
     context.included = context.shared(include_walk).airframes
-    for rule in (IncludeNotFound, IncludeEscapesRoot, IncludeUsesAcId):
+    for rule in (IncludeNotFound, IncludeEscapesRoot, IncludeUsesAcId, DoctypeNotFound, DtdRejects):
         if enabled(rule.code):
             rule.check(context)
     return True

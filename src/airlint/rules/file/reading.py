@@ -2,15 +2,20 @@
 
 :func:`readability` decides whether the file can be read as an airframe; :func:`include_walk`
 follows its includes, so that the other families see what they bring (``context.included``)
-even when AL003-AL005 are not enabled.
+even when AL003-AL005 are not enabled; :func:`dtd_proof` finds the DTD the DOCTYPE names and
+proves the file against it as xml-light does (AL006, AL007).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import TYPE_CHECKING
 
-from airlint.model.includes import IncludeWalk, walk_includes
+from airlint.model.includes import IncludeWalk, locate_home, walk_includes
+from airlint.source.dtd import Doctype, DtdError, doctype, dtd_path, load_dtd
+from airlint.source.dtdprove import Rejection, prove
+from airlint.source.scanner import scan
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context
@@ -94,3 +99,52 @@ def intact_sections(context: Context) -> list[tuple[int, int]]:
 def include_walk(context: Context) -> IncludeWalk:
     """The airframe's includes, followed inside the Paparazzi root."""
     return walk_includes(context.airframe, context.path, context.options.paparazzi_home)
+
+
+@dataclass(frozen=True)
+class DtdProof:
+    """What became of the DTD the DOCTYPE names: ``state`` is ``none`` (no DOCTYPE naming a
+    file), ``proved`` (found and proved: ``rejections`` holds what the prover rejects),
+    ``unusable`` (found, but xml-light cannot use it: ``error``), ``missing`` (not found in a
+    whole Paparazzi tree: the build fails) or ``unchecked`` (not found, in a partial tree or
+    with no tree at all: the file alone cannot tell)."""
+
+    state: str
+    doctype: Doctype | None = None
+    path: Path | None = None
+    rejections: list[Rejection] = field(default_factory=list)
+    error: DtdError | None = None
+
+
+def dtd_proof(context: Context) -> DtdProof:
+    """Find the DTD as xml-light does (relative to the airframe's folder) and prove the file."""
+    declared = doctype(context.document)
+    if declared is None or declared.system is None or context.path in ("", "-"):
+        return DtdProof("none", declared)
+    path = dtd_path(context.path, declared.system)
+    home = locate_home(context.path, context.options.paparazzi_home)
+    found = path.is_file()
+    if found and home is not None:  # never read beyond the tree airlint was given
+        real = path.resolve()
+        found = home.path in (real, *real.parents)
+    if not found:
+        complete = home is not None and home.complete
+        return DtdProof("missing" if complete else "unchecked", declared, path)
+    loaded = load_dtd(path)
+    if isinstance(loaded, DtdError):
+        return DtdProof("unusable", declared, path, error=loaded)
+    return DtdProof("proved", declared, path, prove(context.document, loaded, declared))
+
+
+def dtd_unchecked(path: str, data: bytes, configured: str | None) -> bool:
+    """Whether the DOCTYPE of the file at ``path`` names a DTD that is not there, in a tree
+    that is not a whole Paparazzi checkout: the run says once that it could not check it."""
+    if b"<!DOCTYPE" not in data or path in ("", "-"):
+        return False
+    declared = doctype(scan(data))
+    if declared is None or declared.system is None:
+        return False
+    home = locate_home(path, configured)
+    if home is not None and home.complete:
+        return False
+    return not dtd_path(path, declared.system).is_file()

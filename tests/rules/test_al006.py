@@ -1,0 +1,76 @@
+"""AL006 dtd-rejects: proved against the DTD the DOCTYPE names, as xml-light's prover does."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from airlint.rules.base import LintOptions
+from airlint.rules.engine import lint_bytes
+from tests.test_rules import findings_of
+
+CODE = "AL006"
+
+
+def test_failing_fixtures_name_the_element_the_attribute_and_the_dtd_line() -> None:
+    found = findings_of("AL006_dtd_rejects_v6_fail.xml", CODE)
+    messages = [finding.message for finding in found]
+    assert "<subsystem> is not allowed in <firmware>" in messages[0]
+    assert "dtd/v6/airframe.dtd line 22: <!ELEMENT firmware" in messages[0]
+    assert "xml-light: Unexpected tag : 'SUBSYSTEM'" in messages[0]
+    assert "no attribute 'unti'" in messages[1] and "line 41: <!ATTLIST define" in messages[1]
+    old = [finding.message for finding in findings_of("AL006_dtd_rejects_old_fail.xml", CODE)]
+    assert "<description> is not allowed" in old[0]
+    assert "lacks the attribute 'board'" in old[1] and "Required attribute" in old[1]
+
+
+def test_passing_fixtures() -> None:
+    assert findings_of("AL006_dtd_rejects_v6_pass.xml", CODE) == []
+    assert findings_of("AL006_dtd_rejects_old_pass.xml", CODE) == []
+
+
+def _lint(tmp_path: Path, dtd: str, body: str) -> list[str]:
+    (tmp_path / "a.dtd").write_text(dtd)
+    path = tmp_path / "x.xml"
+    data = f'<!DOCTYPE airframe SYSTEM "a.dtd">\n{body}\n'.encode()
+    path.write_bytes(data)
+    report = lint_bytes(data, str(path), LintOptions())
+    return [f.message for f in report.findings if f.code == CODE]
+
+
+def test_greedy_matching_rejects_what_libxml2_accepts(tmp_path: Path) -> None:
+    dtd = "<!ELEMENT airframe (x?, x)>\n<!ELEMENT x EMPTY>\n"
+    found = _lint(tmp_path, dtd, "<airframe><x/></airframe>")
+    assert len(found) == 1 and "Child expected : 'X'" in found[0]
+    assert _lint(tmp_path, dtd, "<airframe><x/><x/></airframe>") == []
+
+
+def test_names_are_compared_without_regard_to_case(tmp_path: Path) -> None:
+    dtd = "<!ELEMENT airframe (x)*>\n<!ELEMENT x EMPTY>\n<!ATTLIST x name CDATA #REQUIRED>\n"
+    assert _lint(tmp_path, dtd, '<airframe><X NAME="a"/></airframe>') == []
+
+
+def test_text_and_attributes(tmp_path: Path) -> None:
+    dtd = (
+        "<!ELEMENT airframe (x|d)*>\n<!ELEMENT x EMPTY>\n<!ELEMENT d (#PCDATA)>\n"
+        '<!ATTLIST x kind (a|b) "a" fixed CDATA #FIXED "1">\n'
+    )
+    assert _lint(tmp_path, dtd, "<airframe>\n  <d>text</d><d/>\n</airframe>") == []
+    assert "text is not allowed in <airframe>" in _lint(tmp_path, dtd, "<airframe>t</airframe>")[0]
+    found = _lint(tmp_path, dtd, '<airframe><x kind="c" fixed="2"/></airframe>')
+    assert len(found) == 2 and all("Invalid attribute value" in m for m in found)
+
+
+def test_a_dtd_xml_light_cannot_read_is_one_finding(tmp_path: Path) -> None:
+    dtd = '<!ENTITY % e "x">\n<!ELEMENT airframe EMPTY>\n'
+    found = _lint(tmp_path, dtd, "<airframe/>")
+    assert len(found) == 1 and "xml-light reads no <!ENTITY>" in found[0]
+    dtd = "<!ELEMENT airframe (x)>\n"
+    found = _lint(tmp_path, dtd, "<airframe/>")
+    assert len(found) == 1 and "'X' referenced by 'AIRFRAME' is not declared" in found[0]
+
+
+def test_the_doctype_root_must_be_the_root(tmp_path: Path) -> None:
+    dtd = "<!ELEMENT airframe EMPTY>\n<!ELEMENT other EMPTY>\n"
+    found = _lint(tmp_path, dtd, "<other/>")
+    assert found == []  # not an airframe: AL002 speaks, the file is not linted further
+    assert "No more children" in _lint(tmp_path, dtd, "<airframe><other/></airframe>")[0]
