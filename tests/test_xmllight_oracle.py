@@ -1,9 +1,10 @@
-"""AL002 agrees with Paparazzi's own parser, xml-light 2.4, on what it rejects.
+"""AL002 and AL006 agree with Paparazzi's own parser, xml-light 2.4, on what it rejects.
 
-The oracle is built from ``tests/xmllight_verdict.ml`` when the Debian packages
-``libxml-light-ocaml-dev ocaml-nox ocaml-findlib`` are installed (``.ci/run`` installs them
-where it can); otherwise these tests are skipped. The verdicts recorded in
-``test_recorded_verdicts`` are checked without it.
+The oracles are built from ``tests/xmllight_verdict.ml`` (the parser alone, DTD off) and
+``tests/xmllight_prove.ml`` (``Xml.parse_file``: the DTD the DOCTYPE names, proved) when the
+Debian packages ``libxml-light-ocaml-dev ocaml-nox ocaml-findlib`` are installed (``.ci/run``
+installs them where it can); otherwise these tests are skipped with a message. The verdicts
+recorded in ``test_recorded_verdicts`` are checked without them.
 """
 
 from __future__ import annotations
@@ -13,9 +14,13 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import strategies as st
 
-from airlint.rules.base import LintOptions
+from airlint.rules.base import Context, LintOptions
 from airlint.rules.engine import lint_bytes
+from airlint.rules.file.reading import dtd_proof
+from airlint.source.scanner import scan
 from tests.conftest import CORPUS, ROOT
 
 PROBES: list[tuple[bytes, bool]] = [
@@ -57,13 +62,16 @@ def test_recorded_verdicts(data: bytes, accepted: bool) -> None:
     assert airlint_accepts(data) == accepted
 
 
-@pytest.fixture(scope="module")
-def oracle(tmp_path_factory: pytest.TempPathFactory) -> Path:
+def build(tmp_path_factory: pytest.TempPathFactory, name: str) -> Path:
+    """Compile ``tests/<name>.ml`` against xml-light, or skip saying why it cannot be."""
     if shutil.which("ocamlfind") is None:
-        pytest.skip("xml-light is not installed (apt-get install libxml-light-ocaml-dev ...)")
+        pytest.skip(
+            "xml-light is not installed (apt-get install libxml-light-ocaml-dev ocaml-nox "
+            "ocaml-findlib): the oracle tests are skipped"
+        )
     folder = tmp_path_factory.mktemp("xmllight")
     source = folder / "verdict.ml"
-    shutil.copy(ROOT / "tests" / "xmllight_verdict.ml", source)
+    shutil.copy(ROOT / "tests" / f"{name}.ml", source)
     built = subprocess.run(
         [
             "ocamlfind",
@@ -82,6 +90,16 @@ def oracle(tmp_path_factory: pytest.TempPathFactory) -> Path:
     if built.returncode != 0:
         pytest.skip(f"xml-light could not be built against: {built.stderr.decode()[:200]}")
     return folder / "verdict"
+
+
+@pytest.fixture(scope="module")
+def oracle(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return build(tmp_path_factory, "xmllight_verdict")
+
+
+@pytest.fixture(scope="module")
+def prover(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return build(tmp_path_factory, "xmllight_prove")
 
 
 def verdicts(oracle: Path, paths: list[Path]) -> list[bool]:
@@ -111,3 +129,183 @@ def test_al002_rejects_exactly_what_xml_light_rejects_on_the_corpus(oracle: Path
         if airlint_accepts(path.read_bytes()) != accepted
     ]
     assert disagree == []
+
+
+# -- Generated variants: what the parser rejects ---------------------------------------------
+
+FRAGMENTS = [
+    '<define name="A" value="1"/>',
+    '<define name="A" value="1"/>/>',  # a stray '/>'
+    "stray text",
+    "x > y",
+    "a && b",
+    "&amp; &foo;",
+    "<section>",  # unclosed
+    "</section>",  # closes nothing
+    "<a><b></a></b>",  # misnested
+    '<define name="A"value="1"/>',  # attributes glued together
+    "<define name='A' value='1'/>",  # single quotes
+    '<define name="A" value="x\'y"/>',
+    '<define name="A" value="\\"q\\""/>',  # backslash-escaped quotes
+    "<define name=A/>",  # unquoted
+    '<define name="A/>',  # unterminated value
+    "<!-- c -- d -->",
+    "<![CDATA[x<y]]>",
+    "<a/ >",
+    "<SECTION></section>",
+]
+OUTSIDE = ["", "", "junk", "<!-- c -->", "<other/>", '<?xml version="1.0"?>', "<![CDATA[x]]>"]
+
+
+@st.composite
+def documents(draw: st.DrawFn) -> bytes:
+    before = draw(st.sampled_from(OUTSIDE))
+    inside = draw(st.lists(st.sampled_from(FRAGMENTS), max_size=4))
+    after = draw(st.sampled_from(OUTSIDE))
+    root = draw(st.sampled_from(["airframe", "airframe", ""]))  # "": the root is missing
+    body = "\n  ".join(inside)
+    middle = f"<{root}>\n  {body}\n</{root}>" if root else body
+    return f"{before}\n{middle}\n{after}".encode()
+
+
+def test_al002_agrees_with_xml_light_on_generated_variants(oracle: Path, tmp_path: Path) -> None:
+    @settings(
+        max_examples=12,
+        deadline=None,
+        suppress_health_check=list(HealthCheck),
+        phases=[Phase.generate],
+    )
+    @given(st.lists(documents(), min_size=25, max_size=25))
+    def agree(batch: list[bytes]) -> None:
+        paths = []
+        for index, data in enumerate(batch):
+            path = tmp_path / f"g{index}.xml"
+            path.write_bytes(data)
+            paths.append(path)
+        disagree = [
+            data
+            for data, accepted in zip(batch, verdicts(oracle, paths))
+            if is_airframe(data) and airlint_accepts(data) != accepted
+        ]
+        assert disagree == []
+
+    agree()
+
+
+def is_airframe(data: bytes) -> bool:
+    """Whether the file's first element is ``<airframe>``. xml-light reads a file of text
+    alone, or another root, without complaint; AL002 reports those as not airframes, since the
+    build then fails on them (``Xml.tag`` of a text node), so they are not compared here."""
+    root = scan(data).root
+    return root is not None and root.name == "airframe"
+
+
+# -- Generated variants: what the prover rejects ---------------------------------------------
+
+QUIRKS_DTD = """<!-- Content models that exercise the prover's greedy matching. -->
+<!ELEMENT airframe (description?, (servos|section)+, firmware*, (commands, command_laws)?)>
+<!ELEMENT description (#PCDATA)>
+<!ELEMENT servos (servo)*>
+<!ELEMENT servo EMPTY>
+<!ELEMENT section (define?, define)>
+<!ELEMENT define EMPTY>
+<!ELEMENT firmware (#PCDATA|module)*>
+<!ELEMENT module ANY>
+<!ELEMENT commands (axis)+>
+<!ELEMENT axis EMPTY>
+<!ELEMENT command_laws EMPTY>
+<!ATTLIST airframe name CDATA #REQUIRED>
+<!ATTLIST servo name ID #REQUIRED no NMTOKEN #IMPLIED>
+<!ATTLIST define name CDATA #REQUIRED value CDATA #IMPLIED type (int|float) "float">
+<!ATTLIST module name CDATA #REQUIRED ref IDREF #IMPLIED>
+<!ATTLIST axis name CDATA #FIXED "ROLL">
+"""
+NAMES = [
+    "description", "servos", "servo", "section", "define", "firmware", "module", "commands",
+    "axis", "command_laws", "target", "subsystem", "makefile", "linear", "SECTION", "Define",
+]  # fmt: skip
+ATTRIBUTES = [
+    ('name="a"', 4), ('name="b"', 2), ('value="1"', 2), ('type="int"', 1), ('type="x"', 1),
+    ('no="3"', 1), ('no="3 4"', 1), ('unit="V"', 1), ('NAME="c"', 1), ('ref="a"', 1),
+    ('name="ROLL"', 1), ('board="b"', 1),
+]  # fmt: skip
+ATTRIBUTE_CHOICES = [text for text, weight in ATTRIBUTES for _ in range(weight)]
+
+
+@st.composite
+def elements(draw: st.DrawFn, depth: int = 0) -> str:
+    name = draw(st.sampled_from(NAMES))
+    attributes = draw(st.lists(st.sampled_from(ATTRIBUTE_CHOICES), max_size=3, unique=True))
+    head = " ".join([name, *attributes])
+    children = []
+    if depth < 2:
+        children = draw(
+            st.lists(st.one_of(elements(depth + 1), st.sampled_from(["text", "  "])), max_size=3)
+        )
+    if not children and draw(st.booleans()):
+        return f"<{head}/>"
+    return f"<{head}>" + "".join(children) + f"</{name}>"
+
+
+@st.composite
+def proved_documents(draw: st.DrawFn) -> tuple[str, bytes]:
+    dtd = draw(st.sampled_from(["old", "v6", "quirks"]))
+    children = draw(st.lists(elements(), max_size=5))
+    name = draw(st.sampled_from(['name="q"', "", 'name="q" bogus="1"']))
+    body = "\n  ".join(children)
+    doc = f'<!DOCTYPE airframe SYSTEM "{dtd}.dtd">\n<airframe {name}>\n  {body}\n</airframe>\n'
+    return dtd, doc.encode()
+
+
+def first_al006(data: bytes, path: Path) -> str | None:
+    """xml-light's message for what AL006 rejects first in the prover's order (findings are
+    listed by position, and a missing child is reported at its parent's start tag), or None
+    when AL006 has nothing."""
+    report = lint_bytes(data, str(path), LintOptions(named=False))
+    found = {f.message.rsplit("; xml-light: ", 1)[-1] for f in report.findings if f.code == "AL006"}
+    proof = dtd_proof(Context(str(path), scan(data), LintOptions(named=False)))
+    if not proof.rejections:
+        return None
+    first = proof.rejections[0].xml_light
+    assert first in found
+    return first
+
+
+def test_al006_agrees_with_xml_light_s_prover(prover: Path, tmp_path: Path) -> None:
+    dtds = ROOT / "fixtures" / "airframes" / "dtd"
+    shutil.copy(dtds / "old" / "airframe.dtd", tmp_path / "old.dtd")
+    shutil.copy(dtds / "v6" / "airframe.dtd", tmp_path / "v6.dtd")
+    (tmp_path / "quirks.dtd").write_text(QUIRKS_DTD)
+
+    @settings(
+        max_examples=20,
+        deadline=None,
+        suppress_health_check=list(HealthCheck),
+        phases=[Phase.generate],
+    )
+    @given(st.lists(proved_documents(), min_size=25, max_size=25))
+    def agree(batch: list[tuple[str, bytes]]) -> None:
+        paths = []
+        for index, (_, data) in enumerate(batch):
+            path = tmp_path / f"p{index}.xml"
+            path.write_bytes(data)
+            paths.append(path)
+        result = subprocess.run([str(prover), *map(str, paths)], capture_output=True, check=True)
+        lines = result.stdout.decode().splitlines()
+        disagree = []
+        for (_, data), path, line in zip(batch, paths, lines):
+            if line.startswith("REJECT\tparse"):
+                continue  # the parser's verdict is AL002's, tested above
+            expected = None if line == "OK" else line.split("\t")[2]
+            if first_al006(data, path) != expected:
+                disagree.append((data.decode(), line, first_al006(data, path)))
+        assert disagree == []
+
+    agree()
+
+
+def test_the_fixture_dtds_prove_the_fixtures_as_xml_light_does(prover: Path) -> None:
+    fixtures = sorted((ROOT / "fixtures" / "airframes").glob("AL00[67]_*.xml"))
+    result = subprocess.run([str(prover), *map(str, fixtures)], capture_output=True, check=True)
+    for path, line in zip(fixtures, result.stdout.decode().splitlines()):
+        assert (line == "OK") == ("_pass" in path.name), (path.name, line)

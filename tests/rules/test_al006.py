@@ -40,7 +40,7 @@ def _lint(tmp_path: Path, dtd: str, body: str) -> list[str]:
 def test_greedy_matching_rejects_what_libxml2_accepts(tmp_path: Path) -> None:
     dtd = "<!ELEMENT airframe (x?, x)>\n<!ELEMENT x EMPTY>\n"
     found = _lint(tmp_path, dtd, "<airframe><x/></airframe>")
-    assert len(found) == 1 and "Child expected : 'X'" in found[0]
+    assert len(found) == 1 and "Child expected : 'x'" in found[0]
     assert _lint(tmp_path, dtd, "<airframe><x/><x/></airframe>") == []
 
 

@@ -81,6 +81,8 @@ class Particle:
     kind: str
     name: str = ""
     items: tuple[Particle, ...] = ()
+    label: str = ""
+    """The name as the DTD spells it (xml-light's "Child expected" quotes it so)."""
 
     def tags(self) -> list[str]:
         """Every element name the particle refers to."""
@@ -245,7 +247,7 @@ def _particle(content: Any) -> Particle:
     if kind == "pcdata":
         inner = Particle("pcdata")
     elif kind == "element":
-        inner = Particle("tag", (content.name or "").upper())
+        inner = Particle("tag", (content.name or "").upper(), label=content.name or "")
     else:
         items: list[Particle] = []
         stack = [content.right, content.left]

@@ -165,7 +165,7 @@ class _Prover:
         if isinstance(inner.current, Particle):
             missing = _missing(inner.current, has_children=bool(children))
             if missing is not None:
-                what = "text" if missing == "#PCDATA" else f"a <{missing.lower()}>"
+                what = "text" if missing == "#PCDATA" else f"a <{missing}>"
                 self.reject(
                     element.start,
                     name_end,
@@ -315,7 +315,7 @@ def _missing(particle: Particle, has_children: bool) -> str | None:
     def check(node: Particle) -> bool:
         kind = node.kind
         if kind == "tag":
-            name[0] = node.name
+            name[0] = node.label or node.name
             return False
         if kind == "pcdata":
             if not has_children:

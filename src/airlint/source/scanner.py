@@ -399,6 +399,8 @@ class _Builder:
                 self.close(position, end)
             elif kind == "text":
                 self.text(position, end)
+            elif kind == "cdata" and not self.stack and not self.broken_tag:
+                problem(position, position + 1, "text outside the root element (a CDATA section)")
             elif kind == "unterminated":
                 kind = "error"
                 problem(position, min(end, position + 4), "construct is not terminated")
