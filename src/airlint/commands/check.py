@@ -252,12 +252,30 @@ def partial_root_notes(args: argparse.Namespace, result: RunResult) -> list[str]
         home = locate_home(report.path, configured)
         if home is not None and not home.complete:
             roots.setdefault(shown(home.path), home.how)
-    return [
+    notes = [
         f"includes were resolved against {root} ({how}); it has no conf/modules or sw/, "
         "so it looks like a partial Paparazzi tree, and includes missing from it were not "
         "reported (AL003); give --paparazzi-home a whole Paparazzi checkout to check them"
         for root, how in roots.items()
     ]
+    from airlint.rules.file.reading import dtd_unchecked
+
+    unchecked = sum(
+        1
+        for report in result.checked
+        if report.source is not None
+        and dtd_unchecked(
+            report.path, report.source.data, lint_options(args, report.path).paparazzi_home
+        )
+    )
+    if unchecked:
+        notes.append(
+            f"{unchecked} file{'s' if unchecked != 1 else ''} name a DTD in their DOCTYPE that "
+            "is not there, outside a whole Paparazzi tree, so they were not proved against it "
+            "(AL006) and the DOCTYPE was not reported (AL007); lint them in a Paparazzi checkout "
+            "to check them"
+        )
+    return notes
 
 
 def _add_suppressions(result: RunResult) -> None:
