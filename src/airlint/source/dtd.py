@@ -190,7 +190,7 @@ def load_dtd(path: Path) -> Dtd | DtdError:
                     path, f"attribute {key[1]!r} of element {name!r} is declared twice", line
                 )
             attribute_lines[key] = line + match.group(0).count(b"\n", 0, attdef.start())
-    from lxml import etree  # the C DTD reader, needed only here
+    from lxml import etree  # noqa: PLC0415 (lxml: the C DTD reader, needed only here)
 
     try:
         parsed: Any = etree.DTD(io.BytesIO(data))
