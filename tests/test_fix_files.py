@@ -18,6 +18,7 @@ import pytest
 from airlint.fixes import engine as fixer
 from airlint.fixes.engine import FixOptions, fix_bytes
 from airlint.rules.base import LintOptions
+from airlint.fixes import writer
 from tests.conftest import FIXTURES, run_cli
 
 NAMES = sorted(path.name for path in FIXTURES.glob("fix_*.xml"))
@@ -159,6 +160,7 @@ def test_a_failed_rename_leaves_the_original(
         real_replace(source, target)
 
     monkeypatch.setattr(os, "replace", replace)
+    monkeypatch.setattr(writer, "exchange", lambda first, second: False)  # rename, not exchange
     status, _, err = run_cli(capsys, "fix", str(bad), str(good))
     _assert_refused(
         status, err, bad, good, original, f"cannot write it: {os.strerror(errno.EXDEV)}"

@@ -337,7 +337,15 @@ def test_a_symlink_out_of_a_named_folder_is_not_read(
             opened.append(os.path.realpath(os.fsdecode(file)))
         return real_open(file, *args, **kwargs)
 
+    real_os_open = os.open
+
+    def recording_os_open(file: Any, *args: Any, **kwargs: Any) -> Any:
+        if isinstance(file, (str, bytes, os.PathLike)):
+            opened.append(os.path.realpath(os.fsdecode(file)))
+        return real_os_open(file, *args, **kwargs)
+
     monkeypatch.setattr(builtins, "open", recording)
+    monkeypatch.setattr(os, "open", recording_os_open)
     _status, out, err = run_cli(
         capsys, "check", "--isolated", "--format", format_name, "repo/conf/airframes"
     )

@@ -117,7 +117,17 @@ def test_permission_denied_simulated(
 
     monkeypatch.chdir(tmp_path)
     monkeypatch.delenv("PAPARAZZI_HOME", raising=False)
+    real_os_open = os.open
+
+    def guarded_os_open(file: object, *args: object, **kwargs: object) -> object:
+        if isinstance(file, (str, bytes, os.PathLike)) and os.path.abspath(
+            os.fsdecode(file)
+        ) == str(locked):
+            raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), os.fsdecode(file))
+        return real_os_open(file, *args, **kwargs)  # type: ignore[arg-type]
+
     monkeypatch.setattr(builtins, "open", guarded)
+    monkeypatch.setattr(os, "open", guarded_os_open)
     status, out, err = run_cli(capsys, "check", "--isolated", "locked.xml", good)
     assert_one_error_line(status, out, err, "locked.xml")
     assert "ermission" in err

@@ -24,6 +24,7 @@ from airlint.run.runner import (
     with_progress,
 )
 from airlint.run.settings import Settings
+from airlint.source.reading import DEFAULT_MAX_BYTES
 
 if TYPE_CHECKING:
     from airlint.reporters.result import RunResult
@@ -103,6 +104,25 @@ def add_lint_arguments(parser: argparse.ArgumentParser) -> None:
         help="the Paparazzi tree includes resolve against (default: PAPARAZZI_HOME, else the "
         "nearest folder above the airframe that holds conf/airframes)",
     )
+    parser.add_argument(
+        "--max-file-size",
+        metavar="BYTES",
+        type=byte_count,
+        default=DEFAULT_MAX_BYTES,
+        help="refuse a named file (or standard input) larger than this; a number of bytes, "
+        f"or with K, M or G (default: {DEFAULT_MAX_BYTES // 2**20}M)",
+    )
+
+
+def byte_count(text: str) -> int:
+    """``--max-file-size``: ``1000``, ``64K``, ``64M`` or ``2G`` (powers of 1024)."""
+    units = {"": 1, "K": 2**10, "M": 2**20, "G": 2**30}
+    number, unit = text.strip(), ""
+    if number[-1:].upper() in units and number[-1:].isalpha():
+        number, unit = number[:-1], number[-1].upper()
+    if not number.isascii() or not number.isdigit() or len(number) > 15 or int(number) < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a size (e.g. 1000, 64K, 64M, 2G)")
+    return int(number) * units[unit]
 
 
 def settings_from(args: argparse.Namespace) -> Settings:
@@ -119,6 +139,7 @@ def settings_from(args: argparse.Namespace) -> Settings:
         fail_on=getattr(args, "fail_on", None),
         strict=getattr(args, "strict", False),
         format=getattr(args, "format", None),
+        max_file_size=getattr(args, "max_file_size", DEFAULT_MAX_BYTES),
         jobs=getattr(args, "jobs", None),
         no_cache=getattr(args, "no_cache", False),
         add_suppressions=getattr(args, "add_suppressions", False),
@@ -149,7 +170,10 @@ def run(args: argparse.Namespace) -> int:
 
     def job(target: Target) -> FileReport:
         options = settings.lint_options(target.path)
-        return lint_target(target, options, settings.geometry, settings.stdin_filename, cache)
+        return lint_target(
+            target, options, settings.geometry, settings.stdin_filename, cache,
+            settings.max_file_size,
+        )
 
     outcomes = lint_all(
         targets, job, settings.jobs or default_jobs(), keep_trees=settings.add_suppressions
@@ -165,7 +189,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         color = sys.stdout.isatty() and "NO_COLOR" not in os.environ
         reporters.get(format_name)(result, sys.stdout, color)
-    for note in partial_root_notes(args, result):
+    for note in partial_root_notes(settings, result):
         print(f"airlint: note: {note}", file=sys.stderr)
     for message in result.errors:
         print(f"airlint: error: {message}", file=sys.stderr)
@@ -174,7 +198,7 @@ def run(args: argparse.Namespace) -> int:
     return exit_status(result, Severity.ERROR, levels)
 
 
-def partial_root_notes(args: argparse.Namespace, result: RunResult) -> list[str]:
+def partial_root_notes(settings: Settings, result: RunResult) -> list[str]:
     """Once per run and root: the includes of the linted files were resolved against a root
     that is not a whole Paparazzi tree, so AL003 did not report the ones missing from it.
 
@@ -190,7 +214,7 @@ def partial_root_notes(args: argparse.Namespace, result: RunResult) -> list[str]
         source = report.source
         if source is None or b"<include" not in source.data or report.path == "-":
             continue
-        configured = lint_options(args, report.path).paparazzi_home
+        configured = settings.lint_options(report.path).paparazzi_home
         folder = os.path.dirname(os.path.abspath(report.path))
         if (folder, configured) in looked:
             continue

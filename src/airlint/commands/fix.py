@@ -16,6 +16,7 @@ from airlint.fixes import engine as fixer
 from airlint.reporters.result import RunResult
 from airlint.run.runner import declared_geometry, discover, load_geometry_spec, with_progress
 from airlint.run.settings import Settings
+from airlint.source.reading import read_capped
 
 if TYPE_CHECKING:
     from airlint.fixes.engine import FixOptions, FixOutcome
@@ -116,7 +117,7 @@ def _fix_target(settings: Settings, target: Target, totals: _Totals) -> None:
         if target.path == "-":
             outcome = _fix_stdin(settings, path, options)
         else:
-            with fixer.locked(target.path) as locked:
+            with fixer.locked(target.path, settings.max_file_size) as locked:
                 fixer.remove_stale_temps(target.path)
                 outcome = fixer.fix_bytes(locked.data, path, options)
                 if outcome.changed and not settings.diff:
@@ -139,7 +140,8 @@ def _fix_target(settings: Settings, target: Target, totals: _Totals) -> None:
 
 def _fix_stdin(settings: Settings, path: str, options: FixOptions) -> FixOutcome:
 
-    outcome = fixer.fix_bytes(sys.stdin.buffer.read(), path, options)
+    data = read_capped(sys.stdin.buffer, settings.max_file_size)
+    outcome = fixer.fix_bytes(data, path, options)
     if not settings.diff:
         _write_stdout(outcome.data)
     return outcome

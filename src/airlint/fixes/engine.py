@@ -28,6 +28,7 @@ from airlint.fixes import writer
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import FileReport, lint_bytes
 from airlint.rules.suppressions import apply as apply_suppressions
+from airlint.source.reading import DEFAULT_MAX_BYTES, open_regular, read_capped
 
 MAX_ROUNDS = 10
 TEMP_MARKER = writer.TEMP_MARKER
@@ -420,19 +421,21 @@ class Locked:
 
 
 @contextmanager
-def locked(path: str) -> Iterator[Locked]:
+def locked(path: str, max_bytes: int = DEFAULT_MAX_BYTES) -> Iterator[Locked]:
     """Open ``path``, take an exclusive ``flock`` on it and read it; released on exit.
 
     Another airlint that replaced the file meanwhile leaves this one holding a lock on a
-    dead inode, so the lock is retaken until it is on the file that ``path`` names.
+    dead inode, so the lock is retaken until it is on the file that ``path`` names. Only a
+    regular file is opened (a FIFO would block forever) and at most ``max_bytes`` are read;
+    OSError otherwise.
     """
     while True:
-        with open(path, "rb") as handle:
+        with open_regular(path) as handle:
             _flock(handle.fileno())
             status = os.fstat(handle.fileno())
             current = os.stat(path)
             if (status.st_dev, status.st_ino) == (current.st_dev, current.st_ino):
-                data = handle.read()
+                data = read_capped(handle, max_bytes)
                 yield Locked(path, data, stat.S_IMODE(status.st_mode))
                 return
 
@@ -460,8 +463,11 @@ def glob_escape(name: str) -> str:
 def write_atomic(locked_file: Locked, data: bytes) -> None:
     """Replace the locked file's content by ``data``, or raise :class:`WriteError`.
 
-    The file must still hold the bytes read under the lock (another writer is detected), and
-    be writable (its permission bits, not only ``os.access``, so that root respects them too).
+    The file must still hold the bytes read under the lock (another writer is detected, just
+    before the rename and, where names can be exchanged atomically, again just after it, the
+    exchange then undone), be writable (its permission bits, not only ``os.access``, so that
+    root respects them too) and have no other hard link (a new file would leave the other
+    names with the old content). Owner, group and every mode bit (set-ID too) are kept.
     """
     real = os.path.realpath(locked_file.path)
     folder = os.path.dirname(real) or "."
@@ -471,15 +477,25 @@ def write_atomic(locked_file: Locked, data: bytes) -> None:
     folder_status = os.stat(folder)
     if not folder_status.st_mode & 0o222 or not os.access(folder, os.W_OK):
         raise WriteError("its folder is read-only")
+    if status.st_nlink > 1:
+        raise WriteError(
+            f"the file has {status.st_nlink} hard links, and replacing it would leave the "
+            "other names with the old content"
+        )
 
-    def unchanged() -> None:
-        with open(real, "rb") as handle:
+    def same(name: str) -> None:
+        with open(name, "rb") as handle:
             if handle.read() != locked_file.data:
                 raise WriteError("the file changed on disk while airlint was fixing it")
 
     try:
         writer.write_atomic(
-            real, data, mode=stat.S_IMODE(status.st_mode), owner=status, before_rename=unchanged
+            real,
+            data,
+            mode=stat.S_IMODE(status.st_mode),
+            owner=status,
+            before_rename=lambda: same(real),
+            after_exchange=same,
         )
     except writer.TempFileError as error:
         raise WriteError(f"cannot create a temporary file: {error.strerror or error}") from None

@@ -10,23 +10,32 @@ chain of includes that comes back to a file already on it.
 
 from __future__ import annotations
 
+import errno
 import os
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from airlint.model.airframe import Airframe, build
+from airlint.source.reading import read_regular
 from airlint.source.scanner import Element, scan
 
 AC_ID = "$AC_ID"
 MAX_DEPTH = 16
 MAX_INCLUDE_BYTES = 64 * 1024 * 1024
+MAX_HREF_BYTES = 4095
+"""The longest path a POSIX system opens (PATH_MAX less its NUL); a longer ``href`` names no file."""
+MAX_NAME_BYTES = 255
+"""The longest name of one path part (NAME_MAX)."""
 
 
 @dataclass(frozen=True)
 class Resolution:
     """Where an include leads: ``path`` when it can be followed, else ``problem`` says why.
 
-    ``kind`` is ``ok``, ``ac-id``, ``missing``, ``escapes`` or ``cycle``. A missing include
+    ``kind`` is ``ok``, ``ac-id``, ``missing``, ``invalid`` (an ``href`` that no file system
+    can hold: a NUL byte, a path or a part too long), ``escapes`` or ``cycle`` (also a
+    symlink loop). A missing include
     is reported only in a complete tree (:attr:`Home.complete`): in a partial one it may well
     exist in Paparazzi, and :func:`walk_includes` leaves it out.
     """
@@ -83,9 +92,15 @@ def resolve(href: str, home: Path, chain: tuple[Path, ...] = ()) -> Resolution:
         return Resolution(
             "ac-id", problem=f"{href!r} depends on $AC_ID, which only the build knows"
         )
+    invalid = _invalid(href)
+    if invalid:
+        return Resolution("invalid", problem=f"{_shown_href(href)} {invalid}, so it names no file")
     root = home.resolve()
-    target = (root / href).resolve()
-    if root not in (target, *target.parents):
+    try:
+        target = (root / href).resolve()
+    except (OSError, RuntimeError):  # RuntimeError: a symlink loop (Python < 3.13)
+        return Resolution("cycle", problem=f"{href!r} leads into a loop of symlinks")
+    if target != root and not target.is_relative_to(root):  # linear in the parts, not quadratic
         return Resolution(
             "escapes", problem=f"{href!r} leads outside the Paparazzi root {shown_home}"
         )
@@ -93,9 +108,33 @@ def resolve(href: str, home: Path, chain: tuple[Path, ...] = ()) -> Resolution:
         return Resolution("cycle", target, f"{href!r} comes back to {target.name}: a cycle")
     if len(chain) >= MAX_DEPTH:
         return Resolution("cycle", target, f"{href!r} is nested more than {MAX_DEPTH} deep")
-    if not target.is_file():
+    try:
+        regular = stat.S_ISREG(os.stat(target).st_mode)
+    except OSError as error:
+        if error.errno == errno.ELOOP:
+            return Resolution("cycle", target, f"{href!r} leads into a loop of symlinks")
+        regular = False
+    if not regular:
         return Resolution("missing", target, f"{href!r} is not in the Paparazzi root {shown_home}")
     return Resolution("ok", target)
+
+
+def _invalid(href: str) -> str:
+    """Why no file system can hold ``href`` (empty when one can)."""
+    if "\0" in href:
+        return "holds a NUL byte"
+    encoded = os.fsencode(href)
+    if len(encoded) > MAX_HREF_BYTES:
+        return f"is {len(encoded)} bytes long, more than the {MAX_HREF_BYTES} a path can be"
+    longest = max(len(part) for part in encoded.split(b"/"))
+    if longest > MAX_NAME_BYTES:
+        return f"has a part of {longest} bytes, more than the {MAX_NAME_BYTES} a name can be"
+    return ""
+
+
+def _shown_href(href: str) -> str:
+    """``href`` quoted for a message, cut to its first and last 40 characters when long."""
+    return repr(href) if len(href) <= 100 else f"{href[:40]!r}…{href[-40:]!r}"
 
 
 def shown(home: Path) -> str:
@@ -104,11 +143,10 @@ def shown(home: Path) -> str:
 
 
 def read_include(path: Path) -> bytes | None:
-    """The bytes of an included file, or None if it cannot be read or is unreasonably large."""
+    """The bytes of an included file, or None if it cannot be read, is not a regular file (a
+    FIFO, a device swapped in after :func:`resolve`) or is unreasonably large."""
     try:
-        if path.stat().st_size > MAX_INCLUDE_BYTES:
-            return None
-        return path.read_bytes()
+        return read_regular(str(path), MAX_INCLUDE_BYTES)
     except OSError:
         return None
 

@@ -13,6 +13,7 @@ from airlint.errors import UsageError
 from airlint.rules.base import LintOptions, load_all
 from airlint.rules.engine import FileReport, lint_bytes
 from airlint.rules.suppressions import apply as apply_suppressions
+from airlint.source.reading import DEFAULT_MAX_BYTES, read_capped, read_regular
 
 if TYPE_CHECKING:
     from airlint.math.layout import Geometry
@@ -41,12 +42,19 @@ def discover(paths: list[str], errors: list[str]) -> list[Target]:
             targets.append(Target("-", True))
         elif os.path.isdir(path):
             before = len(errors)
-            found = sorted(str(file) for file in _walk_xml(Path(path), errors) if file.is_file())
+            found = sorted(str(file) for file in _walk_xml(Path(path), errors) if _is_file(file))
             if not found and len(errors) == before:  # an unreadable folder says so already
                 errors.append(f"{path}: no XML files in this folder")
             targets.extend(Target(file, False) for file in found)
         elif os.path.exists(path):
-            targets.append(Target(path, True))
+            outside = _symlink_outside(path)
+            if outside is not None:
+                errors.append(
+                    f"{path}: a symlink to {outside}, outside the current folder and the link's "
+                    "own; airlint does not follow it (name that file itself to check it)"
+                )
+            else:
+                targets.append(Target(path, True))
         elif os.path.islink(path):
             errors.append(f"{path}: a symlink that leads nowhere (dangling, or a loop)")
         else:
@@ -54,29 +62,63 @@ def discover(paths: list[str], errors: list[str]) -> list[Target]:
     return targets
 
 
+def _symlink_outside(path: str) -> str | None:
+    """Where a named ``path`` really leads, when a symlink takes it out of both the current
+    folder and the folder that holds the link (None when it stays in one of them, or when no
+    symlink is on its way): the rule of folder walks, so that ``ln -s /proc/self/environ
+    e.xml`` named by CI or pre-commit is not read either."""
+    real = os.path.realpath(path)
+    if real == os.path.normpath(os.path.abspath(path)):
+        return None
+    roots = (os.path.realpath(os.curdir), os.path.realpath(os.path.dirname(path) or os.curdir))
+    return None if any(_within(real, root) for root in roots) else real
+
+
 def _walk_xml(root: Path, errors: list[str]) -> Iterator[Path]:
     """``*.xml`` files under ``root``, following symlinks only while they stay inside it: a
-    link to a file or folder elsewhere (``x.xml -> /proc/self/environ``) is never read."""
+    link to a file or folder elsewhere (``x.xml -> /proc/self/environ``) is never read.
+
+    The walk keeps its own stack, so a tree nested thousands of folders deep ends without a
+    RecursionError; a folder reached twice (a symlink loop) is listed once.
+    """
     seen: set[tuple[int, int]] = set()
     inside = os.path.realpath(root)
-
-    def onerror(error: OSError) -> None:
-        errors.append(f"{error.filename}: {error.strerror or error}")
-
-    for folder, dirs, files in os.walk(root, onerror=onerror, followlinks=True):
+    stack = [str(root)]
+    while stack:
+        folder = stack.pop()
         try:
-            stat = os.stat(folder)
+            status = os.stat(folder)
         except OSError:
             continue
-        key = (stat.st_dev, stat.st_ino)
+        key = (status.st_dev, status.st_ino)
         if key in seen:
-            dirs[:] = []  # a symlink loop
-            continue
+            continue  # a symlink loop
         seen.add(key)
-        dirs[:] = sorted(d for d in dirs if _within(os.path.join(folder, d), inside))
+        dirs: list[str] = []
+        files: list[str] = []
+        try:
+            with os.scandir(folder) as entries:
+                for entry in entries:
+                    try:
+                        is_dir = entry.is_dir()
+                    except OSError:
+                        is_dir = False
+                    (dirs if is_dir else files).append(entry.name)
+        except OSError as error:
+            errors.append(f"{error.filename}: {error.strerror or error}")
+            continue
         for name in files:
             if name.endswith(".xml") and _within(os.path.join(folder, name), inside):
                 yield Path(folder) / name
+        below = sorted(d for d in dirs if _within(os.path.join(folder, d), inside))
+        stack.extend(os.path.join(folder, d) for d in reversed(below))
+
+
+def _is_file(path: Path) -> bool:
+    try:
+        return path.is_file()
+    except OSError:  # a name too long to stat, say
+        return False
 
 
 def _within(path: str, root: str) -> bool:
@@ -92,11 +134,14 @@ def sidecar_for(path: str) -> str | None:
     return candidate if os.path.isfile(candidate) else None
 
 
-def read_target(target: Target, stdin_filename: str | None) -> tuple[str, bytes]:
+def read_target(
+    target: Target, stdin_filename: str | None, max_bytes: int = DEFAULT_MAX_BYTES
+) -> tuple[str, bytes]:
+    """The reported path and the bytes of ``target``; OSError (one line in ``strerror``) for
+    what is not a regular file (a FIFO, ``/dev/zero``) or holds more than ``max_bytes``."""
     if target.path == "-":
-        return stdin_filename or "-", sys.stdin.buffer.read()
-    with open(target.path, "rb") as handle:
-        return target.path, handle.read()
+        return stdin_filename or "-", read_capped(sys.stdin.buffer, max_bytes)
+    return target.path, read_regular(target.path, max_bytes)
 
 
 def lint_target(
@@ -105,6 +150,7 @@ def lint_target(
     geometry_spec: str | None,
     stdin_filename: str | None = None,
     cache: Cache | None = None,
+    max_bytes: int = DEFAULT_MAX_BYTES,
 ) -> FileReport:
     """Read and lint one target, suppression comments applied.
 
@@ -113,7 +159,7 @@ def lint_target(
     UsageError on a bad geometry.
     """
 
-    path, data = read_target(target, stdin_filename)
+    path, data = read_target(target, stdin_filename, max_bytes)
     judged = target.path if target.path != "-" else (stdin_filename or "-")
     geometry = declared_geometry(judged, geometry_spec, base.geometry)
     options = replace(base, geometry=geometry, named=target.named)

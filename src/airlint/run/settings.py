@@ -27,6 +27,7 @@ from airlint.run.config import (
     rule_codes,
 )
 from airlint.run.runner import load_geometry_spec
+from airlint.source.reading import DEFAULT_MAX_BYTES
 
 if TYPE_CHECKING:
     from airlint.math.layout import Geometry
@@ -55,6 +56,7 @@ class Settings:
     fail_on: str | None = None
     strict: bool = False
     format: str | None = None
+    max_file_size: int = DEFAULT_MAX_BYTES  # --max-file-size: the most bytes read of a file
     # check
     jobs: int | None = None
     no_cache: bool = False

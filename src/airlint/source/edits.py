@@ -36,8 +36,11 @@ def line_indent(document: Document, offset: int) -> bytes:
 
 
 def line_ending(document: Document) -> bytes:
-    """The file's line ending: CRLF if its first line ends with one, else LF."""
+    """The file's line ending: CRLF if its first line ends with one, CR in a file with CR
+    and no LF (classic Mac), else LF."""
     first = document.data.find(b"\n")
+    if first < 0 and b"\r" in document.data:
+        return b"\r"
     return b"\r\n" if first > 0 and document.data[first - 1 : first] == b"\r" else b"\n"
 
 

@@ -44,5 +44,5 @@ class IncludeNotFound(Rule):
     @classmethod
     def check(cls, context: Context) -> None:
         for problem in context.shared(include_walk).problems:
-            if problem.kind in ("missing",):
+            if problem.kind in ("missing", "invalid"):
                 context.report(cls, problem.element.start, problem.element.end, problem.message)
