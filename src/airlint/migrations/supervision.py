@@ -793,6 +793,19 @@ def _literal_index(index: str, airframe: Airframe) -> int | None:
     return None
 
 
+def _prefix_counts(airframe: Airframe) -> dict[str, int]:
+    """How many sections have each prefix, counted once per airframe (not once per section,
+    which made a file of thousands of SUPERVISION_ sections quadratic)."""
+    cached: tuple[int, dict[str, int]] | None = airframe.__dict__.get("_prefix_counts")
+    if cached is None or cached[0] != len(airframe.sections):
+        counts: dict[str, int] = {}
+        for section in airframe.sections:
+            counts[section.prefix] = counts.get(section.prefix, 0) + 1
+        cached = (len(airframe.sections), counts)
+        airframe.__dict__["_prefix_counts"] = cached
+    return cached[1]
+
+
 def supervision_fix(
     document: Document,
     airframe: Airframe,
@@ -802,10 +815,8 @@ def supervision_fix(
     """Migrate a SUPERVISION_ section per docs/design/airframe-format.md §3.2 (None if MOTOR_MIXING_
     exists). Where the legacy build did not run the table, the fix has no edits and its message
     says why. ``paparazzi_home`` lets it search the loaded modules for the old names."""
-    if (
-        airframe.sections_with_prefix(MIXING_PREFIX)
-        or len(airframe.sections_with_prefix(SUPERVISION_PREFIX)) > 1
-    ):
+    counts = _prefix_counts(airframe)
+    if counts.get(MIXING_PREFIX) or counts.get(SUPERVISION_PREFIX, 0) > 1:
         return None  # which section the build would keep is a decision for the user
     home = Path(paparazzi_home) if paparazzi_home else None
     return _Migration(document, airframe, table, home).run()

@@ -48,25 +48,39 @@ def display_path(path: str, root: Path) -> str:
     return relative_path(path, root) or path
 
 
-def located(result: RunResult) -> Iterator[tuple[Finding, str]]:
-    """Every finding with the text of its first source line (empty when unknown)."""
+def located(result: RunResult) -> Iterator[tuple[Finding, int, str]]:
+    """Every finding with the text of its first source line (empty when unknown) and the
+    number of that line. Each line is decoded once however many findings it holds, so a
+    one-line file with thousands of findings costs its length, not length times findings."""
     for report in result.checked:
         source = report.source
+        last, text = 0, ""
         for finding in report.findings:
-            text = source.line_text(finding.line) if source is not None and source.data else ""
-            yield finding, text
+            if finding.line != last:
+                last = finding.line
+                text = source.line_text(last) if source is not None and source.data else ""
+            yield finding, last, text
 
 
 def fingerprints(result: RunResult, root: Path) -> Iterator[tuple[Finding, str]]:
     """Every finding with a fingerprint that survives edits elsewhere in the file.
 
     It hashes the code, the repository-relative path and the finding's source line without
-    surrounding blanks (not the line number), and ends in ``:N`` to number repeats.
+    surrounding blanks (not the line number), and ends in ``:N`` to number repeats. A line is
+    hashed once per code and path, not once per finding on it.
     """
     seen: Counter[str] = Counter()
-    for finding, text in located(result):
-        key = "\0".join((finding.code, display_path(finding.path, root), text.strip()))
-        digest = hashlib.sha256(key.encode("utf-8", "replace")).hexdigest()[:32]
+    digests: dict[tuple[str, str, int], str] = {}
+    current: object = None
+    for finding, line, text in located(result):
+        if text is not current:
+            current, digests = text, {}
+        shown = display_path(finding.path, root)
+        digest = digests.get((finding.code, shown, line))
+        if digest is None:
+            key = "\0".join((finding.code, shown, text.strip()))
+            digest = hashlib.sha256(key.encode("utf-8", "replace")).hexdigest()[:32]
+            digests[(finding.code, shown, line)] = digest
         seen[digest] += 1
         yield finding, f"{digest}:{seen[digest]}"
 

@@ -26,13 +26,14 @@ def printable(text: str) -> str:
     return text.translate(_CONTROL)
 
 
-def snippet(document: Source, finding: Finding) -> tuple[str, str]:
+def snippet(document: Source, finding: Finding, line: str | None = None) -> tuple[str, str]:
     """The finding's first source line and a caret line under its span on that line.
 
     A long line is cut to the span and :data:`SNIPPET_CONTEXT` characters around it, so the
-    output stays proportional to the findings, not to findings times line length.
+    output stays proportional to the findings, not to findings times line length. ``line``
+    is :func:`shown_line` of the finding's line, when the caller already has it.
     """
-    text = printable(document.line_text(finding.line).expandtabs(1))
+    text = shown_line(document, finding.line) if line is None else line
     start = finding.column - 1
     width = (
         finding.end_column - finding.column
@@ -46,6 +47,11 @@ def snippet(document: Source, finding: Finding) -> tuple[str, str]:
     tail = "…" if end < len(text) else ""
     shown = head + text[begin:end] + tail
     return shown, " " * (start - begin + len(head)) + "^" + "~" * (width - 1)
+
+
+def shown_line(document: Source, line: int) -> str:
+    """Source ``line`` as snippets show it: tabs as one space, control characters replaced."""
+    return printable(document.line_text(line).expandtabs(1))
 
 
 def summary(result: RunResult) -> str:
@@ -65,6 +71,7 @@ def summary(result: RunResult) -> str:
 def _lines(result: RunResult, full: bool) -> list[tuple[str, str]]:
     lines: list[tuple[str, str]] = []  # (text, style)
     for file_report in result.checked:
+        last, line = 0, ""  # each source line is prepared once, however many findings it holds
         for finding in file_report.findings:
             label = finding.severity.label
             lines.append(
@@ -77,7 +84,9 @@ def _lines(result: RunResult, full: bool) -> list[tuple[str, str]]:
                 )
             )
             if full and file_report.source is not None and file_report.source.data:
-                source, caret = snippet(file_report.source, finding)
+                if finding.line != last:
+                    last, line = finding.line, shown_line(file_report.source, finding.line)
+                source, caret = snippet(file_report.source, finding, line)
                 lines.append((f"  {source}", ""))
                 lines.append((f"  {caret}", _STYLES[label]))
     if full:

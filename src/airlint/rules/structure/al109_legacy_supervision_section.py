@@ -54,18 +54,20 @@ class LegacySupervisionSection(Rule):
 
     @classmethod
     def check(cls, context: Context) -> None:
+        makefile = _makefile_text(context.airframe)  # once per file, not once per section
+        nps = "NPS_NO_SUPERVISION" not in makefile and _runs_nps(context.airframe, makefile)
+        home = find_home(context.path, context.options.paparazzi_home)
         for table in mixing_tables(context.airframe):
             if not table.legacy:
                 continue
             element = table.section.element
-            dead = _dead_in_its_era(context.airframe, table)
+            dead = _dead_in_its_era(context.airframe, table, makefile, nps)
             before = len(context.findings)
             if dead is None:
                 message = (
                     "SUPERVISION_ section is dead since Paparazzi v5.0; migrate it to "
                     'name="MIXING" prefix="MOTOR_MIXING_"'
                 )
-                home = find_home(context.path, context.options.paparazzi_home)
                 fix = supervision_fix(context.document, context.airframe, table, home)
                 if fix is not None and not fix.edits:  # a refusal: its reason, and no fix
                     message, fix = f"{message} by hand ({fix.message})", None
@@ -102,16 +104,18 @@ def _makefile_text(airframe: Airframe) -> str:
     return "\n".join(parts)
 
 
-def _dead_in_its_era(airframe: Airframe, table: MixingTable) -> str | None:
+def _dead_in_its_era(
+    airframe: Airframe, table: MixingTable, makefile: str, nps: bool
+) -> str | None:
     """Why the section was read by nothing even before v5.0 (None when its driver read it).
 
     Only the trims of an AscTec v1 driver, which mixes on the speed controllers and read
     SUPERVISION_TRIM_A/E/R alone (until 2012); or no actuators driver that ran supervision at
-    all (heli, or a passthrough firmware) and no NPS target that ran it.
+    all (heli, or a passthrough firmware) and no NPS target that ran it. ``makefile`` is
+    :func:`_makefile_text` and ``nps`` whether an NPS target ran supervision, both per file.
     """
     names = [define.name for define in table.section.defines]
     has_table = any(name in _TABLE_DEFINES or name.endswith("_COEF") for name in names)
-    makefile = _makefile_text(airframe)
     actuators = [module for module in airframe.modules if module.name == "actuators"]
     if not has_table:
         asctec_v1 = any((module.type or "").lower() == "asctec" for module in actuators) or bool(
@@ -119,7 +123,7 @@ def _dead_in_its_era(airframe: Airframe, table: MixingTable) -> str | None:
         )
         if asctec_v1 and "ASCTEC_V2" not in makefile.upper():
             return "holds only trims for the AscTec v1 driver, which mixes on the speed controllers"
-    if "NPS_NO_SUPERVISION" not in makefile and _runs_nps(airframe, makefile):
+    if nps:
         return None  # the booz-era simulator ran supervision
     firmwares = {(element.get("name") or "").lower() for element in airframe.firmware_elements}
     if actuators and all((module.type or "").lower() == "heli" for module in actuators):
