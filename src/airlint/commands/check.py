@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import argparse
 import os
-import stat
 import sys
 from typing import TYPE_CHECKING, Any
 
 from airlint import reporters
 from airlint.errors import UsageError
 from airlint.findings import Severity
-from airlint.fixes.writer import write_atomic
+from airlint.fixes import engine as fixer
 from airlint.migrations.request import FixRequest
 from airlint.reporters.result import RunResult
 from airlint.rules.suppressions import add_suppressions
@@ -167,6 +166,8 @@ def run(args: argparse.Namespace) -> int:
     cache = None
     if not (settings.no_cache or settings.add_suppressions):
         cache = Cache(cache_dir())
+        if cache.refused:
+            print(f"airlint: note: no result cache in this run: {cache.refused}", file=sys.stderr)
 
     def job(target: Target) -> FileReport:
         options = settings.lint_options(target.path)
@@ -185,7 +186,7 @@ def run(args: argparse.Namespace) -> int:
         result.reports.append(report)
         levels[report.path] = settings.fail_level(target.path)
     if settings.add_suppressions:
-        _add_suppressions(result)
+        _add_suppressions(result, settings.max_file_size)
     else:
         color = sys.stdout.isatty() and "NO_COLOR" not in os.environ
         reporters.get(format_name)(result, sys.stdout, color)
@@ -230,16 +231,25 @@ def partial_root_notes(settings: Settings, result: RunResult) -> list[str]:
     ]
 
 
-def _add_suppressions(result: RunResult) -> None:
-
+def _add_suppressions(result: RunResult, max_bytes: int) -> None:
+    """Insert the comments through the fixer's one writer, with all of its guarantees: the file
+    is locked, must still hold the bytes that were checked, and is refused when read-only, in a
+    read-only folder or hard-linked; owner and mode are kept; the write is atomic."""
     comments = files = 0
     for report in result.checked:
         if not report.findings or report.document is None:
             continue
         data, added = add_suppressions(report.document, report.findings)
         try:
-            target = os.path.realpath(report.path)
-            write_atomic(target, data, mode=stat.S_IMODE(os.stat(target).st_mode))
+            with fixer.locked(report.path, max_bytes) as locked:
+                if locked.data != report.document.data:
+                    raise fixer.WriteError("the file changed on disk after it was checked")
+                fixer.write_atomic(locked, data)
+        except fixer.WriteError as error:
+            result.errors.append(
+                f"{report.path}: no suppression added: {error}; the original is unchanged"
+            )
+            continue
         except OSError as error:
             result.errors.append(f"{report.path}: cannot write: {error.strerror or error}")
             continue

@@ -5,14 +5,28 @@ An entry is found again only for the same bytes, the same reported path, the sam
 the same airlint (its version and the size and modification time of each of its modules). Files
 with an ``<include>`` are never cached, because what they include can change without them.
 Entries live in ``.airlint_cache/`` under the current folder (or ``AIRLINT_CACHE_DIR``), one
-small JSON file each, written atomically; a damaged entry is ignored.
+small JSON file each, written atomically.
+
+A repository cannot plant results: each entry carries an HMAC-SHA256, over its key and its
+body, under a secret key kept outside any repository (``airlint/cache-key`` in
+``$XDG_CACHE_HOME``, else ``~/.cache``, created 0600 on first use). An entry whose HMAC or any
+field's type or range is wrong is ignored (the file is linted again). The cache folder is used
+only when airlint created it (or it is an empty folder of the user's), is a real folder (not a
+symlink) owned by the user, and carries airlint's ``CACHEDIR.TAG``; otherwise the run goes
+without cache and says so once on standard error. airlint never writes a file in a folder it
+did not create, and never follows a symlink for it.
 """
 
 from __future__ import annotations
 
+import errno
 import hashlib
+import hmac
 import json
 import os
+import secrets
+import stat
+from contextlib import suppress
 from pathlib import Path
 from typing import Any
 
@@ -24,23 +38,42 @@ from airlint.rules.engine import FileReport
 from airlint.source.scanner import Source
 
 CACHE_DIR_NAME = ".airlint_cache"
-_FORMAT = "1"
+_FORMAT = "2"
+TAG = "Signature: 8a477f597d28d172789f06886806bc55\n# airlint's result cache\n"
+KEY_BYTES = 32
 
 
 def cache_dir() -> Path:
     return Path(os.environ.get("AIRLINT_CACHE_DIR") or CACHE_DIR_NAME)
 
 
+def key_file() -> Path:
+    """Where the cache's secret key lives: outside any repository, in the user's cache."""
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "airlint" / "cache-key"
+
+
 class Cache:
-    """Look up and store the reports of one run."""
+    """Look up and store the reports of one run.
+
+    ``refused`` says why the cache is not used in this run (empty when it is); then
+    :meth:`key` is always None and nothing is read or written.
+    """
 
     def __init__(self, folder: Path) -> None:
         self.folder = folder
         self._code = _code_fingerprint()
+        self.refused = ""
+        self._secret = b""
+        try:
+            self._secret = _secret_key(key_file())
+            _prepare(folder)
+        except _Refused as refusal:
+            self.refused = str(refusal)
 
     def key(self, data: bytes, path: str, options: LintOptions) -> str | None:
         """The entry's key, or None when the file must not be cached."""
-        if b"<include" in data:
+        if self.refused or b"<include" in data:
             return None
 
         digest = hashlib.sha256()
@@ -57,12 +90,20 @@ class Cache:
         digest.update(data)
         return digest.hexdigest()
 
-    def get(self, key: str, data: bytes) -> FileReport | None:
+    def _mac(self, key: str, body: bytes) -> str:
+        return hmac.new(self._secret, key.encode() + b"\0" + body, hashlib.sha256).hexdigest()
+
+    def get(self, key: str, data: bytes, path: str | None = None) -> FileReport | None:
+        """The stored report, or None when there is none or it is not exactly what airlint
+        wrote for this key (a forged, edited or damaged entry)."""
         try:
-            entry = json.loads((self.folder / key[:2] / f"{key}.json").read_text("utf-8"))
-            findings = [_finding(item) for item in entry["findings"]]
-            return FileReport(entry["path"], findings, entry["skipped"], source=Source(data))
-        except (OSError, ValueError, KeyError, TypeError):
+            raw = _read_entry(self.folder / key[:2] / f"{key}.json")
+            mac, _, body = raw.partition(b"\n")
+            if not hmac.compare_digest(mac, self._mac(key, body).encode()):
+                return None
+            entry = json.loads(body.decode("utf-8"))
+            return _report(entry, data, path)
+        except (OSError, ValueError, KeyError, TypeError, IndexError, AttributeError):
             return None
 
     def put(self, key: str, report: FileReport) -> None:
@@ -71,21 +112,112 @@ class Cache:
             "skipped": report.skipped,
             "findings": [_finding_entry(finding) for finding in report.findings],
         }
+        body = json.dumps(entry).encode()
         folder = self.folder / key[:2]
         try:
-            folder.mkdir(parents=True, exist_ok=True)
-            _mark(self.folder)
-            write_atomic(str(folder / f"{key}.json"), json.dumps(entry).encode(), durable=False)
+            with suppress(FileExistsError):
+                os.mkdir(folder, 0o700)
+            if not _own_folder(folder):
+                return
+            data = self._mac(key, body).encode() + b"\n" + body
+            write_atomic(str(folder / f"{key}.json"), data, durable=False)
         except OSError:
             pass  # a cache that cannot be written only costs time
 
 
-def _mark(folder: Path) -> None:
-    """Tag the folder as a cache (backup tools skip it) and keep it out of git."""
+class _Refused(Exception):
+    """The cache cannot be used safely in this run; the text says why."""
+
+
+def _own_folder(path: Path) -> bool:
+    """A real folder (not a symlink) owned by this user."""
+    try:
+        status = os.lstat(path)
+    except OSError:
+        return False
+    return stat.S_ISDIR(status.st_mode) and _mine(status)
+
+
+def _mine(status: os.stat_result) -> bool:
+    return not hasattr(os, "getuid") or status.st_uid == os.getuid()
+
+
+def _prepare(folder: Path) -> None:
+    """Make ``folder`` the cache: create it fresh (0700), or accept it when it is a real
+    folder of this user's that airlint tagged (or an empty one, then tagged); raises
+    :class:`_Refused` otherwise. Markers are written atomically, so a full disk leaves none
+    half written, and a missing or damaged one is repaired."""
+    try:
+        os.mkdir(folder, 0o700)
+        fresh = True
+    except FileExistsError:
+        fresh = False
+    except OSError as error:
+        raise _Refused(f"cannot create {folder}: {error.strerror or error}") from None
+    try:
+        status = os.lstat(folder)
+    except OSError as error:
+        raise _Refused(f"{folder}: {error.strerror or error}") from None
+    if stat.S_ISLNK(status.st_mode):
+        raise _Refused(f"{folder} is a symlink, which airlint does not follow for its cache")
+    if not stat.S_ISDIR(status.st_mode) or not _mine(status):
+        raise _Refused(f"{folder} is not a folder of this user's")
     tag = folder / "CACHEDIR.TAG"
-    if not tag.exists():
-        tag.write_text("Signature: 8a477f597d28d172789f06886806bc55\n# airlint's result cache\n")
-        (folder / ".gitignore").write_text("*\n")
+    if not fresh and _read_small(tag) != TAG.encode():
+        try:
+            empty = not any(os.scandir(folder))
+        except OSError:
+            empty = False
+        if not empty:
+            raise _Refused(
+                f"{folder} already exists and is not airlint's cache (no CACHEDIR.TAG of "
+                "airlint's); airlint writes only into a cache folder it made"
+            )
+    try:
+        if _read_small(tag) != TAG.encode():
+            write_atomic(str(tag), TAG.encode(), durable=False)
+        if _read_small(folder / ".gitignore") != b"*\n":
+            write_atomic(str(folder / ".gitignore"), b"*\n", durable=False)
+    except OSError as error:
+        raise _Refused(f"cannot write in {folder}: {error.strerror or error}") from None
+
+
+def _read_small(path: Path, limit: int = 4096) -> bytes | None:
+    """The bytes of a small regular file, not through a symlink; None otherwise."""
+    try:
+        return _read_entry(path, limit)
+    except OSError:
+        return None
+
+
+def _read_entry(path: Path, limit: int = 16 * 1024 * 1024) -> bytes:
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_NONBLOCK", 0))
+    with os.fdopen(fd, "rb") as handle:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            raise OSError(errno.EINVAL, "not a regular file")
+        data = handle.read(limit + 1)
+    if len(data) > limit:
+        raise OSError(errno.EFBIG, "too big")
+    return data
+
+
+def _secret_key(path: Path) -> bytes:
+    """The cache's secret key, created on first use (0600, in a 0700 folder)."""
+    try:
+        key = _read_entry(path, KEY_BYTES)
+    except FileNotFoundError:
+        key = b""
+    except OSError as error:
+        raise _Refused(f"cannot read the cache key {path}: {error.strerror or error}") from None
+    if len(key) == KEY_BYTES:
+        return key
+    try:
+        path.parent.mkdir(mode=0o700, parents=True, exist_ok=True)
+        key = secrets.token_bytes(KEY_BYTES)
+        write_atomic(str(path), key, mode=0o600)
+    except OSError as error:
+        raise _Refused(f"cannot create the cache key {path}: {error.strerror or error}") from None
+    return key
 
 
 def _code_fingerprint() -> str:
@@ -112,18 +244,48 @@ def _finding_entry(finding: Finding) -> dict[str, Any]:
     }
 
 
-def _finding(entry: dict[str, Any]) -> Finding:
+def _report(entry: Any, data: bytes, path: str | None) -> FileReport:
+    """The report an entry holds; ValueError unless every field has its type and range."""
+    _expect(isinstance(entry, dict) and set(entry) == {"path", "skipped", "findings"})
+    _expect(isinstance(entry["path"], str) and (path is None or entry["path"] == path))
+    _expect(isinstance(entry["skipped"], bool) and isinstance(entry["findings"], list))
+    findings = [_finding(item, entry["path"], len(data)) for item in entry["findings"]]
+    return FileReport(entry["path"], findings, entry["skipped"], source=Source(data))
+
+
+def _expect(condition: bool) -> None:
+    if not condition:
+        raise ValueError("a damaged cache entry")
+
+
+def _integer(value: Any, low: int, high: int) -> int:
+    _expect(type(value) is int and low <= value <= high)
+    return int(value)
+
+
+def _finding(entry: Any, path: str, size: int) -> Finding:
+    _expect(isinstance(entry, dict) and set(entry) == {*_FINDING_FIELDS, "severity", "fix"})
+    for name in ("path", "code", "name", "message", "severity"):
+        _expect(isinstance(entry[name], str))
+    _expect(entry["path"] == path and entry["code"] in load_all())
+    start = _integer(entry["start"], 0, size)
+    _integer(entry["end"], start, size)
+    for name in ("line", "column", "end_line", "end_column"):
+        _integer(entry[name], 1, size + 1)
     fix = entry["fix"]
+    if fix is not None:
+        _expect(isinstance(fix, dict) and set(fix) == {"applicability", "message", "edits"})
+        _expect(fix["applicability"] in ("safe", "unsafe") and isinstance(fix["message"], str))
+        _expect(isinstance(fix["edits"], list))
+        edits = []
+        for edit in fix["edits"]:
+            _expect(isinstance(edit, list) and len(edit) == 3 and isinstance(edit[2], str))
+            low = _integer(edit[0], 0, size)
+            edits.append(Edit(low, _integer(edit[1], low, size), bytes.fromhex(edit[2])))
     return Finding(
         **{name: entry[name] for name in _FINDING_FIELDS},
         severity=Severity.parse(entry["severity"]),
-        fix=None
-        if fix is None
-        else Fix(
-            fix["applicability"],
-            fix["message"],
-            tuple(Edit(start, end, bytes.fromhex(content)) for start, end, content in fix["edits"]),
-        ),
+        fix=None if fix is None else Fix(fix["applicability"], fix["message"], tuple(edits)),
     )
 
 
