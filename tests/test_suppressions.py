@@ -251,7 +251,7 @@ def test_add_suppressions_on_the_corpus(tmp_path: Path, capsys: pytest.CaptureFi
     """Every real airframe: only insertions, and afterwards nothing is reported."""
     corpus_files()
     folder = Path(shutil.copytree(CORPUS, tmp_path / "airframes"))
-    for copied in folder.rglob("*"):  # the corpus is read-only, which the writer respects
+    for copied in (folder, *folder.rglob("*")):  # a read-only corpus: the writer respects it
         copied.chmod(copied.stat().st_mode | 0o200)
     before = {path: path.read_bytes() for path in folder.rglob("*.xml")}
     status, _, err = run_cli(capsys, "check", "--isolated", "--add-suppressions", str(folder))
