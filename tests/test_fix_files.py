@@ -16,9 +16,9 @@ from pathlib import Path
 import pytest
 
 from airlint.fixes import engine as fixer
+from airlint.fixes import writer
 from airlint.fixes.engine import FixOptions, fix_bytes
 from airlint.rules.base import LintOptions
-from airlint.fixes import writer
 from tests.conftest import FIXTURES, run_cli
 
 NAMES = sorted(path.name for path in FIXTURES.glob("fix_*.xml"))

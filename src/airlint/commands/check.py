@@ -12,6 +12,8 @@ from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.fixes import engine as fixer
 from airlint.migrations.request import FixRequest
+from airlint.model.includes import locate_home, shown
+from airlint.reporters.base import escape_path
 from airlint.reporters.result import RunResult
 from airlint.rules.suppressions import add_suppressions
 from airlint.run.cache import Cache, cache_dir
@@ -172,7 +174,11 @@ def run(args: argparse.Namespace) -> int:
     def job(target: Target) -> FileReport:
         options = settings.lint_options(target.path)
         return lint_target(
-            target, options, settings.geometry, settings.stdin_filename, cache,
+            target,
+            options,
+            settings.geometry,
+            settings.stdin_filename,
+            cache,
             settings.max_file_size,
         )
 
@@ -191,9 +197,9 @@ def run(args: argparse.Namespace) -> int:
         color = sys.stdout.isatty() and "NO_COLOR" not in os.environ
         reporters.get(format_name)(result, sys.stdout, color)
     for note in partial_root_notes(settings, result):
-        print(f"airlint: note: {note}", file=sys.stderr)
+        print(f"airlint: note: {escape_path(note, percent=False)}", file=sys.stderr)
     for message in result.errors:
-        print(f"airlint: error: {message}", file=sys.stderr)
+        print(f"airlint: error: {escape_path(message, percent=False)}", file=sys.stderr)
     if settings.add_suppressions:
         return 2 if result.errors else 0
     return exit_status(result, Severity.ERROR, levels)
@@ -207,8 +213,6 @@ def partial_root_notes(settings: Settings, result: RunResult) -> list[str]:
     about a file, and one line per run says it where a finding per include or per file would
     repeat it hundreds of times over a corpus.
     """
-    from airlint.model.includes import locate_home, shown
-
     roots: dict[str, str] = {}
     looked: set[tuple[str, str | None]] = set()
     for report in result.checked:

@@ -13,6 +13,7 @@ from airlint.commands.check import add_lint_arguments, exit_status, settings_fro
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.fixes import engine as fixer
+from airlint.reporters.base import escape_path
 from airlint.reporters.result import RunResult
 from airlint.run.runner import declared_geometry, discover, load_geometry_spec, with_progress
 from airlint.run.settings import Settings
@@ -162,14 +163,15 @@ def _report(settings: Settings, targets: list[Target], totals: _Totals) -> None:
         for outcome in totals.outcomes:
             for applied in outcome.applied:
                 print(
-                    f"{outcome.path}:{applied.line}: {applied.codes} {applied.fix.message}",
+                    f"{escape_path(outcome.path)}:{applied.line}: {applied.codes} "
+                    f"{escape_path(applied.fix.message, percent=False)}",
                     file=stream,
                 )
     if not settings.diff:
         result = RunResult([outcome.report for outcome in totals.outcomes])
         reporters.get("text")(result, stream, stream.isatty() and "NO_COLOR" not in os.environ)
     for message in totals.errors:
-        print(f"airlint: error: {message}", file=sys.stderr)
+        print(f"airlint: error: {escape_path(message, percent=False)}", file=sys.stderr)
     fixed = sum(len(applied.findings) for o in totals.outcomes for applied in o.applied)
     verb = "Would fix" if settings.diff else "Fixed"
     line = (

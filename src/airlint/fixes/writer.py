@@ -127,7 +127,7 @@ def _find_renameat2() -> Callable[..., int] | None:
         ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_uint,
     ]  # fmt: skip
     function.restype = ctypes.c_int
-    return function  # type: ignore[no-any-return]
+    return function
 
 
 def _write_all(fd: int, data: bytes) -> None:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 from collections import Counter
 from collections.abc import Iterator
 from importlib import metadata
@@ -46,6 +47,38 @@ def relative_path(path: str, root: Path) -> str | None:
 def display_path(path: str, root: Path) -> str:
     """The repository-relative path when there is one, else the path as given."""
     return relative_path(path, root) or path
+
+
+def _escape_char(char: str) -> str:
+    if "\udc80" <= char <= "\udcff":  # a byte that was not UTF-8 (surrogateescape)
+        return f"%{ord(char) - 0xDC00:02X}"
+    return "".join(f"%{byte:02X}" for byte in char.encode("utf-8", "surrogatepass"))
+
+
+_NEEDS_ESCAPE = re.compile("[\x00-\x1f\x7f-\x9f\ud800-\udfff]")
+_NEEDS_ESCAPE_OR_PERCENT = re.compile("[%\x00-\x1f\x7f-\x9f\ud800-\udfff]")
+
+
+def escape_path(text: str, percent: bool = True) -> str:
+    """``text`` (a path, or a line holding one) safe to print in any format and any CI log.
+
+    As in GitHub's workflow commands, a character is written as ``%XX`` of its UTF-8 bytes:
+    control characters (CR and LF, which could start a forged ``::error`` line; ESC, which
+    drives terminals), the C1 controls, and each byte of a name that is not UTF-8. With
+    ``percent``, ``%`` itself becomes ``%25``, so that the escaping can be undone.
+    """
+    pattern = _NEEDS_ESCAPE_OR_PERCENT if percent else _NEEDS_ESCAPE
+    return pattern.sub(lambda match: _escape_char(match.group()), text)
+
+
+_LONE_SURROGATE = re.compile("[\ud800-\udfff]")
+
+
+def json_text(document: str) -> str:
+    """JSON written with ``ensure_ascii=False``, each lone surrogate (a non-UTF-8 byte of a
+    path) written as its ``\\uXXXX`` escape, as ``ensure_ascii=True`` writes it: the output
+    is then UTF-8 for any path bytes."""
+    return _LONE_SURROGATE.sub(lambda match: f"\\u{ord(match.group()):04x}", document)
 
 
 def located(result: RunResult) -> Iterator[tuple[Finding, int, str]]:

@@ -14,7 +14,13 @@ from pathlib import Path
 from typing import TextIO
 
 from airlint.findings import Finding
-from airlint.reporters.base import by_importance, display_path, level, repository_root
+from airlint.reporters.base import (
+    by_importance,
+    display_path,
+    escape_path,
+    level,
+    repository_root,
+)
 from airlint.reporters.result import RunResult
 
 PER_LEVEL_LIMIT = 10
@@ -31,7 +37,7 @@ def escape_property(text: str) -> str:
 
 def annotation(finding: Finding, root: Path) -> str:
     properties = {
-        "file": display_path(finding.path, root),
+        "file": escape_path(display_path(finding.path, root), percent=False),
         "line": finding.line,
         "col": finding.column,
         "endLine": finding.end_line,
@@ -61,7 +67,7 @@ def summary_table(findings: list[Finding], root: Path) -> str:
         "| --- | ---: | ---: | --- | --- | --- |",
     ]
     lines += [
-        f"| {_cell(display_path(f.path, root))} | {f.line} | {f.column} | {f.code} "
+        f"| {_cell(escape_path(display_path(f.path, root)))} | {f.line} | {f.column} | {f.code} "
         f"| {f.severity.label} | {_cell(f.message)} |"
         for f in findings
     ]

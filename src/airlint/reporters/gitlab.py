@@ -5,7 +5,13 @@ from __future__ import annotations
 import json
 from typing import Any, TextIO
 
-from airlint.reporters.base import display_path, fingerprints, level, repository_root
+from airlint.reporters.base import (
+    display_path,
+    fingerprints,
+    json_text,
+    level,
+    repository_root,
+)
 from airlint.reporters.result import RunResult
 
 
@@ -24,5 +30,4 @@ def report(result: RunResult, stream: TextIO, color: bool) -> None:
         }
         for finding, fingerprint in fingerprints(result, root)
     ]
-    json.dump(issues, stream, indent=2, ensure_ascii=False)
-    stream.write("\n")
+    stream.write(json_text(json.dumps(issues, indent=2, ensure_ascii=False)) + "\n")

@@ -5,10 +5,11 @@ from __future__ import annotations
 import json
 from typing import TextIO
 
+from airlint.reporters.base import json_text
 from airlint.reporters.json import finding_dict
 from airlint.reporters.result import RunResult
 
 
 def report(result: RunResult, stream: TextIO, color: bool) -> None:
     for finding in result.findings():
-        stream.write(json.dumps(finding_dict(finding), ensure_ascii=False) + "\n")
+        stream.write(json_text(json.dumps(finding_dict(finding), ensure_ascii=False)) + "\n")

@@ -2,10 +2,20 @@
 
 from __future__ import annotations
 
+import re
 from typing import TextIO
 from xml.etree import ElementTree
 
+from airlint.reporters.base import escape_path
 from airlint.reporters.result import RunResult
+
+_NOT_XML = re.compile("[^\t\n\r\x20-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
+
+
+def xml_text(text: str) -> str:
+    """``text`` with what XML 1.0 cannot hold (control characters, lone surrogates from
+    non-UTF-8 paths, U+FFFE/U+FFFF) escaped as ``%XX``, so the report stays well-formed."""
+    return _NOT_XML.sub(lambda match: escape_path(match.group(), percent=False), text)
 
 
 def report(result: RunResult, stream: TextIO, color: bool) -> None:
@@ -16,27 +26,30 @@ def report(result: RunResult, stream: TextIO, color: bool) -> None:
         suite = ElementTree.SubElement(
             suites,
             "testsuite",
-            name=file_report.path,
+            name=xml_text(escape_path(file_report.path)),
             tests=str(max(len(findings), 1)),
             failures=str(len(findings)),
             errors="0",
         )
         if not findings:
-            ElementTree.SubElement(suite, "testcase", name="airlint", classname=file_report.path)
+            ElementTree.SubElement(
+                suite, "testcase", name="airlint", classname=xml_text(escape_path(file_report.path))
+            )
         for finding in findings:
             case = ElementTree.SubElement(
                 suite,
                 "testcase",
                 name=f"{finding.code} {finding.name}",
-                classname=file_report.path,
-                file=finding.path,
+                classname=xml_text(escape_path(file_report.path)),
+                file=xml_text(escape_path(finding.path)),
                 line=str(finding.line),
             )
             failure = ElementTree.SubElement(
-                case, "failure", message=finding.message, type=finding.severity.label
+                case, "failure", message=xml_text(finding.message), type=finding.severity.label
             )
-            failure.text = (
-                f"{finding.path}:{finding.line}:{finding.column}: {finding.code} {finding.message}"
+            failure.text = xml_text(
+                f"{escape_path(finding.path)}:{finding.line}:{finding.column}: "
+                f"{finding.code} {finding.message}"
             )
         total += max(len(findings), 1)
         failures += len(findings)
@@ -50,8 +63,9 @@ def report(result: RunResult, stream: TextIO, color: bool) -> None:
             errors=str(len(result.errors)),
         )
         for message in result.errors:
-            case = ElementTree.SubElement(suite, "testcase", name=message, classname="airlint")
-            ElementTree.SubElement(case, "error", message=message)
+            shown = xml_text(escape_path(message, percent=False))
+            case = ElementTree.SubElement(suite, "testcase", name=shown, classname="airlint")
+            ElementTree.SubElement(case, "error", message=shown)
     suites.set("tests", str(total + len(result.errors)))
     suites.set("failures", str(failures))
     suites.set("errors", str(len(result.errors)))

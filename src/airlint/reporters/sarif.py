@@ -13,6 +13,7 @@ from airlint.findings import Finding
 from airlint.reporters.base import (
     fingerprints,
     information_uri,
+    json_text,
     level,
     relative_path,
     repository_root,
@@ -120,5 +121,5 @@ def sarif_log(result: RunResult, root: Path) -> dict[str, Any]:
 
 
 def report(result: RunResult, stream: TextIO, color: bool) -> None:
-    json.dump(sarif_log(result, repository_root()), stream, indent=2, ensure_ascii=False)
-    stream.write("\n")
+    log = json.dumps(sarif_log(result, repository_root()), indent=2, ensure_ascii=False)
+    stream.write(json_text(log) + "\n")

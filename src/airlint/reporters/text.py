@@ -9,6 +9,7 @@ from collections import Counter
 from typing import TextIO
 
 from airlint.findings import Finding
+from airlint.reporters.base import escape_path
 from airlint.reporters.result import RunResult
 from airlint.source.scanner import Source
 
@@ -77,7 +78,7 @@ def _lines(result: RunResult, full: bool) -> list[tuple[str, str]]:
             lines.append(
                 (
                     printable(
-                        f"{finding.path}:{finding.line}:{finding.column}: "
+                        f"{escape_path(finding.path)}:{finding.line}:{finding.column}: "
                         f"{finding.code} [{label}] {finding.message}"
                     ),
                     _STYLES[label],
