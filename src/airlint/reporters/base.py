@@ -71,13 +71,13 @@ def escape_path(text: str, percent: bool = True) -> str:
     return pattern.sub(lambda match: _escape_char(match.group()), text)
 
 
-_LONE_SURROGATE = re.compile("[\ud800-\udfff]")
+_LONE_SURROGATE = re.compile("[\x7f-\x9f\ud800-\udfff]")
 
 
 def json_text(document: str) -> str:
     """JSON written with ``ensure_ascii=False``, each lone surrogate (a non-UTF-8 byte of a
-    path) written as its ``\\uXXXX`` escape, as ``ensure_ascii=True`` writes it: the output
-    is then UTF-8 for any path bytes."""
+    path) and DEL and C1 control written as its ``\\uXXXX`` escape, as ``ensure_ascii=True``
+    writes it: the output is then UTF-8 for any path bytes, and drives no terminal."""
     return _LONE_SURROGATE.sub(lambda match: f"\\u{ord(match.group()):04x}", document)
 
 
