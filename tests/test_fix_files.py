@@ -16,6 +16,7 @@ from pathlib import Path
 import pytest
 
 from airlint.fixes import engine as fixer
+from airlint.fixes import writer
 from airlint.fixes.engine import FixOptions, fix_bytes
 from airlint.rules.base import LintOptions
 from tests.conftest import FIXTURES, run_cli
@@ -159,6 +160,7 @@ def test_a_failed_rename_leaves_the_original(
         real_replace(source, target)
 
     monkeypatch.setattr(os, "replace", replace)
+    monkeypatch.setattr(writer, "exchange", lambda first, second: False)  # rename, not exchange
     status, _, err = run_cli(capsys, "fix", str(bad), str(good))
     _assert_refused(
         status, err, bad, good, original, f"cannot write it: {os.strerror(errno.EXDEV)}"

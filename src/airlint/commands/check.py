@@ -4,15 +4,15 @@ from __future__ import annotations
 
 import argparse
 import os
-import stat
 import sys
 from typing import TYPE_CHECKING, Any
 
 from airlint import reporters
 from airlint.errors import UsageError
 from airlint.findings import Severity
-from airlint.fixes.writer import write_atomic
+from airlint.fixes import engine as fixer
 from airlint.migrations.request import FixRequest
+from airlint.reporters.base import escape_path
 from airlint.reporters.result import RunResult
 from airlint.rules.suppressions import add_suppressions
 from airlint.run.cache import Cache, cache_dir
@@ -25,6 +25,7 @@ from airlint.run.runner import (
     with_progress,
 )
 from airlint.run.settings import Settings
+from airlint.source.reading import DEFAULT_MAX_BYTES
 
 if TYPE_CHECKING:
     from airlint.reporters.result import RunResult
@@ -104,6 +105,25 @@ def add_lint_arguments(parser: argparse.ArgumentParser) -> None:
         help="the Paparazzi tree includes resolve against (default: PAPARAZZI_HOME, else the "
         "nearest folder above the airframe that holds conf/airframes)",
     )
+    parser.add_argument(
+        "--max-file-size",
+        metavar="BYTES",
+        type=byte_count,
+        default=DEFAULT_MAX_BYTES,
+        help="refuse a named file (or standard input) larger than this; a number of bytes, "
+        f"or with K, M or G (default: {DEFAULT_MAX_BYTES // 2**20}M)",
+    )
+
+
+def byte_count(text: str) -> int:
+    """``--max-file-size``: ``1000``, ``64K``, ``64M`` or ``2G`` (powers of 1024)."""
+    units = {"": 1, "K": 2**10, "M": 2**20, "G": 2**30}
+    number, unit = text.strip(), ""
+    if number[-1:].upper() in units and number[-1:].isalpha():
+        number, unit = number[:-1], number[-1].upper()
+    if not number.isascii() or not number.isdigit() or len(number) > 15 or int(number) < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a size (e.g. 1000, 64K, 64M, 2G)")
+    return int(number) * units[unit]
 
 
 def settings_from(args: argparse.Namespace) -> Settings:
@@ -120,6 +140,7 @@ def settings_from(args: argparse.Namespace) -> Settings:
         fail_on=getattr(args, "fail_on", None),
         strict=getattr(args, "strict", False),
         format=getattr(args, "format", None),
+        max_file_size=getattr(args, "max_file_size", DEFAULT_MAX_BYTES),
         jobs=getattr(args, "jobs", None),
         no_cache=getattr(args, "no_cache", False),
         add_suppressions=getattr(args, "add_suppressions", False),
@@ -147,10 +168,19 @@ def run(args: argparse.Namespace) -> int:
     cache = None
     if not (settings.no_cache or settings.add_suppressions):
         cache = Cache(cache_dir())
+        if cache.refused:
+            print(f"airlint: note: no result cache in this run: {cache.refused}", file=sys.stderr)
 
     def job(target: Target) -> FileReport:
         options = settings.lint_options(target.path)
-        return lint_target(target, options, settings.geometry, settings.stdin_filename, cache)
+        return lint_target(
+            target,
+            options,
+            settings.geometry,
+            settings.stdin_filename,
+            cache,
+            settings.max_file_size,
+        )
 
     outcomes = lint_all(
         targets, job, settings.jobs or default_jobs(), keep_trees=settings.add_suppressions
@@ -162,29 +192,38 @@ def run(args: argparse.Namespace) -> int:
         result.reports.append(report)
         levels[report.path] = settings.fail_level(target.path)
     if settings.add_suppressions:
-        _add_suppressions(result)
+        _add_suppressions(result, settings.max_file_size)
     else:
         color = sys.stdout.isatty() and "NO_COLOR" not in os.environ
         reporters.get(format_name)(result, sys.stdout, color)
     for note in partial_root_notes(settings, result):
-        print(f"airlint: note: {note}", file=sys.stderr)
+        print(f"airlint: note: {escape_path(note, percent=False)}", file=sys.stderr)
     for message in result.errors:
-        print(f"airlint: error: {message}", file=sys.stderr)
+        print(f"airlint: error: {escape_path(message, percent=False)}", file=sys.stderr)
     if settings.add_suppressions:
         return 2 if result.errors else 0
     return exit_status(result, Severity.ERROR, levels)
 
 
-def _add_suppressions(result: RunResult) -> None:
-
+def _add_suppressions(result: RunResult, max_bytes: int) -> None:
+    """Insert the comments through the fixer's one writer, with all of its guarantees: the file
+    is locked, must still hold the bytes that were checked, and is refused when read-only, in a
+    read-only folder or hard-linked; owner and mode are kept; the write is atomic."""
     comments = files = 0
     for report in result.checked:
         if not report.findings or report.document is None:
             continue
         data, added = add_suppressions(report.document, report.findings)
         try:
-            target = os.path.realpath(report.path)
-            write_atomic(target, data, mode=stat.S_IMODE(os.stat(target).st_mode))
+            with fixer.locked(report.path, max_bytes) as locked:
+                if locked.data != report.document.data:
+                    raise fixer.WriteError("the file changed on disk after it was checked")
+                fixer.write_atomic(locked, data)
+        except fixer.WriteError as error:
+            result.errors.append(
+                f"{report.path}: no suppression added: {error}; the original is unchanged"
+            )
+            continue
         except OSError as error:
             result.errors.append(f"{report.path}: cannot write: {error.strerror or error}")
             continue

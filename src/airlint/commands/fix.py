@@ -13,9 +13,11 @@ from airlint.commands.check import add_lint_arguments, exit_status, settings_fro
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.fixes import engine as fixer
+from airlint.reporters.base import escape_path
 from airlint.reporters.result import RunResult
 from airlint.run.runner import declared_geometry, discover, load_geometry_spec, with_progress
 from airlint.run.settings import Settings
+from airlint.source.reading import read_capped
 
 if TYPE_CHECKING:
     from airlint.fixes.engine import FixOptions, FixOutcome
@@ -116,7 +118,7 @@ def _fix_target(settings: Settings, target: Target, totals: _Totals) -> None:
         if target.path == "-":
             outcome = _fix_stdin(settings, path, options)
         else:
-            with fixer.locked(target.path) as locked:
+            with fixer.locked(target.path, settings.max_file_size) as locked:
                 fixer.remove_stale_temps(target.path)
                 outcome = fixer.fix_bytes(locked.data, path, options)
                 if outcome.changed and not settings.diff:
@@ -139,7 +141,8 @@ def _fix_target(settings: Settings, target: Target, totals: _Totals) -> None:
 
 def _fix_stdin(settings: Settings, path: str, options: FixOptions) -> FixOutcome:
 
-    outcome = fixer.fix_bytes(sys.stdin.buffer.read(), path, options)
+    data = read_capped(sys.stdin.buffer, settings.max_file_size)
+    outcome = fixer.fix_bytes(data, path, options)
     if not settings.diff:
         _write_stdout(outcome.data)
     return outcome
@@ -160,14 +163,15 @@ def _report(settings: Settings, targets: list[Target], totals: _Totals) -> None:
         for outcome in totals.outcomes:
             for applied in outcome.applied:
                 print(
-                    f"{outcome.path}:{applied.line}: {applied.codes} {applied.fix.message}",
+                    f"{escape_path(outcome.path)}:{applied.line}: {applied.codes} "
+                    f"{escape_path(applied.fix.message, percent=False)}",
                     file=stream,
                 )
     if not settings.diff:
         result = RunResult([outcome.report for outcome in totals.outcomes])
         reporters.get("text")(result, stream, stream.isatty() and "NO_COLOR" not in os.environ)
     for message in totals.errors:
-        print(f"airlint: error: {message}", file=sys.stderr)
+        print(f"airlint: error: {escape_path(message, percent=False)}", file=sys.stderr)
     fixed = sum(len(applied.findings) for o in totals.outcomes for applied in o.applied)
     verb = "Would fix" if settings.diff else "Fixed"
     line = (

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 from collections import Counter
 from collections.abc import Iterator
 from importlib import metadata
@@ -48,25 +49,71 @@ def display_path(path: str, root: Path) -> str:
     return relative_path(path, root) or path
 
 
-def located(result: RunResult) -> Iterator[tuple[Finding, str]]:
-    """Every finding with the text of its first source line (empty when unknown)."""
+def _escape_char(char: str) -> str:
+    if "\udc80" <= char <= "\udcff":  # a byte that was not UTF-8 (surrogateescape)
+        return f"%{ord(char) - 0xDC00:02X}"
+    return "".join(f"%{byte:02X}" for byte in char.encode("utf-8", "surrogatepass"))
+
+
+_NEEDS_ESCAPE = re.compile("[\x00-\x1f\x7f-\x9f\ud800-\udfff]")
+_NEEDS_ESCAPE_OR_PERCENT = re.compile("[%\x00-\x1f\x7f-\x9f\ud800-\udfff]")
+
+
+def escape_path(text: str, percent: bool = True) -> str:
+    """``text`` (a path, or a line holding one) safe to print in any format and any CI log.
+
+    As in GitHub's workflow commands, a character is written as ``%XX`` of its UTF-8 bytes:
+    control characters (CR and LF, which could start a forged ``::error`` line; ESC, which
+    drives terminals), the C1 controls, and each byte of a name that is not UTF-8. With
+    ``percent``, ``%`` itself becomes ``%25``, so that the escaping can be undone.
+    """
+    pattern = _NEEDS_ESCAPE_OR_PERCENT if percent else _NEEDS_ESCAPE
+    return pattern.sub(lambda match: _escape_char(match.group()), text)
+
+
+_LONE_SURROGATE = re.compile("[\x7f-\x9f\ud800-\udfff]")
+
+
+def json_text(document: str) -> str:
+    """JSON written with ``ensure_ascii=False``, each lone surrogate (a non-UTF-8 byte of a
+    path) and DEL and C1 control written as its ``\\uXXXX`` escape, as ``ensure_ascii=True``
+    writes it: the output is then UTF-8 for any path bytes, and drives no terminal."""
+    return _LONE_SURROGATE.sub(lambda match: f"\\u{ord(match.group()):04x}", document)
+
+
+def located(result: RunResult) -> Iterator[tuple[Finding, int, str]]:
+    """Every finding with the text of its first source line (empty when unknown) and the
+    number of that line. Each line is decoded once however many findings it holds, so a
+    one-line file with thousands of findings costs its length, not length times findings."""
     for report in result.checked:
         source = report.source
+        last, text = 0, ""
         for finding in report.findings:
-            text = source.line_text(finding.line) if source is not None and source.data else ""
-            yield finding, text
+            if finding.line != last:
+                last = finding.line
+                text = source.line_text(last) if source is not None and source.data else ""
+            yield finding, last, text
 
 
 def fingerprints(result: RunResult, root: Path) -> Iterator[tuple[Finding, str]]:
     """Every finding with a fingerprint that survives edits elsewhere in the file.
 
     It hashes the code, the repository-relative path and the finding's source line without
-    surrounding blanks (not the line number), and ends in ``:N`` to number repeats.
+    surrounding blanks (not the line number), and ends in ``:N`` to number repeats. A line is
+    hashed once per code and path, not once per finding on it.
     """
     seen: Counter[str] = Counter()
-    for finding, text in located(result):
-        key = "\0".join((finding.code, display_path(finding.path, root), text.strip()))
-        digest = hashlib.sha256(key.encode("utf-8", "replace")).hexdigest()[:32]
+    digests: dict[tuple[str, str, int], str] = {}
+    current: object = None
+    for finding, line, text in located(result):
+        if text is not current:
+            current, digests = text, {}
+        shown = display_path(finding.path, root)
+        digest = digests.get((finding.code, shown, line))
+        if digest is None:
+            key = "\0".join((finding.code, shown, text.strip()))
+            digest = hashlib.sha256(key.encode("utf-8", "replace")).hexdigest()[:32]
+            digests[(finding.code, shown, line)] = digest
         seen[digest] += 1
         yield finding, f"{digest}:{seen[digest]}"
 
