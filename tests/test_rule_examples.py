@@ -12,6 +12,7 @@ A few examples only fail under a declared layout or an option, which their headi
 from __future__ import annotations
 
 import re
+import shutil
 from collections.abc import Iterator
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -23,7 +24,7 @@ from airlint.math.geometry import load_geometry
 from airlint.migrations.request import FixRequest
 from airlint.rules.base import LintOptions, Rule, load_all
 from airlint.run.runner import lint_data
-from tests.conftest import GEOMETRIES
+from tests.conftest import FIXTURES, GEOMETRIES
 
 BLOCK = re.compile(r"^(?P<title>[^\n]*)::\n\n(?P<body>(?:[ \t]+[^\n]*\n|\n)+)", re.M)
 
@@ -71,6 +72,8 @@ INCLUDED = ("calib/imu_present.xml", "calib/imu.xml", "calib/imu_7.xml")
 """Files the include examples name, created under conf/airframes/mine of a Paparazzi root."""
 
 CONTEXT: dict[str, dict[str, object]] = {
+    "AL006": {"dtd": "v6"},
+    "AL007": {"folder": "old", "dtd": "v6"},
     "AL204": {"geometry": "seed_hexa.toml"},
     "AL602": {"normalization": "paparazzi"},
     "AL603": {"fix_request": FixRequest(expand_type=True)},
@@ -296,7 +299,19 @@ def lint_example(rule: type[Rule], snippet: str, root: Path) -> tuple[str, set[s
     context = CONTEXT.get(rule.code, {})
     hexa = context.get("hexa", HEXA)
     assert isinstance(hexa, dict)
-    text = wrap(snippet, hexa)
+    doctype = ""
+    if snippet.lstrip().startswith("<!DOCTYPE"):  # a DOCTYPE goes before the root
+        doctype, snippet = snippet.strip(), ""
+    text = wrap(snippet, hexa) if snippet else wrap("", hexa)
+    if "dtd" in context:  # the era's DTD where the tree keeps it, named by the DOCTYPE
+        dtd = FIXTURES / "dtd" / str(context["dtd"]) / "airframe.dtd"
+        shutil.copyfile(dtd, root / "conf" / "airframes" / "airframe.dtd")
+        doctype = doctype or '<!DOCTYPE airframe SYSTEM "../airframe.dtd">'
+    if doctype:
+        text = text.replace("?>\n", f"?>\n{doctype}\n", 1)
+    if "folder" in context:
+        folder = folder / str(context["folder"])
+        folder.mkdir(parents=True, exist_ok=True)
     path = folder / f"{rule.code}.xml"
     path.write_text(text)
     options = LintOptions(paparazzi_home=str(root))
