@@ -8,8 +8,8 @@ from typing import TYPE_CHECKING, TypeVar
 
 from airlint.findings import Finding
 from airlint.model.airframe import Airframe
-from airlint.rules.file import gate as file_rules
 from airlint.rules.base import FAMILIES, Context, LintOptions, Rule, family_rules
+from airlint.rules.file import gate as file_rules
 from airlint.source.scanner import Document, Source, scan
 
 if TYPE_CHECKING:
@@ -40,20 +40,34 @@ class FileReport:
         return FileReport(self.path, self.findings, self.skipped, source=source)
 
 
-def rules_to_run(options: LintOptions) -> list[tuple[str, list[type[Rule]]]]:
-    """The families after ``file`` that have an enabled rule, each with its enabled rules."""
+Plan = list[tuple[str, list[type[Rule]]]]
+# One entry, keyed by the selection function: a run lints every file with the same one.
+_last_plan: list[tuple[object, Plan]] = []
+
+
+def rules_to_run(options: LintOptions) -> Plan:
+    """The families after ``file`` that have an enabled rule, each with its enabled rules.
+
+    Computed once per selection, not once per file.
+    """
+    if _last_plan and _last_plan[0][0] is options.enabled:
+        return _last_plan[0][1]
     plan = []
     for family in FAMILIES[1:-1]:
         enabled = [rule for rule in family_rules(family) if options.enabled(rule.code)]
         if enabled:
             plan.append((family, enabled))
+    _last_plan[:] = [(options.enabled, plan)]
     return plan
 
 
-def lint_bytes(data: bytes, path: str, options: LintOptions | None = None) -> FileReport:
-    """Lint one file's bytes. Never raises for any input."""
+def lint_bytes(
+    data: bytes, path: str, options: LintOptions | None = None, lossless: bool = False
+) -> FileReport:
+    """Lint one file's bytes. Never raises for any input. ``lossless`` forces the pure-Python
+    scanner (the findings are the same; for tests and measurements)."""
     options = options or LintOptions()
-    document = scan(data)
+    document = scan(data, lossless)
     context = Context(path, document, options)
     if not file_rules.check(context):
         skipped = not options.named and not context.findings

@@ -59,6 +59,8 @@ def parse(document: Document) -> tuple[list[Directive], list[Token]]:
     """The file's suppression directives, and the ``airlint:`` comments that are malformed."""
     directives: list[Directive] = []
     malformed: list[Token] = []
+    if b"airlint" not in document.data:  # no directive can be there: spare the token list
+        return directives, malformed
     for index, token in enumerate(document.tokens):
         if token.kind != "comment":
             continue

@@ -20,6 +20,7 @@ from collections import Counter
 from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import NamedTuple
+from xml.parsers import expat
 
 _NAME = rb"[A-Za-z_:][-A-Za-z0-9_:.]*"
 # Attributes are separated by blanks, or follow a closing quote directly, as xml-light allows
@@ -245,14 +246,30 @@ _SOURCE_FIELDS = ("data", "bom", "encoding", "_line_starts", "_one_byte", "_mark
 
 
 class Document(Source):
-    """The scanned file: the original bytes, its tokens, its element tree and its problems."""
+    """The scanned file: the original bytes, its tokens, its element tree and its problems.
 
-    def __init__(self, data: bytes) -> None:
+    Two builders give the same tree: the lossless one (:class:`_Builder`, pure Python, for any
+    input) and, unless ``lossless`` is asked, a fast one driven by expat (C) for files that are
+    well-formed XML and that xml-light reads the same way. ``fast`` says which one ran; on the
+    fast path the token list is made on first use, by the lossless tokenizer.
+    """
+
+    def __init__(self, data: bytes, lossless: bool = False) -> None:
         super().__init__(data)
-        self.tokens: list[Token] = []
+        self._tokens: list[Token] | None = None
         self.problems: list[Problem] = []
         self.roots: list[Element] = []
-        _Builder(self).run()
+        self.fast = not lossless and _fast_build(self)
+        if not self.fast:
+            self.roots = []
+            self._tokens = []
+            _Builder(self).run()
+
+    @property
+    def tokens(self) -> list[Token]:
+        if self._tokens is None:
+            self._tokens = Document(self.data, lossless=True).tokens
+        return self._tokens
 
     @property
     def root(self) -> Element | None:
@@ -268,9 +285,140 @@ class Document(Source):
         return attributes
 
 
-def scan(data: bytes) -> Document:
-    """Scan ``data``. Never raises for any input."""
-    return Document(data)
+def scan(data: bytes, lossless: bool = False) -> Document:
+    """Scan ``data``. Never raises for any input. ``lossless`` forces the pure-Python builder
+    (the result is the same; this is for tests and measurements)."""
+    return Document(data, lossless)
+
+
+# A start tag as xml-light reads it when no quoted value holds a backslash; the tag name is
+# matched at the position expat gives, so this only has to find the tag's end.
+_START_TAG_RE = re.compile(rb"<" + _NAME + rb"(?:" + _FAST_ATTR + rb")*\s*/?>")
+_DOCTYPE_RE = re.compile(rb"<!DOCTYPE(?:[^>\[\"']|\"[^\"]*\"|'[^']*'|\[[^\]]*\])*>")
+
+
+class _NotFast(Exception):
+    """The fast builder cannot prove that it reads the file as the lossless one does."""
+
+
+def _fast_build(document: Document) -> bool:
+    """Build the element tree with expat; False (tree left empty) where the lossless builder
+    must run instead.
+
+    The fast path is taken only where it provably gives the lossless builder's tree and no
+    problem: the file is well-formed XML (so no tag is mismatched, unclosed or outside the
+    root), every construct ends where xml-light's reading ends it (checked against the next
+    construct's offset), and the text between constructs holds no ``>`` and no ``&`` that
+    xml-light rejects.
+    """
+    data = document.data
+    parser = expat.ParserCreate()
+    parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
+    stack: list[Element] = []
+    roots = document.roots
+    start_match = _START_TAG_RE.match
+    name_of = _NAME_RE.match
+    find = data.find
+    spans: list[int] = []  # start, end, start, end... of every construct, in order
+
+    def mark(start: int, end: int) -> None:
+        if end <= start or (spans and start < spans[-1]):
+            raise _NotFast
+        spans.append(start)
+        spans.append(end)
+
+    def start(_name: str, _attributes: object) -> None:
+        position = parser.CurrentByteIndex
+        head = name_of(data, position + 1)
+        if head is None:
+            raise _NotFast
+        name_end = head.end()
+        match = start_match(data, position)
+        if match is None:  # a backslash in a value: read it as xml-light does
+            _, closing = _parse_tag_attributes(data, name_end, document)
+            if closing is None:
+                raise _NotFast
+            end, self_closing = closing
+        else:
+            end = match.end()
+            self_closing = data[end - 2] == 0x2F
+        mark(position, end)
+        parent = stack[-1] if stack else None
+        element = Element(
+            data[position + 1 : name_end].decode("ascii"),
+            position,
+            end,
+            document,
+            parent,
+            self_closing,
+        )
+        if parent is None:
+            roots.append(element)
+        else:
+            parent.children.append(element)
+        stack.append(element)
+
+    def end(_name: str) -> None:
+        position = parser.CurrentByteIndex
+        element = stack.pop()
+        if element.self_closing:
+            if position != element.end:
+                raise _NotFast
+            return
+        close = find(b">", position) + 1
+        mark(position, close)
+        element.close = (position, close)
+
+    def closed_by(terminator: bytes) -> None:
+        position = parser.CurrentByteIndex
+        at = find(terminator, position)
+        if at < 0:
+            raise _NotFast
+        mark(position, at + len(terminator))
+
+    def doctype(*_: object) -> None:
+        begin = find(b"<!DOCTYPE", spans[-1] if spans else 0)
+        match = _DOCTYPE_RE.match(data, begin) if begin >= 0 else None
+        if match is None or not begin < parser.CurrentByteIndex <= match.end():
+            raise _NotFast
+        mark(begin, match.end())
+
+    def refuse(*_: object) -> None:
+        raise _NotFast
+
+    parser.StartElementHandler = start
+    parser.EndElementHandler = end
+    parser.CommentHandler = lambda _text: closed_by(b"-->")
+    parser.ProcessingInstructionHandler = lambda _target, _data: closed_by(b"?>")
+    parser.XmlDeclHandler = lambda *_: closed_by(b"?>")
+    parser.StartCdataSectionHandler = lambda: closed_by(b"]]>")
+    parser.StartDoctypeDeclHandler = doctype
+    parser.EntityDeclHandler = refuse
+    parser.ElementDeclHandler = refuse
+    parser.AttlistDeclHandler = refuse
+    parser.NotationDeclHandler = refuse
+    try:
+        parser.Parse(data, True)
+    except (_NotFast, expat.ExpatError, LookupError, ValueError):
+        document.roots = []
+        return False
+    suspect = data.count(b">") * 2 != len(spans) or _BARE_AMPERSAND_RE.search(data) is not None
+    if not roots or (suspect and _text_has_problem(data, spans)):
+        document.roots = []
+        return False
+    return True
+
+
+def _text_has_problem(data: bytes, spans: list[int]) -> bool:
+    """Whether the text outside the constructs ``spans`` (flat start, end pairs) holds a ``>``
+    or an ``&`` that xml-light rejects."""
+    find, ampersand = data.find, _BARE_AMPERSAND_RE.search
+    starts = [*spans[0::2], len(data)]
+    ends = [0, *spans[1::2]]
+    for begin, end in zip(ends, starts):
+        if find(b">", begin, end) >= 0 or ampersand(data, begin, end) is not None:
+            return True
+    return False
 
 
 def _detect_encoding(data: bytes) -> str:
