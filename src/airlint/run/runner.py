@@ -169,6 +169,11 @@ def with_progress(items: Iterable[T], total: int, description: str = "checking")
 
 PARALLEL_THRESHOLD = 16
 """Fewer files than this are linted in the calling process: a pool costs more than it saves."""
+BYTES_PER_WORKER = 2_000_000
+"""Input bytes that pay for one worker process. Measured on 2 cores: linting runs at about
+3 MB/s in one process, and forking a pool with the rules and numpy loaded costs more than
+linting a 1 MB folder (107 files: 0.51 s with two workers' pool against 0.36 s in one process),
+so each worker needs about 2 MB of input before the pool wins."""
 Job = Callable[[Target], FileReport]
 _job: Job | None = None  # what each forked worker runs, inherited from the parent
 
@@ -177,10 +182,32 @@ def default_jobs() -> int:
     return os.cpu_count() or 1
 
 
+def pool_size(targets: Sequence[Target], jobs: int) -> int:
+    """How many processes to lint ``targets`` in: at most ``jobs`` and the usable cores, and one
+    per :data:`BYTES_PER_WORKER` of input, so a small run stays in this process (1)."""
+    if jobs <= 1 or len(targets) < PARALLEL_THRESHOLD:
+        return 1
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        cores = os.cpu_count() or 1
+    total = 0
+    limit = min(jobs, cores, len(targets)) * BYTES_PER_WORKER
+    for target in targets:
+        try:
+            total += os.stat(target.path).st_size
+        except (OSError, ValueError):
+            continue
+        if total >= limit:
+            break
+    return max(1, min(jobs, cores, len(targets), total // BYTES_PER_WORKER))
+
+
 def lint_all(
     targets: Sequence[Target], job: Job, jobs: int, keep_trees: bool = False
 ) -> Iterator[tuple[Target, FileReport | None, str | None]]:
-    """Run ``job`` on every target, in ``jobs`` processes for big runs; results in input order.
+    """Run ``job`` on every target, in up to ``jobs`` processes for big runs (:func:`pool_size`);
+    results in input order.
 
     Yields the target with its report, or with the one-line reason it could not be read.
     Reports come without their scanned trees (so memory stays bounded over big trees) unless
@@ -188,14 +215,10 @@ def lint_all(
     inherit the configuration already loaded.
     """
     global _job
-    parallel = (
-        not keep_trees
-        and jobs > 1
-        and len(targets) >= PARALLEL_THRESHOLD
-        and all(target.path != "-" for target in targets)
-        and _can_fork()
-    )
-    if not parallel:
+    workers = 1
+    if not keep_trees and all(target.path != "-" for target in targets) and _can_fork():
+        workers = pool_size(targets, jobs)
+    if workers <= 1:
         for target in targets:
             yield (target, *_run(job, target, detach=not keep_trees))
         return
@@ -204,7 +227,7 @@ def lint_all(
     try:
         import multiprocessing  # noqa: PLC0415 (only for a worker pool)
 
-        with multiprocessing.get_context("fork").Pool(min(jobs, len(targets))) as pool:
+        with multiprocessing.get_context("fork").Pool(workers) as pool:
             outcomes = pool.imap(_run_forked, targets, chunksize=4)
             for target, outcome in zip(targets, outcomes):
                 yield (target, *outcome)
