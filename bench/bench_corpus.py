@@ -1,24 +1,26 @@
 """Benchmark ``airlint check`` against ``xmllint --noout`` on the same files, side by side.
 
-Prints, for the shared Paparazzi corpus (``../shared/corpus/paparazzi``, relative to the project):
+Prints the figures of the performance table (README, "Performance"), cold runs (``--no-cache``):
 
-- the median wall time of ``airlint check`` and of ``xmllint --noout`` over the same file list,
-  runs alternated, and their ratio (target: at most 1.5);
-- the start-up cost of ``airlint check`` on one small airframe over ``python -c pass``
-  (target: at most 100 ms), for an airframe without a mixing table and for one with a table
-  (which needs numpy);
-- airlint's peak memory on the whole corpus (target: at most 150 MB);
-- the time for a tree of 10 copies of the corpus over the time for one (target: at most 11);
-- apart from those cold runs, the corpus with a warm result cache.
+- the wall and CPU time of ``airlint check`` and of ``xmllint --noout`` over the same file list,
+  runs alternated (medians), and their ratios (target: wall at most 3x);
+- the cost of ``airlint check FILE`` over ``python -c pass`` for one airframe with a mixing
+  table (target: at most +60 ms) and one without (target: at most +40 ms);
+- the default ``-j`` on one folder of about 100 files against ``-j 1`` (never slower);
+- airlint's peak memory on the whole corpus in one process (target: at most 60 MB);
+- apart from those, the corpus with a warm result cache.
 
-Usage: ``python bench/bench_corpus.py [--runs N] [--jobs N]``. Needs ``xmllint`` (Debian package
-``libxml2-utils``). The copies for the scaling run are made in a temporary folder.
+Usage: ``python bench/bench_corpus.py [--runs N] [--quick]``. ``--quick`` (what the test suite
+runs) takes one run over a few files. ``xmllint`` comes from the Debian package
+``libxml2-utils``; where it is absent its column is skipped, with a message.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import platform
+import resource
 import shutil
 import statistics
 import subprocess
@@ -28,24 +30,33 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+FIXTURES = ROOT / "fixtures" / "airframes"
 CORPUS = ROOT.parent / "shared" / "corpus" / "paparazzi" / "conf" / "airframes"
 SMALL_PLAIN = ROOT / "fixtures" / "airframes" / "AL001_xml_not_well_formed_pass.xml"
 SMALL_TABLE = ROOT / "fixtures" / "airframes" / "AL101_coef_count_pass.xml"
 
 
-def wall(command: list[str]) -> float:
+def wall(command: list[str]) -> tuple[float, float]:
+    """Wall and CPU (user + system, of the child) seconds of one run of ``command``."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
-    return time.perf_counter() - start
+    elapsed = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
+    return elapsed, cpu
 
 
-def alternate(commands: dict[str, list[str]], runs: int) -> dict[str, float]:
-    """Median wall time of each command, the commands run in turn ``runs`` times."""
-    times: dict[str, list[float]] = {name: [] for name in commands}
+def alternate(commands: dict[str, list[str]], runs: int) -> dict[str, tuple[float, float]]:
+    """Median wall and CPU time of each command, the commands run in turn ``runs`` times."""
+    times: dict[str, list[tuple[float, float]]] = {name: [] for name in commands}
     for _ in range(runs):
         for name, command in commands.items():
             times[name].append(wall(command))
-    return {name: statistics.median(values) for name, values in times.items()}
+    return {
+        name: (statistics.median(w for w, _ in values), statistics.median(c for _, c in values))
+        for name, values in times.items()
+    }
 
 
 def peak_memory_mb(command: list[str]) -> float:
@@ -59,72 +70,78 @@ def peak_memory_mb(command: list[str]) -> float:
     return int(out.stdout.strip() or 0) / 1024
 
 
-def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=(__doc__ or "").split("\n", 1)[0])
     parser.add_argument("--runs", type=int, default=5)
-    parser.add_argument("--jobs", type=int, default=None, help="airlint -j (default: its own)")
-    args = parser.parse_args()
-    if not CORPUS.is_dir():
-        print(f"no corpus at {CORPUS}; nothing to measure")
-        return 0
+    parser.add_argument("--quick", action="store_true", help="one run over a few files")
+    args = parser.parse_args(argv)
+    runs = 1 if args.quick else args.runs
+    if CORPUS.is_dir():
+        files = sorted(str(path) for path in CORPUS.rglob("*.xml"))
+        folder = CORPUS / "obsolete"
+    else:
+        print(f"no corpus at {CORPUS}; measuring the fixtures instead")
+        files = sorted(str(path) for path in FIXTURES.glob("*.xml"))
+        folder = FIXTURES
+    if args.quick:
+        files = files[:20]
     xmllint = shutil.which("xmllint")
     if xmllint is None:
-        print("xmllint not found (install libxml2-utils)")
-        return 1
-    files = sorted(str(path) for path in CORPUS.rglob("*.xml"))
+        print("xmllint not found (install libxml2-utils): its column is skipped")
     airlint = [sys.executable, "-m", "airlint", "check", "--no-cache", "--format", "concise"]
-    if args.jobs is not None:
-        airlint += ["-j", str(args.jobs)]
-    print(f"machine: {os.cpu_count()} cores, Python {sys.version.split()[0]}, {len(files)} files")
-
-    medians = alternate(
-        {"airlint": airlint + files, "xmllint": [xmllint, "--noout", *files]}, args.runs
-    )
-    ratio = medians["airlint"] / medians["xmllint"]
     print(
-        f"corpus: airlint {medians['airlint']:.3f} s, xmllint --noout {medians['xmllint']:.3f} s, "
-        f"ratio {ratio:.2f} (target <= 1.5)"
+        f"machine: {os.cpu_count()} cores, {platform.machine()}, Python "
+        f"{sys.version.split()[0]}, {len(files)} files, {time.strftime('%Y-%m-%d')}"
     )
 
-    serial = alternate({"airlint -j 1": airlint + ["-j", "1"] + files}, args.runs)["airlint -j 1"]
-    print(f"corpus in one process (-j 1): {serial:.3f} s, ratio {serial / medians['xmllint']:.2f}")
+    commands = {"airlint": airlint + files, "airlint -j 1": [*airlint, "-j", "1", *files]}
+    if xmllint is not None:
+        commands["xmllint"] = [xmllint, "--noout", *files]
+    medians = alternate(commands, runs)
+    print(f"{'files':34} {'wall s':>8} {'CPU s':>8} {'wall x':>7} {'CPU x':>7}")
+    base = medians.get("xmllint")
+    for name, (elapsed, cpu) in medians.items():
+        ratios = (
+            f"{elapsed / base[0]:7.2f} {cpu / max(base[1], 1e-6):7.2f}"
+            if base
+            else f"{'-':>7} {'-':>7}"
+        )
+        print(f"{name:34} {elapsed:8.3f} {cpu:8.3f} {ratios}")
+    print("  target: airlint wall <= 3x xmllint (goal 1.5x)")
 
     start_up = alternate(
         {
-            "plain": airlint + [str(SMALL_PLAIN)],
-            "table": airlint + [str(SMALL_TABLE)],
+            "plain": [*airlint, str(SMALL_PLAIN)],
+            "table": [*airlint, str(SMALL_TABLE)],
             "python": [sys.executable, "-c", "pass"],
         },
-        args.runs * 2,
+        runs * 4,
     )
-    for name, what in (("plain", "without a mixing table"), ("table", "with a mixing table")):
-        overhead = (start_up[name] - start_up["python"]) * 1000
-        print(
-            f"one small airframe {what}: {overhead:.0f} ms over python -c pass (target <= 100 ms)"
-        )
+    for name, what, target in (
+        ("table", "one airframe with a mixing table", 60),
+        ("plain", "one airframe without a mixing table", 40),
+    ):
+        overhead = (start_up[name][0] - start_up["python"][0]) * 1000
+        print(f"{what}: +{overhead:.0f} ms over python -c pass (target <= +{target} ms)")
 
-    memory = peak_memory_mb(airlint + ["-j", "1"] + files)
-    print(f"peak memory on the corpus, one process: {memory:.0f} MB (target <= 150 MB)")
+    count = len(list(folder.rglob("*.xml")))
+    pool = alternate(
+        {"default": [*airlint, str(folder)], "one": [*airlint, "-j", "1", str(folder)]}, runs
+    )
+    print(
+        f"default -j on a {count}-file folder: {pool['default'][0]:.3f} s, -j 1: "
+        f"{pool['one'][0]:.3f} s (target: never slower than -j 1)"
+    )
 
-    with tempfile.TemporaryDirectory() as folder:
+    memory = peak_memory_mb([*airlint, "-j", "1", *files])
+    print(f"peak memory, one process: {memory:.0f} MB (target <= 60 MB)")
+
+    with tempfile.TemporaryDirectory() as cache:
         cached = [arg for arg in airlint if arg != "--no-cache"]
-        os.environ["AIRLINT_CACHE_DIR"] = str(Path(folder) / "cache")
+        os.environ["AIRLINT_CACHE_DIR"] = str(Path(cache) / "cache")
         wall(cached + files)  # fill the cache
-        warm = alternate({"warm": cached + files}, args.runs)["warm"]
-        print(
-            f"corpus with a warm cache: {warm:.3f} s, ratio {warm / medians['xmllint']:.2f} "
-            "(reported apart: the targets are for cold runs)"
-        )
-
-    with tempfile.TemporaryDirectory() as folder:
-        tree = Path(folder)
-        for copy in range(10):
-            shutil.copytree(CORPUS, tree / f"copy{copy}")
-        scaled = alternate(
-            {"one": airlint + [str(tree / "copy0")], "ten": airlint + [str(tree)]},
-            max(3, args.runs // 2),
-        )
-        print(f"10 copies / 1 copy: {scaled['ten'] / scaled['one']:.2f} (target <= 11)")
+        warm = alternate({"warm": cached + files}, runs)["warm"][0]
+        print(f"with a warm cache: {warm:.3f} s (reported apart: the targets are for cold runs)")
     return 0
 
 

@@ -1,0 +1,26 @@
+"""The benchmark script runs in its quick mode and prints its figures (no timing is asserted)."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+
+import pytest
+
+from tests.conftest import ROOT
+
+
+def test_bench_corpus_quick(capsys: pytest.CaptureFixture[str]) -> None:
+    spec = importlib.util.spec_from_file_location(
+        "bench_corpus", ROOT / "bench" / "bench_corpus.py"
+    )
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["bench_corpus"] = module
+    spec.loader.exec_module(module)
+    assert module.main(["--quick"]) == 0
+    out = capsys.readouterr().out
+    for figure in ("machine:", "airlint -j 1", "over python -c pass", "default -j", "peak memory"):
+        assert figure in out
+    if "xmllint not found" not in out:
+        assert "xmllint" in out.split("target:")[0]
