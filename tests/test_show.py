@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import importlib
+import os
 import re
 import shlex
 import struct
+import subprocess
+import sys
 import xml.etree.ElementTree as ET
 import zlib
 from pathlib import Path
@@ -292,11 +295,12 @@ def test_png_of_every_preset(tmp_path: Path) -> None:
 
 def _doc_commands() -> list[list[str]]:
     doc = (ROOT / "docs" / "show.md").read_text(encoding="utf-8")
-    return [
-        shlex.split(line)[1:]
-        for line in doc.splitlines()
-        if line.startswith("airlint show ") and "docs/img/" in line
-    ]
+    commands = []
+    for line in doc.splitlines():
+        if line.startswith("$ airlint show ") and "docs/img/" in line:
+            words = shlex.split(line)[2:]
+            commands.append(words[: words.index(">")] if ">" in words else words)
+    return commands
 
 
 def test_committed_pictures_regenerate_byte_identically(
@@ -332,3 +336,67 @@ def test_findings_are_narrowed_to_the_section_and_its_laws() -> None:
     )
     assert [f.start for f in shown.findings] == [law]
     assert not show._ok(shown)
+
+
+# A first run without surprises -----------------------------------------------------------------
+
+
+def test_picture_is_written_before_the_text_and_a_closed_pipe_is_quiet(tmp_path: Path) -> None:
+    picture_path = tmp_path / "swapped.svg"
+    env = dict(os.environ, PATH=os.path.dirname(sys.executable) + os.pathsep + os.environ["PATH"])
+    done = subprocess.run(
+        [
+            "bash",
+            "-c",
+            f"airlint show {SWAPPED} --geometry QUAD_X --svg {picture_path} 2>err | head -1",
+        ],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert done.stdout == "show_quad_swapped: section MIXING (prefix MOTOR_MIXING_)\n"
+    assert (tmp_path / "err").read_text() == ""  # no traceback, no "Broken pipe"
+    assert picture_path.read_text().startswith("<?xml")
+
+
+def test_no_trailing_spaces_and_one_wrap_width(capsys: pytest.CaptureFixture[str]) -> None:
+    _, out, _ = run_cli(capsys, "show", str(SEED), "--geometry", str(SEED_GEOMETRY))
+    lines = out.splitlines()
+    assert all(line == line.rstrip() for line in lines)
+    assert max(len(line) for line in lines) <= 100
+    legend = next(line for line in lines if line.startswith("implied, declared:"))
+    note = next(line for line in lines if line.lstrip().startswith("note"))
+    assert len(legend) > 90 and len(note) > 90  # both wrap at the terminal's 100 columns
+
+
+def test_show_names_the_model_the_rules_name(capsys: pytest.CaptureFixture[str]) -> None:
+    _, out, _ = run_cli(capsys, "show", str(SEED), "--geometry", str(SEED_GEOMETRY))
+    _, checked, _ = run_cli(capsys, "check", "--geometry", str(SEED_GEOMETRY), str(SEED))
+    assert "wiki normalization, 3dof model, SCALE 256" in checked
+    assert "best fit  wiki normalization, 3dof model" in out
+    assert "declared  seed_hexa.toml: wiki normalization, 3dof model" in out
+    assert "4dof model," not in out
+    subtitle = show.svg_for("seed", show.explain_file(str(SEED), str(SEED_GEOMETRY))[1][0])
+    assert "wiki normalization, 3dof model" in subtitle
+
+
+def test_the_legend_explains_the_swapped_pair_line(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    text = _svg(capsys, tmp_path, str(SWAPPED), "--geometry", "QUAD_X")
+    assert 'stroke-dasharray="2,4"' in text  # the dotted line between the pair
+    assert "a swapped pair" in text
+    plain = _svg(capsys, tmp_path, "--preset", "QUAD_X")
+    assert "a swapped pair" not in plain  # nothing dotted to explain
+
+
+def test_preset_column_is_labelled_as_macros(capsys: pytest.CaptureFixture[str]) -> None:
+    _, out, _ = run_cli(capsys, "show", "--preset", "QUAD_X")
+    header = next(line for line in out.splitlines() if line.lstrip().startswith("#"))
+    assert header.split()[:2] == ["#", "macro"]
+    assert "MOTOR_FRONT_LEFT" in out
+    _, out, _ = run_cli(capsys, "show", str(TYPE_HEXA))
+    header = next(line for line in out.splitlines() if line.lstrip().startswith("#"))
+    assert header.split()[1] == "servo"

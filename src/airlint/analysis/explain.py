@@ -55,6 +55,7 @@ class Explanation:
     fit: str = ""  # the best fit's normalization and model, for the picture
     origin: str = ""  # where the table comes from when not from the arrays (a TYPE preset)
     declared_source: str = ""
+    servo_heading: str = "servo"  # "macro" for a preset alone: its motor macros, not servos
 
     @property
     def drawable(self) -> bool:
@@ -74,7 +75,7 @@ def explain_preset(name: str, declared: Geometry | None = None) -> Explanation:
     preset = PRESETS[name]
     table = mixmath.table_for(preset.geometry, "paparazzi", PRESET_SCALE)
     servos = {i: [macro] for i, macro in enumerate(preset.motor_macros)}
-    explanation = Explanation(f"preset {preset.name} (TYPE {preset.number})")
+    explanation = Explanation(f"preset {preset.name} (TYPE {preset.number})", servo_heading="macro")
     _analyse(explanation, [list(c) for c in table.columns], PRESET_SCALE, declared, servos)
     return explanation
 
@@ -169,6 +170,24 @@ def _unit(points: Sequence[tuple[float, float]]) -> list[tuple[float, float]]:
     return [(x / reach, y / reach) if reach > 0 else (math.nan, math.nan) for x, y in points]
 
 
+def _natural_first(fits: Sequence[Fit], thrust: Sequence[int]) -> list[Fit]:
+    """``fits`` with the table's natural model first when the two models tie: 3dof for a
+    uniform THRUST_COEF, else 4dof, the same choice as the geometry rules' messages make."""
+    natural = "3dof" if len(set(thrust)) == 1 else "4dof"
+    ordered = list(fits)
+    if ordered and ordered[0].model != natural:
+        best = ordered[0]
+        for index, fit in enumerate(ordered[1:], start=1):
+            if (
+                fit.model == natural
+                and fit.normalization == best.normalization
+                and abs(fit.max_error - best.max_error) < 1e-6
+            ):
+                ordered[0], ordered[index] = fit, best
+                break
+    return ordered
+
+
 def _fit_text(fits: Sequence[Fit]) -> str:
     best = fits[0]
     text = f"{best.normalization} normalization, {best.model} model, max error {best.max_error:.2f}"
@@ -229,13 +248,14 @@ def _analyse(
     positions = _unit([(float(x), float(y)) for x, y in readback.positions])
     for motor, (x, y), spin in zip(explanation.motors, positions, readback.spins):
         motor.x, motor.y, motor.spin = x, y, int(spin)
-    if readback.fits:
-        best = readback.fits[0]
+    fits = _natural_first(readback.fits, columns[3])
+    if fits:
+        best = fits[0]
         for motor, row in zip(explanation.motors, actual - best.expected):
             motor.deviation = tuple(float(e) for e in row)
         explanation.fit = f"{best.normalization} normalization, {best.model} model"
         verdict = "" if best.max_error <= TOLERANCE else "; no layout of identical rotors fits"
-        facts.append(("best fit", _fit_text(readback.fits) + verdict))
+        facts.append(("best fit", _fit_text(fits) + verdict))
     sums = [sum(c) for c in columns[:3]]
     coupled = [f"{ARRAYS[a]} sums to {s}" for a, s in enumerate(sums) if abs(s) > count / 2]
     facts.append(
@@ -292,7 +312,9 @@ def _compare(explanation: Explanation, actual: Any, scale: int, declared: Geomet
         )
         return
     table = mixmath.Table.from_array(actual, scale)
-    fits = mixmath.fits_for(table, declared.xs, declared.ys, declared.spins)
+    fits = _natural_first(
+        mixmath.fits_for(table, declared.xs, declared.ys, declared.spins), table.thrust
+    )
     points = _unit(list(zip(declared.xs, declared.ys)))
     for i, (motor, rotor, (x, y)) in enumerate(zip(explanation.motors, declared.rotors, points)):
         motor.declared = (x, y, rotor.spin)

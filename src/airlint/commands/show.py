@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
+import re
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -54,8 +56,6 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from rich.console import Console
-
     if (args.airframe is None) == (args.preset is None):
         raise UsageError("show needs an AIRFRAME or --preset NAME (not both)")
     if args.png:
@@ -65,23 +65,49 @@ def run(args: argparse.Namespace) -> int:
         name, explanations = _preset_name(args.preset), [explain_preset(args.preset, declared)]
     else:
         name, explanations = explain_file(args.airframe, args.geometry, args.table)
-    console = Console(highlight=False)
-    for explanation in explanations:
-        print_explanation(console, name, explanation)
     status = 0 if explanations and all(_ok(e) for e in explanations) else 1
-    if args.svg or args.png:
+    drawn = True
+    if args.svg or args.png:  # the picture first: a reader that stops early still gets it
         chosen = next((e for e in explanations if e.drawable), None)
         if chosen is None:
-            print(
-                "airlint: error: nothing to draw: no table gives rotor positions", file=sys.stderr
-            )
-            return 1
-        text = svg_for(name, chosen)
-        if args.svg:
-            _write(args.svg, text.encode("utf-8"))
-        if args.png:
-            _write(args.png, render_png(text))
+            drawn = False
+        else:
+            text = svg_for(name, chosen)
+            if args.svg:
+                _write(args.svg, text.encode("utf-8"))
+            if args.png:
+                _write(args.png, render_png(text))
+    try:
+        sys.stdout.write(render_text(name, explanations))
+        sys.stdout.flush()
+    except BrokenPipeError:  # `| head`: the reader has what it wanted; the picture is written
+        quiet_stdout()
+        return status
+    if not drawn:
+        print("airlint: error: nothing to draw: no table gives rotor positions", file=sys.stderr)
+        return 1
     return status
+
+
+def quiet_stdout() -> None:
+    """Point standard output at the null device, so that the interpreter's final flush to a
+    closed pipe does not print a traceback."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    os.close(devnull)
+
+
+def render_text(name: str, explanations: list[Explanation]) -> str:
+    """The explanations as ``show`` prints them: wrapped at the terminal's width (``COLUMNS``,
+    else 80), coloured only on a terminal, and with no trailing spaces."""
+    from rich.console import Console
+
+    color = sys.stdout.isatty() and "NO_COLOR" not in os.environ
+    console = Console(highlight=False, force_terminal=color, no_color=not color)
+    with console.capture() as capture:
+        for explanation in explanations:
+            print_explanation(console, name, explanation)
+    return re.sub(r"[ \t]+((?:\x1b\[[0-9;]*m)*)$", r"\1", capture.get(), flags=re.MULTILINE)
 
 
 def _ok(explanation: Explanation) -> bool:
@@ -106,7 +132,7 @@ def _renderer() -> Any:
         return importlib.import_module("cairosvg")
     except (ImportError, OSError) as error:  # OSError: the cairo library itself is missing
         raise UsageError(
-            f"--png needs cairosvg and libcairo (pip install 'airlint[render]'): {error}"
+            f"--png needs cairosvg and libcairo (pip install '.[render]' from a checkout, or 'airlint[render]'): {error}"
         ) from None
 
 
@@ -211,14 +237,23 @@ def print_explanation(console: Console, name: str, explanation: Explanation) -> 
         table = Table(
             box=box.SIMPLE_HEAD, pad_edge=False, collapse_padding=True, caption_justify="left"
         )
-        headers = ["#", "servo", "roll", "pitch", "yaw", "thrust", "implied", "deviation"]
+        headers = [
+            "#",
+            explanation.servo_heading,
+            "roll",
+            "pitch",
+            "yaw",
+            "thrust",
+            "implied",
+            "deviation",
+        ]
         if declared:
             headers.append("declared")
         for header in headers:
             position = header in ("implied", "declared")
             table.add_column(
                 header,
-                justify="left" if position or header[0] in "sd" else "right",
+                justify="left" if position or header[0] in "smd" else "right",
                 no_wrap=position,
             )
         for m in explanation.motors:
@@ -234,12 +269,15 @@ def print_explanation(console: Console, name: str, explanation: Explanation) -> 
                 row.append(_position(dx, dy, dspin) + (" ✗" if m.mismatch else ""))
             table.add_row(*(Text(cell) for cell in row), style="red" if m.mismatch else None)
         columns = "implied, declared" if declared else "implied"
-        table.caption = (
+        console.print(table)
+        legend = (
             f"{columns}: angle clockwise from the nose, arm relative to the longest, "
             "spin seen from above; deviation: table minus the best-fitting layout's "
             "exact table (within ±1 is rounding)"
         )
-        console.print(table)
+        if explanation.servo_heading == "macro":
+            legend += "; macro: the preset's motor macro (MOTOR_<POS>) for the motor's index"
+        console.print(Text(legend))  # at the console's width, as the notes below
         console.print()
     if explanation.facts:
         grid = Table.grid(padding=(0, 2))

@@ -293,6 +293,16 @@ def _legend(diagram: Diagram) -> list[str]:
             f'stroke="{INK}" stroke-width="1.5" stroke-dasharray="3,3"/>'
         )
         out.append(_text(x + 28, y, "where the table puts it", 11))
+        if any(rotor.ghost is not None for rotor in diagram.rotors):
+            y += 24
+            out.append(
+                f'<line x1="{_n(x)}" y1="{_n(y - 4)}" x2="{_n(x + 18)}" y2="{_n(y - 4)}" '
+                f'stroke="{MARK}" stroke-width="1.5" stroke-dasharray="2,4"/>'
+            )
+            out.append(_text(x + 28, y, "joins a rotor to that place;", 11))
+            out.append(_text(x + 28, y + 14, "two rotors joined both ways:", 11))
+            out.append(_text(x + 28, y + 28, "a swapped pair", 11))
+            y += 28
     notes, _ = _wrapped(x, y + 34, (diagram.placement, *diagram.notes))
     axes = _arrow(x + 10, 615, x + 10, 550) + _arrow(x + 10, 615, x + 75, 615)
     labels = [_text(x + 18, 560, "x forward (nose)", 11), _text(x + 82, 619, "y right", 11)]
