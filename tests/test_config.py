@@ -164,6 +164,7 @@ def test_geometry_per_glob(project: Path, capsys: pytest.CaptureFixture[str]) ->
 
 
 def test_lint_options_for_other_commands(project: Path) -> None:
+    (project.parent / "paparazzi").mkdir(exist_ok=True)
     write(
         project / "airlint.toml",
         'ignore = ["AL2"]\nnormalization = "wiki"\npaparazzi-home = "../paparazzi"\n'

@@ -8,6 +8,8 @@ Command modules import their heavy dependencies inside ``func`` so that start-up
 from __future__ import annotations
 
 import argparse
+import difflib
+import os
 import sys
 from typing import NoReturn
 
@@ -18,34 +20,114 @@ from airlint.errors import UsageError
 COMMAND_MODULES = (check, fix, mix, rule, show)
 
 
+class ArgumentError(UsageError):
+    """A command line argparse rejects: reported with the usage and a ``--help`` hint."""
+
+    def __init__(self, message: str, usage: str, prog: str) -> None:
+        super().__init__(message)
+        self.usage = usage
+        self.prog = prog
+
+
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:
-        raise UsageError(message)
+        if self.prog == "airlint":  # no command yet: show the usage, as git and ruff do
+            raise ArgumentError(message, self.format_usage(), self.prog)
+        raise UsageError(message)  # a command's bad argument: one line, as every usage error
+
+
+TOP_LEVEL_OPTIONS = ("-h", "--help", "-V", "--version")
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="airlint", description="Lint and fix Paparazzi airframe mixing tables.")
-    parser.add_argument("--version", action="version", version=f"airlint {__version__}")
-    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    parser = _Parser(
+        prog="airlint",
+        description="Lint and fix Paparazzi airframe mixing tables.",
+        epilog="Run 'airlint COMMAND --help' for a command's options.",
+    )
+    parser.add_argument("-V", "--version", action="version", version=f"airlint {__version__}")
+    subparsers = parser.add_subparsers(
+        dest="command", metavar="COMMAND", parser_class=_Parser, title="commands"
+    )
     subparsers.required = True
     for module in COMMAND_MODULES:
         module.register(subparsers)
     return parser
 
 
+def _commands(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentParser]:
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return dict(action.choices)
+    return {}
+
+
+def _unrecognized(command: argparse.ArgumentParser, extra: list[str]) -> NoReturn:
+    options = [option for action in command._actions for option in action.option_strings]
+    close = difflib.get_close_matches(extra[0], options, n=1) if extra[0].startswith("-") else []
+    hint = f" (did you mean {close[0]}?)" if close else ""
+    raise UsageError(f"unrecognized arguments: {' '.join(extra)}{hint}")
+
+
+def _precheck(parser: argparse.ArgumentParser, argv: list[str]) -> None:
+    """What argparse words badly: no command at all, an unknown option before the command
+    (``--verison``), an unknown command (``chek``); each with a suggestion when one is close."""
+    usage = parser.format_usage()
+    if not argv:
+        raise ArgumentError("no command given", usage, "airlint")
+    commands = [module.__name__.rsplit(".", 1)[-1] for module in COMMAND_MODULES]
+    for word in argv:
+        if word in TOP_LEVEL_OPTIONS:
+            return  # argparse prints the help or the version
+        if word.startswith("-"):
+            close = difflib.get_close_matches(word, TOP_LEVEL_OPTIONS, n=1)
+            hint = f" (did you mean {close[0]}?)" if close else ""
+            raise ArgumentError(f"unknown option {word}{hint}", usage, "airlint")
+        if word not in commands:
+            close = difflib.get_close_matches(word, commands, n=1)
+            hint = f" (did you mean {close[0]}?)" if close else ""
+            known = ", ".join(commands)
+            raise ArgumentError(
+                f"unknown command {word!r}{hint}; commands: {known}", usage, "airlint"
+            )
+        return
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run airlint; returns (and, as a console script, exits with) the exit status."""
+    arguments = sys.argv[1:] if argv is None else list(argv)
     try:
-        args = build_parser().parse_args(argv)
+        parser = build_parser()
+        _precheck(parser, arguments)
+        args, extra = parser.parse_known_args(arguments)
+        if extra:
+            _unrecognized(_commands(parser)[args.command], extra)
         status: int = args.func(args)
+    except ArgumentError as error:
+        sys.stderr.write(error.usage)
+        print(f"{error.prog}: error: {error}", file=sys.stderr)
+        print(f"Run '{error.prog} --help' for more information.", file=sys.stderr)
+        return 2
     except UsageError as error:
         print(f"airlint: error: {error}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         return 130
-    except BrokenPipeError:
+    except BrokenPipeError:  # the reader went away (`| head`): stop quietly, as other tools do
+        _quiet_stdout()
         return 1
     return status
+
+
+def _quiet_stdout() -> None:
+    """Point standard output at the null device, so that the interpreter's last flush to the
+    closed pipe prints no traceback."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError):  # no real file descriptor (a test's captured stdout)
+        pass
 
 
 if __name__ == "__main__":

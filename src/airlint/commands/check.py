@@ -38,10 +38,29 @@ def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "check",
         help="lint airframe files and folders",
-        description="Lint airframe files and folders. Exit status: 0 when no finding at or above "
-        "the fail level remains, 1 when one does, 2 on a usage error or an unreadable path.",
+        description="Lint airframe files and folders (the current folder when no PATH is "
+        "given). Exit status: 0 when no finding at or above the fail level remains, 1 when one "
+        "does, 2 on a usage error, an unreadable path or a folder with no airframe in it.",
     )
     add_lint_arguments(parser)
+    add_report_arguments(parser)
+    parser.add_argument(
+        "-j",
+        "--jobs",
+        type=int,
+        metavar="N",
+        help="lint in N processes (default: one per core, for runs of 16 files or more)",
+    )
+    parser.add_argument(
+        "--add-suppressions",
+        action="store_true",
+        help="insert a suppression comment for every current finding",
+    )
+    parser.set_defaults(func=run)
+
+
+def add_report_arguments(parser: argparse.ArgumentParser) -> None:
+    """How ``check`` and ``fix`` report what remains, and when that fails the run."""
     parser.add_argument(
         "--format",
         metavar="FORMAT",
@@ -56,29 +75,25 @@ def register(subparsers: Any) -> None:
         "--strict", action="store_true", help="warnings fail the run too (= --fail-on warning)"
     )
     parser.add_argument(
-        "-j",
-        "--jobs",
-        type=int,
-        metavar="N",
-        help="lint in N processes (default: one per core, for runs of 16 files or more)",
-    )
-    parser.add_argument(
         "--no-cache",
         action="store_true",
         help="neither read nor write the result cache (.airlint_cache, or AIRLINT_CACHE_DIR)",
     )
-    parser.add_argument(
-        "--add-suppressions",
-        action="store_true",
-        help="insert a suppression comment for every current finding",
-    )
-    parser.set_defaults(func=run)
 
 
 def add_lint_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments shared by ``check`` and ``fix``."""
     parser.add_argument(
-        "paths", nargs="*", default=["."], metavar="PATH", help="files or folders ('-' for stdin)"
+        "paths",
+        nargs="*",
+        default=["."],
+        metavar="PATH",
+        help="files or folders, searched for *.xml ('-' for stdin; default: the current folder)",
+    )
+    parser.add_argument(
+        "--no-ignore",
+        action="store_true",
+        help="in folders, also search hidden folders, node_modules and files .gitignore excludes",
     )
     parser.add_argument(
         "--geometry", metavar="FILE|PRESET", help="declared rotor layout of the airframe(s)"
@@ -108,6 +123,9 @@ def add_lint_arguments(parser: argparse.ArgumentParser) -> None:
 
 def settings_from(args: argparse.Namespace) -> Settings:
     """The invocation's settings, from the arguments of ``check`` or ``fix``."""
+    home = args.paparazzi_home
+    if home is not None and not os.path.isdir(home):
+        raise UsageError(f"--paparazzi-home {home}: no such folder")
     return Settings(
         paths=args.paths,
         geometry=args.geometry,
@@ -120,6 +138,7 @@ def settings_from(args: argparse.Namespace) -> Settings:
         fail_on=getattr(args, "fail_on", None),
         strict=getattr(args, "strict", False),
         format=getattr(args, "format", None),
+        no_ignore=getattr(args, "no_ignore", False),
         jobs=getattr(args, "jobs", None),
         no_cache=getattr(args, "no_cache", False),
         add_suppressions=getattr(args, "add_suppressions", False),
@@ -142,7 +161,7 @@ def run(args: argparse.Namespace) -> int:
         raise UsageError("--add-suppressions cannot rewrite standard input")
     result = RunResult()
     levels: dict[str, Severity] = {}
-    targets = discover(settings.paths, result.errors)
+    targets = discover(settings.paths, result.errors, not settings.no_ignore)
 
     cache = None
     if not (settings.no_cache or settings.add_suppressions):
@@ -155,15 +174,18 @@ def run(args: argparse.Namespace) -> int:
     outcomes = lint_all(
         targets, job, settings.jobs or default_jobs(), keep_trees=settings.add_suppressions
     )
+    found: list[tuple[Target, FileReport]] = []
     for target, report, error in with_progress(outcomes, len(targets)):
         if report is None:
             result.errors.append(error or target.path)
             continue
         result.reports.append(report)
+        found.append((target, report))
         levels[report.path] = settings.fail_level(target.path)
+    result.errors += folders_without_airframes(settings.paths, found)
     if settings.add_suppressions:
         _add_suppressions(result)
-    else:
+    elif result.checked or format_name not in ("text", "concise"):  # no "no problems in 0"
         color = sys.stdout.isatty() and "NO_COLOR" not in os.environ
         reporters.get(format_name)(result, sys.stdout, color)
     for note in partial_root_notes(settings, result):
@@ -173,6 +195,28 @@ def run(args: argparse.Namespace) -> int:
     if settings.add_suppressions:
         return 2 if result.errors else 0
     return exit_status(result, Severity.ERROR, levels)
+
+
+def folders_without_airframes(
+    paths: list[str], found: list[tuple[Target, FileReport]]
+) -> list[str]:
+    """An error for each folder named in ``paths`` whose XML files were all skipped as not
+    airframes: a folder that gives nothing to check is a mistake, as an empty one is."""
+    skipped: dict[str, int] = {}
+    checked: set[str] = set()
+    for target, report in found:
+        if target.folder is None:
+            continue
+        if report.skipped:
+            skipped[target.folder] = skipped.get(target.folder, 0) + 1
+        else:
+            checked.add(target.folder)
+    return [
+        f"{folder}: no airframe in this folder ({count} XML file{'s' if count != 1 else ''} "
+        f"skipped: not {'airframes' if count != 1 else 'an airframe'})"
+        for folder, count in skipped.items()
+        if folder not in checked and folder in paths
+    ]
 
 
 def _add_suppressions(result: RunResult) -> None:

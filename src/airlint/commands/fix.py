@@ -9,7 +9,13 @@ from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any
 
 from airlint import reporters
-from airlint.commands.check import add_lint_arguments, exit_status, settings_from
+from airlint.commands.check import (
+    add_lint_arguments,
+    add_report_arguments,
+    exit_status,
+    folders_without_airframes,
+    settings_from,
+)
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.fixes import engine as fixer
@@ -19,6 +25,7 @@ from airlint.run.settings import Settings
 
 if TYPE_CHECKING:
     from airlint.fixes.engine import FixOptions, FixOutcome
+    from airlint.rules.engine import FileReport
     from airlint.run.runner import Target
 
 _NORMALIZATIONS = ("paparazzi", "wiki", "per-axis")  # = mixmath.NORMALIZATIONS (kept light)
@@ -28,10 +35,13 @@ def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "fix",
         help="apply fixes to airframe files in place",
-        description="Apply the safe fixes of the enabled rules in place, changing no other byte. "
-        "Unsafe fixes (which change behaviour; each message says how) need --unsafe-fixes.",
+        description="Apply the safe fixes of the enabled rules in place, changing no other byte "
+        "(in the current folder when no PATH is given). Unsafe fixes (which change behaviour; "
+        "each message says how) need --unsafe-fixes, except those asked for by name: "
+        "--normalization (AL602) and --expand-type (AL603).",
     )
     add_lint_arguments(parser)
+    add_report_arguments(parser)
     parser.add_argument(
         "--unsafe-fixes",
         action="store_true",
@@ -53,7 +63,7 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--normalization",
         choices=_NORMALIZATIONS,
-        help="re-normalize explicit tables to this convention (unsafe, AL602)",
+        help="re-normalize explicit tables to this convention (AL602; unsafe, applied as asked)",
     )
     parser.add_argument(
         "--prefer",
@@ -65,9 +75,9 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--expand-type",
         action="store_true",
-        help="write a preset TYPE out as its explicit table (unsafe, AL603)",
+        help="write a preset TYPE out as its explicit table (AL603; unsafe, applied as asked)",
     )
-    parser.set_defaults(func=run, fail_on=None, strict=False)  # fail level: the configuration's
+    parser.set_defaults(func=run)
 
 
 @dataclass
@@ -85,11 +95,17 @@ def run(args: argparse.Namespace) -> int:
 def _run(settings: Settings) -> int:
 
     totals = _Totals()
-    targets = discover(settings.paths, totals.errors)
+    settings.output_format()  # an unknown --format is a usage error up front
+    targets = discover(settings.paths, totals.errors, not settings.no_ignore)
     if settings.geometry is not None:
         load_geometry_spec(settings.geometry)  # a bad --geometry is a usage error up front
+    found: list[tuple[Target, FileReport]] = []
     for target in with_progress(targets, len(targets), "fixing"):
+        before = len(totals.outcomes)
         _fix_target(settings, target, totals)
+        if len(totals.outcomes) > before:
+            found.append((target, totals.outcomes[-1].report))
+    totals.errors += folders_without_airframes(settings.paths, found)
     _report(settings, targets, totals)
     if totals.errors:
         return 2
@@ -111,7 +127,7 @@ def _fix_target(settings: Settings, target: Target, totals: _Totals) -> None:
     except UsageError as error:
         totals.errors.append(f"{path}: {error}; not fixed")
         return
-    options = fixer.FixOptions(lint, unsafe=settings.unsafe_fixes)
+    options = fixer.FixOptions(lint, settings.unsafe_fixes, _consented(settings))
     try:
         if target.path == "-":
             outcome = _fix_stdin(settings, path, options)
@@ -137,6 +153,13 @@ def _fix_target(settings: Settings, target: Target, totals: _Totals) -> None:
             _write_stdout(fixer.unified_diff(outcome.original, outcome.data, path))
 
 
+def _consented(settings: Settings) -> frozenset[str]:
+    """Unsafe fixes asked for by name: asking is consent, --unsafe-fixes is not needed."""
+    request = settings.fix_request
+    codes = {"AL602"} if request.normalization else set()
+    return frozenset(codes | ({"AL603"} if request.expand_type else set()))
+
+
 def _fix_stdin(settings: Settings, path: str, options: FixOptions) -> FixOutcome:
 
     outcome = fixer.fix_bytes(sys.stdin.buffer.read(), path, options)
@@ -156,18 +179,23 @@ def _report(settings: Settings, targets: list[Target], totals: _Totals) -> None:
 
     to_stdout = not settings.diff and not any(target.path == "-" for target in targets)
     stream = sys.stdout if to_stdout else sys.stderr
+    format_name = settings.output_format()
     if settings.show_fixes:
+        listing = stream if format_name in ("text", "concise") else sys.stderr
         for outcome in totals.outcomes:
             for applied in outcome.applied:
                 print(
                     f"{outcome.path}:{applied.line}: {applied.codes} {applied.fix.message}",
-                    file=stream,
+                    file=listing,
                 )
-    if not settings.diff:
-        result = RunResult([outcome.report for outcome in totals.outcomes])
-        reporters.get("text")(result, stream, stream.isatty() and "NO_COLOR" not in os.environ)
+    result = RunResult([outcome.report for outcome in totals.outcomes])
+    if not settings.diff and (result.checked or format_name not in ("text", "concise")):
+        color = stream.isatty() and "NO_COLOR" not in os.environ
+        reporters.get(format_name)(result, stream, color)
     for message in totals.errors:
         print(f"airlint: error: {message}", file=sys.stderr)
+    if not totals.outcomes:
+        return  # nothing was read: no summary of zero fixes
     fixed = sum(len(applied.findings) for o in totals.outcomes for applied in o.applied)
     verb = "Would fix" if settings.diff else "Fixed"
     line = (

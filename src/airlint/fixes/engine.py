@@ -39,6 +39,10 @@ class FixOptions:
 
     lint: LintOptions = field(default_factory=LintOptions)
     unsafe: bool = False
+    consented: frozenset[str] = frozenset()  # codes whose unsafe fixes were asked for by name
+
+    def allows_unsafe(self, code: str) -> bool:
+        return self.unsafe or code in self.consented
 
 
 @dataclass(frozen=True)
@@ -115,7 +119,7 @@ def fix_bytes(data: bytes, path: str, options: FixOptions | None = None) -> FixO
     applied: list[Applied] = []
     seen = {current}
     for round_number in range(1, MAX_ROUNDS + 1):
-        accepted = _select(lint.visible.findings, options.unsafe)
+        accepted = _select(lint.visible.findings, options.unsafe, options.consented)
         if not accepted:
             break
         edits = sorted((e for fix in accepted for e in fix.edits), key=lambda e: e.start)
@@ -130,7 +134,7 @@ def fix_bytes(data: bytes, path: str, options: FixOptions | None = None) -> FixO
                 [],
                 (),
                 first.visible,
-                options.unsafe,
+                options,
                 f"{problem}; no fix was applied",
             )
         for fix, findings in accepted.items():
@@ -154,10 +158,10 @@ def fix_bytes(data: bytes, path: str, options: FixOptions | None = None) -> FixO
             [],
             (),
             first.visible,
-            options.unsafe,
+            options,
             "internal error: the edits do not compose; no fix was applied",
         )
-    return _outcome(path, data, current, applied, changes, lint.visible, options.unsafe)
+    return _outcome(path, data, current, applied, changes, lint.visible, options)
 
 
 def _outcome(
@@ -167,22 +171,28 @@ def _outcome(
     applied: list[Applied],
     changes: tuple[Edit, ...],
     report: FileReport,
-    unsafe: bool,
+    options: FixOptions,
     error: str | None = None,
 ) -> FixOutcome:
     hidden = {
-        f.fix for f in report.findings if f.fix and f.fix.applicability == "unsafe" and not unsafe
+        f.fix
+        for f in report.findings
+        if f.fix and f.fix.applicability == "unsafe" and not options.allows_unsafe(f.code)
     }
     return FixOutcome(path, original, data, applied, changes, report, len(hidden), error)
 
 
-def _select(findings: Sequence[Finding], unsafe: bool) -> dict[Fix, list[Finding]]:
+def _select(
+    findings: Sequence[Finding], unsafe: bool, consented: frozenset[str] = frozenset()
+) -> dict[Fix, list[Finding]]:
     """Applicable fixes whose edits conflict with no earlier accepted fix.
 
-    Safe fixes go first: unsafe ones are taken only in a round without safe fixes, so that they
-    see the file with its facts (NB_MOTOR, duplicates, wrong entries) repaired.
+    Safe fixes go first: unsafe ones (all with ``unsafe``, else those of the ``consented``
+    codes) are taken only in a round without safe fixes, so that they see the file with its
+    facts (NB_MOTOR, duplicates, wrong entries) repaired.
     """
-    return _choose(findings, "safe") or (_choose(findings, "unsafe") if unsafe else {})
+    allowed = [f for f in findings if unsafe or f.code in consented]
+    return _choose(findings, "safe") or _choose(allowed, "unsafe")
 
 
 def _choose(findings: Sequence[Finding], applicability: str) -> dict[Fix, list[Finding]]:

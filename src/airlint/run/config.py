@@ -190,9 +190,18 @@ def _read_toml(path: Path) -> dict[str, Any]:
     try:
         return tomllib.loads(path.read_bytes().decode("utf-8"))
     except OSError as error:
-        raise UsageError(f"{path}: cannot read: {error.strerror or error}") from None
+        raise UsageError(f"{shown_path(path)}: cannot read: {error.strerror or error}") from None
     except (UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
-        raise UsageError(f"{path}: invalid TOML: {error}") from None
+        raise UsageError(f"{shown_path(path)}: invalid TOML: {error}") from None
+
+
+def shown_path(path: Path) -> str:
+    """``path`` as messages show it: relative to the current folder when it is inside it."""
+    try:
+        relative = os.path.relpath(path)
+    except ValueError:  # another drive
+        return str(path)
+    return str(path) if relative.startswith("..") else relative
 
 
 def load_config(path: Path) -> Config:
@@ -200,9 +209,9 @@ def load_config(path: Path) -> Config:
     table: Any = _read_toml(path)
     if path.name == "pyproject.toml":
         table = table.get("tool", {}).get("airlint", {})
-        where = f"{path} [tool.airlint]"
+        where = f"{shown_path(path)} [tool.airlint]"
     else:
-        where = str(path)
+        where = shown_path(path)
     if not isinstance(table, dict):
         raise UsageError(f"{where}: must be a table")
     return parse_table(table, path.parent.resolve(), where)
@@ -300,6 +309,13 @@ def _path(value: Any, root: Path, where: str) -> str:
     return os.path.normpath(root / os.path.expanduser(value))
 
 
+def _folder(value: Any, root: Path, where: str) -> str:
+    path = _path(value, root, where)
+    if not os.path.isdir(path):
+        raise UsageError(f"{where}: {value!r}: no such folder")
+    return path
+
+
 def _geometry(value: Any, root: Path, where: str) -> tuple[tuple[Glob, str], ...]:
     entries = []
     for glob, spec in _table(value, where).items():
@@ -316,7 +332,7 @@ _PARSERS: dict[str, Callable[[Any, Path, str], Any]] = {
     "per-file-ignores": _per_file_ignores,
     "severity": _severities,
     "fail-on": _severity,
-    "paparazzi-home": _path,
+    "paparazzi-home": _folder,
     "normalization": _choice(NORMALIZATIONS),
     "geometry": _geometry,
     "format": _format,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import subprocess
 import sys
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, replace
@@ -31,20 +32,34 @@ class Target:
 
     path: str
     named: bool
+    folder: str | None = None  # the folder named on the command line it was found in
 
 
-def discover(paths: list[str], errors: list[str]) -> list[Target]:
-    """Files named on the command line, and ``*.xml`` files under named folders, sorted."""
+SKIPPED_FOLDERS = ("node_modules",)
+"""Folders never searched (besides hidden ones), unless ``ignores=False``."""
+
+
+def discover(paths: list[str], errors: list[str], ignores: bool = True) -> list[Target]:
+    """Files named on the command line, and ``*.xml`` files under named folders, sorted.
+
+    In folders, hidden files and folders (``.git``), ``node_modules`` and what git ignores
+    (``.gitignore``, in a git work tree) are skipped unless ``ignores`` is False; a file or
+    folder named on the command line is always used.
+    """
     targets: list[Target] = []
     for path in paths:
         if path == "-":
             targets.append(Target("-", True))
         elif os.path.isdir(path):
             before = len(errors)
-            found = sorted(str(file) for file in _walk_xml(Path(path), errors) if file.is_file())
+            found = sorted(
+                str(file) for file in _walk_xml(Path(path), errors, ignores) if file.is_file()
+            )
+            if ignores:
+                found = _not_git_ignored(path, found)
             if not found and len(errors) == before:  # an unreadable folder says so already
                 errors.append(f"{path}: no XML files in this folder")
-            targets.extend(Target(file, False) for file in found)
+            targets.extend(Target(file, False, path) for file in found)
         elif os.path.exists(path):
             targets.append(Target(path, True))
         elif os.path.islink(path):
@@ -54,9 +69,39 @@ def discover(paths: list[str], errors: list[str]) -> list[Target]:
     return targets
 
 
-def _walk_xml(root: Path, errors: list[str]) -> Iterator[Path]:
+def _not_git_ignored(folder: str, files: list[str]) -> list[str]:
+    """``files`` less those git ignores, when ``folder`` is in a git work tree; all of them
+    when it is not or git is not installed. Tracked files are never ignored, as in git."""
+    if not files or not _in_git_work_tree(folder):
+        return files
+    try:
+        done = subprocess.run(  # no repository setting may run a program: fsmonitor off
+            ["git", "-c", "core.fsmonitor=false", "-C", folder, "check-ignore", "--stdin", "-z"],
+            input="\0".join(os.path.relpath(file, folder) for file in files) + "\0",
+            capture_output=True,
+            text=True,
+            timeout=60,
+            check=False,
+        )
+    except (OSError, subprocess.SubprocessError):
+        return files
+    if done.returncode != 0:  # 1: nothing ignored; 128: not a work tree
+        return files
+    ignored = {os.path.normpath(os.path.join(folder, name)) for name in done.stdout.split("\0")}
+    return [file for file in files if os.path.normpath(file) not in ignored]
+
+
+def _in_git_work_tree(folder: str) -> bool:
+    """Whether a ``.git`` is in ``folder`` or above it (git itself is run only then)."""
+    here = Path(os.path.abspath(folder))
+    return any((candidate / ".git").exists() for candidate in (here, *here.parents))
+
+
+def _walk_xml(root: Path, errors: list[str], ignores: bool = False) -> Iterator[Path]:
     """``*.xml`` files under ``root``, following symlinks only while they stay inside it: a
-    link to a file or folder elsewhere (``x.xml -> /proc/self/environ``) is never read."""
+    link to a file or folder elsewhere (``x.xml -> /proc/self/environ``) is never read.
+    With ``ignores``, hidden files and folders and ``node_modules`` below ``root`` are
+    skipped."""
     seen: set[tuple[int, int]] = set()
     inside = os.path.realpath(root)
 
@@ -73,8 +118,15 @@ def _walk_xml(root: Path, errors: list[str]) -> Iterator[Path]:
             dirs[:] = []  # a symlink loop
             continue
         seen.add(key)
-        dirs[:] = sorted(d for d in dirs if _within(os.path.join(folder, d), inside))
+        dirs[:] = sorted(
+            d
+            for d in dirs
+            if not (ignores and (d.startswith(".") or d in SKIPPED_FOLDERS))
+            and _within(os.path.join(folder, d), inside)
+        )
         for name in files:
+            if ignores and name.startswith("."):
+                continue
             if name.endswith(".xml") and _within(os.path.join(folder, name), inside):
                 yield Path(folder) / name
 

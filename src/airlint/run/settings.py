@@ -55,6 +55,7 @@ class Settings:
     fail_on: str | None = None
     strict: bool = False
     format: str | None = None
+    no_ignore: bool = False  # also search hidden folders, node_modules and git-ignored files
     # check
     jobs: int | None = None
     no_cache: bool = False

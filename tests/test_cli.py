@@ -1,0 +1,270 @@
+"""The command line a new user meets: version, usage errors, what an empty run says, the options
+``check`` and ``fix`` share, ``--paparazzi-home``, and which files a folder gives."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from airlint import __version__
+from airlint.fixes import engine
+from tests.conftest import FIXTURES, run_cli
+
+AIRFRAME = FIXTURES / "AL107_duplicate_define_fail.xml"
+NOT_AN_AIRFRAME = b'<?xml version="1.0"?>\n<flight_plan name="x"/>\n'
+
+
+# Version and usage ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("flag", ["-V", "--version"])
+def test_version(capsys: pytest.CaptureFixture[str], flag: str) -> None:
+    with pytest.raises(SystemExit) as exit_info:
+        run_cli(capsys, flag)
+    assert exit_info.value.code == 0
+    assert capsys.readouterr().out == f"airlint {__version__}\n"
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        ((), "airlint: error: no command given"),
+        (("--verison",), "unknown option --verison (did you mean --version?)"),
+        (("chek", "x.xml"), "unknown command 'chek' (did you mean check?)"),
+    ],
+)
+def test_no_command_or_a_typo_prints_the_usage_and_a_help_hint(
+    capsys: pytest.CaptureFixture[str], argv: tuple[str, ...], message: str
+) -> None:
+    status, out, err = run_cli(capsys, *argv)
+    assert status == 2 and out == ""
+    lines = err.splitlines()
+    assert lines[0].startswith("usage: airlint ")
+    assert message in err
+    assert lines[-1] == "Run 'airlint --help' for more information."
+
+
+def test_a_mistyped_option_of_a_command_is_named_with_a_suggestion(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    status, out, err = run_cli(capsys, "check", "--strcit", str(AIRFRAME))
+    assert status == 2 and out == ""
+    assert err == "airlint: error: unrecognized arguments: --strcit (did you mean --strict?)\n"
+
+
+def test_help_says_check_lints_the_current_folder_without_a_path(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    with pytest.raises(SystemExit):
+        run_cli(capsys, "check", "--help")
+    text = " ".join(capsys.readouterr().out.split())
+    assert "the current folder when no PATH is given" in text
+    assert "default: the current folder" in text
+
+
+def test_check_without_a_path_lints_the_current_folder(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    shutil.copy(AIRFRAME, tmp_path / "quad.xml")
+    monkeypatch.chdir(tmp_path)
+    status, out, _ = run_cli(capsys, "check", "--isolated", "--format", "concise")
+    assert status == 0 and out.startswith("quad.xml:")
+
+
+# Nothing checked, nothing claimed --------------------------------------------------------------
+
+
+def test_a_missing_file_prints_no_success_line(capsys: pytest.CaptureFixture[str]) -> None:
+    status, out, err = run_cli(capsys, "check", "nope.xml")
+    assert status == 2 and out == ""
+    assert err == "airlint: error: nope.xml: no such file or folder\n"
+
+
+def test_an_empty_folder_and_a_folder_of_other_xml_are_both_errors(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    empty, other = tmp_path / "empty", tmp_path / "other"
+    empty.mkdir()
+    other.mkdir()
+    (other / "plan.xml").write_bytes(NOT_AN_AIRFRAME)
+    status, out, err = run_cli(capsys, "check", str(empty))
+    assert (status, out) == (2, "") and "no XML files in this folder" in err
+    status, out, err = run_cli(capsys, "check", str(other))
+    assert (status, out) == (2, "")
+    assert err == (
+        f"airlint: error: {other}: no airframe in this folder (1 XML file skipped: "
+        "not an airframe)\n"
+    )
+    # beside an airframe, other XML is skipped and counted, as before
+    shutil.copy(AIRFRAME, other / "quad.xml")
+    status, out, err = run_cli(capsys, "check", "--select", "AL107", str(other))
+    assert status == 0 and "(1 non-airframe XML file skipped)" in out and err == ""
+
+
+def test_fix_on_a_read_only_file_prints_no_success_line(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    target = tmp_path / "quad.xml"
+    shutil.copy(AIRFRAME, target)
+
+    def refuse(*args: object, **kwargs: object) -> None:
+        raise engine.WriteError("the file is read-only")
+
+    monkeypatch.setattr(engine, "write_atomic", refuse)
+    status, out, err = run_cli(capsys, "fix", "--isolated", str(target))
+    assert status == 2 and out == ""
+    assert "no problems" not in err and "Fixed" not in err
+    assert "the file is read-only" in err
+
+
+# fix shares check's report options ---------------------------------------------------------
+
+
+@pytest.fixture
+def duplicate(tmp_path: Path) -> Path:
+    target = tmp_path / "quad.xml"
+    shutil.copy(AIRFRAME, target)
+    return target
+
+
+def test_fix_format(capsys: pytest.CaptureFixture[str], duplicate: Path) -> None:
+    status, out, err = run_cli(capsys, "fix", "--isolated", "--format", "json", str(duplicate))
+    document = json.loads(out)
+    assert document["files_checked"] == 1
+    assert "AL107" not in {finding["code"] for finding in document["findings"]}
+    assert "Fixed 1 finding in 1 file" in err
+    status, _, err = run_cli(capsys, "fix", "--format", "yaml", str(duplicate))
+    assert status == 2 and "unknown format 'yaml'" in err
+
+
+def test_fix_fail_on_and_strict(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    source = FIXTURES / "seed_supervision_typo.xml"  # AL109 (warning) stays after fixing
+    for argv, expected in (([], 0), (["--strict"], 1), (["--fail-on", "warning"], 1)):
+        target = tmp_path / f"seed{len(argv)}.xml"
+        shutil.copy(source, target)
+        status, _, _ = run_cli(capsys, "fix", "--isolated", *argv, str(target))
+        assert status == expected, argv
+
+
+def test_fix_accepts_no_cache(capsys: pytest.CaptureFixture[str], duplicate: Path) -> None:
+    status, _, err = run_cli(capsys, "fix", "--isolated", "--no-cache", str(duplicate))
+    assert status == 0 and "Fixed 1 finding" in err
+
+
+def test_asking_for_an_unsafe_fix_by_name_applies_it(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    target = tmp_path / "type.xml"
+    shutil.copy(FIXTURES / "AL603_expandable_type_fail.xml", target)
+    status, _, err = run_cli(capsys, "fix", "--isolated", "--expand-type", str(target))
+    assert status == 0 and "left out" not in err
+    assert b"ROLL_COEF" in target.read_bytes() and b'name="TYPE"' not in target.read_bytes()
+
+    target = tmp_path / "norm.xml"
+    shutil.copy(FIXTURES / "AL602_other_normalization_fail.xml", target)
+    before = target.read_bytes()
+    status, _, err = run_cli(
+        capsys, "fix", "--isolated", "--normalization", "per-axis", str(target)
+    )
+    assert "left out" not in err and target.read_bytes() != before
+    # other unsafe fixes still need --unsafe-fixes
+    target = tmp_path / "legacy.xml"
+    shutil.copy(FIXTURES / "AL109_legacy_supervision_fail.xml", target)
+    _, _, err = run_cli(capsys, "fix", "--isolated", "--expand-type", str(target))
+    assert "left out (--unsafe-fixes)" in err
+
+
+# --paparazzi-home ------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("command", ["check", "fix"])
+def test_a_paparazzi_home_that_does_not_exist_is_a_usage_error(
+    capsys: pytest.CaptureFixture[str], command: str, duplicate: Path
+) -> None:
+    status, out, err = run_cli(
+        capsys, command, "--paparazzi-home", "/does/not/exist", str(duplicate)
+    )
+    assert (status, out) == (2, "")
+    assert err == "airlint: error: --paparazzi-home /does/not/exist: no such folder\n"
+
+
+def test_a_configured_paparazzi_home_that_does_not_exist_is_a_usage_error(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    shutil.copy(AIRFRAME, tmp_path / "quad.xml")
+    (tmp_path / "airlint.toml").write_text('paparazzi-home = "../paparazzi"\n')
+    monkeypatch.chdir(tmp_path)
+    status, out, err = run_cli(capsys, "check", "quad.xml")
+    assert (status, out) == (2, "")
+    assert err == "airlint: error: airlint.toml: paparazzi-home: '../paparazzi': no such folder\n"
+
+
+def test_config_errors_show_the_file_relative_to_the_current_folder(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    (tmp_path / "lab").mkdir()
+    shutil.copy(AIRFRAME, tmp_path / "lab" / "quad.xml")
+    (tmp_path / "lab" / "airlint.toml").write_text('selct = ["AL1"]\n')
+    monkeypatch.chdir(tmp_path)
+    _, _, err = run_cli(capsys, "check", "lab")
+    assert err.startswith("airlint: error: lab/airlint.toml: unknown key selct (known: select, ")
+
+
+# Discovery -------------------------------------------------------------------------------------
+
+
+@pytest.fixture
+def tree(tmp_path: Path) -> Path:
+    root = tmp_path / "tree"
+    for folder in ("airframes", ".git", ".hidden", "node_modules/pkg", "build"):
+        (root / folder).mkdir(parents=True)
+    for name in (
+        "airframes/quad.xml",
+        ".hidden/quad.xml",
+        "node_modules/pkg/quad.xml",
+        "build/quad.xml",
+        "airframes/.backup.xml",
+    ):
+        shutil.copy(AIRFRAME, root / name)
+    return root
+
+
+def _checked(capsys: pytest.CaptureFixture[str], *argv: str) -> set[str]:
+    status, out, err = run_cli(
+        capsys, "check", "--isolated", "--select", "AL107", "--format", "concise", *argv
+    )
+    assert status == 0, err
+    return {line.split(":", 1)[0] for line in out.splitlines()}
+
+
+def test_discovery_skips_hidden_folders_and_node_modules(
+    capsys: pytest.CaptureFixture[str], tree: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tree)
+    assert _checked(capsys, ".") == {"airframes/quad.xml", "build/quad.xml"}
+    assert _checked(capsys, "--no-ignore", ".") == {
+        "airframes/quad.xml",
+        "airframes/.backup.xml",
+        ".hidden/quad.xml",
+        "node_modules/pkg/quad.xml",
+        "build/quad.xml",
+    }
+    assert _checked(capsys, ".hidden") == {".hidden/quad.xml"}  # a named folder is searched
+    assert _checked(capsys, "node_modules/pkg/quad.xml") == {"node_modules/pkg/quad.xml"}
+
+
+@pytest.mark.skipif(shutil.which("git") is None, reason="git is not installed")
+def test_discovery_honours_gitignore(
+    capsys: pytest.CaptureFixture[str], tree: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    shutil.rmtree(tree / ".git")
+    subprocess.run(["git", "init", "-q", str(tree)], check=True)
+    (tree / ".gitignore").write_text("build/\n")
+    monkeypatch.chdir(tree)
+    assert _checked(capsys, ".") == {"airframes/quad.xml"}
+    assert _checked(capsys, "--no-ignore", ".") >= {"airframes/quad.xml", "build/quad.xml"}
+    assert _checked(capsys, "build/quad.xml") == {"build/quad.xml"}  # a named file is checked
