@@ -12,6 +12,7 @@ import pytest
 
 from airlint import __version__
 from airlint.fixes import engine
+from airlint.reporters import github
 from tests.conftest import FIXTURES, run_cli
 
 AIRFRAME = FIXTURES / "AL107_duplicate_define_fail.xml"
@@ -268,3 +269,14 @@ def test_discovery_honours_gitignore(
     assert _checked(capsys, ".") == {"airframes/quad.xml"}
     assert _checked(capsys, "--no-ignore", ".") >= {"airframes/quad.xml", "build/quad.xml"}
     assert _checked(capsys, "build/quad.xml") == {"build/quad.xml"}  # a named file is checked
+
+
+# GitHub job summary ----------------------------------------------------------------------------
+
+
+def test_job_summary_cells_escape_html_and_markdown() -> None:
+    cell = github._cell("no <module> before </firmware> & *bold* | `code` [link](x)\nnext")
+    assert "<" not in cell and ">" not in cell.replace("&gt;", "")
+    assert "&lt;module&gt;" in cell and "&lt;/firmware&gt;" in cell and "&amp;" in cell
+    assert r"\*bold\*" in cell and r"\|" in cell and r"\`code\`" in cell
+    assert r"\[link\]\(x\)" in cell and "\n" not in cell

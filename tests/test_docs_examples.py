@@ -227,3 +227,58 @@ def test_matches() -> None:
     assert matches(["a", "...", "b"], ["a", "b"])
     assert not matches(["a", "b"], ["a", "b", "c"])
     assert not matches(["a"], ["b"])
+
+
+def _yaml_blocks(path: Path) -> list[str]:
+    return ["\n".join(block.body) for block in blocks(path) if block.language == "yaml"]
+
+
+@pytest.mark.skipif(shutil.which("git") is None, reason="git is not installed")
+@pytest.mark.parametrize("document", ["README.md", "docs/ecosystem.md"])
+def test_the_documented_local_pre_commit_hooks_run(document: str, tmp_path: Path) -> None:
+    """The ``repo: local`` configuration, as shown, in a fresh repository with airlint on PATH."""
+    pytest.importorskip("pre_commit")
+    config = next(text for text in _yaml_blocks(ROOT / document) if "repo: local" in text)
+    project = tmp_path / "project"
+    (project / "airframes").mkdir(parents=True)
+    shutil.copy(
+        ROOT / "fixtures" / "airframes" / "AL107_duplicate_define_fail.xml",
+        project / "airframes" / "quad.xml",
+    )
+    (project / ".pre-commit-config.yaml").write_text(config + "\n")
+    env = _environment(tmp_path)
+    env["PRE_COMMIT_HOME"] = str(tmp_path / "pre-commit-home")
+    git = ["git", "-c", "user.name=t", "-c", "user.email=t@example.invalid"]
+    for command in (["init", "-q"], ["add", "."]):
+        subprocess.run([*git, *command], cwd=project, check=True, env=env)
+    done = subprocess.run(
+        [sys.executable, "-m", "pre_commit", "run", "--all-files"],
+        cwd=project,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 1, done.stdout + done.stderr  # the fix hook changed the file
+    assert "airlint (fix)" in done.stdout and "Failed" in done.stdout
+    assert b'name="SCALE"' in (project / "airframes" / "quad.xml").read_bytes()
+    done = subprocess.run(
+        [sys.executable, "-m", "pre_commit", "run", "--all-files"],
+        cwd=project,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert done.stdout.count("Passed") == 2
+
+
+@pytest.mark.parametrize("document", ["README.md", "docs/ecosystem.md"])
+def test_no_document_promises_a_package_index_or_a_missing_tag(document: str) -> None:
+    text = (ROOT / document).read_text(encoding="utf-8")
+    assert "pip install airlint" not in text
+    assert "airlint[render]" not in text or ".[render]" in text
+    for config in _yaml_blocks(ROOT / document):
+        for rev in re.findall(r"rev:\s*(\S+)", config):
+            assert re.fullmatch(r"[0-9a-f]{40}", rev), f"rev {rev} is no commit"

@@ -7,7 +7,9 @@ named by ``$GITHUB_STEP_SUMMARY`` as a Markdown table.
 
 from __future__ import annotations
 
+import html
 import os
+import re
 import sys
 from collections import Counter
 from pathlib import Path
@@ -47,8 +49,14 @@ def exceeds_limits(findings: list[Finding]) -> bool:
     return len(findings) > TOTAL_LIMIT or any(count > PER_LEVEL_LIMIT for count in counts.values())
 
 
+_MARKDOWN = re.compile(r"([\\`*_{}\[\]()#+!|~-])")
+
+
 def _cell(text: str) -> str:
-    return text.replace("\\", "\\\\").replace("|", "\\|").replace("\r", " ").replace("\n", " ")
+    """``text`` as literal text in a Markdown table cell: HTML (``<module>``, ``&``) shown as
+    typed, Markdown punctuation backslash-escaped, line breaks as spaces."""
+    flat = text.replace("\r", " ").replace("\n", " ")
+    return _MARKDOWN.sub(r"\\\1", html.escape(flat, quote=False))
 
 
 def summary_table(findings: list[Finding], root: Path) -> str:
