@@ -135,7 +135,7 @@ def test_every_shell_example_is_run_or_says_why_not() -> None:
 
 def test_the_runner_finds_the_examples() -> None:
     """A broken fence parser would find nothing and pass; the docs hold a dozen examples."""
-    assert len(runnable()) >= 7
+    assert len(runnable()) >= 9
     assert {block.path.name for block in runnable()} >= {"README.md", "ecosystem.md", "show.md"}
 
 
