@@ -57,6 +57,7 @@ class Settings:
     strict: bool = False
     format: str | None = None
     max_file_size: int = DEFAULT_MAX_BYTES  # --max-file-size: the most bytes read of a file
+    no_ignore: bool = False  # also search hidden folders, node_modules and git-ignored files
     # check
     jobs: int | None = None
     no_cache: bool = False
