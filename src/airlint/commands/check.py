@@ -50,7 +50,7 @@ def register(subparsers: Any) -> None:
         "--jobs",
         type=int,
         metavar="N",
-        help="lint in N processes (default: one per core, for runs of 16 files or more)",
+        help="lint in up to N processes (default: one per 2 MB of input, at most one per core)",
     )
     parser.add_argument(
         "--add-suppressions",
