@@ -276,3 +276,15 @@ def test_preset_positions_are_on_the_unit_circle() -> None:
         angles = [math.atan2(r.y, r.x) for r in preset.geometry.rotors]
         for a, b in zip(angles, angles[1:]):
             assert (b - a) % (2 * math.pi) == pytest.approx(2 * math.pi / n)
+
+
+@pytest.mark.parametrize("digits", [4300, 5000])
+def test_numbers_of_thousands_of_digits_are_one_short_line(digits: int) -> None:
+    huge = "4" * digits
+    for text in (
+        f"scale = {huge}\n" + GOOD_ROTORS,
+        GOOD_ROTORS.replace("x = 1\n", f"x = {huge}\n"),
+    ):
+        message = _error(text)
+        assert len(message) < 200
+        assert any(words in message for words in ("too many digits", "about 4300 digits"))

@@ -165,10 +165,29 @@ def load_geometry(spec: str) -> Geometry:
     return parse_geometry_toml(data, spec)
 
 
+SHOWN_LENGTH = 40
+"""How much of a rejected value a message quotes."""
+
+
+def _shown(value: Any) -> str:
+    """``repr(value)``, cut to :data:`SHOWN_LENGTH` characters with the full length said: a
+    value of thousands of digits stays a one-line message."""
+    if isinstance(value, int) and value.bit_length() > 4 * SHOWN_LENGTH:
+        digits = int(value.bit_length() * math.log10(2)) + 1
+        return f"<{'a negative' if value < 0 else 'an'} integer of about {digits} digits>"
+    text = repr(value)
+    if len(text) <= SHOWN_LENGTH:
+        return text
+    return f"{text[:SHOWN_LENGTH]}... ({len(text)} characters)"
+
+
 def _finite(value: Any, what: str, fail: Callable[[str], NoReturn]) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        fail(f"{what} must be a number, not {type(value).__name__} {value!r}")
-    number = float(value)
+        fail(f"{what} must be a number, not {type(value).__name__} {_shown(value)}")
+    try:
+        number = float(value)
+    except OverflowError:  # an integer beyond any float
+        fail(f"{what} = {_shown(value)} is too large")
     if not math.isfinite(number):
         fail(f"{what} is {number!r}; it must be finite")
     return number
@@ -199,23 +218,23 @@ def _rotor(entry: Any, index: int, source: str) -> Rotor:
         fail("must be a table ([[rotor]])")
     for key in entry:
         if key not in _ROTOR_KEYS:
-            fail(f"unknown key {key!r} (expected {', '.join(_ROTOR_KEYS)})")
+            fail(f"unknown key {_shown(key)} (expected {', '.join(_ROTOR_KEYS)})")
     for key in ("x", "y", "spin"):
         if key not in entry:
-            fail(f"missing field {key!r}")
+            fail(f"missing field {_shown(key)}")
     x = _number(entry["x"], "x", fail)
     y = _number(entry["y"], "y", fail)
     spin_text = entry["spin"]
     if not isinstance(spin_text, str) or spin_text.strip().upper() not in ("CW", "CCW"):
-        fail(f"bad spin {spin_text!r} (CW or CCW, as seen from above)")
+        fail(f"bad spin {_shown(spin_text)} (CW or CCW, as seen from above)")
     spin = CW if spin_text.strip().upper() == "CW" else CCW
     name = entry.get("name")
     if name is not None and (not isinstance(name, str) or not _NAME_RE.match(name)):
-        fail(f"bad name {name!r} (letters, digits and _, not starting with a digit)")
+        fail(f"bad name {_shown(name)} (letters, digits and _, not starting with a digit)")
     level = entry.get("level")
     if level is not None:
         if not isinstance(level, str) or level.strip().lower() not in LEVELS:
-            fail(f"bad level {level!r} ({' or '.join(LEVELS)}, for a coaxial rotor)")
+            fail(f"bad level {_shown(level)} ({' or '.join(LEVELS)}, for a coaxial rotor)")
         level = level.strip().lower()
     z = _number(entry["z"], "z", fail) if "z" in entry else None
     thrust = _factor(entry["thrust"], "thrust", fail) if "thrust" in entry else 1.0
@@ -235,17 +254,20 @@ def parse_geometry_toml(data: bytes, source: str) -> Geometry:
         raise GeometryError(f"{source}: unreadable TOML: not UTF-8 ({error.reason})") from None
     except tomllib.TOMLDecodeError as error:
         raise GeometryError(f"{source}: unreadable TOML: {error}") from None
+    except ValueError as error:  # tomllib's int() and datetime() raise their own
+        problem = "a number of too many digits" if "digits" in str(error) else str(error)
+        raise GeometryError(f"{source}: unreadable TOML: {problem}") from None
     for key in doc:
         if key not in _TOP_KEYS:
-            fail(f"unknown key {key!r} (expected {', '.join(_TOP_KEYS)})")
+            fail(f"unknown key {_shown(key)} (expected {', '.join(_TOP_KEYS)})")
     normalization = doc.get("normalization")
     if normalization is not None and normalization not in mixmath.NORMALIZATIONS:
-        fail(f"bad normalization {normalization!r} ({', '.join(mixmath.NORMALIZATIONS)})")
+        fail(f"bad normalization {_shown(normalization)} ({', '.join(mixmath.NORMALIZATIONS)})")
     scale = doc.get("scale")
     if scale is not None and (
         isinstance(scale, bool) or not isinstance(scale, int) or not 1 <= scale <= MAX_SCALE
     ):
-        fail(f"bad scale {scale!r} (an integer from 1 to {MAX_SCALE})")
+        fail(f"bad scale {_shown(scale)} (an integer from 1 to {MAX_SCALE})")
     entries = doc.get("rotor")
     if not isinstance(entries, list):
         fail("no [[rotor]] tables" if entries is None else "'rotor' must be [[rotor]] tables")
