@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import math
+
 from airlint.model.airframe import build
-from airlint.model.coefs import parse_array
+from airlint.model.coefs import evaluate, evaluate_unbounded, parse_array
 from airlint.model.mixing import mixing_tables
 from airlint.source.scanner import scan
 
@@ -88,3 +90,24 @@ def test_servos_laws_modules_and_includes() -> None:
     assert airframe.configures["INDI_NUM_ACT"].get("value") == "4"
     assert [include.href for include in airframe.includes] == ["conf/mag/site.xml"]
     assert [table.nb_motor for table in mixing_tables(airframe)] == [4]
+
+
+def test_c_integer_literals_evaluate_as_c_reads_them() -> None:
+    def value(text: bytes) -> float | None:
+        return evaluate(text, lambda name: None)
+
+    assert value(b"0x10") == 16 and value(b"0X1fu") == 31 and value(b"-0x80") == -128
+    assert value(b"010") == 8 and value(b"0") == 0 and value(b"012.5") == 12.5
+    assert value(b"08") is None  # not C
+    assert value(b"0x1p3") is None  # a hexadecimal float: left to AL108
+    assert value(b"1e999") is None and evaluate_unbounded(b"1e999", lambda name: None) == math.inf
+    assert evaluate_unbounded(b"9" * 5000, lambda name: None) == math.inf
+    assert evaluate_unbounded(b"0x" + b"f" * 5000, lambda name: None) == math.inf
+
+
+def test_entries_beyond_int32_are_overflows_with_no_value() -> None:
+    array = parse_array(b"{ 1e308, 2147483647, -2147483648, 2147483648 }", 0, lambda name: None)
+    assert array is not None
+    assert [e.overflow for e in array.entries] == [True, False, False, True]
+    assert [e.value for e in array.entries][::3] == [None, None]
+    assert array.values() is None

@@ -60,3 +60,15 @@ class Finding:
     end_line: int
     end_column: int
     fix: Fix | None = None
+
+
+EXCERPT_LENGTH = 40
+"""How much of a file's value a message quotes."""
+
+
+def excerpt(text: str, limit: int = EXCERPT_LENGTH, *, quoted: bool = True) -> str:
+    """``text`` for a message (quoted, unless ``quoted`` is False), cut to ``limit`` characters
+    with its length said: a value of thousands of characters keeps the message short."""
+    short = text if len(text) <= limit else text[:limit]
+    shown = repr(short) if quoted else short
+    return shown if short == text else f"{shown}... ({len(text)} characters)"

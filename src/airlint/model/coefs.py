@@ -8,8 +8,17 @@ from dataclasses import dataclass
 from typing import Callable, Optional
 
 _TOKEN_RE = re.compile(
-    rb"\s*(?:(?P<number>(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)[fFlLuU]*|(?P<name>[A-Za-z_]\w*)|(?P<op>[-+*/()]))"
+    rb"\s*(?:(?P<number>0[xX][0-9a-fA-F]+|(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)[fFlLuU]*"
+    rb"|(?P<name>[A-Za-z_]\w*)|(?P<op>[-+*/()]))"
 )
+_OCTAL_RE = re.compile(rb"0\d+")
+"""An integer literal with a leading zero: octal in C (``010`` is 8; ``08`` does not compile)."""
+
+_NAME_RE = re.compile(r"(?<![\w.])[A-Za-z_]\w*")
+"""A name in an expression, not a literal's suffix or hex digits (``256u``, ``0x10``)."""
+
+INT32_MIN = -(2**31)
+INT32_MAX = 2**31 - 1
 
 Resolver = Callable[[str], Optional[float]]
 
@@ -22,6 +31,9 @@ class Entry:
     start: int
     end: int
     value: float | None
+    overflow: bool = False
+    """The entry evaluates to a number no ``int32_t`` holds (or no double: ``1e999``). Its value
+    is then None: the compiler wraps or saturates it, and nothing computes with it."""
 
     @property
     def c_value(self) -> int | None:
@@ -68,19 +80,42 @@ def parse_array(raw: bytes, offset: int, resolve: Resolver) -> CoefArray | None:
             if not entries and piece_end == inner_end:
                 continue  # an empty initialiser
         begin = piece_start + (len(piece) - len(piece.lstrip()))
+        value = evaluate_unbounded(text, resolve) if text else None
+        overflow = value is not None and not fits_int32(value)
         entries.append(
             Entry(
                 text=text.decode("latin-1"),
                 start=offset + begin,
                 end=offset + begin + len(text),
-                value=evaluate(text, resolve) if text else None,
+                value=None if overflow else value,
+                overflow=overflow,
             )
         )
     return CoefArray(tuple(entries), braced, offset + lead, offset + lead + len(stripped))
 
 
+def names_something(text: str) -> bool:
+    """Whether ``text`` contains a name (a macro, perhaps defined outside the file)."""
+    return _NAME_RE.search(text) is not None
+
+
+def fits_int32(value: float) -> bool:
+    """Whether ``value``, truncated toward zero as a C conversion does, fits an ``int32_t``."""
+    return math.isfinite(value) and INT32_MIN <= math.trunc(value) <= INT32_MAX
+
+
 def evaluate(text: bytes, resolve: Resolver) -> float | None:
-    """Evaluate a small C constant expression (numbers, names, + - * / and parentheses)."""
+    """Evaluate a small C constant expression (numbers, names, + - * / and parentheses).
+
+    None when it is not one, or when it overflows a double (``1e999``, ``1e308 * 10``).
+    """
+    value = evaluate_unbounded(text, resolve)
+    return value if value is not None and math.isfinite(value) else None
+
+
+def evaluate_unbounded(text: bytes, resolve: Resolver) -> float | None:
+    """Like :func:`evaluate`, but an expression that overflows a double gives ``inf`` (or
+    ``nan``) rather than None, so that callers can tell an overflow from a foreign name."""
     tokens: list[tuple[str, bytes]] = []
     position = 0
     while position < len(text):
@@ -97,8 +132,8 @@ def evaluate(text: bytes, resolve: Resolver) -> float | None:
         value = parser.sum()
     except (ValueError, ZeroDivisionError):
         return None
-    if parser.position != len(tokens) or not math.isfinite(value):
-        return None  # trailing tokens, or 1e999 and the like: no int32 initialiser
+    if parser.position != len(tokens):
+        return None  # trailing tokens
     return value
 
 
@@ -146,7 +181,7 @@ class _Expression:
 
     def primary(self, kind: str, text: bytes) -> float:
         if kind == "number":
-            return float(text)
+            return _literal(text)
         if kind == "name":
             resolved = self.resolve(text.decode("ascii"))
             if resolved is None:
@@ -162,3 +197,21 @@ class _Expression:
             self.depth -= 1
             return value
         raise ValueError("unexpected token")
+
+
+def _literal(text: bytes) -> float:
+    """The value of a C number literal (without its suffix): decimal, hexadecimal (``0x10``),
+    octal (``010``) or floating. An integer beyond a double gives ``inf``; ``08`` raises
+    ValueError, as it does not compile."""
+    if text[:2] in (b"0x", b"0X"):
+        return _as_float(int(text[2:], 16))
+    if _OCTAL_RE.fullmatch(text):
+        return _as_float(int(text, 8))  # ValueError on the digits 8 and 9
+    return float(text)  # a 5000-digit decimal gives inf, without the int() digit limit
+
+
+def _as_float(number: int) -> float:
+    try:
+        return float(number)
+    except OverflowError:
+        return math.inf

@@ -10,6 +10,7 @@ from airlint.rules.structure import (
     al107_duplicate_define,
     al108_unevaluated_coef,
     al109_legacy_supervision_section,
+    al111_coef_out_of_range,
 )
 
 __all__ = [
@@ -22,4 +23,5 @@ __all__ = [
     "al107_duplicate_define",
     "al108_unevaluated_coef",
     "al109_legacy_supervision_section",
+    "al111_coef_out_of_range",
 ]

@@ -5,12 +5,14 @@ from __future__ import annotations
 from collections import Counter
 from typing import TYPE_CHECKING
 
-from airlint.findings import Fix, Severity
+from airlint.findings import Fix, Severity, excerpt
+from airlint.model.coefs import evaluate_unbounded, names_something
 from airlint.model.mixing import ARRAY_NAMES, MixingTable, mixing_tables
 from airlint.rules.base import FixAvailability, Rule
 from airlint.source.edits import replace_value
 
 if TYPE_CHECKING:
+    from airlint.model.airframe import Define
     from airlint.rules.base import Context
 
 
@@ -18,7 +20,9 @@ class CoefCountMismatch(Rule):
     """An array's entry count differs from NB_MOTOR, or the arrays disagree in length.
 
     What it does: counts the entries of ROLL_COEF, PITCH_COEF, YAW_COEF and THRUST_COEF and
-    compares them with NB_MOTOR and with one another.
+    compares them with NB_MOTOR and with one another. An NB_MOTOR it cannot evaluate (empty,
+    not a number, beyond any array size) is reported too, rather than skipped; one that names
+    a macro, perhaps defined outside the file, is a warning.
 
     Why it matters: the arrays are ``static const int32_t x[NB_MOTOR]`` initialisers. Missing
     entries are silently zero-filled, so a motor gets no roll, pitch or thrust; extra entries only
@@ -35,7 +39,7 @@ class CoefCountMismatch(Rule):
         <define name="ROLL_COEF" value="{ 128, -128, -256, -128, 128, 256 }"/>
 
     Fix safety: when all four arrays agree with one another, setting NB_MOTOR to their length is
-    a safe fix. Otherwise there is no automatic fix.
+    a safe fix (not when NB_MOTOR names a macro). Otherwise there is no automatic fix.
     """
 
     code = "AL101"
@@ -61,7 +65,10 @@ def _check_counts(context: Context, table: MixingTable) -> None:
     nb_motor = table.nb_motor
     agreed = set(lengths.values())
     nb_define = table.section.lookup("NB_MOTOR")
-    if len(agreed) == 1 and len(lengths) == len(ARRAY_NAMES):
+    all_agree = len(agreed) == 1 and len(lengths) == len(ARRAY_NAMES)
+    if nb_motor is None and nb_define is not None and nb_define.value_attr is not None:
+        _unevaluated_nb_motor(context, table, nb_define, lengths, all_agree)
+    if all_agree:
         length = agreed.pop()
         if nb_motor is not None and nb_motor != length and nb_define and nb_define.value_attr:
             attribute = nb_define.value_attr
@@ -93,3 +100,53 @@ def _check_counts(context: Context, table: MixingTable) -> None:
                 define.value_attr.value_end,
                 f"{name} has {length} entries; {against}",
             )
+
+
+def _unevaluated_nb_motor(
+    context: Context,
+    table: MixingTable,
+    define: Define,
+    lengths: dict[str, int],
+    all_agree: bool,
+) -> None:
+    """NB_MOTOR is defined but airlint cannot evaluate it: say so, rather than skip the check."""
+    attribute = define.value_attr
+    assert attribute is not None
+    text = (define.value or "").strip()
+    value = evaluate_unbounded(text.encode("utf-8", "replace"), table.section.resolver())
+    counts = sorted(set(lengths.values()))
+    entries = (
+        f"the arrays have {counts[0]} entries"
+        if len(counts) == 1
+        else f"the arrays have {' or '.join(map(str, counts))} entries"
+    )
+    fix = None
+    severity = None
+    if not text:
+        why = "is empty: the arrays' size `[MOTOR_MIXING_NB_MOTOR]` does not compile"
+    elif value is not None:
+        why = "is beyond any array size: `[MOTOR_MIXING_NB_MOTOR]` does not compile"
+    elif names_something(text):
+        why = (
+            "is not a number airlint can evaluate (a macro defined outside this file, which "
+            "airlint cannot see?), so the entry counts cannot be checked against it"
+        )
+        severity = Severity.WARNING
+    else:
+        why = "is not a C constant expression: `[MOTOR_MIXING_NB_MOTOR]` does not compile"
+    if all_agree and severity is None:
+        length = counts[0]
+        fix = Fix(
+            "safe",
+            f"set NB_MOTOR to {length}",
+            (replace_value(context.document, attribute, str(length)),),
+        )
+    shown = f" {excerpt(text)}" if text else ""
+    context.report(
+        CoefCountMismatch,
+        attribute.value_start,
+        attribute.value_end,
+        f"NB_MOTOR{shown} {why}; {entries}",
+        fix,
+        severity=severity,
+    )

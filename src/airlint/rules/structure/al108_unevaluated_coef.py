@@ -16,8 +16,10 @@ if TYPE_CHECKING:
 class UnevaluatedCoef(Rule):
     """A coefficient entry is an expression airlint cannot evaluate.
 
-    What it does: reports entries that are neither numbers nor simple expressions of numbers,
-    the section's own defines (``MOTOR_MIXING_SCALE``) and ``MAX_PPRZ``.
+    What it does: reports entries that are neither numbers (decimal, hexadecimal such as
+    ``0x10``, octal such as ``010``, or floating) nor simple expressions of numbers, the
+    section's own defines (``MOTOR_MIXING_SCALE``) and ``MAX_PPRZ``. Numbers beyond an
+    ``int32_t`` are AL111's.
 
     Why it matters: airlint cannot check a table it cannot evaluate; the geometry rules skip it.
 
@@ -58,7 +60,7 @@ class UnevaluatedCoef(Rule):
                     )
                     continue
                 for index, entry in enumerate(array.entries):
-                    if entry.value is None:
+                    if entry.value is None and not entry.overflow:  # an overflow: AL111
                         context.report(
                             cls,
                             entry.start,
