@@ -2,9 +2,10 @@
 AL2xx rules: which stage a table reaches, and what each stage found.
 
 A table whose all-zero axes are all driven by command laws outside the mixer (a tricopter's tail
-servo, a quadshot's elevons) is not judged. A table of rank < 3 is judged no further. A table with
-a declared layout is compared with it; otherwise with the layout read back from it, and only a
-table that fits its implied layout has its spins and hover judged.
+servo, a quadshot's elevons) is not judged. A table of rank < 3, or whose SCALE is unusable
+(AL110), is judged no further. A table with a declared layout is compared with it; otherwise with
+the layout read back from it, and only a table that fits its implied layout has its spins and
+hover judged.
 """
 
 from __future__ import annotations
@@ -143,8 +144,8 @@ def _judge(judgement: TableJudgement) -> None:
     columns = judgement.columns
     readback = fitting.read_back(columns.values, columns.scale)
     judgement.readback = readback
-    if readback.rank < 3:
-        return
+    if readback.rank < 3 or not columns.scale_known:
+        return  # a bad SCALE (AL110): the shape is judged, the gains are not
     if judgement.declared is not None:
         if len(judgement.declared.rotors) == columns.count:
             judgement.comparison = fitting.Comparison(columns, judgement.declared)

@@ -19,11 +19,14 @@ AXES = ("roll", "pitch", "yaw")
 
 @dataclass
 class Columns:
-    """A table whose four arrays evaluate, have one length, and whose SCALE is a positive integer."""
+    """A table whose four arrays evaluate and have one length, with its SCALE: a positive
+    integer, or, when SCALE is defined but unusable (AL110), the table's own largest magnitude
+    with ``scale_known`` False, so that its shape (rank, motor count) can still be judged."""
 
     table: MixingTable
     values: list[list[int]]
     scale: int
+    scale_known: bool = True
 
     def array(self, column: int) -> CoefArray:
         array = self.table.arrays[ARRAY_NAMES[column]]
@@ -40,12 +43,17 @@ def columns_of(table: MixingTable) -> Columns | None:
     if table.type_define is not None and table.preset_name is None:
         return None  # AL104
     values = table.columns()
-    scale = table.scale
-    if values is None or scale is None or scale <= 0 or scale != int(scale):
+    if values is None:
         return None
     if table.nb_motor is not None and table.nb_motor != len(values[0]):
         return None  # AL101
-    return Columns(table, values, int(scale))
+    scale = table.usable_scale
+    if scale is not None:
+        return Columns(table, values, scale)
+    if table.section.lookup("SCALE") is None:
+        return None  # AL102
+    magnitude = max(abs(value) for column in values for value in column)
+    return Columns(table, values, max(magnitude, 1), scale_known=False)  # AL110
 
 
 def declared_layout(geometry: Geometry | None, table: MixingTable) -> Geometry | None:

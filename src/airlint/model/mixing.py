@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from airlint.model.airframe import SUPERVISION_PREFIX, Airframe, Define, Section
-from airlint.model.coefs import CoefArray
+from airlint.model.coefs import INT32_MAX, CoefArray
 
 ARRAY_NAMES = ("ROLL_COEF", "PITCH_COEF", "YAW_COEF", "THRUST_COEF")
 TABLE_NAMES = ("NB_MOTOR", "SCALE", *ARRAY_NAMES)
@@ -23,6 +23,15 @@ class MixingTable:
     arrays: dict[str, CoefArray | None]
     nb_motor: float | None
     scale: float | None
+
+    @property
+    def usable_scale(self) -> int | None:
+        """SCALE as the mixer can divide by it: a positive integer that an ``int32_t`` holds.
+        None when SCALE is absent or anything else (AL110 says what)."""
+        scale = self.scale
+        if scale is None or not 0 < scale <= INT32_MAX or scale != int(scale):
+            return None
+        return int(scale)
 
     @property
     def legacy(self) -> bool:

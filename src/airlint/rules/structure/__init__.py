@@ -10,6 +10,7 @@ from airlint.rules.structure import (
     al107_duplicate_define,
     al108_unevaluated_coef,
     al109_legacy_supervision_section,
+    al110_bad_scale,
     al111_coef_out_of_range,
 )
 
@@ -23,5 +24,6 @@ __all__ = [
     "al107_duplicate_define",
     "al108_unevaluated_coef",
     "al109_legacy_supervision_section",
+    "al110_bad_scale",
     "al111_coef_out_of_range",
 ]
