@@ -7,6 +7,7 @@ import re
 import shutil
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -20,10 +21,13 @@ from airlint.math.geometry import load_geometry
 from airlint.math.layout import Geometry, Rotor
 from airlint.migrations.request import FixRequest
 from airlint.migrations.style import section_xml
+from airlint.migrations.table_fixes import scale_fix
+from airlint.model.mixing import MixingTable
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import lint_bytes
-from airlint.rules.structure import al106_coef_exceeds_scale
-from airlint.source.scanner import Document
+from airlint.rules.structure import al106_coef_exceeds_scale, al107_duplicate_define
+from airlint.source.edits import remove_element
+from airlint.source.scanner import Document, Element
 from tests.conftest import FIXTURES, GEOMETRIES, run_cli
 
 FIX_FIXTURES = [*sorted(FIXTURES.glob("fix_*.xml")), FIXTURES / "seed_supervision_typo.xml"]
@@ -364,6 +368,139 @@ def test_a_fix_that_does_not_fix_is_refused(monkeypatch: pytest.MonkeyPatch) -> 
     outcome = fix(data, unsafe=True)
     assert not outcome.changed and outcome.error is not None
     assert "'touch a comment' did not remove AL106" in outcome.error
+
+
+MARKER = b"  <!-- airlint: SCALE was 255 -->\n"  # read as a malformed suppression (AL900)
+
+
+def _scale_fix_with_marker(monkeypatch: pytest.MonkeyPatch, note: str) -> None:
+    """AL106's fix, plus a marker comment above the section, its message ending in ``note``."""
+
+    def marked(document: Document, table: MixingTable) -> Fix | None:
+        fix_ = scale_fix(document, table)
+        if fix_ is None:
+            return None
+        at = document.data.index(b"  <section")
+        return replace(fix_, message=fix_.message + note, edits=(*fix_.edits, Edit(at, at, MARKER)))
+
+    monkeypatch.setattr(al106_coef_exceeds_scale, "scale_fix", marked)
+
+
+def test_a_fix_that_brings_a_finding_it_does_not_announce_is_refused(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """The fixer's own output must not trigger a finding: the marker comment is AL900."""
+    data = (FIXTURES / "fix_latin1.xml").read_bytes()
+    _scale_fix_with_marker(monkeypatch, "")
+    outcome = fix(data, unsafe=True)
+    assert_exact(outcome)
+    assert codes(outcome) == ["AL107"]  # the other fix is applied
+    assert outcome.data == data.replace(b'    <define name="TRIM_YAW" value="0"/>\n', b"", 1)
+    (refused,) = outcome.refused
+    assert refused.codes == "AL106" and refused.line == 6 and refused.round == 2
+    assert refused.fix.message.startswith("set SCALE to 256")
+    assert refused.reason.startswith("it would bring AL900 (malformed suppression;")
+    assert "at line 4 of its result" in refused.reason
+    assert [f.code for f in outcome.report.findings] == ["AL106"]  # still reported
+    again = fix(outcome.data, unsafe=True)
+    assert not again.changed and again.error is None and len(again.refused) == 1
+
+
+def test_a_fix_that_announces_its_consequence_is_kept(monkeypatch: pytest.MonkeyPatch) -> None:
+    data = (FIXTURES / "fix_latin1.xml").read_bytes()
+    _scale_fix_with_marker(monkeypatch, "; the marker comment is reported [AL900]")
+    outcome = fix(data, unsafe=True)
+    assert_exact(outcome)
+    assert codes(outcome) == ["AL107", "AL106"] and outcome.refused == []
+    assert MARKER in outcome.data
+    assert [f.code for f in outcome.report.findings] == ["AL900"]
+
+
+def test_only_the_fix_that_brings_the_finding_is_refused_in_its_round(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Two fixes of one round: the one whose output is a marker comment is refused, the other
+    is applied, and the next round's fix sees the file they leave."""
+    data = (FIXTURES / "fix_latin1.xml").read_bytes()
+    trim = b'    <define name="TRIM_ROLL" value="0"/>\n'
+    data = data.replace(
+        b'    <define name="TRIM_YAW"', trim + trim + b'    <define name="TRIM_YAW"', 1
+    )
+
+    def marked(document: Document, element: Element) -> Edit:
+        edit = remove_element(document, element)
+        if b"TRIM_YAW" in document.data[element.start : element.end]:
+            return replace(edit, content=b"    <!-- airlint: removed TRIM_YAW -->\n")
+        return edit
+
+    monkeypatch.setattr(al107_duplicate_define, "remove_element", marked)
+    outcome = fix(data, unsafe=True)
+    assert_exact(outcome)
+    assert codes(outcome) == ["AL107", "AL106"]
+    assert outcome.applied[0].fix.message == "remove the earlier TRIM_ROLL"
+    (refused,) = outcome.refused
+    assert refused.fix.message == "remove the earlier TRIM_YAW" and refused.round == 1
+    assert "AL900" in refused.reason
+    assert outcome.data.count(trim) == 1 and outcome.data.count(b'"TRIM_YAW"') == 2
+    assert [f.code for f in outcome.report.findings] == ["AL107"]
+
+
+def _lint_finding(code: str, start: int, message: str, severity: Severity) -> Finding:
+    return Finding("x", code, "n", severity, message, start, start + 3, 1, 1, 1, 4)
+
+
+def test_findings_are_matched_across_the_edits_by_place_then_by_message() -> None:
+    error, info = Severity.ERROR, Severity.INFO
+    before = [
+        _lint_finding("AL204", 10, "ROLL_COEF[5] is 72 (line 13)", error),
+        _lint_finding("AL501", 40, "order", Severity.WARNING),
+    ]
+    edits = [Edit(0, 0, b"12345")]  # five bytes inserted before both
+    moved = [
+        _lint_finding("AL204", 15, "ROLL_COEF[5] is 72 (line 14)", error),  # same place
+        _lint_finding("AL501", 90, "order", Severity.WARNING),  # same message
+    ]
+    assert fixer.unannounced(before, moved, edits, set()) == []
+    renumbered = [_lint_finding("AL204", 70, "ROLL_COEF[5] is 73 (line 20)", error)]
+    assert fixer.unannounced(before, renumbered, edits, set()) == []  # numbers do not count
+    other = _lint_finding("AL204", 70, "PITCH_COEF[1] is 3", error)
+    assert fixer.unannounced(before, [*moved, other], edits, set()) == [other]
+    assert fixer.unannounced(before, [*moved, other], edits, {"AL204"}) == []
+    twice = [*moved, _lint_finding("AL501", 95, "order", Severity.WARNING)]
+    assert fixer.unannounced(before, twice, edits, set()) == twice[2:]  # each explains one
+    revealed = _lint_finding("AL601", 15, "the table equals QUAD_X", info)
+    assert fixer.unannounced(before, [*moved, revealed], edits, set()) == []  # info: harmless
+    assert fixer.announced("left undone: x [AL105]; y [AL301], z [ALxyz]") == {"AL105", "AL301"}
+
+
+def test_every_fixture_fixed_with_unsafe_fixes_brings_no_unannounced_finding() -> None:
+    """What check reports after `fix --unsafe-fixes` was there before, or an applied fix's
+    message names its code; info findings (a table that now equals a preset) aside."""
+    seen = 0
+    for path in sorted(FIXTURES.glob("*.xml")):
+        sidecar = path.with_suffix(".geometry.toml")
+        geometry = str(sidecar) if sidecar.exists() else None
+        if geometry is None and ("hexa" in path.name or "seed" in path.name):
+            geometry = str(SEED_GEOMETRY)
+        data = path.read_bytes()
+        outcome = fix(data, True, geometry)
+        assert outcome.error is None, (path.name, outcome.error)
+        seen += outcome.changed
+        assert_nothing_unannounced(data, outcome, geometry)
+    assert seen > 20
+
+
+def assert_nothing_unannounced(data: bytes, outcome: FixOutcome, geometry: str | None) -> None:
+    """The result's warnings and errors were in the original or are announced, both by code
+    alone and finding by finding (matched through the composed changes)."""
+    options = LintOptions(geometry=load_geometry(geometry) if geometry else None)
+    before = fixer._Lint(data, outcome.path, options).visible.findings
+    named = {code for applied in outcome.applied for code in fixer.announced(applied.fix.message)}
+    serious = [f for f in outcome.report.findings if f.severity >= Severity.WARNING]
+    unexplained = {f.code for f in serious} - {f.code for f in before} - named
+    assert not unexplained, (outcome.path, unexplained)
+    new = fixer.unannounced(before, outcome.report.findings, outcome.changes, named)
+    assert not new, (outcome.path, [(f.code, f.line, f.message) for f in new])
 
 
 def test_only_enabled_rules_are_fixed() -> None:

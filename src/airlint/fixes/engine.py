@@ -4,7 +4,11 @@
 an already accepted fix, splice them into the bytes, lint again; at most :data:`MAX_ROUNDS`
 rounds. After every round it checks that (a) the new bytes differ from the old only inside the
 applied edits, computed two independent ways, (b) the findings the fixes claimed are gone and
-(c) no new AL001/AL002 appeared. If any check fails, nothing is changed and the outcome says why.
+(c) no new AL001/AL002 appeared. If any of these fails, a rule's fix is broken: nothing is
+changed and the outcome says why. It then checks (d) that the round brought no warning or error
+of an enabled rule that its fixes did not announce (by the code, as ``[AL105]``, in a fix's
+message); see :func:`unannounced`. A fix that does is refused (:class:`Refused`): it is left
+out, and the file is what the other fixes make it.
 
 :func:`write_atomic` writes through :mod:`airlint.fixes.writer` (a temporary file in the same
 folder, fsync, then ``os.replace``), so a file is always either the original or the whole
@@ -17,13 +21,13 @@ import difflib
 import os
 import re
 import stat
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from contextlib import contextmanager, suppress
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Union
 
-from airlint.findings import Edit, Finding, Fix
+from airlint.findings import Edit, Finding, Fix, Severity
 from airlint.fixes import writer
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import FileReport, lint_bytes
@@ -61,6 +65,25 @@ class Applied:
         return ",".join(dict.fromkeys(finding.code for finding in self.findings))
 
 
+@dataclass(frozen=True)
+class Refused:
+    """A fix that was left out because its result had a finding it did not announce.
+
+    ``line`` (1-based) is in the original file; ``reason`` names the finding it would have
+    brought.
+    """
+
+    fix: Fix
+    findings: tuple[Finding, ...]
+    round: int
+    line: int
+    reason: str
+
+    @property
+    def codes(self) -> str:
+        return ",".join(dict.fromkeys(finding.code for finding in self.findings))
+
+
 @dataclass
 class FixOutcome:
     """The result of fixing one file's bytes.
@@ -77,6 +100,7 @@ class FixOutcome:
     report: FileReport  # the result linted, with the enabled rules only
     hidden_unsafe: int = 0  # unsafe fixes left out because unsafe fixes were not enabled
     error: str | None = None  # why nothing was changed although fixes were found
+    refused: list[Refused] = field(default_factory=list)  # left out; the others were applied
 
     @property
     def changed(self) -> bool:
@@ -114,12 +138,15 @@ def fix_bytes(data: bytes, path: str, options: FixOptions | None = None) -> FixO
     current, pieces = data, _Pieces(len(data))
     lint = first = _Lint(current, path, options.lint)
     applied: list[Applied] = []
+    refused: list[Refused] = []
+    left_out: set[tuple[str, str]] = set()  # (code, message) of refused fixes: not offered again
     seen = {current}
     for round_number in range(1, MAX_ROUNDS + 1):
-        accepted = _select(lint.visible.findings, options.unsafe)
+        offered = [f for f in lint.visible.findings if not _was_refused(f, left_out)]
+        accepted = _select(offered, options.unsafe)
         if not accepted:
             break
-        edits = sorted((e for fix in accepted for e in fix.edits), key=lambda e: e.start)
+        edits = _edits(accepted)
         new = splice(current, edits)
         new_lint = _Lint(new, path, options.lint)
         problem = _verify(current, new, edits, accepted, lint, new_lint)
@@ -134,8 +161,20 @@ def fix_bytes(data: bytes, path: str, options: FixOptions | None = None) -> FixO
                 options.unsafe,
                 f"{problem}; no fix was applied",
             )
+        if unannounced(
+            lint.visible.findings, new_lint.visible.findings, edits, _announced(accepted)
+        ):
+            kept, new_lint, rejected = _without_unannounced(current, path, options, accepted, lint)
+            for fix, (findings, reason) in rejected.items():
+                line = _original_line(data, pieces, findings[0].start)
+                refused.append(Refused(fix, tuple(findings), round_number, line, reason))
+                left_out.update((finding.code, fix.message) for finding in findings)
+            if not kept:
+                continue  # fixes that waited for a refused one are offered in the next round
+            accepted, edits = kept, _edits(kept)
+            new = splice(current, edits)
         for fix, findings in accepted.items():
-            line = data.count(b"\n", 0, pieces.original_offset(findings[0].start, False)) + 1
+            line = _original_line(data, pieces, findings[0].start)
             spans = tuple(
                 (pieces.original_offset(e.start, False), pieces.original_offset(e.end, True))
                 for e in fix.edits
@@ -158,7 +197,21 @@ def fix_bytes(data: bytes, path: str, options: FixOptions | None = None) -> FixO
             options.unsafe,
             "internal error: the edits do not compose; no fix was applied",
         )
-    return _outcome(path, data, current, applied, changes, lint.visible, options.unsafe)
+    return _outcome(
+        path, data, current, applied, changes, lint.visible, options.unsafe, None, refused
+    )
+
+
+def _edits(accepted: dict[Fix, list[Finding]]) -> list[Edit]:
+    return sorted((e for fix in accepted for e in fix.edits), key=lambda e: e.start)
+
+
+def _original_line(data: bytes, pieces: _Pieces, offset: int) -> int:
+    return data.count(b"\n", 0, pieces.original_offset(offset, False)) + 1
+
+
+def _was_refused(finding: Finding, left_out: set[tuple[str, str]]) -> bool:
+    return finding.fix is not None and (finding.code, finding.fix.message) in left_out
 
 
 def _outcome(
@@ -170,11 +223,14 @@ def _outcome(
     report: FileReport,
     unsafe: bool,
     error: str | None = None,
+    refused: list[Refused] | None = None,
 ) -> FixOutcome:
     hidden = {
         f.fix for f in report.findings if f.fix and f.fix.applicability == "unsafe" and not unsafe
     }
-    return FixOutcome(path, original, data, applied, changes, report, len(hidden), error)
+    return FixOutcome(
+        path, original, data, applied, changes, report, len(hidden), error, refused or []
+    )
 
 
 def _select(findings: Sequence[Finding], unsafe: bool) -> dict[Fix, list[Finding]]:
@@ -265,6 +321,111 @@ def _verify(
         if finding.code == "AL002" or (finding.code == "AL001" and finding.start not in kept):
             return f"the fixes would introduce {finding.code}: {finding.message}"
     return None
+
+
+# --- findings a fix brings ----------------------------------------------------------------------
+
+ANNOUNCED_RE = re.compile(r"\[(AL\d{3})\]")
+_NUMBER_RE = re.compile(r"\d+(?:\.\d+)?")
+
+
+def announced(message: str) -> set[str]:
+    """The codes a fix's message announces as consequences, written ``[AL105]``."""
+    return set(ANNOUNCED_RE.findall(message))
+
+
+def _announced(accepted: Iterable[Fix]) -> set[str]:
+    return {code for fix in accepted for code in announced(fix.message)}
+
+
+def unannounced(
+    before: Sequence[Finding],
+    after: Sequence[Finding],
+    edits: Sequence[Edit],
+    allowed: set[str],
+    at_least: Severity = Severity.WARNING,
+) -> list[Finding]:
+    """The findings of ``after`` at ``at_least`` or above that no finding of ``before`` explains,
+    and whose code is not in ``allowed``; ``edits`` (sorted, in offsets of the bytes ``before``
+    was found on) made the bytes ``after`` was found on.
+
+    Info findings do not count: they are harmless or style by definition, and a fix that
+    repairs a fact often reveals one (NB_MOTOR set right, the table now equals a preset:
+    AL601); refusing a fix of an error for it would be wrong.
+
+    A finding of ``before`` explains one of ``after`` with its code that lies on its span mapped
+    through the edits, or else one whose message is the same up to its numbers (line numbers
+    and values a fix moved). Each explains at most one.
+    """
+    left = list(before)
+    new: list[Finding] = []
+    unmatched: list[Finding] = []
+    for finding in after:
+        match = next(
+            (
+                old
+                for old in left
+                if old.code == finding.code
+                and _overlaps(finding, _map(edits, old.start, False), _map(edits, old.end, True))
+            ),
+            None,
+        )
+        if match is None:
+            unmatched.append(finding)
+        else:
+            left.remove(match)
+    for finding in unmatched:
+        shape = _NUMBER_RE.sub("#", finding.message)
+        match = next(
+            (
+                old
+                for old in left
+                if old.code == finding.code and _NUMBER_RE.sub("#", old.message) == shape
+            ),
+            None,
+        )
+        if match is not None:
+            left.remove(match)
+        elif finding.code not in allowed and finding.severity >= at_least:
+            new.append(finding)
+    return new
+
+
+def _without_unannounced(
+    current: bytes,
+    path: str,
+    options: FixOptions,
+    accepted: dict[Fix, list[Finding]],
+    before: _Lint,
+) -> tuple[dict[Fix, list[Finding]], _Lint, dict[Fix, tuple[list[Finding], str]]]:
+    """Take the round's fixes one at a time, in order, refusing each whose addition brings a
+    finding that none of the fixes taken so far, itself included, announces.
+
+    Returns the fixes kept, the lint of the bytes they make, and the refused fixes with why.
+    """
+    kept: dict[Fix, list[Finding]] = {}
+    result = before
+    refused: dict[Fix, tuple[list[Finding], str]] = {}
+    for fix, findings in accepted.items():
+        trial = {**kept, fix: findings}
+        edits = _edits(trial)
+        new = splice(current, edits)
+        lint = _Lint(new, path, options.lint)
+        problem = _verify(current, new, edits, trial, before, lint)
+        brought = unannounced(
+            before.visible.findings, lint.visible.findings, edits, _announced(trial)
+        )
+        if problem is None and not brought:
+            kept, result = trial, lint
+            continue
+        if problem is not None:
+            reason = problem
+        else:
+            reason = "it would bring " + "; ".join(
+                f"{f.code} ({f.message}) at line {f.line} of its result" for f in brought
+            )
+        refused[fix] = (findings, reason)
+    return kept, result, refused
 
 
 def _only_inside(old: bytes, new: bytes, edits: Sequence[Edit]) -> bool:
