@@ -533,6 +533,22 @@ def test_fix_writes_in_place_and_reports(
     assert run_cli(capsys, "fix", "--unsafe-fixes", "--exit-non-zero-on-fix", str(path))[0] == 0
 
 
+def test_fix_writes_what_the_fixes_left_after_a_refusal(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    path = copy(tmp_path, "fix_latin1.xml")
+    original = path.read_bytes()
+    _scale_fix_with_marker(monkeypatch, "")
+    status, out, err = run_cli(capsys, "fix", "--unsafe-fixes", "--show-fixes", str(path))
+    assert status == 0 and "airlint: error" not in err, err
+    assert out.splitlines()[0] == f"{path}:8: AL107 remove the earlier TRIM_YAW"
+    assert "AL106" in out  # the refused fix's finding is still reported
+    assert path.read_bytes() == original.replace(
+        b'    <define name="TRIM_YAW" value="0"/>\n', b"", 1
+    )
+    assert run_cli(capsys, "fix", "--unsafe-fixes", "--diff", str(path))[:2] == (0, "")
+
+
 def test_exit_status_follows_check_on_the_result(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -1,5 +1,5 @@
 """``airlint fix`` over a copy of the shared Paparazzi corpus: no crash, only reported bytes change,
-and a second run changes nothing."""
+nothing the fixes did not announce is reported on the result, and a second run changes nothing."""
 
 from __future__ import annotations
 
@@ -8,6 +8,8 @@ from pathlib import Path
 
 import pytest
 
+from airlint.findings import Severity
+from airlint.fixes import engine as fixer
 from airlint.fixes.engine import FixOptions, FixOutcome, fix_bytes, splice
 from airlint.rules.base import LintOptions
 from tests.conftest import CORPUS, assert_only_inside_edits, corpus_files, run_cli
@@ -64,6 +66,30 @@ def test_fix_bytes_over_the_corpus(unsafe: bool, request: pytest.FixtureRequest)
         f"fix{' --unsafe-fixes' if unsafe else ''}: {changed} of {len(outcomes)} corpus files changed"
     )
     assert changed > (50 if unsafe else 0)
+
+
+def test_unsafe_fixes_bring_no_unannounced_finding_and_converge(
+    unsafe_outcomes: dict[Path, FixOutcome],
+) -> None:
+    """The result's warnings and errors were in the original or an applied fix's message names
+    their code (by code alone, and finding by finding through the composed changes); a refused
+    fix says what it would have brought; fixing stops before the round limit."""
+    options = LintOptions(named=False)
+    refused = 0
+    for path, outcome in unsafe_outcomes.items():
+        refused += len(outcome.refused)
+        for refusal in outcome.refused:
+            assert refusal.reason.startswith("it would bring AL"), (path, refusal.reason)
+        if not outcome.changed:
+            continue
+        assert max(applied.round for applied in outcome.applied) < fixer.MAX_ROUNDS, path
+        before = fixer._Lint(path.read_bytes(), str(path), options).visible.findings
+        named = {code for a in outcome.applied for code in fixer.announced(a.fix.message)}
+        serious = {f.code for f in outcome.report.findings if f.severity >= Severity.WARNING}
+        assert serious <= {f.code for f in before} | named, (path, serious)
+        new = fixer.unannounced(before, outcome.report.findings, outcome.changes, named)
+        assert not new, (path, [(f.code, f.line, f.message) for f in new])
+    print(f"fix --unsafe-fixes: {refused} fixes refused for a finding they did not announce")
 
 
 def test_fix_command_over_a_corpus_copy(

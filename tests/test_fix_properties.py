@@ -1,5 +1,6 @@
 """Properties of ``airlint fix``: a broken entry of a computed table comes back byte for byte,
-and no input makes the fixer crash or change bytes it did not report."""
+and no input makes the fixer crash, change bytes it did not report, or bring a warning or error
+that no applied fix announces."""
 
 from __future__ import annotations
 
@@ -10,6 +11,8 @@ import numpy as np
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
+from airlint.findings import Severity
+from airlint.fixes import engine as fixer
 from airlint.fixes.engine import FixOptions, fix_bytes, splice
 from airlint.math import mixmath
 from airlint.math.geometry import GeometryError, load_geometry
@@ -156,7 +159,15 @@ def test_mangled_fixtures_never_crash_the_fixer(
         data = data[:position] + insert + data[position + length :]
     outcome = fix_bytes(data, name, FixOptions(LintOptions(), unsafe))
     assert splice(outcome.original, outcome.changes) == outcome.data
+    for refused in outcome.refused:
+        assert refused.fix not in {applied.fix for applied in outcome.applied}
+        assert refused.reason.startswith(("it would bring AL", "the fix")), refused.reason
     if outcome.changed:
+        # what check reports on the result was there before, or a fix announced it
+        before = {f.code for f in fixer._Lint(data, name, LintOptions()).visible.findings}
+        named = {code for a in outcome.applied for code in fixer.announced(a.fix.message)}
+        new = {f.code for f in outcome.report.findings if f.severity >= Severity.WARNING}
+        assert new <= before | named, new - before - named
         assert not any(f.code == "AL002" for f in outcome.report.findings)
         again = fix_bytes(outcome.data, name, FixOptions(LintOptions(), unsafe))
         assert again.error is None
