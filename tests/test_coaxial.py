@@ -537,13 +537,6 @@ def test_fix_restores_a_broken_coaxial_table_from_its_sidecar(
     assert status == 0
 
 
-WEIGHTED_RULES = (
-    "the geometry rules compare a table with a declared layout through mixmath.fits_for and "
-    "compute_table without the layout's thrust and torque factors (mixmath.geometry_factors)"
-)
-
-
-@pytest.mark.xfail(strict=True, reason=WEIGHTED_RULES)
 def test_weighted_sidecar_checks_clean_and_fix_restores(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
@@ -560,7 +553,7 @@ def test_weighted_sidecar_checks_clean_and_fix_restores(
     run_cli(capsys, "fix", str(airframe))
     assert airframe.read_text() == clean
     airframe.write_text(clean)
-    status, out, _ = run_cli(capsys, "check", "--no-cache", str(airframe))
+    status, out, _ = run_cli(capsys, "check", "--no-cache", "--format", "concise", str(airframe))
     assert (status, out) == (0, "")
 
 

@@ -332,3 +332,12 @@ def test_findings_are_narrowed_to_the_section_and_its_laws() -> None:
     )
     assert [f.start for f in shown.findings] == [law]
     assert not show._ok(shown)
+
+
+def test_a_weighted_coaxial_table_agrees_with_its_sidecar(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # the sidecar declares `thrust = 0.8` for the lower rotors of an X8
+    status, out, _ = run_cli(capsys, "show", str(FIXTURES / "AL204_coaxial_weighted_pass.xml"))
+    assert status == 0
+    assert "4dof model, max error 0.44; agrees" in " ".join(out.split())

@@ -292,7 +292,8 @@ def _compare(explanation: Explanation, actual: Any, scale: int, declared: Geomet
         )
         return
     table = mixmath.Table.from_array(actual, scale)
-    fits = mixmath.fits_for(table, declared.xs, declared.ys, declared.spins)
+    ct, km = mixmath.geometry_factors(declared)
+    fits = mixmath.fits_for(table, declared.xs, declared.ys, declared.spins, ct=ct, km=km)
     points = _unit(list(zip(declared.xs, declared.ys)))
     for i, (motor, rotor, (x, y)) in enumerate(zip(explanation.motors, declared.rotors, points)):
         motor.declared = (x, y, rotor.spin)
@@ -312,6 +313,8 @@ def _compare(explanation: Explanation, actual: Any, scale: int, declared: Geomet
     )
     fit = _fit_text(fits) + "; " if fits else ""
     hover = (
-        "" if mixmath.hover_feasible(declared.xs, declared.ys, declared.spins) else "; cannot hover"
+        ""
+        if mixmath.hover_feasible(declared.xs, declared.ys, declared.spins, km=km)
+        else "; cannot hover"
     )
     explanation.facts.append(("declared", f"{source}: {fit}{verdict}{hover}"))

@@ -80,7 +80,8 @@ def uniform_thrust_fits(columns: Columns) -> bool:
 
 
 class Comparison:
-    """A table compared with a declared layout of as many rotors.
+    """A table compared with a declared layout of as many rotors, with its rotors' thrust and
+    torque factors.
 
     ``best`` is the file's convention: the fit that most entries agree with (a typo spoils the
     max error), ``rounded`` that fit's integer table, ``wrong`` the entries off by more than
@@ -92,8 +93,11 @@ class Comparison:
 
         roll, pitch, yaw, thrust = columns.values
         table = mixmath.Table(tuple(roll), tuple(pitch), tuple(yaw), tuple(thrust), columns.scale)
-        self.fits = mixmath.fits_for(table, declared.xs, declared.ys, declared.spins)
-        self.hover_feasible = mixmath.hover_feasible(declared.xs, declared.ys, declared.spins)
+        ct, km = mixmath.geometry_factors(declared)
+        self.fits = mixmath.fits_for(table, declared.xs, declared.ys, declared.spins, ct=ct, km=km)
+        self.hover_feasible = mixmath.hover_feasible(
+            declared.xs, declared.ys, declared.spins, km=km
+        )
         self.best: Fit | None = None
         self.rounded: tuple[tuple[int, ...], ...] = ()
         self.wrong: list[list[int]] = [[], [], [], []]
@@ -110,7 +114,14 @@ class Comparison:
         )
         self.best = best
         self.rounded = mixmath.compute_table(
-            declared.xs, declared.ys, declared.spins, best.normalization, columns.scale, best.model
+            declared.xs,
+            declared.ys,
+            declared.spins,
+            best.normalization,
+            columns.scale,
+            best.model,
+            ct=ct,
+            km=km,
         ).columns
         count = columns.count
         self.wrong = [

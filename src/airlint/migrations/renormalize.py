@@ -30,7 +30,8 @@ _TOLERANCE = 1.0 + 1e-6
 def renormalize(
     document: Document, table: MixingTable, geometry: Geometry | None, target: str
 ) -> Renormalization | None:
-    """Recompute the table under ``target`` from the declared (else implied) layout, at its SCALE.
+    """Recompute the table under ``target`` from the declared (else implied) layout, at its SCALE
+    (with the declared rotors' thrust and torque factors).
 
     None when the table already follows ``target`` or follows no known convention. An implied
     layout is used only where it determines the new table: a wiki table gives the layout in
@@ -41,6 +42,7 @@ def renormalize(
     from airlint.math import mixmath  # noqa: PLC0415 (numpy)
 
     old = integer_table(table)
+    ct, km = mixmath.geometry_factors(geometry) if geometry is not None else (None, None)
     if old is None or table.type_define is not None or table.legacy:
         return None
     try:
@@ -48,7 +50,7 @@ def renormalize(
             if len(geometry.rotors) != old.nb_motor:
                 return None
             xs, ys, spins = list(geometry.xs), list(geometry.ys), list(geometry.spins)
-            fits = mixmath.fits_for(old, xs, ys, spins)
+            fits = mixmath.fits_for(old, xs, ys, spins, ct=ct, km=km)
         else:
             readback = mixmath.read_back(old.roll, old.pitch, old.yaw, old.thrust, old.scale)
             if readback.rank < 3:
@@ -65,12 +67,13 @@ def renormalize(
     sources = [fit for fit in fits if fit.max_error <= _TOLERANCE]
     current = " or ".join(dict.fromkeys(fit.normalization for fit in sources))
     try:
-        new = mixmath.compute_table(xs, ys, spins, target, old.scale, best.model)
+        new = mixmath.compute_table(xs, ys, spins, target, old.scale, best.model, ct=ct, km=km)
         doubt = ""
         for fit in sources:
             layouts = [(xs, ys)] + ([] if geometry else _unknowns(fit.normalization, xs, ys))
             if any(
-                mixmath.compute_table(vx, vy, spins, target, old.scale, fit.model) != new
+                mixmath.compute_table(vx, vy, spins, target, old.scale, fit.model, ct=ct, km=km)
+                != new
                 for vx, vy in layouts
             ):
                 doubt = (

@@ -14,8 +14,9 @@ class TableGeometryMismatch(Rule):
 
     What it does: with a declared layout (``--geometry``, a sidecar ``<stem>.geometry.toml``, or
     the preset that TYPE names) it recomputes the table under the normalization and model that fit
-    the file best, at the file's SCALE, and reports each array with wrong entries, giving the
-    expected value of each.
+    the file best, at the file's SCALE, with the declared rotors' ``thrust`` and ``torque``
+    factors (coaxial lower rotors in a wake, different propellers), and reports each array with
+    wrong entries, giving the expected value of each.
 
     Why it matters: a wrong sign or a swapped motor in the table is a crash on take-off.
 
