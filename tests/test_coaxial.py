@@ -557,11 +557,6 @@ def test_weighted_sidecar_checks_clean_and_fix_restores(
     assert (status, out) == (0, "")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="AL203/AL207 judge THRUST_COEF and yaw with identical rotors; "
-    "mixmath.implied_rotors is not wired into them yet",
-)
 def test_weighted_table_without_sidecar_is_not_called_inconsistent() -> None:
     table = mm.table_for(LAYOUTS["X8 lower 0.8"], "paparazzi", 256, "4dof")
     section = section_xml(table.columns, 256, [])

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from airlint.findings import Severity
+from airlint.rules.engine import lint_bytes
+from tests.conftest import FIXTURES
 from tests.rules.mixing import QUAD_X, codes, findings
 
 
@@ -15,3 +18,10 @@ def test_a_hand_lowered_pair() -> None:
 def test_a_four_row_thrust_column_passes() -> None:
     columns = [[200, -200, -200, 200], [200, 200, -200, -200], QUAD_X[2], [205, 205, 307, 307]]
     assert codes(findings(columns)) == []
+
+
+def test_coaxial_thrust_factors_are_left_to_al203() -> None:
+    # an X8 whose lower rotors give 0.8 of the thrust: THRUST_COEF { 284 x4, 228 x4 }
+    data = (FIXTURES / "AL203_coaxial_x8_4dof_info.xml").read_bytes()
+    found = lint_bytes(data, "x8.xml").findings
+    assert [(f.code, f.severity) for f in found] == [("AL203", Severity.INFO)]

@@ -26,7 +26,7 @@ from airlint.model.mixing import mixing_tables
 
 if TYPE_CHECKING:
     from airlint.math.layout import Geometry
-    from airlint.math.mixmath import Fit, Readback
+    from airlint.math.mixmath import Fit, ImpliedRotors, Readback
     from airlint.model.airframe import Airframe
 
 
@@ -59,6 +59,7 @@ class Implied:
     sums: list[ColumnSum]
     searched: bool  # whether single-entry repairs were searched
     repairs: list[Repair] = field(default_factory=list)
+    coaxial: ImpliedRotors | None = None  # per-rotor factors that explain an inconsistent table
 
     @property
     def reported_columns(self) -> set[int]:
@@ -80,8 +81,8 @@ class Implied:
 
     @property
     def unexplained(self) -> bool:
-        """Fits no layout, and no single-entry repair explains why."""
-        return not self.consistent and not self.relevant_repairs
+        """Fits no layout, neither coaxial thrust factors nor a single-entry repair explain why."""
+        return not self.consistent and self.coaxial is None and not self.relevant_repairs
 
 
 def judge_implied(values: list[list[int]], scale: int, readback: Readback) -> Implied:
@@ -99,11 +100,23 @@ def judge_implied(values: list[list[int]], scale: int, readback: Readback) -> Im
         for axis in range(3)
         if abs(sum(values[axis])) > count / 2
     ]
-    searched = not consistent and count <= repairs.MAX_REPAIR_MOTORS
-    implied = Implied(values, readback, best, consistent, sums, searched)
+    coaxial = None if consistent else coaxial_factors(values, scale, tolerance)
+    searched = not consistent and coaxial is None and count <= repairs.MAX_REPAIR_MOTORS
+    implied = Implied(values, readback, best, consistent, sums, searched, coaxial=coaxial)
     if searched and implied.reported_columns:
         implied.repairs = repairs.search(values, scale)
     return implied
+
+
+def coaxial_factors(values: list[list[int]], scale: int, tolerance: float) -> ImpliedRotors | None:
+    """The rotors the table implies when coaxial rotors in a wake explain it
+    (:meth:`~airlint.math.mixmath.ImpliedRotors.coaxial_explained`) within ``tolerance``."""
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
+
+    rotors = mixmath.implied_rotors(values[0], values[1], values[2], values[3], scale)
+    if rotors is None or not rotors.fits or rotors.fits[0].max_error > tolerance:
+        return None
+    return rotors if rotors.coaxial_explained() else None
 
 
 @dataclass

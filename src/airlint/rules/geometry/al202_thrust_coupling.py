@@ -17,7 +17,8 @@ class ThrustCoupling(Rule):
     per motor; anything beyond is reported. When the table fits no layout, every single-entry
     change (sign, zero, the value that balances the column) is tried: when exactly one makes the
     whole table fit a layout of identical rotors, the message names it; when several do, it names
-    them all; it never guesses.
+    them all; it never guesses. A table that coaxial rotors with thrust factors explain is
+    AL203's, at info (with unequal rotors a column need not sum to zero).
 
     Why it matters: a roll command then also climbs or sinks. This is the symptom of a sign typo,
     and also of a 3-row table (the seed's method) for a layout whose rotor centroid is off the CG
@@ -46,8 +47,8 @@ class ThrustCoupling(Rule):
     def check(cls, context: Context) -> None:
         for judgement in context.shared(judge_tables):
             implied = judgement.implied
-            if implied is None:
-                continue
+            if implied is None or implied.coaxial is not None:
+                continue  # a table of coaxial thrust factors: AL203 reports them
             count = judgement.columns.count
             relevant = implied.relevant_repairs
             for column in implied.sums:

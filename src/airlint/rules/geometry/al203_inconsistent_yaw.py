@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+from pathlib import PurePath
+from typing import TYPE_CHECKING
 
 from airlint.analysis.judgements import Implied, judge_tables
 from airlint.analysis.readback import TOLERANCE
@@ -10,6 +12,9 @@ from airlint.analysis.tables import AXES
 from airlint.findings import Severity
 from airlint.model.mixing import ARRAY_NAMES
 from airlint.rules.base import Context, FixAvailability, Rule
+
+if TYPE_CHECKING:
+    from airlint.math.mixmath import ImpliedRotors
 
 YAW_UNIFORMITY_LIMIT = 1.1
 
@@ -23,6 +28,15 @@ class InconsistentYaw(Rule):
     and the cross-coupling the table makes on the layout read back. Yaw left on purpose to a
     subset of the rotors (the other yaw entries 0, the used ones of one magnitude, the yaw column
     balanced and making no roll or pitch moment) is not reported.
+
+    A table that no layout of identical rotors gives but one with per-rotor thrust factors does
+    (:func:`airlint.math.mixmath.implied_rotors`), where the weaker rotors are each one rotor of a
+    coaxial pair and every torque is nominal, is what ``airlint mix`` computes for lower rotors
+    declared with ``thrust = 0.8``: it is reported once per table, at info, with the factors
+    (``motors 4-7 give 0.80 of their coaxial partners' thrust (motors 0-3)``), and AL202 and
+    AL207 stay silent on it. From a uniform THRUST_COEF only thrust times arm and thrust times
+    torque are known per rotor: the factors are then read so that each pair shares one position.
+    With the factors declared in a geometry file, AL204 checks the table exactly.
 
     Why it matters: hand-edited yaw entries (a motor given half the yaw authority, a swapped
     pair) make yaw commands leak into roll and pitch.
@@ -50,6 +64,13 @@ class InconsistentYaw(Rule):
     def check(cls, context: Context) -> None:
         for judgement in context.shared(judge_tables):
             implied = judgement.implied
+            if implied is not None and implied.coaxial is not None:
+                define = judgement.columns.table.entry_define("YAW_COEF")
+                message = coaxial_message(implied.coaxial, context.path)
+                context.report(
+                    cls, define.element.start, define.element.end, message, severity=Severity.INFO
+                )
+                continue
             if implied is None or not implied.unexplained:
                 continue
             if implied.readback.yaw_uniformity <= YAW_UNIFORMITY_LIMIT:
@@ -63,6 +84,50 @@ class InconsistentYaw(Rule):
             column, detail = fault
             define = judgement.columns.table.entry_define(ARRAY_NAMES[column])
             context.report(cls, define.element.start, define.element.end, detail)
+
+
+def coaxial_message(rotors: ImpliedRotors, path: str) -> str:
+    """The thrust factors of the weaker rotor of each coaxial pair, grouped by factor, and where
+    to declare them."""
+    from airlint.math.mixmath import FACTOR_TOLERANCE  # noqa: PLC0415 (numpy, through mixmath)
+
+    partner = {i: j for pair in rotors.pairs for i, j in (pair, pair[::-1])}
+    groups: dict[str, list[int]] = {}
+    for i, thrust in enumerate(rotors.thrust):
+        if thrust < 1 - FACTOR_TOLERANCE:
+            groups.setdefault(f"{thrust / rotors.thrust[partner[i]]:.2f}", []).append(i)
+    parts = []
+    for ratio, weak in groups.items():
+        if len(weak) == 1:
+            subject, verb, whose, others = "motor", "gives", "its coaxial partner's", "motor"
+        else:
+            subject, verb, whose, others = "motors", "give", "their coaxial partners'", "motors"
+        partners = _indices([partner[i] for i in weak])
+        parts.append(
+            f"{subject} {_indices(weak)} {verb} {ratio} of {whose} thrust ({others} {partners})"
+        )
+    message = (
+        "; ".join(parts) + ": the table fits coaxial pairs with a weaker rotor (as a lower rotor "
+        "in the upper one's wake is), not identical rotors; harmless if intended"
+    )
+    if not rotors.separable:
+        message += " (with a uniform THRUST_COEF, read so that each pair shares one position)"
+    if len(groups) == 1:
+        weak = next(iter(groups.values()))
+        factor = f"`thrust = {next(iter(groups))}` for {'it' if len(weak) == 1 else 'them'}"
+    else:
+        factor = "their `thrust` factors"
+    name = PurePath(path).name
+    where = f"{name[:-4]}.geometry.toml" if name.endswith(".xml") else "a geometry file"
+    return f"{message}; declare {factor} in {where} to have the table checked exactly"
+
+
+def _indices(indices: list[int]) -> str:
+    """``4-7`` for a run, ``4, 6`` otherwise."""
+    ordered = sorted(indices)
+    if len(ordered) > 2 and ordered == list(range(ordered[0], ordered[-1] + 1)):
+        return f"{ordered[0]}-{ordered[-1]}"
+    return ", ".join(str(i) for i in ordered)
 
 
 def yaw_subset(values: list[list[int]]) -> bool:

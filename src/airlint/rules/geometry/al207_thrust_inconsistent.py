@@ -14,7 +14,8 @@ class ThrustInconsistent(Rule):
 
     What it does: under the uniform-thrust convention every entry must be SCALE; under the 4-row
     model the thrust column must match the one the implied layout gives. It names the entries
-    that do not, and what they should be.
+    that do not, and what they should be. A table that coaxial rotors with thrust factors explain
+    (a lower rotor in the upper one's wake) is AL203's, at info.
 
     Why it matters: a hand-lowered pair (``{256, 256, 230, 230}``) tilts the vehicle at every
     thrust change and fights the attitude loop.
