@@ -537,13 +537,6 @@ def test_fix_restores_a_broken_coaxial_table_from_its_sidecar(
     assert status == 0
 
 
-WEIGHTED_RULES = (
-    "the geometry rules compare a table with a declared layout through mixmath.fits_for and "
-    "compute_table without the layout's thrust and torque factors (mixmath.geometry_factors)"
-)
-
-
-@pytest.mark.xfail(strict=True, reason=WEIGHTED_RULES)
 def test_weighted_sidecar_checks_clean_and_fix_restores(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
@@ -560,15 +553,10 @@ def test_weighted_sidecar_checks_clean_and_fix_restores(
     run_cli(capsys, "fix", str(airframe))
     assert airframe.read_text() == clean
     airframe.write_text(clean)
-    status, out, _ = run_cli(capsys, "check", "--no-cache", str(airframe))
+    status, out, _ = run_cli(capsys, "check", "--no-cache", "--format", "concise", str(airframe))
     assert (status, out) == (0, "")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="AL203/AL207 judge THRUST_COEF and yaw with identical rotors; "
-    "mixmath.implied_rotors is not wired into them yet",
-)
 def test_weighted_table_without_sidecar_is_not_called_inconsistent() -> None:
     table = mm.table_for(LAYOUTS["X8 lower 0.8"], "paparazzi", 256, "4dof")
     section = section_xml(table.columns, 256, [])

@@ -400,3 +400,12 @@ def test_preset_column_is_labelled_as_macros(capsys: pytest.CaptureFixture[str])
     _, out, _ = run_cli(capsys, "show", str(TYPE_HEXA))
     header = next(line for line in out.splitlines() if line.lstrip().startswith("#"))
     assert header.split()[1] == "servo"
+
+
+def test_a_weighted_coaxial_table_agrees_with_its_sidecar(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # the sidecar declares `thrust = 0.8` for the lower rotors of an X8
+    status, out, _ = run_cli(capsys, "show", str(FIXTURES / "AL204_coaxial_weighted_pass.xml"))
+    assert status == 0
+    assert "4dof model, max error 0.44; agrees" in " ".join(out.split())

@@ -312,8 +312,10 @@ def _compare(explanation: Explanation, actual: Any, scale: int, declared: Geomet
         )
         return
     table = mixmath.Table.from_array(actual, scale)
+    ct, km = mixmath.geometry_factors(declared)
     fits = _natural_first(
-        mixmath.fits_for(table, declared.xs, declared.ys, declared.spins), table.thrust
+        mixmath.fits_for(table, declared.xs, declared.ys, declared.spins, ct=ct, km=km),
+        table.thrust,
     )
     points = _unit(list(zip(declared.xs, declared.ys)))
     for i, (motor, rotor, (x, y)) in enumerate(zip(explanation.motors, declared.rotors, points)):
@@ -334,6 +336,8 @@ def _compare(explanation: Explanation, actual: Any, scale: int, declared: Geomet
     )
     fit = _fit_text(fits) + "; " if fits else ""
     hover = (
-        "" if mixmath.hover_feasible(declared.xs, declared.ys, declared.spins) else "; cannot hover"
+        ""
+        if mixmath.hover_feasible(declared.xs, declared.ys, declared.spins, km=km)
+        else "; cannot hover"
     )
     explanation.facts.append(("declared", f"{source}: {fit}{verdict}{hover}"))
