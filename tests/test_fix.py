@@ -683,3 +683,17 @@ def test_migration_rewrites_references_to_its_defines() -> None:
     assert (
         "left undone: SUPERVISION_STOP_MOTOR is still referenced but no longer defined" in message
     )
+
+
+def test_the_command_says_why_a_fix_was_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The swap of AL304 would leave the NPS names (AL501) out of order, which its message does
+    not announce: the fixer refuses it, and the command says so on standard error."""
+    target = copy(tmp_path, "AL304_plus_frame_swap_fail.xml")
+    before = target.read_bytes()
+    status, _, err = run_cli(capsys, "fix", "--unsafe-fixes", str(target))
+    assert status == 0 and target.read_bytes() == before
+    (note,) = [line for line in err.splitlines() if "fix not applied" in line]
+    assert note.startswith(f"airlint: note: {target}:") and ": AL304 fix not applied: " in note
+    assert "it would bring AL501" in note

@@ -192,6 +192,14 @@ def _report(settings: Settings, targets: list[Target], totals: _Totals) -> None:
                     f"{escape_path(applied.fix.message, percent=False)}",
                     file=listing,
                 )
+    for outcome in totals.outcomes:  # a refused fix is always said, with what it would bring
+        for refused in outcome.refused:
+            codes = ",".join(sorted({finding.code for finding in refused.findings}))
+            print(
+                f"airlint: note: {escape_path(outcome.path)}:{refused.line}: {codes} fix not "
+                f"applied: {escape_path(refused.reason, percent=False)}",
+                file=sys.stderr,
+            )
     result = RunResult([outcome.report for outcome in totals.outcomes])
     if not settings.diff and (result.checked or format_name not in ("text", "concise")):
         color = stream.isatty() and "NO_COLOR" not in os.environ
