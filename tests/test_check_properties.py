@@ -13,7 +13,8 @@ from hypothesis import strategies as st
 
 from airlint.cli import main
 from airlint.findings import Severity
-from airlint.math.mixmath import NORMALIZATIONS, LayoutError, check_layout, hover_feasible
+from airlint.math.conventions import NORMALIZATIONS
+from airlint.math.mixmath import LayoutError, check_layout, hover_feasible
 from airlint.rules.engine import lint_bytes
 
 PROPERTY_SETTINGS = settings(

@@ -23,6 +23,7 @@ from airlint.cli import main
 from airlint.findings import Severity
 from airlint.math import geometry as geo
 from airlint.math import mixmath as mm
+from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.layout import CCW, CW, LOWER, UPPER, Geometry
 from airlint.migrations.style import section_xml
 from airlint.rules.engine import lint_bytes
@@ -466,7 +467,7 @@ def _toml(rotors: list[tuple[float, float, int]]) -> str:
 @settings(
     max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
 )
-@given(coaxial_layouts(), st.sampled_from(mm.NORMALIZATIONS), st.sampled_from(mm.MODELS))
+@given(coaxial_layouts(), st.sampled_from(NORMALIZATIONS), st.sampled_from(mm.MODELS))
 def test_coaxial_layouts_mix_read_back_and_lint_clean(
     tmp_path: Path, rotors: list[tuple[float, float, int]], normalization: str, model: str
 ) -> None:

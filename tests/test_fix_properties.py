@@ -15,6 +15,7 @@ from airlint.findings import Severity
 from airlint.fixes import engine as fixer
 from airlint.fixes.engine import FixOptions, fix_bytes, splice
 from airlint.math import mixmath
+from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.geometry import GeometryError, load_geometry
 from airlint.math.layout import Geometry
 from airlint.migrations.style import section_xml
@@ -61,7 +62,7 @@ def broken_text(text: str, width: int, choice: int) -> str:
 )
 @given(
     layout=layouts(),
-    normalization=st.sampled_from(mixmath.NORMALIZATIONS),
+    normalization=st.sampled_from(NORMALIZATIONS),
     scale=st.sampled_from([256, 255, 100, 1000]),
     column=st.integers(0, 3),
     index=st.integers(0, 7),
@@ -121,7 +122,7 @@ def _the_layout_decides(
     original = table.as_array()
     mask = np.ones_like(original, dtype=bool)
     mask[index, column] = False
-    for normalization in mixmath.NORMALIZATIONS:
+    for normalization in NORMALIZATIONS:
         for model in mixmath.MODELS:
             try:
                 exact = mixmath.exact_table(

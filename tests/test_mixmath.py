@@ -10,6 +10,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from airlint.math import mixmath as mm
+from airlint.math.conventions import NORMALIZATIONS
 
 # The seed's H hexarotor in airlint's signs (docs/design/mixing-math.md §1) and its published
 # results.
@@ -269,7 +270,7 @@ def test_mixing_matrix_is_a_right_inverse(layout: Layout) -> None:
 @PROPERTY
 @given(ring_layouts())
 def test_4dof_columns_sum_to_zero(layout: Layout) -> None:
-    for normalization in mm.NORMALIZATIONS:
+    for normalization in NORMALIZATIONS:
         try:
             exact = mm.exact_table(*layout, normalization, 256, "4dof")
         except mm.LayoutError:
@@ -286,7 +287,7 @@ def _no_ties(*tables: np.ndarray) -> bool:
 @given(ring_layouts(), st.floats(0.05, 20))
 def test_tables_invariant_to_uniform_scaling(layout: Layout, s: float) -> None:
     x, y, spin = layout
-    for normalization in mm.NORMALIZATIONS:
+    for normalization in NORMALIZATIONS:
         k = mm.YAW_RATIO * s if normalization == "wiki" else mm.YAW_RATIO  # wiki: arm vs k
         for model in mm.MODELS:
             try:
@@ -306,7 +307,7 @@ def test_read_back_recovers_spins_and_positions(layout: Layout) -> None:
     x, y, spin = layout
     truth = np.column_stack([x, y])
     truth /= np.linalg.norm(truth)
-    for normalization in mm.NORMALIZATIONS:
+    for normalization in NORMALIZATIONS:
         for model in mm.MODELS:
             try:
                 table = mm.compute_table(x, y, spin, normalization, 256, model)

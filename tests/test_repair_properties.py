@@ -11,6 +11,7 @@ from airlint.analysis.explain import explain_table
 from airlint.analysis.judgements import judge_implied, judge_tables
 from airlint.analysis.readback import read_back
 from airlint.math import mixmath
+from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.geometry import PRESETS
 from airlint.math.layout import Geometry
 from airlint.model.airframe import Airframe, build
@@ -26,7 +27,7 @@ SCALE = 256
 def typos(draw: st.DrawFn) -> tuple[list[list[int]], tuple[int, int, int]]:
     """A preset's table with one entry negated or zeroed, and the true ``(column, index, value)``."""
     preset = PRESETS[draw(st.sampled_from(sorted(PRESETS)))]
-    normalization = draw(st.sampled_from(mixmath.NORMALIZATIONS))
+    normalization = draw(st.sampled_from(NORMALIZATIONS))
     columns = [list(c) for c in mixmath.table_for(preset.geometry, normalization, SCALE).columns]
     column = draw(st.integers(0, 3))
     index = draw(st.integers(0, len(columns[0]) - 1))

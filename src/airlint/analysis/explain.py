@@ -11,8 +11,9 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from airlint.analysis.judgements import judge_implied
-from airlint.analysis.readback import TOLERANCE, read_back
+from airlint.analysis.readback import read_back
 from airlint.analysis.repairs import alternatives
+from airlint.math.conventions import AXES, ENTRY_TOLERANCE, PRESET_SCALE
 from airlint.model.mixing import ARRAY_NAMES
 
 if TYPE_CHECKING:
@@ -22,9 +23,7 @@ if TYPE_CHECKING:
     from airlint.model.airframe import Airframe
     from airlint.model.mixing import MixingTable
 
-AXES = ("roll", "pitch", "yaw", "thrust")
 ARRAYS = ARRAY_NAMES
-PRESET_SCALE = 256
 
 
 @dataclass
@@ -254,7 +253,9 @@ def _analyse(
         for motor, row in zip(explanation.motors, actual - best.expected):
             motor.deviation = tuple(float(e) for e in row)
         explanation.fit = f"{best.normalization} normalization, {best.model} model"
-        verdict = "" if best.max_error <= TOLERANCE else "; no layout of identical rotors fits"
+        verdict = (
+            "" if best.max_error <= ENTRY_TOLERANCE else "; no layout of identical rotors fits"
+        )
         facts.append(("best fit", _fit_text(fits) + verdict))
     sums = [sum(c) for c in columns[:3]]
     coupled = [f"{ARRAYS[a]} sums to {s}" for a, s in enumerate(sums) if abs(s) > count / 2]
@@ -325,7 +326,9 @@ def _compare(explanation: Explanation, actual: Any, scale: int, declared: Geomet
             reasons.append(f"spin {spin_name(motor.spin)} (declared {spin_name(rotor.spin)})")
         if fits:
             reasons += [
-                f"{AXES[a]} {e:+.0f}" for a, e in enumerate(fits[0].errors[i]) if abs(e) > TOLERANCE
+                f"{AXES[a]} {e:+.0f}"
+                for a, e in enumerate(fits[0].errors[i])
+                if abs(e) > ENTRY_TOLERANCE
             ]
         motor.mismatch = ", ".join(reasons)
     wrong = [f"{m.index} ({m.mismatch})" for m in explanation.motors if m.mismatch]

@@ -11,12 +11,13 @@ import dataclasses
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
+from airlint.math.conventions import ENTRY_TOLERANCE
+
 if TYPE_CHECKING:
     from airlint.analysis.tables import Columns
     from airlint.math.layout import Geometry
     from airlint.math.mixmath import Fit, FloatArray, Readback
 
-TOLERANCE = 1.0 + 1e-6
 """A table agrees with a layout when every entry is within ±1 of the exact value."""
 
 
@@ -85,7 +86,7 @@ class Comparison:
 
     ``best`` is the file's convention: the fit that most entries agree with (a typo spoils the
     max error), ``rounded`` that fit's integer table, ``wrong`` the entries off by more than
-    :data:`TOLERANCE`, by column.
+    :data:`ENTRY_TOLERANCE`, by column.
     """
 
     def __init__(self, columns: Columns, declared: Geometry) -> None:
@@ -101,13 +102,13 @@ class Comparison:
         self.best: Fit | None = None
         self.rounded: tuple[tuple[int, ...], ...] = ()
         self.wrong: list[list[int]] = [[], [], [], []]
-        if not self.fits or self.fits[0].max_error <= TOLERANCE:
+        if not self.fits or self.fits[0].max_error <= ENTRY_TOLERANCE:
             return
         natural = "3dof" if len(set(thrust)) == 1 else "4dof"
         best = min(
             self.fits,
             key=lambda fit: (
-                int((abs(fit.errors) > TOLERANCE).sum()),
+                int((abs(fit.errors) > ENTRY_TOLERANCE).sum()),
                 fit.max_error,
                 fit.model != natural,
             ),
@@ -125,7 +126,7 @@ class Comparison:
         ).columns
         count = columns.count
         self.wrong = [
-            [index for index in range(count) if abs(best.errors[index][column]) > TOLERANCE]
+            [index for index in range(count) if abs(best.errors[index][column]) > ENTRY_TOLERANCE]
             for column in range(4)
         ]
 
@@ -192,7 +193,7 @@ def refined(values: Sequence[Sequence[int]], scale: int, readback: Readback) -> 
                 point, current, damping, improved = point + delta, trial, damping / 3, True
                 break
             damping *= 10
-        if not improved or float(np.abs(current).max()) <= TOLERANCE / 2:
+        if not improved or float(np.abs(current).max()) <= ENTRY_TOLERANCE / 2:
             break
     xs, ys = point[:count], point[count:]
     fits = mixmath.fits_for(mixmath.Table.from_array(actual, scale), xs, ys, spins)

@@ -16,8 +16,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from airlint.analysis.readback import TOLERANCE
 from airlint.findings import Fix
+from airlint.math.conventions import ENTRY_TOLERANCE
 from airlint.model.mixing import ARRAY_NAMES
 from airlint.source.edits import replace_entry
 
@@ -121,7 +121,7 @@ def search(values: Sequence[Sequence[int]], scale: int) -> list[Repair]:
             readback.rank == 3
             and readback.hover_feasible
             and readback.fits
-            and readback.fits[0].max_error <= TOLERANCE
+            and readback.fits[0].max_error <= ENTRY_TOLERANCE
             and not _stacked(readback)
         ):
             repairs.append(Repair(column, index, values[column][index], value, readback))

@@ -7,6 +7,7 @@ import re
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from airlint.math.conventions import AXES as CONVENTIONAL_AXES
 from airlint.model.mixing import ARRAY_NAMES, MixingTable
 
 if TYPE_CHECKING:
@@ -14,7 +15,7 @@ if TYPE_CHECKING:
     from airlint.model.airframe import Airframe
     from airlint.model.coefs import CoefArray
 
-AXES = ("roll", "pitch", "yaw")
+AXES = CONVENTIONAL_AXES[:3]
 
 
 @dataclass

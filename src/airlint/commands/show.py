@@ -17,10 +17,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from airlint.analysis import explain
-from airlint.analysis.explain import AXES, Explanation, explain_table, finite, spin_name
-from airlint.analysis.readback import TOLERANCE
+from airlint.analysis.explain import Explanation, explain_table, finite, spin_name
 from airlint.errors import UsageError
 from airlint.findings import Severity
+from airlint.math.conventions import AXES, ENTRY_TOLERANCE
 from airlint.model.mixing import mixing_tables
 from airlint.reporters import picture
 from airlint.rules.base import LintOptions
@@ -219,7 +219,7 @@ def _position(x: float, y: float, spin: int) -> str:
 def _deviation(deviation: tuple[float, ...] | None) -> str:
     if deviation is None:
         return "?"
-    wrong = [f"{AXES[a]} {e:+.0f}" for a, e in enumerate(deviation) if abs(e) > TOLERANCE]
+    wrong = [f"{AXES[a]} {e:+.0f}" for a, e in enumerate(deviation) if abs(e) > ENTRY_TOLERANCE]
     return ", ".join(wrong) if wrong else f"{max(abs(e) for e in deviation):.2f}"
 
 

@@ -29,6 +29,7 @@ from dataclasses import dataclass, replace
 from typing import Any, NoReturn
 
 from airlint.math import mixmath
+from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.layout import CCW, CW, LEVELS, LOWER, UPPER, Geometry, Rotor, Spin, same_position
 
 if sys.version_info >= (3, 11):
@@ -261,8 +262,8 @@ def parse_geometry_toml(data: bytes, source: str) -> Geometry:
         if key not in _TOP_KEYS:
             fail(f"unknown key {_shown(key)} (expected {', '.join(_TOP_KEYS)})")
     normalization = doc.get("normalization")
-    if normalization is not None and normalization not in mixmath.NORMALIZATIONS:
-        fail(f"bad normalization {_shown(normalization)} ({', '.join(mixmath.NORMALIZATIONS)})")
+    if normalization is not None and normalization not in NORMALIZATIONS:
+        fail(f"bad normalization {_shown(normalization)} ({', '.join(NORMALIZATIONS)})")
     scale = doc.get("scale")
     if scale is not None and (
         isinstance(scale, bool) or not isinstance(scale, int) or not 1 <= scale <= MAX_SCALE

@@ -19,12 +19,13 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
+from airlint.math.conventions import NORMALIZATIONS
+
 if TYPE_CHECKING:
     from airlint.math.layout import Geometry
 
 FloatArray = npt.NDArray[np.float64]
 
-NORMALIZATIONS = ("paparazzi", "wiki", "per-axis")
 MODELS = ("4dof", "3dof")
 YAW_RATIO = 0.1
 """Cm/Ct, the yaw torque per unit thrust used by the seed and ``motor_mixing.py``."""

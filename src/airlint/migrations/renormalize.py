@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from airlint.findings import Fix
+from airlint.math.conventions import ENTRY_TOLERANCE
 from airlint.migrations.style import entry_edits, gain_text, integer_table
 from airlint.model.mixing import ARRAY_NAMES, MixingTable
 from airlint.source.scanner import Document
@@ -22,9 +23,6 @@ class Renormalization:
     current: str
     fix: Fix | None
     why_not: str = ""
-
-
-_TOLERANCE = 1.0 + 1e-6
 
 
 def renormalize(
@@ -59,12 +57,12 @@ def renormalize(
             spins, fits = list(readback.spins), readback.fits
     except (ValueError, mixmath.LayoutError):
         return None
-    if not fits or fits[0].max_error > _TOLERANCE:
+    if not fits or fits[0].max_error > ENTRY_TOLERANCE:
         return None
-    if any(fit.normalization == target and fit.max_error <= _TOLERANCE for fit in fits):
+    if any(fit.normalization == target and fit.max_error <= ENTRY_TOLERANCE for fit in fits):
         return None
     best = fits[0]
-    sources = [fit for fit in fits if fit.max_error <= _TOLERANCE]
+    sources = [fit for fit in fits if fit.max_error <= ENTRY_TOLERANCE]
     current = " or ".join(dict.fromkeys(fit.normalization for fit in sources))
     try:
         new = mixmath.compute_table(xs, ys, spins, target, old.scale, best.model, ct=ct, km=km)

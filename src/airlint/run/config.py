@@ -19,6 +19,7 @@ from typing import Any, Callable
 
 from airlint.errors import UsageError
 from airlint.findings import Severity
+from airlint.math.conventions import NORMALIZATIONS
 from airlint.reporters import FORMATS
 from airlint.rules.base import load_all
 
@@ -28,7 +29,6 @@ else:  # pragma: no cover
     import tomli as tomllib  # type: ignore[import-not-found, unused-ignore]
 
 CONFIG_NAMES = ("airlint.toml", "pyproject.toml")
-NORMALIZATIONS = ("paparazzi", "wiki", "per-axis")  # = mixmath.NORMALIZATIONS (kept light)
 KEYS = (
     "select",
     "ignore",

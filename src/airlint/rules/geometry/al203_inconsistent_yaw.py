@@ -7,9 +7,9 @@ from pathlib import PurePath
 from typing import TYPE_CHECKING
 
 from airlint.analysis.judgements import Implied, judge_tables
-from airlint.analysis.readback import TOLERANCE
 from airlint.analysis.tables import AXES
 from airlint.findings import Severity
+from airlint.math.conventions import ENTRY_TOLERANCE
 from airlint.model.mixing import ARRAY_NAMES
 from airlint.rules.base import Context, FixAvailability, Rule
 
@@ -161,7 +161,7 @@ def entries_at_fault(implied: Implied) -> tuple[int, str] | None:
     errors = best.errors
     parts = []
     for column in range(4):
-        wrong = [i for i in range(errors.shape[0]) if abs(errors[i][column]) > TOLERANCE]
+        wrong = [i for i in range(errors.shape[0]) if abs(errors[i][column]) > ENTRY_TOLERANCE]
         if wrong:
             listed = ", ".join(f"[{i}] {errors[i][column]:+.0f}" for i in wrong)
             parts.append(f"{ARRAY_NAMES[column]} {listed}")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from airlint.analysis.tables import AXES
 from airlint.findings import Severity
 from airlint.model.indi import IndiTable
 from airlint.model.wiring import Wiring, motor_label
@@ -13,8 +14,6 @@ from airlint.rules.wiring.shared import wiring_of
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context
-
-AXES = ("roll", "pitch", "yaw")
 
 
 class IndiContradictsMixing(Rule):
