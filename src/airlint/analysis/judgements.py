@@ -101,7 +101,11 @@ def judge_implied(values: list[list[int]], scale: int, readback: Readback) -> Im
         for axis in range(3)
         if abs(sum(values[axis])) > count / 2
     ]
-    coaxial = None if consistent else coaxial_factors(values, scale, tolerance)
+    coaxial = (  # coaxial frames are small; the factor fit is quadratic in the motors
+        None
+        if consistent or count > repairs.MAX_REPAIR_MOTORS
+        else coaxial_factors(values, scale, tolerance)
+    )
     searched = not consistent and coaxial is None and count <= repairs.MAX_REPAIR_MOTORS
     implied = Implied(values, readback, best, consistent, sums, searched, coaxial=coaxial)
     if searched and implied.reported_columns:
