@@ -10,6 +10,7 @@ import pytest
 from tests.conftest import ROOT
 
 
+@pytest.mark.slow  # whole-corpus or heavy: the full suite and CI run it
 def test_bench_corpus_quick(capsys: pytest.CaptureFixture[str]) -> None:
     spec = importlib.util.spec_from_file_location(
         "bench_corpus", ROOT / "bench" / "bench_corpus.py"

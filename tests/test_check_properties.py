@@ -8,6 +8,7 @@ import re
 from contextlib import redirect_stdout
 from pathlib import Path
 
+import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
@@ -111,6 +112,7 @@ def test_three_row_tables_couple_thrust_exactly_when_off_centre(
     st.integers(0, 7),
     st.sampled_from(["flip", "up", "down"]),
 )
+@pytest.mark.slow  # whole-corpus or heavy: the full suite and CI run it
 def test_one_changed_coefficient_is_flagged_on_its_define(
     tmp_path: Path,
     rotors: list[tuple[float, float, int]],

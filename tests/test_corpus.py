@@ -10,6 +10,7 @@ import pytest
 from tests.conftest import CORPUS, corpus_files, run_cli
 
 
+@pytest.mark.slow  # whole-corpus or heavy: the full suite and CI run it
 def test_check_whole_corpus(capsys: pytest.CaptureFixture[str]) -> None:
     files = corpus_files()
     status, out, err = run_cli(capsys, "check", "--format", "json", str(CORPUS))

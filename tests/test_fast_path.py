@@ -78,6 +78,7 @@ def test_other_files_are_read_losslessly(data: bytes) -> None:
         assert not document.fast
 
 
+@pytest.mark.slow  # whole-corpus or heavy: the full suite and CI run it
 def test_corpus_fast_and_lossless_agree() -> None:
     """Every well-formed file of the shared corpus: the same findings, positions included."""
     files = [path for path in corpus_files() if path.suffix == ".xml"]

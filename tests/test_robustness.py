@@ -208,6 +208,7 @@ def test_p3_an_include_that_is_a_fifo_is_not_read(home: Path) -> None:
 # --- 5: deep folders ----------------------------------------------------------------------
 
 
+@pytest.mark.slow  # whole-corpus or heavy: the full suite and CI run it
 def test_p5_a_folder_nested_1100_deep_is_walked(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

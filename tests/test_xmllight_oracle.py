@@ -118,6 +118,7 @@ def test_the_recorded_verdicts_are_the_oracle_s(oracle: Path, tmp_path: Path) ->
     assert verdicts(oracle, paths) == [accepted for _, accepted in PROBES]
 
 
+@pytest.mark.slow  # whole-corpus or heavy: the full suite and CI run it
 def test_al002_rejects_exactly_what_xml_light_rejects_on_the_corpus(oracle: Path) -> None:
     if not CORPUS.is_dir():
         pytest.skip("the shared Paparazzi corpus is not present")

@@ -26,6 +26,7 @@ def test_ledger_entries_are_well_formed() -> None:
     load_ledger()  # raises on a missing key, an unknown verdict or a duplicated entry
 
 
+@pytest.mark.slow  # whole-corpus or heavy: the full suite and CI run it
 def test_corpus_findings_match_the_verdict_ledger() -> None:
     if not CORPUS.is_dir():
         pytest.skip("the shared Paparazzi corpus is not present")
