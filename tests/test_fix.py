@@ -689,8 +689,9 @@ def test_the_command_says_why_a_fix_was_refused(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """The swap of AL304 would leave the NPS names (AL501) out of order, which its message does
-    not announce: the fixer refuses it, and the command says so on standard error."""
-    target = copy(tmp_path, "AL304_plus_frame_swap_fail.xml")
+    not announce (the gazebo thrusts and torques keep it from reordering them): the fixer
+    refuses it, and the command says so on standard error."""
+    target = copy(tmp_path, "AL304_nps_thrusts_swap_fail.xml")
     before = target.read_bytes()
     status, _, err = run_cli(capsys, "fix", "--unsafe-fixes", str(target))
     assert status == 0 and target.read_bytes() == before

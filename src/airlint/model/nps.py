@@ -6,12 +6,16 @@ import re
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from airlint.model.positions import name_level
 from airlint.model.wiring import run_calls
 
 if TYPE_CHECKING:
     from airlint.model.airframe import Airframe, Define
+    from airlint.model.wiring import Wiring
 
 NPS_PREFIX = "NPS_"
+PER_ACTUATOR = ("ACTUATOR_THRUSTS", "ACTUATOR_TORQUES")
+"""NPS lists read in the order of ACTUATOR_NAMES (the gazebo model's thrusts and torques)."""
 _TRUE = ("TRUE", "true", "1")
 _NAME_RE = re.compile(rb"[^\s,;{}\"'\\]+")
 
@@ -46,6 +50,33 @@ def nps_define(airframe: Airframe, name: str) -> Define | None:
     for section in airframe.sections_with_prefix(NPS_PREFIX):
         found = section.lookup(name) or found
     return found
+
+
+def nps_defines(airframe: Airframe, name: str) -> list[Define]:
+    """Every definition of ``name`` in the ``NPS_`` sections, in document order."""
+    return [d for s in airframe.sections_with_prefix(NPS_PREFIX) for d in s.all(name)]
+
+
+def names_in_servo_order(wiring: Wiring, define: Define) -> list[ActuatorName] | None:
+    """The ACTUATOR_NAMES of ``define`` when the list was written in the servos' order: for
+    every motor i, the name is placed exactly where (and at the coaxial level at which) the
+    servos that ``motor_mixing.commands[i]`` drives are named. Else None (a name or servo
+    without a place, a sign or level apart, fewer names than motors, no NB_MOTOR)."""
+    names = actuator_names(define)
+    nb_motor = wiring.nb_motor
+    if nb_motor is None or len(names) < nb_motor:
+        return None
+    placed = wiring.namer.positions(name.text for name in names)
+    servos = wiring.motor_servo_positions()
+    for index, name in enumerate(names[:nb_motor]):
+        position = placed.get(name.text)
+        driven = wiring.servos_of("motor_mixing", index)
+        if position is None or not driven:
+            return None
+        for servo in driven:
+            if servos.get(servo) != position or name_level(servo) != name_level(name.text):
+                return None
+    return names
 
 
 def without_mixing(airframe: Airframe) -> bool:

@@ -4,8 +4,16 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from airlint.findings import Severity
-from airlint.model.nps import actuator_names, nps_define, without_mixing
+from airlint.analysis.crosswiring import Cause
+from airlint.findings import Edit, Fix, Severity
+from airlint.model.nps import (
+    PER_ACTUATOR,
+    actuator_names,
+    names_in_servo_order,
+    nps_define,
+    nps_defines,
+    without_mixing,
+)
 from airlint.model.positions import name_level
 from airlint.model.wiring import Wiring
 from airlint.rules.base import FixAvailability, Rule
@@ -66,7 +74,17 @@ class ServoNameContradictsTable(Rule):
 
     Fix safety: a swap whose right indices are the servos' channel numbers gets an unsafe fix
     that exchanges the two indices. Otherwise no automatic fix: either the name or the wiring is
-    wrong.
+    wrong. NPS feeds ``motor_mixing.commands[i]`` to ACTUATOR_NAMES[i], so a list written in
+    the servos' order (each motor's name placed exactly where the servos it drives are named)
+    moves with them: the same fix exchanges the two names' bytes, keeping quotes and spacing,
+    and AL501 stays clean. Where that cannot be shown, the names are left as they are and the
+    fixer judges the swap alone: a name or servo without a place, a sign or level apart, a list
+    already out of order, several ACTUATOR_NAMES, or ACTUATOR_THRUSTS/TORQUES (read in the
+    names' order). If the names then newly contradict the table, the fix brings AL501 and is
+    refused, with that finding on standard error; names that already follow the table need no
+    change, and a list already out of order keeps its AL501 (the simulator flies as before).
+    When an included file defines ACTUATOR_NAMES (check cannot see them), there is no fix and
+    the message says so. Includes that could not be read are not searched.
     """
 
     code = "AL304"
@@ -92,14 +110,54 @@ def _check_names(context: Context) -> None:
                 "; NPS ACTUATOR_NAMES follow the same wiring, so the simulator flies it the "
                 "same way"
             )
+        fix = cause.fix
+        if fix is not None:
+            fix, note = _with_nps_names(context, wiring, cause, fix)
+            message += note
         context.report(
             ServoNameContradictsTable,
             anchor.start,
             anchor.end,
             message,
-            cause.fix,
+            fix,
             cause.severity,
         )
+
+
+def _with_nps_names(
+    context: Context, wiring: Wiring, cause: Cause, fix: Fix
+) -> tuple[Fix | None, str]:
+    """The swap fix, with the two motors' NPS ACTUATOR_NAMES exchanged too when the list was
+    written in the servos' order; no fix when an included file brings the names; else the swap
+    alone, which the fixer refuses if it leaves the names out of order (AL501)."""
+    airframe = context.airframe
+    if without_mixing(airframe):
+        return fix, ""  # NPS feeds actuators_pprz: the swap does not move what it simulates
+    if any(nps_define(included, "ACTUATOR_NAMES") for included in context.included):
+        return None, (
+            "; no fix: an included file defines NPS ACTUATOR_NAMES, which a fix of this file "
+            "cannot reorder with the servos"
+        )
+    defines = nps_defines(airframe, "ACTUATOR_NAMES")
+    if len(defines) != 1 or any(nps_define(airframe, name) for name in PER_ACTUATOR):
+        return fix, ""
+    names = names_in_servo_order(wiring, defines[0])
+    if names is None:
+        return fix, ""
+    data = context.document.data
+    first, second = (names[judged.index] for judged in cause.servos)
+    edits = (
+        *fix.edits,
+        Edit(first.start, first.end, data[second.start : second.end]),
+        Edit(second.start, second.end, data[first.start : first.end]),
+    )
+    a, b = (judged.index for judged in cause.servos)
+    return Fix(
+        fix.applicability,
+        f"{fix.message}, and NPS ACTUATOR_NAMES[{a}] {first.text} and [{b}] {second.text}, "
+        "listed in the servos' order: the simulator then flies the table as the aircraft does",
+        tuple(sorted(edits, key=lambda edit: edit.start)),
+    ), ""
 
 
 def _nps_mirrors(context: Context, wiring: Wiring) -> set[int]:
