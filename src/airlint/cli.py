@@ -2,22 +2,24 @@
 
 Each command module exposes ``register(subparsers)``, which adds its parser and sets
 ``func`` to a callable taking the parsed namespace and returning the exit status.
-Command modules import their heavy dependencies inside ``func`` so that start-up stays cheap.
+Only the module of the command being run is imported (every one for the top-level help), so
+that ``airlint check`` does not pay for what ``show`` draws with.
 """
 
 from __future__ import annotations
 
 import argparse
 import difflib
+import importlib
 import os
 import sys
 from typing import NoReturn
 
 from airlint import __version__
-from airlint.commands import check, fix, mix, rule, show
 from airlint.errors import UsageError
 
-COMMAND_MODULES = (check, fix, mix, rule, show)
+COMMANDS = ("check", "fix", "mix", "rule", "show")
+"""The modules of ``airlint.commands``, one per command."""
 
 
 class ArgumentError(UsageError):
@@ -39,7 +41,8 @@ class _Parser(argparse.ArgumentParser):
 TOP_LEVEL_OPTIONS = ("-h", "--help", "-V", "--version")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(commands: tuple[str, ...] = COMMANDS) -> argparse.ArgumentParser:
+    """The parser, with the subparsers of ``commands``."""
     parser = _Parser(
         prog="airlint",
         description="Lint and fix Paparazzi airframe mixing tables.",
@@ -50,8 +53,8 @@ def build_parser() -> argparse.ArgumentParser:
         dest="command", metavar="COMMAND", parser_class=_Parser, title="commands"
     )
     subparsers.required = True
-    for module in COMMAND_MODULES:
-        module.register(subparsers)
+    for name in commands:
+        importlib.import_module(f"airlint.commands.{name}").register(subparsers)
     return parser
 
 
@@ -69,16 +72,17 @@ def _unrecognized(command: argparse.ArgumentParser, extra: list[str]) -> NoRetur
     raise UsageError(f"unrecognized arguments: {' '.join(extra)}{hint}")
 
 
-def _precheck(parser: argparse.ArgumentParser, argv: list[str]) -> None:
+def _precheck(argv: list[str]) -> str | None:
     """What argparse words badly: no command at all, an unknown option before the command
-    (``--verison``), an unknown command (``chek``); each with a suggestion when one is close."""
-    usage = parser.format_usage()
+    (``--verison``), an unknown command (``chek``); each with a suggestion when one is close.
+    Returns the command, or None when argparse is to print the help or the version."""
+    usage = build_parser(()).format_usage()
     if not argv:
         raise ArgumentError("no command given", usage, "airlint")
-    commands = [module.__name__.rsplit(".", 1)[-1] for module in COMMAND_MODULES]
+    commands = COMMANDS
     for word in argv:
         if word in TOP_LEVEL_OPTIONS:
-            return  # argparse prints the help or the version
+            return None  # argparse prints the help or the version
         if word.startswith("-"):
             close = difflib.get_close_matches(word, TOP_LEVEL_OPTIONS, n=1)
             hint = f" (did you mean {close[0]}?)" if close else ""
@@ -90,15 +94,16 @@ def _precheck(parser: argparse.ArgumentParser, argv: list[str]) -> None:
             raise ArgumentError(
                 f"unknown command {word!r}{hint}; commands: {known}", usage, "airlint"
             )
-        return
+        return word
+    return None
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run airlint; returns (and, as a console script, exits with) the exit status."""
     arguments = sys.argv[1:] if argv is None else list(argv)
     try:
-        parser = build_parser()
-        _precheck(parser, arguments)
+        command = _precheck(arguments)
+        parser = build_parser(COMMANDS if command is None else (command,))
         args, extra = parser.parse_known_args(arguments)
         if extra:
             _unrecognized(_commands(parser)[args.command], extra)

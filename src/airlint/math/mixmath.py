@@ -12,19 +12,39 @@ about 0.7-0.85.
 
 from __future__ import annotations
 
+import importlib.util
+import sys
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-import numpy as np
-import numpy.typing as npt
-
 from airlint.math.conventions import NORMALIZATIONS
 
+
+def _lazy_module(name: str) -> object:
+    """``name``, imported on its first attribute access: numpy costs about 100 ms to import,
+    and a file without a mixing table (three in four) never needs it."""
+    if name in sys.modules:
+        return sys.modules[name]
+    spec = importlib.util.find_spec(name)
+    assert spec is not None and spec.loader is not None
+    loader = importlib.util.LazyLoader(spec.loader)
+    spec.loader = loader
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    loader.exec_module(module)
+    return module
+
+
 if TYPE_CHECKING:
+    import numpy as np
+    import numpy.typing as npt
+
     from airlint.math.layout import Geometry
 
-FloatArray = npt.NDArray[np.float64]
+    FloatArray = npt.NDArray[np.float64]
+else:
+    np = _lazy_module("numpy")
 
 MODELS = ("4dof", "3dof")
 YAW_RATIO = 0.1

@@ -11,6 +11,7 @@ chain of includes that comes back to a file already on it.
 from __future__ import annotations
 
 import errno
+import functools
 import os
 import stat
 from dataclasses import dataclass, field
@@ -70,7 +71,13 @@ def locate_home(airframe: str | None, configured: str | None) -> Home | None:
         return Home(Path(environment).resolve(), "given by PAPARAZZI_HOME")
     if not airframe or airframe == "-":
         return None
-    folder = Path(airframe).resolve().parent
+    return _nearest_tree(Path(airframe).resolve().parent)
+
+
+@functools.lru_cache(maxsize=1024)
+def _nearest_tree(folder: Path) -> Home | None:
+    """The nearest folder at or above ``folder`` (a real path) that holds ``conf/airframes``:
+    looked up once per folder, as the airframes of one folder share it."""
     for parent in (folder, *folder.parents):
         if (parent / "conf" / "airframes").is_dir():
             return Home(

@@ -7,7 +7,6 @@ import os
 import re
 from collections import Counter
 from collections.abc import Iterator
-from importlib import metadata
 from pathlib import Path
 
 from airlint.findings import Finding, Severity
@@ -125,6 +124,7 @@ def by_importance(findings: list[Finding]) -> list[Finding]:
 
 def information_uri() -> str:
     """The project's home page from the installed metadata, else its package page."""
+    from importlib import metadata  # noqa: PLC0415 (30 ms to import; only SARIF needs it)
 
     try:
         meta = metadata.metadata("airlint")

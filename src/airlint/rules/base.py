@@ -10,7 +10,6 @@ class attributes give its stable code, name, default severity and fix availabili
 from __future__ import annotations
 
 import importlib
-import inspect
 from dataclasses import dataclass, field
 from enum import Enum
 from typing import TYPE_CHECKING, Any, Callable, ClassVar, TypeVar
@@ -61,6 +60,8 @@ class Rule:
 
     @classmethod
     def documentation(cls) -> str:
+        import inspect  # noqa: PLC0415 (10 ms to import; only rule documentation needs it)
+
         return inspect.cleandoc(cls.__doc__ or "")
 
     @classmethod
@@ -100,6 +101,8 @@ class Context:
         self.airframe = build(document)
         self.included: list[Airframe] = []  # airframes its includes bring, once resolved
         self.findings: list[Finding] = []
+        self.notes: set[str] = set()
+        """What the run says once about this file besides its findings (see ``run.notes``)."""
         self._shared: dict[Callable[[Context], Any], Any] = {}
 
     def shared(self, compute: Callable[[Context], T]) -> T:

@@ -4,16 +4,13 @@ from __future__ import annotations
 
 import importlib
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, TypeVar
+from typing import TypeVar
 
 from airlint.findings import Finding
 from airlint.model.airframe import Airframe
 from airlint.rules.base import FAMILIES, Context, LintOptions, Rule, family_rules
 from airlint.rules.file import gate as file_rules
 from airlint.source.scanner import Document, Source, scan
-
-if TYPE_CHECKING:
-    pass
 
 T = TypeVar("T")
 
@@ -29,6 +26,8 @@ class FileReport:
     document: Document | None = None
     airframe: Airframe | None = None
     source: Source | None = None
+    notes: frozenset[str] = frozenset()
+    """What the run says once about the file besides findings (:data:`Context.notes`)."""
 
     def __post_init__(self) -> None:
         if self.source is None:
@@ -37,7 +36,7 @@ class FileReport:
     def detached(self) -> FileReport:
         """The report without its tree: small to send from a worker process."""
         source = self.document.source() if self.document is not None else self.source
-        return FileReport(self.path, self.findings, self.skipped, source=source)
+        return FileReport(self.path, self.findings, self.skipped, source=source, notes=self.notes)
 
 
 Plan = list[tuple[str, list[type[Rule]]]]
@@ -71,7 +70,14 @@ def lint_bytes(
     context = Context(path, document, options)
     if not file_rules.check(context):
         skipped = not options.named and not context.findings
-        return FileReport(path, context.findings, skipped, document, context.airframe)
+        return FileReport(
+            path,
+            context.findings,
+            skipped,
+            document,
+            context.airframe,
+            notes=frozenset(context.notes),
+        )
     for family, rules in rules_to_run(options):
         module = importlib.import_module(f"airlint.rules.{family}")
         family_check = getattr(module, "check", None)
@@ -82,4 +88,6 @@ def lint_bytes(
             rule.check(context)
     file_rules.settle(context)
     context.findings.sort(key=lambda finding: (finding.start, finding.code))
-    return FileReport(path, context.findings, False, document, context.airframe)
+    return FileReport(
+        path, context.findings, False, document, context.airframe, notes=frozenset(context.notes)
+    )

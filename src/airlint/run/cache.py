@@ -35,10 +35,11 @@ from airlint.findings import Edit, Finding, Fix, Severity
 from airlint.fixes.writer import write_atomic
 from airlint.rules.base import LintOptions, load_all
 from airlint.rules.engine import FileReport
+from airlint.rules.file.reading import KNOWN_NOTES, dtd_identity
 from airlint.source.scanner import Source
 
 CACHE_DIR_NAME = ".airlint_cache"
-_FORMAT = "2"
+_FORMAT = "3"
 TAG = "Signature: 8a477f597d28d172789f06886806bc55\n# airlint's result cache\n"
 KEY_BYTES = 32
 
@@ -75,6 +76,9 @@ class Cache:
         """The entry's key, or None when the file must not be cached."""
         if self.refused or b"<include" in data:
             return None
+        dtd = dtd_identity(path, data, options.paparazzi_home)
+        if dtd is None:
+            return None
 
         digest = hashlib.sha256()
         for part in (
@@ -85,6 +89,7 @@ class Cache:
             repr(sorted((code, level.label) for code, level in options.severities.items())),
             ",".join(code for code in load_all() if options.enabled(code)),
             repr((options.normalization, options.paparazzi_home, options.named)),
+            dtd,
         ):
             digest.update(part.encode("utf-8", "surrogateescape") + b"\0")
         digest.update(data)
@@ -111,6 +116,7 @@ class Cache:
             "path": report.path,
             "skipped": report.skipped,
             "findings": [_finding_entry(finding) for finding in report.findings],
+            "notes": sorted(report.notes),
         }
         body = json.dumps(entry).encode()
         folder = self.folder / key[:2]
@@ -246,11 +252,15 @@ def _finding_entry(finding: Finding) -> dict[str, Any]:
 
 def _report(entry: Any, data: bytes, path: str | None) -> FileReport:
     """The report an entry holds; ValueError unless every field has its type and range."""
-    _expect(isinstance(entry, dict) and set(entry) == {"path", "skipped", "findings"})
+    _expect(isinstance(entry, dict) and set(entry) == {"path", "skipped", "findings", "notes"})
     _expect(isinstance(entry["path"], str) and (path is None or entry["path"] == path))
     _expect(isinstance(entry["skipped"], bool) and isinstance(entry["findings"], list))
+    notes = entry["notes"]
+    _expect(isinstance(notes, list) and all(note in KNOWN_NOTES for note in notes))
     findings = [_finding(item, entry["path"], len(data)) for item in entry["findings"]]
-    return FileReport(entry["path"], findings, entry["skipped"], source=Source(data))
+    return FileReport(
+        entry["path"], findings, entry["skipped"], source=Source(data), notes=frozenset(notes)
+    )
 
 
 def _expect(condition: bool) -> None:

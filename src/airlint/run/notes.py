@@ -6,7 +6,7 @@ import os
 
 from airlint.model.includes import locate_home, shown
 from airlint.reporters.result import RunResult
-from airlint.rules.file.reading import dtd_unchecked
+from airlint.rules.file.reading import DTD_UNCHECKED
 from airlint.run.settings import Settings
 
 
@@ -38,14 +38,7 @@ def partial_root_notes(settings: Settings, result: RunResult) -> list[str]:
         "reported (AL003); give --paparazzi-home a whole Paparazzi checkout to check them"
         for root, how in roots.items()
     ]
-    unchecked = sum(
-        1
-        for report in result.checked
-        if report.source is not None
-        and dtd_unchecked(
-            report.path, report.source.data, settings.lint_options(report.path).paparazzi_home
-        )
-    )
+    unchecked = sum(1 for report in result.checked if DTD_UNCHECKED in report.notes)
     if unchecked:
         notes.append(
             f"{unchecked} file{'s' if unchecked != 1 else ''} name a DTD in their DOCTYPE that "

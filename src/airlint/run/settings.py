@@ -8,6 +8,7 @@ resolved on first use, once per invocation, so a bad one is reported when it is 
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -39,6 +40,8 @@ class _Resolved:
     select: tuple[str, ...] | None
     ignore: tuple[str, ...]
     geometries: dict[str, Geometry] = field(default_factory=dict)
+    selections: dict[tuple[object, ...], Callable[[str], bool]] = field(default_factory=dict)
+    """One ``enabled`` per distinct selection: the engine plans a run once per selection."""
 
 
 @dataclass
@@ -93,10 +96,17 @@ class Settings:
             if glob.matches(file)
             for code in codes
         )
-        selection = Selection([(config.select, config.ignore or ()), (state.select, state.ignore)])
+        key = (config.select, config.ignore, state.select, state.ignore, ignored)
+        enabled = state.selections.get(key)
+        if enabled is None:
+            selection = Selection(
+                [(config.select, config.ignore or ()), (state.select, state.ignore)]
+            )
+            codes = frozenset(code for code in rule_codes() if selection.enabled(code, ignored))
+            enabled = state.selections[key] = codes.__contains__
         options = LintOptions(
             severities=expand_severities(config.severity, rule_codes()) if config.severity else {},
-            enabled=lambda code: selection.enabled(code, ignored),
+            enabled=enabled,
             normalization=config.normalization,
             paparazzi_home=os.path.abspath(self.paparazzi_home)
             if self.paparazzi_home

@@ -30,6 +30,12 @@ _DOCTYPE_RE = re.compile(
     rb"(\"[^\"]*\"|'[^']*')|(\[))"
 )
 
+DOCTYPE_SYSTEM_RE = re.compile(
+    rb"<!DOCTYPE[ \t\r\n]*[A-Za-z_0-9:-]+[ \t\r\n]*(?:SYSTEM|PUBLIC[ \t\r\n]*(?:\"[^\"]*\"|'[^']*'))"
+    rb"[ \t\r\n]*(\"[^\"]*\"|'[^']*')"
+)
+"""Any DOCTYPE naming a file, wherever it is (a superset of the one xml-light reads)."""
+
 
 @dataclass(frozen=True)
 class Doctype:
@@ -47,20 +53,20 @@ class Doctype:
 
 def doctype(document: Document) -> Doctype | None:
     """The document's DOCTYPE, if it has one that xml-light reads (before the root element)."""
-    token = next((t for t in document.tokens if t.kind in ("doctype", "start")), None)
-    if token is None or token.kind != "doctype":
+    if document.doctype_span is None:
         return None
-    match = _DOCTYPE_RE.match(document.data, token.start, token.end)
+    begin, end = document.doctype_span
+    match = _DOCTYPE_RE.match(document.data, begin, end)
     if match is None:
         return None
     root = match.group(1).decode("ascii")
     group = 2 if match.group(2) is not None else 3 if match.group(3) is not None else 0
     if group == 0:
-        return Doctype(root, None, token.start, token.end, token.start, token.end)
+        return Doctype(root, None, begin, end, begin, end)
     literal = match.group(group)
     start = match.start(group) + 1
     system = literal[1:-1].decode(document.encoding, "replace")
-    return Doctype(root, system, token.start, token.end, start, start + len(literal) - 2)
+    return Doctype(root, system, begin, end, start, start + len(literal) - 2)
 
 
 def dtd_path(airframe: str, system: str) -> Path:
@@ -155,10 +161,30 @@ _ATTDEF_RE = re.compile(
 _XML_LIGHT_TYPES = {"cdata", "nmtoken", "enumeration", "id", "idref"}
 
 
+_loaded: dict[tuple[str, int, int, int, int], Dtd | DtdError] = {}
+"""DTDs already read in this process, keyed by path and file identity: a tree's airframes
+mostly share one DTD, read once."""
+
+
 def load_dtd(path: Path) -> Dtd | DtdError:
     """Read the DTD at ``path`` into xml-light's model, or say why xml-light cannot use it."""
     try:
-        if path.stat().st_size > MAX_DTD_BYTES:
+        status = path.stat()
+    except OSError as error:
+        return DtdError(path, f"the DTD cannot be read: {error.strerror or error}")
+    key = (str(path), status.st_dev, status.st_ino, status.st_size, status.st_mtime_ns)
+    loaded = _loaded.get(key)
+    if loaded is None:
+        if len(_loaded) >= 64:
+            _loaded.clear()
+        loaded = _loaded[key] = _read_dtd(path, status.st_size)
+    return loaded
+
+
+def _read_dtd(path: Path, size: int) -> Dtd | DtdError:
+    """:func:`load_dtd` without the memo."""
+    try:
+        if size > MAX_DTD_BYTES:
             return DtdError(path, "the DTD is unreasonably large")
         data = path.read_bytes()
     except OSError as error:

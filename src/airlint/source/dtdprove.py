@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from airlint.source.dtd import AttributeDecl, Doctype, Dtd, ElementDecl, Particle
-from airlint.source.scanner import Document, Element
+from airlint.source.scanner import Document, Element, tokens_between
 
 _BLANK = b" \t\r\n"
 
@@ -338,6 +338,54 @@ def _contents(document: Document) -> dict[int, list[Element | _Text]]:
     """Each element's content as xml-light reads it, keyed by the element's start: its child
     elements, and its non-blank runs of text and CDATA (comments and PIs vanish, and the text
     on both sides of one is a single node)."""
+    if document.problems:
+        return _contents_from_tokens(document)
+    data = document.data
+    contents: dict[int, list[Element | _Text]] = {}
+    for root in document.roots:
+        for element in root.iter():
+            if element.close is None:
+                continue
+            nodes: list[Element | _Text] = []
+            begin = element.end
+            for child in element.children:
+                _gap_text(data, begin, child.start, nodes)
+                nodes.append(child)
+                begin = child.outer_end
+            _gap_text(data, begin, element.close[0], nodes)
+            if nodes:
+                contents[element.start] = nodes
+    return contents
+
+
+def _gap_text(data: bytes, start: int, end: int, nodes: list[Element | _Text]) -> None:
+    """Append the one text node that the content between two tags makes, if it is not blank:
+    from the first non-blank text or CDATA to the end of the last one."""
+    if not data[start:end].strip(_BLANK):
+        return
+    if data.find(b"<", start, end) < 0:
+        text = data[start:end]
+        nodes.append(_Text(start + len(text) - len(text.lstrip(_BLANK)), end))
+        return
+    first = last = -1
+    for token in tokens_between(data, start, end):
+        if token.kind not in ("text", "cdata"):
+            continue
+        if token.kind == "text":
+            text = data[token.start : token.end]
+            if not text.strip(_BLANK):
+                continue
+            if first < 0:
+                first = token.start + len(text) - len(text.lstrip(_BLANK))
+        elif first < 0:
+            first = token.start
+        last = token.end
+    if first >= 0:
+        nodes.append(_Text(first, last))
+
+
+def _contents_from_tokens(document: Document) -> dict[int, list[Element | _Text]]:
+    """:func:`_contents` for a file with structural problems, read from its token list."""
     by_start = {element.start: element for root in document.roots for element in root.iter()}
     data = document.data
     contents: dict[int, list[Element | _Text]] = {}

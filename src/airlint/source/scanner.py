@@ -259,9 +259,12 @@ class Document(Source):
         self._tokens: list[Token] | None = None
         self.problems: list[Problem] = []
         self.roots: list[Element] = []
+        self.doctype_span: tuple[int, int] | None = None
+        """The DOCTYPE declaration before the first start tag, as xml-light reads it."""
         self.fast = not lossless and _fast_build(self)
         if not self.fast:
             self.roots = []
+            self.doctype_span = None
             self._tokens = []
             _Builder(self).run()
 
@@ -283,6 +286,18 @@ class Document(Source):
             self.data, element.start + 1 + len(element.name), self
         )
         return attributes
+
+
+def tokens_between(data: bytes, start: int, end: int) -> Iterator[Token]:
+    """The lossless tokens of ``data[start:end]``, a range that begins and ends on token
+    boundaries (as the content between two tags does): the same tokens the whole file's
+    token list holds there, without tokenizing the rest of the file."""
+    position = start
+    while position < end:
+        match = _TOKEN_RE.match(data, position, end)
+        assert match is not None  # the alternatives cover every byte
+        yield Token(match.lastgroup or "stray", position, match.end())
+        position = match.end()
 
 
 def scan(data: bytes, lossless: bool = False) -> Document:
@@ -382,6 +397,7 @@ def _fast_build(document: Document) -> bool:
         if match is None or not begin < parser.CurrentByteIndex <= match.end():
             raise _NotFast
         mark(begin, match.end())
+        document.doctype_span = (begin, match.end())
 
     def refuse(*_: object) -> None:
         raise _NotFast
@@ -554,6 +570,8 @@ class _Builder:
                 self.close(position, end)
             elif kind == "text":
                 self.text(position, end)
+            elif kind == "doctype" and not document.roots and document.doctype_span is None:
+                document.doctype_span = (position, end)
             elif kind == "cdata" and not self.stack and not self.broken_tag:
                 problem(position, position + 1, "text outside the root element (a CDATA section)")
             elif kind == "unterminated":

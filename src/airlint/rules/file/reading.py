@@ -13,9 +13,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from airlint.model.includes import IncludeWalk, locate_home, walk_includes
-from airlint.source.dtd import Doctype, DtdError, doctype, dtd_path, load_dtd
+from airlint.source.dtd import DOCTYPE_SYSTEM_RE, Doctype, DtdError, doctype, dtd_path, load_dtd
 from airlint.source.dtdprove import Rejection, prove
-from airlint.source.scanner import scan
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context
@@ -128,23 +127,38 @@ def dtd_proof(context: Context) -> DtdProof:
         real = path.resolve()
         found = home.path in (real, *real.parents)
     if not found:
-        complete = home is not None and home.complete
-        return DtdProof("missing" if complete else "unchecked", declared, path)
+        if home is None or not home.complete:
+            context.notes.add(DTD_UNCHECKED)
+            return DtdProof("unchecked", declared, path)
+        return DtdProof("missing", declared, path)
     loaded = load_dtd(path)
     if isinstance(loaded, DtdError):
         return DtdProof("unusable", declared, path, error=loaded)
     return DtdProof("proved", declared, path, prove(context.document, loaded, declared))
 
 
-def dtd_unchecked(path: str, data: bytes, configured: str | None) -> bool:
-    """Whether the DOCTYPE of the file at ``path`` names a DTD that is not there, in a tree
-    that is not a whole Paparazzi checkout: the run says once that it could not check it."""
+DTD_UNCHECKED = "dtd-unchecked"
+"""The note of a file whose DOCTYPE names a DTD that is not there, outside a whole Paparazzi
+tree: the run says once how many files it could not prove (AL006, AL007)."""
+KNOWN_NOTES = frozenset({DTD_UNCHECKED})
+"""Every note a file report may carry."""
+
+
+def dtd_identity(path: str, data: bytes, configured: str | None) -> str | None:
+    """What the DTD findings of the file at ``path`` depend on besides its bytes: the identity
+    of every file its DOCTYPEs may name, and the Paparazzi root (a result cache keys on it).
+    None when that cannot be told from the bytes alone (a DTD path that is not ASCII)."""
     if b"<!DOCTYPE" not in data or path in ("", "-"):
-        return False
-    declared = doctype(scan(data))
-    if declared is None or declared.system is None:
-        return False
+        return ""
     home = locate_home(path, configured)
-    if home is not None and home.complete:
-        return False
-    return not dtd_path(path, declared.system).is_file()
+    parts = [repr((home.path, home.complete) if home is not None else None)]
+    for match in DOCTYPE_SYSTEM_RE.finditer(data):
+        if not match.group(1).isascii():
+            return None
+        system = match.group(1)[1:-1].decode("ascii")
+        try:
+            status = dtd_path(path, system).stat()
+            parts.append(f"{system}:{status.st_ino}:{status.st_size}:{status.st_mtime_ns}")
+        except (OSError, ValueError):
+            parts.append(f"{system}:absent")
+    return "\n".join(parts)
