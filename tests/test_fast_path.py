@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from airlint.rules.engine import lint_bytes
 from airlint.source.scanner import Document, scan
@@ -89,3 +91,67 @@ def test_corpus_fast_and_lossless_agree() -> None:
             continue
         fast += _same(data, str(path.relative_to(CORPUS))).fast
     assert fast > 0
+
+
+_PIECES = st.sampled_from(
+    [b"a", b" ", b"\n", b">", b"&", b"&amp;", b"&#65;", b"&x;", b"<", b'"', b"'", b"\\", b"]]>"]
+)
+_TEXT = st.lists(_PIECES, max_size=6).map(b"".join)
+
+
+@st.composite
+def near_xml(draw: st.DrawFn, depth: int = 0) -> bytes:
+    """An element tree, mostly well-formed, with the bytes xml-light and expat read apart."""
+    name = draw(st.sampled_from([b"airframe", b"section", b"define", b"a:b"]))
+    attributes = b"".join(
+        draw(st.sampled_from([b" ", b"", b"\t"])) + key + b"=" + quote + draw(_TEXT) + quote
+        for key, quote in draw(
+            st.lists(
+                st.tuples(
+                    st.sampled_from([b"name", b"value", b"x"]), st.sampled_from([b'"', b"'"])
+                ),
+                max_size=3,
+            )
+        )
+    )
+    if depth >= 2 or draw(st.booleans()):
+        return b"<" + name + attributes + b"/>"
+    parts = draw(
+        st.lists(
+            st.one_of(
+                _TEXT,
+                _TEXT.map(lambda text: b"<!--" + text + b"-->"),
+                _TEXT.map(lambda text: b"<![CDATA[" + text + b"]]>"),
+                _TEXT.map(lambda text: b"<?pi " + text + b"?>"),
+                near_xml(depth + 1),
+            ),
+            max_size=4,
+        )
+    )
+    return b"<" + name + attributes + b">" + b"".join(parts) + b"</" + name + b">"
+
+
+_PROLOGS = st.sampled_from(
+    [
+        b"",
+        b'<?xml version="1.0"?>\n',
+        b'<?xml version="1.0" encoding="ISO-8859-1"?>\n',
+        b'<!DOCTYPE airframe SYSTEM "airframe.dtd">\n',
+        b'<!DOCTYPE airframe [<!ENTITY x "y">]>\n',
+        b"<!DOCTYPE airframe [<!ELEMENT airframe ANY>]>\n",
+        b"<!-- c -->\n",
+    ]
+)
+
+
+@given(st.tuples(_PROLOGS, near_xml(), _TEXT).map(b"".join))
+def test_the_fast_path_means_strictly_well_formed(data: bytes) -> None:
+    """AL001 trusts the fast builder's expat pass instead of parsing again: sound only if no
+    file it accepts is one that the strict pass rejects; and both builders read it alike."""
+    document = scan(data)
+    if document.fast:
+        assert first_error(data) is None
+    lossless = scan(data, lossless=True)
+    assert _tree(document) == _tree(lossless)
+    assert document.problems == lossless.problems
+    assert document.doctype_span == lossless.doctype_span

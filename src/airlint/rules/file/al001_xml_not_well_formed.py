@@ -46,7 +46,8 @@ class XmlNotWellFormed(Rule):
     @classmethod
     def check(cls, context: Context) -> None:
         data = context.document.data
-        error = first_error(data)
+        # The fast builder parsed the whole file with the same expat set-up: it is well-formed.
+        error = None if context.document.fast else first_error(data)
         if error is None:
             return
         offset, message = error

@@ -56,12 +56,13 @@ class LegacySupervisionSection(Rule):
 
     @classmethod
     def check(cls, context: Context) -> None:
+        legacy = [table for table in mixing_tables(context.airframe) if table.legacy]
+        if not legacy:
+            return
         makefile = _makefile_text(context.airframe)  # once per file, not once per section
         nps = "NPS_NO_SUPERVISION" not in makefile and _runs_nps(context.airframe, makefile)
         home = find_home(context.path, context.options.paparazzi_home)
-        for table in mixing_tables(context.airframe):
-            if not table.legacy:
-                continue
+        for table in legacy:
             element = table.section.element
             dead = _dead_in_its_era(context.airframe, table, makefile, nps)
             before = len(context.findings)
