@@ -10,7 +10,6 @@ from typing import TYPE_CHECKING, Any
 from airlint import reporters
 from airlint.errors import UsageError
 from airlint.findings import Severity
-from airlint.fixes import engine as fixer
 from airlint.migrations.request import FixRequest
 from airlint.reporters.base import escape_path
 from airlint.reporters.result import RunResult
@@ -253,6 +252,8 @@ def _add_suppressions(result: RunResult, max_bytes: int) -> None:
     """Insert the comments through the fixer's one writer, with all of its guarantees: the file
     is locked, must still hold the bytes that were checked, and is refused when read-only, in a
     read-only folder or hard-linked; owner and mode are kept; the write is atomic."""
+    from airlint.fixes import engine as fixer  # noqa: PLC0415 (only --add-suppressions writes)
+
     comments = files = 0
     for report in result.checked:
         if not report.findings or report.document is None:

@@ -46,6 +46,12 @@ if TYPE_CHECKING:
 else:
     np = _lazy_module("numpy")
 
+
+def preload() -> None:
+    """Import numpy now rather than on first use: a parent does it once before forking workers."""
+    np.ndarray  # noqa: B018 (an attribute access is what imports a lazy module)
+
+
 MODELS = ("4dof", "3dof")
 YAW_RATIO = 0.1
 """Cm/Ct, the yaw torque per unit thrust used by the seed and ``motor_mixing.py``."""

@@ -22,7 +22,6 @@ written is the one of that era, ``motor_mixing_run(autopilot_motors_on,FALSE,val
 
 from __future__ import annotations
 
-import html
 import re
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -594,6 +593,8 @@ class _Migration:
                 f"{', '.join(wrong)}; the wiring by channel is kept, rename the servos or fix "
                 "the table [AL304]"
             )
+        import html  # noqa: PLC0415 (its entity table costs 9 ms; only this step reads entities)
+
         names = None
         for section in self.airframe.sections_with_prefix("NPS_"):
             define = section.lookup("ACTUATOR_NAMES")

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import subprocess
 import sys
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, replace
@@ -94,6 +93,8 @@ def _not_git_ignored(folder: str, files: list[str]) -> list[str]:
     when it is not or git is not installed. Tracked files are never ignored, as in git."""
     if not files or not _in_git_work_tree(folder):
         return files
+    import subprocess  # noqa: PLC0415 (10 ms to import; only folder walks in git need it)
+
     try:
         done = subprocess.run(  # no repository setting may run a program: fsmonitor off
             ["git", "-c", "core.fsmonitor=false", "-C", folder, "check-ignore", "--stdin", "-z"],
@@ -311,9 +312,9 @@ def lint_all(
     """
     global _job
     workers = 1
-    if not keep_trees and all(target.path != "-" for target in targets) and _can_fork():
+    if not keep_trees and all(target.path != "-" for target in targets):
         workers = pool_size(targets, jobs)
-    if workers <= 1:
+    if workers <= 1 or not _can_fork():
         for target in targets:
             yield (target, *_run(job, target, detach=not keep_trees))
         return
@@ -332,8 +333,9 @@ def lint_all(
 
 def _preload() -> None:
     """Import the rule families and the math once, before forking, rather than in each worker."""
-    from airlint.math import mixmath  # noqa: F401, PLC0415 (numpy)
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy)
 
+    mixmath.preload()
     load_all()
 
 
