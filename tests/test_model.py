@@ -6,7 +6,7 @@ import math
 
 from airlint.model.airframe import build
 from airlint.model.coefs import evaluate, evaluate_unbounded, parse_array
-from airlint.model.mixing import mixing_tables
+from airlint.model.mixing import explicit_tables, mixing_tables
 from airlint.source.scanner import scan
 
 AIRFRAME = b"""<airframe name="quad">
@@ -111,3 +111,23 @@ def test_entries_beyond_int32_are_overflows_with_no_value() -> None:
     assert [e.overflow for e in array.entries] == [True, False, False, True]
     assert [e.value for e in array.entries][::3] == [None, None]
     assert array.values() is None
+
+
+def test_explicit_tables_leave_out_only_the_tables_a_preset_overrides() -> None:
+    sections = {
+        "preset": '<define name="TYPE" value="QUAD_X"/>',
+        "number": '<define name="TYPE" value="2"/>',
+        "unknown": '<define name="TYPE" value="H120"/>',
+        "arrays": '<define name="ROLL_COEF" value="{ 1, -1 }"/>',
+    }
+    body = "".join(
+        f'<section name="{name}" prefix="MOTOR_MIXING_">{define}</section>'
+        for name, define in sections.items()
+    )
+    legacy = (
+        '<section name="old" prefix="SUPERVISION_"><define name="TYPE" value="QUAD_X"/></section>'
+    )
+    airframe = build(scan(f'<airframe name="a">{body}{legacy}</airframe>'.encode()))
+    tables = mixing_tables(airframe)
+    assert [t.overridden for t in tables] == [True, True, False, False, False]
+    assert [t.section.name for t in explicit_tables(airframe)] == ["unknown", "arrays", "old"]

@@ -55,6 +55,12 @@ class MixingTable:
         return None
 
     @property
+    def overridden(self) -> bool:
+        """Whether TYPE names a preset: the mixer then uses the preset's table and ignores the
+        section's arrays, NB_MOTOR and SCALE (AL103)."""
+        return self.preset_name is not None
+
+    @property
     def reverse(self) -> bool:
         define = self.section.lookup("REVERSE")
         return define is not None and (define.value or "").strip() in ("TRUE", "true", "1")
@@ -96,3 +102,9 @@ def mixing_tables(airframe: Airframe) -> list[MixingTable]:
             )
         airframe.__dict__["_mixing_tables"] = tables
     return tables
+
+
+def explicit_tables(airframe: Airframe) -> list[MixingTable]:
+    """The mixing tables whose own arrays the mixer uses: every table but those a TYPE preset
+    overrides (:attr:`MixingTable.overridden`), in document order."""
+    return [table for table in mixing_tables(airframe) if not table.overridden]

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 from airlint.findings import Fix, Severity, excerpt
 from airlint.model.coefs import evaluate_unbounded, names_something
-from airlint.model.mixing import ARRAY_NAMES, MixingTable, mixing_tables
+from airlint.model.mixing import ARRAY_NAMES, MixingTable, explicit_tables
 from airlint.rules.base import FixAvailability, Rule
 from airlint.source.edits import replace_value
 
@@ -50,9 +50,7 @@ class CoefCountMismatch(Rule):
 
     @classmethod
     def check(cls, context: Context) -> None:
-        for table in mixing_tables(context.airframe):
-            if table.type_define is not None and table.preset_name is not None:
-                continue  # the arrays are ignored (AL103)
+        for table in explicit_tables(context.airframe):  # a preset's: AL103
             _check_counts(context, table)
 
 

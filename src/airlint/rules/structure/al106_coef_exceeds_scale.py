@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 from airlint.analysis.scale import thrust_spreads_around_scale
 from airlint.findings import Severity
 from airlint.migrations.table_fixes import scale_fix
-from airlint.model.mixing import ARRAY_NAMES, MixingTable, mixing_tables
+from airlint.model.mixing import ARRAY_NAMES, MixingTable, explicit_tables
 from airlint.rules.base import FixAvailability, Rule
 
 if TYPE_CHECKING:
@@ -50,9 +50,7 @@ class CoefExceedsScale(Rule):
 
     @classmethod
     def check(cls, context: Context) -> None:
-        for table in mixing_tables(context.airframe):
-            if table.type_define is not None and table.preset_name is not None:
-                continue  # the arrays are ignored (AL103)
+        for table in explicit_tables(context.airframe):  # a preset's: AL103
             _check_table(context, table)
 
 

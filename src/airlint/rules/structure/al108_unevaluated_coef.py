@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING
 
 from airlint.analysis.scale import thrust_spreads_around_scale
 from airlint.findings import Severity
-from airlint.model.mixing import mixing_tables
+from airlint.model.mixing import explicit_tables
 from airlint.rules.base import FixAvailability, Rule
 
 if TYPE_CHECKING:
@@ -41,9 +41,7 @@ class UnevaluatedCoef(Rule):
 
     @classmethod
     def check(cls, context: Context) -> None:
-        for table in mixing_tables(context.airframe):
-            if table.type_define is not None and table.preset_name is not None:
-                continue  # the arrays are ignored (AL103)
+        for table in explicit_tables(context.airframe):  # a preset's: AL103
             for name, array in table.arrays.items():
                 if name == "THRUST_COEF" and thrust_spreads_around_scale(array, table.scale):
                     continue  # a thrust-decoupled column (AL106 leaves it alone too)

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 from airlint.findings import Severity, excerpt
 from airlint.model.coefs import INT32_MAX, evaluate_unbounded, names_something
-from airlint.model.mixing import MixingTable, mixing_tables
+from airlint.model.mixing import MixingTable, explicit_tables
 from airlint.rules.base import FixAvailability, Rule
 
 if TYPE_CHECKING:
@@ -51,9 +51,9 @@ class BadScale(Rule):
 
     @classmethod
     def check(cls, context: Context) -> None:
-        for table in mixing_tables(context.airframe):
+        for table in explicit_tables(context.airframe):  # a preset's SCALE: AL103
             if table.type_define is not None:
-                continue  # a preset redefines SCALE (AL103); an unknown TYPE, AL104
+                continue  # an unknown TYPE: AL104
             problem = scale_problem(table)
             if problem is None:
                 continue

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 from airlint.findings import Severity, excerpt
 from airlint.model.coefs import evaluate_unbounded
-from airlint.model.mixing import mixing_tables
+from airlint.model.mixing import explicit_tables
 from airlint.rules.base import FixAvailability, Rule
 
 if TYPE_CHECKING:
@@ -45,9 +45,7 @@ class CoefOutOfRange(Rule):
 
     @classmethod
     def check(cls, context: Context) -> None:
-        for table in mixing_tables(context.airframe):
-            if table.type_define is not None and table.preset_name is not None:
-                continue  # the arrays are ignored (AL103)
+        for table in explicit_tables(context.airframe):  # a preset's: AL103
             resolve = table.section.resolver()
             for name, array in table.arrays.items():
                 if array is None:
