@@ -20,6 +20,7 @@ from airlint.findings import Finding, Severity
 from airlint.math.geometry import PRESETS, spin_name
 from airlint.model.airframe import build
 from airlint.model.mixing import mixing_tables
+from airlint.model.wiring import Wiring
 from airlint.reporters import picture
 from airlint.source.scanner import scan
 from tests.conftest import FIXTURES, GEOMETRIES, ROOT, run_cli
@@ -409,3 +410,64 @@ def test_a_weighted_coaxial_table_agrees_with_its_sidecar(
     status, out, _ = run_cli(capsys, "show", str(FIXTURES / "AL204_coaxial_weighted_pass.xml"))
     assert status == 0
     assert "4dof model, max error 0.44; agrees" in " ".join(out.split())
+
+
+# Servos: the wiring model's ------------------------------------------------------------------
+
+LAW_FORMS = b"""<airframe name="laws">
+  <servos driver="Pwm">
+    <servo name="A" no="0" min="1000" neutral="1100" max="1900"/>
+    <servo name="B" no="1" min="1000" neutral="1100" max="1900"/>
+    <servo name="C" no="2" min="1000" neutral="1100" max="1900"/>
+    <servo name="D" no="3" min="1000" neutral="1100" max="1900"/>
+  </servos>
+  <command_laws>
+    <call fun="motor_mixing_run(autopilot_get_motors_on(),FALSE,values)"/>
+    <set servo="A" value="motor_mixing.commands[0]"/>
+    <set servo="B" value="motor_mixing.commands[SERVO_B_IDX]"/>
+    <let var="c" value="motor_mixing.commands[2]"/>
+    <set servo="C" value="$c"/>
+    <set servo="D" value="supervision.commands[3]"/>
+  </command_laws>
+  <section name="MIXING" prefix="MOTOR_MIXING_">
+    <define name="NB_MOTOR" value="4"/>
+    <define name="SCALE" value="256"/>
+    <define name="ROLL_COEF" value="{ 181, -181, -181, 181 }"/>
+    <define name="PITCH_COEF" value="{ 181, 181, -181, -181 }"/>
+    <define name="YAW_COEF" value="{ -128, 128, -128, 128 }"/>
+    <define name="THRUST_COEF" value="{ 256, 256, 256, 256 }"/>
+  </section>
+  <section name="OLD" prefix="SUPERVISION_">
+    <define name="NB_MOTOR" value="4"/>
+    <define name="SCALE" value="256"/>
+    <define name="ROLL_COEF" value="{ 181, -181, -181, 181 }"/>
+    <define name="PITCH_COEF" value="{ 181, 181, -181, -181 }"/>
+    <define name="YAW_COEF" value="{ -128, 128, -128, 128 }"/>
+    <define name="THRUST_COEF" value="{ 256, 256, 256, 256 }"/>
+  </section>
+</airframe>
+"""
+
+
+def test_servos_are_the_wiring_models_for_every_law_form() -> None:
+    airframe = build(scan(LAW_FORMS))
+    mixing, legacy = mixing_tables(airframe)
+    wiring = Wiring(airframe)
+    # a number, a SERVO_<NAME>_IDX macro, a <let> read by a later <set>; supervision.commands
+    # belongs to the legacy table only
+    assert wiring.servos_by_motor(mixing) == {0: ["A"], 1: ["B"], 2: ["C"]}
+    assert wiring.servos_by_motor(legacy) == {3: ["D"]}
+    assert wiring.servos_by_motor() == wiring.servos_by_motor(mixing)  # what the rules see
+    for table in (mixing, legacy):
+        shown = show.explain_table(table, airframe, None)
+        listed = {m.index: m.servos for m in shown.motors if m.servos}
+        assert listed == wiring.servos_by_motor(table)
+
+
+def test_findings_of_a_let_law_belong_to_its_table() -> None:
+    airframe = build(scan(LAW_FORMS))
+    let = LAW_FORMS.index(b"<let ")
+    finding = Finding("f", "AL999", "test", Severity.WARNING, "m", let, let + 1, 1, 1, 1, 2)
+    mixing, legacy = mixing_tables(airframe)
+    assert show.explain_table(mixing, airframe, None, [finding]).findings == [finding]
+    assert show.explain_table(legacy, airframe, None, [finding]).findings == []

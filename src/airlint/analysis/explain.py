@@ -15,6 +15,7 @@ from airlint.analysis.readback import read_back
 from airlint.analysis.repairs import alternatives
 from airlint.math.conventions import AXES, ENTRY_TOLERANCE, PRESET_SCALE
 from airlint.model.mixing import ARRAY_NAMES
+from airlint.model.wiring import Wiring
 
 if TYPE_CHECKING:
     from airlint.findings import Finding
@@ -92,8 +93,10 @@ def explain_table(
     section = table.section
     explanation = Explanation(f"section {section.name or '?'} (prefix {section.prefix})")
     preset = PRESETS[table.preset_name] if table.preset_name else None
-    servos, spans = servo_map(airframe, table.legacy, preset.motor_macros if preset else ())
-    spans.append((section.element.start, section.element.outer_end))
+    wiring = Wiring(airframe, geometry)
+    servos = wiring.servos_by_motor(table)
+    laws = [reference.law.element for _, reference in wiring.resolved_motor_references(table)]
+    spans = [(element.start, element.outer_end) for element in (*laws, section.element)]
     explanation.findings = [f for f in findings if any(a <= f.start < b for a, b in spans)]
     if table.type_define is not None and preset is None:
         explanation.problem = f"TYPE {table.type_define.value!r} is not a preset"
@@ -134,33 +137,6 @@ def _columns_problem(table: MixingTable) -> str:
             return f"{name} has entries that do not evaluate to numbers"
     lengths = ", ".join(str(len(a.entries)) for a in table.arrays.values() if a is not None)
     return f"the arrays have different lengths ({lengths})"
-
-
-def servo_map(
-    airframe: Airframe, legacy: bool, macros: Sequence[str]
-) -> tuple[dict[int, list[str]], list[tuple[int, int]]]:
-    """Servo names by motor index, through the ``<set>`` laws, and the spans of those laws.
-
-    The same resolution of a law's motor index (a number, or a preset's motor macro) as the
-    wiring rules make; kept here in this one function until both share one model of the wiring.
-    """
-    servos: dict[int, list[str]] = {}
-    spans = []
-    for law in airframe.laws:
-        raw = law.motor_index()
-        if law.kind != "set" or not law.servo or raw is None:
-            continue
-        if ("supervision" in (law.value or "")) != legacy:
-            continue
-        index = (
-            int(raw)
-            if raw.isascii() and raw.isdigit()
-            else (macros.index(raw) if raw in macros else None)
-        )
-        if index is not None:
-            servos.setdefault(index, []).append(law.servo)
-            spans.append((law.element.start, law.element.outer_end))
-    return servos, spans
 
 
 def _unit(points: Sequence[tuple[float, float]]) -> list[tuple[float, float]]:

@@ -273,6 +273,7 @@ def _collect_modules(
 
 _REFERENCE_RES = {
     "motor_mixing": re.compile(rb"\bmotor_mixing\s*\.\s*commands\s*\[\s*([^\]]*?)\s*\]"),
+    "supervision": re.compile(rb"\bsupervision\s*\.\s*commands\s*\[\s*([^\]]*?)\s*\]"),
     "actuators_pprz": re.compile(rb"\bactuators_pprz\s*\[\s*([^\]]*?)\s*\]"),
 }
 _VARIABLE_RE = re.compile(r"\$([_a-z0-9]+)")
@@ -280,7 +281,8 @@ _VARIABLE_RE = re.compile(r"\$([_a-z0-9]+)")
 
 @dataclass(frozen=True)
 class Reference:
-    """``motor_mixing.commands[i]`` or ``actuators_pprz[i]`` in the value of a command law.
+    """``motor_mixing.commands[i]``, legacy ``supervision.commands[i]`` or ``actuators_pprz[i]``
+    in the value of a command law.
 
     ``start``/``end`` span the index text ``i`` in the file. ``servos`` are the servos the value
     reaches: a ``<set>``'s own servo, or for a ``<let>`` those of the later sets that use ``$var``.
@@ -295,7 +297,8 @@ class Reference:
 
 
 def law_references(airframe: Airframe) -> list[Reference]:
-    """Every motor_mixing.commands / actuators_pprz index in ``<set>`` and ``<let>`` values."""
+    """Every motor_mixing.commands / supervision.commands / actuators_pprz index in ``<set>`` and
+    ``<let>`` values."""
     data = airframe.document.data
     encoding = airframe.document.encoding
     references: list[Reference] = []

@@ -71,17 +71,23 @@ class Wiring:
             return None
         return int(number)
 
-    def motor_references(self) -> list[Reference]:
-        return [r for r in self.references if r.array == "motor_mixing"]
+    def motor_references(self, table: MixingTable | None = None) -> list[Reference]:
+        """The references to the motor commands of ``table`` (by default of :attr:`table`, the
+        last MOTOR_MIXING_ table): ``supervision.commands`` for a legacy table."""
+        array = "motor_mixing" if table is None else commands_array(table)
+        return [r for r in self.references if r.array == array]
 
     def actuator_references(self) -> list[Reference]:
         return [r for r in self.references if r.array == "actuators_pprz"]
 
-    def motor_index(self, reference: Reference) -> int | None:
-        """The motor a ``motor_mixing.commands[...]`` index selects, when it can be told."""
+    def motor_index(self, reference: Reference, table: MixingTable | None = None) -> int | None:
+        """The motor a ``commands[...]`` index selects, when it can be told: a number, a
+        ``SERVO_<NAME>_IDX``/``_DRIVER_NO`` macro, or a motor macro of ``table``'s preset (by
+        default :attr:`table`'s)."""
         text = reference.index.strip()
-        if self.preset is not None and text in self.preset.motor_macros:
-            return self.preset.motor_macros.index(text)
+        preset = self.preset if table is None else _preset(table)
+        if preset is not None and text in preset.motor_macros:
+            return preset.motor_macros.index(text)
         return self._number(text)
 
     def actuator_index(self, reference: Reference) -> int | None:
@@ -111,14 +117,23 @@ class Wiring:
         ]
         return list(dict.fromkeys(servos))
 
-    def servos_by_motor(self) -> dict[int, list[str]]:
-        """The servos each resolved ``motor_mixing.commands`` index drives, by index, in the order
-        of the command laws (unresolved indices are left out)."""
+    def resolved_motor_references(
+        self, table: MixingTable | None = None
+    ) -> list[tuple[int, Reference]]:
+        """The references to ``table``'s motor commands (:meth:`motor_references`) whose index
+        resolves, each with its motor index, in the order of the command laws."""
+        resolved = []
+        for reference in self.motor_references(table):
+            index = self.motor_index(reference, table)
+            if index is not None:
+                resolved.append((index, reference))
+        return resolved
+
+    def servos_by_motor(self, table: MixingTable | None = None) -> dict[int, list[str]]:
+        """The servos each resolved motor index of ``table`` (by default :attr:`table`) drives,
+        by index, in the order of the command laws (unresolved indices are left out)."""
         servos: dict[int, list[str]] = {}
-        for reference in self.motor_references():
-            index = self.motor_index(reference)
-            if index is None:
-                continue
+        for index, reference in self.resolved_motor_references(table):
             driven = servos.setdefault(index, [])
             driven.extend(servo for servo in reference.servos if servo not in driven)
         return servos
@@ -205,6 +220,12 @@ class Wiring:
         assert self.table is not None
         values = [_entry_text(self.table, name, index) for name in ("ROLL_COEF", "PITCH_COEF")]
         return f"the table (ROLL_COEF[{index}] = {values[0]}, PITCH_COEF[{index}] = {values[1]})"
+
+
+def commands_array(table: MixingTable) -> str:
+    """The array whose ``commands[i]`` the command laws read for ``table``'s motors:
+    ``supervision`` for a legacy SUPERVISION_ table, else ``motor_mixing``."""
+    return "supervision" if table.legacy else "motor_mixing"
 
 
 def parse_int(text: str | None) -> int | None:
