@@ -10,10 +10,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from airlint.analysis.coaxial import Levels, Pair, pair_levels, partners, weaker_rotors
 from airlint.analysis.judgements import judge_implied
 from airlint.analysis.readback import read_back
 from airlint.analysis.repairs import alternatives
 from airlint.math.conventions import AXES, ENTRY_TOLERANCE, PRESET_SCALE
+from airlint.math.layout import UPPER
 from airlint.model.mixing import ARRAY_NAMES
 from airlint.model.wiring import Wiring
 
@@ -40,6 +42,9 @@ class Motor:
     deviation: tuple[float, ...] | None = None  # table minus the best implied fit
     declared: tuple[float, float, int] | None = None  # x, y, spin of the declared layout
     mismatch: str = ""  # why the row disagrees with the declared layout
+    level: str = ""  # "upper" or "lower" for a rotor of a coaxial pair
+    partner: int | None = None  # the other rotor of its coaxial pair
+    thrust: float | None = None  # implied thrust factor, when the table implies per-rotor ones
 
 
 @dataclass
@@ -56,6 +61,12 @@ class Explanation:
     origin: str = ""  # where the table comes from when not from the arrays (a TYPE preset)
     declared_source: str = ""
     servo_heading: str = "servo"  # "macro" for a preset alone: its motor macros, not servos
+    pairs: tuple[tuple[int, int], ...] = ()  # coaxial pairs, as drawn
+
+    @property
+    def factors(self) -> bool:
+        """Whether the rows have implied thrust factors (coaxial rotors in a wake)."""
+        return any(m.thrust is not None for m in self.motors)
 
     @property
     def drawable(self) -> bool:
@@ -67,16 +78,27 @@ def finite(*values: float) -> bool:
 
 
 def explain_preset(name: str, declared: Geometry | None = None) -> Explanation:
-    """A preset's own table (``name`` as in :data:`airlint.math.geometry.PRESETS`), compared
-    with ``declared`` if given."""
+    """A preset's own table (``name`` as in :data:`airlint.math.geometry.PRESETS`, or a coaxial
+    layout of :data:`~airlint.math.geometry.COAXIAL_LAYOUTS`), compared with ``declared`` if
+    given."""
     from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
-    from airlint.math.geometry import PRESETS  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math.geometry import COAXIAL_LAYOUTS, PRESETS  # noqa: PLC0415 (numpy, through mixmath)
 
-    preset = PRESETS[name]
-    table = mixmath.table_for(preset.geometry, "paparazzi", PRESET_SCALE)
-    servos = {i: [macro] for i, macro in enumerate(preset.motor_macros)}
-    explanation = Explanation(f"preset {preset.name} (TYPE {preset.number})", servo_heading="macro")
-    _analyse(explanation, [list(c) for c in table.columns], PRESET_SCALE, declared, servos)
+    if name in PRESETS:
+        preset = PRESETS[name]
+        layout = preset.geometry
+        servos = {i: [macro] for i, macro in enumerate(preset.motor_macros)}
+        explanation = Explanation(
+            f"preset {preset.name} (TYPE {preset.number})", servo_heading="macro"
+        )
+    else:
+        layout = COAXIAL_LAYOUTS[name]
+        servos = {i: [rotor.name] for i, rotor in enumerate(layout.rotors) if rotor.name}
+        explanation = Explanation(
+            f"layout {name} (coaxial pairs; no MOTOR_MIXING_TYPE)", servo_heading="rotor"
+        )
+    table = mixmath.table_for(layout, "paparazzi", PRESET_SCALE)
+    _analyse(explanation, [list(c) for c in table.columns], PRESET_SCALE, declared, servos, layout)
     return explanation
 
 
@@ -178,8 +200,12 @@ def _analyse(
     scale: int,
     declared: Geometry | None,
     servos: dict[int, list[str]],
+    own: Geometry | None = None,
 ) -> None:
-    """Fill ``explanation`` from the four columns: rows, implied layout, facts, declared layout."""
+    """Fill ``explanation`` from the four columns: rows, implied layout, facts, declared layout.
+
+    ``own`` is the layout the table was computed from (a preset's): its levels name the
+    coaxial pairs."""
     import numpy as np  # noqa: PLC0415 (numpy)
 
     from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
@@ -196,6 +222,7 @@ def _analyse(
     except ValueError as error:  # includes mixmath.LayoutError
         explanation.problem = f"the table cannot be read back: {error}"
         return
+    coaxial = None
     if readback.rank < 3:
         facts.append(
             (
@@ -204,7 +231,9 @@ def _analyse(
             )
         )
     else:
-        relevant = judge_implied(columns, scale, readback).relevant_repairs
+        implied = judge_implied(columns, scale, readback)
+        coaxial = implied.coaxial
+        relevant = implied.relevant_repairs
         if len(relevant) == 1:
             repair = relevant[0]
             readback = repair.readback
@@ -220,19 +249,55 @@ def _analyse(
         elif relevant:
             facts.append(("note", f"no layout fits the table as written; {alternatives(relevant)}"))
     actual = np.array(columns, dtype=np.float64).T
-    positions = _unit([(float(x), float(y)) for x, y in readback.positions])
-    for motor, (x, y), spin in zip(explanation.motors, positions, readback.spins):
+    if coaxial is not None:  # rotors with their own thrust factors explain the table
+        points, spins, all_fits = coaxial.positions, coaxial.spins, coaxial.fits
+        pairs, thrust = coaxial.pairs, coaxial.thrust
+        hover_feasible = mixmath.hover_feasible(
+            points[:, 0], points[:, 1], spins, km=coaxial.torque
+        )
+        for motor, factor in zip(explanation.motors, thrust):
+            motor.thrust = factor
+    else:
+        points, spins, all_fits = readback.positions, readback.spins, readback.fits
+        finite_points = bool(np.isfinite(points).all())
+        pairs = mixmath.coaxial_pairs(points, spins) if finite_points and count else ()
+        thrust = ()
+        hover_feasible = readback.hover_feasible
+    positions = _unit([(float(x), float(y)) for x, y in points])
+    for i, j in pairs:  # one position for both rotors of a pair: drawn concentric
+        positions[i] = positions[j] = (
+            (positions[i][0] + positions[j][0]) / 2,
+            (positions[i][1] + positions[j][1]) / 2,
+        )
+    for motor, (x, y), spin in zip(explanation.motors, positions, spins):
         motor.x, motor.y, motor.spin = x, y, int(spin)
-    fits = _natural_first(readback.fits, columns[3])
+    fits = _natural_first(all_fits, columns[3])
     if fits:
         best = fits[0]
         for motor, row in zip(explanation.motors, actual - best.expected):
             motor.deviation = tuple(float(e) for e in row)
         explanation.fit = f"{best.normalization} normalization, {best.model} model"
-        verdict = (
-            "" if best.max_error <= ENTRY_TOLERANCE else "; no layout of identical rotors fits"
-        )
+        if coaxial is not None:
+            verdict = " with the implied thrust factors"
+        elif best.max_error <= ENTRY_TOLERANCE:
+            verdict = ""
+        else:
+            verdict = "; no layout of identical rotors fits"
         facts.append(("best fit", _fit_text(fits) + verdict))
+    if coaxial is not None:
+        uniform = (
+            ""
+            if coaxial.separable
+            else " (with a uniform THRUST_COEF, read so that each pair shares one position)"
+        )
+        facts.append(
+            (
+                "rotors",
+                f"{weaker_rotors(coaxial)}, as a lower rotor in the upper one's wake does{uniform}; "
+                "the implied positions and deviations are those of rotors with these thrust "
+                "factors",
+            )
+        )
     sums = [sum(c) for c in columns[:3]]
     coupled = [f"{ARRAYS[a]} sums to {s}" for a, s in enumerate(sums) if abs(s) > count / 2]
     facts.append(
@@ -246,8 +311,8 @@ def _analyse(
     )
     rank, condition = mixmath.rank_and_condition(actual[:, :3])
     facts.append(("rank", f"{rank}, condition number {condition:.3g}"))
-    spins = [m.spin for m in explanation.motors]
-    cw, ccw, unknown = spins.count(-1), spins.count(1), spins.count(0)
+    spin_list = [m.spin for m in explanation.motors]
+    cw, ccw, unknown = spin_list.count(-1), spin_list.count(1), spin_list.count(0)
     facts.append(
         (
             "spins",
@@ -258,7 +323,7 @@ def _analyse(
     )
     hover = (
         "feasible"
-        if readback.hover_feasible
+        if hover_feasible
         else (
             "infeasible: no non-negative thrusts balance the implied layout"
             if readback.rank >= 3
@@ -266,8 +331,34 @@ def _analyse(
         )
     )
     facts.append(("hover", hover))
+    own_levels = [r.level for r in own.rotors] if own is not None else []
+    levels = pair_levels(pairs, declared=own_levels, servos=servos, thrust=thrust)
+    _pair(explanation, pairs, levels, own.source if own is not None else "")
     if declared is not None:
         _compare(explanation, actual, scale, declared)
+
+
+def _pair(explanation: Explanation, pairs: Sequence[Pair], levels: Levels, by: str = "") -> None:
+    """Set the coaxial pairs and their levels, and say them in the ``coaxial`` fact (replaced
+    when a declared layout pairs the rotors instead)."""
+    explanation.pairs = tuple(pairs)
+    explanation.facts = [fact for fact in explanation.facts if fact[0] != "coaxial"]
+    for motor in explanation.motors:
+        motor.level = levels.level.get(motor.index, "")
+        motor.partner = partners(pairs).get(motor.index)
+    if not pairs:
+        return
+    listed = ", ".join(
+        "/".join(str(k) for k in sorted(pair, key=lambda k: levels.level[k] != UPPER))
+        for pair in pairs
+    )
+    reason = levels.reason().replace(
+        "as declared", f"as {by} declares them" if by else "as declared"
+    )
+    some = f"{len(pairs)} pair{'s' if len(pairs) > 1 else ''}"
+    facts = explanation.facts
+    at = next((k + 1 for k, fact in enumerate(facts) if fact[0] == "spins"), len(facts))
+    facts.insert(at, ("coaxial", f"{some} (upper/lower) {listed}: {reason}"))
 
 
 def spin_name(spin: int) -> str:
@@ -307,6 +398,14 @@ def _compare(explanation: Explanation, actual: Any, scale: int, declared: Geomet
                 if abs(e) > ENTRY_TOLERANCE
             ]
         motor.mismatch = ", ".join(reasons)
+    pairs = declared.coaxial_pairs()
+    levels = pair_levels(
+        pairs,
+        declared=[r.level for r in declared.rotors],
+        servos={m.index: m.servos for m in explanation.motors},
+        thrust=declared.thrusts,
+    )
+    _pair(explanation, pairs, levels, source)  # drawn at the declared positions
     wrong = [f"{m.index} ({m.mismatch})" for m in explanation.motors if m.mismatch]
     verdict = (
         f"disagrees at rotor{'s' if len(wrong) > 1 else ''} {', '.join(wrong)}"

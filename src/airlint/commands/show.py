@@ -47,7 +47,9 @@ def register(subparsers: Any) -> None:
         "airframe", nargs="?", metavar="AIRFRAME", help="airframe file ('-' for stdin)"
     )
     parser.add_argument(
-        "--preset", metavar="NAME", help="show a preset (QUAD_X, ..., or 1-6) instead of a file"
+        "--preset",
+        metavar="NAME",
+        help="show a preset (QUAD_X, ..., or 1-6) or a coaxial layout (X8, Y6) instead of a file",
     )
     parser.add_argument(
         "--geometry",
@@ -162,18 +164,25 @@ def _cli_geometry(spec: str | None) -> Geometry | None:
 
 
 def _preset_name(spec: str) -> str:
-    from airlint.math.geometry import find_preset  # noqa: PLC0415 (numpy, through mixmath)
+    """The name of the preset (or coaxial layout) ``spec`` names."""
+    from airlint.math.geometry import (  # noqa: PLC0415 (numpy, through mixmath)
+        COAXIAL_LAYOUTS,
+        PRESETS,
+        find_preset,
+    )
 
     preset = find_preset(spec)
-    if preset is None:
-        from airlint.math.geometry import PRESETS  # noqa: PLC0415 (numpy, through mixmath)
-
-        raise UsageError(f"unknown preset {spec!r} (one of {', '.join(PRESETS)} or 1-6)")
-    return preset.name
+    if preset is not None:
+        return preset.name
+    if spec.strip().upper() in COAXIAL_LAYOUTS:
+        return spec.strip().upper()
+    names = ", ".join([*PRESETS, *COAXIAL_LAYOUTS])
+    raise UsageError(f"unknown preset {spec!r} (one of {names} or 1-6)")
 
 
 def explain_preset(spec: str, declared: Geometry | None = None) -> Explanation:
-    """A preset's own table (by name or TYPE number), compared with ``declared`` if given."""
+    """A preset's own table (by name or TYPE number) or a coaxial layout's (X8, Y6), compared
+    with ``declared`` if given."""
     return explain.explain_preset(_preset_name(spec), declared)
 
 
@@ -235,36 +244,25 @@ def print_explanation(console: Console, name: str, explanation: Explanation) -> 
         console.print(Text(f"  cannot evaluate: {explanation.problem}"))
     if explanation.motors:
         declared = any(m.declared is not None for m in explanation.motors)
+        levels, factors = bool(explanation.pairs), explanation.factors
         table = Table(
             box=box.SIMPLE_HEAD, pad_edge=False, collapse_padding=True, caption_justify="left"
         )
-        headers = [
-            "#",
-            explanation.servo_heading,
-            "roll",
-            "pitch",
-            "yaw",
-            "thrust",
-            "implied",
-            "deviation",
-        ]
+        headers = ["#", explanation.servo_heading, *(["level"] if levels else [])]
+        headers += ["roll", "pitch", "yaw", "thrust", "implied"]
+        headers += [*(["factor"] if factors else []), "deviation"]
         if declared:
             headers.append("declared")
         for header in headers:
             position = header in ("implied", "declared")
-            table.add_column(
-                header,
-                justify="left" if position or header[0] in "smd" else "right",
-                no_wrap=position,
-            )
+            left = position or header in (explanation.servo_heading, "level", "deviation")
+            table.add_column(header, justify="left" if left else "right", no_wrap=position)
         for m in explanation.motors:
-            row = [
-                str(m.index),
-                ", ".join(m.servos) or "-",
-                *(str(v) for v in m.coefs),
-                _position(m.x, m.y, m.spin),
-                _deviation(m.deviation),
-            ]
+            row = [str(m.index), ", ".join(m.servos) or "-", *([m.level or "-"] if levels else [])]
+            row += [*(str(v) for v in m.coefs), _position(m.x, m.y, m.spin)]
+            if factors:
+                row.append("?" if m.thrust is None else f"{m.thrust:.2f}")
+            row.append(_deviation(m.deviation))
             if declared:
                 dx, dy, dspin = m.declared or (math.nan, math.nan, 0)
                 row.append(_position(dx, dy, dspin) + (" ✗" if m.mismatch else ""))
@@ -278,6 +276,12 @@ def print_explanation(console: Console, name: str, explanation: Explanation) -> 
         )
         if explanation.servo_heading == "macro":
             legend += "; macro: the preset's motor macro (MOTOR_<POS>) for the motor's index"
+        if explanation.servo_heading == "rotor":
+            legend += "; rotor: the layout's name for the rotor"
+        if levels:
+            legend += "; level: the upper or lower rotor of a coaxial pair (see coaxial below)"
+        if factors:
+            legend += "; factor: the rotor's implied thrust relative to the strongest rotor's"
         console.print(Text(legend))  # at the console's width, as the notes below
         console.print()
     if explanation.facts:

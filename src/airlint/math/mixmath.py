@@ -635,11 +635,11 @@ def implied_rotors(
         return None
     if separable:
         ct = implied[3].copy()
-        pairs = _pairs(arms / ct[:, None], spins)
+        pairs = coaxial_pairs(arms / ct[:, None], spins)
     else:
         ct = torque_thrust.copy()
         directions = arms / np.where(lengths > 0, lengths, np.inf)[:, None]
-        pairs = _pairs(directions, spins)
+        pairs = coaxial_pairs(directions, spins)
         for i, j in pairs:  # one position: thrusts in the ratio of the arms
             share = (torque_thrust[i] + torque_thrust[j]) / (lengths[i] + lengths[j])
             ct[i], ct[j] = lengths[i] * share, lengths[j] * share
@@ -670,8 +670,10 @@ def implied_rotors(
     )
 
 
-def _pairs(points: FloatArray, spins: tuple[int, ...]) -> tuple[tuple[int, int], ...]:
-    """Rotors of opposite spin at (nearly) one point, scaled to the largest, closest first."""
+def coaxial_pairs(points: FloatArray, spins: tuple[int, ...]) -> tuple[tuple[int, int], ...]:
+    """Pairs ``(i, j)``, ``i < j``, of rotors of opposite spin within :data:`PAIR_TOLERANCE` of
+    the reach of each other: the coaxial pairs of a layout read back from a table. Each rotor is
+    in one pair at most, the closest pairs chosen first."""
     n = points.shape[0]
     reach = float(np.hypot(points[:, 0], points[:, 1]).max()) if n else 0.0
     candidates = sorted(

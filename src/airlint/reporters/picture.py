@@ -41,7 +41,9 @@ class Rotor:
 
     ``spin`` is +1 (CCW), -1 (CW) or 0 (unknown), seen from above; ``roll`` and ``pitch`` are
     its table coefficients (they pick the colour). ``mark`` says why it disagrees with the
-    declared layout; ``ghost`` is where the table puts it when it is drawn elsewhere.
+    declared layout; ``ghost`` is where the table puts it when it is drawn elsewhere. A rotor of
+    a coaxial pair has its ``level`` (``upper`` or ``lower``) and its ``partner``'s index; both
+    are drawn at the upper rotor's place. ``thrust`` is an implied thrust factor, if any.
     """
 
     index: int
@@ -53,6 +55,9 @@ class Rotor:
     label: str = ""
     mark: str = ""
     ghost: tuple[float, float] | None = None
+    level: str = ""
+    partner: int | None = None
+    thrust: float | None = None
 
 
 @dataclass(frozen=True)
@@ -92,6 +97,9 @@ def diagram_of(name: str, explanation: Explanation) -> Diagram:
                 ", ".join(m.servos),
                 m.mismatch,
                 ghost,
+                m.level,
+                m.partner,
+                m.thrust,
             )
         )
     parts = [p for p in (explanation.title, explanation.origin, explanation.fit) if p]
@@ -150,8 +158,11 @@ def _screen(x: float, y: float) -> tuple[float, float]:
     return CX + y * ARM, CY - x * ARM
 
 
-def _spin_arrow(cx: float, cy: float, radius: float, spin: int, width: float) -> list[str]:
-    """A 300° arc with an arrowhead, clockwise on the page for CW; a dashed circle if unknown."""
+def _spin_arrow(
+    cx: float, cy: float, radius: float, spin: int, width: float, head_scale: float = 1.0
+) -> list[str]:
+    """A 300° arc with an arrowhead (``head_scale`` times the usual size), clockwise on the page
+    for CW; a dashed circle if unknown."""
     if spin == 0:
         return [
             f'<circle cx="{_n(cx)}" cy="{_n(cy)}" r="{_n(radius)}" fill="none" '
@@ -164,7 +175,7 @@ def _spin_arrow(cx: float, cy: float, radius: float, spin: int, width: float) ->
     sweep = 1 if spin < 0 else 0
     tx, ty = (-math.sin(end), math.cos(end)) if spin < 0 else (math.sin(end), -math.cos(end))
     nx, ny = math.cos(end), math.sin(end)
-    head, half = radius * 0.6, radius * 0.34
+    head, half = radius * 0.6 * head_scale, radius * 0.34 * head_scale
     points = [
         (x1 + tx * head, y1 + ty * head),
         (x1 + nx * half, y1 + ny * half),
@@ -179,35 +190,82 @@ def _spin_arrow(cx: float, cy: float, radius: float, spin: int, width: float) ->
     ]
 
 
-def _rotor_radius(rotors: tuple[Rotor, ...]) -> float:
+def _sites(rotors: tuple[Rotor, ...]) -> list[tuple[Rotor, ...]]:
+    """The places rotors are drawn: one rotor, or a coaxial pair (upper first) at the upper
+    rotor's place."""
+    by_index = {rotor.index: rotor for rotor in rotors}
+    sites: list[tuple[Rotor, ...]] = []
+    placed: set[int] = set()
+    for rotor in rotors:
+        if rotor.index in placed:
+            continue
+        partner = by_index.get(rotor.partner) if rotor.partner is not None else None
+        if partner is None or partner.index in placed:
+            sites.append((rotor,))
+            placed.add(rotor.index)
+            continue
+        upper, lower = (partner, rotor) if partner.level == "upper" else (rotor, partner)
+        sites.append((upper, lower))
+        placed.update((rotor.index, partner.index))
+    return sites
+
+
+def _rotor_radius(sites: list[tuple[Rotor, ...]]) -> float:
     gaps = [
-        math.hypot(a.x - b.x, a.y - b.y) * ARM
-        for i, a in enumerate(rotors)
-        for b in rotors[i + 1 :]
+        math.hypot(a[0].x - b[0].x, a[0].y - b[0].y) * ARM
+        for i, a in enumerate(sites)
+        for b in sites[i + 1 :]
     ]
     return max(12.0, min(34.0, 0.4 * min(gaps, default=100.0)))
 
 
-def _rotor(rotor: Rotor, radius: float) -> list[str]:
-    sx, sy = _screen(rotor.x, rotor.y)
+INNER = 0.56
+"""The upper rotor of a coaxial pair is drawn inside the lower one, this share of its radius."""
+
+
+def _disc(sx: float, sy: float, rotor: Rotor, radius: float) -> str:
     fill = colour(rotor.roll, rotor.pitch)
+    return (
+        f'<circle cx="{_n(sx)}" cy="{_n(sy)}" r="{_n(radius)}" fill="{_tint(fill)}" '
+        f'stroke="{fill}" stroke-width="3"/>'
+    )
+
+
+def _rotor(site: tuple[Rotor, ...], radius: float) -> list[str]:
+    """One rotor, or a coaxial pair as two concentric rotors: the lower one the outer ring with
+    its spin arrow, the upper one drawn on top of it, inside, with its own arrow and index."""
+    rotor = site[0]
+    sx, sy = _screen(rotor.x, rotor.y)
     out = []
-    if rotor.mark:
+    if any(r.mark for r in site):
         out.append(
             f'<circle cx="{_n(sx)}" cy="{_n(sy)}" r="{_n(radius + 6)}" fill="none" '
             f'stroke="{MARK}" stroke-width="4"/>'
         )
-    out.append(
-        f'<circle cx="{_n(sx)}" cy="{_n(sy)}" r="{_n(radius)}" fill="{_tint(fill)}" '
-        f'stroke="{fill}" stroke-width="3"/>'
-    )
-    out += _spin_arrow(sx, sy, radius * 0.7, rotor.spin, max(1.5, radius / 14))
-    size = max(9.0, radius * 0.55)
+    width = max(1.5, radius / 14)
+    centre = radius
+    if len(site) == 2:
+        lower = site[1]
+        out.append(_disc(sx, sy, lower, radius))
+        out += _spin_arrow(sx, sy, radius * 0.79, lower.spin, width, head_scale=0.5)
+        centre = radius * INNER
+    out.append(_disc(sx, sy, rotor, centre))
+    out += _spin_arrow(sx, sy, centre * 0.7, rotor.spin, width)
+    size = max(9.0, centre * 0.55) if len(site) == 1 else max(8.0, centre * 0.6)
     out.append(_text(sx, sy + size * 0.36, str(rotor.index), size, "middle", bold=True))
-    lines = [(rotor.label, INK)] if rotor.label else []
-    lines += [(part, MARK) for part in textwrap.wrap(rotor.mark, 24)]
+    lines = []
+    for r in site:
+        if len(site) == 2:
+            shown = f"{r.thrust:.2f}" if r.thrust is not None else "1.00"
+            factor = f", thrust {shown}" if shown != "1.00" else ""  # a nominal rotor: unsaid
+            lines.append((f"{r.level} {r.index}{factor}{': ' if r.label else ''}{r.label}", INK))
+        elif r.label:
+            lines.append((r.label, INK))
+    for r in site:
+        prefix = f"{r.index}: " if len(site) == 2 and r.mark else ""
+        lines += [(part, MARK) for part in textwrap.wrap(prefix + r.mark, 24)]
     above = rotor.x > 0.2  # labels go outward, away from the body
-    offset = radius + (10 if rotor.mark else 4)
+    offset = radius + (10 if any(r.mark for r in site) else 4)
     for k, (content, ink) in enumerate(lines if not above else list(reversed(lines))):
         y = sy - offset - 6 - 14 * k if above else sy + offset + 13 + 14 * k
         out.append(_text(sx, y, content, 12 if ink == INK else 11, "middle", ink, ink == MARK))
@@ -277,6 +335,19 @@ def _legend(diagram: Diagram) -> list[str]:
         )
         out += _spin_arrow(x + 9, y - 4, 7.0, spin, 1.5)
         out.append(_text(x + 28, y, text, 11))
+    if any(rotor.partner is not None for rotor in diagram.rotors):
+        y += 36
+        out.append(_text(x, y, "Coaxial pair, one arm", 12, bold=True))
+        y += 30
+        for radius, arc, scale in ((13.0, 10.3, 0.5), (13.0 * INNER, 13.0 * INNER * 0.7, 1.0)):
+            out.append(
+                f'<circle cx="{_n(x + 9)}" cy="{_n(y - 6)}" r="{_n(radius)}" fill="#FFFFFF" '
+                f'stroke="{GREY}" stroke-width="1.5"/>'
+            )
+            out += _spin_arrow(x + 9, y - 6, arc, 1 if scale < 1 else -1, 1.2, scale)
+        out.append(_text(x + 28, y - 8, "inside, on top: the upper rotor", 11))
+        out.append(_text(x + 28, y + 6, "outer ring: the lower rotor", 11))
+        y += 6
     if diagram.compared:
         y += 32
         out.append(_text(x, y, "Marks", 12, bold=True))
@@ -312,7 +383,8 @@ def _legend(diagram: Diagram) -> list[str]:
 def svg(diagram: Diagram) -> str:
     """The diagram as a standalone SVG 1.1 document."""
     rotors = tuple(r for r in diagram.rotors if math.isfinite(r.x) and math.isfinite(r.y))
-    radius = _rotor_radius(rotors)
+    sites = _sites(rotors)
+    radius = _rotor_radius(sites)
     out = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{WIDTH}" '
@@ -322,8 +394,8 @@ def svg(diagram: Diagram) -> str:
         _text(20, 32, diagram.title, 18, bold=True),
         _text(20, 54, diagram.subtitle, 12, fill="#555555"),
     ]
-    for rotor in rotors:
-        sx, sy = _screen(rotor.x, rotor.y)
+    for site in sites:  # one arm per place: a coaxial pair shares its arm
+        sx, sy = _screen(site[0].x, site[0].y)
         out.append(
             f'<line x1="{_n(CX)}" y1="{_n(CY)}" x2="{_n(sx)}" y2="{_n(sy)}" '
             f'stroke="{FRAME}" stroke-width="5" stroke-linecap="round"/>'
@@ -342,8 +414,8 @@ def svg(diagram: Diagram) -> str:
                 f'stroke="{INK}" stroke-width="1.5" stroke-dasharray="4,4"/>'
             )
             out.append(_text(gx, gy + 4, str(rotor.index), 11, "middle"))
-    for rotor in rotors:
-        out += _rotor(rotor, radius)
+    for site in sites:
+        out += _rotor(site, radius)
     out += _legend(diagram)
     out.append("</svg>")
     return "\n".join(out) + "\n"

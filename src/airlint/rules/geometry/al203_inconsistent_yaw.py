@@ -6,6 +6,7 @@ import math
 from pathlib import PurePath
 from typing import TYPE_CHECKING
 
+from airlint.analysis.coaxial import weaker_groups, weaker_rotors
 from airlint.analysis.judgements import Implied, judge_tables
 from airlint.analysis.tables import AXES
 from airlint.findings import Severity
@@ -89,45 +90,21 @@ class InconsistentYaw(Rule):
 def coaxial_message(rotors: ImpliedRotors, path: str) -> str:
     """The thrust factors of the weaker rotor of each coaxial pair, grouped by factor, and where
     to declare them."""
-    from airlint.math.mixmath import FACTOR_TOLERANCE  # noqa: PLC0415 (numpy, through mixmath)
-
-    partner = {i: j for pair in rotors.pairs for i, j in (pair, pair[::-1])}
-    groups: dict[str, list[int]] = {}
-    for i, thrust in enumerate(rotors.thrust):
-        if thrust < 1 - FACTOR_TOLERANCE:
-            groups.setdefault(f"{thrust / rotors.thrust[partner[i]]:.2f}", []).append(i)
-    parts = []
-    for ratio, weak in groups.items():
-        if len(weak) == 1:
-            subject, verb, whose, others = "motor", "gives", "its coaxial partner's", "motor"
-        else:
-            subject, verb, whose, others = "motors", "give", "their coaxial partners'", "motors"
-        partners = _indices([partner[i] for i in weak])
-        parts.append(
-            f"{subject} {_indices(weak)} {verb} {ratio} of {whose} thrust ({others} {partners})"
-        )
     message = (
-        "; ".join(parts) + ": the table fits coaxial pairs with a weaker rotor (as a lower rotor "
-        "in the upper one's wake is), not identical rotors; harmless if intended"
+        weaker_rotors(rotors) + ": the table fits coaxial pairs with a weaker rotor (as a lower "
+        "rotor in the upper one's wake is), not identical rotors; harmless if intended"
     )
     if not rotors.separable:
         message += " (with a uniform THRUST_COEF, read so that each pair shares one position)"
+    groups = weaker_groups(rotors)
     if len(groups) == 1:
-        weak = next(iter(groups.values()))
-        factor = f"`thrust = {next(iter(groups))}` for {'it' if len(weak) == 1 else 'them'}"
+        ratio, weak = groups[0]
+        factor = f"`thrust = {ratio}` for {'it' if len(weak) == 1 else 'them'}"
     else:
         factor = "their `thrust` factors"
     name = PurePath(path).name
     where = f"{name[:-4]}.geometry.toml" if name.endswith(".xml") else "a geometry file"
     return f"{message}; declare {factor} in {where} to have the table checked exactly"
-
-
-def _indices(indices: list[int]) -> str:
-    """``4-7`` for a run, ``4, 6`` otherwise."""
-    ordered = sorted(indices)
-    if len(ordered) > 2 and ordered == list(range(ordered[0], ordered[-1] + 1)):
-        return f"{ordered[0]}-{ordered[-1]}"
-    return ", ".join(str(i) for i in ordered)
 
 
 def yaw_subset(values: list[list[int]]) -> bool:
