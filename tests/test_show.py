@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib
+import math
 import os
 import re
 import shlex
@@ -11,13 +12,20 @@ import subprocess
 import sys
 import xml.etree.ElementTree as ET
 import zlib
+from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
+from airlint.analysis.coaxial import SOURCES, pair_levels
 from airlint.commands import show
 from airlint.findings import Finding, Severity
-from airlint.math.geometry import PRESETS, spin_name
+from airlint.math import mixmath
+from airlint.math.geometry import COAXIAL_LAYOUTS, PRESETS, spin_name
+from airlint.migrations.style import section_xml
 from airlint.model.airframe import build
 from airlint.model.mixing import mixing_tables
 from airlint.model.wiring import Wiring
@@ -471,3 +479,207 @@ def test_findings_of_a_let_law_belong_to_its_table() -> None:
     mixing, legacy = mixing_tables(airframe)
     assert show.explain_table(mixing, airframe, None, [finding]).findings == [finding]
     assert show.explain_table(legacy, airframe, None, [finding]).findings == []
+
+
+# Coaxial pairs -------------------------------------------------------------------------------
+
+COAXIAL_X8 = FIXTURES / "show_coaxial_x8.xml"  # pair by pair, lower first, levels in the names
+WEIGHTED_X8 = FIXTURES / "AL203_coaxial_x8_4dof_info.xml"  # lower rotors at 0.8 thrust
+
+
+def _headed_rows(out: str) -> list[dict[str, str]]:
+    """The rows of the first table, cells by header; the position columns keep their three
+    fields (angle, arm, spin)."""
+    lines = out.splitlines()
+    start = next(k for k, line in enumerate(lines) if line.lstrip().startswith("#"))
+    headers = lines[start].split()
+    rows = []
+    for line in lines[start + 2 :]:
+        if not line.strip():
+            break
+        fields, cells = line.split(), {}
+        for header in headers:
+            take = 3 if header in ("implied", "declared") else 1
+            cells[header], fields = " ".join(fields[:take]), fields[take:]
+        rows.append(cells)
+    return rows
+
+
+def _drawn_sites(text: str) -> dict[tuple[float, float], dict[str, list[tuple[float, str]]]]:
+    """The rotors drawn left of the legend, by centre: their discs (radius) and spin arcs
+    (radius, sweep flag), each in document order."""
+    root = ET.fromstring(text)
+    sites: dict[tuple[float, float], dict[str, list[tuple[float, str]]]] = {}
+    for circle in root.iter(f"{SVG_NS}circle"):
+        cx, cy = float(circle.get("cx", 0)), float(circle.get("cy", 0))
+        if circle.get("stroke-width") == "3" and cx < picture.LEGEND_X:
+            site = sites.setdefault((cx, cy), {"discs": [], "arcs": []})
+            site["discs"].append((float(circle.get("r", 0)), ""))
+    for path in root.iter(f"{SVG_NS}path"):
+        d = path.get("d", "").split()  # M x0 y0 A r r 0 large sweep x1 y1, ending at the top
+        radius, x1, y1 = float(d[4]), float(d[9]), float(d[10])
+        if x1 < picture.LEGEND_X:
+            key = min(sites, key=lambda c: math.hypot(c[0] - x1, c[1] - (y1 + radius)))
+            sites[key]["arcs"].append((radius, d[8]))
+    return sites
+
+
+def _arms(text: str) -> int:
+    root = ET.fromstring(text)
+    return sum(
+        1
+        for line in root.iter(f"{SVG_NS}line")
+        if line.get("stroke") == picture.FRAME
+        and (float(line.get("x1", 0)), float(line.get("y1", 0))) == (picture.CX, picture.CY)
+    )
+
+
+def _sweep(spin: int) -> str:
+    return "1" if spin < 0 else "0"  # CW is a clockwise sweep on the page
+
+
+@pytest.mark.parametrize("name", list(COAXIAL_LAYOUTS))
+def test_coaxial_layout_is_drawn_as_concentric_pairs(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, name: str
+) -> None:
+    layout = COAXIAL_LAYOUTS[name]
+    text = _svg(capsys, tmp_path, "--preset", name.lower())
+    sites = _drawn_sites(text)
+    pairs = layout.coaxial_pairs()
+    assert len(sites) == len(pairs) == _arms(text)  # one arm per pair
+    for i, j in pairs:
+        upper, lower = (i, j) if layout.rotors[i].level == "upper" else (j, i)
+        rotor = layout.rotors[upper]
+        centre = picture._screen(rotor.x, rotor.y)  # unit arms: the longest is ARM long
+        nearest = min(sites, key=lambda c: math.hypot(c[0] - centre[0], c[1] - centre[1]))
+        # drawn where the rounded table puts it: within half a pixel of the layout
+        assert math.hypot(nearest[0] - centre[0], nearest[1] - centre[1]) < 0.5
+        site = sites[nearest]
+        (outer, _), (inner, _) = site["discs"]  # the upper rotor drawn last: on top
+        assert inner < outer
+        arcs = sorted(site["arcs"])  # the inner (upper) arc first
+        assert [sweep for _, sweep in arcs] == [
+            _sweep(layout.rotors[upper].spin),
+            _sweep(layout.rotors[lower].spin),
+        ]
+        assert {sweep for _, sweep in arcs} == {"0", "1"}  # both spins visible
+        assert arcs[0][0] < inner < arcs[1][0] < outer  # each arrow on its own rotor
+    texts = [t.text or "" for t in ET.fromstring(text).iter(f"{SVG_NS}text")]
+    for rotor_index, rotor in enumerate(layout.rotors):
+        assert f"{rotor.level} {rotor_index}: {rotor.name}" in texts
+
+
+@pytest.mark.parametrize("name", list(COAXIAL_LAYOUTS))
+def test_coaxial_layout_rows_are_labelled_upper_and_lower(
+    capsys: pytest.CaptureFixture[str], name: str
+) -> None:
+    status, out, _ = run_cli(capsys, "show", "--preset", name)
+    assert status == 0
+    layout = COAXIAL_LAYOUTS[name]
+    rows = _headed_rows(out)
+    assert [row["level"] for row in rows] == [r.level for r in layout.rotors]
+    assert [row["rotor"] for row in rows] == [r.name for r in layout.rotors]
+    assert [row["implied"].split()[2] for row in rows] == [spin_name(r.spin) for r in layout.rotors]
+    for i, j in layout.coaxial_pairs():  # one implied position per pair
+        assert rows[i]["implied"].split()[:2] == rows[j]["implied"].split()[:2]
+    listed = ", ".join(
+        f"{i}/{j}" if layout.rotors[i].level == "upper" else f"{j}/{i}"
+        for i, j in layout.coaxial_pairs()
+    )
+    assert f"(upper/lower) {listed}: as {name} declares them" in " ".join(out.split())
+
+
+def test_a_table_read_back_pairs_its_rotors_and_the_names_give_the_levels(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    status, out, _ = run_cli(capsys, "show", str(COAXIAL_X8))
+    assert status == 0
+    rows = _headed_rows(out)
+    # each servo's name ends in its level letter (neu, nel): the lower rotor comes first
+    assert [row["level"][0] for row in rows] == [row["servo"][-1] for row in rows]
+    assert [row["level"] for row in rows][:2] == ["lower", "upper"]  # not the motor order
+    assert "from the servo names" in out and "identical rotors" not in out
+    sites = _drawn_sites(_svg(capsys, tmp_path, str(COAXIAL_X8)))
+    assert len(sites) == 4
+    assert all(len(site["discs"]) == 2 and len(site["arcs"]) == 2 for site in sites.values())
+
+
+def test_a_declared_coaxial_geometry_is_drawn_paired(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    # the sidecar of this fixture declares the X8 with levels and weaker lower rotors
+    text = _svg(capsys, tmp_path, str(FIXTURES / "AL204_coaxial_weighted_pass.xml"))
+    sites = _drawn_sites(text)
+    assert len(sites) == 4 == _arms(text)
+    _, out, _ = run_cli(capsys, "show", str(FIXTURES / "AL204_coaxial_weighted_pass.xml"))
+    assert [row["level"] for row in _headed_rows(out)] == ["upper"] * 4 + ["lower"] * 4
+    assert "as AL204_coaxial_weighted_pass.geometry.toml declares them" in " ".join(out.split())
+
+
+def test_implied_thrust_factors_are_shown_not_called_inconsistent(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    status, out, _ = run_cli(capsys, "show", str(WEIGHTED_X8))
+    assert status == 0
+    rows = _headed_rows(out)
+    assert [row["factor"] for row in rows] == ["1.00"] * 4 + ["0.80"] * 4
+    assert [row["level"] for row in rows] == ["upper"] * 4 + ["lower"] * 4
+    assert all(row["implied"].split()[1] == "1.00" for row in rows)  # not a shorter arm
+    assert all(float(row["deviation"]) <= 1 for row in rows)
+    flat = " ".join(out.split())
+    assert "no layout of identical rotors fits" not in flat
+    fitted = re.search(r"max error (\d+\.\d+), with the implied thrust factors", flat)
+    assert fitted is not None and float(fitted.group(1)) <= 1  # rounding only
+    assert "motors 4-7 give 0.80 of their coaxial partners' thrust (motors 0-3)" in flat
+    assert "the weaker rotor is the lower one" in flat
+    texts = [t.text or "" for t in ET.fromstring(_svg(capsys, tmp_path, str(WEIGHTED_X8))).iter()]
+    assert "lower 4, thrust 0.80" in texts and "upper 0" in texts
+
+
+@settings(max_examples=12, deadline=None)
+@given(
+    factor=st.floats(0.6, 0.95),
+    name=st.sampled_from(sorted(COAXIAL_LAYOUTS)),
+    model=st.sampled_from(["4dof", "3dof"]),
+)
+def test_any_weaker_lower_rotor_is_explained_with_its_factor(
+    factor: float, name: str, model: str
+) -> None:
+    layout = COAXIAL_LAYOUTS[name]
+    weighted = replace(
+        layout,
+        rotors=tuple(replace(r, thrust=factor) if r.level == "lower" else r for r in layout.rotors),
+    )
+    table = mixmath.table_for(weighted, "paparazzi", 256, model)
+    data = f'<airframe name="a">{section_xml(table.columns, 256, [])}</airframe>'.encode()
+    airframe = build(scan(data))
+    explanation = show.explain_table(mixing_tables(airframe)[0], airframe, None)
+    assert explanation.factors
+    for motor, rotor in zip(explanation.motors, layout.rotors):
+        assert motor.level == rotor.level
+        expected = factor if rotor.level == "lower" else 1.0
+        assert motor.thrust == pytest.approx(expected, abs=0.02)
+        assert motor.deviation is not None and max(map(abs, motor.deviation)) <= 1.5
+
+
+def test_which_rotor_is_upper_declared_then_names_then_factors_then_order() -> None:
+    top, bottom = ["FL_TOP"], ["FL_BOTTOM"]
+
+    def upper(
+        declared: Sequence[str | None] = (),
+        servos: dict[int, list[str]] | None = None,
+        thrust: Sequence[float] = (),
+    ) -> tuple[int, str]:
+        levels = pair_levels([(0, 1)], declared=declared, servos=servos, thrust=thrust)
+        return next(i for i, level in levels.level.items() if level == "upper"), levels.reason()
+
+    names, weaker_second = {0: top, 1: bottom}, [1.0, 0.8]
+    assert upper(["lower", "upper"], names, weaker_second)[0] == 1
+    assert upper([None, None], names, weaker_second) == (0, "from the servo names")
+    assert upper(servos={0: bottom, 1: ["FL"]}, thrust=weaker_second)[0] == 1  # one name is enough
+    assert upper(servos={0: top, 1: top}, thrust=[0.8, 1.0]) == (  # names that contradict
+        1,
+        "the weaker rotor is the lower one",
+    )
+    assert upper(thrust=[0.99, 1.0]) == (0, SOURCES["order"])  # within rounding: no weaker one
+    assert upper() == (0, SOURCES["order"])

@@ -278,7 +278,7 @@ def _analyse(
             motor.deviation = tuple(float(e) for e in row)
         explanation.fit = f"{best.normalization} normalization, {best.model} model"
         if coaxial is not None:
-            verdict = " with the implied thrust factors"
+            verdict = ", with the implied thrust factors"
         elif best.max_error <= ENTRY_TOLERANCE:
             verdict = ""
         else:
