@@ -683,3 +683,23 @@ def test_which_rotor_is_upper_declared_then_names_then_factors_then_order() -> N
     )
     assert upper(thrust=[0.99, 1.0]) == (0, SOURCES["order"])  # within rounding: no weaker one
     assert upper() == (0, SOURCES["order"])
+
+
+def test_rotors_side_by_side_are_not_a_coaxial_pair() -> None:
+    x8 = mixmath.table_for(COAXIAL_LAYOUTS["X8"], "paparazzi", 256)
+    roll, pitch, yaw, thrust = (list(column) for column in x8.columns)
+    # motors 0 and 4 moved apart sideways (a wing's tip and middle props): they read back close
+    # to each other, but their roll coefficients differ by more than rounding
+    roll[0], roll[4] = roll[0] + 3, roll[4] - 3
+    data = f'<airframe name="a">{section_xml((roll, pitch, yaw, thrust), 256, [])}</airframe>'
+    airframe = build(scan(data.encode()))
+    explanation = show.explain_table(mixing_tables(airframe)[0], airframe, None)
+    assert (
+        math.hypot(
+            explanation.motors[0].x - explanation.motors[4].x,
+            explanation.motors[0].y - explanation.motors[4].y,
+        )
+        < mixmath.PAIR_TOLERANCE
+    )  # close enough for the thrust-factor fit to pair them
+    assert explanation.pairs == ((1, 5), (2, 6), (3, 7))
+    assert explanation.motors[0].level == explanation.motors[4].level == ""

@@ -260,7 +260,8 @@ def _analyse(
     else:
         points, spins, all_fits = readback.positions, readback.spins, readback.fits
         finite_points = bool(np.isfinite(points).all())
-        pairs = mixmath.coaxial_pairs(points, spins) if finite_points and count else ()
+        near = mixmath.coaxial_pairs(points, spins) if finite_points and count else ()
+        pairs = tuple(pair for pair in near if _one_place(columns, *pair))
         thrust = ()
         hover_feasible = readback.hover_feasible
     positions = _unit([(float(x), float(y)) for x, y in points])
@@ -336,6 +337,13 @@ def _analyse(
     _pair(explanation, pairs, levels, own.source if own is not None else "")
     if declared is not None:
         _compare(explanation, actual, scale, declared)
+
+
+def _one_place(columns: list[list[int]], i: int, j: int) -> bool:
+    """Whether rows ``i`` and ``j`` have one roll and one pitch coefficient, within rounding:
+    identical coaxial rotors do; two rotors side by side that read back close to each other
+    (a wing's tip and middle props, 256 and 253) do not."""
+    return all(abs(columns[axis][i] - columns[axis][j]) <= ENTRY_TOLERANCE for axis in (0, 1))
 
 
 def _pair(explanation: Explanation, pairs: Sequence[Pair], levels: Levels, by: str = "") -> None:
