@@ -691,7 +691,8 @@ def test_rotors_side_by_side_are_not_a_coaxial_pair() -> None:
     # motors 0 and 4 moved apart sideways (a wing's tip and middle props): they read back close
     # to each other, but their roll coefficients differ by more than rounding
     roll[0], roll[4] = roll[0] + 3, roll[4] - 3
-    data = f'<airframe name="a">{section_xml((roll, pitch, yaw, thrust), 256, [])}</airframe>'
+    columns = tuple(tuple(column) for column in (roll, pitch, yaw, thrust))
+    data = f'<airframe name="a">{section_xml(columns, 256, [])}</airframe>'
     airframe = build(scan(data.encode()))
     explanation = show.explain_table(mixing_tables(airframe)[0], airframe, None)
     assert (
