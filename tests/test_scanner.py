@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -43,6 +44,7 @@ def joined(data: bytes) -> bytes:
     return b"".join(data[token.start : token.end] for token in scan(data).tokens)
 
 
+@pytest.mark.slow  # whole-corpus: the full suite and CI run it
 def test_round_trip_corpus() -> None:
     files = corpus_files()
     failures = [path for path in files if joined(path.read_bytes()) != path.read_bytes()]

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import pytest
+
 from airlint.rules.base import Context, LintOptions, family_rules
 from airlint.source.scanner import scan
 from tests.conftest import corpus_files
 
 
+@pytest.mark.slow  # whole-corpus: the full suite and CI run it
 def test_cross_check_families_run_on_every_corpus_file() -> None:
     files = corpus_files()
     for path in files:
