@@ -5,31 +5,17 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from airlint import reporters
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.migrations.request import FixRequest
 from airlint.reporters.base import escape_path
-from airlint.reporters.result import RunResult
-from airlint.rules.suppressions import add_suppressions
-from airlint.run.cache import Cache, cache_dir
+from airlint.run.checking import check_files, exit_status
 from airlint.run.notes import partial_root_notes
-from airlint.run.runner import (
-    default_jobs,
-    discover,
-    lint_all,
-    lint_target,
-    with_progress,
-)
 from airlint.run.settings import Settings
 from airlint.source.reading import DEFAULT_MAX_BYTES
-
-if TYPE_CHECKING:
-    from airlint.reporters.result import RunResult
-    from airlint.rules.engine import FileReport
-    from airlint.run.runner import Target
 
 FORMATS_HELP = "text, concise, json, json-lines, sarif, github, gitlab or junit"
 
@@ -179,41 +165,15 @@ def run(args: argparse.Namespace) -> int:
     format_name = settings.output_format()
     if settings.add_suppressions and "-" in settings.paths:
         raise UsageError("--add-suppressions cannot rewrite standard input")
-    result = RunResult()
-    levels: dict[str, Severity] = {}
-    targets = discover(settings.paths, result.errors, not settings.no_ignore)
-
-    cache = None
-    if not (settings.no_cache or settings.add_suppressions):
-        cache = Cache(cache_dir())
-        if cache.refused:
-            print(f"airlint: note: no result cache in this run: {cache.refused}", file=sys.stderr)
-
-    def job(target: Target) -> FileReport:
-        options = settings.lint_options(target.path)
-        return lint_target(
-            target,
-            options,
-            settings.geometry,
-            settings.stdin_filename,
-            cache,
-            settings.max_file_size,
+    checked = check_files(settings, lambda text: print(f"airlint: note: {text}", file=sys.stderr))
+    result = checked.result
+    if checked.added is not None:
+        comments, files = checked.added
+        print(
+            f"airlint: added {comments} suppression comment{'s' if comments != 1 else ''} "
+            f"to {files} file{'s' if files != 1 else ''}",
+            file=sys.stderr,
         )
-
-    outcomes = lint_all(
-        targets, job, settings.jobs or default_jobs(), keep_trees=settings.add_suppressions
-    )
-    found: list[tuple[Target, FileReport]] = []
-    for target, report, error in with_progress(outcomes, len(targets)):
-        if report is None:
-            result.errors.append(error or target.path)
-            continue
-        result.reports.append(report)
-        found.append((target, report))
-        levels[report.path] = settings.fail_level(target.path)
-    result.errors += folders_without_airframes(settings.paths, found)
-    if settings.add_suppressions:
-        _add_suppressions(result, settings.max_file_size)
     elif result.checked or format_name not in ("text", "concise"):  # no "no problems in 0"
         color = sys.stdout.isatty() and "NO_COLOR" not in os.environ
         reporters.get(format_name)(result, sys.stdout, color)
@@ -223,73 +183,4 @@ def run(args: argparse.Namespace) -> int:
         print(f"airlint: error: {escape_path(message, percent=False)}", file=sys.stderr)
     if settings.add_suppressions:
         return 2 if result.errors else 0
-    return exit_status(result, Severity.ERROR, levels)
-
-
-def folders_without_airframes(
-    paths: list[str], found: list[tuple[Target, FileReport]]
-) -> list[str]:
-    """An error for each folder named in ``paths`` whose XML files were all skipped as not
-    airframes: a folder that gives nothing to check is a mistake, as an empty one is."""
-    skipped: dict[str, int] = {}
-    checked: set[str] = set()
-    for target, report in found:
-        if target.folder is None:
-            continue
-        if report.skipped:
-            skipped[target.folder] = skipped.get(target.folder, 0) + 1
-        else:
-            checked.add(target.folder)
-    return [
-        f"{folder}: no airframe in this folder ({count} XML file{'s' if count != 1 else ''} "
-        f"skipped: not {'airframes' if count != 1 else 'an airframe'})"
-        for folder, count in skipped.items()
-        if folder not in checked and folder in paths
-    ]
-
-
-def _add_suppressions(result: RunResult, max_bytes: int) -> None:
-    """Insert the comments through the fixer's one writer, with all of its guarantees: the file
-    is locked, must still hold the bytes that were checked, and is refused when read-only, in a
-    read-only folder or hard-linked; owner and mode are kept; the write is atomic."""
-    from airlint.fixes import engine as fixer  # noqa: PLC0415 (only --add-suppressions writes)
-
-    comments = files = 0
-    for report in result.checked:
-        if not report.findings or report.document is None:
-            continue
-        data, added = add_suppressions(report.document, report.findings)
-        try:
-            with fixer.locked(report.path, max_bytes) as locked:
-                if locked.data != report.document.data:
-                    raise fixer.WriteError("the file changed on disk after it was checked")
-                fixer.write_atomic(locked, data)
-        except fixer.WriteError as error:
-            result.errors.append(
-                f"{report.path}: no suppression added: {error}; the original is unchanged"
-            )
-            continue
-        except OSError as error:
-            result.errors.append(f"{report.path}: cannot write: {error.strerror or error}")
-            continue
-        comments, files = comments + added, files + 1
-    print(
-        f"airlint: added {comments} suppression comment{'s' if comments != 1 else ''} "
-        f"to {files} file{'s' if files != 1 else ''}",
-        file=sys.stderr,
-    )
-
-
-def exit_status(
-    result: RunResult, fail_level: Severity, levels: dict[str, Severity] | None = None
-) -> int:
-    """2 when a path could not be read; else 1 when a finding is at or above its file's level."""
-    if result.errors:
-        return 2
-    levels = levels or {}
-    failing = any(
-        finding.severity >= levels.get(report.path, fail_level)
-        for report in result.checked
-        for finding in report.findings
-    )
-    return 1 if failing else 0
+    return exit_status(result, Severity.ERROR, checked.levels)
