@@ -21,6 +21,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from airlint.analysis.coaxial import SOURCES, pair_levels
+from airlint.analysis.explain import explain_table
 from airlint.commands import show
 from airlint.findings import Finding, Severity
 from airlint.math import mixmath
@@ -30,6 +31,7 @@ from airlint.model.airframe import build
 from airlint.model.mixing import mixing_tables
 from airlint.model.wiring import Wiring
 from airlint.reporters import picture
+from airlint.run.explaining import explain_file, explain_preset
 from airlint.source.scanner import scan
 from tests.conftest import FIXTURES, GEOMETRIES, ROOT, run_cli
 
@@ -163,7 +165,7 @@ def test_console_rendering_is_plain() -> None:
 
     console = Console(width=100, no_color=True, force_terminal=False, record=True)
     with console.capture() as capture:
-        show.print_explanation(console, "QUAD_X", show.explain_preset("QUAD_X"))
+        show.print_explanation(console, "QUAD_X", explain_preset("QUAD_X"))
     text = capture.get()
     assert "\x1b[" not in text
     assert "MOTOR_FRONT_LEFT" in text and "315°" in text
@@ -298,7 +300,7 @@ def test_png_renders(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None
 def test_png_of_every_preset(tmp_path: Path) -> None:
     _renderer_or_skip()
     for name in PRESETS:
-        data = show.render_png(show.svg_for(name, show.explain_preset(name)), scale=0.5)
+        data = show.render_png(show.svg_for(name, explain_preset(name)), scale=0.5)
         assert _png_facts(data)[:2] == (400, 320)
         assert _png_facts(data)[2] > 20
 
@@ -340,7 +342,7 @@ def test_findings_are_narrowed_to_the_section_and_its_laws() -> None:
     def finding(start: int) -> Finding:
         return Finding("f", "AL999", "test", Severity.ERROR, "m", start, start + 1, 1, 1, 1, 2)
 
-    shown = show.explain_table(
+    shown = explain_table(
         mixing_tables(airframe)[0], airframe, None, [finding(law), finding(servos)]
     )
     assert [f.start for f in shown.findings] == [law]
@@ -387,7 +389,7 @@ def test_show_names_the_model_the_rules_name(capsys: pytest.CaptureFixture[str])
     assert "best fit  wiki normalization, 3dof model" in out
     assert "declared  seed_hexa.toml: wiki normalization, 3dof model" in out
     assert "4dof model," not in out
-    subtitle = show.svg_for("seed", show.explain_file(str(SEED), str(SEED_GEOMETRY))[1][0])
+    subtitle = show.svg_for("seed", explain_file(str(SEED), str(SEED_GEOMETRY))[1][0])
     assert "wiki normalization, 3dof model" in subtitle
 
 
@@ -467,7 +469,7 @@ def test_servos_are_the_wiring_models_for_every_law_form() -> None:
     assert wiring.servos_by_motor(legacy) == {3: ["D"]}
     assert wiring.servos_by_motor() == wiring.servos_by_motor(mixing)  # what the rules see
     for table in (mixing, legacy):
-        shown = show.explain_table(table, airframe, None)
+        shown = explain_table(table, airframe, None)
         listed = {m.index: m.servos for m in shown.motors if m.servos}
         assert listed == wiring.servos_by_motor(table)
 
@@ -477,8 +479,8 @@ def test_findings_of_a_let_law_belong_to_its_table() -> None:
     let = LAW_FORMS.index(b"<let ")
     finding = Finding("f", "AL999", "test", Severity.WARNING, "m", let, let + 1, 1, 1, 1, 2)
     mixing, legacy = mixing_tables(airframe)
-    assert show.explain_table(mixing, airframe, None, [finding]).findings == [finding]
-    assert show.explain_table(legacy, airframe, None, [finding]).findings == []
+    assert explain_table(mixing, airframe, None, [finding]).findings == [finding]
+    assert explain_table(legacy, airframe, None, [finding]).findings == []
 
 
 # Coaxial pairs -------------------------------------------------------------------------------
@@ -653,7 +655,7 @@ def test_any_weaker_lower_rotor_is_explained_with_its_factor(
     table = mixmath.table_for(weighted, "paparazzi", 256, model)
     data = f'<airframe name="a">{section_xml(table.columns, 256, [])}</airframe>'.encode()
     airframe = build(scan(data))
-    explanation = show.explain_table(mixing_tables(airframe)[0], airframe, None)
+    explanation = explain_table(mixing_tables(airframe)[0], airframe, None)
     assert explanation.factors
     for motor, rotor in zip(explanation.motors, layout.rotors):
         assert motor.level == rotor.level
@@ -694,7 +696,7 @@ def test_rotors_side_by_side_are_not_a_coaxial_pair() -> None:
     columns = tuple(tuple(column) for column in (roll, pitch, yaw, thrust))
     data = f'<airframe name="a">{section_xml(columns, 256, [])}</airframe>'
     airframe = build(scan(data.encode()))
-    explanation = show.explain_table(mixing_tables(airframe)[0], airframe, None)
+    explanation = explain_table(mixing_tables(airframe)[0], airframe, None)
     assert (
         math.hypot(
             explanation.motors[0].x - explanation.motors[4].x,

@@ -13,26 +13,17 @@ import math
 import os
 import re
 import sys
-from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from airlint.analysis import explain
-from airlint.analysis.explain import Explanation, explain_table, finite, spin_name
+from airlint.analysis.explain import Explanation, finite, spin_name
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.math.conventions import AXES, ENTRY_TOLERANCE
-from airlint.model.mixing import mixing_tables
 from airlint.reporters import picture
-from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
-from airlint.run.runner import Target, read_target, sidecar_for
+from airlint.run.explaining import explain_file, explain_preset, geometry_of, preset_name
 
 if TYPE_CHECKING:
     from rich.console import Console
-
-    from airlint.math.layout import Geometry
-
-__all__ = ["explain_file", "explain_preset", "explain_table", "print_explanation", "svg_for"]
 
 
 def register(subparsers: Any) -> None:
@@ -70,8 +61,8 @@ def run(args: argparse.Namespace) -> int:
     if args.png:
         _renderer()  # fail before any output when the renderer is missing
     if args.preset is not None:
-        declared = _cli_geometry(args.geometry)
-        name, explanations = _preset_name(args.preset), [explain_preset(args.preset, declared)]
+        declared = geometry_of(args.geometry)
+        name, explanations = preset_name(args.preset), [explain_preset(args.preset, declared)]
     else:
         name, explanations = explain_file(args.airframe, args.geometry, args.table)
     status = 0 if explanations and all(_ok(e) for e in explanations) else 1
@@ -150,68 +141,6 @@ def render_png(svg_text: str, scale: float = 2.0) -> bytes:
 
 
 # Arguments -----------------------------------------------------------------------------------
-
-
-def _cli_geometry(spec: str | None) -> Geometry | None:
-    if spec is None:
-        return None
-    from airlint.math.geometry import GeometryError, load_geometry  # noqa: PLC0415 (numpy, through mixmath)
-
-    try:
-        return load_geometry(spec)
-    except GeometryError as error:
-        raise UsageError(str(error)) from None
-
-
-def _preset_name(spec: str) -> str:
-    """The name of the preset (or coaxial layout) ``spec`` names."""
-    from airlint.math.geometry import (  # noqa: PLC0415 (numpy, through mixmath)
-        COAXIAL_LAYOUTS,
-        PRESETS,
-        find_preset,
-    )
-
-    preset = find_preset(spec)
-    if preset is not None:
-        return preset.name
-    if spec.strip().upper() in COAXIAL_LAYOUTS:
-        return spec.strip().upper()
-    names = ", ".join([*PRESETS, *COAXIAL_LAYOUTS])
-    raise UsageError(f"unknown preset {spec!r} (one of {names} or 1-6)")
-
-
-def explain_preset(spec: str, declared: Geometry | None = None) -> Explanation:
-    """A preset's own table (by name or TYPE number) or a coaxial layout's (X8, Y6), compared
-    with ``declared`` if given."""
-    return explain.explain_preset(_preset_name(spec), declared)
-
-
-def explain_file(
-    path: str, geometry_spec: str | None, only: int | None = None
-) -> tuple[str, list[Explanation]]:
-    """The airframe's name and an explanation of each of its mixing tables (or the ``only``-th)."""
-
-    try:
-        shown, data = read_target(Target(path, True), None)
-    except OSError as error:
-        raise UsageError(f"{path}: {error.strerror or error}") from None
-    spec = geometry_spec or sidecar_for(path)
-    geometry = _cli_geometry(spec)
-    report = lint_bytes(data, shown, LintOptions(geometry=geometry))
-    airframe = report.airframe
-    assert airframe is not None
-    name = (airframe.root.get("name") if airframe.root is not None else None) or Path(shown).name
-    tables = mixing_tables(airframe) if airframe.is_airframe else []
-    if only is not None:
-        if not 1 <= only <= len(tables):
-            raise UsageError(f"--table {only}: {shown} has {len(tables)} mixing table(s)")
-        tables = [tables[only - 1]]
-    if not tables:
-        why = "not an airframe"
-        if airframe.is_airframe:
-            why = "no MOTOR_MIXING_ or SUPERVISION_ section"
-        return name, [Explanation("", problem=why)]
-    return name, [explain_table(t, airframe, geometry, report.findings) for t in tables]
 
 
 # Output --------------------------------------------------------------------------------------
