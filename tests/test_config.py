@@ -164,10 +164,10 @@ def test_geometry_per_glob(project: Path, capsys: pytest.CaptureFixture[str]) ->
 
 
 def test_lint_options_for_other_commands(project: Path) -> None:
-    (project.parent / "paparazzi").mkdir(exist_ok=True)
+    (project / "paparazzi").mkdir(exist_ok=True)
     write(
         project / "airlint.toml",
-        'ignore = ["AL2"]\nnormalization = "wiki"\npaparazzi-home = "../paparazzi"\n'
+        'ignore = ["AL2"]\nnormalization = "wiki"\npaparazzi-home = "paparazzi"\n'
         '[severity]\nAL107 = "error"\n[per-file-ignores]\n"error.xml" = ["AL104"]\n',
     )
     parser = argparse.ArgumentParser()
@@ -178,7 +178,7 @@ def test_lint_options_for_other_commands(project: Path) -> None:
     assert options.enabled("AL107") and options.enabled("AL202") and not options.enabled("AL001")
     assert options.severities["AL107"] is Severity.ERROR
     assert options.normalization == "wiki"
-    assert options.paparazzi_home == str(project.resolve().parent / "paparazzi")
+    assert options.paparazzi_home == str(project.resolve() / "paparazzi")
     assert not settings.lint_options("airframes/error.xml").enabled("AL104")
 
 

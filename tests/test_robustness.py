@@ -557,6 +557,83 @@ def test_p13_escape_path_follows_github_escaping() -> None:
     assert escape_path("plain/path.xml") == "plain/path.xml"
 
 
+# --- 12: the Paparazzi root a repository may choose ---------------------------------------
+
+
+@pytest.fixture
+def repo(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """A repository (``.git``) with an airframe that includes ``secret.xml``, and a
+    ``secret.xml`` outside it, as the current folder."""
+    repo = tmp_path / "repo"
+    (repo / ".git").mkdir(parents=True)
+    (repo / "a.xml").write_bytes(
+        GOOD.read_bytes().replace(b"</airframe>", b'<include href="secret.xml"/></airframe>')
+    )
+    (tmp_path / "secret.xml").write_text('<airframe name="s"/>\n')
+    monkeypatch.chdir(repo)
+    monkeypatch.delenv("PAPARAZZI_HOME", raising=False)
+    return repo
+
+
+@pytest.mark.parametrize("command", ["check", "fix"])
+@pytest.mark.parametrize("value", ["/", "..", "link"])
+def test_p12_a_configured_root_outside_the_repository_is_a_usage_error(
+    repo: Path, capsys: pytest.CaptureFixture[str], command: str, value: str
+) -> None:
+    (repo / "link").symlink_to(repo.parent)  # inside by name, outside in fact
+    (repo / "airlint.toml").write_text(f'paparazzi-home = "{value}"\n')
+    status, out, err = run_cli(capsys, command, "a.xml")
+    assert (status, out) == (2, "")
+    assert err.startswith("airlint: error: airlint.toml: paparazzi-home ")
+    assert "may send includes only into its own folder or repository" in err
+
+
+def test_p12_the_invocation_may_name_a_root_outside_the_repository(
+    repo: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (repo / "airlint.toml").write_text('paparazzi-home = ".."\n')
+    monkeypatch.setenv("PAPARAZZI_HOME", str(repo.parent))  # the same tree: agreed
+    assert run_cli(capsys, "check", "--no-cache", "a.xml")[0] == 0
+    monkeypatch.delenv("PAPARAZZI_HOME")
+    assert run_cli(capsys, "check", "--no-cache", "--paparazzi-home", "..", "a.xml")[0] == 0
+    (repo / "airlint.toml").unlink()
+    override = ["--config", 'paparazzi-home = ".."']
+    assert run_cli(capsys, "check", "--no-cache", *override, "a.xml")[0] == 0
+    elsewhere = repo.parent / "elsewhere"
+    elsewhere.mkdir()
+    (repo / "airlint.toml").write_text('paparazzi-home = ".."\n')
+    monkeypatch.setenv("PAPARAZZI_HOME", str(elsewhere))  # another tree: not agreed
+    assert run_cli(capsys, "check", "--no-cache", "a.xml")[0] == 2
+
+
+def test_p12_a_root_inside_the_repository_is_accepted(
+    repo: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (repo / "paparazzi").mkdir()
+    (repo / "airlint.toml").write_text('paparazzi-home = "paparazzi"\n')
+    assert run_cli(capsys, "check", "--no-cache", "a.xml")[0] == 0
+    (repo / "airlint.toml").unlink()
+    (repo / "conf").mkdir()  # a subfolder's configuration may name the work tree above it
+    shutil.move(repo / "a.xml", repo / "conf" / "a.xml")
+    (repo / "conf" / "airlint.toml").write_text('paparazzi-home = ".."\n')
+    assert run_cli(capsys, "check", "--no-cache", "conf/a.xml")[0] == 0
+    shutil.rmtree(repo / ".git")  # no work tree: the configuration's folder alone
+    status, _, err = run_cli(capsys, "check", "--no-cache", "conf/a.xml")
+    assert status == 2 and "paparazzi-home" in err
+
+
+@pytest.mark.parametrize("command", ["check", "fix"])
+def test_p12_a_paparazzi_home_that_does_not_exist_is_a_usage_error(
+    repo: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], command: str
+) -> None:
+    missing = repo / "no-such-tree"
+    monkeypatch.setenv("PAPARAZZI_HOME", str(missing))
+    status, out, err = run_cli(capsys, command, "a.xml")
+    assert (status, out) == (2, "")
+    assert err == f"airlint: error: PAPARAZZI_HOME {missing}: no such folder\n"
+    assert run_cli(capsys, command, "--paparazzi-home", ".", "a.xml")[0] != 2  # not used
+
+
 # --- keep the module honest ---------------------------------------------------------------
 
 

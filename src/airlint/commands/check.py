@@ -146,6 +146,9 @@ def settings_from(args: argparse.Namespace) -> Settings:
     home = args.paparazzi_home
     if home is not None and not os.path.isdir(home):
         raise UsageError(f"--paparazzi-home {home}: no such folder")
+    environment = os.environ.get("PAPARAZZI_HOME")
+    if home is None and environment and not os.path.isdir(environment):
+        raise UsageError(f"PAPARAZZI_HOME {environment}: no such folder")
     return Settings(
         paths=args.paths,
         geometry=args.geometry,

@@ -5,6 +5,11 @@ before ``pyproject.toml`` in one folder; a ``pyproject.toml`` counts only with a
 ``[tool.airlint]`` table). ``--config KEY=VALUE`` overrides single keys; ``--config FILE`` uses one
 file for every path; ``--isolated`` ignores configuration files. Globs and paths in a file are
 relative to its folder; in an override, to the current folder.
+
+A configuration file cannot send includes out of its repository: its ``paparazzi-home`` must
+lie inside the file's folder or the git work tree that holds it, unless the invocation names
+that same tree (``PAPARAZZI_HOME``); ``--paparazzi-home`` and ``--config paparazzi-home=...``
+are the invocation's own and may name any folder.
 """
 
 from __future__ import annotations
@@ -346,12 +351,16 @@ class Resolver:
     overrides: Config = field(default_factory=Config)
     config_file: Path | None = None  # --config FILE: used for every path
     isolated: bool = False
+    home_given: bool = False  # --paparazzi-home: a configured paparazzi-home is not used
     _by_folder: dict[Path, Config] = field(default_factory=dict)
     _by_file: dict[Path, Config] = field(default_factory=dict)
 
     @classmethod
-    def from_arguments(cls, values: list[str], isolated: bool) -> Resolver:
-        """From the ``--config`` values (files or KEY=VALUE overrides) and ``--isolated``."""
+    def from_arguments(
+        cls, values: list[str], isolated: bool, home_given: bool = False
+    ) -> Resolver:
+        """From the ``--config`` values (files or KEY=VALUE overrides), ``--isolated`` and
+        whether ``--paparazzi-home`` was given."""
         overrides, config_file = Config(source="--config"), None
         for value in values:
             if os.path.isfile(value):
@@ -364,7 +373,7 @@ class Resolver:
                 overrides = overrides.merged(parse_override(value))
             else:
                 raise UsageError(f"--config {value}: no such file, and not KEY=VALUE")
-        return cls(overrides, config_file, isolated)
+        return cls(overrides, config_file, isolated, home_given)
 
     def for_path(self, path: str) -> Config:
         """The configuration that governs ``path`` (a file or folder), overrides applied."""
@@ -382,5 +391,42 @@ class Resolver:
             return Config()
         key = found.resolve()
         if key not in self._by_file:
-            self._by_file[key] = load_config(found)
+            config = load_config(found)
+            if not self.home_given:
+                check_home(config, found)
+            self._by_file[key] = config
         return self._by_file[key]
+
+
+def check_home(config: Config, path: Path) -> None:
+    """Raise a UsageError when the ``paparazzi-home`` of the configuration file ``path`` lies
+    outside the file's folder and the git work tree holding it, and ``PAPARAZZI_HOME`` does
+    not name that same folder: a repository's configuration must not let its includes probe
+    the rest of the machine."""
+    if config.paparazzi_home is None:
+        return
+    home = os.path.realpath(config.paparazzi_home)
+    environment = os.environ.get("PAPARAZZI_HOME")
+    if environment and os.path.realpath(environment) == home:
+        return
+    folder = os.path.realpath(path.parent)
+    bounds = [folder, *_work_tree(folder)]
+    if any(home == bound or home.startswith(os.path.join(bound, "")) for bound in bounds):
+        return
+    where = "repository" if len(bounds) > 1 else "folder"
+    raise UsageError(
+        f"{config.source}: paparazzi-home {shown_path(Path(config.paparazzi_home))} lies "
+        f"outside its {where} {shown_path(Path(bounds[-1]))}, and a configuration file may "
+        "send includes only into its own folder or repository; name that tree with "
+        "--paparazzi-home or PAPARAZZI_HOME"
+    )
+
+
+def _work_tree(folder: str) -> list[str]:
+    """The git work tree holding ``folder`` (the nearest folder at or above it with a
+    ``.git``), as a one-item list; empty outside any."""
+    here = Path(folder)
+    for candidate in (here, *here.parents):
+        if (candidate / ".git").exists():
+            return [str(candidate)]
+    return []

@@ -72,7 +72,7 @@ class Settings:
     @cached_property
     def _resolved(self) -> _Resolved:
         return _Resolved(
-            Resolver.from_arguments(self.config, self.isolated),
+            Resolver.from_arguments(self.config, self.isolated, bool(self.paparazzi_home)),
             parse_codes(self.select, "--select") if self.select is not None else None,
             parse_codes(self.ignore, "--ignore") if self.ignore else (),
         )
