@@ -299,6 +299,79 @@ def test_p9_a_full_disk_leaves_no_temporary_or_empty_file(
     assert (tmp_path / ".airlint_cache" / ".gitignore").read_text() == "*\n"
 
 
+@pytest.mark.parametrize("failing", ["write", "replace"])
+def test_p9_a_failed_entry_write_leaves_nothing_behind(
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+    private_cache: Path,
+    failing: str,
+) -> None:
+    shutil.copy(GOOD, tmp_path / "a.xml")
+    monkeypatch.chdir(tmp_path)
+    assert run_cli(capsys, "check", "--isolated", "a.xml")[0] == 0  # the markers, an entry
+    for entries in private_cache.glob("??"):
+        shutil.rmtree(entries)
+    markers = sorted(p.name for p in private_cache.iterdir())
+    assert markers == [".gitignore", "CACHEDIR.TAG"]
+    real = getattr(os, failing)
+
+    def full(*args: Any, **kwargs: Any) -> Any:
+        if any(".json" in str(arg) for arg in args) or failing == "write":
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(os, failing, full)
+    status = run_cli(capsys, "check", "--isolated", "a.xml")[0]
+    monkeypatch.setattr(os, failing, real)
+    assert status == 0
+    assert sorted(p.name for p in private_cache.iterdir()) == markers  # no entry folder left
+    assert not [p for p in private_cache.rglob("*") if p.is_file() and p.name not in markers]
+
+
+@pytest.mark.parametrize("damage", [b"", b"Signature: 8a47"])
+def test_p9_markers_cut_short_are_repaired(
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+    damage: bytes,
+) -> None:
+    """What a full disk left with the old writer: an empty .gitignore, a tag cut short."""
+    shutil.copy(GOOD, tmp_path / "a.xml")
+    folder = tmp_path / ".airlint_cache"
+    folder.mkdir(mode=0o700)
+    (folder / "CACHEDIR.TAG").write_bytes(damage)
+    (folder / ".gitignore").write_bytes(b"")
+    (folder / "ab").mkdir()
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("AIRLINT_CACHE_DIR")
+    status, _, err = run_cli(capsys, "check", "--isolated", "a.xml")
+    assert status == 0 and err == ""
+    assert (folder / "CACHEDIR.TAG").read_text().startswith("Signature: 8a477f597d28d172")
+    assert (folder / ".gitignore").read_text() == "*\n"
+    assert len(list(folder.rglob("*.json"))) == 1  # and the cache is used
+
+
+@pytest.mark.parametrize("other", ["notes.txt", "public"])
+def test_p9_a_damaged_tag_in_a_folder_not_airlint_s_is_not_repaired(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], other: str
+) -> None:
+    shutil.copy(GOOD, tmp_path / "a.xml")
+    folder = tmp_path / ".airlint_cache"
+    folder.mkdir(mode=0o700)
+    (folder / "CACHEDIR.TAG").write_bytes(b"")
+    if other == "public":
+        folder.chmod(0o755)  # not a folder airlint made
+    else:
+        (folder / other).write_text("mine\n")
+    before = sorted((p.name, p.read_bytes()) for p in folder.iterdir())
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("AIRLINT_CACHE_DIR")
+    status, _, err = run_cli(capsys, "check", "--isolated", "a.xml")
+    assert status == 0 and "is not airlint's cache" in err
+    assert sorted((p.name, p.read_bytes()) for p in folder.iterdir()) == before
+
+
 def _cached_tree(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     bad = tmp_path / "bad.xml"
     shutil.copy(FIXTURES / "AL202_thrust_coupling_fail.xml", bad)

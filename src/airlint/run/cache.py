@@ -24,6 +24,7 @@ import hashlib
 import hmac
 import json
 import os
+import re
 import secrets
 import stat
 from contextlib import suppress
@@ -32,7 +33,7 @@ from typing import Any
 
 from airlint import __version__
 from airlint.findings import Edit, Finding, Fix, Severity
-from airlint.fixes.writer import write_atomic
+from airlint.fixes.writer import TEMP_MARKER, write_atomic
 from airlint.rules.base import LintOptions, load_all
 from airlint.rules.engine import FileReport
 from airlint.source.scanner import Source
@@ -114,15 +115,19 @@ class Cache:
         }
         body = json.dumps(entry).encode()
         folder = self.folder / key[:2]
+        made = False
         try:
             with suppress(FileExistsError):
                 os.mkdir(folder, 0o700)
+                made = True
             if not _own_folder(folder):
                 return
             data = self._mac(key, body).encode() + b"\n" + body
             write_atomic(str(folder / f"{key}.json"), data, durable=False)
-        except OSError:
-            pass  # a cache that cannot be written only costs time
+        except OSError:  # a cache that cannot be written only costs time; leave nothing behind
+            if made:
+                with suppress(OSError):
+                    os.rmdir(folder)
 
 
 class _Refused(Exception):
@@ -146,7 +151,7 @@ def _prepare(folder: Path) -> None:
     """Make ``folder`` the cache: create it fresh (0700), or accept it when it is a real
     folder of this user's that airlint tagged (or an empty one, then tagged); raises
     :class:`_Refused` otherwise. Markers are written atomically, so a full disk leaves none
-    half written, and a missing or damaged one is repaired."""
+    half written; a missing, empty or cut one (as older versions left) is repaired."""
     try:
         os.mkdir(folder, 0o700)
         fresh = True
@@ -163,16 +168,11 @@ def _prepare(folder: Path) -> None:
     if not stat.S_ISDIR(status.st_mode) or not _mine(status):
         raise _Refused(f"{folder} is not a folder of this user's")
     tag = folder / "CACHEDIR.TAG"
-    if not fresh and _read_small(tag) != TAG.encode():
-        try:
-            empty = not any(os.scandir(folder))
-        except OSError:
-            empty = False
-        if not empty:
-            raise _Refused(
-                f"{folder} already exists and is not airlint's cache (no CACHEDIR.TAG of "
-                "airlint's); airlint writes only into a cache folder it made"
-            )
+    if not fresh and _read_small(tag) != TAG.encode() and not _damaged_cache(folder, status):
+        raise _Refused(
+            f"{folder} already exists and is not airlint's cache (no CACHEDIR.TAG of "
+            "airlint's); airlint writes only into a cache folder it made"
+        )
     try:
         if _read_small(tag) != TAG.encode():
             write_atomic(str(tag), TAG.encode(), durable=False)
@@ -180,6 +180,32 @@ def _prepare(folder: Path) -> None:
             write_atomic(str(folder / ".gitignore"), b"*\n", durable=False)
     except OSError as error:
         raise _Refused(f"cannot write in {folder}: {error.strerror or error}") from None
+
+
+def _damaged_cache(folder: Path, status: os.stat_result) -> bool:
+    """Whether ``folder`` (without airlint's tag) may still be made the cache: it is empty, or
+    it is what airlint leaves when a marker could not be written whole (a private folder that
+    holds only a tag and a ``.gitignore`` cut short, entry folders and temporary files)."""
+    try:
+        names = os.listdir(folder)
+    except OSError:
+        return False
+    if not names:
+        return True
+    if stat.S_IMODE(status.st_mode) & 0o077:
+        return False  # airlint makes its cache folder 0700
+    markers = {"CACHEDIR.TAG": TAG.encode(), ".gitignore": b"*\n"}
+    for name in names:
+        if name in markers:
+            content = _read_small(folder / name)
+            if content is None or not markers[name].startswith(content):
+                return False
+        elif not (_ENTRY_FOLDER_RE.fullmatch(name) or TEMP_MARKER in name):
+            return False
+    return True
+
+
+_ENTRY_FOLDER_RE = re.compile(r"[0-9a-f]{2}")
 
 
 def _read_small(path: Path, limit: int = 4096) -> bytes | None:
