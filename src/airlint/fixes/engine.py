@@ -18,6 +18,8 @@ result; :func:`locked` serializes airlint processes on one file with ``flock``.
 from __future__ import annotations
 
 import difflib
+import gc
+import hashlib
 import os
 import re
 import stat
@@ -35,6 +37,9 @@ from airlint.rules.suppressions import apply as apply_suppressions
 from airlint.source.reading import DEFAULT_MAX_BYTES, open_regular, read_capped
 
 MAX_ROUNDS = 10
+_COLLECT_BYTES = 1 << 20
+"""From this size on, the tree of each lint is freed at once rather than by the next garbage
+collection (which costs more than it saves on small files)."""
 TEMP_MARKER = writer.TEMP_MARKER
 
 
@@ -125,15 +130,21 @@ class _Lint:
     """One lint of some bytes: every rule's findings, and those the user sees.
 
     ``raw`` has all rules and no suppression (for the AL001/AL002 check); ``visible`` has the
-    enabled rules, suppression comments applied (and AL900): only its fixes are applied.
+    enabled rules, suppression comments applied (and AL900): only its fixes are applied. Both
+    are detached: the scanned tree is dropped as soon as the findings are known, so a fix
+    holds one tree at a time, not one per round.
     """
 
     def __init__(self, data: bytes, path: str, options: LintOptions) -> None:
-        self.raw = lint_bytes(data, path, replace(options, enabled=lambda code: True))
-        shown = apply_suppressions(self.raw, options)
+        raw = lint_bytes(data, path, replace(options, enabled=lambda code: True))
+        shown = apply_suppressions(raw, options)
+        self.raw = raw.detached()
         self.visible = replace(
-            shown, findings=[f for f in shown.findings if options.enabled(f.code)]
+            shown.detached(), findings=[f for f in shown.findings if options.enabled(f.code)]
         )
+        del raw, shown
+        if len(data) >= _COLLECT_BYTES:
+            gc.collect()  # a tree is a cycle (elements and their document): free it now
 
 
 def fix_bytes(data: bytes, path: str, options: FixOptions | None = None) -> FixOutcome:
@@ -144,7 +155,7 @@ def fix_bytes(data: bytes, path: str, options: FixOptions | None = None) -> FixO
     applied: list[Applied] = []
     refused: list[Refused] = []
     left_out: set[tuple[str, str]] = set()  # (code, message) of refused fixes: not offered again
-    seen = {current}
+    seen = {hashlib.sha256(current).digest()}  # digests: not a copy of the bytes per round
     for round_number in range(1, MAX_ROUNDS + 1):
         offered = [f for f in lint.visible.findings if not _was_refused(f, left_out)]
         accepted = _select(offered, options.unsafe, options.consented)
@@ -186,9 +197,10 @@ def fix_bytes(data: bytes, path: str, options: FixOptions | None = None) -> FixO
             applied.append(Applied(fix, tuple(findings), round_number, line, spans))
         pieces = pieces.apply(edits)
         current, lint = new, new_lint
-        if current in seen:
+        digest = hashlib.sha256(current).digest()
+        if digest in seen:
             break  # fixes that undo each other
-        seen.add(current)
+        seen.add(digest)
     changes = pieces.changes(data)
     if splice(data, changes) != current:  # the composed edits must explain every changed byte
         return _outcome(

@@ -15,11 +15,13 @@ another case, a stray ``<``, an unterminated comment or tag, text outside the ro
 from __future__ import annotations
 
 import re
+from array import array
 from bisect import bisect_right
 from collections import Counter
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
-from typing import NamedTuple
+from sys import intern
+from typing import NamedTuple, overload
 from xml.parsers import expat
 
 _NAME = rb"[A-Za-z_:][-A-Za-z0-9_:.]*"
@@ -68,6 +70,61 @@ class Token(NamedTuple):
     end: int
 
 
+KINDS = ("text", "start", "end", "comment", "cdata", "pi", "doctype", "error")
+_KIND_CODES = {kind: code for code, kind in enumerate(KINDS)}
+
+
+class Tokens(Sequence[Token]):
+    """A document's tokens, kept compact (a kind byte and an end offset each; a token starts
+    where the one before it ends): a :class:`Token` is made only when one is read, so the
+    list costs 9 bytes a token instead of a tuple and its integers."""
+
+    __slots__ = ("_ends", "_kinds")
+
+    def __init__(self) -> None:
+        self._kinds = bytearray()
+        self._ends = array("q")
+
+    def add(self, kind: str, end: int) -> None:
+        """Append the token of ``kind`` that runs from the last one's end to ``end``."""
+        self._kinds.append(_KIND_CODES[kind])
+        self._ends.append(end)
+
+    def __len__(self) -> int:
+        return len(self._ends)
+
+    @overload
+    def __getitem__(self, index: int) -> Token: ...
+
+    @overload
+    def __getitem__(self, index: slice) -> list[Token]: ...
+
+    def __getitem__(self, index: int | slice) -> Token | list[Token]:
+        if isinstance(index, slice):
+            return [self[at] for at in range(*index.indices(len(self)))]
+        end = self._ends[index]  # IndexError as a list's
+        at = index + len(self) if index < 0 else index
+        return Token(KINDS[self._kinds[at]], self._ends[at - 1] if at else 0, end)
+
+    def __iter__(self) -> Iterator[Token]:
+        start = 0
+        for code, end in zip(self._kinds, self._ends):
+            yield Token(KINDS[code], start, end)
+            start = end
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, Tokens):
+            return self._kinds == other._kinds and self._ends == other._ends
+        if isinstance(other, list):
+            return list(self) == other
+        return NotImplemented
+
+    __hash__ = None  # type: ignore[assignment]  # mutable, as a list
+
+    def __repr__(self) -> str:
+        return f"Tokens({list(self)!r})"
+
+
 @dataclass(frozen=True)
 class Problem:
     """A place where the input is not what xml-light accepts. ``[start, end)`` are byte offsets."""
@@ -87,6 +144,10 @@ class Attribute(NamedTuple):
     value_end: int
     quote: bytes
     value: str
+
+
+_NO_CHILDREN: tuple[Element, ...] = ()
+"""The children of a leaf, shared: most elements have none, and an empty list costs 56 bytes."""
 
 
 class Element:
@@ -118,13 +179,20 @@ class Element:
         self.end = end
         self.document = document
         self.parent = parent
-        self.children: list[Element] = []
+        self.children: Sequence[Element] = _NO_CHILDREN  # a list from the first child on
         self.self_closing = self_closing
         self.close: tuple[int, int] | None = None
         self._attributes: list[Attribute] | None = None
 
     def __repr__(self) -> str:
         return f"Element({self.name!r}, {self.start}, {self.end})"
+
+    def adopt(self, child: Element) -> None:
+        """Append ``child`` to :attr:`children` (the builders' one way to add a child)."""
+        if isinstance(self.children, list):
+            self.children.append(child)
+        else:
+            self.children = [child]
 
     @property
     def attributes(self) -> list[Attribute]:
@@ -171,7 +239,7 @@ class Source:
         self.data = data
         self.bom = data.startswith(_BOM)
         self.encoding = _detect_encoding(data)
-        self._line_starts: list[int] | None = None
+        self._line_starts: array[int] | None = None
         self._one_byte = self.encoding == "latin-1" or data.isascii()  # a byte is a character
         self._marks: dict[int, tuple[list[int], list[int]]] = {}  # long lines: (offsets, columns)
 
@@ -187,9 +255,10 @@ class Source:
         """Decode the bytes ``[start, end)`` in the file's encoding."""
         return self.data[start:end].decode(self.encoding, "replace")
 
-    def line_starts(self) -> list[int]:
+    def line_starts(self) -> Sequence[int]:
+        """The offset where each line starts (compact: 8 bytes a line)."""
         if self._line_starts is None:
-            starts = [0]
+            starts = array("q", [0])
             find = self.data.find
             position = find(b"\n")
             while position >= 0:
@@ -256,19 +325,20 @@ class Document(Source):
 
     def __init__(self, data: bytes, lossless: bool = False) -> None:
         super().__init__(data)
-        self._tokens: list[Token] | None = None
+        self._tokens: Tokens | None = None
         self.problems: list[Problem] = []
         self.roots: list[Element] = []
         self.fast = not lossless and _fast_build(self)
         if not self.fast:
             self.roots = []
-            self._tokens = []
+            self._tokens = Tokens()
             _Builder(self).run()
 
     @property
-    def tokens(self) -> list[Token]:
-        if self._tokens is None:
-            self._tokens = Document(self.data, lossless=True).tokens
+    def tokens(self) -> Tokens:
+        if self._tokens is None:  # the fast path: tokenize, without a second tree
+            self._tokens = Tokens()
+            _Builder(self).run(build=False)
         return self._tokens
 
     @property
@@ -345,7 +415,7 @@ def _fast_build(document: Document) -> bool:
         mark(position, end)
         parent = stack[-1] if stack else None
         element = Element(
-            data[position + 1 : name_end].decode("ascii"),
+            intern(data[position + 1 : name_end].decode("ascii")),
             position,
             end,
             document,
@@ -355,7 +425,7 @@ def _fast_build(document: Document) -> bool:
         if parent is None:
             roots.append(element)
         else:
-            parent.children.append(element)
+            parent.adopt(element)
         stack.append(element)
 
     def end(_name: str) -> None:
@@ -480,12 +550,12 @@ def _parse_tag_attributes(
             group = 2 if plain.start(2) >= 0 else 3
             attributes.append(
                 Attribute(
-                    plain.group(1).decode("ascii"),
+                    intern(plain.group(1).decode("ascii")),
                     plain.start(1),
                     plain.end(),
                     plain.start(group),
                     plain.end(group),
-                    data[plain.start(group) - 1 : plain.start(group)],
+                    b'"' if group == 2 else b"'",
                     plain.group(group).decode(encoding, "replace"),
                 )
             )
@@ -505,7 +575,7 @@ def _parse_tag_attributes(
         raw = _unescape(data[value_start:value_end], quote)
         attributes.append(
             Attribute(
-                name=head.group(2).decode("ascii"),
+                name=intern(head.group(2).decode("ascii")),
                 start=head.start(2),
                 end=value_end + 1,
                 value_start=value_start,
@@ -526,9 +596,12 @@ class _Builder:
         self.open_names: Counter[str] = Counter()  # names on the stack: O(1) end-tag matching
         self.broken_tag = False  # the last token was bytes that form no construct
 
-    def run(self) -> None:
+    def run(self, build: bool = True) -> None:
+        """Tokenize the document and, with ``build``, build its tree and record its problems."""
         document, data = self.document, self.document.data
-        tokens, problem = document.tokens, self.problem
+        tokens, problem = document._tokens, self.problem
+        assert tokens is not None
+        add = tokens.add
         position, length = 0, len(data)
         while position < length:
             match = _TOKEN_RE.match(data, position)
@@ -536,35 +609,44 @@ class _Builder:
             kind = match.lastgroup or "stray"
             end = match.end()
             if kind == "start":
-                name = _NAME_RE.match(data, position + 1)
-                assert name is not None
-                self.open(position, end, name.end(), data[end - 2] == 0x2F)
+                if build:
+                    name = _NAME_RE.match(data, position + 1)
+                    assert name is not None
+                    self.open(position, end, name.end(), data[end - 2] == 0x2F)
             elif kind == "slowtag":
                 name_end = match.end()
                 _, closing = _parse_tag_attributes(data, name_end, document)
                 if closing is None:
                     kind = "error"
                     end = position + 1
-                    problem(position, name_end, "start tag is not terminated properly")
+                    if build:
+                        problem(position, name_end, "start tag is not terminated properly")
                 else:
                     kind = "start"
                     end = closing[0]
-                    self.open(position, end, name_end, closing[1])
+                    if build:
+                        self.open(position, end, name_end, closing[1])
+            elif kind == "unterminated":
+                kind = "error"
+                if build:
+                    problem(position, min(end, position + 4), "construct is not terminated")
+            elif kind == "stray":
+                kind = "error"
+                if build:
+                    problem(position, end, "'<' does not start a tag")
+            elif not build:
+                pass
             elif kind == "end":
                 self.close(position, end)
             elif kind == "text":
                 self.text(position, end)
             elif kind == "cdata" and not self.stack and not self.broken_tag:
                 problem(position, position + 1, "text outside the root element (a CDATA section)")
-            elif kind == "unterminated":
-                kind = "error"
-                problem(position, min(end, position + 4), "construct is not terminated")
-            elif kind == "stray":
-                kind = "error"
-                problem(position, end, "'<' does not start a tag")
-            tokens.append(Token(kind, position, end))
+            add(kind, end)
             self.broken_tag = kind == "error"
             position = end
+        if not build:
+            return
         for element in reversed(self.stack):
             problem(element.start, element.end, f"element <{element.name}> is never closed")
         if not document.roots:
@@ -599,13 +681,13 @@ class _Builder:
 
     def open(self, start: int, end: int, name_end: int, self_closing: bool) -> None:
         document = self.document
-        name = document.data[start + 1 : name_end].decode("ascii")
+        name = intern(document.data[start + 1 : name_end].decode("ascii"))
         parent = self.stack[-1] if self.stack else None
         element = Element(name, start, end, document, parent, self_closing=self_closing)
         if parent is None:
             document.roots.append(element)
         else:
-            parent.children.append(element)
+            parent.adopt(element)
         if not self_closing:
             self.stack.append(element)
             self.open_names[name] += 1
