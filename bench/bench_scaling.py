@@ -7,6 +7,10 @@ timing (tests/test_big_input.py); this script is for people who want to see the 
     python bench/bench_scaling.py            # every case at its base size
     python bench/bench_scaling.py --scale 4  # bigger base sizes
     python bench/bench_scaling.py nested motors
+
+A last line gives the memory per byte of input of linting and of fixing the ``dense`` case
+(the tracemalloc peak over the file's size); tests/test_robustness.py bounds the same ratio
+for a whole ``airlint`` process on 50 MB.
 """
 
 from __future__ import annotations
@@ -15,8 +19,10 @@ import argparse
 import math
 import sys
 import time
+import tracemalloc
 from typing import Callable
 
+from airlint.fixes.engine import fix_bytes
 from airlint.rules.engine import lint_bytes
 from airlint.source.scanner import scan
 
@@ -144,6 +150,17 @@ def measure(data: bytes, what: str) -> float:
     return best
 
 
+def memory_per_byte(data: bytes, run: Callable[[bytes], object]) -> float:
+    """The tracemalloc peak of ``run(data)`` over ``len(data)``."""
+    tracemalloc.start()
+    try:
+        run(data)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    return peak / len(data)
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
     parser.add_argument("cases", nargs="*", help=f"cases to run (all): {', '.join(CASES)}")
@@ -162,6 +179,10 @@ def main(argv: list[str]) -> int:
             f"{name:22} {len(make(size)):12,} {times[0]:8.3f} {ratios[0]:6.2f} {ratios[1]:6.2f}",
             flush=True,
         )
+    data = dense(max(1, int(CASES["dense"][1] * args.scale)))
+    lint = memory_per_byte(data, lambda d: lint_bytes(d, "bench.xml"))
+    fix = memory_per_byte(data, lambda d: fix_bytes(d, "bench.xml"))
+    print(f"memory per byte of input ({len(data):,} bytes, dense): lint {lint:.1f}, fix {fix:.1f}")
     return 0
 
 

@@ -205,6 +205,66 @@ def test_p3_an_include_that_is_a_fifo_is_not_read(home: Path) -> None:
     assert walk.airframes == []  # and it returned: nothing blocked
 
 
+# --- 4: memory per byte of input ----------------------------------------------------------
+
+MB = 1_000_000
+CHECK_BYTES_PER_BYTE = 10  # measured 8.6 (was 12.7 and more); the tree's elements dominate
+FIX_BYTES_PER_BYTE = 13  # measured 11.2 (was 20 and more): one tree and three copies at most
+DENSE_SECTION = (
+    b'  <section name="S" prefix="S_">\n'
+    + b'    <define name="GAIN" value="12.5" unit="m"/>\n' * 8
+    + b"  </section>\n"
+)
+MEASURE_PEAK = (
+    "import resource, sys\n"
+    "from airlint.cli import main\n"
+    "try:\n"
+    "    main(sys.argv[1:])\n"
+    "except SystemExit:\n"
+    "    pass\n"
+    "sys.stderr.write(f'peak={resource.getrusage(resource.RUSAGE_SELF).ru_maxrss}\\n')\n"
+)
+
+
+def dense_airframe(size: int) -> bytes:
+    """About ``size`` bytes of one-line defines in small sections, the densest elements a real
+    airframe has, with a duplicated SCALE (AL107, a safe fix) in ten mixing tables."""
+    mixing = GOOD.read_bytes().split(b"<airframe", 1)[1].split(b">", 1)[1].rsplit(b"</", 1)[0]
+    fixable = mixing.replace(b'<define name="SCALE"', b'<define name="SCALE" value="256"/>\n'
+                             b'    <define name="SCALE"', 1)  # fmt: skip
+    assert fixable != mixing
+    block = DENSE_SECTION * (size // 10 // len(DENSE_SECTION)) + fixable
+    return b'<?xml version="1.0"?>\n<airframe name="big">\n' + block * 10 + b"</airframe>\n"
+
+
+def peak_bytes(*arguments: str) -> int:
+    """The peak resident memory of ``airlint ARGUMENTS`` run in a fresh process."""
+    import subprocess  # noqa: PLC0415 (only this test starts a process)
+
+    done = subprocess.run(
+        [sys.executable, "-c", MEASURE_PEAK, *arguments],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    return int(done.stderr.rsplit("peak=", 1)[1]) * 1024  # ru_maxrss is in KiB on Linux
+
+
+@pytest.mark.slow  # whole-corpus or heavy: the full suite and CI run it
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="ru_maxrss in KiB: Linux")
+def test_p4_memory_per_byte_of_input_is_a_small_constant(tmp_path: Path) -> None:
+    """Peak memory over the file's size, interpreter included, for a ~50 MB airframe."""
+    path = tmp_path / "big.xml"
+    data = dense_airframe(50 * MB)
+    path.write_bytes(data)
+    check = peak_bytes("check", "--isolated", "--no-cache", "--max-file-size", "1G", str(path))
+    fix = peak_bytes("fix", "--isolated", "--max-file-size", "1G", str(path))
+    fixed = path.read_bytes()
+    assert fixed != data and len(fixed) < len(data)  # the fixes ran: ten duplicates removed
+    assert check < CHECK_BYTES_PER_BYTE * len(data), f"check: {check / len(data):.1f}x"
+    assert fix < FIX_BYTES_PER_BYTE * len(data), f"fix: {fix / len(data):.1f}x"
+
+
 # --- 5: deep folders ----------------------------------------------------------------------
 
 
