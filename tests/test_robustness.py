@@ -208,8 +208,8 @@ def test_p3_an_include_that_is_a_fifo_is_not_read(home: Path) -> None:
 # --- 4: memory per byte of input ----------------------------------------------------------
 
 MB = 1_000_000
-CHECK_BYTES_PER_BYTE = 10  # measured 8.6 (was 12.7 and more); the tree's elements dominate
-FIX_BYTES_PER_BYTE = 13  # measured 11.2 (was 20 and more): one tree and three copies at most
+CHECK_BYTES_PER_BYTE = 10  # measured 8.6; the tree's elements dominate
+FIX_BYTES_PER_BYTE = 13  # measured 11.2: one tree and at most three copies of the bytes
 DENSE_SECTION = (
     b'  <section name="S" prefix="S_">\n'
     + b'    <define name="GAIN" value="12.5" unit="m"/>\n' * 8
