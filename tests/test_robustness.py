@@ -205,6 +205,66 @@ def test_p3_an_include_that_is_a_fifo_is_not_read(home: Path) -> None:
     assert walk.airframes == []  # and it returned: nothing blocked
 
 
+# --- 4: memory per byte of input ----------------------------------------------------------
+
+MB = 1_000_000
+CHECK_BYTES_PER_BYTE = 10  # measured 8.6; the tree's elements dominate
+FIX_BYTES_PER_BYTE = 13  # measured 11.2: one tree and at most three copies of the bytes
+DENSE_SECTION = (
+    b'  <section name="S" prefix="S_">\n'
+    + b'    <define name="GAIN" value="12.5" unit="m"/>\n' * 8
+    + b"  </section>\n"
+)
+MEASURE_PEAK = (
+    "import resource, sys\n"
+    "from airlint.cli import main\n"
+    "try:\n"
+    "    main(sys.argv[1:])\n"
+    "except SystemExit:\n"
+    "    pass\n"
+    "sys.stderr.write(f'peak={resource.getrusage(resource.RUSAGE_SELF).ru_maxrss}\\n')\n"
+)
+
+
+def dense_airframe(size: int) -> bytes:
+    """About ``size`` bytes of one-line defines in small sections, the densest elements a real
+    airframe has, with a duplicated SCALE (AL107, a safe fix) in ten mixing tables."""
+    mixing = GOOD.read_bytes().split(b"<airframe", 1)[1].split(b">", 1)[1].rsplit(b"</", 1)[0]
+    fixable = mixing.replace(b'<define name="SCALE"', b'<define name="SCALE" value="256"/>\n'
+                             b'    <define name="SCALE"', 1)  # fmt: skip
+    assert fixable != mixing
+    block = DENSE_SECTION * (size // 10 // len(DENSE_SECTION)) + fixable
+    return b'<?xml version="1.0"?>\n<airframe name="big">\n' + block * 10 + b"</airframe>\n"
+
+
+def peak_bytes(*arguments: str) -> int:
+    """The peak resident memory of ``airlint ARGUMENTS`` run in a fresh process."""
+    import subprocess  # noqa: PLC0415 (only this test starts a process)
+
+    done = subprocess.run(
+        [sys.executable, "-c", MEASURE_PEAK, *arguments],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    return int(done.stderr.rsplit("peak=", 1)[1]) * 1024  # ru_maxrss is in KiB on Linux
+
+
+@pytest.mark.slow  # whole-corpus or heavy: the full suite and CI run it
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="ru_maxrss in KiB: Linux")
+def test_p4_memory_per_byte_of_input_is_a_small_constant(tmp_path: Path) -> None:
+    """Peak memory over the file's size, interpreter included, for a ~50 MB airframe."""
+    path = tmp_path / "big.xml"
+    data = dense_airframe(50 * MB)
+    path.write_bytes(data)
+    check = peak_bytes("check", "--isolated", "--no-cache", "--max-file-size", "1G", str(path))
+    fix = peak_bytes("fix", "--isolated", "--max-file-size", "1G", str(path))
+    fixed = path.read_bytes()
+    assert fixed != data and len(fixed) < len(data)  # the fixes ran: ten duplicates removed
+    assert check < CHECK_BYTES_PER_BYTE * len(data), f"check: {check / len(data):.1f}x"
+    assert fix < FIX_BYTES_PER_BYTE * len(data), f"fix: {fix / len(data):.1f}x"
+
+
 # --- 5: deep folders ----------------------------------------------------------------------
 
 
@@ -297,6 +357,79 @@ def test_p9_a_full_disk_leaves_no_temporary_or_empty_file(
     assert left == []  # no temporary file, no 0-byte marker
     assert run_cli(capsys, "check", "--isolated", "a.xml")[0] == 0  # repaired on the next run
     assert (tmp_path / ".airlint_cache" / ".gitignore").read_text() == "*\n"
+
+
+@pytest.mark.parametrize("failing", ["write", "replace"])
+def test_p9_a_failed_entry_write_leaves_nothing_behind(
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+    private_cache: Path,
+    failing: str,
+) -> None:
+    shutil.copy(GOOD, tmp_path / "a.xml")
+    monkeypatch.chdir(tmp_path)
+    assert run_cli(capsys, "check", "--isolated", "a.xml")[0] == 0  # the markers, an entry
+    for entries in private_cache.glob("??"):
+        shutil.rmtree(entries)
+    markers = sorted(p.name for p in private_cache.iterdir())
+    assert markers == [".gitignore", "CACHEDIR.TAG"]
+    real = getattr(os, failing)
+
+    def full(*args: Any, **kwargs: Any) -> Any:
+        if any(".json" in str(arg) for arg in args) or failing == "write":
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(os, failing, full)
+    status = run_cli(capsys, "check", "--isolated", "a.xml")[0]
+    monkeypatch.setattr(os, failing, real)
+    assert status == 0
+    assert sorted(p.name for p in private_cache.iterdir()) == markers  # no entry folder left
+    assert not [p for p in private_cache.rglob("*") if p.is_file() and p.name not in markers]
+
+
+@pytest.mark.parametrize("damage", [b"", b"Signature: 8a47"])
+def test_p9_markers_cut_short_are_repaired(
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+    damage: bytes,
+) -> None:
+    """What a full disk left with the old writer: an empty .gitignore, a tag cut short."""
+    shutil.copy(GOOD, tmp_path / "a.xml")
+    folder = tmp_path / ".airlint_cache"
+    folder.mkdir(mode=0o700)
+    (folder / "CACHEDIR.TAG").write_bytes(damage)
+    (folder / ".gitignore").write_bytes(b"")
+    (folder / "ab").mkdir()
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("AIRLINT_CACHE_DIR")
+    status, _, err = run_cli(capsys, "check", "--isolated", "a.xml")
+    assert status == 0 and err == ""
+    assert (folder / "CACHEDIR.TAG").read_text().startswith("Signature: 8a477f597d28d172")
+    assert (folder / ".gitignore").read_text() == "*\n"
+    assert len(list(folder.rglob("*.json"))) == 1  # and the cache is used
+
+
+@pytest.mark.parametrize("other", ["notes.txt", "public"])
+def test_p9_a_damaged_tag_in_a_folder_not_airlint_s_is_not_repaired(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], other: str
+) -> None:
+    shutil.copy(GOOD, tmp_path / "a.xml")
+    folder = tmp_path / ".airlint_cache"
+    folder.mkdir(mode=0o700)
+    (folder / "CACHEDIR.TAG").write_bytes(b"")
+    if other == "public":
+        folder.chmod(0o755)  # not a folder airlint made
+    else:
+        (folder / other).write_text("mine\n")
+    before = sorted((p.name, p.read_bytes()) for p in folder.iterdir())
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("AIRLINT_CACHE_DIR")
+    status, _, err = run_cli(capsys, "check", "--isolated", "a.xml")
+    assert status == 0 and "is not airlint's cache" in err
+    assert sorted((p.name, p.read_bytes()) for p in folder.iterdir()) == before
 
 
 def _cached_tree(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
@@ -555,6 +688,83 @@ def test_p13_escape_path_follows_github_escaping() -> None:
     assert escape_path("a%b\r\n\x1b.xml") == "a%25b%0D%0A%1B.xml"
     assert escape_path(os.fsdecode(b"\xff.xml")) == "%FF.xml"
     assert escape_path("plain/path.xml") == "plain/path.xml"
+
+
+# --- 12: the Paparazzi root a repository may choose ---------------------------------------
+
+
+@pytest.fixture
+def repo(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """A repository (``.git``) with an airframe that includes ``secret.xml``, and a
+    ``secret.xml`` outside it, as the current folder."""
+    repo = tmp_path / "repo"
+    (repo / ".git").mkdir(parents=True)
+    (repo / "a.xml").write_bytes(
+        GOOD.read_bytes().replace(b"</airframe>", b'<include href="secret.xml"/></airframe>')
+    )
+    (tmp_path / "secret.xml").write_text('<airframe name="s"/>\n')
+    monkeypatch.chdir(repo)
+    monkeypatch.delenv("PAPARAZZI_HOME", raising=False)
+    return repo
+
+
+@pytest.mark.parametrize("command", ["check", "fix"])
+@pytest.mark.parametrize("value", ["/", "..", "link"])
+def test_p12_a_configured_root_outside_the_repository_is_a_usage_error(
+    repo: Path, capsys: pytest.CaptureFixture[str], command: str, value: str
+) -> None:
+    (repo / "link").symlink_to(repo.parent)  # inside by name, outside in fact
+    (repo / "airlint.toml").write_text(f'paparazzi-home = "{value}"\n')
+    status, out, err = run_cli(capsys, command, "a.xml")
+    assert (status, out) == (2, "")
+    assert err.startswith("airlint: error: airlint.toml: paparazzi-home ")
+    assert "may send includes only into its own folder or repository" in err
+
+
+def test_p12_the_invocation_may_name_a_root_outside_the_repository(
+    repo: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (repo / "airlint.toml").write_text('paparazzi-home = ".."\n')
+    monkeypatch.setenv("PAPARAZZI_HOME", str(repo.parent))  # the same tree: agreed
+    assert run_cli(capsys, "check", "--no-cache", "a.xml")[0] == 0
+    monkeypatch.delenv("PAPARAZZI_HOME")
+    assert run_cli(capsys, "check", "--no-cache", "--paparazzi-home", "..", "a.xml")[0] == 0
+    (repo / "airlint.toml").unlink()
+    override = ["--config", 'paparazzi-home = ".."']
+    assert run_cli(capsys, "check", "--no-cache", *override, "a.xml")[0] == 0
+    elsewhere = repo.parent / "elsewhere"
+    elsewhere.mkdir()
+    (repo / "airlint.toml").write_text('paparazzi-home = ".."\n')
+    monkeypatch.setenv("PAPARAZZI_HOME", str(elsewhere))  # another tree: not agreed
+    assert run_cli(capsys, "check", "--no-cache", "a.xml")[0] == 2
+
+
+def test_p12_a_root_inside_the_repository_is_accepted(
+    repo: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (repo / "paparazzi").mkdir()
+    (repo / "airlint.toml").write_text('paparazzi-home = "paparazzi"\n')
+    assert run_cli(capsys, "check", "--no-cache", "a.xml")[0] == 0
+    (repo / "airlint.toml").unlink()
+    (repo / "conf").mkdir()  # a subfolder's configuration may name the work tree above it
+    shutil.move(repo / "a.xml", repo / "conf" / "a.xml")
+    (repo / "conf" / "airlint.toml").write_text('paparazzi-home = ".."\n')
+    assert run_cli(capsys, "check", "--no-cache", "conf/a.xml")[0] == 0
+    shutil.rmtree(repo / ".git")  # no work tree: the configuration's folder alone
+    status, _, err = run_cli(capsys, "check", "--no-cache", "conf/a.xml")
+    assert status == 2 and "paparazzi-home" in err
+
+
+@pytest.mark.parametrize("command", ["check", "fix"])
+def test_p12_a_paparazzi_home_that_does_not_exist_is_a_usage_error(
+    repo: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], command: str
+) -> None:
+    missing = repo / "no-such-tree"
+    monkeypatch.setenv("PAPARAZZI_HOME", str(missing))
+    status, out, err = run_cli(capsys, command, "a.xml")
+    assert (status, out) == (2, "")
+    assert err == f"airlint: error: PAPARAZZI_HOME {missing}: no such folder\n"
+    assert run_cli(capsys, command, "--paparazzi-home", ".", "a.xml")[0] != 2  # not used
 
 
 # --- keep the module honest ---------------------------------------------------------------
