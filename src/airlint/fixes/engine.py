@@ -23,6 +23,9 @@ import hashlib
 import os
 import re
 import stat
+import sys
+from bisect import bisect_left, bisect_right, insort
+from collections import Counter
 from collections.abc import Iterable, Iterator, Sequence
 from contextlib import contextmanager, suppress
 from dataclasses import dataclass, field, replace
@@ -35,6 +38,7 @@ from airlint.rules.base import LintOptions
 from airlint.rules.engine import FileReport, lint_bytes
 from airlint.rules.suppressions import apply as apply_suppressions
 from airlint.source.reading import DEFAULT_MAX_BYTES, open_regular, read_capped
+from airlint.source.scanner import Source
 
 MAX_ROUNDS = 10
 _COLLECT_BYTES = 1 << 20
@@ -150,7 +154,7 @@ class _Lint:
 def fix_bytes(data: bytes, path: str, options: FixOptions | None = None) -> FixOutcome:
     """Fix one file's bytes in memory. Never raises for any input."""
     options = options or FixOptions()
-    current, pieces = data, _Pieces(len(data))
+    current, pieces, origin = data, _Pieces(len(data)), Source(data)
     lint = first = _Lint(current, path, options.lint)
     applied: list[Applied] = []
     refused: list[Refused] = []
@@ -181,7 +185,7 @@ def fix_bytes(data: bytes, path: str, options: FixOptions | None = None) -> FixO
         ):
             kept, new_lint, rejected = _without_unannounced(current, path, options, accepted, lint)
             for fix, (findings, reason) in rejected.items():
-                line = _original_line(data, pieces, findings[0].start)
+                line = _original_line(origin, pieces, findings[0].start)
                 refused.append(Refused(fix, tuple(findings), round_number, line, reason))
                 left_out.update((finding.code, fix.message) for finding in findings)
             if not kept:
@@ -189,7 +193,7 @@ def fix_bytes(data: bytes, path: str, options: FixOptions | None = None) -> FixO
             accepted, edits = kept, _edits(kept)
             new = splice(current, edits)
         for fix, findings in accepted.items():
-            line = _original_line(data, pieces, findings[0].start)
+            line = _original_line(origin, pieces, findings[0].start)
             spans = tuple(
                 (pieces.original_offset(e.start, False), pieces.original_offset(e.end, True))
                 for e in fix.edits
@@ -220,8 +224,8 @@ def _edits(accepted: dict[Fix, list[Finding]]) -> list[Edit]:
     return sorted((e for fix in accepted for e in fix.edits), key=lambda e: e.start)
 
 
-def _original_line(data: bytes, pieces: _Pieces, offset: int) -> int:
-    return data.count(b"\n", 0, pieces.original_offset(offset, False)) + 1
+def _original_line(origin: Source, pieces: _Pieces, offset: int) -> int:
+    return bisect_right(origin.line_starts(), pieces.original_offset(offset, False))
 
 
 def _was_refused(finding: Finding, left_out: set[tuple[str, str]]) -> bool:
@@ -264,7 +268,7 @@ def _select(
 
 def _choose(findings: Sequence[Finding], applicability: str) -> dict[Fix, list[Finding]]:
     accepted: dict[Fix, list[Finding]] = {}
-    taken: list[Edit] = []
+    taken: list[tuple[int, int]] = []  # the accepted edits' spans, sorted: they never conflict
     for finding in findings:
         fix = finding.fix
         if fix is None or not fix.edits or fix.applicability != applicability:
@@ -272,11 +276,27 @@ def _choose(findings: Sequence[Finding], applicability: str) -> dict[Fix, list[F
         if fix in accepted:
             accepted[fix].append(finding)
             continue
-        if not _well_formed(fix.edits) or any(_conflict(a, b) for a in fix.edits for b in taken):
+        if not _well_formed(fix.edits) or any(_conflicts_with(edit, taken) for edit in fix.edits):
             continue  # a conflicting fix is offered again in the next round
         accepted[fix] = [finding]
-        taken.extend(fix.edits)
+        for edit in fix.edits:
+            insort(taken, (edit.start, edit.end))
     return accepted
+
+
+def _conflicts_with(edit: Edit, taken: list[tuple[int, int]]) -> bool:
+    """Whether ``edit`` conflicts with one of ``taken`` (sorted spans that do not conflict with
+    each other): only the spans that meet ``[edit.start, edit.end]`` can, and those are
+    neighbours in the sorted list, so this looks at a few of them, not all."""
+    index = bisect_right(taken, (edit.end, sys.maxsize))  # every span starting by edit.end
+    while index > 0:
+        index -= 1
+        start, end = taken[index]
+        if end < edit.start:
+            break  # disjoint and sorted: every span before this one ends earlier still
+        if _conflict(edit, Edit(start, end, b"")):
+            return True
+    return False
 
 
 def _well_formed(edits: Sequence[Edit]) -> bool:
@@ -295,19 +315,59 @@ def _conflict(a: Edit, b: Edit) -> bool:
     return a.start < b.end and b.start < a.end
 
 
-def _map(edits: Sequence[Edit], offset: int, at_end: bool) -> int:
-    """Where a start (or end) ``offset`` of the old bytes lands in the new bytes.
+class _Mapper:
+    """Where offsets of the old bytes land in the new bytes that ``edits`` (sorted, pairwise
+    well-formed) make: each lookup is a binary search, not a walk over the edits."""
 
-    An offset inside a replaced span goes to the start (or end) of its replacement.
-    """
-    delta = 0
-    for edit in edits:
-        if offset < edit.start or (at_end and offset == edit.start):
-            break
+    def __init__(self, edits: Sequence[Edit]) -> None:
+        self.edits = edits
+        self.starts = [edit.start for edit in edits]
+        self.deltas = [0]  # the length change of the edits before each one
+        for edit in edits:
+            self.deltas.append(self.deltas[-1] + len(edit.content) - (edit.end - edit.start))
+
+    def __call__(self, offset: int, at_end: bool) -> int:
+        """Where a start (or end) ``offset`` lands. An offset inside a replaced span goes to
+        the start (or end) of its replacement."""
+        count = (bisect_left if at_end else bisect_right)(self.starts, offset)
+        if count == 0:
+            return offset
+        edit = self.edits[count - 1]  # only the last edit at or before offset can hold it
         if offset < edit.end or (at_end and offset == edit.end):
-            return edit.start + delta + (len(edit.content) if at_end else 0)
-        delta += len(edit.content) - (edit.end - edit.start)
-    return offset + delta
+            return edit.start + self.deltas[count - 1] + (len(edit.content) if at_end else 0)
+        return offset + self.deltas[count]
+
+
+class _SpanIndex:
+    """Spans ``(start, end)`` keyed by code, found by where they lie: the ones that may
+    :func:`_overlaps` a query are those meeting it, found by a binary search over the starts and
+    a walk back bounded by the largest end so far."""
+
+    def __init__(self, spans: Iterable[tuple[str, int, int, int]]) -> None:
+        by_code: dict[str, list[tuple[int, int, int]]] = {}
+        for code, start, end, key in spans:
+            by_code.setdefault(code, []).append((start, end, key))
+        self._spans: dict[str, tuple[list[int], list[int], list[tuple[int, int, int]]]] = {}
+        for code, entries in by_code.items():
+            entries.sort()
+            reach, furthest = [], -1
+            for _, end, _ in entries:
+                furthest = max(furthest, end)
+                reach.append(furthest)
+            self._spans[code] = ([start for start, _, _ in entries], reach, entries)
+
+    def meeting(self, code: str, start: int, end: int) -> Iterator[tuple[int, int, int]]:
+        """Every ``(start, end, key)`` of ``code`` that meets the closed span ``[start, end]``
+        (a superset of those that overlap it), latest start first."""
+        found = self._spans.get(code)
+        if found is None:
+            return
+        starts, reach, entries = found
+        index = bisect_right(starts, end)
+        while index > 0 and reach[index - 1] >= start:
+            index -= 1
+            if entries[index][1] >= start:
+                yield entries[index]
 
 
 def _overlaps(finding: Finding, start: int, end: int) -> bool:
@@ -329,14 +389,18 @@ def _verify(
 ) -> str | None:
     if not _only_inside(old, new, edits):
         return "internal error: bytes outside the fixes' edits changed"
+    mapped = _Mapper(edits)
+    remaining = after.visible.findings
+    index = _SpanIndex((f.code, f.start, f.end, i) for i, f in enumerate(remaining))
     for fix, findings in accepted.items():
         for finding in findings:
-            start, end = _map(edits, finding.start, False), _map(edits, finding.end, True)
+            start, end = mapped(finding.start, False), mapped(finding.end, True)
             if any(
-                f.code == finding.code and _overlaps(f, start, end) for f in after.visible.findings
+                _overlaps(remaining[key], start, end)
+                for _, _, key in index.meeting(finding.code, start, end)
             ):
                 return f"the fix {fix.message!r} did not remove {finding.code}"
-    kept = {_map(edits, f.start, False) for f in before.raw.findings if f.code == "AL001"}
+    kept = {mapped(f.start, False) for f in before.raw.findings if f.code == "AL001"}
     for finding in after.raw.findings:
         if finding.code == "AL002" or (finding.code == "AL001" and finding.start not in kept):
             return f"the fixes would introduce {finding.code}: {finding.message}"
@@ -377,35 +441,31 @@ def unannounced(
     through the edits, or else one whose message is the same up to its numbers (line numbers
     and values a fix moved). Each explains at most one.
     """
-    left = list(before)
+    mapped = _Mapper(edits)
+    spans = [(mapped(old.start, False), mapped(old.end, True)) for old in before]
+    index = _SpanIndex((old.code, *spans[i], i) for i, old in enumerate(before))
+    used = [False] * len(before)  # explained one already: the first unused in order explains
     new: list[Finding] = []
     unmatched: list[Finding] = []
     for finding in after:
-        match = next(
-            (
-                old
-                for old in left
-                if old.code == finding.code
-                and _overlaps(finding, _map(edits, old.start, False), _map(edits, old.end, True))
-            ),
-            None,
-        )
-        if match is None:
-            unmatched.append(finding)
+        keys = [
+            key
+            for start, end, key in index.meeting(finding.code, finding.start, finding.end)
+            if not used[key] and _overlaps(finding, start, end)
+        ]
+        if keys:
+            used[min(keys)] = True
         else:
-            left.remove(match)
+            unmatched.append(finding)
+    shapes = Counter(  # the old findings left, by code and message up to its numbers
+        (old.code, _NUMBER_RE.sub("#", old.message))
+        for key, old in enumerate(before)
+        if not used[key]
+    )
     for finding in unmatched:
-        shape = _NUMBER_RE.sub("#", finding.message)
-        match = next(
-            (
-                old
-                for old in left
-                if old.code == finding.code and _NUMBER_RE.sub("#", old.message) == shape
-            ),
-            None,
-        )
-        if match is not None:
-            left.remove(match)
+        shape = (finding.code, _NUMBER_RE.sub("#", finding.message))
+        if shapes[shape] > 0:
+            shapes[shape] -= 1
         elif finding.code not in allowed and finding.severity >= at_least:
             new.append(finding)
     return new
@@ -473,37 +533,40 @@ class _Pieces:
     def __init__(self, length: int, pieces: list[_Piece] | None = None) -> None:
         self.length = length
         self.pieces: list[_Piece] = [(0, length)] if pieces is None else pieces
+        self._layout: tuple[list[int], list[int], list[int], list[int]] | None = None
 
     @staticmethod
     def _size(piece: _Piece) -> int:
         return piece[1] - piece[0] if isinstance(piece, tuple) else len(piece)
 
-    def _slice(self, start: int, end: int) -> list[_Piece]:
-        out: list[_Piece] = []
-        position = 0
-        for piece in self.pieces:
-            size = self._size(piece)
-            low, high = max(start, position), min(end, position + size)
-            if low < high:
-                skip = low - position
-                out.append(
-                    (piece[0] + skip, piece[0] + skip + high - low)
-                    if isinstance(piece, tuple)
-                    else piece[skip : skip + high - low]
-                )
-            position += size
-        return out
-
     def apply(self, edits: Sequence[Edit]) -> _Pieces:
-        total = sum(self._size(piece) for piece in self.pieces)
+        """The pieces after ``edits`` (sorted, in current offsets): one pass over both."""
         out: list[_Piece] = []
-        cursor = 0
+        pieces, size_of = self.pieces, self._size
+        index = base = cursor = 0  # pieces[index] starts at current offset base
+
+        def take(upto: int) -> None:
+            nonlocal index, base, cursor
+            while cursor < upto and index < len(pieces):
+                piece = pieces[index]
+                size = size_of(piece)
+                if base + size <= cursor:
+                    index, base = index + 1, base + size
+                    continue
+                low, high = cursor - base, min(upto, base + size) - base
+                out.append(
+                    (piece[0] + low, piece[0] + high)
+                    if isinstance(piece, tuple)
+                    else piece[low:high]
+                )
+                cursor = base + high
+
         for edit in edits:
-            out += self._slice(cursor, edit.start)
+            take(edit.start)
             if edit.content:
                 out.append(edit.content)
-            cursor = edit.end
-        out += self._slice(cursor, total)
+            cursor = max(cursor, edit.end)
+        take(sum(size_of(piece) for piece in pieces))
         return _Pieces(self.length, out)
 
     def changes(self, original: bytes) -> tuple[Edit, ...]:
@@ -521,27 +584,47 @@ class _Pieces:
             raw.append(Edit(cursor, self.length, pending))
         return tuple(edit for edit in (_trim(original, e) for e in raw) if edit is not None)
 
+    def _laid_out(self) -> tuple[list[int], list[int], list[int], list[int]]:
+        """Each piece's current start and end, the original end of the last original run before
+        it (0 when none) and the original start of the first one after it (the original length
+        when none): what :meth:`original_offset` looks up."""
+        if self._layout is None:
+            starts, ends, before, after = [], [], [], []
+            position, last = 0, 0
+            for piece in self.pieces:
+                starts.append(position)
+                position += self._size(piece)
+                ends.append(position)
+                before.append(last)
+                if isinstance(piece, tuple):
+                    last = piece[1]
+            following = self.length
+            for piece in reversed(self.pieces):
+                after.append(following)
+                if isinstance(piece, tuple):
+                    following = piece[0]
+            after.reverse()
+            self._layout = (starts, ends, before, after)
+        return self._layout
+
     def original_offset(self, offset: int, at_end: bool) -> int:
         """The original offset that a current ``offset`` comes from.
 
         Inside new bytes it is the start (for an end offset: the end) of the original span
         they replaced.
         """
-        position, before = 0, 0
-        for index, piece in enumerate(self.pieces):
-            size = self._size(piece)
-            inside = position <= offset < position + size or (at_end and offset == position + size)
-            if isinstance(piece, tuple):
-                if inside:
-                    return piece[0] + offset - position
-                before = piece[1]
-            elif inside:
-                if not at_end:
-                    return before
-                after = (p for p in self.pieces[index + 1 :] if isinstance(p, tuple))
-                return next(after, (self.length, self.length))[0]
-            position += size
-        return before
+        starts, ends, before, after = self._laid_out()
+        # the first piece holding offset: [start, end), or [start, end] for an end offset
+        index = bisect_left(ends, offset) if at_end else bisect_right(ends, offset)
+        if index == len(ends) or starts[index] > offset:
+            return self._last_original_end()
+        piece = self.pieces[index]
+        if isinstance(piece, tuple):
+            return piece[0] + offset - starts[index]
+        return after[index] if at_end else before[index]
+
+    def _last_original_end(self) -> int:
+        return next((p[1] for p in reversed(self.pieces) if isinstance(p, tuple)), 0)
 
 
 def _trim(original: bytes, edit: Edit) -> Edit | None:
