@@ -220,6 +220,7 @@ def test_entity_bombs_stop_at_the_first_declaration(make: Any) -> None:
 def test_entity_bombs_give_findings_in_bounded_memory(make: Any) -> None:
     data = make()
     lint_bytes(data, "warm-up.xml")  # imports and caches are not the file's cost
+    fix_bytes(data, "warm-up.xml", FixOptions(unsafe=True))
     tracemalloc.start()
     try:
         report = lint_bytes(data, "bomb.xml")
@@ -230,6 +231,10 @@ def test_entity_bombs_give_findings_in_bounded_memory(make: Any) -> None:
     assert peak < 64 * len(data) + 4_000_000  # the expansions would be 10**9 or 2.5 * 10**9 bytes
     codes = {finding.code for finding in report.findings}
     assert "AL001" in codes  # the DTD is reported, not obeyed
+    assert any(  # and xml-light cannot read it either
+        f.code == "AL002" and f.message.startswith("xml-light: Invalid DTD tag (line ")
+        for f in report.findings
+    )
     assert any(
         f.message.endswith("entity declarations are not allowed in an airframe")
         for f in report.findings

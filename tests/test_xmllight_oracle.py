@@ -9,8 +9,10 @@ recorded in ``test_recorded_verdicts`` are checked without them.
 
 from __future__ import annotations
 
+import re
 import shutil
 import subprocess
+from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
@@ -21,6 +23,7 @@ from airlint.rules.base import Context, LintOptions
 from airlint.rules.engine import lint_bytes
 from airlint.rules.file.reading import dtd_proof
 from airlint.source.scanner import scan
+from airlint.source.xmllight import first_error
 from tests.conftest import CORPUS, ROOT
 
 PROBES: list[tuple[bytes, bool]] = [
@@ -102,11 +105,93 @@ def prover(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return build(tmp_path_factory, "xmllight_prove")
 
 
-def verdicts(oracle: Path, paths: list[Path]) -> list[bool]:
+@dataclass(frozen=True)
+class Answer:
+    """What the oracle said of one file: accepted, or rejected with ``Xml.error_msg``,
+    ``Xml.line``, ``Xml.range`` and ``Xml.abs_range`` (``kind`` ``xml``), with the text of
+    ``Dtd.parse_error`` (``kind`` ``dtd``), or with another exception (``kind`` ``other``)."""
+
+    accepted: bool
+    kind: str = ""
+    message: str = ""
+    line: int = 0
+    range: tuple[int, int] = (0, 0)
+    abs_range: tuple[int, int] = (0, 0)
+    text: str = ""
+
+
+def parse_answer(line: str) -> Answer:
+    if line == "OK":
+        return Answer(True)
+    fields = line.split("\t")
+    if fields[1] == "dtd":
+        return Answer(False, "dtd", fields[2].rsplit(" line ", 1)[0], text=fields[2])
+    if fields[1] == "other":
+        return Answer(False, "other", text=fields[2])
+    first, last = (int(n) for n in fields[3].split("-"))
+    abs_first, abs_last = (int(n) for n in fields[4].split("-"))
+    return Answer(
+        False, "xml", fields[1], int(fields[2]), (first, last), (abs_first, abs_last), fields[5]
+    )
+
+
+def answers(oracle: Path, paths: list[Path]) -> list[Answer]:
     result = subprocess.run([str(oracle), *map(str, paths)], capture_output=True, check=True)
     lines = result.stdout.decode("utf-8", "replace").splitlines()
     assert len(lines) == len(paths)
-    return [line == "OK" for line in lines]
+    return [parse_answer(line) for line in lines]
+
+
+def verdicts(oracle: Path, paths: list[Path]) -> list[bool]:
+    return [answer.accepted for answer in answers(oracle, paths)]
+
+
+_QUOTED_LINE_BREAK_RE = re.compile(rb"=[ \t]*(?:\"[^\"]*\n[^\"]*\"|'[^']*\n[^']*')")
+
+
+def disagreement(data: bytes, answer: Answer) -> str | None:
+    """How AL002 and the port of xml-light's lexer differ from the oracle's answer, or None.
+
+    The port must give xml-light's message, line and both ranges exactly. AL002's first
+    finding must quote xml-light's message and position, start where xml-light's range does,
+    and sit on xml-light's line at its column (columns count characters, xml-light bytes: the
+    column is compared on ASCII lines), except where xml-light's line lags because it does not
+    count the line breaks inside quoted values (``docs/design/xml-light.md``).
+    """
+    if answer.kind == "other":
+        return f"the oracle raised {answer.text}"
+    error = first_error(data)
+    if answer.accepted or error is None:
+        return None if answer.accepted and error is None else f"port: {error}"
+    if answer.kind == "dtd":
+        if not error.dtd or error.text() != answer.text:
+            return f"port: {error.text()} (dtd {error.dtd})"
+    elif (error.message, error.line, error.range, (error.first, error.last), error.text()) != (
+        answer.message, answer.line, answer.range, answer.abs_range, answer.text,
+    ):  # fmt: skip
+        return f"port: {error}"
+    report = lint_bytes(data, "probe.xml", LintOptions(named=False))
+    quoted = [
+        f for f in report.findings if f.code == "AL002" and f.message.startswith("xml-light: ")
+    ]
+    if len(quoted) != 1:
+        return f"{len(quoted)} findings quote xml-light"
+    finding = quoted[0]
+    where = error.where().replace(" character", ", character", 1)
+    if not finding.message.startswith(f"xml-light: {answer.message} ({where}): "):
+        return f"message: {finding.message}"
+    if answer.kind == "dtd":
+        return None
+    if finding.start != answer.abs_range[0]:
+        return f"start {finding.start}, xml-light {answer.abs_range[0]}"
+    if finding.line != answer.line:
+        if _QUOTED_LINE_BREAK_RE.search(data, 0, finding.start) is None:
+            return f"line {finding.line}, xml-light {answer.line}"
+        return None
+    line_start = answer.abs_range[0] - answer.range[0]
+    if data[line_start : finding.start].isascii() and finding.column != answer.range[0] + 1:
+        return f"column {finding.column}, xml-light {answer.range[0]}"
+    return None
 
 
 def test_the_recorded_verdicts_are_the_oracle_s(oracle: Path, tmp_path: Path) -> None:
@@ -119,16 +204,21 @@ def test_the_recorded_verdicts_are_the_oracle_s(oracle: Path, tmp_path: Path) ->
 
 
 @pytest.mark.slow  # whole-corpus or heavy: the full suite and CI run it
-def test_al002_rejects_exactly_what_xml_light_rejects_on_the_corpus(oracle: Path) -> None:
+def test_al002_rejects_what_xml_light_rejects_on_the_corpus_with_its_message(oracle: Path) -> None:
     if not CORPUS.is_dir():
         pytest.skip("the shared Paparazzi corpus is not present")
     paths = sorted(path for path in CORPUS.rglob("*.xml") if path.is_file())
     assert len(paths) > 900
-    disagree = [
-        (str(path.relative_to(CORPUS)), accepted)
-        for path, accepted in zip(paths, verdicts(oracle, paths))
-        if airlint_accepts(path.read_bytes()) != accepted
-    ]
+    disagree = []
+    rejected = 0
+    for path, answer in zip(paths, answers(oracle, paths)):
+        data = path.read_bytes()
+        rejected += not answer.accepted
+        if airlint_accepts(data) != answer.accepted:
+            disagree.append((str(path.relative_to(CORPUS)), answer.text or "OK"))
+        elif (why := disagreement(data, answer)) is not None:
+            disagree.append((str(path.relative_to(CORPUS)), why))
+    assert rejected > 0
     assert disagree == []
 
 
@@ -154,8 +244,21 @@ FRAGMENTS = [
     "<![CDATA[x<y]]>",
     "<a/ >",
     "<SECTION></section>",
+    "&#x41; &#65;",  # xml-light reads no hexadecimal reference
+    "&a_b;",  # nor an entity name with '_'
+    '<define name="A"\n value="1"/>',
+    '<define name\n="A"/>',  # a line break before '=': xml-light wants a value there
+    '<define name="A" value="x\ny"/>',  # xml-light does not count this line break
+    "<!-- c\n d -->",
 ]
-OUTSIDE = ["", "", "junk", "<!-- c -->", "<other/>", '<?xml version="1.0"?>', "<![CDATA[x]]>"]
+OUTSIDE = [
+    "", "", "junk", "<!-- c -->", "<other/>", '<?xml version="1.0"?>', "<![CDATA[x]]>",
+    '<!DOCTYPE airframe SYSTEM "a.dtd">',
+    "<!DOCTYPE airframe [\n<!ELEMENT airframe ANY>\n<!ATTLIST airframe name CDATA #IMPLIED>\n]>",
+    "<!DOCTYPE airframe [ <!-- c --> <!ELEMENT airframe ANY>]>",  # no blank after a comment
+    '<!DOCTYPE airframe [<!ENTITY x "y">]>',
+    "<!DOCTYPE airframe [<!ELEMENT airframe (a|)*>]>",
+]  # fmt: skip
 
 
 @st.composite
@@ -183,11 +286,12 @@ def test_al002_agrees_with_xml_light_on_generated_variants(oracle: Path, tmp_pat
             path = tmp_path / f"g{index}.xml"
             path.write_bytes(data)
             paths.append(path)
-        disagree = [
-            data
-            for data, accepted in zip(batch, verdicts(oracle, paths))
-            if is_airframe(data) and airlint_accepts(data) != accepted
-        ]
+        disagree = []
+        for data, answer in zip(batch, answers(oracle, paths)):
+            if is_airframe(data) and airlint_accepts(data) != answer.accepted:
+                disagree.append((data, answer.text or "OK"))
+            elif (why := disagreement(data, answer)) is not None:
+                disagree.append((data, why))
         assert disagree == []
 
     agree()

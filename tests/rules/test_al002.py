@@ -23,8 +23,13 @@ def test_a_file_without_its_airframe_start_tag_is_one_finding() -> None:
         b'<section name="MIXING" prefix="MOTOR_MIXING_"/>\n<servos/>\n</airframe>\n'
     )
     found = lint_bytes(data, "a.xml").findings
-    assert [(f.code, f.line) for f in found] == [(CODE, 5)]
-    assert "no <airframe> start tag" in found[0].message
+    # xml-light stops at the second root, between the opening quote of its last value and
+    # the tag's "/>" (the oracle says so): the finding is where xml-light says
+    assert [(f.code, f.line, f.column) for f in found] == [(CODE, 3, 32)]
+    assert found[0].message == (
+        "xml-light: End of file expected (line 3, characters 31-45): the file has no"
+        " <airframe> start tag: this </airframe> closes nothing (at line 5, column 1)"
+    )
 
 
 def test_an_end_tag_in_another_case_is_one_finding() -> None:
@@ -60,3 +65,24 @@ def test_a_section_with_a_structural_error_inside_is_not_linted() -> None:
         b"</airframe>\n"
     )
     assert [f.code for f in lint_bytes(data, "a.xml").findings] == [CODE]
+
+
+def test_the_finding_carries_xml_light_s_message_and_position() -> None:
+    data = b'<airframe name="a">\n  <section name="S">\n    <define name="A" value="1"/>/>\n'
+    data += b"  </section>\n</airframe>\n"
+    found = lint_bytes(data, "a.xml").findings
+    assert [(f.code, f.line, f.column, f.end_column) for f in found] == [(CODE, 3, 34, 35)]
+    assert found[0].message == (
+        "xml-light: Xml node expected (line 3, character 33):"
+        " '>' outside a tag (a stray '/>' after an element)"
+    )
+
+
+def test_causes_after_the_first_keep_airlint_s_position() -> None:
+    data = b'<airframe name="a">\n  <servos>\n  </SERVOS>\n  x > y\n</airframe>\n'
+    found = lint_bytes(data, "a.xml").findings
+    assert [(f.code, f.line) for f in found] == [(CODE, 3), (CODE, 4)]
+    assert found[0].message.startswith("xml-light: End of tag expected : 'servos' (line 3,")
+    assert found[1].message == (
+        "'>' outside a tag (a stray '>') (after xml-light's first error, line 3)"
+    )

@@ -324,9 +324,13 @@ def _verify(
                 f.code == finding.code and _overlaps(f, start, end) for f in after.visible.findings
             ):
                 return f"the fix {fix.message!r} did not remove {finding.code}"
-    kept = {_map(edits, f.start, False) for f in before.raw.findings if f.code == "AL001"}
+    kept = {  # a file with an AL002 that only the DOCTYPE's internal subset causes is fixed
+        (f.code, _map(edits, f.start, False))
+        for f in before.raw.findings
+        if f.code in ("AL001", "AL002")
+    }
     for finding in after.raw.findings:
-        if finding.code == "AL002" or (finding.code == "AL001" and finding.start not in kept):
+        if finding.code in ("AL001", "AL002") and (finding.code, finding.start) not in kept:
             return f"the fixes would introduce {finding.code}: {finding.message}"
     return None
 

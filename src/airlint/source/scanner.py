@@ -28,7 +28,7 @@ _NAME = rb"[A-Za-z_:][-A-Za-z0-9_:.]*"
 _ATTR_GAP = rb"""(?:\s+|(?<=["']))"""
 # A start tag whose quoted values hold no backslash: the common case, matched in one go.
 # Each repetition is deterministic, so a failing match costs linear time.
-_FAST_ATTR = _ATTR_GAP + _NAME + rb"""\s*=\s*(?:"[^"\\]*"|'[^'\\]*')"""
+_FAST_ATTR = _ATTR_GAP + _NAME + rb"""[ \t]*=[ \t]*(?:"[^"\\]*"|'[^'\\]*')"""
 _TOKEN_RE = re.compile(
     rb"(?P<text>[^<]+)"
     rb"|(?P<start><" + _NAME + rb"(?:" + _FAST_ATTR + rb")*\s*/?>)"
@@ -44,10 +44,10 @@ _TOKEN_RE = re.compile(
 )
 _NAME_RE = re.compile(_NAME)
 _PLAIN_ATTR_RE = re.compile(
-    _ATTR_GAP + rb"""(""" + _NAME + rb""")\s*=\s*(?:"([^"\\]*)"|'([^'\\]*)')"""
+    _ATTR_GAP + rb"""(""" + _NAME + rb""")[ \t]*=[ \t]*(?:"([^"\\]*)"|'([^'\\]*)')"""
 )
-_ATTR_HEAD_RE = re.compile(rb"(" + _ATTR_GAP + rb")(" + _NAME + rb")\s*=\s*([\"'])")
-_BARE_AMPERSAND_RE = re.compile(rb"&(?!#?[A-Za-z0-9_:][-A-Za-z0-9_:.]*;)")
+_ATTR_HEAD_RE = re.compile(rb"(" + _ATTR_GAP + rb")(" + _NAME + rb")[ \t]*=[ \t]*([\"'])")
+_BARE_AMPERSAND_RE = re.compile(rb"&(?![A-Za-z0-9]+;|#[0-9]+;)")  # xml-light's entities
 _TAG_CLOSE_RE = re.compile(rb"\s*(/?)>")
 _END_NAME_RE = re.compile(rb"</(" + _NAME + rb")")
 _XML_DECL_ENCODING_RE = re.compile(rb"""^<\?xml[^>]*?encoding\s*=\s*["']([A-Za-z0-9._-]+)["']""")
@@ -609,7 +609,8 @@ class _Builder:
             return
         greater = data.find(b">", start, end)
         if greater >= 0:
-            self.problem(greater, greater + 1, "'>' outside a tag (a stray '>' or '/>'?)")
+            stray = "a stray '/>' after an element" if data[greater - 1] == 0x2F else "a stray '>'"
+            self.problem(greater, greater + 1, f"'>' outside a tag ({stray})")
         ampersand = _BARE_AMPERSAND_RE.search(data, start, end)
         if ampersand is not None:
             at = ampersand.start()

@@ -19,8 +19,13 @@ class UnreadableAirframe(Rule):
     what xml-light 2.4 rejects too: mismatched or unclosed tags, an end tag in another case, an
     unterminated tag or comment, a ``<`` that starts no tag, an unquoted attribute value, text
     outside the root element, a ``>`` in text (a stray ``/>``), and a ``&`` in text that starts
-    no entity. A file that lacks its ``<airframe>`` start tag is one finding, at the
-    ``</airframe>`` that closes nothing. After a structural error the other rules still judge
+    no entity, and a DOCTYPE internal subset that xml-light's lexer cannot read. The first
+    finding is xml-light's own error: its message (``Xml.error_msg``) and its position (line
+    and character range, where xml-light puts them even when that is odd: after a stray text
+    before the root it points into the root's start tag), then airlint's word for the cause.
+    xml-light stops there; the other causes follow at airlint's positions, one finding each. A
+    file that lacks its ``<airframe>`` start tag is one finding. After a structural error the
+    other rules still judge
     the ``<section>`` elements that were read without ambiguity (closed by their own end tag,
     with no error inside); their findings say that the file must be repaired first and carry no
     fix.

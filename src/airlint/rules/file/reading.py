@@ -8,13 +8,15 @@ proves the file against it as xml-light does (AL006, AL007).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from airlint.model.includes import IncludeWalk, locate_home, walk_includes
 from airlint.source.dtd import DOCTYPE_SYSTEM_RE, Doctype, DtdError, doctype, dtd_path, load_dtd
 from airlint.source.dtdprove import Rejection, prove
+from airlint.source.scanner import Document, Problem
+from airlint.source.xmllight import XmlLightError, first_error
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context
@@ -35,31 +37,30 @@ class Readability:
 
 
 def readability(context: Context) -> Readability:
-    """Judge the file as Paparazzi's parser would: empty, structurally broken, or not an airframe."""
+    """Judge the file as Paparazzi's parser would: empty, structurally broken, or not an airframe.
+
+    The first finding of a file that xml-light rejects carries xml-light's own message and
+    position (:func:`airlint.source.xmllight.first_error`) with airlint's word for the cause;
+    the causes after it keep airlint's position, as xml-light stops at the first.
+    """
     document, data = context.document, context.document.data
     if not data.strip():
-        return Readability(False, [(0, len(data), "the file is empty")])
+        return Readability(
+            False, [(0, len(data), _xml_light(first_error(data), "the file is empty"))]
+        )
     root = document.root
+    error = first_error(data) if document.problems or not document.fast else None
     if document.problems:
+        causes = document.problems
         if not any(element.name == "airframe" for element in document.roots):
-            orphan = next(
-                (p for p in document.problems if p.message.startswith(_ORPHAN_AIRFRAME_END)),
-                None,
-            )
+            orphan = next((p for p in causes if p.message.startswith(_ORPHAN_AIRFRAME_END)), None)
             if orphan is not None:  # one cause: the many roots and the stray end tag follow
-                return Readability(
-                    False,
-                    [
-                        (
-                            orphan.start,
-                            orphan.end,
-                            "the file has no <airframe> start tag: this </airframe> closes nothing",
-                        )
-                    ],
-                )
-        problems = [(p.start, p.end, p.message) for p in document.problems[:MAX_STRUCTURE_PROBLEMS]]
+                causes = [replace(orphan, message=_NO_AIRFRAME_START)]
+        problems = _problems(document, causes[:MAX_STRUCTURE_PROBLEMS], error)
         damaged = root is not None and root.name == "airframe"
         return Readability(damaged, problems, damaged)
+    if error is not None:  # only the DOCTYPE's internal subset: the tree is read as is
+        return Readability(True, _problems(document, [], error))
     assert root is not None  # a document without problems has a root
     if root.name != "airframe":
         problems = []
@@ -73,6 +74,46 @@ def readability(context: Context) -> Readability:
             )
         return Readability(False, problems)
     return Readability(True)
+
+
+def _problems(
+    document: Document, causes: list[Problem], error: XmlLightError | None
+) -> list[tuple[int, int, str]]:
+    """The AL002 findings: xml-light's first error, worded with the first cause, where
+    xml-light puts it; then the other causes where airlint finds them."""
+    if error is None:  # xml-light reads what the scanner does not: the scanner's word stands
+        return [(p.start, p.end, p.message) for p in causes]
+    first = causes[0] if causes else None
+    explanation = first.message if first is not None else _UNNAMED_CAUSE[error.dtd]
+    end = max(error.last, min(error.first + 1, len(document.data)))
+    if first is not None and not error.first <= first.start < end:
+        line, column = document.position(first.start)
+        explanation += f" (at line {line}, column {column})"
+    found = [(error.first, end, _xml_light(error, explanation))]
+    for cause in causes[1:]:
+        found.append(
+            (
+                cause.start,
+                cause.end,
+                f"{cause.message} (after xml-light's first error, line {error.line})",
+            )
+        )
+    return found
+
+
+def _xml_light(error: XmlLightError | None, explanation: str) -> str:
+    """``xml-light: <Xml.error_msg> (line <n>, characters <a>-<b>): <explanation>``."""
+    if error is None:
+        return explanation
+    where = error.where().replace(" character", ", character", 1)
+    return f"xml-light: {error.message} ({where}): {explanation}"
+
+
+_NO_AIRFRAME_START = "the file has no <airframe> start tag: this </airframe> closes nothing"
+_UNNAMED_CAUSE = {
+    False: "the file is not what xml-light reads",
+    True: "xml-light cannot read the DOCTYPE's internal subset",
+}
 
 
 _ORPHAN_AIRFRAME_END = "end tag </airframe> matches no open element"
