@@ -354,11 +354,14 @@ def elements(draw: st.DrawFn, depth: int = 0) -> str:
 
 @st.composite
 def proved_documents(draw: st.DrawFn) -> tuple[str, bytes]:
-    dtd = draw(st.sampled_from(["old", "v6", "quirks"]))
+    dtd = draw(st.sampled_from(["old", "v6", "quirks", "inline"]))
     children = draw(st.lists(elements(), max_size=5))
     name = draw(st.sampled_from(['name="q"', "", 'name="q" bogus="1"']))
     body = "\n  ".join(children)
-    doc = f'<!DOCTYPE airframe SYSTEM "{dtd}.dtd">\n<airframe {name}>\n  {body}\n</airframe>\n'
+    doctype = f'SYSTEM "{dtd}.dtd"'
+    if dtd == "inline":  # the internal subset: xml-light proves against it too
+        doctype = "[\n" + QUIRKS_DTD.split("\n", 1)[1] + "]"  # no comment: see the design note
+    doc = f"<!DOCTYPE airframe {doctype}>\n<airframe {name}>\n  {body}\n</airframe>\n"
     return dtd, doc.encode()
 
 

@@ -74,3 +74,22 @@ def test_the_doctype_root_must_be_the_root(tmp_path: Path) -> None:
     found = _lint(tmp_path, dtd, "<other/>")
     assert found == []  # not an airframe: AL002 speaks, the file is not linted further
     assert "No more children" in _lint(tmp_path, dtd, "<airframe><other/></airframe>")[0]
+
+
+def test_an_internal_subset_is_proved_as_xml_light_proves_it() -> None:
+    data = (
+        b"<!DOCTYPE airframe [\n<!ELEMENT airframe (servos)*>\n"
+        b"<!ATTLIST airframe name CDATA #IMPLIED>\n<!ELEMENT servos EMPTY>\n]>\n"
+        b'<airframe name="a">\n  <servos/>\n  <firmware name="f"/>\n</airframe>\n'
+    )
+    found = [f for f in lint_bytes(data, "a.xml").findings if f.code == "AL006"]
+    assert [(f.line, f.message.rsplit("; xml-light: ", 1)[-1]) for f in found] == [
+        (8, "Unexpected tag : 'FIRMWARE'")  # as xml-light's prover says (the oracle agrees)
+    ]
+    assert "the DOCTYPE's internal subset line 2: <!ELEMENT airframe (servos)*>" in found[0].message
+
+
+def test_an_internal_subset_xml_light_cannot_read_is_al002_alone() -> None:
+    data = b'<!DOCTYPE airframe [\n<!ENTITY x "y">\n]>\n<airframe name="a"/>\n'
+    codes = [f.code for f in lint_bytes(data, "a.xml").findings]
+    assert "AL002" in codes and "AL006" not in codes

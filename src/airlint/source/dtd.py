@@ -189,6 +189,25 @@ def _read_dtd(path: Path, size: int) -> Dtd | DtdError:
         data = path.read_bytes()
     except OSError as error:
         return DtdError(path, f"the DTD cannot be read: {error.strerror or error}")
+    return _parse_dtd(path, data)
+
+
+def internal_dtd(document: Document, declared: Doctype) -> Dtd | DtdError:
+    """The DOCTYPE's internal subset (``<!DOCTYPE airframe [ ... ]>``) as a DTD, which
+    xml-light proves the file against as it does a DTD file. Its lines are the airframe's."""
+    data = document.data
+    opening = data.index(b"[", declared.start, declared.end)
+    closing = data.rindex(b"]", opening, declared.end)
+    head = re.sub(rb"[^\n]", b" ", data[: opening + 1])  # keep the airframe's line numbers
+    return _parse_dtd(INTERNAL_SUBSET, head + data[opening + 1 : closing])
+
+
+INTERNAL_SUBSET = Path("the DOCTYPE's internal subset")
+"""The path an internal subset's DTD is said to come from."""
+
+
+def _parse_dtd(path: Path, data: bytes) -> Dtd | DtdError:
+    """The DTD text ``data`` (read from ``path``) in xml-light's model."""
     blanked = _COMMENT_RE.sub(lambda m: re.sub(rb"[^\n]", b" ", m.group(0)), data)
     lines: dict[str, int] = {}
     texts: dict[str, str] = {}

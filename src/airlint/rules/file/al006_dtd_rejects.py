@@ -30,7 +30,9 @@ class DtdRejects(Rule):
     xml-light's own message. xml-light's prover is greedy and compares names without regard
     to case; where it and a strict validator (libxml2) disagree, airlint follows xml-light,
     because that is what the build runs. A DTD that xml-light cannot use at all (it declares
-    entities, or names an element it never declares) is one finding at the DOCTYPE.
+    entities, or names an element it never declares) is one finding at the DOCTYPE. An
+    internal subset (``<!DOCTYPE airframe [ ... ]>``) is proved too, as xml-light proves it,
+    with the airframe's own line numbers; one that xml-light's lexer cannot read is AL002's.
 
     Why it matters: Paparazzi's generators read the airframe with ``ExtXml.parse_file``, which
     proves it against this DTD; the first rejection stops the build. The DTD changes with the

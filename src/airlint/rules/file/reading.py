@@ -13,7 +13,16 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from airlint.model.includes import IncludeWalk, locate_home, walk_includes
-from airlint.source.dtd import DOCTYPE_SYSTEM_RE, Doctype, DtdError, doctype, dtd_path, load_dtd
+from airlint.source.dtd import (
+    DOCTYPE_SYSTEM_RE,
+    INTERNAL_SUBSET,
+    Doctype,
+    DtdError,
+    doctype,
+    dtd_path,
+    internal_dtd,
+    load_dtd,
+)
 from airlint.source.dtdprove import Rejection, prove
 from airlint.source.scanner import Document, Problem
 from airlint.source.xmllight import XmlLightError, first_error
@@ -143,8 +152,9 @@ def include_walk(context: Context) -> IncludeWalk:
 
 @dataclass(frozen=True)
 class DtdProof:
-    """What became of the DTD the DOCTYPE names: ``state`` is ``none`` (no DOCTYPE naming a
-    file), ``proved`` (found and proved: ``rejections`` holds what the prover rejects),
+    """What became of the DTD the DOCTYPE names or holds (an internal subset: ``path`` is
+    :data:`INTERNAL_SUBSET`): ``state`` is ``none`` (no DOCTYPE, or one xml-light cannot
+    read), ``proved`` (found and proved: ``rejections`` holds what the prover rejects),
     ``unusable`` (found, but xml-light cannot use it: ``error``), ``missing`` (not found in a
     whole Paparazzi tree: the build fails) or ``unchecked`` (not found, in a partial tree or
     with no tree at all: the file alone cannot tell)."""
@@ -159,6 +169,16 @@ class DtdProof:
 def dtd_proof(context: Context) -> DtdProof:
     """Find the DTD as xml-light does (relative to the airframe's folder) and prove the file."""
     declared = doctype(context.document)
+    if declared is not None and declared.system is None:  # an internal subset: proved too
+        error = first_error(context.document.data)
+        if error is not None and error.dtd:  # xml-light cannot read it: AL002 says so
+            return DtdProof("none", declared)
+        internal = internal_dtd(context.document, declared)
+        if isinstance(internal, DtdError):
+            return DtdProof("unusable", declared, INTERNAL_SUBSET, error=internal)
+        return DtdProof(
+            "proved", declared, INTERNAL_SUBSET, prove(context.document, internal, declared)
+        )
     if declared is None or declared.system is None or context.path in ("", "-"):
         return DtdProof("none", declared)
     path = dtd_path(context.path, declared.system)
