@@ -400,9 +400,13 @@ def _verify(
                 for _, _, key in index.meeting(finding.code, start, end)
             ):
                 return f"the fix {fix.message!r} did not remove {finding.code}"
-    kept = {mapped(f.start, False) for f in before.raw.findings if f.code == "AL001"}
+    kept = {  # a file with an AL002 that only the DOCTYPE's internal subset causes is fixed
+        (f.code, mapped(f.start, False))
+        for f in before.raw.findings
+        if f.code in ("AL001", "AL002")
+    }
     for finding in after.raw.findings:
-        if finding.code == "AL002" or (finding.code == "AL001" and finding.start not in kept):
+        if finding.code in ("AL001", "AL002") and (finding.code, finding.start) not in kept:
             return f"the fixes would introduce {finding.code}: {finding.message}"
     return None
 
