@@ -505,24 +505,24 @@ class _Parser:
         return self.lexer.token()
 
     def read_node(self) -> None:
-        kind, name = self.pop()
-        if kind == "tag":
-            self.read_elems(name)
-        elif kind not in ("stag", "text"):
-            self.pushed = (kind, name)
-            raise _Raised("NodeExpected")
-
-    def read_elems(self, tag: str) -> None:
+        """xmlParser.ml's ``read_node`` and ``read_elems``, with the open elements on a stack
+        of ours rather than Python's (a file may nest a hundred thousand deep)."""
+        open_tags: list[str] = []
         while True:
-            try:
-                self.read_node()
-            except _Raised as raised:
-                if raised.kind != "NodeExpected" or self.pushed is None:
-                    raise
-                break
-        kind, name = self.pop()
-        if kind != "end" or name != tag:
-            raise _Raised(f"EndOfTagExpected:{tag}")
+            kind, name = self.pop()
+            if kind == "tag":
+                open_tags.append(name)  # read_elems: read nodes until one is not a node
+                continue
+            if kind not in ("stag", "text"):
+                self.pushed = (kind, name)
+                if not open_tags:
+                    raise _Raised("NodeExpected")
+                tag = open_tags.pop()  # read_elems stops at a non-node: its end tag is due
+                kind, name = self.pop()
+                if kind != "end" or name != tag:
+                    raise _Raised(f"EndOfTagExpected:{tag}")
+            if not open_tags:
+                return
 
     def document(self) -> None:
         kind, name = self.pop()
