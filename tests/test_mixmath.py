@@ -279,7 +279,7 @@ def test_4dof_columns_sum_to_zero(layout: Layout) -> None:
         assert exact[:, 3].mean() == pytest.approx(256)
 
 
-def _no_ties(*tables: np.ndarray) -> bool:
+def _no_ties(*tables: np.typing.ArrayLike) -> bool:
     return all(np.all(np.abs(np.abs(t) % 1 - 0.5) > 1e-6) for t in tables)
 
 

@@ -2,7 +2,7 @@
 
 A throw-away git repository holds a copy of this project as the hook source; another one holds
 airframes and a ``.pre-commit-config.yaml`` that uses it. pre-commit builds the hook's virtual
-environment with pip (numpy and rich come from the package index or pip's cache), so the test
+environment with pip (lxml and rich come from the package index or pip's cache), so the test
 takes about a minute the first time.
 """
 

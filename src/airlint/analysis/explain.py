@@ -204,9 +204,8 @@ def _analyse(
     servos: dict[int, list[str]],
 ) -> None:
     """Fill ``explanation`` from the four columns: rows, implied layout, facts, declared layout."""
-    import numpy as np  # noqa: PLC0415 (numpy)
-
     from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math.linalg import Matrix  # noqa: PLC0415 (beside mixmath)
 
     count = len(columns[0])
     explanation.scale = scale
@@ -243,7 +242,7 @@ def _analyse(
             )
         elif relevant:
             facts.append(("note", f"no layout fits the table as written; {alternatives(relevant)}"))
-    actual = np.array(columns, dtype=np.float64).T
+    actual = Matrix.from_columns([tuple(map(float, column)) for column in columns])
     positions = _unit([(float(x), float(y)) for x, y in readback.positions])
     for motor, (x, y), spin in zip(explanation.motors, positions, readback.spins):
         motor.x, motor.y, motor.spin = x, y, int(spin)

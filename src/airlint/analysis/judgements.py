@@ -116,7 +116,7 @@ def judge_implied(values: list[list[int]], scale: int, readback: Readback) -> Im
 def coaxial_factors(values: list[list[int]], scale: int, tolerance: float) -> ImpliedRotors | None:
     """The rotors the table implies when coaxial rotors in a wake explain it
     (:meth:`~airlint.math.mixmath.ImpliedRotors.coaxial_explained`) within ``tolerance``."""
-    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
 
     rotors = mixmath.implied_rotors(values[0], values[1], values[2], values[3], scale)
     if rotors is None or not rotors.fits or rotors.fits[0].max_error > tolerance:

@@ -11,12 +11,14 @@ import dataclasses
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
+from airlint.math import linalg
 from airlint.math.conventions import ENTRY_TOLERANCE
+from airlint.math.linalg import Matrix
 
 if TYPE_CHECKING:
     from airlint.analysis.tables import Columns
     from airlint.math.layout import Geometry
-    from airlint.math.mixmath import Fit, FloatArray, Readback
+    from airlint.math.mixmath import Fit, Readback
 
 """A table agrees with a layout when every entry is within ±1 of the exact value."""
 
@@ -35,16 +37,14 @@ def implied_tolerance(values: Sequence[Sequence[int]], scale: int) -> float:
 
 def read_back(values: Sequence[Sequence[int]], scale: int) -> Readback:
     """The layout the four columns imply (:func:`airlint.math.mixmath.read_back`)."""
-    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
 
     return mixmath.read_back(values[0], values[1], values[2], values[3], scale)
 
 
 def best_fit(values: Sequence[Sequence[int]], scale: int, readback: Readback) -> Fit | None:
     """The best fit over readbacks from all four columns and from roll/pitch/yaw alone."""
-    import numpy as np  # noqa: PLC0415 (numpy)
-
-    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
 
     candidates = list(readback.fits)
     roll, pitch, yaw, thrust = values
@@ -53,24 +53,24 @@ def best_fit(values: Sequence[Sequence[int]], scale: int, readback: Readback) ->
         for fit in uniform.fits:
             errors = errors_against(values, fit.expected)
             candidates.append(
-                mixmath.Fit(
-                    fit.normalization, fit.model, fit.expected, errors, float(np.abs(errors).max())
-                )
+                mixmath.Fit(fit.normalization, fit.model, fit.expected, errors, abs(errors).max())
             )
     return min(candidates, key=lambda fit: fit.max_error, default=None)
 
 
-def errors_against(values: Sequence[Sequence[int]], expected: FloatArray) -> FloatArray:
+def errors_against(values: Sequence[Sequence[int]], expected: Matrix) -> Matrix:
     """The table (columns) minus an n×4 ``expected`` table."""
-    import numpy as np  # noqa: PLC0415 (numpy)
+    return _as_rows(values) - expected
 
-    actual = np.array(values, dtype=float).T
-    return np.asarray(actual - expected, dtype=np.float64)
+
+def _as_rows(values: Sequence[Sequence[int]]) -> Matrix:
+    """The n×4 table of the four columns, as floats."""
+    return Matrix.from_columns([tuple(map(float, column)) for column in values])
 
 
 def uniform_thrust_fits(columns: Columns) -> bool:
     """Whether roll, pitch and yaw fit a layout of identical rotors with uniform thrust."""
-    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
 
     roll, pitch, yaw, thrust = columns.values
     scale = columns.scale
@@ -90,7 +90,7 @@ class Comparison:
     """
 
     def __init__(self, columns: Columns, declared: Geometry) -> None:
-        from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
+        from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
 
         roll, pitch, yaw, thrust = columns.values
         table = mixmath.Table(tuple(roll), tuple(pitch), tuple(yaw), tuple(thrust), columns.scale)
@@ -108,7 +108,7 @@ class Comparison:
         best = min(
             self.fits,
             key=lambda fit: (
-                int((abs(fit.errors) > ENTRY_TOLERANCE).sum()),
+                sum(abs(e) > ENTRY_TOLERANCE for row in fit.errors.rows for e in row),
                 fit.max_error,
                 fit.model != natural,
             ),
@@ -126,7 +126,11 @@ class Comparison:
         ).columns
         count = columns.count
         self.wrong = [
-            [index for index in range(count) if abs(best.errors[index][column]) > ENTRY_TOLERANCE]
+            [
+                index
+                for index in range(count)
+                if abs(best.errors.rows[index][column]) > ENTRY_TOLERANCE
+            ]
             for column in range(4)
         ]
 
@@ -146,54 +150,58 @@ def refined(values: Sequence[Sequence[int]], scale: int, readback: Readback) -> 
     ``readback`` itself when it has no fit or the refinement does not improve it.
     """
 
-    import numpy as np  # noqa: PLC0415 (numpy)
-
-    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
 
     if readback.rank < 3 or not readback.fits or len(values[0]) > REFINE_MAX_MOTORS:
         return readback
     start = readback.fits[0]
     normalization, model = start.normalization, start.model
-    actual = np.array(values, dtype=np.float64).T
+    actual = _as_rows(values)
     spins = readback.spins
     count = actual.shape[0]
 
-    def residual(point: FloatArray) -> FloatArray | None:
+    def residual(point: list[float]) -> list[float] | None:
         try:
             table = mixmath.exact_table(
                 point[:count], point[count:], spins, normalization, scale, model
             )
         except ValueError:
             return None
-        return np.asarray((table - actual).reshape(-1), dtype=np.float64)
+        return [
+            t - a for t_row, a_row in zip(table.rows, actual.rows) for t, a in zip(t_row, a_row)
+        ]
 
-    point = np.concatenate([readback.positions[:, 0], readback.positions[:, 1]])
+    point = [*readback.positions.column(0), *readback.positions.column(1)]
     current = residual(point)
     if current is None:
         return readback
     damping = 1e-3
-    step = 1e-6 * float(np.abs(point).max() or 1.0)
+    step = 1e-6 * (max(map(abs, point)) or 1.0)
     for _ in range(REFINE_ITERATIONS):
         columns = []
-        for k in range(point.size):
-            moved = point.copy()
+        for k in range(len(point)):
+            moved = list(point)
             moved[k] += step
             value = residual(moved)
             if value is None:
                 return readback
-            columns.append((value - current) / step)
-        jacobian = np.column_stack(columns)
-        normal = jacobian.T @ jacobian
-        gradient = jacobian.T @ current
+            columns.append([(v - c) / step for v, c in zip(value, current)])
+        normal = [[linalg.dot(a, b) for b in columns] for a in columns]
+        gradient = [-linalg.dot(a, current) for a in columns]
         improved = False
         for _ in range(8):
-            delta = np.linalg.solve(normal + damping * np.diag(np.diag(normal) + 1e-12), -gradient)
-            trial = residual(point + delta)
-            if trial is not None and float(trial @ trial) < float(current @ current):
-                point, current, damping, improved = point + delta, trial, damping / 3, True
+            damped = [
+                [v + damping * (row[k] + 1e-12) if j == k else v for j, v in enumerate(row)]
+                for k, row in enumerate(normal)
+            ]
+            delta = linalg.solve(damped, gradient)
+            moved = [p + d for p, d in zip(point, delta)]
+            trial = residual(moved)
+            if trial is not None and linalg.dot(trial, trial) < linalg.dot(current, current):
+                point, current, damping, improved = moved, trial, damping / 3, True
                 break
             damping *= 10
-        if not improved or float(np.abs(current).max()) <= ENTRY_TOLERANCE / 2:
+        if not improved or max(map(abs, current)) <= ENTRY_TOLERANCE / 2:
             break
     xs, ys = point[:count], point[count:]
     fits = mixmath.fits_for(mixmath.Table.from_array(actual, scale), xs, ys, spins)
@@ -201,7 +209,7 @@ def refined(values: Sequence[Sequence[int]], scale: int, readback: Readback) -> 
         return readback
     return dataclasses.replace(
         readback,
-        positions=np.column_stack([xs, ys]),
+        positions=Matrix.from_columns([xs, ys]),
         hover_feasible=mixmath.hover_feasible(xs, ys, spins),
         fits=fits,
     )

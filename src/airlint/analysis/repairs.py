@@ -12,11 +12,13 @@ cannot choose between.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from airlint.findings import Fix
+from airlint.math import linalg
 from airlint.math.conventions import ENTRY_TOLERANCE
 from airlint.model.mixing import ARRAY_NAMES
 from airlint.source.edits import replace_entry
@@ -66,17 +68,15 @@ def _candidates(values: Sequence[Sequence[int]], scale: int) -> list[tuple[int, 
 
 def _screened(candidate: list[list[int]]) -> bool:
     """Whether the candidate's implied yaw torques are near enough to one magnitude to try."""
-    import numpy as np  # noqa: PLC0415 (numpy)
-
-    arr = np.array(candidate, dtype=np.float64).T
+    arr = linalg.Matrix.from_columns([tuple(map(float, column)) for column in candidate])
     rpy = arr[:, :3]
-    if np.linalg.matrix_rank(rpy) < 3:
+    if linalg.matrix_rank(rpy) < 3:
         return False
     uniform = len(set(candidate[3])) == 1
-    cols = arr if not uniform and np.linalg.matrix_rank(arr) == 4 else rpy
-    d = np.abs(np.linalg.pinv(cols)[2])
-    low = float(d.min())
-    return low > 0 and float(d.max()) / low <= _UNIFORMITY_SCREEN
+    cols = arr if not uniform and linalg.matrix_rank(arr) == 4 else rpy
+    d = [abs(v) for v in linalg.pinv(cols).rows[2]]
+    low = min(d)
+    return low > 0 and max(d) / low <= _UNIFORMITY_SCREEN
 
 
 STACKED_DISTANCE = 0.05
@@ -86,16 +86,14 @@ STACKED_DISTANCE = 0.05
 def _stacked(readback: Readback) -> bool:
     """Whether two rotors of the same spin sit at one place: no vehicle stacks two rotors that
     turn the same way (coaxial pairs turn opposite ways), so such a repair is not a layout."""
-    import numpy as np  # noqa: PLC0415 (numpy)
-
-    positions = readback.positions
-    reach = float(np.hypot(positions[:, 0], positions[:, 1]).max()) or 1.0
-    count = positions.shape[0]
+    positions = readback.positions.rows
+    reach = max(math.hypot(x, y) for x, y in positions) or 1.0
+    count = len(positions)
     for i in range(count):
         for j in range(i + 1, count):
             if readback.spins[i] != readback.spins[j]:
                 continue
-            gap = float(np.hypot(*(positions[i] - positions[j])))
+            gap = math.hypot(positions[i][0] - positions[j][0], positions[i][1] - positions[j][1])
             if gap < STACKED_DISTANCE * reach:
                 return True
     return False
@@ -103,7 +101,7 @@ def _stacked(readback: Readback) -> bool:
 
 def search(values: Sequence[Sequence[int]], scale: int) -> list[Repair]:
     """Every single-entry repair that makes the table fit a layout exactly, in column order."""
-    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
 
     repairs = []
     for column, index, value in _candidates(values, scale):

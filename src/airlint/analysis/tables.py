@@ -62,8 +62,8 @@ def declared_layout(geometry: Geometry | None, table: MixingTable) -> Geometry |
     if geometry is not None:
         return geometry
     if table.preset_name is not None:
-        from airlint.math.geometry import PRESETS  # noqa: PLC0415 (numpy, through mixmath)
-        from airlint.math.layout import Geometry, Rotor  # noqa: PLC0415 (numpy, through mixmath)
+        from airlint.math.geometry import PRESETS  # noqa: PLC0415 (the mixing math, only for a table)
+        from airlint.math.layout import Geometry, Rotor  # noqa: PLC0415 (the mixing math, only for a table)
 
         preset = PRESETS[table.preset_name].geometry
         if table.reverse:

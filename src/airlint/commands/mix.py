@@ -48,7 +48,7 @@ def _asymmetry(geometry: Geometry) -> str:
 
 def _rotor_comment(geometry: Geometry, index: int) -> str:
     """``motor i: NAME (x, y, spin[, level, coaxial with motor j][, factors])``."""
-    from airlint.math.geometry import spin_name  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math.geometry import spin_name  # noqa: PLC0415 (the mixing math, only for a table)
 
     rotor = geometry.rotors[index]
     details = [f"x {_num(rotor.x)}", f"y {_num(rotor.y)}", spin_name(rotor.spin)]
@@ -99,8 +99,8 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
 
-    from airlint.math import geometry as geo  # noqa: PLC0415 (numpy, through mixmath)
-    from airlint.math import mixmath  # noqa: PLC0415 (numpy)
+    from airlint.math import geometry as geo  # noqa: PLC0415 (the mixing math, only for a table)
+    from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
 
     try:
         geometry = geo.load_geometry(args.geometry)

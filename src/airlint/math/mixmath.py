@@ -1,7 +1,7 @@
 """Motor-mixing math: effectiveness, pseudo-inverse, normalizations and read-back.
 
 Conventions (body frame FRD, spins seen from above): a rotor at ``(x, y)`` with spin ``d``
-(+1 CCW, -1 CW) makes roll ``-y``, pitch ``+x`` and yaw ``k*d`` per unit thrust. Pure numpy, no I/O.
+(+1 CCW, -1 CW) makes roll ``-y``, pitch ``+x`` and yaw ``k*d`` per unit thrust. Pure Python (:mod:`airlint.math.linalg`), no I/O.
 
 Per-rotor factors (keyword arguments ``ct`` and ``km``, default 1 for every rotor; PX4's
 ``CA_ROTORn_CT`` and ``KM`` relative to a nominal rotor) weight the effectiveness matrix: rotor i's
@@ -12,39 +12,21 @@ about 0.7-0.85.
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from collections.abc import Sequence
+import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Optional
 
+from airlint.math import linalg
 from airlint.math.conventions import NORMALIZATIONS
-
-
-def _lazy_module(name: str) -> object:
-    """``name``, imported on its first attribute access: numpy costs about 100 ms to import,
-    and a file without a mixing table (three in four) never needs it."""
-    if name in sys.modules:
-        return sys.modules[name]
-    spec = importlib.util.find_spec(name)
-    assert spec is not None and spec.loader is not None
-    loader = importlib.util.LazyLoader(spec.loader)
-    spec.loader = loader
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
-    loader.exec_module(module)
-    return module
-
+from airlint.math.linalg import Matrix, Vector
 
 if TYPE_CHECKING:
-    import numpy as np
-    import numpy.typing as npt
-
     from airlint.math.layout import Geometry
 
-    FloatArray = npt.NDArray[np.float64]
-else:
-    np = _lazy_module("numpy")
+Values = Iterable[float]
+"""Per-rotor numbers: any iterable of floats (a tuple, a list, a numpy array)."""
+OptionalValues = Optional[Values]
 
 MODELS = ("4dof", "3dof")
 YAW_RATIO = 0.1
@@ -60,27 +42,33 @@ class LayoutError(ValueError):
     """The rotor layout has no usable mixer; the message says why."""
 
 
-def _arrays(x: npt.ArrayLike, y: npt.ArrayLike, spin: npt.ArrayLike) -> tuple[FloatArray, ...]:
-    xa, ya, da = (np.asarray(v, dtype=np.float64).reshape(-1) for v in (x, y, spin))
-    if not xa.size == ya.size == da.size:
+def _floats(values: Values) -> tuple[float, ...]:
+    return tuple(map(float, values))
+
+
+def _arrays(
+    x: Values, y: Values, spin: Values
+) -> tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]:
+    xa, ya, da = _floats(x), _floats(y), _floats(spin)
+    if not len(xa) == len(ya) == len(da):
         raise ValueError("x, y and spin must have the same length")
-    if not (np.all(np.isfinite(xa)) and np.all(np.isfinite(ya)) and np.all(np.abs(da) > 0)):
+    if not (all(map(math.isfinite, xa + ya)) and all(d != 0 and d == d for d in da)):
         raise ValueError("positions must be finite and spins non-zero")
-    return xa, ya, np.sign(da)
+    return xa, ya, tuple(1.0 if d > 0 else -1.0 for d in da)
 
 
 MAX_FACTOR = 10.0
 """Largest accepted thrust or torque factor (and 1/MAX_FACTOR the smallest)."""
 
 
-def factors(n: int, values: npt.ArrayLike | None, what: str = "factor") -> FloatArray:
-    """Per-rotor factors as an array of ``n`` positive finite floats (ones for ``None``)."""
+def factors(n: int, values: OptionalValues, what: str = "factor") -> tuple[float, ...]:
+    """Per-rotor factors as ``n`` positive finite floats (ones for ``None``)."""
     if values is None:
-        return np.ones(n)
-    f = np.asarray(values, dtype=np.float64).reshape(-1)
-    if f.size != n:
-        raise ValueError(f"{what}s: {f.size} values for {n} rotors")
-    if not (np.all(np.isfinite(f)) and np.all(f > 0)):
+        return (1.0,) * n
+    f = _floats(values)
+    if len(f) != n:
+        raise ValueError(f"{what}s: {len(f)} values for {n} rotors")
+    if not all(math.isfinite(v) and v > 0 for v in f):
         raise ValueError(f"{what}s must be finite and positive")
     return f
 
@@ -91,48 +79,56 @@ def _check_model(model: str) -> None:
 
 
 def effectiveness(
-    x: npt.ArrayLike,
-    y: npt.ArrayLike,
-    spin: npt.ArrayLike,
+    x: Values,
+    y: Values,
+    spin: Values,
     model: str = "3dof",
     k: float = YAW_RATIO,
     *,
-    ct: npt.ArrayLike | None = None,
-    km: npt.ArrayLike | None = None,
-) -> FloatArray:
+    ct: OptionalValues = None,
+    km: OptionalValues = None,
+) -> Matrix:
     """The effectiveness matrix ``[-y; x; k*d]`` (3×n), with a row of ones for ``4dof``;
     each rotor's column times its thrust factor, its yaw entry also times its torque factor."""
     _check_model(model)
     xa, ya, da = _arrays(x, y, spin)
-    rows = [-ya, xa, k * da] + ([np.ones_like(xa)] if model == "4dof" else [])
-    a = np.vstack(rows)
+    n = len(xa)
+    rows = [tuple(-v for v in ya), xa, tuple(k * d for d in da)]
+    if model == "4dof":
+        rows.append((1.0,) * n)
     if ct is None and km is None:
-        return a
-    a[2] *= factors(xa.size, km, "torque factor")
-    weighted: FloatArray = a * factors(xa.size, ct, "thrust factor")
-    return weighted
+        return Matrix.of(rows, n)
+    rows[2] = tuple(map(float.__mul__, rows[2], factors(n, km, "torque factor")))
+    thrust = factors(n, ct, "thrust factor")
+    return Matrix.of([tuple(map(float.__mul__, row, thrust)) for row in rows], n)
 
 
-def rank_and_condition(matrix: npt.ArrayLike) -> tuple[int, float]:
+def _rows(matrix: Iterable[Iterable[float]]) -> list[tuple[float, ...]]:
+    if isinstance(matrix, Matrix):
+        return list(matrix.rows)
+    return [tuple(map(float, row)) for row in matrix]
+
+
+def rank_and_condition(matrix: Iterable[Iterable[float]]) -> tuple[int, float]:
     """Numerical rank and 2-norm condition number (``inf`` when rank-deficient)."""
-    m = np.asarray(matrix, dtype=np.float64)
-    if m.size == 0:
+    rows = _rows(matrix)
+    if not rows or not rows[0]:
         return 0, float("inf")
-    s = np.linalg.svd(m, compute_uv=False)
-    rank = int(np.sum(s > s[0] * _RANK_TOL)) if s[0] > 0 else 0
-    if rank < min(m.shape):
+    s = linalg.singular_values(rows)
+    rank = sum(1 for v in s if v > s[0] * _RANK_TOL) if s[0] > 0 else 0
+    if rank < len(s):
         return rank, float("inf")
-    return rank, float(s[0] / s[-1])
+    return rank, s[0] / s[-1]
 
 
 def check_layout(
-    x: npt.ArrayLike,
-    y: npt.ArrayLike,
-    spin: npt.ArrayLike,
+    x: Values,
+    y: Values,
+    spin: Values,
     model: str = "4dof",
     *,
-    ct: npt.ArrayLike | None = None,
-    km: npt.ArrayLike | None = None,
+    ct: OptionalValues = None,
+    km: OptionalValues = None,
 ) -> None:
     """Raise :class:`LayoutError` unless the layout has a well-conditioned mixer under ``model``.
 
@@ -141,25 +137,26 @@ def check_layout(
     """
     _check_model(model)
     xa, ya, da = _arrays(x, y, spin)
-    n, need = xa.size, (4 if model == "4dof" else 3)
+    n, need = len(xa), (4 if model == "4dof" else 3)
     if n < 3:
         raise LayoutError(f"fewer than 3 rotors ({n})")
     if n < need:
         raise LayoutError(f"fewer than 4 rotors ({n})")
-    radius = np.hypot(xa, ya)
-    reach = float(radius.max())
+    radius = [math.hypot(a, b) for a, b in zip(xa, ya)]
+    reach = max(radius)
     on_cg = [i + 1 for i in range(n) if radius[i] <= reach * _RANK_TOL]
     cg_note = "".join(f"; rotor {i} is on the CG" for i in on_cg)
     if reach == 0:
         raise LayoutError("all rotors are on the CG")
-    prank, pcond = rank_and_condition(np.vstack([xa / reach, ya / reach, np.ones(n)]))
+    prank, pcond = rank_and_condition([[v / reach for v in xa], [v / reach for v in ya], [1.0] * n])
     if prank < 3:
         raise LayoutError(f"rotors are collinear{cg_note}")
     a = effectiveness(xa, ya, da, model, ct=ct, km=km)
-    a = a / np.linalg.norm(a, axis=1, keepdims=True)  # row equilibration: scale-free condition
-    rank, cond = rank_and_condition(a)
+    # row equilibration: scale-free condition
+    norms = [linalg.norm(row) for row in a.rows]
+    rank, cond = rank_and_condition([[v / d for v in row] for row, d in zip(a.rows, norms)])
     if rank < need:
-        if model == "4dof" and np.all(da == da[0]):
+        if model == "4dof" and all(d == da[0] for d in da):
             why = "all rotors spin the same way, so yaw cannot be separated from thrust"
         else:
             axes = "roll, pitch and thrust" if model == "4dof" else "roll and pitch"
@@ -174,45 +171,57 @@ def check_layout(
 
 
 def mixing_matrix(
-    x: npt.ArrayLike,
-    y: npt.ArrayLike,
-    spin: npt.ArrayLike,
+    x: Values,
+    y: Values,
+    spin: Values,
     model: str,
     k: float = YAW_RATIO,
     *,
-    ct: npt.ArrayLike | None = None,
-    km: npt.ArrayLike | None = None,
-) -> FloatArray:
+    ct: OptionalValues = None,
+    km: OptionalValues = None,
+) -> Matrix:
     """``pinv`` of the (weighted) effectiveness matrix: n×3 (``3dof``) or n×4 (``4dof``)."""
-    check_layout(x, y, spin, model, ct=ct, km=km)
-    a = effectiveness(x, y, spin, model, k, ct=ct, km=km)
-    return np.asarray(np.linalg.pinv(a), dtype=np.float64)
+    xa, ya, da = _arrays(x, y, spin)
+    check_layout(xa, ya, da, model, ct=ct, km=km)
+    return linalg.pinv(effectiveness(xa, ya, da, model, k, ct=ct, km=km))
 
 
-def round_half_away(values: npt.ArrayLike) -> FloatArray:
+def _half_away(v: float) -> float:
+    return (1.0 if v > 0 else -1.0 if v < 0 else 0.0) * math.floor(abs(v) + 0.5)
+
+
+def round_half_away(values: Values) -> Vector:
     """Round halves away from zero (octave's ``round``)."""
-    v = np.asarray(values, dtype=np.float64)
-    return np.asarray(np.sign(v) * np.floor(np.abs(v) + 0.5), dtype=np.float64)
+    return Vector(_half_away(float(v)) for v in values)
 
 
-def _round(values: FloatArray, normalization: str) -> FloatArray:
-    if normalization == "paparazzi":
-        return np.asarray(np.round(values), dtype=np.float64)
-    return round_half_away(values)
+def _round(values: Matrix, normalization: str) -> Matrix:
+    op = (lambda v: float(round(v))) if normalization == "paparazzi" else _half_away
+    return Matrix.of([tuple(map(op, row)) for row in values.rows], values.shape[1])
+
+
+_CLEAN_FACTOR = 10.0**_CLEAN_DECIMALS
+
+
+def _clean(v: float) -> float:
+    """``v`` rounded to ``_CLEAN_DECIMALS`` decimals as numpy rounds (``rint(v * 1e9) / 1e9``,
+    halves to even), with -0.0 made 0.0."""
+    scaled = v * _CLEAN_FACTOR
+    return round(scaled) / _CLEAN_FACTOR if math.isfinite(scaled) else scaled / _CLEAN_FACTOR
 
 
 def exact_table(
-    x: npt.ArrayLike,
-    y: npt.ArrayLike,
-    spin: npt.ArrayLike,
+    x: Values,
+    y: Values,
+    spin: Values,
     normalization: str,
     scale: float,
     model: str,
     k: float = YAW_RATIO,
     *,
-    ct: npt.ArrayLike | None = None,
-    km: npt.ArrayLike | None = None,
-) -> FloatArray:
+    ct: OptionalValues = None,
+    km: OptionalValues = None,
+) -> Matrix:
     """The n×4 (roll, pitch, yaw, thrust) table before rounding (docs/design/mixing-math.md §3).
 
     Values are cleaned to 9 decimals so that floating noise does not decide rounding ties. With
@@ -221,32 +230,37 @@ def exact_table(
     """
     if normalization not in NORMALIZATIONS:
         raise ValueError(f"unknown normalization {normalization!r} ({', '.join(NORMALIZATIONS)})")
-    b4 = mixing_matrix(x, y, spin, model, k, ct=ct, km=km)
-    b = b4[:, :3]
+    b4 = mixing_matrix(x, y, spin, model, k, ct=ct, km=km).rows
+    b = [row[:3] for row in b4]
     if normalization == "wiki":
-        top = float(b.max())
+        top = max(max(row) for row in b)
         if top <= 0:
             raise LayoutError("no positive coefficient: the wiki normalization is undefined")
-        rpy = b * scale / top
+        rpy = [[v * scale / top for v in row] for row in b]
     elif normalization == "per-axis":
-        rpy = b * scale / np.abs(b).max(axis=0)
+        peaks = [max(map(abs, col)) for col in zip(*b)]
+        rpy = [[v * scale / p for v, p in zip(row, peaks)] for row in b]
     else:
-        xy = effectiveness(x, y, spin)[:2]
-        norms = np.linalg.norm(xy, axis=0)
-        xy_n = xy / np.where(norms > norms.max() * _RANK_TOL, norms, np.inf)
-        max_lever = float(xy_n.max())
+        xa, ya, _ = _arrays(x, y, spin)
+        norms = [math.sqrt(b_ * b_ + a_ * a_) for a_, b_ in zip(xa, ya)]
+        floor = max(norms) * _RANK_TOL
+        levers = [
+            v / d if d > floor else 0.0 for a_, b_, d in zip(xa, ya, norms) for v in (-b_, a_)
+        ]
+        max_lever = max(levers)
         if max_lever <= 0:
             raise LayoutError("no rotor ahead of or left of the CG: paparazzi lever arm undefined")
-        rp = float(np.abs(b[:, :2]).max()) / max_lever
-        yw = 2 * float(np.abs(b[:, 2]).max())
-        rpy = scale * b / np.array([rp, rp, yw])
+        rp = max(max(abs(row[0]), abs(row[1])) for row in b) / max_lever
+        yw = 2 * max(abs(row[2]) for row in b)
+        divisors = (rp, rp, yw)
+        rpy = [[scale * v / d for v, d in zip(row, divisors)] for row in b]
     if model == "4dof":
-        thrust = b4[:, 3] * scale / b4[:, 3].mean()
+        column = [row[3] for row in b4]
+        mean = sum(column) / len(column)
+        thrust = [v * scale / mean for v in column]
     else:
-        thrust = np.full(b.shape[0], float(scale))
-    table = np.column_stack([rpy, thrust])
-    cleaned: FloatArray = np.round(table, _CLEAN_DECIMALS) + 0.0  # -0.0 becomes 0.0
-    return cleaned
+        thrust = [float(scale)] * len(b)
+    return Matrix.of([tuple(map(_clean, (*row, t))) for row, t in zip(rpy, thrust)], 4)
 
 
 @dataclass(frozen=True)
@@ -268,30 +282,29 @@ class Table:
     def nb_motor(self) -> int:
         return len(self.roll)
 
-    def as_array(self) -> FloatArray:
+    def as_array(self) -> Matrix:
         """The n×4 table as floats."""
-        arr: FloatArray = np.array(self.columns, dtype=np.float64).reshape(4, -1).T
-        return arr
+        return Matrix.from_columns([tuple(map(float, c)) for c in self.columns], len(self.roll))
 
     @classmethod
-    def from_array(cls, table: npt.ArrayLike, scale: int) -> Table:
-        """Build from an n×4 array of (already rounded) values."""
-        t = np.asarray(table, dtype=np.float64)
-        cols = [tuple(int(v) for v in t[:, j]) for j in range(4)]
+    def from_array(cls, table: Iterable[Iterable[float]], scale: int) -> Table:
+        """Build from n×4 rows of (already rounded) values."""
+        rows = _rows(table)
+        cols = [tuple(int(row[j]) for row in rows) for j in range(4)]
         return cls(cols[0], cols[1], cols[2], cols[3], int(scale))
 
 
 def compute_table(
-    x: npt.ArrayLike,
-    y: npt.ArrayLike,
-    spin: npt.ArrayLike,
+    x: Values,
+    y: Values,
+    spin: Values,
     normalization: str = "paparazzi",
     scale: int = 256,
     model: str = "4dof",
     k: float = YAW_RATIO,
     *,
-    ct: npt.ArrayLike | None = None,
-    km: npt.ArrayLike | None = None,
+    ct: OptionalValues = None,
+    km: OptionalValues = None,
 ) -> Table:
     """The rounded integer table of a layout."""
     exact = exact_table(x, y, spin, normalization, scale, model, k, ct=ct, km=km)
@@ -328,28 +341,33 @@ def geometry_factors(
     return ct, km
 
 
-def _nnls(m: FloatArray, b: FloatArray, tol: float = 1e-12) -> tuple[FloatArray, float]:
+def _nnls(m: Matrix, b: Sequence[float], tol: float = 1e-12) -> tuple[list[float], float]:
     """Lawson–Hanson non-negative least squares: ``argmin ||m t - b||, t >= 0``."""
     n = m.shape[1]
-    t = np.zeros(n)
-    passive = np.zeros(n, dtype=bool)
+    mt = m.columns
+    t = [0.0] * n
+    passive = [False] * n
     for _ in range(3 * n + 3):
-        w = m.T @ (b - m @ t)
-        if passive.all() or w[~passive].max() <= tol:
+        r = [bi - fi for bi, fi in zip(b, linalg.matvec(m.rows, t))]
+        w = [linalg.dot(col, r) for col in mt]
+        if all(passive) or max(wi for wi, p in zip(w, passive) if not p) <= tol:
             break
-        passive[int(np.argmax(np.where(passive, -np.inf, w)))] = True
+        passive[max((i for i in range(n) if not passive[i]), key=w.__getitem__)] = True
         while True:
-            z = np.zeros(n)
-            z[passive] = np.linalg.lstsq(m[:, passive], b, rcond=None)[0]
-            if np.all(z[passive] > tol):
+            chosen = [i for i in range(n) if passive[i]]
+            z = [0.0] * n
+            solution = linalg.lstsq(Matrix.from_columns([mt[i] for i in chosen]), b)
+            for i, v in zip(chosen, solution):
+                z[i] = v
+            if all(z[i] > tol for i in chosen):
                 t = z
                 break
-            bad = passive & (z <= tol)
-            alpha = float(np.min(t[bad] / (t[bad] - z[bad])))
-            t = t + alpha * (z - t)
-            passive &= t > tol
-            t[~passive] = 0.0
-    return t, float(np.linalg.norm(m @ t - b))
+            alpha = min(t[i] / (t[i] - z[i]) for i in chosen if z[i] <= tol)
+            t = [ti + alpha * (zi - ti) for ti, zi in zip(t, z)]
+            passive = [p and ti > tol for p, ti in zip(passive, t)]
+            t = [ti if p else 0.0 for ti, p in zip(t, passive)]
+    residual = [fi - bi for fi, bi in zip(linalg.matvec(m.rows, t), b)]
+    return t, linalg.norm(residual)
 
 
 HOVER_MIN_SHARE = 1e-3
@@ -359,11 +377,11 @@ to control."""
 
 
 def hover_feasible(
-    x: npt.ArrayLike,
-    y: npt.ArrayLike,
-    spin: npt.ArrayLike,
+    x: Values,
+    y: Values,
+    spin: Values,
     *,
-    km: npt.ArrayLike | None = None,
+    km: OptionalValues = None,
 ) -> bool:
     """Whether thrusts ``t > 0``, ``sum(t) = 1`` exist with zero roll, pitch and yaw moment.
 
@@ -372,13 +390,15 @@ def hover_feasible(
     """
     xa, ya, da = _arrays(x, y, spin)
     if km is not None:
-        da = da * factors(xa.size, km, "torque factor")
-    reach = float(np.hypot(xa, ya).max()) if xa.size else 0.0
+        da = tuple(map(float.__mul__, da, factors(len(xa), km, "torque factor")))
+    n = len(xa)
+    reach = max(map(math.hypot, xa, ya)) if n else 0.0
     if reach == 0:
-        return bool(xa.size and np.any(da > 0) and np.any(da < 0))
-    m = np.vstack([-ya / reach, xa / reach, da, np.ones_like(xa)])
-    floor = HOVER_MIN_SHARE / xa.size
-    target = np.array([0.0, 0.0, 0.0, 1.0]) - m @ np.full(xa.size, floor)
+        return bool(n and any(d > 0 for d in da) and any(d < 0 for d in da))
+    m = Matrix.of([[-v / reach for v in ya], [v / reach for v in xa], da, [1.0] * n], n)
+    floor = HOVER_MIN_SHARE / n
+    lifted = linalg.matvec(m.rows, [floor] * n)
+    target = [want - v for want, v in zip((0.0, 0.0, 0.0, 1.0), lifted)]
     _, residual = _nnls(m, target)
     return residual < 1e-7
 
@@ -389,20 +409,20 @@ class Fit:
 
     normalization: str
     model: str
-    expected: FloatArray  # n×4 exact table at the table's SCALE
-    errors: FloatArray  # n×4, table - expected
+    expected: Matrix  # n×4 exact table at the table's SCALE
+    errors: Matrix  # n×4, table - expected
     max_error: float
 
 
 def fits_for(
     table: Table,
-    x: npt.ArrayLike,
-    y: npt.ArrayLike,
-    spin: npt.ArrayLike,
+    x: Values,
+    y: Values,
+    spin: Values,
     k: float = YAW_RATIO,
     *,
-    ct: npt.ArrayLike | None = None,
-    km: npt.ArrayLike | None = None,
+    ct: OptionalValues = None,
+    km: OptionalValues = None,
 ) -> list[Fit]:
     """Compare a table with a layout (and its rotors' factors) under every normalization × model,
     best fit first.
@@ -422,7 +442,7 @@ def fits_for(
             if expected.shape != actual.shape:
                 raise ValueError("table and layout have different rotor counts")
             errors = actual - expected
-            fits.append(Fit(normalization, model, expected, errors, float(np.abs(errors).max())))
+            fits.append(Fit(normalization, model, expected, errors, abs(errors).max()))
     return sorted(fits, key=lambda f: round(f.max_error, 6))
 
 
@@ -437,7 +457,7 @@ class Readback:
     layout, spins snapped to ±1, best first.
     """
 
-    positions: FloatArray
+    positions: Matrix
     spins: tuple[int, ...]
     yaw_uniformity: float
     spin_sum: int
@@ -449,13 +469,11 @@ class Readback:
     fits: list[Fit] = field(default_factory=list)
 
 
-def _orth(m: FloatArray) -> FloatArray:
-    u, sv, _ = np.linalg.svd(m, full_matrices=False)
-    basis: FloatArray = u[:, sv > sv[0] * _RANK_TOL]
-    return basis
+def _orth(m: Matrix) -> Matrix:
+    return linalg.orth(m, _RANK_TOL)
 
 
-def _snap_rows(cols: FloatArray, rows: FloatArray, known: FloatArray) -> FloatArray:
+def _snap_rows(cols: Matrix, rows: Matrix, known: Matrix) -> Matrix:
     """Project implied position rows onto a space that contains the snapped known rows.
 
     A table's columns span the effectiveness rows ``(-y, x, d[, 1])``. After snapping ``d``
@@ -465,30 +483,38 @@ def _snap_rows(cols: FloatArray, rows: FloatArray, known: FloatArray) -> FloatAr
     q = _orth(cols)
     v = _orth(q @ (q.T @ known))
     rest = _orth(q - v @ (v.T @ q))[:, : q.shape[1] - known.shape[1]]
-    basis = _orth(np.column_stack([rest, known]))
-    snapped: FloatArray = (basis @ (basis.T @ rows.T)).T
-    return snapped
+    basis = _orth(Matrix.from_columns([*rest.columns, *known.columns]))
+    return (basis @ (basis.T @ rows.T)).T
 
 
 def _arm_scale(
-    cols: FloatArray,
-    shape: FloatArray,
+    cols: Matrix,
+    shape: Matrix,
     spins: tuple[int, ...],
     model: str,
     *,
-    ct: npt.ArrayLike | None = None,
-    km: npt.ArrayLike | None = None,
+    ct: OptionalValues = None,
+    km: OptionalValues = None,
 ) -> float:
     """The layout scale, relative to ``YAW_RATIO``, that best explains the yaw column's size
     relative to the roll and pitch columns (columns ``B * (a, a, b)`` give a scale ``b / a``).
     """
     try:
-        b = mixing_matrix(shape[:, 0], shape[:, 1], spins, model, ct=ct, km=km)[:, :3]
+        b = mixing_matrix(shape.column(0), shape.column(1), spins, model, ct=ct, km=km).rows
     except LayoutError:
         return 1.0
-    a_rp = float(np.sum(cols[:, :2] * b[:, :2]) / np.sum(b[:, :2] ** 2))
-    a_y = float(cols[:, 2] @ b[:, 2] / (b[:, 2] @ b[:, 2]))
+    c = cols.rows
+    a_rp = sum(ci[j] * bi[j] for ci, bi in zip(c, b) for j in (0, 1)) / sum(
+        bi[j] * bi[j] for bi in b for j in (0, 1)
+    )
+    a_y = linalg.dot([ci[2] for ci in c], [bi[2] for bi in b]) / sum(bi[2] * bi[2] for bi in b)
     return a_y / a_rp if a_rp > 0 and a_y > 0 else 1.0
+
+
+def _unit_reach(points: list[list[float]]) -> list[list[float]]:
+    """Points divided by the largest distance from the origin."""
+    reach = max(math.hypot(x, y) for x, y in points)
+    return [[x / reach, y / reach] for x, y in points]
 
 
 def read_back(
@@ -512,9 +538,9 @@ def read_back(
     uniform = bool(n) and len(set(table.thrust)) == 1
     sums = (sum(table.roll), sum(table.pitch), sum(table.yaw))
     if rank < 3:
-        spins = tuple(int(s) for s in np.sign(rpy[:, 2])) if n else ()
+        spins = tuple((v > 0) - (v < 0) for v in table.yaw)
         return Readback(
-            np.full((n, 2), np.nan),
+            Matrix.of([(math.nan, math.nan)] * n, 2),
             spins,
             float("nan"),
             sum(spins),
@@ -525,16 +551,15 @@ def read_back(
             uniform,
         )
     cols = arr if not uniform and rank_and_condition(arr)[0] == 4 else rpy
-    implied = np.asarray(np.linalg.pinv(cols), dtype=np.float64)
-    d = implied[2]
+    implied = linalg.pinv(cols)
+    d = implied.rows[2]
     spins = tuple(1 if v > 0 else -1 for v in d)
-    known = [np.array(spins, dtype=np.float64)] + ([np.ones(n)] if cols is arr else [])
-    rows = _snap_rows(cols, implied[:2], np.column_stack(known))
-    shape = np.column_stack([rows[1], -rows[0]])
-    shape /= float(np.hypot(shape[:, 0], shape[:, 1]).max())
+    known = [tuple(map(float, spins))] + ([(1.0,) * n] if cols is arr else [])
+    rows = _snap_rows(cols, implied[:2], Matrix.from_columns(known))
+    shape = Matrix.of(_unit_reach([[y, -x] for x, y in zip(*rows.rows)]), 2)
     positions = shape * _arm_scale(cols, shape, spins, "4dof" if cols is arr else "3dof")
     uniformity = _uniformity(d)
-    xs, ys = positions[:, 0], positions[:, 1]
+    xs, ys = positions.column(0), positions.column(1)
     return Readback(
         positions=positions,
         spins=spins,
@@ -585,7 +610,7 @@ class ImpliedRotors:
     """
 
     separable: bool
-    positions: FloatArray
+    positions: Matrix
     spins: tuple[int, ...]
     thrust: tuple[float, ...]
     torque: tuple[float, ...]
@@ -643,59 +668,71 @@ def implied_rotors(
     if rank_and_condition(rpy)[0] < 3:
         return None
     separable = len(set(table.thrust)) > 1 and rank_and_condition(arr)[0] == 4
-    implied = np.asarray(np.linalg.pinv(arr if separable else rpy), dtype=np.float64)
-    if separable and not np.all(implied[3] > 0):
+    implied = linalg.pinv(arr if separable else rpy).rows
+    if separable and not all(v > 0 for v in implied[3]):
         separable = False
-        implied = np.asarray(np.linalg.pinv(rpy), dtype=np.float64)
+        implied = linalg.pinv(rpy).rows
     spins = tuple(1 if v > 0 else -1 for v in implied[2])
-    arms = np.column_stack([implied[1], -implied[0]])
-    torque_thrust = np.abs(implied[2])  # ct * km, up to one scale
-    lengths = np.hypot(arms[:, 0], arms[:, 1])
-    if float(torque_thrust.min()) <= float(torque_thrust.max()) * 1e-6:
+    arms = [(y, -x) for x, y in zip(implied[0], implied[1])]
+    torque_thrust = [abs(v) for v in implied[2]]  # ct * km, up to one scale
+    lengths = [math.hypot(ax, ay) for ax, ay in arms]
+    if min(torque_thrust) <= max(torque_thrust) * 1e-6:
         return None
     if separable:
-        ct = implied[3].copy()
-        pairs = _pairs(arms / ct[:, None], spins)
+        ct = list(implied[3])
+        pairs = _pairs([(ax / c, ay / c) for (ax, ay), c in zip(arms, ct)], spins)
     else:
-        ct = torque_thrust.copy()
-        directions = arms / np.where(lengths > 0, lengths, np.inf)[:, None]
-        pairs = _pairs(directions, spins)
+        ct = list(torque_thrust)
+        pairs = _pairs(
+            [(ax / ln, ay / ln) if ln > 0 else (0.0, 0.0) for (ax, ay), ln in zip(arms, lengths)],
+            spins,
+        )
         for i, j in pairs:  # one position: thrusts in the ratio of the arms
             share = (torque_thrust[i] + torque_thrust[j]) / (lengths[i] + lengths[j])
             ct[i], ct[j] = lengths[i] * share, lengths[j] * share
-    if float(ct.min()) <= float(ct.max()) * 1e-6:
+    if min(ct) <= max(ct) * 1e-6:
         return None
-    ct = ct / float(ct.max())
-    km = torque_thrust / ct
-    km = km / float(np.median(km))
-    shape = arms / ct[:, None]
-    shape /= float(np.hypot(shape[:, 0], shape[:, 1]).max())
+    top = max(ct)
+    ct = [v / top for v in ct]
+    km = [q / c for q, c in zip(torque_thrust, ct)]
+    middle = _median(km)
+    km = [v / middle for v in km]
+    shape = _unit_reach([[ax / c, ay / c] for (ax, ay), c in zip(arms, ct)])
     for i, j in pairs:
-        shape[i] = shape[j] = (shape[i] + shape[j]) / 2
+        shape[i] = shape[j] = [(a + b) / 2 for a, b in zip(shape[i], shape[j])]
     model = "4dof" if separable else "3dof"
     cols = arr if separable else rpy
-    positions = shape * _arm_scale(cols, shape, spins, model, ct=ct, km=km)
+    unit = Matrix.of(shape, 2)
+    positions = unit * _arm_scale(cols, unit, spins, model, ct=ct, km=km)
     try:
-        fits = fits_for(table, positions[:, 0], positions[:, 1], spins, ct=ct, km=km)
+        fits = fits_for(table, positions.column(0), positions.column(1), spins, ct=ct, km=km)
     except ValueError:
         fits = []
     return ImpliedRotors(
         separable=separable,
         positions=positions,
         spins=spins,
-        thrust=tuple(float(v) for v in ct),
-        torque=tuple(float(v) for v in km),
+        thrust=tuple(ct),
+        torque=tuple(km),
         pairs=pairs,
         fits=fits,
     )
 
 
-def _pairs(points: FloatArray, spins: tuple[int, ...]) -> tuple[tuple[int, int], ...]:
+def _median(values: Sequence[float]) -> float:
+    ordered = sorted(values)
+    half = len(ordered) // 2
+    return ordered[half] if len(ordered) % 2 else (ordered[half - 1] + ordered[half]) / 2
+
+
+def _pairs(
+    points: Sequence[tuple[float, float]], spins: tuple[int, ...]
+) -> tuple[tuple[int, int], ...]:
     """Rotors of opposite spin at (nearly) one point, scaled to the largest, closest first."""
-    n = points.shape[0]
-    reach = float(np.hypot(points[:, 0], points[:, 1]).max()) if n else 0.0
+    n = len(points)
+    reach = max(math.hypot(x, y) for x, y in points) if n else 0.0
     candidates = sorted(
-        (float(np.hypot(*(points[i] - points[j]))), i, j)
+        (math.hypot(points[i][0] - points[j][0], points[i][1] - points[j][1]), i, j)
         for i in range(n)
         for j in range(i + 1, n)
         if spins[i] != spins[j]
@@ -712,11 +749,11 @@ def _pairs(points: FloatArray, spins: tuple[int, ...]) -> tuple[tuple[int, int],
     return tuple(sorted(pairs))
 
 
-def _uniformity(row: FloatArray) -> float:
+def _uniformity(row: Sequence[float]) -> float:
     """max|v|/min|v| over a row whose entries should be equal in magnitude; inf if one is 0."""
-    magnitudes = np.abs(row)
-    low = float(magnitudes.min())
-    return float(magnitudes.max()) / low if low > 0 else float("inf")
+    magnitudes = [abs(v) for v in row]
+    low = min(magnitudes)
+    return max(magnitudes) / low if low > 0 else float("inf")
 
 
 def gain_factors(old: Table, new: Table) -> tuple[float, float, float]:
@@ -730,8 +767,8 @@ def gain_factors(old: Table, new: Table) -> tuple[float, float, float]:
         raise ValueError("tables have different motor counts")
     factors = []
     for o_col, n_col in zip(old.columns[:3], new.columns[:3]):
-        o = np.asarray(o_col, dtype=np.float64) / old.scale
-        nw = np.asarray(n_col, dtype=np.float64) / new.scale
-        denom = float(nw @ nw)
-        factors.append(float(o @ nw) / denom if denom > 0 else float("nan"))
+        o = [v / old.scale for v in o_col]
+        nw = [v / new.scale for v in n_col]
+        denom = linalg.dot(nw, nw)
+        factors.append(linalg.dot(o, nw) / denom if denom > 0 else float("nan"))
     return factors[0], factors[1], factors[2]

@@ -28,8 +28,8 @@ if TYPE_CHECKING:
 @functools.cache
 def preset_table(name: str, reverse: bool = False) -> Table:
     """The table a preset compiles to (SCALE 256), yaw flipped by REVERSE."""
-    from airlint.math import mixmath  # noqa: PLC0415 (numpy)
-    from airlint.math.geometry import PRESETS  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
+    from airlint.math.geometry import PRESETS  # noqa: PLC0415 (the mixing math, only for a table)
 
     table = mixmath.table_for(PRESETS[name].geometry, "paparazzi", PRESET_SCALE, "3dof")
     if not reverse:

@@ -37,7 +37,7 @@ def renormalize(
     under every convention and model the table fits, the new table must be the same. From an
     implied layout, entries carry the source table's rounding: within 1 of the exact ones.
     """
-    from airlint.math import mixmath  # noqa: PLC0415 (numpy)
+    from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
 
     old = integer_table(table)
     ct, km = mixmath.geometry_factors(geometry) if geometry is not None else (None, None)

@@ -186,7 +186,7 @@ def named_defines(table: MixingTable, names: Sequence[str]) -> list[Define]:
 
 
 def integer_table(table: MixingTable) -> Table | None:
-    from airlint.math.mixmath import Table  # noqa: PLC0415 (numpy)
+    from airlint.math.mixmath import Table  # noqa: PLC0415 (the mixing math, only for a table)
 
     columns = table.columns()
     scale = table.scale
@@ -197,7 +197,7 @@ def integer_table(table: MixingTable) -> Table | None:
 
 
 def preset_macros(name: str) -> dict[str, int]:
-    from airlint.math.geometry import PRESETS  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math.geometry import PRESETS  # noqa: PLC0415 (the mixing math, only for a table)
 
     return {macro: index for index, macro in enumerate(PRESETS[name].motor_macros)}
 

@@ -106,7 +106,7 @@ def prefer_fix(
 
 
 def _table_change(table: Table, preset: str, reverse: bool) -> str:
-    from airlint.math import mixmath  # noqa: PLC0415 (numpy)
+    from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
 
     reference = preset_table(preset, reverse)
     if reference.nb_motor != table.nb_motor:

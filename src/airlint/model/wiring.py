@@ -216,7 +216,7 @@ def parse_int(text: str | None) -> int | None:
 def _preset(table: MixingTable | None) -> Preset | None:
     if table is None or table.preset_name is None:
         return None
-    from airlint.math.geometry import PRESETS  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math.geometry import PRESETS  # noqa: PLC0415 (the mixing math, only for a table)
 
     return PRESETS[table.preset_name]
 
