@@ -236,12 +236,24 @@ def transpose(a: Rows) -> Matrix:
     return Matrix.of(list(zip(*rows)), len(rows))
 
 
+def _combine(coefs: Sequence[float], vectors: Sequence[Sequence[float]]) -> list[float]:
+    """``sum_k coefs[k] * vectors[k]`` entry by entry, summed in order (as :func:`dot`)."""
+    total = [coefs[0] * x for x in vectors[0]]
+    for c, vector in zip(coefs[1:], vectors[1:]):
+        total = [t + c * x for t, x in zip(total, vector)]
+    return total
+
+
 def matmul(a: Rows, b: Rows) -> Matrix:
     """``a @ b``."""
     rows = a.rows if isinstance(a, Matrix) else a
-    bt = list(zip(*(b.rows if isinstance(b, Matrix) else b)))
+    brows = b.rows if isinstance(b, Matrix) else b
+    bt = list(zip(*brows))
     width = b.shape[1] if isinstance(b, Matrix) else len(bt)
-    return Matrix.of([tuple(dot(row, col) for col in bt) for row in rows], width)
+    if len(rows) <= 8 or not brows or not bt:
+        return Matrix.of([tuple(dot(row, col) for col in bt) for row in rows], width)
+    columns = list(zip(*rows))  # a tall a: whole columns at a time
+    return Matrix.from_columns([_combine(col, columns) for col in bt], len(rows))
 
 
 def matvec(a: Rows, v: Sequence[float]) -> Vector:
@@ -261,13 +273,14 @@ def _jacobi(vectors: list[list[float]]) -> tuple[list[float], list[list[float]],
     v = [[1.0 if i == j else 0.0 for j in range(k)] for i in range(k)]
     for _ in range(_MAX_SWEEPS):
         rotated = False
+        squares = [dot(x, x) for x in w]  # kept up to date by the rotations, fresh each sweep
         for i in range(k - 1):
             for j in range(i + 1, k):
                 wi, wj = w[i], w[j]
                 gamma = dot(wi, wj)
                 if gamma == 0.0:
                     continue
-                alpha, beta = dot(wi, wi), dot(wj, wj)
+                alpha, beta = squares[i], squares[j]
                 if abs(gamma) <= EPS * math.sqrt(alpha) * math.sqrt(beta):
                     continue
                 rotated = True
@@ -277,6 +290,7 @@ def _jacobi(vectors: list[list[float]]) -> tuple[list[float], list[list[float]],
                 s = c * t
                 w[i] = [c * a - s * b for a, b in zip(wi, wj)]
                 w[j] = [s * a + c * b for a, b in zip(wi, wj)]
+                squares[i], squares[j] = max(alpha - t * gamma, 0.0), max(beta + t * gamma, 0.0)
                 for row in v:
                     a, b = row[i], row[j]
                     row[i], row[j] = c * a - s * b, s * a + c * b
@@ -330,12 +344,12 @@ def pinv(a: Rows, rcond: float = 1e-15) -> Matrix:
     if not kept:
         return Matrix.of([(0.0,) * m] * n, m)
     inv2 = [1.0 / s[k] / s[k] for k in kept]
-    wt = list(zip(*[w[k] for k in kept]))  # wt[j][kk] = w[kept[kk]][j]
+    strong = [w[k] for k in kept]
     vs = [[vi[k] * f for k, f in zip(kept, inv2)] for vi in v]
-    if by_rows:  # a = v w: pinv = w.T diag(1/s^2) v.T, n×m
-        return Matrix.of([tuple(dot(wj, vsi) for vsi in vs) for wj in wt], m)
+    if by_rows:  # a = v w: pinv = w.T diag(1/s^2) v.T, n×m, column by column
+        return Matrix.from_columns([_combine(vsi, strong) for vsi in vs], n)
     # a = w.T v.T (w's rows are a's columns rotated): pinv = v diag(1/s^2) w, n×m
-    return Matrix.of([tuple(dot(vsi, wj) for wj in wt) for vsi in vs], m)
+    return Matrix.of([tuple(_combine(vsi, strong)) for vsi in vs], m)
 
 
 def orth(a: Rows, rtol: float) -> Matrix:
