@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import itertools
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -14,6 +16,7 @@ from hypothesis import strategies as st
 from airlint.math import linalg
 from airlint.math.linalg import Matrix
 from airlint.math.mixmath import HOVER_MIN_SHARE, _nnls, hover_feasible, rank_and_condition
+from tests.conftest import FIXTURES, ROOT
 
 PROPERTY = settings(max_examples=150, deadline=None)
 ENTRY = st.integers(-(10**6), 10**6).map(lambda v: v / 1e5)
@@ -224,3 +227,13 @@ def test_matrix_indexes_like_numpy() -> None:
     assert empty.shape == (0, 4) and empty[:, :3].shape == (0, 3)
     with pytest.raises(ValueError, match="lengths"):
         Matrix([[1.0], [1.0, 2.0]])
+
+
+def test_check_reads_a_table_back_without_numpy() -> None:
+    airframe = FIXTURES / "AL202_thrust_coupling_fail.xml"
+    command = [sys.executable, "-X", "importtime", "-m", "airlint", "check", str(airframe)]
+    completed = subprocess.run(command, capture_output=True, text=True, cwd=ROOT, check=False)
+    imported = {line.rsplit("|", 1)[-1].strip() for line in completed.stderr.splitlines()}
+    assert "AL202" in completed.stdout  # the table was read back
+    assert "airlint.math.linalg" in imported
+    assert "numpy" not in imported

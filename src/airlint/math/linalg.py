@@ -23,7 +23,6 @@ EPS = 2.0**-52
 _MAX_SWEEPS = 60
 
 Rows = Union["Matrix", Sequence[Sequence[float]]]
-Index = Union[int, slice, Sequence[int]]
 
 
 class LinAlgError(ValueError):
@@ -52,10 +51,10 @@ def _reflected(op: Callable[[float, float], float]) -> Callable[[float, float], 
     return lambda a, b: op(b, a)
 
 
-def _picked(items: Sequence[Any], key: Index) -> list[Any]:
+def _picked(items: Sequence[Any], key: slice | Sequence[int]) -> list[Any]:
     if isinstance(key, slice):
         return list(items[key])
-    return [items[i] for i in key]  # type: ignore[union-attr]
+    return [items[i] for i in key]
 
 
 class Matrix:
@@ -229,11 +228,6 @@ def dot(u: Iterable[float], v: Iterable[float]) -> float:
 def norm(v: Sequence[float]) -> float:
     """The 2-norm of a vector (as numpy: the root of the sum of squares)."""
     return math.sqrt(dot(v, v))
-
-
-def transpose(a: Rows) -> Matrix:
-    rows = a.rows if isinstance(a, Matrix) else a
-    return Matrix.of(list(zip(*rows)), len(rows))
 
 
 def _combine(coefs: Sequence[float], vectors: Sequence[Sequence[float]]) -> list[float]:
