@@ -79,7 +79,7 @@ def _upper(
     if named[i] != named[j] and LOWER in named.values():
         return (j if named[i] == LOWER else i), "names"
     if len(thrust) > max(i, j):
-        from airlint.math.mixmath import FACTOR_TOLERANCE  # noqa: PLC0415 (numpy, through mixmath)
+        from airlint.math.mixmath import FACTOR_TOLERANCE  # noqa: PLC0415 (the mixing math, only for a table)
 
         if abs(thrust[i] - thrust[j]) > FACTOR_TOLERANCE:
             return (i if thrust[i] > thrust[j] else j), "factors"
@@ -102,7 +102,7 @@ def indices_text(indices: Sequence[int]) -> str:
 
 def weaker_groups(rotors: ImpliedRotors) -> list[tuple[str, list[int]]]:
     """The weaker rotors grouped by their share of their coaxial partners' thrust (``"0.80"``)."""
-    from airlint.math.mixmath import FACTOR_TOLERANCE  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math.mixmath import FACTOR_TOLERANCE  # noqa: PLC0415 (the mixing math, only for a table)
 
     partner = partners(rotors.pairs)
     groups: dict[str, list[int]] = {}

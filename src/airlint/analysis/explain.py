@@ -81,8 +81,8 @@ def explain_preset(name: str, declared: Geometry | None = None) -> Explanation:
     """A preset's own table (``name`` as in :data:`airlint.math.geometry.PRESETS`, or a coaxial
     layout of :data:`~airlint.math.geometry.COAXIAL_LAYOUTS`), compared with ``declared`` if
     given."""
-    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
-    from airlint.math.geometry import COAXIAL_LAYOUTS, PRESETS  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
+    from airlint.math.geometry import COAXIAL_LAYOUTS, PRESETS  # noqa: PLC0415 (the mixing math, only for a table)
 
     if name in PRESETS:
         preset = PRESETS[name]
@@ -109,8 +109,8 @@ def explain_table(
     findings: Sequence[Finding] = (),
 ) -> Explanation:
     """Explain one table; ``findings`` of the whole file are narrowed to its section and laws."""
-    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
-    from airlint.math.geometry import PRESETS  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
+    from airlint.math.geometry import PRESETS  # noqa: PLC0415 (the mixing math, only for a table)
 
     section = table.section
     explanation = Explanation(f"section {section.name or '?'} (prefix {section.prefix})")
@@ -206,9 +206,8 @@ def _analyse(
 
     ``own`` is the layout the table was computed from (a preset's): its levels name the
     coaxial pairs."""
-    import numpy as np  # noqa: PLC0415 (numpy)
-
-    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
+    from airlint.math.linalg import Matrix  # noqa: PLC0415 (beside mixmath)
 
     count = len(columns[0])
     explanation.scale = scale
@@ -248,19 +247,20 @@ def _analyse(
             )
         elif relevant:
             facts.append(("note", f"no layout fits the table as written; {alternatives(relevant)}"))
-    actual = np.array(columns, dtype=np.float64).T
+    actual = Matrix.from_columns([tuple(map(float, column)) for column in columns])
     if coaxial is not None:  # rotors with their own thrust factors explain the table
         points, spins, all_fits = coaxial.positions, coaxial.spins, coaxial.fits
         pairs, thrust = coaxial.pairs, coaxial.thrust
         hover_feasible = mixmath.hover_feasible(
-            points[:, 0], points[:, 1], spins, km=coaxial.torque
+            points.column(0), points.column(1), spins, km=coaxial.torque
         )
         for motor, factor in zip(explanation.motors, thrust):
             motor.thrust = factor
     else:
         points, spins, all_fits = readback.positions, readback.spins, readback.fits
-        finite_points = bool(np.isfinite(points).all())
-        near = mixmath.coaxial_pairs(points, spins) if finite_points and count else ()
+        xy = [(float(x), float(y)) for x, y in points]
+        finite_points = all(math.isfinite(v) for point in xy for v in point)
+        near = mixmath.coaxial_pairs(xy, spins) if finite_points and count else ()
         pairs = tuple(pair for pair in near if _one_place(columns, *pair))
         thrust = ()
         hover_feasible = readback.hover_feasible
@@ -374,7 +374,7 @@ def spin_name(spin: int) -> str:
 
 
 def _compare(explanation: Explanation, actual: Any, scale: int, declared: Geometry) -> None:
-    from airlint.math import mixmath  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
 
     source = Path(declared.source).name if declared.source else "the declared layout"
     explanation.declared_source = source

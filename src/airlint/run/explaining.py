@@ -22,7 +22,7 @@ def geometry_of(spec: str | None) -> Geometry | None:
     """The geometry a ``--geometry`` names (a preset or a TOML file), or None."""
     if spec is None:
         return None
-    from airlint.math.geometry import GeometryError, load_geometry  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math.geometry import GeometryError, load_geometry  # noqa: PLC0415 (the mixing math, only for a table)
 
     try:
         return load_geometry(spec)
@@ -32,7 +32,7 @@ def geometry_of(spec: str | None) -> Geometry | None:
 
 def preset_name(spec: str) -> str:
     """The name of the preset (or coaxial layout) ``spec`` names."""
-    from airlint.math.geometry import (  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math.geometry import (  # noqa: PLC0415 (the mixing math, only for a table)
         COAXIAL_LAYOUTS,
         PRESETS,
         find_preset,

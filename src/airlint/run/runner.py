@@ -240,7 +240,7 @@ def lint_data(data: bytes, path: str, options: LintOptions) -> FileReport:
 
 def load_geometry_spec(spec: str) -> Geometry:
     """A preset or geometry file; UsageError (one line) when it is bad."""
-    from airlint.math.geometry import GeometryError, load_geometry  # noqa: PLC0415 (numpy, through mixmath)
+    from airlint.math.geometry import GeometryError, load_geometry  # noqa: PLC0415 (the mixing math, only for a table)
 
     try:
         return load_geometry(spec)
@@ -267,7 +267,7 @@ PARALLEL_THRESHOLD = 16
 """Fewer files than this are linted in the calling process: a pool costs more than it saves."""
 BYTES_PER_WORKER = 2_000_000
 """Input bytes that pay for one worker process. Measured on 2 cores: linting runs at about
-3 MB/s in one process, and forking a pool with the rules and numpy loaded costs more than
+3 MB/s in one process, and forking a pool with the rules and the math loaded costs more than
 linting a 1 MB folder (107 files: 0.51 s with two workers' pool against 0.36 s in one process),
 so each worker needs about 2 MB of input before the pool wins."""
 Job = Callable[[Target], FileReport]
@@ -333,9 +333,8 @@ def lint_all(
 
 def _preload() -> None:
     """Import the rule families and the math once, before forking, rather than in each worker."""
-    from airlint.math import mixmath  # noqa: PLC0415 (numpy)
+    from airlint.math import mixmath  # noqa: F401, PLC0415 (the mixing math, only for tables)
 
-    mixmath.preload()
     load_all()
 
 
