@@ -694,7 +694,7 @@ def test_rotors_side_by_side_are_not_a_coaxial_pair() -> None:
     # to each other, but their roll coefficients differ by more than rounding
     roll[0], roll[4] = roll[0] + 3, roll[4] - 3
     columns = tuple(tuple(column) for column in (roll, pitch, yaw, thrust))
-    data = f'<airframe name="a">{section_xml(columns, 256, [])}</airframe>'
+    data = f'<airframe name="a">{section_xml(tuple(map(tuple, columns)), 256, [])}</airframe>'
     airframe = build(scan(data.encode()))
     explanation = explain_table(mixing_tables(airframe)[0], airframe, None)
     assert (
@@ -706,3 +706,29 @@ def test_rotors_side_by_side_are_not_a_coaxial_pair() -> None:
     )  # close enough for the thrust-factor fit to pair them
     assert explanation.pairs == ((1, 5), (2, 6), (3, 7))
     assert explanation.motors[0].level == explanation.motors[4].level == ""
+
+
+def test_rotors_left_out_of_yaw_have_no_implied_spin() -> None:
+    """A hexa whose front and back rotors get no yaw (YAW_COEF 0, yaw left to the others): the
+    table says nothing of their spin, so show says it is unknown rather than guess one."""
+    angles = [math.radians(60 * i) for i in range(6)]
+    roll = [round(-256 * math.sin(a)) for a in angles]
+    pitch = [round(256 * math.cos(a)) for a in angles]
+    yaw = [0, 256, -256, 0, 256, -256]
+    columns = [roll, pitch, yaw, [256] * 6]
+    data = (
+        f'<airframe name="a">{section_xml(tuple(map(tuple, columns)), 256, [])}</airframe>'.encode()
+    )
+    airframe = build(scan(data))
+    explanation = explain_table(mixing_tables(airframe)[0], airframe, None)
+    assert [motor.spin for motor in explanation.motors] == [(v > 0) - (v < 0) for v in yaw]
+    facts = dict(explanation.facts)
+    assert facts["spins"] == "2 CW, 2 CCW, 2 unknown (zero YAW_COEF)"
+    assert "motors 0, 3" in facts["note"]
+    yaw[0] = 64  # a rotor that yaws with the others: not a subset, every spin is implied
+    data = (
+        f'<airframe name="a">{section_xml(tuple(map(tuple, columns)), 256, [])}</airframe>'.encode()
+    )
+    airframe = build(scan(data))
+    explanation = explain_table(mixing_tables(airframe)[0], airframe, None)
+    assert explanation.motors[0].spin == 1 and "unknown" not in dict(explanation.facts)["spins"]

@@ -14,6 +14,7 @@ from airlint.analysis.coaxial import Levels, Pair, pair_levels, partners, weaker
 from airlint.analysis.judgements import judge_implied
 from airlint.analysis.readback import read_back
 from airlint.analysis.repairs import alternatives
+from airlint.analysis.tables import yaw_subset
 from airlint.math.conventions import AXES, ENTRY_TOLERANCE, PRESET_SCALE
 from airlint.math.layout import UPPER
 from airlint.model.mixing import ARRAY_NAMES
@@ -272,6 +273,19 @@ def _analyse(
         )
     for motor, (x, y), spin in zip(explanation.motors, positions, spins):
         motor.x, motor.y, motor.spin = x, y, int(spin)
+    if yaw_subset(columns):  # yaw left to some rotors: the others' spins are not in the table
+        idle = [motor for motor in explanation.motors if motor.coefs[2] == 0]
+        for motor in idle:
+            motor.spin = 0
+        explanation.facts.append(
+            (
+                "note",
+                f"yaw is left to some rotors: YAW_COEF is 0 for motor{'s' if len(idle) > 1 else ''} "
+                f"{', '.join(str(m.index) for m in idle)}, so the table implies no spin for "
+                f"{'them' if len(idle) > 1 else 'it'}, and the best fit's yaw deviations there "
+                "only reflect the spin the fit assumed",
+            )
+        )
     fits = _natural_first(all_fits, columns[3])
     if fits:
         best = fits[0]

@@ -3,6 +3,7 @@ declared for it (``--geometry``, a sidecar, or the preset that TYPE names)."""
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -87,3 +88,21 @@ def axes_outside_mixer(airframe: Airframe) -> set[int]:
 def zero_axes(values: list[list[int]]) -> set[int]:
     """The roll, pitch and yaw columns that are all zero."""
     return {axis for axis in range(3) if not any(values[axis])}
+
+
+def yaw_subset(values: list[list[int]]) -> bool:
+    """Yaw allocated to a subset of the rotors on purpose: the other yaw entries are 0, the
+    non-zero ones share one magnitude, and the yaw column sums to zero and makes no roll or
+    pitch moment (it is orthogonal to the roll and pitch columns)."""
+    roll, pitch, yaw = values[0], values[1], values[2]
+    used = [abs(v) for v in yaw if v != 0]
+    if len(used) == len(yaw) or len(used) < 3 or max(used) - min(used) > 1:
+        return False
+    if abs(sum(yaw)) > len(yaw) / 2:
+        return False
+    norm_yaw = math.sqrt(sum(v * v for v in yaw))
+    for other in (roll, pitch):
+        norm = math.sqrt(sum(v * v for v in other))
+        if norm and abs(sum(a * b for a, b in zip(other, yaw))) > 0.02 * norm * norm_yaw:
+            return False
+    return True

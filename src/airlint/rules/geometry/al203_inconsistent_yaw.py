@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import PurePath
 from typing import TYPE_CHECKING
 
 from airlint.analysis.coaxial import weaker_groups, weaker_rotors
 from airlint.analysis.judgements import Implied, judge_tables
-from airlint.analysis.tables import AXES
+from airlint.analysis.tables import AXES, yaw_subset
 from airlint.findings import Severity
 from airlint.math.conventions import ENTRY_TOLERANCE
 from airlint.math.linalg import Matrix
@@ -106,24 +105,6 @@ def coaxial_message(rotors: ImpliedRotors, path: str) -> str:
     name = PurePath(path).name
     where = f"{name[:-4]}.geometry.toml" if name.endswith(".xml") else "a geometry file"
     return f"{message}; declare {factor} in {where} to have the table checked exactly"
-
-
-def yaw_subset(values: list[list[int]]) -> bool:
-    """Yaw allocated to a subset of the rotors on purpose: the other yaw entries are 0, the
-    non-zero ones share one magnitude, and the yaw column sums to zero and makes no roll or
-    pitch moment (it is orthogonal to the roll and pitch columns)."""
-    roll, pitch, yaw = values[0], values[1], values[2]
-    used = [abs(v) for v in yaw if v != 0]
-    if len(used) == len(yaw) or len(used) < 3 or max(used) - min(used) > 1:
-        return False
-    if abs(sum(yaw)) > len(yaw) / 2:
-        return False
-    norm_yaw = math.sqrt(sum(v * v for v in yaw))
-    for other in (roll, pitch):
-        norm = math.sqrt(sum(v * v for v in other))
-        if norm and abs(sum(a * b for a, b in zip(other, yaw))) > 0.02 * norm * norm_yaw:
-            return False
-    return True
 
 
 def entries_at_fault(implied: Implied) -> tuple[int, str] | None:
