@@ -216,14 +216,18 @@ DENSE_SECTION = (
     + b"  </section>\n"
 )
 MEASURE_PEAK = (
-    "import resource, sys\n"
+    "import sys\n"
     "from airlint.cli import main\n"
     "try:\n"
     "    main(sys.argv[1:])\n"
     "except SystemExit:\n"
     "    pass\n"
-    "sys.stderr.write(f'peak={resource.getrusage(resource.RUSAGE_SELF).ru_maxrss}\\n')\n"
+    "status = open('/proc/self/status').read()\n"
+    "sys.stderr.write(f\"peak={status.split('VmHWM:')[1].split()[0]}\\n\")\n"
 )
+"""Runs airlint and prints its peak resident memory in KiB: the process's own high-water mark
+(``VmHWM``), not ``ru_maxrss``, which Linux carries over ``fork`` and ``exec`` from the parent
+(a test suite grown to 600 MB would be measured instead of airlint)."""
 
 
 def dense_airframe(size: int) -> bytes:
@@ -247,11 +251,11 @@ def peak_bytes(*arguments: str) -> int:
         text=True,
         check=False,
     )
-    return int(done.stderr.rsplit("peak=", 1)[1]) * 1024  # ru_maxrss is in KiB on Linux
+    return int(done.stderr.rsplit("peak=", 1)[1]) * 1024  # VmHWM is in KiB
 
 
 @pytest.mark.slow  # whole-corpus or heavy: the full suite and CI run it
-@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="ru_maxrss in KiB: Linux")
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="/proc/self/status: Linux")
 def test_p4_memory_per_byte_of_input_is_a_small_constant(tmp_path: Path) -> None:
     """Peak memory over the file's size, interpreter included, for a ~50 MB airframe."""
     path = tmp_path / "big.xml"
