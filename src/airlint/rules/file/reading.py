@@ -55,10 +55,12 @@ def readability(context: Context) -> Readability:
     document, data = context.document, context.document.data
     if not data.strip():
         return Readability(
-            False, [(0, len(data), _xml_light(first_error(data), "the file is empty"))]
+            False,
+            [(0, len(data), _xml_light(context.shared(xml_light_error), "the file is empty"))],
         )
     root = document.root
-    error = first_error(data) if document.problems or not document.fast else None
+    # the fast path's expat pass read what xml-light reads: only other files are asked again
+    error = context.shared(xml_light_error) if document.problems or not document.fast else None
     if document.problems:
         causes = document.problems
         if not any(element.name == "airframe" for element in document.roots):
@@ -83,6 +85,12 @@ def readability(context: Context) -> Readability:
             )
         return Readability(False, problems)
     return Readability(True)
+
+
+def xml_light_error(context: Context) -> XmlLightError | None:
+    """xml-light's first error on the file, or None when it reads it (once per file: AL002 and
+    the internal-subset proof both ask)."""
+    return first_error(context.document.data)
 
 
 def _problems(
@@ -170,7 +178,7 @@ def dtd_proof(context: Context) -> DtdProof:
     """Find the DTD as xml-light does (relative to the airframe's folder) and prove the file."""
     declared = doctype(context.document)
     if declared is not None and declared.system is None:  # an internal subset: proved too
-        error = first_error(context.document.data)
+        error = context.shared(xml_light_error)
         if error is not None and error.dtd:  # xml-light cannot read it: AL002 says so
             return DtdProof("none", declared)
         internal = internal_dtd(context.document, declared)
