@@ -12,7 +12,7 @@ from airlint.errors import UsageError
 from airlint.model.mixing import mixing_tables
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import lint_bytes
-from airlint.run.runner import Target, read_target, sidecar_for
+from airlint.run.runner import Target, load_geometry_spec, read_target, sidecar_for
 
 if TYPE_CHECKING:
     from airlint.math.layout import Geometry
@@ -20,14 +20,7 @@ if TYPE_CHECKING:
 
 def geometry_of(spec: str | None) -> Geometry | None:
     """The geometry a ``--geometry`` names (a preset or a TOML file), or None."""
-    if spec is None:
-        return None
-    from airlint.math.geometry import GeometryError, load_geometry  # noqa: PLC0415 (the mixing math, only for a table)
-
-    try:
-        return load_geometry(spec)
-    except GeometryError as error:
-        raise UsageError(str(error)) from None
+    return None if spec is None else load_geometry_spec(spec)
 
 
 def preset_name(spec: str) -> str:
