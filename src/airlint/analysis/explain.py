@@ -10,7 +10,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from airlint.analysis.coaxial import Levels, Pair, pair_levels, partners, weaker_rotors
+from airlint.analysis.coaxial import (
+    Levels,
+    Pair,
+    indices_text,
+    pair_levels,
+    partners,
+    weaker_rotors,
+)
 from airlint.analysis.judgements import judge_implied
 from airlint.analysis.readback import read_back
 from airlint.analysis.repairs import alternatives
@@ -281,7 +288,7 @@ def _analyse(
             (
                 "note",
                 f"yaw is left to some rotors: YAW_COEF is 0 for motor{'s' if len(idle) > 1 else ''} "
-                f"{', '.join(str(m.index) for m in idle)}, so the table implies no spin for "
+                f"{indices_text([m.index for m in idle])}, so the table implies no spin for "
                 f"{'them' if len(idle) > 1 else 'it'}, and the best fit's yaw deviations there "
                 "only reflect the spin the fit assumed",
             )
