@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from enum import IntEnum
 from typing import Literal
+
+from airlint.records import record
 
 Applicability = Literal["safe", "unsafe"]
 
@@ -28,7 +29,7 @@ class Severity(IntEnum):
             raise ValueError(f"unknown severity {text!r} (error, warning or info)") from None
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Edit:
     """Replace the bytes ``[start, end)`` of the original file with ``content``."""
 
@@ -37,14 +38,14 @@ class Edit:
     content: bytes
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Fix:
     applicability: Applicability
     message: str
     edits: tuple[Edit, ...]
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Finding:
     """One problem at a byte span of one file. Lines and columns are 1-based; columns count characters."""
 

@@ -35,17 +35,17 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable
-from dataclasses import dataclass, field
 
 from airlint.findings import Edit, Fix, Severity
 from airlint.model.airframe import Reference
 from airlint.model.positions import Position, name_level
 from airlint.model.wiring import Wiring, parse_int
+from airlint.records import field, record
 
 _TOP_BOTTOM_RE = re.compile(r"top|bottom", re.IGNORECASE)
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Judged:
     """One motor servo: its name's position and the position of the motor it is driven by."""
 
@@ -56,7 +56,7 @@ class Judged:
     reference: Reference
 
 
-@dataclass
+@record
 class Cause:
     """One reason to report: the servos it concerns, where to report it and what to say."""
 
@@ -70,7 +70,7 @@ class Cause:
         return min((judged.reference for judged in self.servos), key=lambda r: r.start)
 
 
-@dataclass
+@record
 class Crosswiring:
     """The causes found in one airframe's motor wiring."""
 

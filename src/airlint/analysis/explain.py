@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -26,6 +25,7 @@ from airlint.math.conventions import AXES, ENTRY_TOLERANCE, PRESET_SCALE
 from airlint.math.layout import UPPER
 from airlint.model.mixing import ARRAY_NAMES
 from airlint.model.wiring import Wiring
+from airlint.records import field, record
 
 if TYPE_CHECKING:
     from airlint.findings import Finding
@@ -37,7 +37,7 @@ if TYPE_CHECKING:
 ARRAYS = ARRAY_NAMES
 
 
-@dataclass
+@record
 class Motor:
     """One row: positions are in units of the longest arm; spins +1 CCW, -1 CW, 0 unknown."""
 
@@ -55,7 +55,7 @@ class Motor:
     thrust: float | None = None  # implied thrust factor, when the table implies per-rotor ones
 
 
-@dataclass
+@record
 class Explanation:
     """What ``show`` says about one table; ``problem`` is why it could not be evaluated."""
 

@@ -10,7 +10,6 @@ hover judged.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Protocol
 
 from airlint.analysis import readback as fitting
@@ -24,6 +23,7 @@ from airlint.analysis.tables import (
     zero_axes,
 )
 from airlint.model.mixing import mixing_tables
+from airlint.records import field, record
 
 if TYPE_CHECKING:
     from airlint.math.layout import Geometry
@@ -41,7 +41,7 @@ class Subject(Protocol):
     def geometry(self) -> Geometry | None: ...
 
 
-@dataclass
+@record
 class ColumnSum:
     """A roll, pitch or yaw column that does not sum to zero (beyond half a unit per motor)."""
 
@@ -49,7 +49,7 @@ class ColumnSum:
     total: int
 
 
-@dataclass
+@record
 class Implied:
     """A full-rank table judged against the layout read back from it."""
 
@@ -124,7 +124,7 @@ def coaxial_factors(values: list[list[int]], scale: int, tolerance: float) -> Im
     return rotors if rotors.coaxial_explained() else None
 
 
-@dataclass
+@record
 class TableJudgement:
     columns: Columns
     declared: Geometry | None

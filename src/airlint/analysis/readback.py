@@ -7,10 +7,10 @@ is kept. With a declared layout the table is compared with that layout instead.
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
+from airlint import records
 from airlint.math import linalg
 from airlint.math.conventions import ENTRY_TOLERANCE
 from airlint.math.linalg import Matrix
@@ -207,7 +207,7 @@ def refined(values: Sequence[Sequence[int]], scale: int, readback: Readback) -> 
     fits = mixmath.fits_for(mixmath.Table.from_array(actual, scale), xs, ys, spins)
     if not fits or fits[0].max_error >= start.max_error:
         return readback
-    return dataclasses.replace(
+    return records.replace(
         readback,
         positions=Matrix.from_columns([xs, ys]),
         hover_feasible=mixmath.hover_feasible(xs, ys, spins),

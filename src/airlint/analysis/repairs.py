@@ -14,13 +14,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from airlint.findings import Fix
 from airlint.math import linalg
 from airlint.math.conventions import ENTRY_TOLERANCE
 from airlint.model.mixing import ARRAY_NAMES
+from airlint.records import field, record
 from airlint.source.edits import replace_entry
 
 if TYPE_CHECKING:
@@ -38,7 +38,7 @@ _UNIFORMITY_SCREEN = 2.0
 rotors; it is dropped before the (costlier) full read-back."""
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Repair:
     """Entry ``index`` of column ``column`` (0-3: roll, pitch, yaw, thrust) set to ``value``."""
 

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from airlint.math.conventions import AXES as CONVENTIONAL_AXES
 from airlint.model.mixing import ARRAY_NAMES, MixingTable
+from airlint.records import record
 
 if TYPE_CHECKING:
     from airlint.math.layout import Geometry
@@ -19,7 +19,7 @@ if TYPE_CHECKING:
 AXES = CONVENTIONAL_AXES[:3]
 
 
-@dataclass
+@record
 class Columns:
     """A table whose four arrays evaluate and have one length, with its SCALE: a positive
     integer, or, when SCALE is defined but unusable (AL110), the table's own largest magnitude

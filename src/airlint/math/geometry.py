@@ -25,12 +25,12 @@ import math
 import re
 import sys
 from collections.abc import Callable
-from dataclasses import dataclass, replace
 from typing import Any, NoReturn
 
 from airlint.math import mixmath
 from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.layout import CCW, CW, LEVELS, LOWER, UPPER, Geometry, Rotor, Spin, same_position
+from airlint.records import record, replace
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -52,7 +52,7 @@ class GeometryError(ValueError):
     """A bad geometry; ``str(e)`` is one line naming the source, the rotor and the problem."""
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Preset:
     name: str
     number: int

@@ -10,7 +10,8 @@ scales its reaction torque per unit thrust, so the rotor's yaw entry is ``thrust
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+
+from airlint.records import record
 
 Spin = int  # +1 CCW, -1 CW (as seen from above)
 CCW: Spin = 1
@@ -21,7 +22,7 @@ LOWER = "lower"
 LEVELS = (UPPER, LOWER)
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Rotor:
     x: float
     y: float
@@ -38,7 +39,7 @@ def same_position(a: Rotor, b: Rotor, reach: float) -> bool:
     return math.hypot(a.x - b.x, a.y - b.y) <= 1e-9 * reach
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Geometry:
     rotors: tuple[Rotor, ...]
     normalization: str | None = None

@@ -14,12 +14,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Optional
 
 from airlint.math import linalg
 from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.linalg import Matrix, Vector
+from airlint.records import field, record
 
 if TYPE_CHECKING:
     from airlint.math.layout import Geometry
@@ -264,7 +264,7 @@ def exact_table(
     return Matrix.of([tuple(map(_clean, (*row, t))) for row, t in zip(rpy, thrust)], 4)
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Table:
     """An integer mixing table, as the four ``MOTOR_MIXING_*_COEF`` arrays and ``SCALE``."""
 
@@ -404,7 +404,7 @@ def hover_feasible(
     return residual < 1e-7
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Fit:
     """How well a table matches a layout under one normalization and model."""
 
@@ -447,7 +447,7 @@ def fits_for(
     return sorted(fits, key=lambda f: round(f.max_error, 6))
 
 
-@dataclass
+@record
 class Readback:
     """What a table implies about its layout (docs/design/mixing-math.md §4).
 
@@ -585,7 +585,7 @@ PAIR_TOLERANCE = 0.03
 """Implied positions closer than this share of the layout's reach are one (coaxial) position."""
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ImpliedRotors:
     """The rotors a table implies when each may have its own thrust and torque factor.
 

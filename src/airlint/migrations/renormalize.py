@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from airlint.findings import Fix
 from airlint.math.conventions import ENTRY_TOLERANCE
 from airlint.migrations.style import entry_edits, gain_text, integer_table
 from airlint.model.mixing import ARRAY_NAMES, MixingTable
+from airlint.records import record
 from airlint.source.scanner import Document
 
 if TYPE_CHECKING:
@@ -16,7 +16,7 @@ if TYPE_CHECKING:
     from airlint.model.coefs import CoefArray
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Renormalization:
     """The convention a table follows and, when provable, the fix to the requested one."""
 

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Literal
+
+from airlint.records import record
 
 Prefer = Literal["type", "table"]
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class FixRequest:
     """The fix options that change which fixes rules offer."""
 

@@ -5,12 +5,12 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from airlint.findings import Edit
 from airlint.model.airframe import Airframe, Define
 from airlint.model.mixing import MixingTable
+from airlint.records import record
 from airlint.source.edits import (
     line_ending,
     line_indent,
@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     from airlint.model.coefs import CoefArray
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Style:
     """How the file writes a define: quote character and ``/>`` or `` />``."""
 

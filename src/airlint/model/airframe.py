@@ -7,9 +7,9 @@ rules can point at exact byte spans and fixes can splice them.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
 
 from airlint.model.coefs import CoefArray, evaluate, parse_array
+from airlint.records import field, record
 from airlint.source.scanner import Attribute, Document, Element
 
 MIXING_PREFIX = "MOTOR_MIXING_"
@@ -19,7 +19,7 @@ KNOWN_CONSTANTS = {"MAX_PPRZ": 9600.0}
 _INDEX_RE = re.compile(r"(motor_mixing|supervision)\s*\.\s*commands\s*\[\s*([^\]]*?)\s*\]")
 
 
-@dataclass
+@record
 class Define:
     name: str
     element: Element
@@ -39,7 +39,7 @@ class Define:
         return self.element.get("type")
 
 
-@dataclass
+@record
 class Section:
     name: str | None
     prefix: str
@@ -111,7 +111,7 @@ class _Resolver:
         )
 
 
-@dataclass
+@record
 class Servo:
     name: str
     element: Element
@@ -121,7 +121,7 @@ class Servo:
         return self.element.get(name)
 
 
-@dataclass
+@record
 class Law:
     """One child of ``<command_laws>``: kind is ``set``, ``call``, ``let`` or ``ratelimit``."""
 
@@ -146,20 +146,20 @@ class Law:
         return match.group(2) if match else None
 
 
-@dataclass
+@record
 class Module:
     name: str
     type: str | None
     element: Element
 
 
-@dataclass
+@record
 class Include:
     href: str
     element: Element
 
 
-@dataclass
+@record
 class Airframe:
     """The content of one airframe file, in document order."""
 
@@ -279,7 +279,7 @@ _REFERENCE_RES = {
 _VARIABLE_RE = re.compile(r"\$([_a-z0-9]+)")
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Reference:
     """``motor_mixing.commands[i]``, legacy ``supervision.commands[i]`` or ``actuators_pprz[i]``
     in the value of a command law.

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
 from typing import Callable, Optional
+
+from airlint.records import record
 
 _TOKEN_RE = re.compile(
     rb"\s*(?:(?P<number>0[xX][0-9a-fA-F]+|(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)[fFlLuU]*"
@@ -23,7 +24,7 @@ INT32_MAX = 2**31 - 1
 Resolver = Callable[[str], Optional[float]]
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Entry:
     """One array entry: its exact text, absolute byte span, and value (None if not evaluable)."""
 
@@ -41,7 +42,7 @@ class Entry:
         return None if self.value is None else int(self.value)
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class CoefArray:
     """A parsed array. ``braced`` tells whether it was written with ``{ }``."""
 

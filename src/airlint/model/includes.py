@@ -14,10 +14,10 @@ import errno
 import functools
 import os
 import stat
-from dataclasses import dataclass, field
 from pathlib import Path
 
 from airlint.model.airframe import Airframe, build
+from airlint.records import field, record
 from airlint.source.reading import read_regular
 from airlint.source.scanner import Element, scan
 
@@ -30,7 +30,7 @@ MAX_NAME_BYTES = 255
 """The longest name of one path part (NAME_MAX)."""
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Resolution:
     """Where an include leads: ``path`` when it can be followed, else ``problem`` says why.
 
@@ -46,7 +46,7 @@ class Resolution:
     problem: str = ""
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Home:
     """A Paparazzi root and how it was found (``how``: "given by PAPARAZZI_HOME", ...)."""
 
@@ -158,7 +158,7 @@ def read_include(path: Path) -> bytes | None:
         return None
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class IncludeProblem:
     """An include that cannot be followed: ``kind`` as in :class:`Resolution`, at ``element``
     (the include of the airframe itself that leads to it), with ``message`` saying why."""
@@ -168,7 +168,7 @@ class IncludeProblem:
     message: str
 
 
-@dataclass
+@record
 class IncludeWalk:
     """What following an airframe's includes found: the airframes they bring, in the order
     they were read, and the includes that could not be followed."""

@@ -8,13 +8,13 @@ rotor G1_THRUST < 0, and G2 has the sign of G1_YAW.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from airlint.model.airframe import INDI_PREFIX, Airframe, Section
 from airlint.model.coefs import CoefArray, parse_array
 from airlint.model.positions import Position, from_signs, sign
 from airlint.model.wiring import parse_int
+from airlint.records import record
 
 if TYPE_CHECKING:
     from airlint.model.wiring import Wiring
@@ -33,7 +33,7 @@ PER_ACTUATOR = (
 )
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class IndiArray:
     """One per-actuator array and the element holding it (a define, or a row of the G1 matrix)."""
 

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from airlint.model.positions import name_level
 from airlint.model.wiring import run_calls
+from airlint.records import record
 
 if TYPE_CHECKING:
     from airlint.model.airframe import Airframe, Define
@@ -20,7 +20,7 @@ _TRUE = ("TRUE", "true", "1")
 _NAME_RE = re.compile(rb"[^\s,;{}\"'\\]+")
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ActuatorName:
     text: str
     start: int

@@ -32,8 +32,9 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Iterable
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
+
+from airlint.records import record
 
 if TYPE_CHECKING:
     from airlint.math.layout import Geometry
@@ -128,7 +129,7 @@ _CHUNK_RE = re.compile(r"[a-z]+")
 _CAMEL_RE = re.compile(r"(?<=[a-z])(?=[A-Z])")
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Position:
     """Signs of a rotor's place: ``x`` +1 front / -1 back, ``y`` +1 right / -1 left, 0 not told."""
 

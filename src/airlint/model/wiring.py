@@ -13,12 +13,12 @@ names).
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from airlint.model.airframe import Airframe, Law, Reference, law_references, servo_indices
 from airlint.model.mixing import MixingTable, mixing_tables
 from airlint.model.positions import Namer, Position, from_signs, is_surface, sign
+from airlint.records import record
 
 if TYPE_CHECKING:
     from airlint.math.geometry import Preset
@@ -33,7 +33,7 @@ MAX_MOTORS = 64
 """Larger NB_MOTOR values are taken as unknown rather than checked index by index."""
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Grouping:
     """Servos driven in groups from shared motor indices: a design (a test rig, ganged rotors),
     not a slip of one index.

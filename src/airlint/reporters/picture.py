@@ -10,9 +10,10 @@ from __future__ import annotations
 import math
 import textwrap
 from collections.abc import Iterable
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 from xml.sax.saxutils import escape, quoteattr
+
+from airlint.records import record
 
 if TYPE_CHECKING:
     from airlint.analysis.explain import Explanation
@@ -35,7 +36,7 @@ QUADRANTS = (  # (sign of ROLL_COEF, sign of PITCH_COEF), Okabe-Ito colours
 )
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Rotor:
     """One rotor as drawn: ``x`` forward, ``y`` right, in units of the longest arm.
 
@@ -60,7 +61,7 @@ class Rotor:
     thrust: float | None = None
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Diagram:
     title: str
     subtitle: str

@@ -10,13 +10,13 @@ class attributes give its stable code, name, default severity and fix availabili
 from __future__ import annotations
 
 import importlib
-from dataclasses import dataclass, field
 from enum import Enum
 from typing import TYPE_CHECKING, Any, Callable, ClassVar, TypeVar
 
 from airlint.findings import Applicability, Finding, Fix, Severity
 from airlint.migrations.request import FixRequest
 from airlint.model.airframe import Airframe, build
+from airlint.records import field, record
 from airlint.source.scanner import Document
 
 if TYPE_CHECKING:
@@ -78,7 +78,7 @@ class Rule:
 RULES: dict[str, type[Rule]] = {}
 
 
-@dataclass
+@record
 class LintOptions:
     """What a lint run of one file knows besides its bytes."""
 

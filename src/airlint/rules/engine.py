@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import importlib
-from dataclasses import dataclass
 from typing import TypeVar
 
 from airlint.findings import Finding
 from airlint.model.airframe import Airframe
+from airlint.records import record
 from airlint.rules.base import FAMILIES, Context, LintOptions, Rule, family_rules
 from airlint.rules.file import gate as file_rules
 from airlint.source.scanner import Document, Source, scan
@@ -15,7 +15,7 @@ from airlint.source.scanner import Document, Source, scan
 T = TypeVar("T")
 
 
-@dataclass
+@record
 class FileReport:
     """One file's findings; ``source`` quotes the file, ``document`` and ``airframe`` are the
     scanned tree and model, kept only in the process that linted it."""

@@ -11,10 +11,10 @@ from __future__ import annotations
 import re
 from bisect import bisect_right
 from collections.abc import Iterable
-from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 from airlint.findings import Edit, Finding, Fix
+from airlint.records import record, replace
 from airlint.rules.base import load_all
 from airlint.rules.suppression.al900_unused_suppression import UnusedSuppression
 from airlint.source.edits import line_ending, line_indent
@@ -36,7 +36,7 @@ _DIRECTIVE_RE = re.compile(
 _CODE_RE = re.compile(rb"[A-Za-z0-9]+")
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Directive:
     """One suppression comment: its token, kind, codes and the lines a ``disable`` covers."""
 

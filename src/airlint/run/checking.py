@@ -4,10 +4,10 @@ when asked, add suppression comments. The command prints what this returns."""
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
+from airlint.records import field, record
 from airlint.reporters.result import RunResult
 from airlint.rules.suppressions import add_suppressions
 from airlint.run.cache import Cache, cache_dir
@@ -19,7 +19,7 @@ if TYPE_CHECKING:
     from airlint.run.runner import Target
 
 
-@dataclass
+@record
 class CheckRun:
     """What a run found: the result to report, each file's fail level, and, after
     ``--add-suppressions``, how many comments went into how many files."""

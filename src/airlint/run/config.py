@@ -17,7 +17,6 @@ from __future__ import annotations
 import os
 import re
 import sys
-from dataclasses import dataclass, field, replace
 from functools import cache
 from pathlib import Path
 from typing import Any, Callable
@@ -25,6 +24,7 @@ from typing import Any, Callable
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.math.conventions import NORMALIZATIONS
+from airlint.records import field, fields, record, replace
 from airlint.reporters import FORMATS
 from airlint.rules.base import load_all
 
@@ -47,7 +47,7 @@ KEYS = (
 )
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Glob:
     """A glob relative to ``root``; without a ``/`` it also matches a file's name anywhere."""
 
@@ -65,7 +65,7 @@ class Glob:
         )
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Config:
     """One configuration file (or the overrides); ``None`` and empty fields are unset."""
 
@@ -84,13 +84,13 @@ class Config:
         """This configuration with every key that ``overrides`` sets replaced."""
         changes = {
             name: getattr(overrides, name)
-            for name in self.__dataclass_fields__
+            for name in (spec.name for spec in fields(self))
             if name != "source" and getattr(overrides, name) is not None
         }
         return replace(self, **changes)
 
 
-@dataclass
+@record
 class Selection:
     """Which rules run: each layer's ``select`` (if set) restarts the set, its ``ignore`` removes."""
 
@@ -344,7 +344,7 @@ _PARSERS: dict[str, Callable[[Any, Path, str], Any]] = {
 }
 
 
-@dataclass
+@record
 class Resolver:
     """Finds and caches the configuration of each file of a run."""
 

@@ -4,12 +4,12 @@ only computing the diff). The command prints what this returns."""
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.fixes import engine as fixer
+from airlint.records import field, record, replace
 from airlint.run.checking import folders_without_airframes
 from airlint.run.runner import declared_geometry, discover, load_geometry_spec, with_progress
 from airlint.run.settings import Settings
@@ -23,7 +23,7 @@ if TYPE_CHECKING:
     from airlint.run.runner import Target
 
 
-@dataclass
+@record
 class FixRun:
     """What a run did: one outcome per file read, each file's fail level, how many files
     changed (or would, with ``--diff``), and the errors to print."""

@@ -5,11 +5,11 @@ from __future__ import annotations
 import os
 import sys
 from collections.abc import Iterable, Iterator, Sequence
-from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Callable, TypeVar
 
 from airlint.errors import UsageError
+from airlint.records import record, replace
 from airlint.rules.base import LintOptions, load_all
 from airlint.rules.engine import FileReport, lint_bytes
 from airlint.rules.suppressions import apply as apply_suppressions
@@ -26,7 +26,7 @@ PROGRESS_THRESHOLD = 20
 SIDECAR_SUFFIX = ".geometry.toml"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Target:
     """A file to lint; ``named`` when it was given on the command line rather than found."""
 

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -17,6 +16,7 @@ from typing import TYPE_CHECKING
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.migrations.request import FixRequest
+from airlint.records import field, record
 from airlint.reporters import FORMATS
 from airlint.rules.base import LintOptions
 from airlint.run.config import (
@@ -34,7 +34,7 @@ if TYPE_CHECKING:
     from airlint.math.layout import Geometry
 
 
-@dataclass
+@record
 class _Resolved:
     resolver: Resolver
     select: tuple[str, ...] | None
@@ -44,7 +44,7 @@ class _Resolved:
     """One ``enabled`` per distinct selection: the engine plans a run once per selection."""
 
 
-@dataclass
+@record
 class Settings:
     """The command line of one invocation (``check`` and ``fix`` share the lint part)."""
 

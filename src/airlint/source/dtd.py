@@ -16,10 +16,10 @@ from __future__ import annotations
 import io
 import os
 import re
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from airlint.records import field, record
 from airlint.source.scanner import Document
 
 MAX_DTD_BYTES = 4 * 1024 * 1024
@@ -37,7 +37,7 @@ DOCTYPE_SYSTEM_RE = re.compile(
 """Any DOCTYPE naming a file, wherever it is (a superset of the one xml-light reads)."""
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Doctype:
     """A DOCTYPE: the root it names, and the DTD file (``system``, as written; None for an
     internal subset). ``start``/``end`` span the declaration, ``system_start``/``system_end``
@@ -79,7 +79,7 @@ def dtd_path(airframe: str, system: str) -> Path:
 # -- The model xml-light proves with ----------------------------------------------------------
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Particle:
     """A content particle as xml-light holds it: ``kind`` is ``tag`` (``name`` upper-cased, as
     xml-light compares), ``pcdata``, ``opt``, ``star``, ``plus`` (one item), ``choice`` or
@@ -98,7 +98,7 @@ class Particle:
         return [tag for item in self.items for tag in item.tags()]
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ElementDecl:
     """``<!ELEMENT name ...>``: ``kind`` is ``empty``, ``any`` or ``children`` (then ``model``
     is its content particle); ``text`` is the declaration as written, ``line`` its line."""
@@ -110,7 +110,7 @@ class ElementDecl:
     line: int
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class AttributeDecl:
     """One attribute of an ``<!ATTLIST>``: ``type`` (``cdata``, ``nmtoken``, ``enumeration``,
     ``id``, ``idref``), ``default`` (``required``, ``implied``, ``fixed``, ``none``: a default
@@ -125,7 +125,7 @@ class AttributeDecl:
     line: int
 
 
-@dataclass
+@record
 class Dtd:
     """A DTD as xml-light's prover sees it: names are upper-cased (xml-light compares element
     and attribute names case-insensitively). ``path`` is where it was read from."""
@@ -143,7 +143,7 @@ class Dtd:
         return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class DtdError:
     """xml-light cannot use the DTD at all: ``message`` says why (``line`` of the DTD, or 0)."""
 

@@ -13,15 +13,14 @@ does not fit is skipped (the content model stays where it was), so that each cau
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
+from airlint.records import record
 from airlint.source.dtd import AttributeDecl, Doctype, Dtd, ElementDecl, Particle
 from airlint.source.scanner import Document, Element, tokens_between
 
 _BLANK = b" \t\r\n"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Rejection:
     """One thing the prover rejects, at ``[start, end)`` of the airframe. ``message`` says it in
     words, ``xml_light`` is xml-light's own message, ``line`` the DTD line that rules it out (0
@@ -35,7 +34,7 @@ class Rejection:
     declaration: str
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class _Text:
     start: int
     end: int

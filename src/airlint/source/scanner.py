@@ -19,10 +19,11 @@ from array import array
 from bisect import bisect_right
 from collections import Counter
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
 from sys import intern
 from typing import NamedTuple, overload
 from xml.parsers import expat
+
+from airlint.records import record
 
 _NAME = rb"[A-Za-z_:][-A-Za-z0-9_:.]*"
 # Attributes are separated by blanks, or follow a closing quote directly, as xml-light allows
@@ -125,7 +126,7 @@ class Tokens(Sequence[Token]):
         return f"Tokens({list(self)!r})"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Problem:
     """A place where the input is not what xml-light accepts. ``[start, end)`` are byte offsets."""
 

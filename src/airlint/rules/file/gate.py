@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
 from typing import TYPE_CHECKING
 
+from airlint.records import replace
 from airlint.rules.base import RULES
 from airlint.rules.file.al001_xml_not_well_formed import XmlNotWellFormed
 from airlint.rules.file.al002_unreadable_airframe import UnreadableAirframe

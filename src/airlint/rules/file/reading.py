@@ -8,11 +8,11 @@ proves the file against it as xml-light does (AL006, AL007).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from airlint.model.includes import IncludeWalk, locate_home, walk_includes
+from airlint.records import field, record, replace
 from airlint.source.dtd import (
     DOCTYPE_SYSTEM_RE,
     INTERNAL_SUBSET,
@@ -34,7 +34,7 @@ MAX_STRUCTURE_PROBLEMS = 5
 """At most this many structural problems are reported per file: the first ones tell the cause."""
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Readability:
     """Whether the other families may lint the file, and the AL002 findings ``(start, end,
     message)`` that say why not. ``damaged``: the file has structural errors but its root is
@@ -158,7 +158,7 @@ def include_walk(context: Context) -> IncludeWalk:
     return walk_includes(context.airframe, context.path, context.options.paparazzi_home)
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class DtdProof:
     """What became of the DTD the DOCTYPE names or holds (an internal subset: ``path`` is
     :data:`INTERNAL_SUBSET`): ``state`` is ``none`` (no DOCTYPE, or one xml-light cannot

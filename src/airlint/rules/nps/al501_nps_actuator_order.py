@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from airlint.analysis.crosswiring import contradicts
@@ -12,6 +11,7 @@ from airlint.model.indi import IndiTable
 from airlint.model.nps import ActuatorName, actuator_names, nps_define, without_mixing
 from airlint.model.positions import Position, name_level
 from airlint.model.wiring import Wiring, parse_int
+from airlint.records import record
 from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.indi.shared import indi_of
 from airlint.rules.wiring.shared import crosswiring_of, wiring_of
@@ -150,7 +150,7 @@ class NpsActuatorOrder(Rule):
             )
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class _Slot:
     """One simulator name and the output it is fed: where each says the rotor is."""
 

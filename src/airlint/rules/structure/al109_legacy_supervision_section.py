@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import re
-from dataclasses import replace
 from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
 from airlint.migrations.supervision import supervision_fix
 from airlint.model.includes import find_home
 from airlint.model.mixing import mixing_tables
+from airlint.records import replace
 from airlint.rules.base import FixAvailability, Rule
 
 if TYPE_CHECKING:
