@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -280,3 +281,63 @@ def test_job_summary_cells_escape_html_and_markdown() -> None:
     assert "&lt;module&gt;" in cell and "&lt;/firmware&gt;" in cell and "&amp;" in cell
     assert r"\*bold\*" in cell and r"\|" in cell and r"\`code\`" in cell
     assert r"\[link\]\(x\)" in cell and "\n" not in cell
+
+
+# The command's quick exit ---------------------------------------------------------------------
+
+
+def run_module(*argv: str, code: str = "") -> subprocess.CompletedProcess[bytes]:
+    """``python -m airlint ARGV`` in a fresh process (the command's own exit path), after
+    running ``code``."""
+    program = f"import runpy, sys\n{code}\nsys.argv[0] = 'airlint'\nrunpy.run_module('airlint', run_name='__main__')\n"
+    return subprocess.run([sys.executable, "-c", program, *argv], capture_output=True, check=False)
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ("check", "--no-cache", "--isolated", str(FIXTURES)),
+        ("check", "--no-cache", "--isolated", "--format", "json", str(AIRFRAME)),
+        ("check", "--no-cache", "--isolated", str(FIXTURES / "AL101_coef_count_pass.xml")),
+        ("chek",),
+        ("rule", "--all"),
+    ],
+)
+def test_the_quick_exit_writes_what_main_returns(
+    capsys: pytest.CaptureFixture[str], argv: tuple[str, ...]
+) -> None:
+    """All of the output and the exit status, as the in-process ``main`` gives them."""
+    try:
+        status, out, err = run_cli(capsys, *argv)
+    except SystemExit as exit_info:  # argparse's own exits
+        status, out, err = int(exit_info.code or 0), *capsys.readouterr()
+    done = run_module(*argv)
+    assert (done.returncode, done.stdout.decode(), done.stderr.decode()) == (status, out, err)
+    assert len(done.stdout) > 0 or len(done.stderr) > 0
+
+
+def test_the_quick_exit_runs_the_exit_handlers() -> None:
+    done = run_module(
+        "check", "--no-cache", "--isolated", str(AIRFRAME),
+        code="import atexit\natexit.register(lambda: print('handler ran'))",
+    )  # fmt: skip
+    assert done.returncode == 0 and done.stdout.endswith(b"handler ran\n")
+
+
+def test_a_reader_that_goes_away_still_ends_quietly() -> None:
+    reader = subprocess.Popen(  # reads one byte, then closes the pipe
+        [sys.executable, "-c", "import sys; sys.stdin.buffer.read(1)"], stdin=subprocess.PIPE
+    )
+    program = (
+        "import runpy, sys\nsys.argv[0] = 'airlint'\n"
+        "runpy.run_module('airlint', run_name='__main__')\n"
+    )
+    argv = ["check", "--no-cache", "--isolated", str(FIXTURES), str(FIXTURES), str(FIXTURES)]
+    done = subprocess.run(
+        [sys.executable, "-c", program, *argv], stdout=reader.stdin, stderr=subprocess.PIPE,
+        check=False,
+    )  # fmt: skip
+    assert reader.stdin is not None
+    reader.stdin.close()
+    reader.wait()
+    assert done.returncode == 1 and b"Traceback" not in done.stderr

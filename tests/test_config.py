@@ -100,6 +100,19 @@ def test_closest_configuration_wins(project: Path, capsys: pytest.CaptureFixture
     assert codes(capsys, "airframes")[1] == ["problems.xml:AL202"]
 
 
+def test_a_pyproject_table_named_with_escapes_is_found(
+    project: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The quick test for the word "airlint" before parsing a pyproject.toml does not miss a
+    table whose name TOML spells with escapes."""
+    write(project / "airlint.toml", 'select = ["AL104"]\n')
+    write(
+        project / "airframes" / "pyproject.toml",
+        '[tool."\\u0061irl\\U00000069nt"]\nselect = ["AL107"]\n',
+    )
+    assert codes(capsys, "airframes")[1] == ["problems.xml:AL107"]
+
+
 def test_per_file_ignores(project: Path, capsys: pytest.CaptureFixture[str]) -> None:
     write(
         project / "airlint.toml",

@@ -20,6 +20,8 @@ from typing import Any
 from xml.etree import ElementTree
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from airlint.fixes import engine as fixer
 from airlint.fixes import writer
@@ -27,7 +29,7 @@ from airlint.model import includes
 from airlint.model.airframe import build
 from airlint.model.includes import resolve, walk_includes
 from airlint.reporters import get
-from airlint.reporters.base import escape_path
+from airlint.reporters.base import escape_path, json_text
 from airlint.reporters.result import RunResult
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import lint_bytes
@@ -692,6 +694,29 @@ def test_p13_escape_path_follows_github_escaping() -> None:
     assert escape_path("a%b\r\n\x1b.xml") == "a%25b%0D%0A%1B.xml"
     assert escape_path(os.fsdecode(b"\xff.xml")) == "%FF.xml"
     assert escape_path("plain/path.xml") == "plain/path.xml"
+
+
+@given(st.text(), st.booleans())
+def test_p13_escape_path_escapes_exactly_the_unsafe_characters(text: str, percent: bool) -> None:
+    """Against the definition, one character at a time (the quick return for printable ASCII
+    must not skip anything)."""
+
+    def unsafe(c: str) -> bool:
+        return (
+            c < " " or "\x7f" <= c <= "\x9f" or "\ud800" <= c <= "\udfff" or (percent and c == "%")
+        )
+
+    def escaped(c: str) -> str:
+        errors = "surrogateescape" if "\udc80" <= c <= "\udcff" else "surrogatepass"
+        return "".join(f"%{byte:02X}" for byte in c.encode("utf-8", errors))
+
+    expected = "".join(escaped(c) if unsafe(c) else c for c in text)
+    assert escape_path(text, percent) == expected
+    document = json.dumps({"path": text}, ensure_ascii=False)
+    assert json.loads(json_text(document)) == {"path": text}
+    assert all(
+        not ("\x7f" <= c <= "\x9f" or "\ud800" <= c <= "\udfff") for c in json_text(document)
+    )
 
 
 # --- 12: the Paparazzi root a repository may choose ---------------------------------------

@@ -1,5 +1,3 @@
-import sys
+from airlint.cli import run
 
-from airlint.cli import main
-
-sys.exit(main())
+run()

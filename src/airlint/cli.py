@@ -9,14 +9,17 @@ that ``airlint check`` does not pay for what ``show`` draws with.
 from __future__ import annotations
 
 import argparse
-import difflib
+import atexit
 import importlib
 import os
 import sys
-from typing import NoReturn
+from typing import TYPE_CHECKING, NoReturn
 
 from airlint import __version__
 from airlint.errors import UsageError
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable
 
 COMMANDS = ("check", "fix", "mix", "rule", "show")
 """The modules of ``airlint.commands``, one per command."""
@@ -65,34 +68,44 @@ def _commands(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentPar
     return {}
 
 
+def _close_matches(word: str, candidates: Iterable[str]) -> list[str]:
+    """The one candidate closest to a mistyped ``word``, if any is close."""
+    import difflib  # noqa: PLC0415 (only for a mistyped word)
+
+    return difflib.get_close_matches(word, candidates, n=1)
+
+
 def _unrecognized(command: argparse.ArgumentParser, extra: list[str]) -> NoReturn:
     options = [option for action in command._actions for option in action.option_strings]
-    close = difflib.get_close_matches(extra[0], options, n=1) if extra[0].startswith("-") else []
+    close = _close_matches(extra[0], options) if extra[0].startswith("-") else []
     hint = f" (did you mean {close[0]}?)" if close else ""
     raise UsageError(f"unrecognized arguments: {' '.join(extra)}{hint}")
+
+
+def _usage() -> str:
+    return build_parser(()).format_usage()
 
 
 def _precheck(argv: list[str]) -> str | None:
     """What argparse words badly: no command at all, an unknown option before the command
     (``--verison``), an unknown command (``chek``); each with a suggestion when one is close.
     Returns the command, or None when argparse is to print the help or the version."""
-    usage = build_parser(()).format_usage()
     if not argv:
-        raise ArgumentError("no command given", usage, "airlint")
+        raise ArgumentError("no command given", _usage(), "airlint")
     commands = COMMANDS
     for word in argv:
         if word in TOP_LEVEL_OPTIONS:
             return None  # argparse prints the help or the version
         if word.startswith("-"):
-            close = difflib.get_close_matches(word, TOP_LEVEL_OPTIONS, n=1)
+            close = _close_matches(word, TOP_LEVEL_OPTIONS)
             hint = f" (did you mean {close[0]}?)" if close else ""
-            raise ArgumentError(f"unknown option {word}{hint}", usage, "airlint")
+            raise ArgumentError(f"unknown option {word}{hint}", _usage(), "airlint")
         if word not in commands:
-            close = difflib.get_close_matches(word, commands, n=1)
+            close = _close_matches(word, commands)
             hint = f" (did you mean {close[0]}?)" if close else ""
             known = ", ".join(commands)
             raise ArgumentError(
-                f"unknown command {word!r}{hint}; commands: {known}", usage, "airlint"
+                f"unknown command {word!r}{hint}; commands: {known}", _usage(), "airlint"
             )
         return word
     return None
@@ -124,6 +137,27 @@ def main(argv: list[str] | None = None) -> int:
     return status
 
 
+def run() -> NoReturn:
+    """The ``airlint`` command (console script and ``python -m airlint``): :func:`main`, then
+    a quick exit.
+
+    Once ``main`` returns, the work is done and its output written; the interpreter's teardown
+    would then free every object and module one by one, about 10 ms of a 70 ms one-file check
+    (measured). So the exit handlers run and the standard streams are flushed, as at a normal
+    exit, and the process then ends without the teardown. Every file airlint writes is closed
+    before ``main`` returns, so nothing else is left to flush. Where a flush fails (the reader
+    of a pipe went away), the normal exit reports it as Python does.
+    """
+    status = main()
+    atexit._run_exitfuncs()
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except (OSError, ValueError):
+        sys.exit(status)
+    os._exit(status)
+
+
 def _quiet_stdout() -> None:
     """Point standard output at the null device, so that the interpreter's last flush to the
     closed pipe prints no traceback."""
@@ -136,4 +170,4 @@ def _quiet_stdout() -> None:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run()

@@ -19,7 +19,6 @@ from __future__ import annotations
 import errno
 import os
 import sys
-import tempfile
 from contextlib import suppress
 from typing import Callable
 
@@ -51,6 +50,8 @@ def write_atomic(
     """
     folder, name = os.path.split(path)
     folder = folder or "."
+    import tempfile  # noqa: PLC0415 (with shutil, bz2, lzma, random: only when writing)
+
     try:
         fd, temp = tempfile.mkstemp(prefix=f".{name}{TEMP_MARKER}", dir=folder)
     except OSError as error:

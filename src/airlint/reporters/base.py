@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import hashlib
+import functools
 import os
 import re
 from collections import Counter
@@ -54,8 +54,13 @@ def _escape_char(char: str) -> str:
     return "".join(f"%{byte:02X}" for byte in char.encode("utf-8", "surrogatepass"))
 
 
-_NEEDS_ESCAPE = re.compile("[\x00-\x1f\x7f-\x9f\ud800-\udfff]")
-_NEEDS_ESCAPE_OR_PERCENT = re.compile("[%\x00-\x1f\x7f-\x9f\ud800-\udfff]")
+@functools.cache
+def _needs_escape(percent: bool) -> re.Pattern[str]:
+    """The characters :func:`escape_path` writes as ``%XX`` (compiled on first use: a
+    surrogate range is slow to compile, and most paths are printable ASCII)."""
+    return re.compile(
+        "[%\x00-\x1f\x7f-\x9f\ud800-\udfff]" if percent else "[\x00-\x1f\x7f-\x9f\ud800-\udfff]"
+    )
 
 
 def escape_path(text: str, percent: bool = True) -> str:
@@ -66,18 +71,23 @@ def escape_path(text: str, percent: bool = True) -> str:
     drives terminals), the C1 controls, and each byte of a name that is not UTF-8. With
     ``percent``, ``%`` itself becomes ``%25``, so that the escaping can be undone.
     """
-    pattern = _NEEDS_ESCAPE_OR_PERCENT if percent else _NEEDS_ESCAPE
-    return pattern.sub(lambda match: _escape_char(match.group()), text)
+    if text.isascii() and text.isprintable() and not (percent and "%" in text):
+        return text  # no control character, no byte that is not UTF-8: nothing to escape
+    return _needs_escape(percent).sub(lambda match: _escape_char(match.group()), text)
 
 
-_LONE_SURROGATE = re.compile("[\x7f-\x9f\ud800-\udfff]")
+@functools.cache
+def _lone_surrogate() -> re.Pattern[str]:
+    return re.compile("[\x7f-\x9f\ud800-\udfff]")
 
 
 def json_text(document: str) -> str:
     """JSON written with ``ensure_ascii=False``, each lone surrogate (a non-UTF-8 byte of a
     path) and DEL and C1 control written as its ``\\uXXXX`` escape, as ``ensure_ascii=True``
     writes it: the output is then UTF-8 for any path bytes, and drives no terminal."""
-    return _LONE_SURROGATE.sub(lambda match: f"\\u{ord(match.group()):04x}", document)
+    if document.isascii() and "\x7f" not in document:
+        return document
+    return _lone_surrogate().sub(lambda match: f"\\u{ord(match.group()):04x}", document)
 
 
 def located(result: RunResult) -> Iterator[tuple[Finding, int, str]]:
@@ -101,6 +111,8 @@ def fingerprints(result: RunResult, root: Path) -> Iterator[tuple[Finding, str]]
     surrounding blanks (not the line number), and ends in ``:N`` to number repeats. A line is
     hashed once per code and path, not once per finding on it.
     """
+    import hashlib  # noqa: PLC0415 (only the formats with fingerprints)
+
     seen: Counter[str] = Counter()
     digests: dict[tuple[str, str, int], str] = {}
     current: object = None

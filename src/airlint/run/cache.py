@@ -25,7 +25,6 @@ import hmac
 import json
 import os
 import re
-import secrets
 import stat
 from contextlib import suppress
 from pathlib import Path
@@ -245,6 +244,8 @@ def _secret_key(path: Path) -> bytes:
         return key
     try:
         path.parent.mkdir(mode=0o700, parents=True, exist_ok=True)
+        import secrets  # noqa: PLC0415 (once per machine)
+
         key = secrets.token_bytes(KEY_BYTES)
         write_atomic(str(path), key, mode=0o600)
     except OSError as error:

@@ -10,7 +10,6 @@ from airlint.findings import Severity
 from airlint.records import field, record
 from airlint.reporters.result import RunResult
 from airlint.rules.suppressions import add_suppressions
-from airlint.run.cache import Cache, cache_dir
 from airlint.run.runner import default_jobs, discover, lint_all, lint_target, with_progress
 from airlint.run.settings import Settings
 
@@ -37,6 +36,8 @@ def check_files(settings: Settings, note: Callable[[str], None]) -> CheckRun:
     targets = discover(settings.paths, result.errors, not settings.no_ignore)
     cache = None
     if not (settings.no_cache or settings.add_suppressions):
+        from airlint.run.cache import Cache, cache_dir  # noqa: PLC0415 (json, hmac: cached runs only)
+
         cache = Cache(cache_dir())
         if cache.refused:
             note(f"no result cache in this run: {cache.refused}")

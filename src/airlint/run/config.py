@@ -28,10 +28,17 @@ from airlint.records import field, fields, record, replace
 from airlint.reporters import FORMATS
 from airlint.rules.base import load_all
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib  # type: ignore[import-not-found, unused-ignore]
+
+def _toml() -> Any:
+    """``tomllib`` (``tomli`` before Python 3.11), imported only where a configuration is read."""
+    if sys.version_info >= (3, 11):
+        import tomllib  # noqa: PLC0415
+
+        return tomllib
+    import tomli  # type: ignore[import-not-found, unused-ignore]  # noqa: PLC0415  # pragma: no cover
+
+    return tomli  # pragma: no cover
+
 
 CONFIG_NAMES = ("airlint.toml", "pyproject.toml")
 KEYS = (
@@ -186,18 +193,26 @@ def find_config(folder: Path) -> Path | None:
 
 def _has_airlint_table(path: Path) -> bool:
     try:
+        data = path.read_bytes()
+        if b"airlint" not in data and b"\\u" not in data and b"\\U" not in data:
+            return False  # the table's name is neither written nor escaped: no TOML to parse
+    except OSError:
+        pass  # let _read_toml report it
+    try:
         return "airlint" in _read_toml(path).get("tool", {})
     except UsageError:
         return b"[tool.airlint" in path.read_bytes()  # a broken file: let load_config report it
 
 
 def _read_toml(path: Path) -> dict[str, Any]:
+    tomllib = _toml()
     try:
-        return tomllib.loads(path.read_bytes().decode("utf-8"))
+        table: dict[str, Any] = tomllib.loads(path.read_bytes().decode("utf-8"))
     except OSError as error:
         raise UsageError(f"{shown_path(path)}: cannot read: {error.strerror or error}") from None
     except (UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
         raise UsageError(f"{shown_path(path)}: invalid TOML: {error}") from None
+    return table
 
 
 def shown_path(path: Path) -> str:
@@ -224,6 +239,7 @@ def load_config(path: Path) -> Config:
 
 def parse_override(text: str) -> Config:
     """``--config KEY=VALUE`` with a TOML value, relative to the current folder."""
+    tomllib = _toml()
     try:
         table = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
