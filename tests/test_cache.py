@@ -2,11 +2,18 @@
 
 from __future__ import annotations
 
+import contextlib
+import io
+import os
 import shutil
+import tempfile
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
+from airlint.cli import main
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import FileReport
 from airlint.run import runner
@@ -80,17 +87,122 @@ def test_no_cache_reads_and_writes_nothing(
     assert len(counted) == 6 and not any(private_cache.iterdir())
 
 
-def test_files_with_includes_are_never_cached(
-    tmp_path: Path,
-    counted: list[str],
-    capsys: pytest.CaptureFixture[str],
-    monkeypatch: pytest.MonkeyPatch,
-) -> None:
-    monkeypatch.chdir(tmp_path)
-    (tmp_path / "a.xml").write_bytes(b'<airframe><include href="conf/x.xml"/></airframe>\n')
-    check(capsys, "a.xml")
-    check(capsys, "a.xml")
-    assert counted == ["a.xml", "a.xml"]
+INCLUDING = b"""<airframe name="quad">
+  <include href="conf/mag/site.xml"/>
+  <include href="conf/mag/other.xml"/>
+  <servos><servo name="M1" no="0" min="0" neutral="1" max="2"/></servos>
+  <section name="SIMULATOR" prefix="NPS_">
+    <define name="ACTUATOR_NAMES" value="m1"/>
+  </section>
+</airframe>
+"""
+SITE = b'<airframe><include href="conf/mag/deeper.xml"/></airframe>\n'
+DEEPER = (
+    b'<airframe><section name="SIMULATOR" prefix="NPS_">'
+    b'<define name="ACTUATOR_NAMES" value="m1"/></section></airframe>\n'
+)
+
+
+def _write_tree(root: Path) -> Path:
+    (root / "conf" / "airframes" / "lab").mkdir(parents=True)
+    (root / "conf" / "mag").mkdir()
+    (root / "conf" / "modules").mkdir()  # a whole tree: a missing include is reported
+    (root / "sw").mkdir()
+    (root / "conf" / "mag" / "site.xml").write_bytes(SITE)
+    (root / "conf" / "mag" / "deeper.xml").write_bytes(DEEPER)
+    airframe = root / "conf" / "airframes" / "lab" / "quad.xml"
+    airframe.write_bytes(INCLUDING)
+    return airframe
+
+
+def _put(path: Path, data: bytes | None) -> None:
+    """Make ``path`` a file holding ``data``, or nothing (None), whatever it was."""
+    if path.is_dir() and not path.is_symlink():
+        path.rmdir()
+    path.unlink(missing_ok=True)
+    if data is not None:
+        path.write_bytes(data)
+
+
+def _change(root: Path, step: str) -> None:
+    """One change to what the airframe's includes see, none to the airframe's own bytes."""
+    mag = root / "conf" / "mag"
+    if step == "edit-deeper":
+        _put(
+            mag / "deeper.xml",
+            DEEPER.replace(b"</airframe>", b'<include href="conf/mag/gone.xml"/></airframe>'),
+        )
+    elif step == "remove-deeper":
+        _put(mag / "deeper.xml", None)
+    elif step == "restore-deeper":
+        _put(mag / "deeper.xml", DEEPER)
+    elif step == "add-other":
+        _put(mag / "other.xml", b"<airframe/>\n")
+    elif step == "other-to-symlink-out":
+        _put(mag / "other.xml", None)
+        (mag / "other.xml").symlink_to(root.parent / "outside.xml")
+    elif step == "site-to-nested-self":
+        _put(mag / "site.xml", b'<airframe><include href="conf/mag/site.xml"/></airframe>\n')
+    elif step == "restore-site":
+        _put(mag / "site.xml", SITE)
+    elif step == "whole-tree":
+        (root / "conf" / "modules").mkdir(exist_ok=True)
+        (root / "sw").mkdir(exist_ok=True)
+    elif step == "partial-tree":
+        shutil.rmtree(root / "sw", ignore_errors=True)
+    elif step == "deeper-to-folder":
+        _put(mag / "deeper.xml", None)
+        (mag / "deeper.xml").mkdir()
+
+
+STEPS = [
+    "edit-deeper", "remove-deeper", "restore-deeper", "add-other", "other-to-symlink-out",
+    "site-to-nested-self", "restore-site", "whole-tree", "partial-tree", "deeper-to-folder",
+]  # fmt: skip
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.lists(st.sampled_from(STEPS), min_size=1, max_size=5))
+def test_an_airframe_with_includes_is_linted_again_when_they_change(steps: list[str]) -> None:
+    """After any change to what the includes see (an edit, a removal, a symlink out, a cycle,
+    a folder instead of a file, the tree becoming whole or partial), the warm run reports what
+    a cold run does, and it reuses the entry while nothing changed."""
+    with tempfile.TemporaryDirectory() as folder:
+        base = Path(folder)
+        (base / "outside.xml").write_bytes(b"<airframe/>\n")
+        saved = os.environ.get("AIRLINT_CACHE_DIR")
+        os.environ["AIRLINT_CACHE_DIR"] = str(base / "cache")
+        airframe = _write_tree(base / "paparazzi")
+        argv = ["check", "--isolated", "--format", "json", "-j", "1", str(airframe)]
+        linted: list[str] = []
+        real = runner.lint_data
+
+        def counting(data: bytes, path: str, options: LintOptions) -> FileReport:
+            linted.append(path)
+            return real(data, path, options)
+
+        runner.lint_data = counting
+        try:
+            for step in ["none", *steps]:
+                _change(base / "paparazzi", step)
+                cold = _output([*argv, "--no-cache"])
+                linted.clear()
+                assert _output(argv) == cold, step
+                linted.clear()
+                assert _output(argv) == cold and linted == [], step  # the entry is reused
+        finally:
+            runner.lint_data = real
+            if saved is None:
+                del os.environ["AIRLINT_CACHE_DIR"]
+            else:
+                os.environ["AIRLINT_CACHE_DIR"] = saved
+
+
+def _output(argv: list[str]) -> str:
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(io.StringIO()):
+        main(argv)
+    return out.getvalue()
 
 
 def test_a_damaged_entry_is_ignored(

@@ -17,7 +17,7 @@ import stat
 from pathlib import Path
 
 from airlint.model.airframe import Airframe, build
-from airlint.records import field, record
+from airlint.records import field, record, replace
 from airlint.source.reading import read_regular
 from airlint.source.scanner import Element, scan
 
@@ -168,13 +168,41 @@ class IncludeProblem:
     message: str
 
 
+@record(frozen=True)
+class Look:
+    """One look at the file system that a walk rests on: ``href``, followed from the files of
+    ``chain``, resolved to ``resolution``; ``digest`` is what the walk then read: the SHA-256
+    of the file's bytes, :data:`UNREADABLE`, or empty when it read nothing."""
+
+    href: str
+    chain: tuple[Path, ...]
+    resolution: Resolution
+    digest: bytes = b""
+
+
+@record
+class IncludeTrace:
+    """What a walk saw of the file system, all its airframes and problems rest on: whether it
+    looked for the Paparazzi root (``sought``: the airframe has includes), the root it found
+    (``home``) and whether that was a whole tree (``complete``), the airframe's real path
+    (``own``, where a cycle starts), and each ``href`` it resolved (``looks``). A walk from the
+    same airframe that sees the same (:func:`walk_unchanged`) finds the same."""
+
+    sought: bool = False
+    home: Home | None = None
+    complete: bool = False
+    own: Path | None = None
+    looks: list[Look] = field(default_factory=list)
+
+
 @record
 class IncludeWalk:
     """What following an airframe's includes found: the airframes they bring, in the order
-    they were read, and the includes that could not be followed."""
+    they were read, the includes that could not be followed, and what it saw on the way."""
 
     airframes: list[Airframe] = field(default_factory=list)
     problems: list[IncludeProblem] = field(default_factory=list)
+    trace: IncludeTrace = field(default_factory=IncludeTrace)
 
 
 def walk_includes(airframe: Airframe, path: str, configured: str | None) -> IncludeWalk:
@@ -184,17 +212,21 @@ def walk_includes(airframe: Airframe, path: str, configured: str | None) -> Incl
     walk = IncludeWalk()
     if not airframe.includes:
         return walk
+    trace = walk.trace
     located = locate_home(path, configured)
+    trace.sought = True
     if located is None:
         return walk
     home, complete = located.path, located.complete
-    own = Path(path).resolve() if path != "-" else None
+    trace.home, trace.complete = located, complete
+    own = trace.own = Path(path).resolve() if path != "-" else None
     followed: set[Path] = set()
     for include in airframe.includes:
         pending: list[tuple[str, tuple[Path, ...]]] = [(include.href, (own,) if own else ())]
         while pending:
             href, chain = pending.pop()
             resolution = resolve(href, home, chain)
+            trace.looks.append(Look(href, chain, resolution))
             if resolution.kind == "missing" and not complete:
                 continue  # not in this partial tree: the command says so once per run
             if resolution.kind != "ok":
@@ -209,6 +241,7 @@ def walk_includes(airframe: Airframe, path: str, configured: str | None) -> Incl
                 continue  # already followed, its problems reported; a cycle is caught above
             followed.add(resolution.path)
             data = read_include(resolution.path)
+            trace.looks[-1] = replace(trace.looks[-1], digest=_digest(data))
             if data is None:
                 continue
             included = build(scan(data))
@@ -217,3 +250,36 @@ def walk_includes(airframe: Airframe, path: str, configured: str | None) -> Incl
                 (nested.href, (*chain, resolution.path)) for nested in reversed(included.includes)
             )
     return walk
+
+
+def walk_unchanged(trace: IncludeTrace, path: str, configured: str | None) -> bool:
+    """Whether a walk from the airframe at ``path`` would see again what ``trace`` saw: the
+    same root, each ``href`` resolved to the same place, and the same bytes in each file read.
+    The airframe's own bytes, and so its own includes, are the caller's to compare."""
+    if not trace.sought:
+        return not trace.looks
+    located = locate_home(path, configured)
+    if located != trace.home or (located is not None and located.complete != trace.complete):
+        return False
+    if located is None:
+        return not trace.looks
+    if (Path(path).resolve() if path != "-" else None) != trace.own:
+        return False
+    for look in trace.looks:
+        if resolve(look.href, located.path, look.chain) != look.resolution:
+            return False
+        if look.digest:
+            assert look.resolution.path is not None
+            if _digest(read_include(look.resolution.path)) != look.digest:
+                return False
+    return True
+
+
+UNREADABLE = b"unreadable"
+"""The :attr:`Look.digest` of a file the walk could not read (never a SHA-256's 32 bytes)."""
+
+
+def _digest(data: bytes | None) -> bytes:
+    import hashlib  # noqa: PLC0415 (only for an airframe with includes)
+
+    return UNREADABLE if data is None else hashlib.sha256(data).digest()

@@ -21,6 +21,7 @@ from airlint.source.scanner import Document
 
 if TYPE_CHECKING:
     from airlint.math.layout import Geometry
+    from airlint.model.includes import IncludeTrace
 
 T = TypeVar("T")
 
@@ -100,6 +101,9 @@ class Context:
         self.options = options
         self.airframe = build(document)
         self.included: list[Airframe] = []  # airframes its includes bring, once resolved
+        self.include_trace: IncludeTrace | None = None
+        """What following the includes saw of the file system, once they are followed: with
+        the file's bytes and the options, all the findings rest on (the result cache's check)."""
         self.findings: list[Finding] = []
         self.notes: set[str] = set()
         """What the run says once about this file besides its findings (see ``run.notes``)."""
@@ -152,10 +156,17 @@ class Context:
 
 
 def load_all() -> dict[str, type[Rule]]:
-    """Import every family so that all rules are registered; returns the catalog by code."""
-    for family in FAMILIES:
-        importlib.import_module(f"airlint.rules.{family}")
-    return dict(sorted(RULES.items()))
+    """Import every family so that all rules are registered; returns the catalog by code
+    (built once, and again only if a rule registers later; callers do not change it)."""
+    if not _catalog or len(_catalog) != len(RULES):
+        for family in FAMILIES:
+            importlib.import_module(f"airlint.rules.{family}")
+        _catalog.clear()
+        _catalog.update(sorted(RULES.items()))
+    return _catalog
+
+
+_catalog: dict[str, type[Rule]] = {}
 
 
 def family_rules(family: str) -> list[type[Rule]]:

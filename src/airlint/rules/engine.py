@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import importlib
-from typing import TypeVar
+from typing import TYPE_CHECKING, TypeVar
 
 from airlint.findings import Finding
 from airlint.model.airframe import Airframe
@@ -11,6 +11,9 @@ from airlint.records import record
 from airlint.rules.base import FAMILIES, Context, LintOptions, Rule, family_rules
 from airlint.rules.file import gate as file_rules
 from airlint.source.scanner import Document, Source, scan
+
+if TYPE_CHECKING:
+    from airlint.model.includes import IncludeTrace
 
 T = TypeVar("T")
 
@@ -28,6 +31,8 @@ class FileReport:
     source: Source | None = None
     notes: frozenset[str] = frozenset()
     """What the run says once about the file besides findings (:data:`Context.notes`)."""
+    include_trace: IncludeTrace | None = None
+    """What the lint saw of the file system (:data:`Context.include_trace`)."""
 
     def __post_init__(self) -> None:
         if self.source is None:
@@ -36,7 +41,14 @@ class FileReport:
     def detached(self) -> FileReport:
         """The report without its tree: small to send from a worker process."""
         source = self.document.source() if self.document is not None else self.source
-        return FileReport(self.path, self.findings, self.skipped, source=source, notes=self.notes)
+        return FileReport(
+            self.path,
+            self.findings,
+            self.skipped,
+            source=source,
+            notes=self.notes,
+            include_trace=self.include_trace,
+        )
 
 
 Plan = list[tuple[str, list[type[Rule]]]]
@@ -77,6 +89,7 @@ def lint_bytes(
             document,
             context.airframe,
             notes=frozenset(context.notes),
+            include_trace=context.include_trace,
         )
     for family, rules in rules_to_run(options):
         module = importlib.import_module(f"airlint.rules.{family}")
@@ -89,5 +102,11 @@ def lint_bytes(
     file_rules.settle(context)
     context.findings.sort(key=lambda finding: (finding.start, finding.code))
     return FileReport(
-        path, context.findings, False, document, context.airframe, notes=frozenset(context.notes)
+        path,
+        context.findings,
+        False,
+        document,
+        context.airframe,
+        notes=frozenset(context.notes),
+        include_trace=context.include_trace,
     )

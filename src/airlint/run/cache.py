@@ -2,8 +2,10 @@
 
 An entry is found again only for the same bytes, the same reported path, the same options
 (enabled rules, severities, declared layout, normalization, Paparazzi root, named or found) and
-the same airlint (its version and the size and modification time of each of its modules). Files
-with an ``<include>`` are never cached, because what they include can change without them.
+the same airlint (its version and the size and modification time of each of its modules). For
+an airframe with ``<include>``s, the entry also records what following them saw (the Paparazzi
+root, where each ``href`` led, the SHA-256 of each file read): it is used only while a walk would
+see the same, so an edited, added, removed or re-pointed include is linted again.
 Entries live in ``.airlint_cache/`` under the current folder (or ``AIRLINT_CACHE_DIR``), one
 small JSON file each, written atomically.
 
@@ -33,13 +35,14 @@ from typing import Any
 from airlint import __version__
 from airlint.findings import Edit, Finding, Fix, Severity
 from airlint.fixes.writer import TEMP_MARKER, write_atomic
+from airlint.model.includes import Home, IncludeTrace, Look, Resolution, walk_unchanged
 from airlint.rules.base import LintOptions, load_all
 from airlint.rules.engine import FileReport
 from airlint.rules.file.reading import KNOWN_NOTES, dtd_identity
 from airlint.source.scanner import Source
 
 CACHE_DIR_NAME = ".airlint_cache"
-_FORMAT = "3"
+_FORMAT = "4"
 TAG = "Signature: 8a477f597d28d172789f06886806bc55\n# airlint's result cache\n"
 KEY_BYTES = 32
 
@@ -74,7 +77,7 @@ class Cache:
 
     def key(self, data: bytes, path: str, options: LintOptions) -> str | None:
         """The entry's key, or None when the file must not be cached."""
-        if self.refused or b"<include" in data:
+        if self.refused:
             return None
         dtd = dtd_identity(path, data, options.paparazzi_home)
         if dtd is None:
@@ -98,18 +101,25 @@ class Cache:
     def _mac(self, key: str, body: bytes) -> str:
         return hmac.new(self._secret, key.encode() + b"\0" + body, hashlib.sha256).hexdigest()
 
-    def get(self, key: str, data: bytes, path: str | None = None) -> FileReport | None:
-        """The stored report, or None when there is none or it is not exactly what airlint
-        wrote for this key (a forged, edited or damaged entry)."""
+    def get(
+        self, key: str, data: bytes, path: str | None = None, paparazzi_home: str | None = None
+    ) -> FileReport | None:
+        """The stored report, or None when there is none, it is not exactly what airlint wrote
+        for this key (a forged, edited or damaged entry), or its includes would now be found
+        elsewhere or hold other bytes (``paparazzi_home`` as configured for the file)."""
         try:
             raw = _read_entry(self.folder / key[:2] / f"{key}.json")
             mac, _, body = raw.partition(b"\n")
             if not hmac.compare_digest(mac, self._mac(key, body).encode()):
                 return None
             entry = json.loads(body.decode("utf-8"))
-            return _report(entry, data, path)
+            report = _report(entry, data, path)
         except (OSError, ValueError, KeyError, TypeError, IndexError, AttributeError):
             return None
+        trace = report.include_trace
+        if trace is not None and not walk_unchanged(trace, report.path, paparazzi_home):
+            return None
+        return report
 
     def put(self, key: str, report: FileReport) -> None:
         entry = {
@@ -117,6 +127,7 @@ class Cache:
             "skipped": report.skipped,
             "findings": [_finding_entry(finding) for finding in report.findings],
             "notes": sorted(report.notes),
+            "includes": _trace_entry(report.include_trace),
         }
         body = json.dumps(entry).encode()
         folder = self.folder / key[:2]
@@ -279,14 +290,81 @@ def _finding_entry(finding: Finding) -> dict[str, Any]:
 
 def _report(entry: Any, data: bytes, path: str | None) -> FileReport:
     """The report an entry holds; ValueError unless every field has its type and range."""
-    _expect(isinstance(entry, dict) and set(entry) == {"path", "skipped", "findings", "notes"})
+    _expect(
+        isinstance(entry, dict)
+        and set(entry) == {"path", "skipped", "findings", "notes", "includes"}
+    )
     _expect(isinstance(entry["path"], str) and (path is None or entry["path"] == path))
     _expect(isinstance(entry["skipped"], bool) and isinstance(entry["findings"], list))
     notes = entry["notes"]
     _expect(isinstance(notes, list) and all(note in KNOWN_NOTES for note in notes))
     findings = [_finding(item, entry["path"], len(data)) for item in entry["findings"]]
     return FileReport(
-        entry["path"], findings, entry["skipped"], source=Source(data), notes=frozenset(notes)
+        entry["path"],
+        findings,
+        entry["skipped"],
+        source=Source(data),
+        notes=frozenset(notes),
+        include_trace=_trace(entry["includes"]),
+    )
+
+
+def _trace_entry(trace: IncludeTrace | None) -> dict[str, Any] | None:
+    if trace is None:
+        return None
+    home = trace.home
+    return {
+        "sought": trace.sought,
+        "home": None if home is None else [str(home.path), home.how],
+        "complete": trace.complete,
+        "own": None if trace.own is None else str(trace.own),
+        "looks": [
+            [
+                look.href,
+                [str(hop) for hop in look.chain],
+                look.resolution.kind,
+                None if look.resolution.path is None else str(look.resolution.path),
+                look.resolution.problem,
+                look.digest.hex(),
+            ]
+            for look in trace.looks
+        ],
+    }
+
+
+def _trace(entry: Any) -> IncludeTrace | None:
+    """The include trace an entry holds; ValueError unless every field has its type."""
+    if entry is None:
+        return None
+    _expect(
+        isinstance(entry, dict) and set(entry) == {"sought", "home", "complete", "own", "looks"}
+    )
+    home, own, looks = entry["home"], entry["own"], entry["looks"]
+    _expect(isinstance(entry["sought"], bool) and isinstance(entry["complete"], bool))
+    _expect(
+        home is None
+        or (
+            isinstance(home, list)
+            and len(home) == 2
+            and all(isinstance(part, str) for part in home)
+        )
+    )
+    _expect((own is None or isinstance(own, str)) and isinstance(looks, list))
+    parsed = []
+    for look in looks:
+        _expect(isinstance(look, list) and len(look) == 6)
+        href, chain, kind, target, problem, digest = look
+        _expect(all(isinstance(text, str) for text in (href, kind, problem, digest)))
+        _expect(isinstance(chain, list) and all(isinstance(hop, str) for hop in chain))
+        _expect(target is None or isinstance(target, str))
+        resolution = Resolution(kind, None if target is None else Path(target), problem)
+        parsed.append(Look(href, tuple(map(Path, chain)), resolution, bytes.fromhex(digest)))
+    return IncludeTrace(
+        entry["sought"],
+        None if home is None else Home(Path(home[0]), home[1]),
+        entry["complete"],
+        None if own is None else Path(own),
+        parsed,
     )
 
 

@@ -368,7 +368,7 @@ class Resolver:
     config_file: Path | None = None  # --config FILE: used for every path
     isolated: bool = False
     home_given: bool = False  # --paparazzi-home: a configured paparazzi-home is not used
-    _by_folder: dict[Path, Config] = field(default_factory=dict)
+    _by_folder: dict[str, Config] = field(default_factory=dict)
     _by_file: dict[Path, Config] = field(default_factory=dict)
 
     @classmethod
@@ -393,11 +393,12 @@ class Resolver:
 
     def for_path(self, path: str) -> Config:
         """The configuration that governs ``path`` (a file or folder), overrides applied."""
-        target = Path(os.path.abspath(path))
-        folder = target if target.is_dir() else target.parent
-        if folder not in self._by_folder:
-            self._by_folder[folder] = self._base(folder).merged(self.overrides)
-        return self._by_folder[folder]
+        target = os.path.abspath(path)
+        folder = target if os.path.isdir(target) else os.path.dirname(target)
+        config = self._by_folder.get(folder)
+        if config is None:
+            config = self._by_folder[folder] = self._base(Path(folder)).merged(self.overrides)
+        return config
 
     def _base(self, folder: Path) -> Config:
         if self.isolated:

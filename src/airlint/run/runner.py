@@ -216,7 +216,7 @@ def lint_target(
     key = cache.key(data, path, options) if cache is not None else None
     if key is not None:
         assert cache is not None
-        cached = cache.get(key, data, path)
+        cached = cache.get(key, data, path, options.paparazzi_home)
         if cached is not None:
             return cached
     report = lint_data(data, path, options)

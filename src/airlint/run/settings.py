@@ -89,13 +89,7 @@ class Settings:
         """The lint options for one file: configuration and command line merged."""
         state = self._resolved
         config, where = self.config_for(path)
-        file = Path(os.path.realpath(where))
-        ignored = tuple(
-            code
-            for glob, codes in config.per_file_ignores or ()
-            if glob.matches(file)
-            for code in codes
-        )
+        ignored, spec = _by_glob(config, where)
         key = (config.select, config.ignore, state.select, state.ignore, ignored)
         enabled = state.selections.get(key)
         if enabled is None:
@@ -112,7 +106,6 @@ class Settings:
             if self.paparazzi_home
             else config.paparazzi_home,
         )
-        spec = next((spec for glob, spec in config.geometry or () if glob.matches(file)), None)
         if spec is not None:
             if spec not in state.geometries:
                 state.geometries[spec] = load_geometry_spec(spec)
@@ -137,3 +130,19 @@ class Settings:
         if chosen not in FORMATS:
             raise UsageError(f"unknown format {chosen!r} (choose from {', '.join(FORMATS)})")
         return chosen
+
+
+def _by_glob(config: Config, where: str) -> tuple[tuple[str, ...], str | None]:
+    """The codes ``config``'s per-file-ignores turn off for the file at ``where``, and the
+    layout its geometry globs declare for it (the file's real path is found only for them)."""
+    if not (config.per_file_ignores or config.geometry):
+        return (), None
+    file = Path(os.path.realpath(where))
+    ignored = tuple(
+        code
+        for glob, codes in config.per_file_ignores or ()
+        if glob.matches(file)
+        for code in codes
+    )
+    spec = next((spec for glob, spec in config.geometry or () if glob.matches(file)), None)
+    return ignored, spec

@@ -30,16 +30,21 @@ def check(context: Context) -> bool:
     if not readable.lint:
         return False
     if readable.damaged:  # strict XML and includes would only repeat or guess: AL002 first
-        context.included = context.shared(include_walk).airframes
+        _follow_includes(context)
         return True
     enabled = context.options.enabled
     if enabled(XmlNotWellFormed.code):
         XmlNotWellFormed.check(context)
-    context.included = context.shared(include_walk).airframes
+    _follow_includes(context)
     for rule in (IncludeNotFound, IncludeEscapesRoot, IncludeUsesAcId, DoctypeNotFound, DtdRejects):
         if enabled(rule.code):
             rule.check(context)
     return True
+
+
+def _follow_includes(context: Context) -> None:
+    walk = context.shared(include_walk)
+    context.included, context.include_trace = walk.airframes, walk.trace
 
 
 READ_FROM_DAMAGED_FILE = (
