@@ -57,7 +57,6 @@ class RemovedServoMacro(Rule):
 def _check_removed_macros(context: Context, wiring: Wiring) -> None:
     airframe = context.airframe
     data = context.document.data
-    era = old_era_marker(data)
     for law in airframe.laws:
         attribute = law.element.attr("fun" if law.kind == "call" else "value")
         if attribute is None:
@@ -70,6 +69,7 @@ def _check_removed_macros(context: Context, wiring: Wiring) -> None:
                 continue
             number = parse_int(servo.field("no"))
             start, end = attribute.value_start + match.start(), attribute.value_start + match.end()
+            era = context.shared(_era)
             message = (
                 f"SERVO_{name} does not compile on Paparazzi since #3206 (2023-12), which removed it"
                 if era is None
@@ -89,6 +89,11 @@ def _check_removed_macros(context: Context, wiring: Wiring) -> None:
                 )
             severity = Severity.INFO if era is not None else None
             context.report(RemovedServoMacro, start, end, message, fix, severity)
+
+
+def _era(context: Context) -> str | None:
+    """The file's pre-v6 marker (looked for only once a macro is found)."""
+    return old_era_marker(context.document.data)
 
 
 def _removed_macro_fix_is_safe(wiring: Wiring, start: int, number: int, name: str) -> bool:
