@@ -15,10 +15,12 @@ from pathlib import Path
 
 import pytest
 
+from airlint.cli import main
 from airlint.fixes import engine as fixer
 from airlint.fixes import writer
 from airlint.fixes.engine import FixOptions, fix_bytes
 from airlint.rules.base import LintOptions
+from airlint.run import runner
 from tests.conftest import FIXTURES, run_cli
 
 NAMES = sorted(path.name for path in FIXTURES.glob("fix_*.xml"))
@@ -239,3 +241,31 @@ def test_two_concurrent_runs_lose_no_edit(tmp_path: Path) -> None:
     # the runs shared the work: together they fixed each changed file exactly once
     fixed = [int(err.rsplit(" in ", 1)[1].split()[0]) for err in errors]
     assert sum(fixed) == sum(1 for original, new in tree.values() if original != new)
+
+
+@pytest.mark.parametrize("mode", [(), ("--diff",), ("--unsafe-fixes", "--show-fixes")])
+def test_a_parallel_fix_does_what_a_serial_one_does(
+    tmp_path: Path,
+    capsysbinary: pytest.CaptureFixture[bytes],
+    monkeypatch: pytest.MonkeyPatch,
+    mode: tuple[str, ...],
+) -> None:
+    """``-j 2`` fixes the files in forked workers: the same bytes written, the same output in
+    the same order, the same exit status as ``-j 1``."""
+    serial, parallel = tmp_path / "serial", tmp_path / "parallel"
+    shutil.copytree(FIXTURES, serial)
+    shutil.copytree(FIXTURES, parallel)
+    monkeypatch.chdir(serial)
+    by_one = main(["fix", "--isolated", "-j", "1", *mode, "."]), capsysbinary.readouterr()
+    monkeypatch.setattr(runner, "BYTES_PER_WORKER", 1)  # the small fixtures get a pool too
+    assert runner.pool_size(runner.discover(["."], []), 2) == 2 or os.cpu_count() == 1
+    monkeypatch.chdir(parallel)
+    by_two = main(["fix", "--isolated", "-j", "2", *mode, "."]), capsysbinary.readouterr()
+    assert by_two == by_one and by_one[1].out  # a diff of non-UTF-8 files too: bytes
+    written = _contents(serial)
+    assert written == _contents(parallel)
+    assert (written == _contents(FIXTURES)) == ("--diff" in mode)  # fixed, unless a diff
+
+
+def _contents(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in folder.rglob("*") if p.is_file()}

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import re
 import subprocess
 import sys
@@ -18,6 +19,7 @@ from airlint.reporters import FORMATS, base, github, ruledoc
 from airlint.reporters.result import RunResult
 from airlint.rules.base import load_all
 from airlint.rules.engine import FileReport
+from airlint.run import runner
 from airlint.run.runner import with_progress
 from airlint.source.scanner import scan
 from tests.conftest import FIXTURES, ROOT, SHARED, run_cli
@@ -349,11 +351,13 @@ def test_plain_check_does_not_import_rich() -> None:
 
 
 def test_parallel_run_reports_the_same_in_the_same_order(
-    capsys: pytest.CaptureFixture[str],
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """``-j 2`` forks workers over a folder; the output equals the serial run's, byte for byte."""
     serial = run_cli(capsys, "check", "--format", "json", "-j", "1", str(FIXTURES))
+    monkeypatch.setattr(runner, "BYTES_PER_WORKER", 1)  # the small fixtures get a pool too
+    targets = runner.discover([str(FIXTURES)], [])
+    assert runner.pool_size(targets, 2) == 2 or os.cpu_count() == 1
     parallel = run_cli(capsys, "check", "--format", "json", "-j", "2", str(FIXTURES))
-    assert len(list(FIXTURES.glob("*.xml"))) >= 16  # enough files for the pool to be used
     assert serial == parallel
     assert '"findings": [' in serial[1]

@@ -31,13 +31,6 @@ def register(subparsers: Any) -> None:
     add_lint_arguments(parser)
     add_report_arguments(parser)
     parser.add_argument(
-        "-j",
-        "--jobs",
-        type=int,
-        metavar="N",
-        help="lint in up to N processes (default: one per 2 MB of input, at most one per core)",
-    )
-    parser.add_argument(
         "--add-suppressions",
         action="store_true",
         help="insert a suppression comment for every current finding",
@@ -75,6 +68,13 @@ def add_lint_arguments(parser: argparse.ArgumentParser) -> None:
         default=["."],
         metavar="PATH",
         help="files or folders, searched for *.xml ('-' for stdin; default: the current folder)",
+    )
+    parser.add_argument(
+        "-j",
+        "--jobs",
+        type=int,
+        metavar="N",
+        help="work in up to N processes (default: one per 2 MB of input, at most one per core)",
     )
     parser.add_argument(
         "--no-ignore",

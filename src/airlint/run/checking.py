@@ -10,7 +10,7 @@ from airlint.findings import Severity
 from airlint.records import field, record
 from airlint.reporters.result import RunResult
 from airlint.rules.suppressions import add_suppressions
-from airlint.run.runner import default_jobs, discover, lint_all, lint_target, with_progress
+from airlint.run.runner import default_jobs, discover, lint_target, map_targets, with_progress
 from airlint.run.settings import Settings
 
 if TYPE_CHECKING:
@@ -42,9 +42,11 @@ def check_files(settings: Settings, note: Callable[[str], None]) -> CheckRun:
         if cache.refused:
             note(f"no result cache in this run: {cache.refused}")
 
+    keep_trees = settings.add_suppressions
+
     def job(target: Target) -> FileReport:
         options = settings.lint_options(target.path)
-        return lint_target(
+        report = lint_target(
             target,
             options,
             settings.geometry,
@@ -52,10 +54,9 @@ def check_files(settings: Settings, note: Callable[[str], None]) -> CheckRun:
             cache,
             settings.max_file_size,
         )
+        return report if keep_trees else report.detached()  # trees: memory bounded over a run
 
-    outcomes = lint_all(
-        targets, job, settings.jobs or default_jobs(), keep_trees=settings.add_suppressions
-    )
+    outcomes = map_targets(targets, job, settings.jobs or default_jobs(), in_process=keep_trees)
     found: list[tuple[Target, FileReport]] = []
     for target, report, error in with_progress(outcomes, len(targets)):
         if report is None:

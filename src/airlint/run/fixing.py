@@ -1,5 +1,6 @@
 """One ``fix`` run: find the files, and fix each under its lock, writing it atomically (or
-only computing the diff). The command prints what this returns."""
+only computing the diff), in up to ``--jobs`` processes as ``check`` lints. The command prints
+what this returns."""
 
 from __future__ import annotations
 
@@ -11,14 +12,21 @@ from airlint.findings import Severity
 from airlint.fixes import engine as fixer
 from airlint.records import field, record, replace
 from airlint.run.checking import folders_without_airframes
-from airlint.run.runner import declared_geometry, discover, load_geometry_spec, with_progress
+from airlint.run.runner import (
+    declared_geometry,
+    default_jobs,
+    discover,
+    load_geometry_spec,
+    map_targets,
+    with_progress,
+)
 from airlint.run.settings import Settings
 from airlint.source.reading import read_capped
 
 if TYPE_CHECKING:
     from typing import BinaryIO
 
-    from airlint.fixes.engine import FixOptions, FixOutcome
+    from airlint.fixes.engine import FixOutcome
     from airlint.rules.engine import FileReport
     from airlint.run.runner import Target
 
@@ -35,6 +43,17 @@ class FixRun:
     changed: int = 0
 
 
+@record
+class _Fixed:
+    """One file's share of a run: its outcome (the report without its tree), its fail level,
+    the error to print, and the bytes to write out (its diff, or the fixed standard input)."""
+
+    outcome: FixOutcome | None = None
+    level: Severity = Severity.ERROR
+    error: str | None = None
+    output: bytes | None = None
+
+
 def fix_files(settings: Settings, stdin: BinaryIO, write_out: Callable[[bytes], None]) -> FixRun:
     """Fix every file ``settings`` names. ``write_out`` receives, as each file is done, its
     unified diff (``--diff``) or, for standard input, the fixed bytes."""
@@ -43,23 +62,31 @@ def fix_files(settings: Settings, stdin: BinaryIO, write_out: Callable[[bytes], 
     run.targets = discover(settings.paths, run.errors, not settings.no_ignore)
     if settings.geometry is not None:
         load_geometry_spec(settings.geometry)  # a bad --geometry is a usage error up front
+    results = map_targets(
+        run.targets,
+        lambda target: _fix_target(settings, target, stdin),
+        settings.jobs or default_jobs(),
+    )
     found: list[tuple[Target, FileReport]] = []
-    for target in with_progress(run.targets, len(run.targets), "fixing"):
-        before = len(run.outcomes)
-        _fix_target(settings, target, run, stdin, write_out)
-        if len(run.outcomes) > before:
-            found.append((target, run.outcomes[-1].report))
+    for target, fixed, failure in with_progress(results, len(run.targets), "fixing"):
+        if fixed is None:
+            run.errors.append(failure or target.path)
+            continue
+        if fixed.error is not None:
+            run.errors.append(fixed.error)
+        outcome = fixed.outcome
+        if outcome is not None:
+            run.outcomes.append(outcome)
+            run.levels[outcome.report.path] = fixed.level
+            found.append((target, outcome.report))
+            run.changed += outcome.changed
+        if fixed.output is not None:
+            write_out(fixed.output)
     run.errors += folders_without_airframes(settings.paths, found)
     return run
 
 
-def _fix_target(
-    settings: Settings,
-    target: Target,
-    totals: FixRun,
-    stdin: BinaryIO,
-    write_out: Callable[[bytes], None],
-) -> None:
+def _fix_target(settings: Settings, target: Target, stdin: BinaryIO) -> _Fixed:
     path = (settings.stdin_filename or "-") if target.path == "-" else target.path
     try:
         lint = settings.lint_options(target.path)
@@ -68,12 +95,15 @@ def _fix_target(
             lint, geometry=geometry, named=target.named, fix_request=settings.fix_request
         )
     except UsageError as error:
-        totals.errors.append(f"{path}: {error}; not fixed")
-        return
+        return _Fixed(error=f"{path}: {error}; not fixed")
     options = fixer.FixOptions(lint, settings.unsafe_fixes, _consented(settings))
+    output = None
     try:
         if target.path == "-":
-            outcome = _fix_stdin(settings, path, options, stdin, write_out)
+            data = read_capped(stdin, settings.max_file_size)
+            outcome = fixer.fix_bytes(data, path, options)
+            if not settings.diff:
+                output = outcome.data
         else:
             with fixer.locked(target.path, settings.max_file_size) as locked:
                 fixer.remove_stale_temps(target.path)
@@ -81,19 +111,17 @@ def _fix_target(
                 if outcome.changed and not settings.diff:
                     fixer.write_atomic(locked, outcome.data)
     except fixer.WriteError as error:
-        totals.errors.append(f"{path}: not fixed: {error}; the original is unchanged")
-        return
+        return _Fixed(error=f"{path}: not fixed: {error}; the original is unchanged")
     except OSError as error:
-        totals.errors.append(f"{path}: {error.strerror or error}")
-        return
-    totals.outcomes.append(outcome)
-    totals.levels[outcome.report.path] = settings.fail_level(target.path)
-    if outcome.error is not None:
-        totals.errors.append(f"{path}: {outcome.error}; the file is unchanged")
-    if outcome.changed:
-        totals.changed += 1
-        if settings.diff:
-            write_out(fixer.unified_diff(outcome.original, outcome.data, path))
+        return _Fixed(error=f"{path}: {error.strerror or error}")
+    if outcome.changed and settings.diff:
+        output = fixer.unified_diff(outcome.original, outcome.data, path)
+    return _Fixed(
+        replace(outcome, report=outcome.report.detached()),  # trees: memory bounded over a run
+        settings.fail_level(target.path),
+        None if outcome.error is None else f"{path}: {outcome.error}; the file is unchanged",
+        output,
+    )
 
 
 def _consented(settings: Settings) -> frozenset[str]:
@@ -101,17 +129,3 @@ def _consented(settings: Settings) -> frozenset[str]:
     request = settings.fix_request
     codes = {"AL602"} if request.normalization else set()
     return frozenset(codes | ({"AL603"} if request.expand_type else set()))
-
-
-def _fix_stdin(
-    settings: Settings,
-    path: str,
-    options: FixOptions,
-    stdin: BinaryIO,
-    write_out: Callable[[bytes], None],
-) -> FixOutcome:
-    data = read_capped(stdin, settings.max_file_size)
-    outcome = fixer.fix_bytes(data, path, options)
-    if not settings.diff:
-        write_out(outcome.data)
-    return outcome

@@ -6,7 +6,7 @@ import os
 import sys
 from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable, TypeVar
+from typing import TYPE_CHECKING, Callable, TypeVar, cast
 
 from airlint.errors import UsageError
 from airlint.records import record, replace
@@ -20,6 +20,7 @@ if TYPE_CHECKING:
     from airlint.run.cache import Cache
 
 T = TypeVar("T")
+R = TypeVar("R")
 PROGRESS_THRESHOLD = 20
 """Runs over more files than this show a progress bar (on a terminal, outside CI)."""
 
@@ -270,8 +271,7 @@ BYTES_PER_WORKER = 2_000_000
 3 MB/s in one process, and forking a pool with the rules and the math loaded costs more than
 linting a 1 MB folder (107 files: 0.51 s with two workers' pool against 0.36 s in one process),
 so each worker needs about 2 MB of input before the pool wins."""
-Job = Callable[[Target], FileReport]
-_job: Job | None = None  # what each forked worker runs, inherited from the parent
+_job: Callable[[Target], object] | None = None  # what each forked worker runs, inherited
 
 
 def default_jobs() -> int:
@@ -299,24 +299,24 @@ def pool_size(targets: Sequence[Target], jobs: int) -> int:
     return max(1, min(jobs, cores, len(targets), total // BYTES_PER_WORKER))
 
 
-def lint_all(
-    targets: Sequence[Target], job: Job, jobs: int, keep_trees: bool = False
-) -> Iterator[tuple[Target, FileReport | None, str | None]]:
+def map_targets(
+    targets: Sequence[Target], job: Callable[[Target], R], jobs: int, in_process: bool = False
+) -> Iterator[tuple[Target, R | None, str | None]]:
     """Run ``job`` on every target, in up to ``jobs`` processes for big runs (:func:`pool_size`);
     results in input order.
 
-    Yields the target with its report, or with the one-line reason it could not be read.
-    Reports come without their scanned trees (so memory stays bounded over big trees) unless
-    ``keep_trees``, which also keeps the run in this process. Workers are forked, so they
-    inherit the configuration already loaded.
+    Yields the target with what ``job`` returned, or with the one-line reason it failed (a file
+    that cannot be read, a defect of airlint's). ``in_process`` keeps the run in this process,
+    for results that cannot cross processes; standard input is always read here. Workers are
+    forked, so they inherit the configuration already loaded.
     """
     global _job
     workers = 1
-    if not keep_trees and all(target.path != "-" for target in targets):
+    if not in_process and all(target.path != "-" for target in targets):
         workers = pool_size(targets, jobs)
     if workers <= 1 or not _can_fork():
         for target in targets:
-            yield (target, *_run(job, target, detach=not keep_trees))
+            yield (target, *_run(job, target))
         return
     _job = job
     _preload()
@@ -325,8 +325,8 @@ def lint_all(
 
         with multiprocessing.get_context("fork").Pool(workers) as pool:
             outcomes = pool.imap(_run_forked, targets, chunksize=4)
-            for target, outcome in zip(targets, outcomes):
-                yield (target, *outcome)
+            for target, (result, failure) in zip(targets, outcomes):
+                yield target, cast("R | None", result), failure  # what ``job`` returned
     finally:
         _job = None
 
@@ -344,9 +344,9 @@ def _can_fork() -> bool:
     return "fork" in multiprocessing.get_all_start_methods()
 
 
-def _run(job: Job, target: Target, detach: bool) -> tuple[FileReport | None, str | None]:
+def _run(job: Callable[[Target], R], target: Target) -> tuple[R | None, str | None]:
     try:
-        report = job(target)
+        result = job(target)
     except OSError as error:
         return None, f"{target.path}: {error.strerror or error}"
     except (UsageError, KeyboardInterrupt):
@@ -354,9 +354,9 @@ def _run(job: Job, target: Target, detach: bool) -> tuple[FileReport | None, str
     except Exception as error:  # a defect of airlint's: report it, check the other files
         kind = type(error).__name__
         return None, f"{target.path}: internal error ({kind}: {error}); please report it"
-    return (report.detached() if detach else report), None
+    return result, None
 
 
-def _run_forked(target: Target) -> tuple[FileReport | None, str | None]:
+def _run_forked(target: Target) -> tuple[object | None, str | None]:
     assert _job is not None
-    return _run(_job, target, detach=True)
+    return _run(_job, target)
