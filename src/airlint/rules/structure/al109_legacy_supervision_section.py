@@ -6,7 +6,6 @@ import re
 from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
-from airlint.migrations.supervision import supervision_fix
 from airlint.model.includes import find_home
 from airlint.model.mixing import mixing_tables
 from airlint.records import replace
@@ -59,6 +58,8 @@ class LegacySupervisionSection(Rule):
         legacy = [table for table in mixing_tables(context.airframe) if table.legacy]
         if not legacy:
             return
+        from airlint.migrations.supervision import supervision_fix  # noqa: PLC0415 (legacy only)
+
         makefile = _makefile_text(context.airframe)  # once per file, not once per section
         nps = "NPS_NO_SUPERVISION" not in makefile and _runs_nps(context.airframe, makefile)
         home = find_home(context.path, context.options.paparazzi_home)
