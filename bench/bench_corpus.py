@@ -7,6 +7,7 @@ Prints the figures of the performance table (README, "Performance"), cold runs (
 - the cost of ``airlint check FILE`` over ``python -c pass`` for one airframe with a mixing
   table (target: at most +60 ms) and one without (target: at most +40 ms);
 - the default ``-j`` on one folder of about 100 files against ``-j 1`` (never slower);
+- apart from those, ``fix --diff`` over the same files with the default ``-j`` and ``-j 1``;
 - airlint's peak memory on the whole corpus in one process (target: at most 60 MB);
 - apart from those, the corpus with a warm result cache.
 
@@ -131,6 +132,13 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"default -j on a {count}-file folder: {pool['default'][0]:.3f} s, -j 1: "
         f"{pool['one'][0]:.3f} s (target: never slower than -j 1)"
+    )
+
+    fixing = [sys.executable, "-m", "airlint", "fix", "--diff", "--unsafe-fixes", "--no-cache"]
+    fixes = alternate({"default": fixing + files, "one": [*fixing, "-j", "1", *files]}, runs)
+    print(
+        f"fix --diff --unsafe-fixes over the files: default -j {fixes['default'][0]:.3f} s, "
+        f"-j 1 {fixes['one'][0]:.3f} s (reported apart: no target)"
     )
 
     memory = peak_memory_mb([*airlint, "-j", "1", *files])
