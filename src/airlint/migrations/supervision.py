@@ -353,7 +353,7 @@ class _Migration:
         stale: dict[str, None] = {}
         count = 0
         for element in root.iter() if root is not None else ():
-            if element.start in self.gone or element is self.section.element:
+            if element.start in self.gone or element == self.section.element:
                 continue
             for attribute in element.attributes:
                 raw = data[attribute.value_start : attribute.value_end]

@@ -258,7 +258,7 @@ def _collect_modules(
 ) -> None:
     for child in element.iter():
         kind = child.name
-        if child is element or kind not in _FIRMWARE_ITEMS:
+        if child == element or kind not in _FIRMWARE_ITEMS:
             continue
         name = child.get("name")
         if not name:

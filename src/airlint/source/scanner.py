@@ -18,7 +18,7 @@ import re
 from array import array
 from bisect import bisect_right
 from collections import Counter
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from sys import intern
 from typing import NamedTuple, overload
@@ -146,59 +146,165 @@ class Attribute(NamedTuple):
     value: str
 
 
-_NO_CHILDREN: tuple[Element, ...] = ()
-"""The children of a leaf, shared: most elements have none, and an empty list costs 56 bytes."""
+_ATTRIBUTES_KEPT = 4096
+"""How many elements' parsed attributes a document keeps (the most recently read ones): all
+of a small file's, and a bounded number of a big one's, whose other elements are reparsed."""
+
+
+def _offsets(limit: int) -> array[int]:
+    """An empty array for offsets (or indices) up to ``limit``: 4 bytes an item when they
+    fit, else 8."""
+    small = array("I")
+    return small if small.itemsize == 4 and limit < 1 << 32 else array("q")
+
+
+class ElementTable:
+    """A document's element tree as flat arrays, one item per element in document order.
+
+    That order is a preorder: an element's descendants are the elements after it, up to
+    ``after`` of it, so a walk of a subtree is a range and a child's next sibling is its own
+    ``after``. An element costs about 30 bytes (against some 170 as an object with its
+    offsets); :class:`Element` is a view of one item, made when read.
+    """
+
+    __slots__ = (
+        "_ids",
+        "after",
+        "close_ends",
+        "close_starts",
+        "ends",
+        "name_ids",
+        "names",
+        "parents",
+        "roots",
+        "self_closing",
+        "starts",
+    )  # fmt: skip
+
+    def __init__(self, size: int) -> None:
+        self.starts = _offsets(size)
+        self.ends = _offsets(size)
+        self.close_starts = _offsets(size)  # both 0 when the element has no end tag
+        self.close_ends = _offsets(size)
+        self.after = _offsets(size)  # the index just past the element's last descendant
+        self.parents = array("i" if self.starts.typecode == "I" else "q")  # -1 for a root
+        self.name_ids = _offsets(size)
+        self.self_closing = bytearray()
+        self.names: list[str] = []  # each distinct name once, interned
+        self.roots: list[int] = []
+        self._ids: dict[str, int] = {}
+
+    def __len__(self) -> int:
+        return len(self.starts)
+
+    def open(self, name: str, start: int, end: int, parent: int, self_closing: bool) -> int:
+        """Append an element (a child of ``parent``, or a root when it is -1); its index.
+        A self-closing element is sealed at once, any other by :meth:`seal`."""
+        index = len(self.starts)
+        name_id = self._ids.get(name)
+        if name_id is None:
+            name_id = self._ids[name] = len(self.names)
+            self.names.append(intern(name))
+        self.starts.append(start)
+        self.ends.append(end)
+        self.close_starts.append(0)
+        self.close_ends.append(0)
+        self.after.append(index + 1 if self_closing else 0)
+        self.parents.append(parent)
+        self.name_ids.append(name_id)
+        self.self_closing.append(self_closing)
+        if parent < 0:
+            self.roots.append(index)
+        return index
+
+    def close(self, index: int, start: int, end: int) -> None:
+        """Record the end tag ``[start, end)`` of element ``index`` and seal it."""
+        self.close_starts[index] = start
+        self.close_ends[index] = end
+        self.seal(index)
+
+    def seal(self, index: int) -> None:
+        """Element ``index`` has all its descendants: those appended since it."""
+        self.after[index] = len(self.starts)
+
+    def name_id(self, name: str) -> int:
+        """The id of ``name`` in :attr:`name_ids`, or -1 when no element has it."""
+        return self._ids.get(name, -1)
+
+
+_EMPTY_TABLE = ElementTable(0)
 
 
 class Element:
-    """An element: ``start``/``end`` span its start tag; ``close`` spans its end tag, if any."""
+    """An element: ``start``/``end`` span its start tag; ``close`` spans its end tag, if any.
 
-    __slots__ = (
-        "_attributes",
-        "children",
-        "close",
-        "document",
-        "end",
-        "name",
-        "parent",
-        "self_closing",
-        "start",
-    )  # fmt: skip
+    A view of one item of its document's :class:`ElementTable`, made when read: two views of
+    one element are equal, not identical.
+    """
 
-    def __init__(
-        self,
-        name: str,
-        start: int,
-        end: int,
-        document: Document,
-        parent: Element | None = None,
-        self_closing: bool = False,
-    ) -> None:
-        self.name = name
-        self.start = start
-        self.end = end
+    __slots__ = ("document", "index")
+
+    def __init__(self, document: Document, index: int) -> None:
         self.document = document
-        self.parent = parent
-        self.children: Sequence[Element] = _NO_CHILDREN  # a list from the first child on
-        self.self_closing = self_closing
-        self.close: tuple[int, int] | None = None
-        self._attributes: list[Attribute] | None = None
+        self.index = index
 
     def __repr__(self) -> str:
         return f"Element({self.name!r}, {self.start}, {self.end})"
 
-    def adopt(self, child: Element) -> None:
-        """Append ``child`` to :attr:`children` (the builders' one way to add a child)."""
-        if isinstance(self.children, list):
-            self.children.append(child)
-        else:
-            self.children = [child]
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Element):
+            return NotImplemented
+        return self.index == other.index and self.document is other.document
+
+    def __hash__(self) -> int:
+        return hash((id(self.document), self.index))
+
+    @property
+    def name(self) -> str:
+        table = self.document.table
+        return table.names[table.name_ids[self.index]]
+
+    @property
+    def start(self) -> int:
+        return self.document.table.starts[self.index]
+
+    @property
+    def end(self) -> int:
+        return self.document.table.ends[self.index]
+
+    @property
+    def self_closing(self) -> bool:
+        return bool(self.document.table.self_closing[self.index])
+
+    @property
+    def close(self) -> tuple[int, int] | None:
+        table, index = self.document.table, self.index
+        end = table.close_ends[index]
+        return (table.close_starts[index], end) if end else None
+
+    @property
+    def outer_end(self) -> int:
+        """End of the whole element, end tag included."""
+        table, index = self.document.table, self.index
+        return table.close_ends[index] or table.ends[index]
+
+    @property
+    def parent(self) -> Element | None:
+        parent = self.document.table.parents[self.index]
+        return None if parent < 0 else Element(self.document, parent)
+
+    @property
+    def children(self) -> list[Element]:
+        document, after = self.document, self.document.table.after
+        children, child, end = [], self.index + 1, after[self.index]
+        while child < end:
+            children.append(Element(document, child))
+            child = after[child]
+        return children
 
     @property
     def attributes(self) -> list[Attribute]:
-        if self._attributes is None:
-            self._attributes = self.document.parse_attributes(self)
-        return self._attributes
+        return self.document.attributes_of(self.index)
 
     def attr(self, name: str) -> Attribute | None:
         """The attribute called ``name``, looked up as xml-light's ``Xml.attrib`` does:
@@ -214,22 +320,29 @@ class Element:
         attribute = self.attr(name)
         return default if attribute is None else attribute.value
 
-    @property
-    def outer_end(self) -> int:
-        """End of the whole element, end tag included."""
-        return self.close[1] if self.close else self.end
-
     def iter(self, name: str | None = None) -> Iterator[Element]:
         """This element and its descendants in document order, optionally only those called ``name``."""
-        stack = [self]
-        while stack:
-            element = stack.pop()
-            if name is None or element.name == name:
-                yield element
-            stack.extend(reversed(element.children))
+        document, index = self.document, self.index
+        table = document.table
+        span = range(index, table.after[index])
+        if name is None:
+            for at in span:
+                yield Element(document, at)
+            return
+        wanted, name_ids = table.name_id(name), table.name_ids
+        for at in span:
+            if name_ids[at] == wanted:
+                yield Element(document, at)
 
     def find_all(self, name: str) -> list[Element]:
-        return [child for child in self.children if child.name == name]
+        document, table = self.document, self.document.table
+        wanted, name_ids, after = table.name_id(name), table.name_ids, table.after
+        found, child, end = [], self.index + 1, after[self.index]
+        while child < end:
+            if name_ids[child] == wanted:
+                found.append(Element(document, child))
+            child = after[child]
+        return found
 
 
 class Source:
@@ -327,12 +440,13 @@ class Document(Source):
         super().__init__(data)
         self._tokens: Tokens | None = None
         self.problems: list[Problem] = []
-        self.roots: list[Element] = []
+        self.table = _EMPTY_TABLE
         self.doctype_span: tuple[int, int] | None = None
         """The DOCTYPE declaration before the first start tag, as xml-light reads it."""
+        self._attributes: dict[int, list[Attribute]] = {}
         self.fast = not lossless and _fast_build(self)
         if not self.fast:
-            self.roots = []
+            self.table = ElementTable(len(data))
             self.doctype_span = None
             self._tokens = Tokens()
             _Builder(self).run()
@@ -345,16 +459,31 @@ class Document(Source):
         return self._tokens
 
     @property
+    def roots(self) -> list[Element]:
+        """The root elements: one in a sound file."""
+        return [Element(self, index) for index in self.table.roots]
+
+    @property
     def root(self) -> Element | None:
-        return self.roots[0] if self.roots else None
+        roots = self.table.roots
+        return Element(self, roots[0]) if roots else None
 
     def comments(self) -> Iterator[Token]:
         return (token for token in self.tokens if token.kind == "comment")
 
-    def parse_attributes(self, element: Element) -> list[Attribute]:
-        attributes, _ = _parse_tag_attributes(
-            self.data, element.start + 1 + len(element.name), self
-        )
+    def attributes_of(self, index: int) -> list[Attribute]:
+        """The attributes of element ``index``, parsed on first use and kept for the last
+        :data:`_ATTRIBUTES_KEPT` elements read."""
+        attributes = self._attributes.get(index)
+        if attributes is None:
+            table = self.table
+            name = table.names[table.name_ids[index]]
+            attributes, _ = _parse_tag_attributes(
+                self.data, table.starts[index] + 1 + len(name), self
+            )
+            if len(self._attributes) >= _ATTRIBUTES_KEPT:
+                self._attributes.clear()
+            self._attributes[index] = attributes
         return attributes
 
 
@@ -399,12 +528,13 @@ def _fast_build(document: Document) -> bool:
     data = document.data
     parser = expat.ParserCreate()
     parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
-    stack: list[Element] = []
-    roots = document.roots
+    table = ElementTable(len(data))
+    stack: list[int] = []  # the open elements' indices
+    open_element, ends, self_closed = table.open, table.ends, table.self_closing
     start_match = _START_TAG_RE.match
     name_of = _NAME_RE.match
     find = data.find
-    spans: list[int] = []  # start, end, start, end... of every construct, in order
+    spans = _offsets(len(data))  # start, end, start, end... of every construct, in order
 
     def mark(start: int, end: int) -> None:
         if end <= start or (spans and start < spans[-1]):
@@ -428,31 +558,19 @@ def _fast_build(document: Document) -> bool:
             end = match.end()
             self_closing = data[end - 2] == 0x2F
         mark(position, end)
-        parent = stack[-1] if stack else None
-        element = Element(
-            intern(data[position + 1 : name_end].decode("ascii")),
-            position,
-            end,
-            document,
-            parent,
-            self_closing,
-        )
-        if parent is None:
-            roots.append(element)
-        else:
-            parent.adopt(element)
-        stack.append(element)
+        name = data[position + 1 : name_end].decode("ascii")
+        stack.append(open_element(name, position, end, stack[-1] if stack else -1, self_closing))
 
     def end(_name: str) -> None:
         position = parser.CurrentByteIndex
-        element = stack.pop()
-        if element.self_closing:
-            if position != element.end:
+        index = stack.pop()
+        if self_closed[index]:
+            if position != ends[index]:
                 raise _NotFast
             return
         close = find(b">", position) + 1
         mark(position, close)
-        element.close = (position, close)
+        table.close(index, position, close)
 
     def closed_by(terminator: bytes) -> None:
         position = parser.CurrentByteIndex
@@ -472,30 +590,36 @@ def _fast_build(document: Document) -> bool:
     def refuse(*_: object) -> None:
         raise _NotFast
 
-    parser.StartElementHandler = start
-    parser.EndElementHandler = end
-    parser.CommentHandler = lambda _text: closed_by(b"-->")
-    parser.ProcessingInstructionHandler = lambda _target, _data: closed_by(b"?>")
-    parser.XmlDeclHandler = lambda *_: closed_by(b"?>")
-    parser.StartCdataSectionHandler = lambda: closed_by(b"]]>")
-    parser.StartDoctypeDeclHandler = doctype
-    parser.EntityDeclHandler = refuse
-    parser.ElementDeclHandler = refuse
-    parser.AttlistDeclHandler = refuse
-    parser.NotationDeclHandler = refuse
+    handlers: dict[str, Callable[..., None]] = {
+        "StartElementHandler": start,
+        "EndElementHandler": end,
+        "CommentHandler": lambda _text: closed_by(b"-->"),
+        "ProcessingInstructionHandler": lambda _target, _data: closed_by(b"?>"),
+        "XmlDeclHandler": lambda *_: closed_by(b"?>"),
+        "StartCdataSectionHandler": lambda: closed_by(b"]]>"),
+        "StartDoctypeDeclHandler": doctype,
+        "EntityDeclHandler": refuse,
+        "ElementDeclHandler": refuse,
+        "AttlistDeclHandler": refuse,
+        "NotationDeclHandler": refuse,
+    }
+    for event, handler in handlers.items():
+        setattr(parser, event, handler)
     try:
         parser.Parse(data, True)
     except (_NotFast, expat.ExpatError, LookupError, ValueError):
-        document.roots = []
         return False
+    finally:
+        for event in handlers:  # they hold the parser: leave no cycle to the garbage collector
+            setattr(parser, event, None)
     suspect = data.count(b">") * 2 != len(spans) or _BARE_AMPERSAND_RE.search(data) is not None
-    if not roots or (suspect and _text_has_problem(data, spans)):
-        document.roots = []
+    if not table.roots or (suspect and _text_has_problem(data, spans)):
         return False
+    document.table = table
     return True
 
 
-def _text_has_problem(data: bytes, spans: list[int]) -> bool:
+def _text_has_problem(data: bytes, spans: Sequence[int]) -> bool:
     """Whether the text outside the constructs ``spans`` (flat start, end pairs) holds a ``>``
     or an ``&`` that xml-light rejects."""
     find, ampersand = data.find, _BARE_AMPERSAND_RE.search
@@ -608,7 +732,8 @@ class _Builder:
 
     def __init__(self, document: Document) -> None:
         self.document = document
-        self.stack: list[Element] = []
+        self.table = document.table
+        self.stack: list[int] = []  # the open elements' indices
         self.open_names: Counter[str] = Counter()  # names on the stack: O(1) end-tag matching
         self.broken_tag = False  # the last token was bytes that form no construct
 
@@ -656,7 +781,7 @@ class _Builder:
                 self.close(position, end)
             elif kind == "text":
                 self.text(position, end)
-            elif kind == "doctype" and not document.roots and document.doctype_span is None:
+            elif kind == "doctype" and not self.table.roots and document.doctype_span is None:
                 document.doctype_span = (position, end)
             elif kind == "cdata" and not self.stack and not self.broken_tag:
                 problem(position, position + 1, "text outside the root element (a CDATA section)")
@@ -665,13 +790,19 @@ class _Builder:
             position = end
         if not build:
             return
-        for element in reversed(self.stack):
-            problem(element.start, element.end, f"element <{element.name}> is never closed")
-        if not document.roots:
+        table = self.table
+        for index in reversed(self.stack):
+            table.seal(index)
+            problem(
+                table.starts[index],
+                table.ends[index],
+                f"element <{self.name(index)}> is never closed",
+            )
+        if not table.roots:
             problem(0, min(length, 1), "no root element")
         else:
-            for extra in document.roots[1:]:
-                problem(extra.start, extra.end, "more than one root element")
+            for extra in table.roots[1:]:
+                problem(table.starts[extra], table.ends[extra], "more than one root element")
 
     def problem(self, start: int, end: int, message: str) -> None:
         self.document.problems.append(Problem(start, end, message))
@@ -698,40 +829,42 @@ class _Builder:
             at = ampersand.start()
             self.problem(at, at + 1, "'&' in text starts no entity (write &amp;)")
 
+    def name(self, index: int) -> str:
+        return self.table.names[self.table.name_ids[index]]
+
     def open(self, start: int, end: int, name_end: int, self_closing: bool) -> None:
-        document = self.document
-        name = intern(document.data[start + 1 : name_end].decode("ascii"))
-        parent = self.stack[-1] if self.stack else None
-        element = Element(name, start, end, document, parent, self_closing=self_closing)
-        if parent is None:
-            document.roots.append(element)
-        else:
-            parent.adopt(element)
+        name = self.document.data[start + 1 : name_end].decode("ascii")
+        parent = self.stack[-1] if self.stack else -1
+        index = self.table.open(name, start, end, parent, self_closing)
         if not self_closing:
-            self.stack.append(element)
+            self.stack.append(index)
             self.open_names[name] += 1
 
     def close(self, start: int, end: int) -> None:
         head = _END_NAME_RE.match(self.document.data, start)
         assert head is not None
         name = head.group(1).decode("ascii")
+        table, stack = self.table, self.stack
         if not self.open_names[name]:
-            if self.stack and self.stack[-1].name.lower() == name.lower():
-                element = self.stack.pop()  # read as meant, so that one cause is one problem
-                self.open_names[element.name] -= 1
-                element.close = (start, end)
+            if stack and self.name(stack[-1]).lower() == name.lower():
+                index = stack.pop()  # read as meant, so that one cause is one problem
+                self.open_names[self.name(index)] -= 1
+                table.close(index, start, end)
                 self.problem(
-                    start, end, f"end tag </{name}> closes <{element.name}> in another case"
+                    start, end, f"end tag </{name}> closes <{self.name(index)}> in another case"
                 )
                 return
             self.problem(start, end, f"end tag </{name}> matches no open element")
             return
-        while self.stack:
-            element = self.stack.pop()
-            self.open_names[element.name] -= 1
-            if element.name == name:
-                element.close = (start, end)
+        while stack:
+            index = stack.pop()
+            self.open_names[self.name(index)] -= 1
+            if self.name(index) == name:
+                table.close(index, start, end)
                 return
+            table.seal(index)
             self.problem(
-                element.start, element.end, f"element <{element.name}> is closed by </{name}>"
+                table.starts[index],
+                table.ends[index],
+                f"element <{self.name(index)}> is closed by </{name}>",
             )
