@@ -30,7 +30,7 @@ from collections.abc import Iterable, Iterator, Sequence
 from contextlib import contextmanager, suppress
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Union
+from typing import BinaryIO, Union
 
 from airlint.findings import Edit, Finding, Fix, Severity
 from airlint.fixes import writer
@@ -121,13 +121,58 @@ class FixOutcome:
 
 
 def splice(data: bytes, edits: Sequence[Edit]) -> bytes:
-    """Apply non-overlapping edits (sorted by start, ties in the given order) to ``data``."""
-    parts, cursor = [], 0
+    """Apply non-overlapping edits (sorted by start, ties in the given order) to ``data``.
+
+    The kept runs are views of ``data``: the result is the only copy made.
+    """
+    view, cursor = memoryview(data), 0
+    parts: list[bytes | memoryview] = []
     for edit in edits:
-        parts += [data[cursor : edit.start], edit.content]
+        parts += [view[cursor : edit.start], edit.content]
         cursor = edit.end
-    parts.append(data[cursor:])
+    parts.append(view[cursor:])
     return b"".join(parts)
+
+
+_COMPARED_BYTES = 1 << 20
+"""How many bytes :func:`_same` compares at a time: long runs are not copied whole."""
+
+
+def _same(data: bytes, start: int, other: bytes, other_start: int, length: int) -> bool:
+    """Whether ``data[start : start + length]`` equals ``other[other_start : other_start +
+    length]``, a range that ``other`` holds; compared a piece at a time, without copying it."""
+    if length == 0:
+        return True
+    if start + length > len(data):
+        return False
+    for offset in range(0, length, _COMPARED_BYTES):
+        size = min(_COMPARED_BYTES, length - offset)
+        at, other_at = start + offset, other_start + offset
+        if data[at : at + size] != other[other_at : other_at + size]:
+            return False
+    return True
+
+
+def _kept(data: bytes, start: int, stop: int | None) -> tuple[int, int]:
+    """Where the run ``data[start:stop]`` begins, and its length."""
+    begin, end, _ = slice(start, stop).indices(len(data))
+    return begin, max(0, end - begin)
+
+
+def _splices_to(data: bytes, edits: Sequence[Edit], expected: bytes) -> bool:
+    """Whether ``splice(data, edits) == expected``, without making the spliced copy."""
+    position, cursor = 0, 0
+    for edit in edits:
+        start, length = _kept(data, cursor, edit.start)
+        if not _same(expected, position, data, start, length):
+            return False
+        position += length
+        if not _same(expected, position, edit.content, 0, len(edit.content)):
+            return False
+        position += len(edit.content)
+        cursor = edit.end
+    start, length = _kept(data, cursor, None)
+    return position + length == len(expected) and _same(expected, position, data, start, length)
 
 
 class _Lint:
@@ -206,7 +251,7 @@ def fix_bytes(data: bytes, path: str, options: FixOptions | None = None) -> FixO
             break  # fixes that undo each other
         seen.add(digest)
     changes = pieces.changes(data)
-    if splice(data, changes) != current:  # the composed edits must explain every changed byte
+    if not _splices_to(data, changes, current):  # the composed edits explain every change
         return _outcome(
             path,
             data,
@@ -519,13 +564,13 @@ def _only_inside(old: bytes, new: bytes, edits: Sequence[Edit]) -> bool:
     """
     position, cursor = 0, 0
     for edit in edits:
-        run = old[cursor : edit.start]
-        if new[position : position + len(run)] != run:
+        start, length = _kept(old, cursor, edit.start)
+        if not _same(new, position, old, start, length):
             return False
-        position += len(run) + len(edit.content)
+        position += length + len(edit.content)
         cursor = edit.end
-    tail = old[cursor:]
-    return new[position:] == tail and len(new) == position + len(tail)
+    start, length = _kept(old, cursor, None)
+    return len(new) == position + length and _same(new, position, old, start, length)
 
 
 _Piece = Union[tuple[int, int], bytes]
@@ -753,7 +798,7 @@ def write_atomic(locked_file: Locked, data: bytes) -> None:
 
     def same(name: str) -> None:
         with open(name, "rb") as handle:
-            if handle.read() != locked_file.data:
+            if not _holds(handle, locked_file.data):
                 raise WriteError("the file changed on disk while airlint was fixing it")
 
     try:
@@ -769,3 +814,16 @@ def write_atomic(locked_file: Locked, data: bytes) -> None:
         raise WriteError(f"cannot create a temporary file: {error.strerror or error}") from None
     except OSError as error:
         raise WriteError(f"cannot write it: {error.strerror or error}") from None
+
+
+def _holds(handle: BinaryIO, data: bytes) -> bool:
+    """Whether what is left to read from ``handle`` is ``data``, read a piece at a time (not
+    another copy of the file)."""
+    position = 0
+    while True:
+        piece = handle.read(_COMPARED_BYTES)
+        if not piece:
+            return position == len(data)
+        if not _same(data, position, piece, 0, len(piece)):
+            return False
+        position += len(piece)

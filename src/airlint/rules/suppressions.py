@@ -103,7 +103,7 @@ def fully_linted(document: Document) -> bool:
     """Whether every family ran on the file (as :func:`airlint.rules.file.gate.check` decides)."""
     root = document.root
     return (
-        bool(document.data.strip())
+        not document.blank
         and not document.problems
         and root is not None
         and root.name == "airframe"

@@ -74,16 +74,24 @@ KINDS = ("text", "start", "end", "comment", "cdata", "pi", "doctype", "error")
 _KIND_CODES = {kind: code for code, kind in enumerate(KINDS)}
 
 
+def _offsets(limit: int) -> array[int]:
+    """An empty array for offsets (or indices) up to ``limit``: 4 bytes an item when they
+    fit, else 8."""
+    small = array("I")
+    return small if small.itemsize == 4 and limit < 1 << 32 else array("q")
+
+
 class Tokens(Sequence[Token]):
     """A document's tokens, kept compact (a kind byte and an end offset each; a token starts
     where the one before it ends): a :class:`Token` is made only when one is read, so the
-    list costs 9 bytes a token instead of a tuple and its integers."""
+    list costs 5 bytes a token (9 from 4 GB on) instead of a tuple and its integers.
+    ``size`` is the length of the document."""
 
     __slots__ = ("_ends", "_kinds")
 
-    def __init__(self) -> None:
+    def __init__(self, size: int = 0) -> None:
         self._kinds = bytearray()
-        self._ends = array("q")
+        self._ends = _offsets(size)
 
     def add(self, kind: str, end: int) -> None:
         """Append the token of ``kind`` that runs from the last one's end to ``end``."""
@@ -149,13 +157,6 @@ class Attribute(NamedTuple):
 _ATTRIBUTES_KEPT = 4096
 """How many elements' parsed attributes a document keeps (the most recently read ones): all
 of a small file's, and a bounded number of a big one's, whose other elements are reparsed."""
-
-
-def _offsets(limit: int) -> array[int]:
-    """An empty array for offsets (or indices) up to ``limit``: 4 bytes an item when they
-    fit, else 8."""
-    small = array("I")
-    return small if small.itemsize == 4 and limit < 1 << 32 else array("q")
 
 
 class ElementTable:
@@ -364,14 +365,21 @@ class Source:
         )
         return source
 
+    @property
+    def blank(self) -> bool:
+        """Whether the file holds only ASCII blanks, or nothing (``not data.strip()``, without a
+        copy of the bytes)."""
+        return not self.data or self.data.isspace()
+
     def text(self, start: int, end: int) -> str:
         """Decode the bytes ``[start, end)`` in the file's encoding."""
         return self.data[start:end].decode(self.encoding, "replace")
 
     def line_starts(self) -> Sequence[int]:
-        """The offset where each line starts (compact: 8 bytes a line)."""
+        """The offset where each line starts (compact: 4 bytes a line, 8 from 4 GB on)."""
         if self._line_starts is None:
-            starts = array("q", [0])
+            starts = _offsets(len(self.data))
+            starts.append(0)
             find = self.data.find
             position = find(b"\n")
             while position >= 0:
@@ -448,13 +456,13 @@ class Document(Source):
         if not self.fast:
             self.table = ElementTable(len(data))
             self.doctype_span = None
-            self._tokens = Tokens()
+            self._tokens = Tokens(len(data))
             _Builder(self).run()
 
     @property
     def tokens(self) -> Tokens:
         if self._tokens is None:  # the fast path: tokenize, without a second tree
-            self._tokens = Tokens()
+            self._tokens = Tokens(len(self.data))
             _Builder(self).run(build=False)
         return self._tokens
 
@@ -639,13 +647,30 @@ def _detect_encoding(data: bytes) -> str:
         name = declared.group(1).decode("ascii").lower()
         if name in ("iso-8859-1", "latin-1", "latin1", "iso8859-1"):
             return "latin-1"
-    if data.isascii():
+    if data.isascii() or _is_utf8(data):
         return "utf-8"
-    try:
-        data.decode("utf-8")
-    except UnicodeDecodeError:
-        return "latin-1"  # undeclared Latin-1, as several real airframes have
-    return "utf-8"
+    return "latin-1"  # undeclared Latin-1, as several real airframes have
+
+
+_UTF8_PIECE = 1 << 20
+
+
+def _is_utf8(data: bytes) -> bool:
+    """Whether ``data`` is valid UTF-8, decoded a piece of about a megabyte at a time (the text
+    of the whole file would be up to four times its size). Pieces end before a byte that
+    starts a character, where a valid text splits into valid pieces."""
+    start = 0
+    while start < len(data):
+        end = min(start + _UTF8_PIECE, len(data))
+        back = 0
+        while end < len(data) and back < 3 and 0x80 <= data[end] < 0xC0:
+            end, back = end - 1, back + 1
+        try:
+            data[start:end].decode("utf-8")
+        except UnicodeDecodeError:
+            return False
+        start = end
+    return True
 
 
 def _find_closing_quote(data: bytes, start: int, quote: int) -> int:

@@ -53,7 +53,7 @@ def readability(context: Context) -> Readability:
     the causes after it keep airlint's position, as xml-light stops at the first.
     """
     document, data = context.document, context.document.data
-    if not data.strip():
+    if document.blank:
         return Readability(
             False,
             [(0, len(data), _xml_light(context.shared(xml_light_error), "the file is empty"))],
