@@ -41,6 +41,8 @@ class Define:
 
 @dataclass
 class Section:
+    __slots__ = ("_defines", "element", "name", "prefix")  # a file may have many: no __dict__
+
     name: str | None
     prefix: str
     element: Element
@@ -48,14 +50,14 @@ class Section:
     @property
     def defines(self) -> list[Define]:
         """The section's ``<define>`` children with a name, in order (read on first use)."""
-        defines: list[Define] | None = self.__dict__.get("_defines")
+        defines: list[Define] | None = getattr(self, "_defines", None)
         if defines is None:
             defines = []
             for child in self.element.find_all("define"):
                 name_attr = child.attr("name")
                 if name_attr is not None:
                     defines.append(Define(name_attr.value, child, name_attr, child.attr("value")))
-            self.__dict__["_defines"] = defines
+            self._defines = defines
         return defines
 
     def lookup(self, name: str) -> Define | None:

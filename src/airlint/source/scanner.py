@@ -653,6 +653,7 @@ def _detect_encoding(data: bytes) -> str:
 
 
 _UTF8_PIECE = 1 << 20
+"""How many bytes :func:`_is_utf8` decodes at a time (at least 4, the longest character)."""
 
 
 def _is_utf8(data: bytes) -> bool:
