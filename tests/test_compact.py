@@ -10,7 +10,9 @@ they replace give.
 
 from __future__ import annotations
 
+import gc
 import io
+import weakref
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -23,6 +25,9 @@ from airlint.findings import Edit
 from airlint.fixes import engine as fixer
 from airlint.source import scanner
 from airlint.source.scanner import Element, ElementTable, scan
+from tests.conftest import FIXTURES
+
+FIXTURE = FIXTURES / "AL101_coef_count_pass.xml"
 
 # --- the element table against plain objects --------------------------------------------------
 
@@ -123,6 +128,25 @@ def test_views_of_one_element_are_equal_and_hash_alike() -> None:
     assert len({first, second, *document.roots[0].children}) == 2
     assert first != scan(document.data).roots[0].children[0]  # another document
     assert first.parent == document.root
+
+
+@pytest.mark.parametrize("lossless", [False, True])
+def test_a_scanned_document_is_freed_without_the_garbage_collector(lossless: bool) -> None:
+    """No reference cycle holds a document (the expat handlers that saw it are cleared), so
+    a big file's tree goes as soon as its lint is done."""
+    data = FIXTURE.read_bytes()
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        document = scan(data, lossless)
+        assert document.fast is not lossless
+        [element.attributes for element in document.roots[0].iter()]
+        freed = weakref.ref(document)
+        del document
+        assert freed() is None
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def test_offsets_take_four_bytes_below_four_gigabytes() -> None:

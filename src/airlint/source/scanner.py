@@ -195,9 +195,6 @@ class ElementTable:
         self.roots: list[int] = []
         self._ids: dict[str, int] = {}
 
-    def __len__(self) -> int:
-        return len(self.starts)
-
     def open(self, name: str, start: int, end: int, parent: int, self_closing: bool) -> int:
         """Append an element (a child of ``parent``, or a root when it is -1); its index.
         A self-closing element is sealed at once, any other by :meth:`seal`."""
