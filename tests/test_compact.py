@@ -88,6 +88,8 @@ def build(steps: Sequence[tuple[object, ...]]) -> tuple[ElementTable, list[Plain
                 table.seal(index)
     for index in reversed(open_indices):  # never closed
         table.seal(index)
+    table.finish()
+    assert len(table.starts) == len(table.self_closing) == table.count
     return table, roots
 
 
@@ -109,9 +111,10 @@ def same(element: Element, plain: Plain) -> None:
     assert list(element.iter("nowhere")) == []
 
 
-@given(STEPS)
-def test_the_table_reads_as_a_tree_of_objects(steps: list[tuple[object, ...]]) -> None:
-    table, roots = build(steps)
+@given(STEPS, st.integers(0, 200))
+def test_the_table_reads_as_a_tree_of_objects(steps: list[tuple[object, ...]], leaves: int) -> None:
+    # a root with many leaves first: the columns grow past their first room
+    table, roots = build([("open", "a", False), *[("open", "define", True)] * leaves, *steps])
     document = scan(b"")
     document.table = table
     assert [root.start for root in document.roots] == [root.start for root in roots]

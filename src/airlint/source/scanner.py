@@ -173,6 +173,7 @@ class ElementTable:
         "after",
         "close_ends",
         "close_starts",
+        "count",
         "ends",
         "name_ids",
         "names",
@@ -194,26 +195,50 @@ class ElementTable:
         self.names: list[str] = []  # each distinct name once, interned
         self.roots: list[int] = []
         self._ids: dict[str, int] = {}
+        self.count = 0  # elements appended; the columns have zeroed room for more until finish
 
     def open(self, name: str, start: int, end: int, parent: int, self_closing: bool) -> int:
         """Append an element (a child of ``parent``, or a root when it is -1); its index.
         A self-closing element is sealed at once, any other by :meth:`seal`."""
-        index = len(self.starts)
+        index = self.count
+        if index == len(self.starts):
+            self._grow()
         name_id = self._ids.get(name)
         if name_id is None:
             name_id = self._ids[name] = len(self.names)
             self.names.append(intern(name))
-        self.starts.append(start)
-        self.ends.append(end)
-        self.close_starts.append(0)
-        self.close_ends.append(0)
-        self.after.append(index + 1 if self_closing else 0)
-        self.parents.append(parent)
-        self.name_ids.append(name_id)
-        self.self_closing.append(self_closing)
+        self.starts[index] = start
+        self.ends[index] = end
+        self.after[index] = index + 1 if self_closing else 0
+        self.parents[index] = parent
+        self.name_ids[index] = name_id
+        self.self_closing[index] = self_closing
+        self.count = index + 1
         if parent < 0:
             self.roots.append(index)
         return index
+
+    def _grow(self) -> None:
+        """Double the room of every column: a few big reallocations, not one per sixteenth
+        of growth, which left the allocator's heap fragmented (a fifth of the file's size on
+        the second lint of ``fix``)."""
+        more = max(64, len(self.starts))
+        for column in self._columns():
+            if isinstance(column, array):
+                column.frombytes(bytes(more * column.itemsize))
+            else:
+                column.extend(bytes(more))
+
+    def _columns(self) -> tuple[array[int] | bytearray, ...]:
+        return (
+            self.starts, self.ends, self.close_starts, self.close_ends,
+            self.after, self.parents, self.name_ids, self.self_closing,
+        )  # fmt: skip
+
+    def finish(self) -> None:
+        """Cut every column to the elements appended (the builders call it once, at the end)."""
+        for column in self._columns():
+            del column[self.count :]
 
     def close(self, index: int, start: int, end: int) -> None:
         """Record the end tag ``[start, end)`` of element ``index`` and seal it."""
@@ -223,7 +248,7 @@ class ElementTable:
 
     def seal(self, index: int) -> None:
         """Element ``index`` has all its descendants: those appended since it."""
-        self.after[index] = len(self.starts)
+        self.after[index] = self.count
 
     def name_id(self, name: str) -> int:
         """The id of ``name`` in :attr:`name_ids`, or -1 when no element has it."""
@@ -455,6 +480,7 @@ class Document(Source):
             self.doctype_span = None
             self._tokens = Tokens(len(data))
             _Builder(self).run()
+            self.table.finish()
 
     @property
     def tokens(self) -> Tokens:
@@ -620,6 +646,7 @@ def _fast_build(document: Document) -> bool:
     suspect = data.count(b">") * 2 != len(spans) or _BARE_AMPERSAND_RE.search(data) is not None
     if not table.roots or (suspect and _text_has_problem(data, spans)):
         return False
+    table.finish()
     document.table = table
     return True
 
