@@ -209,7 +209,7 @@ def test_p3_an_include_that_is_a_fifo_is_not_read(home: Path) -> None:
 
 MB = 1_000_000
 CHECK_BYTES_PER_BYTE = 3.5  # measured 2.8: the bytes, the element table, the sections
-FIX_BYTES_PER_BYTE = 5  # measured 4.3 to 4.6: the original and the result, one tree
+FIX_BYTES_PER_BYTE = 5  # measured 4.2: the original and the result, one tree
 DENSE_SECTION = (
     b'  <section name="S" prefix="S_">\n'
     + b'    <define name="GAIN" value="12.5" unit="m"/>\n' * 8
