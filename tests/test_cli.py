@@ -3,15 +3,19 @@
 
 from __future__ import annotations
 
+import argparse
 import json
+import os
 import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
-from airlint import __version__
+from airlint import __version__, cli
 from airlint.fixes import engine
 from airlint.reporters import github
 from tests.conftest import FIXTURES, run_cli
@@ -341,3 +345,35 @@ def test_a_reader_that_goes_away_still_ends_quietly() -> None:
     reader.stdin.close()
     reader.wait()
     assert done.returncode == 1 and b"Traceback" not in done.stderr
+
+
+# The help formatter that needs no shutil ------------------------------------------------------
+
+
+@given(st.one_of(st.none(), st.integers(-5, 300).map(str), st.text(max_size=4)))
+def test_terminal_columns_are_what_shutil_says(columns: str | None) -> None:
+    saved = os.environ.get("COLUMNS")
+    try:
+        if columns is None:
+            os.environ.pop("COLUMNS", None)
+        elif "\0" not in columns:
+            os.environ["COLUMNS"] = columns
+        assert cli.terminal_columns() == shutil.get_terminal_size().columns
+    finally:
+        if saved is None:
+            os.environ.pop("COLUMNS", None)
+        else:
+            os.environ["COLUMNS"] = saved
+
+
+@pytest.mark.parametrize("columns", ["40", "80", "132"])
+def test_help_reads_as_argparse_writes_it(monkeypatch: pytest.MonkeyPatch, columns: str) -> None:
+    """Every command's help, wrapped by airlint's formatter and by argparse's own."""
+    monkeypatch.setenv("COLUMNS", columns)
+    ours = cli.build_parser()
+    monkeypatch.setattr(cli, "_Formatter", argparse.HelpFormatter)
+    stock = cli.build_parser()
+    assert ours.format_help() == stock.format_help()
+    for name, parser in cli._commands(ours).items():
+        assert parser.formatter_class is not argparse.HelpFormatter
+        assert parser.format_help() == cli._commands(stock)[name].format_help()
