@@ -152,12 +152,14 @@ class DtdError:
     line: int = 0
 
 
-_COMMENT_RE = re.compile(rb"<!--.*?-->", re.DOTALL)
-_DECL_RE = re.compile(rb"<!([A-Za-z]*)[ \t\r\n]*([A-Za-z_0-9:-]*)([^>]*)>", re.DOTALL)
-_ATTDEF_RE = re.compile(
+_COMMENT = rb"<!--.*?-->"
+_DECL = rb"<!([A-Za-z]*)[ \t\r\n]*([A-Za-z_0-9:-]*)([^>]*)>"
+_ATTDEF = (
     rb"([A-Za-z_0-9:-]+)[ \t\r\n]+(\([^)]*\)|[A-Z]+(?:[ \t\r\n]*\([^)]*\))?)[ \t\r\n]*"
     rb"(#REQUIRED|#IMPLIED|(?:#FIXED[ \t\r\n]*)?(?:\"[^\"]*\"|'[^']*'))"
 )
+"""The declarations xml-light reads; compiled in :func:`_parse_dtd`, as a DTD is read at most
+once per process and most runs read none."""
 _XML_LIGHT_TYPES = {"cdata", "nmtoken", "enumeration", "id", "idref"}
 
 
@@ -208,12 +210,13 @@ INTERNAL_SUBSET = Path("the DOCTYPE's internal subset")
 
 def _parse_dtd(path: Path, data: bytes) -> Dtd | DtdError:
     """The DTD text ``data`` (read from ``path``) in xml-light's model."""
-    blanked = _COMMENT_RE.sub(lambda m: re.sub(rb"[^\n]", b" ", m.group(0)), data)
+    attdefs = re.compile(_ATTDEF).finditer
+    blanked = re.compile(_COMMENT, re.DOTALL).sub(lambda m: re.sub(rb"[^\n]", b" ", m.group(0)), data)
     lines: dict[str, int] = {}
     texts: dict[str, str] = {}
     attribute_lines: dict[tuple[str, str], int] = {}
     attlist_lines: dict[str, int] = {}
-    for match in _DECL_RE.finditer(blanked):
+    for match in re.compile(_DECL, re.DOTALL).finditer(blanked):
         line = blanked.count(b"\n", 0, match.start()) + 1
         keyword = match.group(1).decode("ascii", "replace")
         name = match.group(2).decode("ascii", "replace").upper()
@@ -228,7 +231,7 @@ def _parse_dtd(path: Path, data: bytes) -> Dtd | DtdError:
             texts[name] = " ".join(match.group(0).decode("utf-8", "replace").split())
             continue
         attlist_lines.setdefault(name, line)
-        for attdef in _ATTDEF_RE.finditer(match.group(3)):
+        for attdef in attdefs(match.group(3)):
             key = (name, attdef.group(1).decode("ascii").upper())
             if key in attribute_lines:
                 return DtdError(

@@ -14,6 +14,7 @@ another case, a stray ``<``, an unterminated comment or tag, text outside the ro
 
 from __future__ import annotations
 
+import functools
 import re
 from array import array
 from bisect import bisect_right
@@ -32,19 +33,27 @@ _ATTR_GAP = rb"""(?:\s+|(?<=["']))"""
 # A start tag whose quoted values hold no backslash: the common case, matched in one go.
 # Each repetition is deterministic, so a failing match costs linear time.
 _FAST_ATTR = _ATTR_GAP + _NAME + rb"""[ \t]*=[ \t]*(?:"[^"\\]*"|'[^'\\]*')"""
-_TOKEN_RE = re.compile(
-    rb"(?P<text>[^<]+)"
-    rb"|(?P<start><" + _NAME + rb"(?:" + _FAST_ATTR + rb")*\s*/?>)"
-    rb"|(?P<end></" + _NAME + rb"\s*>)"
-    rb"|(?P<comment><!--.*?-->)"
-    rb"|(?P<cdata><!\[CDATA\[.*?\]\]>)"
-    rb"|(?P<pi><\?.*?\?>)"
-    rb"|(?P<doctype><!DOCTYPE(?:[^>\[\"']|\"[^\"]*\"|'[^']*'|\[[^\]]*\])*>)"
-    rb"|(?P<slowtag><" + _NAME + rb")"
-    rb"|(?P<unterminated><!--.*|<!\[CDATA\[.*|<\?.*|<!DOCTYPE.*)"
-    rb"|(?P<stray><)",
-    re.DOTALL,
-)
+
+
+@functools.cache
+def _token_pattern() -> re.Pattern[bytes]:
+    """The lossless tokenizer's pattern, compiled on first use (about 1 ms): the fast path
+    needs it only for what asks for tokens."""
+    return re.compile(
+        rb"(?P<text>[^<]+)"
+        rb"|(?P<start><" + _NAME + rb"(?:" + _FAST_ATTR + rb")*\s*/?>)"
+        rb"|(?P<end></" + _NAME + rb"\s*>)"
+        rb"|(?P<comment><!--.*?-->)"
+        rb"|(?P<cdata><!\[CDATA\[.*?\]\]>)"
+        rb"|(?P<pi><\?.*?\?>)"
+        rb"|(?P<doctype><!DOCTYPE(?:[^>\[\"']|\"[^\"]*\"|'[^']*'|\[[^\]]*\])*>)"
+        rb"|(?P<slowtag><" + _NAME + rb")"
+        rb"|(?P<unterminated><!--.*|<!\[CDATA\[.*|<\?.*|<!DOCTYPE.*)"
+        rb"|(?P<stray><)",
+        re.DOTALL,
+    )
+
+
 _NAME_RE = re.compile(_NAME)
 _PLAIN_ATTR_RE = re.compile(
     _ATTR_GAP + rb"""(""" + _NAME + rb""")[ \t]*=[ \t]*(?:"([^"\\]*)"|'([^'\\]*)')"""
@@ -523,9 +532,9 @@ def tokens_between(data: bytes, start: int, end: int) -> Iterator[Token]:
     """The lossless tokens of ``data[start:end]``, a range that holds no tag and begins and
     ends on token boundaries (the content between two tags): the text, comment, CDATA and PI
     tokens the whole file's token list holds there, without tokenizing the rest of the file."""
-    position = start
+    position, token_at = start, _token_pattern().match
     while position < end:
-        match = _TOKEN_RE.match(data, position, end)
+        match = token_at(data, position, end)
         assert match is not None  # the alternatives cover every byte
         yield Token(match.lastgroup or "stray", position, match.end())
         position = match.end()
@@ -794,9 +803,9 @@ class _Builder:
         tokens, problem = document._tokens, self.problem
         assert tokens is not None
         add = tokens.add
-        position, length = 0, len(data)
+        position, length, token_at = 0, len(data), _token_pattern().match
         while position < length:
-            match = _TOKEN_RE.match(data, position)
+            match = token_at(data, position)
             assert match is not None  # the alternatives cover every byte
             kind = match.lastgroup or "stray"
             end = match.end()

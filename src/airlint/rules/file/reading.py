@@ -23,12 +23,13 @@ from airlint.source.dtd import (
     internal_dtd,
     load_dtd,
 )
-from airlint.source.dtdprove import Rejection, prove
 from airlint.source.scanner import Document, Problem
-from airlint.source.xmllight import XmlLightError, first_error
 
 if TYPE_CHECKING:
     from airlint.rules.base import Context
+    from airlint.source.dtd import Dtd
+    from airlint.source.dtdprove import Rejection
+    from airlint.source.xmllight import XmlLightError
 
 MAX_STRUCTURE_PROBLEMS = 5
 """At most this many structural problems are reported per file: the first ones tell the cause."""
@@ -89,7 +90,10 @@ def readability(context: Context) -> Readability:
 
 def xml_light_error(context: Context) -> XmlLightError | None:
     """xml-light's first error on the file, or None when it reads it (once per file: AL002 and
-    the internal-subset proof both ask)."""
+    the internal-subset proof both ask). The port of xml-light is imported only here: most
+    files are read by expat, which proves xml-light reads them too."""
+    from airlint.source.xmllight import first_error  # noqa: PLC0415
+
     return first_error(context.document.data)
 
 
@@ -184,9 +188,7 @@ def dtd_proof(context: Context) -> DtdProof:
         internal = internal_dtd(context.document, declared)
         if isinstance(internal, DtdError):
             return DtdProof("unusable", declared, INTERNAL_SUBSET, error=internal)
-        return DtdProof(
-            "proved", declared, INTERNAL_SUBSET, prove(context.document, internal, declared)
-        )
+        return _proved(context, internal, declared, INTERNAL_SUBSET)
     if declared is None or declared.system is None or context.path in ("", "-"):
         return DtdProof("none", declared)
     path = dtd_path(context.path, declared.system)
@@ -203,7 +205,13 @@ def dtd_proof(context: Context) -> DtdProof:
     loaded = load_dtd(path)
     if isinstance(loaded, DtdError):
         return DtdProof("unusable", declared, path, error=loaded)
-    return DtdProof("proved", declared, path, prove(context.document, loaded, declared))
+    return _proved(context, loaded, declared, path)
+
+
+def _proved(context: Context, dtd: Dtd, declared: Doctype, path: Path) -> DtdProof:
+    from airlint.source.dtdprove import prove  # noqa: PLC0415 (only where a DTD is read)
+
+    return DtdProof("proved", declared, path, prove(context.document, dtd, declared))
 
 
 DTD_UNCHECKED = "dtd-unchecked"
