@@ -76,7 +76,8 @@ def test_a_record_behaves_as_the_dataclass_of_the_same_body(
             )
     assert (mine.__hash__ is None) == (oracle.__hash__ is None)
     assert mine.LIMIT == oracle.LIMIT == 3
-    assert mine.__match_args__ == oracle.__match_args__
+    if hasattr(oracle, "__match_args__"):  # dataclasses set it from Python 3.10 on
+        assert mine.__match_args__ == oracle.__match_args__
 
 
 def test_missing_and_unknown_arguments_are_refused_as_by_dataclasses() -> None:

@@ -4,12 +4,13 @@ the one true repair; check and show say the same."""
 
 from __future__ import annotations
 
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
 from airlint.analysis.explain import explain_table
 from airlint.analysis.judgements import judge_implied, judge_tables
 from airlint.analysis.readback import read_back
+from airlint.analysis.repairs import MAX_NAMED
 from airlint.math import mixmath
 from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.geometry import PRESETS
@@ -58,6 +59,12 @@ def test_hints_include_the_true_repair_and_a_single_hint_is_it(
 
 @settings(max_examples=25, deadline=None)
 @given(typos())
+@example(  # five single-entry repairs fit: more than are named
+    (
+        [[26, -26, 0, -26, 26, 51], [44, 44, 0, -44, -44, 0], [-256, 256] * 3, [256] * 6],
+        (0, 2, -51),
+    )
+)
 def test_check_and_show_name_the_same_repairs(
     case: tuple[list[list[int]], tuple[int, int, int]],
 ) -> None:
@@ -71,6 +78,11 @@ def test_check_and_show_name_the_same_repairs(
     explanation = explain_table(mixing_tables(airframe_model)[0], airframe_model, None)
     notes = " ".join(text for label, text in explanation.facts if label == "note")
     messages = " ".join(f.message for f in report.findings if f.code in ("AL202", "AL207"))
+    if len(repairs) > MAX_NAMED:  # too many to name: both say how many, and name none
+        phrase = f"{len(repairs)} different single-entry changes"
+        assert phrase in messages and phrase in notes
+        assert not any(f"{name}[" in messages + notes for name in ARRAY_NAMES)
+        return
     for repair in repairs:
         name = f"{ARRAY_NAMES[repair.column]}[{repair.index}]"
         assert name in messages
