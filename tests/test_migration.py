@@ -4,11 +4,15 @@ reviewed run over the legacy airframes of the shared corpus (docs/migration-revi
 from __future__ import annotations
 
 import re
+import sys
 from collections import Counter
 from pathlib import Path
 
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # the tomli that the package requires there
+    import tomli as tomllib
 import pytest
-import tomllib
 
 from airlint.findings import Fix
 from airlint.fixes.engine import FixOptions, FixOutcome, fix_bytes

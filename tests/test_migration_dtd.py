@@ -11,10 +11,14 @@ from __future__ import annotations
 
 import re
 import subprocess
+import sys
 from pathlib import Path
 
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # the tomli that the package requires there
+    import tomli as tomllib
 import pytest
-import tomllib
 
 from airlint.fixes.engine import FixOptions, fix_bytes
 from airlint.rules.base import LintOptions
