@@ -211,7 +211,9 @@ INTERNAL_SUBSET = Path("the DOCTYPE's internal subset")
 def _parse_dtd(path: Path, data: bytes) -> Dtd | DtdError:
     """The DTD text ``data`` (read from ``path``) in xml-light's model."""
     attdefs = re.compile(_ATTDEF).finditer
-    blanked = re.compile(_COMMENT, re.DOTALL).sub(lambda m: re.sub(rb"[^\n]", b" ", m.group(0)), data)
+    blanked = re.compile(_COMMENT, re.DOTALL).sub(
+        lambda m: re.sub(rb"[^\n]", b" ", m.group(0)), data
+    )
     lines: dict[str, int] = {}
     texts: dict[str, str] = {}
     attribute_lines: dict[tuple[str, str], int] = {}
