@@ -81,16 +81,7 @@ def lint_bytes(
     document = scan(data, lossless)
     context = Context(path, document, options)
     if not file_rules.check(context):
-        skipped = not options.named and not context.findings
-        return FileReport(
-            path,
-            context.findings,
-            skipped,
-            document,
-            context.airframe,
-            notes=frozenset(context.notes),
-            include_trace=context.include_trace,
-        )
+        return _report(context, skipped=not options.named and not context.findings)
     for family, rules in rules_to_run(options):
         module = importlib.import_module(f"airlint.rules.{family}")
         family_check = getattr(module, "check", None)
@@ -101,11 +92,15 @@ def lint_bytes(
             rule.check(context)
     file_rules.settle(context)
     context.findings.sort(key=lambda finding: (finding.start, finding.code))
+    return _report(context, skipped=False)
+
+
+def _report(context: Context, skipped: bool) -> FileReport:
     return FileReport(
-        path,
+        context.path,
         context.findings,
-        False,
-        document,
+        skipped,
+        context.document,
         context.airframe,
         notes=frozenset(context.notes),
         include_trace=context.include_trace,
