@@ -192,24 +192,27 @@ def find_config(folder: Path) -> Path | None:
 
 
 def _has_airlint_table(path: Path) -> bool:
+    data = path.read_bytes()
+    if b"airlint" not in data and b"\\u" not in data and b"\\U" not in data:
+        return False  # the table's name is neither written nor escaped: no TOML to parse
     try:
-        data = path.read_bytes()
-        if b"airlint" not in data and b"\\u" not in data and b"\\U" not in data:
-            return False  # the table's name is neither written nor escaped: no TOML to parse
-    except OSError:
-        pass  # let _read_toml report it
-    try:
-        return "airlint" in _read_toml(path).get("tool", {})
+        return "airlint" in _parse_toml(path, data).get("tool", {})
     except UsageError:
-        return b"[tool.airlint" in path.read_bytes()  # a broken file: let load_config report it
+        return b"[tool.airlint" in data  # a broken file: let load_config report it
 
 
 def _read_toml(path: Path) -> dict[str, Any]:
-    tomllib = _toml()
     try:
-        table: dict[str, Any] = tomllib.loads(path.read_bytes().decode("utf-8"))
+        data = path.read_bytes()
     except OSError as error:
         raise UsageError(f"{shown_path(path)}: cannot read: {error.strerror or error}") from None
+    return _parse_toml(path, data)
+
+
+def _parse_toml(path: Path, data: bytes) -> dict[str, Any]:
+    tomllib = _toml()
+    try:
+        table: dict[str, Any] = tomllib.loads(data.decode("utf-8"))
     except (UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
         raise UsageError(f"{shown_path(path)}: invalid TOML: {error}") from None
     return table
