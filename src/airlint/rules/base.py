@@ -9,6 +9,7 @@ class attributes give its stable code, name, default severity and fix availabili
 
 from __future__ import annotations
 
+import functools
 import importlib
 from enum import Enum
 from typing import TYPE_CHECKING, Any, Callable, ClassVar, TypeVar
@@ -16,10 +17,13 @@ from typing import TYPE_CHECKING, Any, Callable, ClassVar, TypeVar
 from airlint.findings import Applicability, Finding, Fix, Severity
 from airlint.migrations.request import FixRequest
 from airlint.model.airframe import Airframe, build
+from airlint.model.mixing import mixing_tables
 from airlint.records import field, record
 from airlint.source.scanner import Document
 
 if TYPE_CHECKING:
+    from types import ModuleType
+
     from airlint.math.layout import Geometry
     from airlint.model.includes import IncludeTrace
 
@@ -155,12 +159,39 @@ class Context:
         )
 
 
+def family_package(family: str) -> ModuleType:
+    """The package of one family: its ``MODULES`` (the rules' modules, imported only when
+    asked for) and, for a family that has one, its ``applies`` gate (see :func:`applies`)."""
+    return importlib.import_module(f"airlint.rules.{family}")
+
+
+def family_codes(family: str) -> tuple[str, ...]:
+    """The codes of one family's rules, in order, read from the names of their modules
+    (``al201_uncontrollable_table`` holds AL201) without importing them."""
+    modules: tuple[str, ...] = family_package(family).MODULES
+    return tuple(module[:5].upper() for module in modules)
+
+
+@functools.cache
+def rule_codes() -> tuple[str, ...]:
+    """Every rule code, in order, without importing the rules."""
+    return tuple(sorted(code for family in FAMILIES for code in family_codes(family)))
+
+
+def family_rules(family: str) -> list[type[Rule]]:
+    """The rules of one family, by code, their modules imported (and so registered)."""
+    package = family_package(family)
+    for module in package.MODULES:
+        importlib.import_module(f"{package.__name__}.{module}")
+    return [RULES[code] for code in family_codes(family)]
+
+
 def load_all() -> dict[str, type[Rule]]:
     """Import every family so that all rules are registered; returns the catalog by code
     (built once, and again only if a rule registers later; callers do not change it)."""
     if not _catalog or len(_catalog) != len(RULES):
         for family in FAMILIES:
-            importlib.import_module(f"airlint.rules.{family}")
+            family_rules(family)
         _catalog.clear()
         _catalog.update(sorted(RULES.items()))
     return _catalog
@@ -169,9 +200,16 @@ def load_all() -> dict[str, type[Rule]]:
 _catalog: dict[str, type[Rule]] = {}
 
 
-def family_rules(family: str) -> list[type[Rule]]:
-    """The registered rules of one family, by code."""
-    importlib.import_module(f"airlint.rules.{family}")
-    return sorted(
-        (rule for rule in RULES.values() if rule.family() == family), key=lambda r: r.code
-    )
+def applies(family: str, context: Context) -> bool:
+    """Whether ``family`` can report anything on this file: its package's ``applies`` gate,
+    where it has one, says whether the file has the one input that each of its rules reads
+    first (a mixing table, INDI arrays, ...); a family without a gate always runs. A family
+    that does not apply is not imported: a one-file run loads only what the file can use."""
+    gate: Callable[[Context], bool] | None = getattr(family_package(family), "applies", None)
+    return gate is None or gate(context)
+
+
+def has_mixing_table(context: Context) -> bool:
+    """Whether the airframe has a MOTOR_MIXING_ or SUPERVISION_ section: the structure,
+    geometry and preset rules read nothing before its tables (their families' gate)."""
+    return bool(mixing_tables(context.airframe))

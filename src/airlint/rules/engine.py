@@ -2,13 +2,20 @@
 
 from __future__ import annotations
 
-import importlib
 from typing import TYPE_CHECKING, TypeVar
 
 from airlint.findings import Finding
 from airlint.model.airframe import Airframe
 from airlint.records import record
-from airlint.rules.base import FAMILIES, Context, LintOptions, Rule, family_rules
+from airlint.rules.base import (
+    FAMILIES,
+    Context,
+    LintOptions,
+    Rule,
+    applies,
+    family_codes,
+    family_rules,
+)
 from airlint.rules.file import gate as file_rules
 from airlint.source.scanner import Document, Source, scan
 
@@ -51,23 +58,37 @@ class FileReport:
         )
 
 
-Plan = list[tuple[str, list[type[Rule]]]]
-# One entry, keyed by the selection function: a run lints every file with the same one.
-_last_plan: list[tuple[object, Plan]] = []
+class _Family:
+    """One family of a run's plan: its enabled codes, and their rules once the family has
+    applied to a file (so a run imports only the families its files can use)."""
+
+    def __init__(self, name: str, codes: frozenset[str]) -> None:
+        self.name = name
+        self.codes = codes
+        self._rules: list[type[Rule]] | None = None
+
+    def rules(self) -> list[type[Rule]]:
+        if self._rules is None:
+            self._rules = [rule for rule in family_rules(self.name) if rule.code in self.codes]
+        return self._rules
 
 
-def rules_to_run(options: LintOptions) -> Plan:
-    """The families after ``file`` that have an enabled rule, each with its enabled rules.
+# One plan, keyed by the selection function: a run lints every file with the same one.
+_last_plan: list[tuple[object, list[_Family]]] = []
 
-    Computed once per selection, not once per file.
+
+def rules_to_run(options: LintOptions) -> list[_Family]:
+    """The families after ``file`` that have an enabled rule, each with its enabled codes.
+
+    Computed once per selection, not once per file, without importing any rule.
     """
     if _last_plan and _last_plan[0][0] is options.enabled:
         return _last_plan[0][1]
     plan = []
     for family in FAMILIES[1:-1]:
-        enabled = [rule for rule in family_rules(family) if options.enabled(rule.code)]
+        enabled = frozenset(code for code in family_codes(family) if options.enabled(code))
         if enabled:
-            plan.append((family, enabled))
+            plan.append(_Family(family, enabled))
     _last_plan[:] = [(options.enabled, plan)]
     return plan
 
@@ -82,14 +103,10 @@ def lint_bytes(
     context = Context(path, document, options)
     if not file_rules.check(context):
         return _report(context, skipped=not options.named and not context.findings)
-    for family, rules in rules_to_run(options):
-        module = importlib.import_module(f"airlint.rules.{family}")
-        family_check = getattr(module, "check", None)
-        if family_check is not None:  # a family whose rules share one pass
-            family_check(context)
-            continue
-        for rule in rules:
-            rule.check(context)
+    for family in rules_to_run(options):
+        if applies(family.name, context):
+            for rule in family.rules():
+                rule.check(context)
     file_rules.settle(context)
     context.findings.sort(key=lambda finding: (finding.start, finding.code))
     return _report(context, skipped=False)

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 from airlint.findings import Edit, Finding, Fix
 from airlint.records import record, replace
-from airlint.rules.base import load_all
+from airlint.rules.base import rule_codes
 from airlint.rules.suppression.al900_unused_suppression import UnusedSuppression
 from airlint.source.edits import line_ending, line_indent
 
@@ -142,7 +142,7 @@ def _unused_findings(
     options: LintOptions,
 ) -> Iterable[Finding]:
 
-    known = load_all()
+    known = rule_codes()
     for token in malformed:
         yield _finding(
             path,

@@ -36,7 +36,7 @@ from airlint import __version__
 from airlint.findings import Edit, Finding, Fix, Severity
 from airlint.fixes.writer import TEMP_MARKER, write_atomic
 from airlint.model.includes import Home, IncludeTrace, Look, Resolution, walk_unchanged
-from airlint.rules.base import LintOptions, load_all
+from airlint.rules.base import LintOptions, rule_codes
 from airlint.rules.engine import FileReport
 from airlint.rules.file.reading import KNOWN_NOTES, dtd_identity
 from airlint.source.scanner import Source
@@ -90,7 +90,7 @@ class Cache:
             path,
             repr(options.geometry),
             repr(sorted((code, level.label) for code, level in options.severities.items())),
-            ",".join(code for code in load_all() if options.enabled(code)),
+            ",".join(code for code in rule_codes() if options.enabled(code)),
             repr((options.normalization, options.paparazzi_home, options.named)),
             dtd,
         ):
@@ -382,7 +382,7 @@ def _finding(entry: Any, path: str, size: int) -> Finding:
     _expect(isinstance(entry, dict) and set(entry) == {*_FINDING_FIELDS, "severity", "fix"})
     for name in ("path", "code", "name", "message", "severity"):
         _expect(isinstance(entry[name], str))
-    _expect(entry["path"] == path and entry["code"] in load_all())
+    _expect(entry["path"] == path and entry["code"] in rule_codes())
     start = _integer(entry["start"], 0, size)
     _integer(entry["end"], start, size)
     for name in ("line", "column", "end_line", "end_column"):

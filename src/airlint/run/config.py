@@ -19,14 +19,17 @@ import re
 import sys
 from functools import cache
 from pathlib import Path
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.math.conventions import NORMALIZATIONS
 from airlint.records import field, fields, record, replace
 from airlint.reporters import FORMATS
-from airlint.rules.base import load_all
+from airlint.rules.base import rule_codes
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable
 
 
 def _toml() -> Any:
@@ -147,7 +150,7 @@ def _glob_regex(pattern: str) -> re.Pattern[str]:
     return re.compile("".join(parts))
 
 
-def expand_severities(table: dict[str, Severity], codes: list[str]) -> dict[str, Severity]:
+def expand_severities(table: dict[str, Severity], codes: Iterable[str]) -> dict[str, Severity]:
     """Per-code severities from codes or prefixes; the longest matching prefix wins."""
     expanded = {}
     for code in codes:
@@ -158,11 +161,6 @@ def expand_severities(table: dict[str, Severity], codes: list[str]) -> dict[str,
             best = max(matching, key=lambda selector: 0 if selector == "ALL" else len(selector))
             expanded[code] = table[best]
     return expanded
-
-
-def rule_codes() -> list[str]:
-
-    return list(load_all())
 
 
 def check_codes(codes: tuple[str, ...], where: str) -> None:

@@ -18,14 +18,13 @@ from airlint.findings import Severity
 from airlint.migrations.request import FixRequest
 from airlint.records import field, record
 from airlint.reporters import FORMATS
-from airlint.rules.base import LintOptions
+from airlint.rules.base import LintOptions, rule_codes
 from airlint.run.config import (
     Config,
     Resolver,
     Selection,
     expand_severities,
     parse_codes,
-    rule_codes,
 )
 from airlint.run.runner import load_geometry_spec
 from airlint.source.reading import DEFAULT_MAX_BYTES

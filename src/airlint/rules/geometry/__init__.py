@@ -4,17 +4,9 @@ The judgements the rules share (read-back, best fit, repairs) are in
 :mod:`airlint.analysis.judgements`.
 """
 
-from airlint.rules.geometry import (
-    al201_uncontrollable_table,
-    al202_thrust_coupling,
-    al203_inconsistent_yaw,
-    al204_table_geometry_mismatch,
-    al205_spin_imbalance,
-    al206_hover_infeasible,
-    al207_thrust_inconsistent,
-)
+from airlint.rules.base import has_mixing_table as applies
 
-__all__ = [
+MODULES = (
     "al201_uncontrollable_table",
     "al202_thrust_coupling",
     "al203_inconsistent_yaw",
@@ -22,4 +14,8 @@ __all__ = [
     "al205_spin_imbalance",
     "al206_hover_infeasible",
     "al207_thrust_inconsistent",
-]
+)
+"""The modules of the family's rules, one per rule, named by its code (imported when the
+family runs)."""
+
+__all__ = ["MODULES", "applies"]

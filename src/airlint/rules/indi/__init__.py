@@ -4,18 +4,29 @@ The arrays are modelled by :class:`airlint.model.indi.IndiTable`; which servo ea
 drives, by :class:`airlint.model.wiring.Wiring`.
 """
 
-from airlint.rules.indi import (
-    al401_indi_count_mismatch,
-    al402_indi_g2_sign,
-    al403_indi_thrust_sign,
-    al404_indi_contradicts_mixing,
-    al405_indi_name_sign,
-)
+from __future__ import annotations
 
-__all__ = [
+from typing import TYPE_CHECKING
+
+from airlint.rules.indi.shared import indi_of
+
+if TYPE_CHECKING:
+    from airlint.rules.base import Context
+
+
+def applies(context: Context) -> bool:
+    """Whether the file has INDI arrays: every rule of the family reads them first."""
+    return context.shared(indi_of) is not None
+
+
+MODULES = (
     "al401_indi_count_mismatch",
     "al402_indi_g2_sign",
     "al403_indi_thrust_sign",
     "al404_indi_contradicts_mixing",
     "al405_indi_name_sign",
-]
+)
+"""The modules of the family's rules, one per rule, named by its code (imported when the
+family runs)."""
+
+__all__ = ["MODULES", "applies"]

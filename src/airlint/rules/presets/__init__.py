@@ -5,10 +5,14 @@ asked for (``airlint fix --normalization``), AL603 only with ``airlint fix --exp
 carry the unsafe fixes that do it.
 """
 
-from airlint.rules.presets import (
-    al601_table_equals_preset,
-    al602_other_normalization,
-    al603_expandable_type,
-)
+from airlint.rules.base import has_mixing_table as applies
 
-__all__ = ["al601_table_equals_preset", "al602_other_normalization", "al603_expandable_type"]
+MODULES = (
+    "al601_table_equals_preset",
+    "al602_other_normalization",
+    "al603_expandable_type",
+)
+"""The modules of the family's rules, one per rule, named by its code (imported when the
+family runs)."""
+
+__all__ = ["MODULES", "applies"]

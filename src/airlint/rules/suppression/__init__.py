@@ -4,6 +4,6 @@ These findings are made by :func:`airlint.rules.suppressions.apply` after the ot
 have run, because only then is it known which suppressions were used.
 """
 
-from airlint.rules.suppression import al900_unused_suppression
-
-__all__ = ["al900_unused_suppression"]
+MODULES = ("al900_unused_suppression",)
+"""The modules of the family's rules, one per rule, named by its code (imported when the
+family runs)."""

@@ -4,18 +4,7 @@ The wiring itself (which servo each mixing index drives, and where) is modelled 
 :class:`airlint.model.wiring.Wiring`, shared with the INDI and simulator rules.
 """
 
-from airlint.rules.wiring import (
-    al301_mixing_not_run,
-    al302_motor_index_invalid,
-    al303_motor_macro_undefined,
-    al304_servo_name_contradicts_table,
-    al305_removed_servo_macro,
-    al306_servo_range_order,
-    al307_undeclared_servo,
-    al308_motor_index_unused,
-)
-
-__all__ = [
+MODULES = (
     "al301_mixing_not_run",
     "al302_motor_index_invalid",
     "al303_motor_macro_undefined",
@@ -24,4 +13,6 @@ __all__ = [
     "al306_servo_range_order",
     "al307_undeclared_servo",
     "al308_motor_index_unused",
-]
+)
+"""The modules of the family's rules, one per rule, named by its code (imported when the
+family runs)."""
