@@ -10,7 +10,7 @@ import airlint
 PACKAGE = Path(airlint.__file__).parent
 
 LAYERS = (
-    ("airlint", "airlint.findings", "airlint.errors", "airlint.records"),
+    ("airlint", "airlint.findings", "airlint.errors", "airlint.records", "airlint.toml"),
     ("airlint.source",),
     ("airlint.math",),
     ("airlint.model",),

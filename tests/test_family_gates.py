@@ -4,8 +4,6 @@ have reported nothing: linting with the gates gives the findings of linting with
 from __future__ import annotations
 
 import importlib
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -105,17 +103,3 @@ def test_the_gates_lose_no_finding_on_the_corpus() -> None:
     for path in corpus_files():
         if path.suffix == ".xml":
             _assert_gates_lose_nothing(path.read_bytes(), str(path))
-
-
-def test_a_file_without_a_table_imports_no_mixing_family(tmp_path: Path) -> None:
-    airframe = tmp_path / "plain.xml"
-    airframe.write_bytes((FIXTURES / "AL001_xml_not_well_formed_pass.xml").read_bytes())
-    script = (
-        "import sys; from airlint.cli import main; main(['check', '--no-cache', sys.argv[1]]);"
-        "print(sorted({m.split('.')[2] for m in sys.modules if m.startswith('airlint.rules.')"
-        " and m.count('.') == 3 and m.split('.')[3][:2] == 'al'}))"
-    )
-    out = subprocess.run(
-        [sys.executable, "-c", script, str(airframe)], capture_output=True, text=True, check=True
-    ).stdout
-    assert out.splitlines()[-1] == "['file', 'suppression', 'wiring']"

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 from enum import IntEnum
-from typing import Literal
 
 from airlint.records import record
 
-Applicability = Literal["safe", "unsafe"]
+TYPE_CHECKING = False
+if TYPE_CHECKING:
+    from typing import Literal
+
+    Applicability = Literal["safe", "unsafe"]
 
 
 class Severity(IntEnum):

@@ -11,12 +11,12 @@ index is the upper rotor, as ``airlint mix`` numbers X8 and Y6).
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import TYPE_CHECKING
 
 from airlint.math.layout import LOWER, UPPER
 from airlint.model.positions import name_level
 from airlint.records import record
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.math.mixmath import ImpliedRotors
 

@@ -7,7 +7,6 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
 
 from airlint.analysis.coaxial import (
     Levels,
@@ -27,7 +26,10 @@ from airlint.model.mixing import ARRAY_NAMES
 from airlint.model.wiring import Wiring
 from airlint.records import field, record
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
+    from typing import Any
+
     from airlint.findings import Finding
     from airlint.math.layout import Geometry
     from airlint.math.mixmath import Fit

@@ -10,8 +10,6 @@ hover judged.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Protocol
-
 from airlint.analysis import readback as fitting
 from airlint.analysis import repairs
 from airlint.analysis.repairs import Repair
@@ -25,20 +23,25 @@ from airlint.analysis.tables import (
 from airlint.model.mixing import mixing_tables
 from airlint.records import field, record
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
+    from typing import Protocol
+
     from airlint.math.layout import Geometry
     from airlint.math.mixmath import Fit, ImpliedRotors, Readback
     from airlint.model.airframe import Airframe
 
 
-class Subject(Protocol):
-    """What the judgements need of a lint context."""
+if TYPE_CHECKING:
 
-    @property
-    def airframe(self) -> Airframe: ...
+    class Subject(Protocol):
+        """What the judgements need of a lint context."""
 
-    @property
-    def geometry(self) -> Geometry | None: ...
+        @property
+        def airframe(self) -> Airframe: ...
+
+        @property
+        def geometry(self) -> Geometry | None: ...
 
 
 @record

@@ -8,13 +8,13 @@ is kept. With a declared layout the table is compared with that layout instead.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 from airlint import records
 from airlint.math import linalg
 from airlint.math.conventions import ENTRY_TOLERANCE
 from airlint.math.linalg import Matrix
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.analysis.tables import Columns
     from airlint.math.layout import Geometry

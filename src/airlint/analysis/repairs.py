@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 from airlint.findings import Fix
 from airlint.math import linalg
@@ -23,6 +22,7 @@ from airlint.model.mixing import ARRAY_NAMES
 from airlint.records import field, record
 from airlint.source.edits import replace_entry
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.analysis.tables import Columns
     from airlint.math.mixmath import Readback

@@ -5,12 +5,12 @@ from __future__ import annotations
 
 import math
 import re
-from typing import TYPE_CHECKING
 
 from airlint.math.conventions import AXES as CONVENTIONAL_AXES
 from airlint.model.mixing import ARRAY_NAMES, MixingTable
 from airlint.records import record
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.math.layout import Geometry
     from airlint.model.airframe import Airframe

@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from typing import TYPE_CHECKING, Any
 
 from airlint import reporters
 from airlint.commands.check import add_lint_arguments, add_report_arguments, settings_from
@@ -15,7 +14,10 @@ from airlint.reporters.result import RunResult
 from airlint.run.checking import exit_status
 from airlint.run.fixing import FixRun, fix_files
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
+    from typing import Any
+
     from airlint.run.runner import Target
     from airlint.run.settings import Settings
 

@@ -20,7 +20,10 @@ import errno
 import os
 import sys
 from contextlib import suppress
-from typing import Callable
+
+TYPE_CHECKING = False
+if TYPE_CHECKING:
+    from typing import Callable
 
 TEMP_MARKER = ".airlint-tmp-"
 """Temporary files are ``.<name>.airlint-tmp-<random>`` beside the file they replace."""

@@ -23,19 +23,17 @@ from __future__ import annotations
 
 import math
 import re
-import sys
 from collections.abc import Callable
-from typing import Any, NoReturn
 
+from airlint import toml
 from airlint.math import mixmath
 from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.layout import CCW, CW, LEVELS, LOWER, UPPER, Geometry, Rotor, Spin, same_position
 from airlint.records import record, replace
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib  # type: ignore[import-not-found, unused-ignore]
+TYPE_CHECKING = False
+if TYPE_CHECKING:
+    from typing import Any, NoReturn
 
 MAX_SCALE = 55924
 """Largest SCALE that keeps ``motor_mixing_run``'s int32 sums from overflowing."""
@@ -249,6 +247,7 @@ def parse_geometry_toml(data: bytes, source: str) -> Geometry:
     def fail(problem: str) -> NoReturn:
         raise GeometryError(f"{source}: {problem}")
 
+    tomllib = toml.tomllib()
     try:
         doc = tomllib.loads(data.decode("utf-8"))
     except UnicodeDecodeError as error:

@@ -16,13 +16,16 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from operator import add, mul, sub, truediv
-from typing import Any, SupportsFloat, SupportsIndex, Union, overload
+
+TYPE_CHECKING = False
+if TYPE_CHECKING:
+    from typing import Any, SupportsFloat, SupportsIndex, Union, overload
+
+    Rows = Union["Matrix", Sequence[Sequence[float]]]
 
 EPS = 2.0**-52
 """Machine epsilon of a float (numpy's ``finfo(float).eps``)."""
 _MAX_SWEEPS = 60
-
-Rows = Union["Matrix", Sequence[Sequence[float]]]
 
 
 class LinAlgError(ValueError):
@@ -107,18 +110,21 @@ class Matrix:
     def __iter__(self) -> Iterator[tuple[float, ...]]:
         return iter(self.rows)
 
-    @overload
-    def __getitem__(self, key: SupportsIndex) -> Vector: ...
-    @overload
-    def __getitem__(self, key: tuple[SupportsIndex, SupportsIndex]) -> float: ...
-    @overload
-    def __getitem__(self, key: tuple[SupportsIndex, slice | Sequence[int]]) -> Vector: ...
-    @overload
-    def __getitem__(self, key: tuple[slice | Sequence[int], SupportsIndex]) -> Vector: ...
-    @overload
-    def __getitem__(
-        self, key: slice | tuple[slice | Sequence[int], slice | Sequence[int]]
-    ) -> Matrix: ...
+    if TYPE_CHECKING:
+
+        @overload
+        def __getitem__(self, key: SupportsIndex) -> Vector: ...
+        @overload
+        def __getitem__(self, key: tuple[SupportsIndex, SupportsIndex]) -> float: ...
+        @overload
+        def __getitem__(self, key: tuple[SupportsIndex, slice | Sequence[int]]) -> Vector: ...
+        @overload
+        def __getitem__(self, key: tuple[slice | Sequence[int], SupportsIndex]) -> Vector: ...
+        @overload
+        def __getitem__(
+            self, key: slice | tuple[slice | Sequence[int], slice | Sequence[int]]
+        ) -> Matrix: ...
+
     def __getitem__(self, key: Any) -> Any:
         """numpy's basic indexing: ``m[i]``, ``m[i, j]``, ``m[:, j]``, ``m[i, :]``, ``m[a:b, c:d]``
         (and lists of indices in place of slices)."""

@@ -14,19 +14,21 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
-from typing import TYPE_CHECKING, Optional
 
 from airlint.math import linalg
 from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.linalg import Matrix, Vector
 from airlint.records import field, record
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
+    from typing import Optional
+
     from airlint.math.layout import Geometry
 
-Values = Iterable[float]
-"""Per-rotor numbers: any iterable of floats."""
-OptionalValues = Optional[Values]
+    Values = Iterable[float]
+    """Per-rotor numbers: any iterable of floats."""
+    OptionalValues = Optional[Values]
 
 
 MODELS = ("4dof", "3dof")

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import functools
-from typing import TYPE_CHECKING
 
 from airlint.findings import Fix
 from airlint.math.conventions import PRESET_SCALE
@@ -21,6 +20,7 @@ from airlint.model.airframe import Airframe
 from airlint.model.mixing import PRESET_NAMES, TABLE_NAMES, MixingTable
 from airlint.source.scanner import Document
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.math.mixmath import Table
 

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from airlint.findings import Fix
 from airlint.math.conventions import ENTRY_TOLERANCE
 from airlint.migrations.style import entry_edits, gain_text, integer_table
@@ -11,6 +9,7 @@ from airlint.model.mixing import ARRAY_NAMES, MixingTable
 from airlint.records import record
 from airlint.source.scanner import Document
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.math.layout import Geometry
     from airlint.model.coefs import CoefArray

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
-from typing import Literal
-
 from airlint.records import record
 
-Prefer = Literal["type", "table"]
+TYPE_CHECKING = False
+if TYPE_CHECKING:
+    from typing import Literal
+
+    Prefer = Literal["type", "table"]
 
 
 @record(frozen=True)

@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 from airlint.findings import Edit
 from airlint.model.airframe import Airframe, Define
@@ -19,6 +18,7 @@ from airlint.source.edits import (
 )
 from airlint.source.scanner import Document, Element
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.math.mixmath import Table
     from airlint.model.coefs import CoefArray

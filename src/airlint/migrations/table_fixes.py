@@ -2,12 +2,9 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from airlint.findings import Fix
 from airlint.math.conventions import PRESET_SCALE
 from airlint.migrations.presets import preset_table
-from airlint.migrations.request import Prefer
 from airlint.migrations.style import (
     factor_text,
     gain_text,
@@ -26,8 +23,10 @@ from airlint.source.edits import (
 )
 from airlint.source.scanner import Document
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.math.mixmath import Table
+    from airlint.migrations.request import Prefer
 
 
 def scale_fix(document: Document, table: MixingTable) -> Fix | None:

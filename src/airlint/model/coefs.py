@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Callable, Optional
 
 from airlint.records import record
 
@@ -21,7 +20,11 @@ _NAME_RE = re.compile(r"(?<![\w.])[A-Za-z_]\w*")
 INT32_MIN = -(2**31)
 INT32_MAX = 2**31 - 1
 
-Resolver = Callable[[str], Optional[float]]
+TYPE_CHECKING = False
+if TYPE_CHECKING:
+    from typing import Callable, Optional
+
+    Resolver = Callable[[str], Optional[float]]
 
 
 @record(frozen=True)

@@ -8,14 +8,13 @@ rotor G1_THRUST < 0, and G2 has the sign of G1_YAW.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from airlint.model.airframe import INDI_PREFIX, Airframe, Section
 from airlint.model.coefs import CoefArray, parse_array
 from airlint.model.positions import Position, from_signs, sign
 from airlint.model.wiring import parse_int
 from airlint.records import record
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.model.wiring import Wiring
     from airlint.source.scanner import Element

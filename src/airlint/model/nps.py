@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import re
-from typing import TYPE_CHECKING
 
 from airlint.model.positions import name_level
 from airlint.model.wiring import run_calls
 from airlint.records import record
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.model.airframe import Airframe, Define
     from airlint.model.wiring import Wiring

@@ -13,13 +13,13 @@ names).
 from __future__ import annotations
 
 import re
-from typing import TYPE_CHECKING
 
 from airlint.model.airframe import Airframe, Law, Reference, law_references, servo_indices
 from airlint.model.mixing import MixingTable, mixing_tables
 from airlint.model.positions import Namer, Position, from_signs, is_surface, sign
 from airlint.records import record
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.math.geometry import Preset
     from airlint.math.layout import Geometry

@@ -13,7 +13,6 @@ import re
 import sys
 from collections import Counter
 from pathlib import Path
-from typing import TextIO
 
 from airlint.findings import Finding
 from airlint.reporters.base import (
@@ -24,6 +23,10 @@ from airlint.reporters.base import (
     repository_root,
 )
 from airlint.reporters.result import RunResult
+
+TYPE_CHECKING = False
+if TYPE_CHECKING:
+    from typing import TextIO
 
 PER_LEVEL_LIMIT = 10
 TOTAL_LIMIT = 50

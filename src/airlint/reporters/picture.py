@@ -10,11 +10,11 @@ from __future__ import annotations
 import math
 import textwrap
 from collections.abc import Iterable
-from typing import TYPE_CHECKING
 from xml.sax.saxutils import escape, quoteattr
 
 from airlint.records import record
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.analysis.explain import Explanation
 

@@ -9,8 +9,8 @@ Markdown help get :func:`markdown`.
 from __future__ import annotations
 
 import re
-from typing import TYPE_CHECKING
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import Rule
 

@@ -12,22 +12,24 @@ from __future__ import annotations
 import functools
 import importlib
 from enum import Enum
-from typing import TYPE_CHECKING, Any, Callable, ClassVar, TypeVar
 
-from airlint.findings import Applicability, Finding, Fix, Severity
+from airlint.findings import Finding, Fix, Severity
 from airlint.migrations.request import FixRequest
 from airlint.model.airframe import Airframe, build
 from airlint.model.mixing import mixing_tables
 from airlint.records import field, record
 from airlint.source.scanner import Document
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from types import ModuleType
+    from typing import Any, Callable, ClassVar, TypeVar
 
+    from airlint.findings import Applicability
     from airlint.math.layout import Geometry
     from airlint.model.includes import IncludeTrace
 
-T = TypeVar("T")
+    T = TypeVar("T")
 
 FAMILIES = ("file", "structure", "geometry", "wiring", "indi", "nps", "presets", "suppression")
 """Rule families in the order they run; ``file`` decides whether the others run at all, and

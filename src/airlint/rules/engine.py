@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, TypeVar
-
 from airlint.findings import Finding
 from airlint.model.airframe import Airframe
 from airlint.records import record
@@ -19,10 +17,9 @@ from airlint.rules.base import (
 from airlint.rules.file import gate as file_rules
 from airlint.source.scanner import Document, Source, scan
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.model.includes import IncludeTrace
-
-T = TypeVar("T")
 
 
 @record

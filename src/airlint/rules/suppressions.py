@@ -11,7 +11,6 @@ from __future__ import annotations
 import re
 from bisect import bisect_right
 from collections.abc import Iterable
-from typing import TYPE_CHECKING
 
 from airlint.findings import Edit, Finding, Fix
 from airlint.records import record, replace
@@ -19,6 +18,7 @@ from airlint.rules.base import rule_codes
 from airlint.rules.suppression.al900_unused_suppression import UnusedSuppression
 from airlint.source.edits import line_ending, line_indent
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import LintOptions
     from airlint.rules.engine import FileReport

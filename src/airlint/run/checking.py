@@ -4,7 +4,6 @@ when asked, add suppression comments. The command prints what this returns."""
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
 from airlint.records import field, record
@@ -13,6 +12,7 @@ from airlint.rules.suppressions import add_suppressions
 from airlint.run.runner import default_jobs, discover, lint_target, map_targets, with_progress
 from airlint.run.settings import Settings
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.engine import FileReport
     from airlint.run.runner import Target

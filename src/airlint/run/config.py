@@ -16,11 +16,10 @@ from __future__ import annotations
 
 import os
 import re
-import sys
 from functools import cache
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Callable
 
+from airlint import toml
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.math.conventions import NORMALIZATIONS
@@ -28,19 +27,10 @@ from airlint.records import field, fields, record, replace
 from airlint.reporters import FORMATS
 from airlint.rules.base import rule_codes
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from collections.abc import Iterable
-
-
-def _toml() -> Any:
-    """``tomllib`` (``tomli`` before Python 3.11), imported only where a configuration is read."""
-    if sys.version_info >= (3, 11):
-        import tomllib  # noqa: PLC0415
-
-        return tomllib
-    import tomli  # type: ignore[import-not-found, unused-ignore]  # noqa: PLC0415  # pragma: no cover
-
-    return tomli  # pragma: no cover
+    from typing import Any, Callable
 
 
 CONFIG_NAMES = ("airlint.toml", "pyproject.toml")
@@ -208,7 +198,7 @@ def _read_toml(path: Path) -> dict[str, Any]:
 
 
 def _parse_toml(path: Path, data: bytes) -> dict[str, Any]:
-    tomllib = _toml()
+    tomllib = toml.tomllib()
     try:
         table: dict[str, Any] = tomllib.loads(data.decode("utf-8"))
     except (UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
@@ -240,7 +230,7 @@ def load_config(path: Path) -> Config:
 
 def parse_override(text: str) -> Config:
     """``--config KEY=VALUE`` with a TOML value, relative to the current folder."""
-    tomllib = _toml()
+    tomllib = toml.tomllib()
     try:
         table = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:

@@ -4,7 +4,6 @@ and linted as ``check`` would (with its sidecar geometry, if it has one)."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from airlint.analysis import explain
 from airlint.analysis.explain import Explanation, explain_table
@@ -14,6 +13,7 @@ from airlint.rules.base import LintOptions
 from airlint.rules.engine import lint_bytes
 from airlint.run.runner import Target, load_geometry_spec, read_target, sidecar_for
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.math.layout import Geometry
 

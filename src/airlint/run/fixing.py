@@ -5,7 +5,6 @@ what this returns."""
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING
 
 from airlint.errors import UsageError
 from airlint.findings import Severity
@@ -23,6 +22,7 @@ from airlint.run.runner import (
 from airlint.run.settings import Settings
 from airlint.source.reading import read_capped
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from typing import BinaryIO
 

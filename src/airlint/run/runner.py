@@ -6,7 +6,6 @@ import os
 import sys
 from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Callable, TypeVar, cast
 
 from airlint.errors import UsageError
 from airlint.records import record, replace
@@ -15,12 +14,15 @@ from airlint.rules.engine import FileReport, lint_bytes
 from airlint.rules.suppressions import apply as apply_suppressions
 from airlint.source.reading import DEFAULT_MAX_BYTES, read_capped, read_regular
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
+    from typing import Callable, TypeVar
+
     from airlint.math.layout import Geometry
     from airlint.run.cache import Cache
 
-T = TypeVar("T")
-R = TypeVar("R")
+    T = TypeVar("T")
+    R = TypeVar("R")
 PROGRESS_THRESHOLD = 20
 """Runs over more files than this show a progress bar (on a terminal, outside CI)."""
 
@@ -322,6 +324,7 @@ def map_targets(
     _preload()
     try:
         import multiprocessing  # noqa: PLC0415 (only for a worker pool)
+        from typing import cast  # noqa: PLC0415 (typing is not imported by a one-file run)
 
         with multiprocessing.get_context("fork").Pool(workers) as pool:
             outcomes = pool.imap(_run_forked, targets, chunksize=4)

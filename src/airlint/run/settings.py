@@ -11,7 +11,6 @@ import os
 from collections.abc import Callable
 from functools import cached_property
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from airlint.errors import UsageError
 from airlint.findings import Severity
@@ -29,6 +28,7 @@ from airlint.run.config import (
 from airlint.run.runner import load_geometry_spec
 from airlint.source.reading import DEFAULT_MAX_BYTES
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.math.layout import Geometry
 

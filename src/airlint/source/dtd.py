@@ -17,10 +17,13 @@ import io
 import os
 import re
 from pathlib import Path
-from typing import Any
 
 from airlint.records import field, record
 from airlint.source.scanner import Document
+
+TYPE_CHECKING = False
+if TYPE_CHECKING:
+    from typing import Any
 
 MAX_DTD_BYTES = 4 * 1024 * 1024
 

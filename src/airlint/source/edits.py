@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
-from typing import Protocol
-
 from airlint.findings import Edit
 from airlint.source.scanner import Attribute, Document, Element
+
+TYPE_CHECKING = False
+if TYPE_CHECKING:
+    from typing import Protocol
 
 
 def replace_value(document: Document, attribute: Attribute, text: str) -> Edit:
@@ -44,14 +46,16 @@ def line_ending(document: Document) -> bytes:
     return b"\r\n" if first > 0 and document.data[first - 1 : first] == b"\r" else b"\n"
 
 
-class Span(Protocol):
-    """Anything with a byte span of the original file, such as an array entry."""
+if TYPE_CHECKING:
 
-    @property
-    def start(self) -> int: ...
+    class Span(Protocol):
+        """Anything with a byte span of the original file, such as an array entry."""
 
-    @property
-    def end(self) -> int: ...
+        @property
+        def start(self) -> int: ...
+
+        @property
+        def end(self) -> int: ...
 
 
 def replace_entry(document: Document, entry: Span, value: int) -> Edit:

@@ -18,13 +18,16 @@ import functools
 import re
 from array import array
 from bisect import bisect_right
-from collections import Counter
+from collections import Counter, namedtuple
 from collections.abc import Callable, Iterator, Sequence
 from sys import intern
-from typing import NamedTuple, overload
 from xml.parsers import expat
 
 from airlint.records import record
+
+TYPE_CHECKING = False
+if TYPE_CHECKING:
+    from typing import NamedTuple, overload
 
 _NAME = rb"[A-Za-z_:][-A-Za-z0-9_:.]*"
 # Attributes are separated by blanks, or follow a closing quote directly, as xml-light allows
@@ -68,16 +71,21 @@ _MARK_BYTES = 4096
 _CHARACTER_START_RE = re.compile(rb"[^\x80-\xbf]")  # any byte but a UTF-8 continuation byte
 
 
-class Token(NamedTuple):
-    """A run of input bytes ``[start, end)`` of one kind.
+if TYPE_CHECKING:
 
-    Kinds: ``text``, ``start`` (a start or empty-element tag), ``end``, ``comment``, ``cdata``,
-    ``pi``, ``doctype`` and ``error`` (bytes that form no construct).
-    """
+    class Token(NamedTuple):
+        """A run of input bytes ``[start, end)`` of one kind.
 
-    kind: str
-    start: int
-    end: int
+        Kinds: ``text``, ``start`` (a start or empty-element tag), ``end``, ``comment``, ``cdata``,
+        ``pi``, ``doctype`` and ``error`` (bytes that form no construct).
+        """
+
+        kind: str
+        start: int
+        end: int
+
+else:  # the same tuple, without importing typing
+    Token = namedtuple("Token", ("kind", "start", "end"))
 
 
 KINDS = ("text", "start", "end", "comment", "cdata", "pi", "doctype", "error")
@@ -111,11 +119,13 @@ class Tokens(Sequence[Token]):
     def __len__(self) -> int:
         return len(self._ends)
 
-    @overload
-    def __getitem__(self, index: int) -> Token: ...
+    if TYPE_CHECKING:
 
-    @overload
-    def __getitem__(self, index: slice) -> list[Token]: ...
+        @overload
+        def __getitem__(self, index: int) -> Token: ...
+
+        @overload
+        def __getitem__(self, index: slice) -> list[Token]: ...
 
     def __getitem__(self, index: int | slice) -> Token | list[Token]:
         if isinstance(index, slice):
@@ -152,16 +162,23 @@ class Problem:
     message: str
 
 
-class Attribute(NamedTuple):
-    """One ``name="value"`` pair. ``start``/``end`` span it all; ``value_start``/``value_end`` the inner text."""
+if TYPE_CHECKING:
 
-    name: str
-    start: int
-    end: int
-    value_start: int
-    value_end: int
-    quote: bytes
-    value: str
+    class Attribute(NamedTuple):
+        """One ``name="value"`` pair. ``start``/``end`` span it all; ``value_start``/``value_end`` the inner text."""
+
+        name: str
+        start: int
+        end: int
+        value_start: int
+        value_end: int
+        quote: bytes
+        value: str
+
+else:
+    Attribute = namedtuple(
+        "Attribute", ("name", "start", "end", "value_start", "value_end", "quote", "value")
+    )
 
 
 _ATTRIBUTES_KEPT = 4096

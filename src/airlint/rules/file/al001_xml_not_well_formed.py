@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import re
 from bisect import bisect_right
-from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
 from airlint.rules.base import Rule
 from airlint.source.xmlcheck import first_error
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import Context
     from airlint.source.scanner import Document

@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from airlint.findings import Severity
 from airlint.rules.base import Rule
 from airlint.rules.file.reading import include_walk
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import Context
 

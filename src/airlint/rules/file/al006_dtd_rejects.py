@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import os
-from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
 from airlint.rules.base import Rule
 from airlint.rules.file.reading import dtd_proof
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import Context
 

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from airlint.records import replace
 from airlint.rules.base import RULES
 from airlint.rules.file.al001_xml_not_well_formed import XmlNotWellFormed
@@ -15,6 +13,7 @@ from airlint.rules.file.al006_dtd_rejects import DtdRejects
 from airlint.rules.file.al007_doctype_not_found import DoctypeNotFound
 from airlint.rules.file.reading import include_walk, intact_sections, readability
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import Context
 

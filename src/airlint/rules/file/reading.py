@@ -9,7 +9,6 @@ proves the file against it as xml-light does (AL006, AL007).
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from airlint.model.includes import IncludeWalk, locate_home, walk_includes
 from airlint.records import field, record, replace
@@ -25,6 +24,7 @@ from airlint.source.dtd import (
 )
 from airlint.source.scanner import Document, Problem
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import Context
     from airlint.source.dtd import Dtd

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from pathlib import PurePath
-from typing import TYPE_CHECKING
 
 from airlint.analysis.coaxial import weaker_groups, weaker_rotors
 from airlint.analysis.judgements import Implied, judge_tables
@@ -14,6 +13,7 @@ from airlint.math.linalg import Matrix
 from airlint.model.mixing import ARRAY_NAMES
 from airlint.rules.base import Context, FixAvailability, Rule
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.math.mixmath import ImpliedRotors
 

@@ -6,10 +6,9 @@ drives, by :class:`airlint.model.wiring.Wiring`.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from airlint.rules.indi.shared import indi_of
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import Context
 

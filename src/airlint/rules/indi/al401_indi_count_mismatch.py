@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections import Counter
-from typing import TYPE_CHECKING
 
 from airlint.findings import Fix, Severity
 from airlint.model.indi import IndiTable
@@ -11,6 +10,7 @@ from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.indi.shared import indi_of
 from airlint.source.edits import replace_value
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import Context
 

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from airlint.findings import Severity
 from airlint.model.indi import IndiTable
 from airlint.model.wiring import Wiring
@@ -11,6 +9,7 @@ from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.indi.shared import indi_of
 from airlint.rules.wiring.shared import wiring_of
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import Context
 

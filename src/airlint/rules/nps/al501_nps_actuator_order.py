@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TYPE_CHECKING
 
 from airlint.analysis.crosswiring import contradicts
 from airlint.findings import Severity
@@ -16,6 +15,7 @@ from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.indi.shared import indi_of
 from airlint.rules.wiring.shared import crosswiring_of, wiring_of
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.model.airframe import Airframe
     from airlint.rules.base import Context

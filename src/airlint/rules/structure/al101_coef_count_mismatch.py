@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections import Counter
-from typing import TYPE_CHECKING
 
 from airlint.findings import Fix, Severity, excerpt
 from airlint.model.coefs import evaluate_unbounded, names_something
@@ -11,6 +10,7 @@ from airlint.model.mixing import ARRAY_NAMES, MixingTable, explicit_tables
 from airlint.rules.base import FixAvailability, Rule
 from airlint.source.edits import replace_value
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.model.airframe import Define
     from airlint.rules.base import Context

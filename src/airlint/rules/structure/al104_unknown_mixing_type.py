@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from airlint.findings import Severity
 from airlint.model.mixing import PRESET_NAMES, mixing_tables
 from airlint.rules.base import FixAvailability, Rule
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import Context
 

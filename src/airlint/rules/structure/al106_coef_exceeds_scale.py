@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from airlint.analysis.scale import thrust_spreads_around_scale
 from airlint.findings import Severity
 from airlint.migrations.table_fixes import scale_fix
@@ -11,6 +9,7 @@ from airlint.model.mixing import ARRAY_NAMES, MixingTable, explicit_tables
 from airlint.records import replace
 from airlint.rules.base import FixAvailability, Rule
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import Context
 

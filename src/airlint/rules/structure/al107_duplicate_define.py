@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 from collections import Counter
-from typing import TYPE_CHECKING
 
 from airlint.findings import Fix, Severity
 from airlint.model.mixing import mixing_tables
 from airlint.rules.base import FixAvailability, Rule
 from airlint.source.edits import remove_element
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import Context
 

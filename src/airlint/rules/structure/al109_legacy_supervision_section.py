@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import re
-from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
 from airlint.model.includes import find_home
@@ -11,6 +10,7 @@ from airlint.model.mixing import mixing_tables
 from airlint.records import replace
 from airlint.rules.base import FixAvailability, Rule
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.model.airframe import Airframe
     from airlint.model.mixing import MixingTable

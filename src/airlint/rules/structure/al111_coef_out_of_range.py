@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
 from airlint.findings import Severity, excerpt
 from airlint.model.coefs import evaluate_unbounded
 from airlint.model.mixing import explicit_tables
 from airlint.rules.base import FixAvailability, Rule
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import Context
 

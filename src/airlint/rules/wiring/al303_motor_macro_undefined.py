@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from airlint.findings import Edit, Fix, Severity
 from airlint.model.positions import name_position
 from airlint.model.wiring import MOTOR_MACRO_RE, Wiring
 from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.wiring.shared import wiring_of
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import Context
 

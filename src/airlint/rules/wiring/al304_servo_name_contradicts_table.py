@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from airlint.analysis.crosswiring import Cause
 from airlint.findings import Edit, Fix, Severity
 from airlint.model.nps import (
@@ -19,6 +17,7 @@ from airlint.model.wiring import Wiring
 from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.wiring.shared import crosswiring_of, wiring_of
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import Context
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
-from typing import TYPE_CHECKING
 
 from airlint.findings import Severity
 from airlint.model.coefs import evaluate
@@ -13,6 +12,7 @@ from airlint.model.wiring import Wiring
 from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.wiring.shared import wiring_of
 
+TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import Context
 
