@@ -5,7 +5,9 @@ Prints the figures of the performance table (README, "Performance"), cold runs (
 - the wall and CPU time of ``airlint check`` and of ``xmllint --noout`` over the same file list,
   runs alternated (medians), and their ratios (target: wall at most 3x);
 - the cost of ``airlint check FILE`` over ``python -c pass`` for one airframe with a mixing
-  table (target: at most +60 ms) and one without (target: at most +40 ms);
+  table (target: at most +60 ms) and one without (target: at most +40 ms), run in a folder of
+  their own with no configuration, as in a Paparazzi checkout (a ``pyproject.toml`` with a
+  ``[tool.airlint]`` table adds the TOML parser, about 3 ms);
 - the default ``-j`` on one folder of about 100 files against ``-j 1`` (never slower);
 - apart from those, ``fix --diff`` over the same files with the default ``-j`` and ``-j 1``;
 - airlint's peak memory on the whole corpus in one process (target: at most 60 MB);
@@ -37,23 +39,27 @@ SMALL_PLAIN = ROOT / "fixtures" / "airframes" / "AL001_xml_not_well_formed_pass.
 SMALL_TABLE = ROOT / "fixtures" / "airframes" / "AL101_coef_count_pass.xml"
 
 
-def wall(command: list[str]) -> tuple[float, float]:
+def wall(command: list[str], cwd: str | None = None) -> tuple[float, float]:
     """Wall and CPU (user + system, of the child) seconds of one run of ``command``."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
+    subprocess.run(
+        command, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False
+    )
     elapsed = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
     return elapsed, cpu
 
 
-def alternate(commands: dict[str, list[str]], runs: int) -> dict[str, tuple[float, float]]:
+def alternate(
+    commands: dict[str, list[str]], runs: int, cwd: str | None = None
+) -> dict[str, tuple[float, float]]:
     """Median wall and CPU time of each command, the commands run in turn ``runs`` times."""
     times: dict[str, list[tuple[float, float]]] = {name: [] for name in commands}
     for _ in range(runs):
         for name, command in commands.items():
-            times[name].append(wall(command))
+            times[name].append(wall(command, cwd))
     return {
         name: (statistics.median(w for w, _ in values), statistics.median(c for _, c in values))
         for name, values in times.items()
@@ -110,14 +116,18 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{name:34} {elapsed:8.3f} {cpu:8.3f} {ratios}")
     print("  target: airlint wall <= 3x xmllint (goal 1.5x)")
 
-    start_up = alternate(
-        {
-            "plain": [*airlint, str(SMALL_PLAIN)],
-            "table": [*airlint, str(SMALL_TABLE)],
-            "python": [sys.executable, "-c", "pass"],
-        },
-        runs * 4,
-    )
+    with tempfile.TemporaryDirectory() as alone:  # as in a Paparazzi checkout: no pyproject
+        for small in (SMALL_PLAIN, SMALL_TABLE):
+            shutil.copyfile(small, Path(alone) / small.name)
+        start_up = alternate(
+            {
+                "plain": [*airlint, SMALL_PLAIN.name],
+                "table": [*airlint, SMALL_TABLE.name],
+                "python": [sys.executable, "-c", "pass"],
+            },
+            runs * 4,
+            cwd=alone,
+        )
     for name, what, target in (
         ("table", "one airframe with a mixing table", 60),
         ("plain", "one airframe without a mixing table", 40),
