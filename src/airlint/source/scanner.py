@@ -586,9 +586,11 @@ def _fast_build(document: Document) -> bool:
     data = document.data
     parser = expat.ParserCreate()
     parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
+    parser.ordered_attributes = True  # a list is cheaper to build than a dict; both unread
     table = ElementTable(len(data))
     stack: list[int] = []  # the open elements' indices
     open_element, ends, self_closed = table.open, table.ends, table.self_closing
+    close_starts, close_ends, after = table.close_starts, table.close_ends, table.after
     start_match = _START_TAG_RE.match
     name_of = _NAME_RE.match
     find = data.find
@@ -600,23 +602,25 @@ def _fast_build(document: Document) -> bool:
         spans.append(start)
         spans.append(end)
 
-    def start(_name: str, _attributes: object) -> None:
+    def start(name: str, _attributes: object) -> None:
         position = parser.CurrentByteIndex
-        head = name_of(data, position + 1)
-        if head is None:
-            raise _NotFast
-        name_end = head.end()
         match = start_match(data, position)
-        if match is None:  # a backslash in a value: read it as xml-light does
-            _, closing = _parse_tag_attributes(data, name_end, document)
+        if match is not None:  # the whole name matched: expat's name is xml-light's
+            end = match.end()
+            self_closing = data[end - 2] == 0x2F
+        else:  # a backslash in a value (or a name xml-light does not read): as xml-light does
+            head = name_of(data, position + 1)
+            if head is None:
+                raise _NotFast
+            _, closing = _parse_tag_attributes(data, head.end(), document)
             if closing is None:
                 raise _NotFast
             end, self_closing = closing
-        else:
-            end = match.end()
-            self_closing = data[end - 2] == 0x2F
-        mark(position, end)
-        name = data[position + 1 : name_end].decode("ascii")
+            name = data[position + 1 : head.end()].decode("ascii")
+        if spans and position < spans[-1]:
+            raise _NotFast
+        spans.append(position)
+        spans.append(end)
         stack.append(open_element(name, position, end, stack[-1] if stack else -1, self_closing))
 
     def end(_name: str) -> None:
@@ -627,8 +631,13 @@ def _fast_build(document: Document) -> bool:
                 raise _NotFast
             return
         close = find(b">", position) + 1
-        mark(position, close)
-        table.close(index, position, close)
+        if close <= position or position < spans[-1]:
+            raise _NotFast
+        spans.append(position)
+        spans.append(close)
+        close_starts[index] = position
+        close_ends[index] = close
+        after[index] = table.count
 
     def closed_by(terminator: bytes) -> None:
         position = parser.CurrentByteIndex
