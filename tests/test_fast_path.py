@@ -104,7 +104,12 @@ def near_xml(draw: st.DrawFn, depth: int = 0) -> bytes:
     """An element tree, mostly well-formed, with the bytes xml-light and expat read apart."""
     name = draw(st.sampled_from([b"airframe", b"section", b"define", b"a:b"]))
     attributes = b"".join(
-        draw(st.sampled_from([b" ", b"", b"\t"])) + key + b"=" + quote + draw(_TEXT) + quote
+        draw(st.sampled_from([b" ", b"", b"\t", b"\n  "]))
+        + key
+        + draw(st.sampled_from([b"=", b" = ", b"\t="]))
+        + quote
+        + draw(_TEXT)
+        + quote
         for key, quote in draw(
             st.lists(
                 st.tuples(
