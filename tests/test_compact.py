@@ -109,6 +109,10 @@ def same(element: Element, plain: Plain) -> None:
         ]
     assert [e.start for e in element.iter()] == [e.start for e in plain.iter()]
     assert list(element.iter("nowhere")) == []
+    wanted = (*NAMES[:2], "nowhere")
+    assert [e.start for e in element.descendants(*wanted)] == [
+        e.start for e in plain.iter()[1:] if e.name in wanted
+    ]
 
 
 @given(STEPS, st.integers(0, 200))

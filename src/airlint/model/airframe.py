@@ -41,7 +41,7 @@ class Define:
 
 @record
 class Section:
-    __slots__ = ("_defines", "element", "name", "prefix")  # a file may have many: no __dict__
+    __slots__ = ("_defines", "_winners", "element", "name", "prefix")  # many: no __dict__
 
     name: str | None
     prefix: str
@@ -62,11 +62,10 @@ class Section:
 
     def lookup(self, name: str) -> Define | None:
         """The define that wins for ``name`` (the last one, as in C)."""
-        found = None
-        for define in self.defines:
-            if define.name == name:
-                found = define
-        return found
+        winners: dict[str, Define] | None = getattr(self, "_winners", None)
+        if winners is None:
+            winners = self._winners = {define.name: define for define in self.defines}
+        return winners.get(name)
 
     def all(self, name: str) -> list[Define]:
         return [define for define in self.defines if define.name == name]
@@ -258,10 +257,8 @@ _FIRMWARE_ITEMS = ("module", "subsystem", "load", "configure", "define")
 def _collect_modules(
     element: Element, modules: list[Module], configures: dict[str, Element]
 ) -> None:
-    for child in element.iter():
+    for child in element.descendants(*_FIRMWARE_ITEMS):
         kind = child.name
-        if child == element or kind not in _FIRMWARE_ITEMS:
-            continue
         name = child.get("name")
         if not name:
             continue

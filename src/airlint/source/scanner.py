@@ -384,6 +384,17 @@ class Element:
             if name_ids[at] == wanted:
                 yield Element(document, at)
 
+    def descendants(self, *names: str) -> list[Element]:
+        """The descendants called one of ``names`` (not this element), in document order."""
+        document, table = self.document, self.document.table
+        wanted = {table.name_id(name) for name in names} - {-1}
+        name_ids = table.name_ids
+        return [
+            Element(document, at)
+            for at in range(self.index + 1, table.after[self.index])
+            if name_ids[at] in wanted
+        ]
+
     def find_all(self, name: str) -> list[Element]:
         document, table = self.document, self.document.table
         wanted, name_ids, after = table.name_id(name), table.name_ids, table.after
