@@ -234,6 +234,18 @@ def exact_table(
     if normalization not in NORMALIZATIONS:
         raise ValueError(f"unknown normalization {normalization!r} ({', '.join(NORMALIZATIONS)})")
     b4 = mixing_matrix(x, y, spin, model, k, ct=ct, km=km).rows
+    return _normalized(b4, x, y, normalization, scale, model)
+
+
+def _normalized(
+    b4: Sequence[tuple[float, ...]],
+    x: Values,
+    y: Values,
+    normalization: str,
+    scale: float,
+    model: str,
+) -> Matrix:
+    """:func:`exact_table` from the rows ``b4`` of the layout's mixing matrix."""
     b = [row[:3] for row in b4]
     if normalization == "wiki":
         top = max(max(row) for row in b)
@@ -244,7 +256,7 @@ def exact_table(
         peaks = [max(map(abs, col)) for col in zip(*b)]
         rpy = [[v * scale / p for v, p in zip(row, peaks)] for row in b]
     else:
-        xa, ya, _ = _arrays(x, y, spin)
+        xa, ya = _floats(x), _floats(y)  # checked by mixing_matrix
         norms = [math.sqrt(b_ * b_ + a_ * a_) for a_, b_ in zip(xa, ya)]
         floor = max(norms) * _RANK_TOL
         levers = [
@@ -434,12 +446,19 @@ def fits_for(
     """
     actual = table.as_array()
     fits = []
+    mixers: dict[str, Sequence[tuple[float, ...]] | None] = {}  # one per model, not per fit
     for normalization in NORMALIZATIONS:
         for model in MODELS:
+            if model not in mixers:
+                try:
+                    mixers[model] = mixing_matrix(x, y, spin, model, k, ct=ct, km=km).rows
+                except LayoutError:
+                    mixers[model] = None
+            b4 = mixers[model]
+            if b4 is None:
+                continue
             try:
-                expected = exact_table(
-                    x, y, spin, normalization, table.scale, model, k, ct=ct, km=km
-                )
+                expected = _normalized(b4, x, y, normalization, table.scale, model)
             except LayoutError:
                 continue
             if expected.shape != actual.shape:
