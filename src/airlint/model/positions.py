@@ -29,6 +29,7 @@ and rotated frames, whose names do not mean body-frame positions, are told apart
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 from collections.abc import Iterable
@@ -158,6 +159,7 @@ def from_signs(roll: float | None, pitch: float | None) -> Position | None:
     return None if position == Position(0, 0) else position
 
 
+@functools.lru_cache(maxsize=4096)  # a pure function of a name; a run sees few distinct ones
 def name_position(name: str) -> Position | None:
     """The position a name states by the conventions above, or None when it states none."""
     chunks = _CHUNK_RE.findall(_CAMEL_RE.sub("_", name).lower())
@@ -175,6 +177,7 @@ def name_position(name: str) -> Position | None:
     return None if (x, y) == (0, 0) else Position(x, y)
 
 
+@functools.lru_cache(maxsize=4096)
 def name_level(name: str) -> str | None:
     """``"upper"`` or ``"lower"`` for a coaxial rotor's name (``A1U``, ``FL_BOTTOM``,
     ``FRONT_UPPER``, ``nwl``), else None. The level is not part of the position."""
@@ -201,6 +204,7 @@ def _top_bottom_is_level(chunks: list[str], has_motor_word: bool) -> bool:
     return any(dx for chunk in others for dx, _ in _chunk_meaning(chunk, has_motor_word))
 
 
+@functools.lru_cache(maxsize=4096)
 def is_surface(name: str) -> bool:
     """Whether a servo name names a control surface or tilt servo rather than a motor."""
     chunks = _CHUNK_RE.findall(_CAMEL_RE.sub("_", name).lower())
