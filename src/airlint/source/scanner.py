@@ -361,8 +361,8 @@ class Element:
         case-insensitively, and the first of duplicates wins (``value="1000" value="mA"``
         reads 1000)."""
         wanted = name.lower()
-        for attribute in self.attributes:
-            if attribute.name.lower() == wanted:
+        for attribute in self.document.attributes_of(self.index):
+            if attribute.name == wanted or attribute.name.lower() == wanted:
                 return attribute
         return None
 
