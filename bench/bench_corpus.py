@@ -4,8 +4,7 @@ Prints the figures of the performance table (README, "Performance"), cold runs (
 
 - the wall and CPU time of ``airlint check`` and of ``xmllint --noout`` over the same file list,
   runs alternated (medians), and their ratios (target: wall at most 3x);
-- the cost of ``airlint check FILE`` (the console script beside the interpreter, as a pre-commit
-  hook runs it, else ``python -m airlint``) over ``python -c pass`` for one airframe with a mixing
+- the cost of ``airlint check FILE`` over ``python -c pass`` for one airframe with a mixing
   table (target: at most +60 ms) and one without (target: at most +40 ms), run in a folder of
   their own with no configuration, as in a Paparazzi checkout (a ``pyproject.toml`` with a
   ``[tool.airlint]`` table adds the TOML parser, about 3 ms);
@@ -96,9 +95,7 @@ def main(argv: list[str] | None = None) -> int:
     xmllint = shutil.which("xmllint")
     if xmllint is None:
         print("xmllint not found (install libxml2-utils): its column is skipped")
-    script = Path(sys.executable).with_name("airlint")  # what a pre-commit hook runs
-    command = [str(script)] if script.is_file() else [sys.executable, "-m", "airlint"]
-    airlint = [*command, "check", "--no-cache", "--format", "concise"]
+    airlint = [sys.executable, "-m", "airlint", "check", "--no-cache", "--format", "concise"]
     print(
         f"machine: {os.cpu_count()} cores, {platform.machine()}, Python "
         f"{sys.version.split()[0]}, {len(files)} files, {time.strftime('%Y-%m-%d')}"
@@ -147,7 +144,7 @@ def main(argv: list[str] | None = None) -> int:
         f"{pool['one'][0]:.3f} s (target: never slower than -j 1)"
     )
 
-    fixing = [*command, "fix", "--diff", "--unsafe-fixes", "--no-cache"]
+    fixing = [sys.executable, "-m", "airlint", "fix", "--diff", "--unsafe-fixes", "--no-cache"]
     fixes = alternate({"default": fixing + files, "one": [*fixing, "-j", "1", *files]}, runs)
     print(
         f"fix --diff --unsafe-fixes over the files: default -j {fixes['default'][0]:.3f} s, "
