@@ -273,7 +273,6 @@ BYTES_PER_WORKER = 2_000_000
 3 MB/s in one process, and forking a pool with the rules and the math loaded costs more than
 linting a 1 MB folder (107 files: 0.51 s with two workers' pool against 0.36 s in one process),
 so each worker needs about 2 MB of input before the pool wins."""
-_job: Callable[[Target], object] | None = None  # what each forked worker runs, inherited
 
 
 def default_jobs() -> int:
@@ -312,7 +311,6 @@ def map_targets(
     for results that cannot cross processes; standard input is always read here. Workers are
     forked, so they inherit the configuration already loaded.
     """
-    global _job
     workers = 1
     if not in_process and all(target.path != "-" for target in targets):
         workers = pool_size(targets, jobs)
@@ -320,18 +318,16 @@ def map_targets(
         for target in targets:
             yield (target, *_run(job, target))
         return
-    _job = job
     _preload()
-    try:
-        import multiprocessing  # noqa: PLC0415 (only for a worker pool)
-        from typing import cast  # noqa: PLC0415 (typing is not imported by a one-file run)
+    from airlint.run.forking import fork_map  # noqa: PLC0415 (only for a worker pool)
 
-        with multiprocessing.get_context("fork").Pool(workers) as pool:
-            outcomes = pool.imap(_run_forked, targets, chunksize=4)
-            for target, (result, failure) in zip(targets, outcomes):
-                yield target, cast("R | None", result), failure  # what ``job`` returned
-    finally:
-        _job = None
+    def lost(index: int, why: str) -> tuple[R | None, str | None]:
+        return None, f"{targets[index].path}: {why}; airlint checked the other files"
+
+    for index, (result, failure) in fork_map(
+        len(targets), lambda index: _run(job, targets[index]), workers, lost
+    ):
+        yield targets[index], result, failure
 
 
 def _preload() -> None:
@@ -342,9 +338,7 @@ def _preload() -> None:
 
 
 def _can_fork() -> bool:
-    import multiprocessing  # noqa: PLC0415 (only for a worker pool)
-
-    return "fork" in multiprocessing.get_all_start_methods()
+    return hasattr(os, "fork")
 
 
 def _run(job: Callable[[Target], R], target: Target) -> tuple[R | None, str | None]:
@@ -358,8 +352,3 @@ def _run(job: Callable[[Target], R], target: Target) -> tuple[R | None, str | No
         kind = type(error).__name__
         return None, f"{target.path}: internal error ({kind}: {error}); please report it"
     return result, None
-
-
-def _run_forked(target: Target) -> tuple[object | None, str | None]:
-    assert _job is not None
-    return _run(_job, target)
