@@ -33,6 +33,7 @@ is then only a label, unless the spins of opposite rotors also disagree.
 
 from __future__ import annotations
 
+import functools
 import re
 from collections.abc import Callable
 
@@ -42,7 +43,10 @@ from airlint.model.positions import Position, name_level
 from airlint.model.wiring import Wiring, parse_int
 from airlint.records import field, record
 
-_TOP_BOTTOM_RE = re.compile(r"top|bottom", re.IGNORECASE)
+
+@functools.cache
+def _top_bottom_re() -> re.Pattern[str]:
+    return re.compile(r"top|bottom", re.IGNORECASE)
 
 
 @record(frozen=True)
@@ -199,7 +203,7 @@ def _whole_frame(
         if any(contradicts(transform(j.named), j.where, aligned) for j in judged):
             continue
         count = len(judged)
-        top_bottom = all(_TOP_BOTTOM_RE.search(j.servo) for j in judged)
+        top_bottom = all(_top_bottom_re().search(j.servo) for j in judged)
         if kind.startswith("rot") and not spins:
             return Cause(
                 tuple(judged),

@@ -6,6 +6,7 @@ rules can point at exact byte spans and fixes can splice them.
 
 from __future__ import annotations
 
+import functools
 import re
 
 from airlint.model.coefs import CoefArray, evaluate, parse_array
@@ -16,7 +17,11 @@ MIXING_PREFIX = "MOTOR_MIXING_"
 SUPERVISION_PREFIX = "SUPERVISION_"
 INDI_PREFIX = "STABILIZATION_INDI_"
 KNOWN_CONSTANTS = {"MAX_PPRZ": 9600.0}
-_INDEX_RE = re.compile(r"(motor_mixing|supervision)\s*\.\s*commands\s*\[\s*([^\]]*?)\s*\]")
+
+
+@functools.cache
+def _index_re() -> re.Pattern[str]:
+    return re.compile(r"(motor_mixing|supervision)\s*\.\s*commands\s*\[\s*([^\]]*?)\s*\]")
 
 
 @record
@@ -143,7 +148,7 @@ class Law:
 
     def motor_index(self) -> str | None:
         """The raw index expression of ``motor_mixing.commands[...]`` in this law's value."""
-        match = _INDEX_RE.search(self.value or "")
+        match = _index_re().search(self.value or "")
         return match.group(2) if match else None
 
 
@@ -275,7 +280,11 @@ _REFERENCE_RES = {
     "supervision": re.compile(rb"\bsupervision\s*\.\s*commands\s*\[\s*([^\]]*?)\s*\]"),
     "actuators_pprz": re.compile(rb"\bactuators_pprz\s*\[\s*([^\]]*?)\s*\]"),
 }
-_VARIABLE_RE = re.compile(r"\$([_a-z0-9]+)")
+
+
+@functools.cache
+def _variable_re() -> re.Pattern[str]:
+    return re.compile(r"\$([_a-z0-9]+)")
 
 
 @record(frozen=True)
@@ -332,7 +341,7 @@ def _reached_servos(laws: list[Law], position: int) -> tuple[str, ...]:
     for later in laws[position + 1 :]:
         if later.kind == "let" and later.element.get("var") == variable:
             break
-        uses = _VARIABLE_RE.findall(later.value or "")
+        uses = _variable_re().findall(later.value or "")
         if later.kind == "set" and later.servo and variable in uses:
             servos.append(later.servo)
     return tuple(dict.fromkeys(servos))

@@ -2,20 +2,30 @@
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 
 from airlint.records import record
 
-_TOKEN_RE = re.compile(
-    rb"\s*(?:(?P<number>0[xX][0-9a-fA-F]+|(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)[fFlLuU]*"
-    rb"|(?P<name>[A-Za-z_]\w*)|(?P<op>[-+*/()]))"
-)
+
+@functools.cache
+def _token_re() -> re.Pattern[bytes]:
+    return re.compile(
+        rb"\s*(?:(?P<number>0[xX][0-9a-fA-F]+|(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)[fFlLuU]*"
+        rb"|(?P<name>[A-Za-z_]\w*)|(?P<op>[-+*/()]))"
+    )
+
+
 _OCTAL_RE = re.compile(rb"0\d+")
 """An integer literal with a leading zero: octal in C (``010`` is 8; ``08`` does not compile)."""
 
-_NAME_RE = re.compile(r"(?<![\w.])[A-Za-z_]\w*")
-"""A name in an expression, not a literal's suffix or hex digits (``256u``, ``0x10``)."""
+
+@functools.cache
+def _name_re() -> re.Pattern[str]:
+    """A name in an expression, not a literal's suffix or hex digits (``256u``, ``0x10``)."""
+    return re.compile(r"(?<![\w.])[A-Za-z_]\w*")
+
 
 INT32_MIN = -(2**31)
 INT32_MAX = 2**31 - 1
@@ -100,7 +110,7 @@ def parse_array(raw: bytes, offset: int, resolve: Resolver) -> CoefArray | None:
 
 def names_something(text: str) -> bool:
     """Whether ``text`` contains a name (a macro, perhaps defined outside the file)."""
-    return _NAME_RE.search(text) is not None
+    return _name_re().search(text) is not None
 
 
 def fits_int32(value: float) -> bool:
@@ -121,9 +131,9 @@ def evaluate_unbounded(text: bytes, resolve: Resolver) -> float | None:
     """Like :func:`evaluate`, but an expression that overflows a double gives ``inf`` (or
     ``nan``) rather than None, so that callers can tell an overflow from a foreign name."""
     tokens: list[tuple[str, bytes]] = []
-    position = 0
+    position, token_at = 0, _token_re().match
     while position < len(text):
-        match = _TOKEN_RE.match(text, position)
+        match = token_at(text, position)
         if match is None or match.end() == position:
             if text[position:].strip() == b"":
                 break

@@ -82,8 +82,14 @@ _SHORT.update(
 """Upper and lower coaxial rotors: ``neu``/``nel``, ``flu``/``fll``."""
 _LEVEL_WORDS = {"upper": "upper", "up": "upper", "lower": "lower", "low": "lower", "down": "lower"}
 _TOP_BOTTOM = {"top": "upper", "bottom": "lower"}
-_LEVEL_AFTER_NUMBER_RE = re.compile(r"[0-9]([ul])(?![a-z])")
-"""``A1U``/``A1L``: a level letter right after a rotor's number."""
+
+
+@functools.cache
+def _level_after_number_re() -> re.Pattern[str]:
+    """``A1U``/``A1L``: a level letter right after a rotor's number."""
+    return re.compile(r"[0-9]([ul])(?![a-z])")
+
+
 _LETTERS = {
     "f": (1, 0),
     "b": (-1, 0),
@@ -190,7 +196,7 @@ def name_level(name: str) -> str | None:
             return "upper" if chunk[2] == "u" else "lower"
     if _top_bottom_is_level(chunks, any(c in _MOTOR_WORDS or c == "m" for c in chunks)):
         return next(_TOP_BOTTOM[chunk] for chunk in chunks if chunk in _TOP_BOTTOM)
-    match = _LEVEL_AFTER_NUMBER_RE.search(text)
+    match = _level_after_number_re().search(text)
     if match:
         return "upper" if match.group(1) == "u" else "lower"
     return None

@@ -12,6 +12,7 @@ names).
 
 from __future__ import annotations
 
+import functools
 import re
 
 from airlint.model.airframe import Airframe, Law, Reference, law_references, servo_indices
@@ -24,11 +25,22 @@ if TYPE_CHECKING:
     from airlint.math.geometry import Preset
     from airlint.math.layout import Geometry
 
-MOTOR_MACRO_RE = re.compile(rb"\bMOTOR_(?!MIXING_)[A-Z0-9_]+\b")
+
+@functools.cache
+def motor_macro_re() -> re.Pattern[bytes]:
+    return re.compile(rb"\bMOTOR_(?!MIXING_)[A-Z0-9_]+\b")
+
+
 SERVO_MACRO_RE = re.compile(rb"\bSERVO_([A-Za-z0-9_]+)\b")
 _INT_RE = re.compile(r"[0-9]+")
 _RUN_RE = re.compile(r"\bmotor_mixing_run\s*\(")
-_SERVO_IDX_RE = re.compile(r"SERVO_(\w+?)_(IDX|DRIVER_NO)\Z")
+
+
+@functools.cache
+def _servo_idx_re() -> re.Pattern[str]:
+    return re.compile(r"SERVO_(\w+?)_(IDX|DRIVER_NO)\Z")
+
+
 MAX_MOTORS = 64
 """Larger NB_MOTOR values are taken as unknown rather than checked index by index."""
 
@@ -97,7 +109,7 @@ class Wiring:
         number = parse_int(text)
         if number is not None:
             return number
-        macro = _SERVO_IDX_RE.match(text)
+        macro = _servo_idx_re().match(text)
         if macro is None:
             return None
         name, kind = macro.groups()

@@ -8,6 +8,7 @@ findings. :func:`add_suppressions` inserts comments for current findings, byte-e
 
 from __future__ import annotations
 
+import functools
 import re
 from bisect import bisect_right
 from collections.abc import Iterable
@@ -27,13 +28,24 @@ if TYPE_CHECKING:
 FILE_LEVEL_CODES = ("AL001", "AL002")
 """Findings about the file as a whole: ``--add-suppressions`` disables them file-wide."""
 
-_HEAD_RE = re.compile(rb"<!--\s*airlint\s*:")
-_DIRECTIVE_RE = re.compile(
-    rb"<!--\s*airlint\s*:\s*(?P<kind>disable-file|disable)\s*=\s*"
-    rb"(?P<codes>[A-Za-z0-9]+(?:\s*,\s*[A-Za-z0-9]+)*)(?:\s+.*?|\s*)-->\Z",
-    re.DOTALL,
-)
-_CODE_RE = re.compile(rb"[A-Za-z0-9]+")
+
+@functools.cache
+def _head_re() -> re.Pattern[bytes]:
+    return re.compile(rb"<!--\s*airlint\s*:")
+
+
+@functools.cache
+def _directive_re() -> re.Pattern[bytes]:
+    return re.compile(
+        rb"<!--\s*airlint\s*:\s*(?P<kind>disable-file|disable)\s*=\s*"
+        rb"(?P<codes>[A-Za-z0-9]+(?:\s*,\s*[A-Za-z0-9]+)*)(?:\s+.*?|\s*)-->\Z",
+        re.DOTALL,
+    )
+
+
+@functools.cache
+def _code_re() -> re.Pattern[bytes]:
+    return re.compile(rb"[A-Za-z0-9]+")
 
 
 @record(frozen=True)
@@ -66,14 +78,14 @@ def parse(document: Document) -> tuple[list[Directive], list[Token]]:
         if token.kind != "comment":
             continue
         text = document.data[token.start : token.end]
-        if not _HEAD_RE.match(text):
+        if not _head_re().match(text):
             continue
-        match = _DIRECTIVE_RE.match(text)
+        match = _directive_re().match(text)
         if match is None:
             malformed.append(token)
             continue
         begin, end = match.span("codes")
-        codes = tuple(code.decode().upper() for code in _CODE_RE.findall(match.group("codes")))
+        codes = tuple(code.decode().upper() for code in _code_re().findall(match.group("codes")))
         directives.append(
             Directive(
                 token,

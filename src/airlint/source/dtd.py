@@ -13,6 +13,7 @@ lxml is imported only when a DTD is actually read.
 
 from __future__ import annotations
 
+import functools
 import io
 import os
 import re
@@ -27,17 +28,23 @@ if TYPE_CHECKING:
 
 MAX_DTD_BYTES = 4 * 1024 * 1024
 
-_DOCTYPE_RE = re.compile(
-    rb"<!DOCTYPE[ \t\r\n]*([A-Za-z_0-9:-]+)[ \t\r\n]*"
-    rb"(?:SYSTEM[ \t\r\n]*(\"[^\"]*\"|'[^']*')|PUBLIC[ \t\r\n]*(?:\"[^\"]*\"|'[^']*')[ \t\r\n]*"
-    rb"(\"[^\"]*\"|'[^']*')|(\[))"
-)
 
-DOCTYPE_SYSTEM_RE = re.compile(
-    rb"<!DOCTYPE[ \t\r\n]*[A-Za-z_0-9:-]+[ \t\r\n]*(?:SYSTEM|PUBLIC[ \t\r\n]*(?:\"[^\"]*\"|'[^']*'))"
-    rb"[ \t\r\n]*(\"[^\"]*\"|'[^']*')"
-)
-"""Any DOCTYPE naming a file, wherever it is (a superset of the one xml-light reads)."""
+@functools.cache
+def _doctype_re() -> re.Pattern[bytes]:
+    return re.compile(
+        rb"<!DOCTYPE[ \t\r\n]*([A-Za-z_0-9:-]+)[ \t\r\n]*"
+        rb"(?:SYSTEM[ \t\r\n]*(\"[^\"]*\"|'[^']*')|PUBLIC[ \t\r\n]*(?:\"[^\"]*\"|'[^']*')[ \t\r\n]*"
+        rb"(\"[^\"]*\"|'[^']*')|(\[))"
+    )
+
+
+@functools.cache
+def doctype_system_re() -> re.Pattern[bytes]:
+    """Any DOCTYPE naming a file, wherever it is (a superset of the one xml-light reads)."""
+    return re.compile(
+        rb"<!DOCTYPE[ \t\r\n]*[A-Za-z_0-9:-]+[ \t\r\n]*(?:SYSTEM|PUBLIC[ \t\r\n]*(?:\"[^\"]*\"|'[^']*'))"
+        rb"[ \t\r\n]*(\"[^\"]*\"|'[^']*')"
+    )
 
 
 @record(frozen=True)
@@ -59,7 +66,7 @@ def doctype(document: Document) -> Doctype | None:
     if document.doctype_span is None:
         return None
     begin, end = document.doctype_span
-    match = _DOCTYPE_RE.match(document.data, begin, end)
+    match = _doctype_re().match(document.data, begin, end)
     if match is None:
         return None
     root = match.group(1).decode("ascii")

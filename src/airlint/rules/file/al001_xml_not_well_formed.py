@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import re
 from bisect import bisect_right
 
@@ -58,8 +59,12 @@ class XmlNotWellFormed(Rule):
 
 
 _INVALID_TOKEN = "not well-formed (invalid token)"
-_ENTITY_HEAD_RE = re.compile(rb"&[-A-Za-z0-9_:.#]*\Z")
-"""A ``&`` and a name up to the error: expat points just past the name of a broken entity."""
+
+
+@functools.cache
+def _entity_head_re() -> re.Pattern[bytes]:
+    """A ``&`` and a name up to the error: expat points just past the name of a broken entity."""
+    return re.compile(rb"&[-A-Za-z0-9_:.#]*\Z")
 
 
 def _hint(document: Document, offset: int) -> str | None:
@@ -84,6 +89,6 @@ def _hint(document: Document, offset: int) -> str | None:
             )
         if byte == ord("<"):
             return "a raw '<' in an attribute value; swap the operands and use '>' instead"
-        if byte == ord("&") or _ENTITY_HEAD_RE.search(data, max(offset - 64, 0), offset):
+        if byte == ord("&") or _entity_head_re().search(data, max(offset - 64, 0), offset):
             return "a raw '&' in an attribute value"
     return None

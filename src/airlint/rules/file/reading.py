@@ -13,11 +13,11 @@ from pathlib import Path
 from airlint.model.includes import IncludeWalk, locate_home, walk_includes
 from airlint.records import field, record, replace
 from airlint.source.dtd import (
-    DOCTYPE_SYSTEM_RE,
     INTERNAL_SUBSET,
     Doctype,
     DtdError,
     doctype,
+    doctype_system_re,
     dtd_path,
     internal_dtd,
     load_dtd,
@@ -229,7 +229,7 @@ def dtd_identity(path: str, data: bytes, configured: str | None) -> str | None:
         return ""
     home = locate_home(path, configured)
     parts = [repr((home.path, home.complete) if home is not None else None)]
-    for match in DOCTYPE_SYSTEM_RE.finditer(data):
+    for match in doctype_system_re().finditer(data):
         if not match.group(1).isascii():
             return None
         system = match.group(1)[1:-1].decode("ascii")

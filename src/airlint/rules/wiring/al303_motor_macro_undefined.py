@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from airlint.findings import Edit, Fix, Severity
 from airlint.model.positions import name_position
-from airlint.model.wiring import MOTOR_MACRO_RE, Wiring
+from airlint.model.wiring import Wiring, motor_macro_re
 from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.wiring.shared import wiring_of
 
@@ -55,7 +55,7 @@ def _check_macros(context: Context, wiring: Wiring) -> None:
         return  # an unknown TYPE: AL104 reports the cause
     data = context.document.data
     for reference in wiring.motor_references():
-        for match in MOTOR_MACRO_RE.finditer(data, reference.start, reference.end):
+        for match in motor_macro_re().finditer(data, reference.start, reference.end):
             macro = match.group(0).decode("ascii")
             if wiring.preset is not None and macro in wiring.preset.motor_macros:
                 continue
