@@ -48,8 +48,19 @@ def build(module: Any, decorate: Any, spec: list[tuple[str, str, Any]], frozen: 
     return decorate(frozen=frozen)(type("Point", (), namespace))  # type: ignore[no-any-return]
 
 
-@given(class_specs(), st.lists(VALUES, min_size=12, max_size=12))
+@given(class_specs(), st.lists(VALUES, min_size=12, max_size=12), st.sampled_from([0, 32]))
 def test_a_record_behaves_as_the_dataclass_of_the_same_body(
+    spec_and_frozen: tuple[list[tuple[str, str, Any]], bool], values: list[Any], after: int
+) -> None:
+    """Both ``__init__`` forms: compiled at once (0), and generic for the first instances."""
+    records.COMPILE_AFTER, default = after, records.COMPILE_AFTER
+    try:
+        _compare_with_dataclass(spec_and_frozen, values)
+    finally:
+        records.COMPILE_AFTER = default
+
+
+def _compare_with_dataclass(
     spec_and_frozen: tuple[list[tuple[str, str, Any]], bool], values: list[Any]
 ) -> None:
     spec, frozen = spec_and_frozen
@@ -80,19 +91,46 @@ def test_a_record_behaves_as_the_dataclass_of_the_same_body(
         assert mine.__match_args__ == oracle.__match_args__
 
 
-def test_missing_and_unknown_arguments_are_refused_as_by_dataclasses() -> None:
+@pytest.mark.parametrize("after", [0, 32])
+def test_missing_and_unknown_arguments_are_refused_as_by_dataclasses(
+    after: int, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(records, "COMPILE_AFTER", after)
+
     @records.record
     class Pair:
         left: int
         right: int = 2
 
-    with pytest.raises(TypeError):
-        Pair()  # type: ignore[call-arg]
-    with pytest.raises(TypeError):
-        Pair(1, 2, 3)  # type: ignore[call-arg]
-    with pytest.raises(TypeError):
-        Pair(1, middle=2)  # type: ignore[call-arg]
+    @dataclasses.dataclass
+    class Oracle:
+        left: int
+        right: int = 2
+
+    for arguments in ((), (1, 2, 3), (1,), (1, 2)):
+        for keywords in ({}, {"middle": 2}, {"left": 1}, {"right": 3}):
+            try:
+                expected: object = vars(Oracle(*arguments, **keywords))
+            except TypeError:
+                expected = TypeError
+            try:
+                got: object = vars(Pair(*arguments, **keywords))
+            except TypeError:
+                got = TypeError
+            assert got == expected, (arguments, keywords)
     assert Pair(1) == Pair(left=1, right=2)
+
+
+def test_the_init_is_compiled_after_the_first_instances() -> None:
+    @records.record
+    class Point:
+        x: int
+        y: list[int] = records.field(default_factory=list)
+
+    made = [Point(index) for index in range(records.COMPILE_AFTER + 2)]
+    assert [point.x for point in made] == list(range(records.COMPILE_AFTER + 2))
+    assert all(point.y == [] for point in made) and made[0].y is not made[-1].y
+    assert Point.__init__.__code__.co_varnames[:3] == ("self", "x", "y")  # the compiled one
 
 
 def test_inherited_fields_come_first_and_post_init_runs() -> None:

@@ -4,8 +4,10 @@
 four to six methods per class with ``exec`` while a module is imported: about 15 ms for the
 import and 0.5 ms a class, half of what a one-file ``check`` spent before it read the file.
 :func:`record` builds ``__repr__``, ``__eq__``, ``__hash__`` and the frozen ``__setattr__``
-from shared closures, and compiles ``__init__`` the first time a class is instantiated, so a
-run pays only for the classes it uses.
+from shared closures. ``__init__`` binds its arguments generically for a class's first
+:data:`COMPILE_AFTER` instances and is then compiled, as ``dataclasses`` writes it: a
+one-file run makes few instances of most classes, and compiling takes some 0.15 ms a class
+(19 classes, a tenth of such a run), while a run over many files makes thousands.
 
 The subset of ``dataclasses`` kept is the one airlint uses: fields from annotations (inherited
 fields first, ``ClassVar`` skipped), defaults, :func:`field` with ``default_factory``,
@@ -152,6 +154,53 @@ def _compile_init(cls: type, fields: tuple[Field, ...], frozen: bool) -> Callabl
     return init
 
 
+COMPILE_AFTER = 32
+"""Instances of a record class made by the generic ``__init__`` before its own is compiled."""
+_ABSENT = object()  # an argument not given
+
+
+def _generic_init(
+    cls: type, fields: tuple[Field, ...], frozen: bool
+) -> Callable[[object, tuple[object, ...], dict[str, object]], None]:
+    """An ``__init__`` that binds arguments as the compiled one does, without compiling."""
+    names = tuple(spec.name for spec in fields)
+    known = frozenset(names)
+    required = [
+        spec.name for spec in fields if spec.default is MISSING and not spec.default_factory
+    ]
+    post_init = hasattr(cls, "__post_init__")
+    store = object.__setattr__ if frozen else setattr
+    where = f"{cls.__qualname__}.__init__()"
+
+    def init(self: object, args: tuple[object, ...], kwargs: dict[str, object]) -> None:
+        if len(args) > len(names):
+            raise TypeError(
+                f"{where} takes {len(names) + 1} positional arguments but {len(args) + 1} "
+                "were given"
+            )
+        values = dict(zip(names, args))
+        for key, value in kwargs.items():
+            if key not in known:
+                raise TypeError(f"{where} got an unexpected keyword argument {key!r}")
+            if key in values:
+                raise TypeError(f"{where} got multiple values for argument {key!r}")
+            values[key] = value
+        missing = [name for name in required if name not in values]
+        if missing:
+            raise TypeError(f"{where} missing required arguments: {', '.join(missing)}")
+        for spec in fields:
+            value = values.get(spec.name, _ABSENT)
+            if value is _ABSENT:
+                value = spec.default_factory() if spec.default_factory else spec.default
+            elif value is MISSING and spec.default_factory:  # as the compiled one reads it
+                value = spec.default_factory()
+            store(self, spec.name, value)
+        if post_init:
+            self.__post_init__()  # type: ignore[attr-defined]
+
+    return init
+
+
 def _set_new(cls: type, name: str, value: object) -> None:
     if name not in cls.__dict__:
         setattr(cls, name, value)
@@ -165,7 +214,14 @@ def _process(cls: C, frozen: bool) -> C:
     shown = tuple(spec.name for spec in fields if spec.repr)
     record_class = cls
 
+    generic = _generic_init(cls, fields, frozen)
+    made = [0]
+
     def __init__(self: object, *args: object, **kwargs: object) -> None:
+        made[0] += 1
+        if made[0] <= COMPILE_AFTER:
+            generic(self, args, kwargs)
+            return
         init = _compile_init(record_class, fields, frozen)
         record_class.__init__ = init  # type: ignore[misc]
         init(self, *args, **kwargs)
