@@ -77,7 +77,7 @@ def add_lint_arguments(parser: argparse.ArgumentParser) -> None:
         "--jobs",
         type=int,
         metavar="N",
-        help="work in up to N processes (default: one per 2 MB of input, at most one per core)",
+        help="work in up to N processes (default: one per megabyte of input, at most one per core)",
     )
     parser.add_argument(
         "--no-ignore",

@@ -268,11 +268,11 @@ def with_progress(items: Iterable[T], total: int, description: str = "checking")
 
 PARALLEL_THRESHOLD = 16
 """Fewer files than this are linted in the calling process: a pool costs more than it saves."""
-BYTES_PER_WORKER = 2_000_000
-"""Input bytes that pay for one worker process. Measured on 2 cores: linting runs at about
-3 MB/s in one process, and forking a pool with the rules and the math loaded costs more than
-linting a 1 MB folder (107 files: 0.51 s with two workers' pool against 0.36 s in one process),
-so each worker needs about 2 MB of input before the pool wins."""
+BYTES_PER_WORKER = 1_000_000
+"""Input bytes that pay for one worker process. Measured on 2 cores (median of 7): the first
+files of the corpus, 0.5 MB, take 0.094 s in one process and 0.095 s with two workers; 1 MB
+0.194 s and 0.171 s; 2 MB 0.370 s and 0.308 s; 4 MB 0.608 s and 0.433 s. A megabyte a worker
+keeps a run at the break-even in one process."""
 
 
 def default_jobs() -> int:
