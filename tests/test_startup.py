@@ -16,7 +16,7 @@ from tests.conftest import FIXTURES
 
 PLAIN = FIXTURES / "AL001_xml_not_well_formed_pass.xml"
 TABLE = FIXTURES / "AL101_coef_count_pass.xml"
-NEVER = ("typing", "tomllib", "dataclasses", "inspect", "shutil", "json", "tempfile")
+NEVER = ("typing", "tomllib", "dataclasses", "inspect", "shutil", "json", "tempfile", "lxml")
 """Standard library modules a check of one airframe, with no configuration, does not import."""
 
 SCRIPT = """
@@ -52,6 +52,31 @@ def test_one_file_loads_only_what_it_uses(tmp_path: Path, fixture: Path, familie
     airframe = tmp_path / fixture.name  # run outside any project: no pyproject.toml to read
     airframe.write_bytes(fixture.read_bytes())
     assert _loaded(airframe) == (families, "[]")
+
+
+def test_a_paparazzi_dtd_is_read_without_lxml(tmp_path: Path) -> None:
+    """In a Paparazzi tree the DOCTYPE's DTD is read and proved, in pure Python (lxml alone
+    is some 20 ms): the plain grammar of Paparazzi's DTDs does not need libxml2."""
+    airframes = tmp_path / "conf" / "airframes"
+    airframes.mkdir(parents=True)
+    (tmp_path / "conf" / "modules").mkdir()
+    (tmp_path / "sw").mkdir()
+    (airframes / "airframe.dtd").write_bytes(
+        (FIXTURES / "dtd" / "v6" / "airframe.dtd").read_bytes()
+    )
+    text = (FIXTURES / "AL006_dtd_rejects_v6_pass.xml").read_text()
+    airframe = airframes / "a.xml"
+    airframe.write_text(text.replace("dtd/v6/airframe.dtd", "airframe.dtd"))
+    _, unwanted = _loaded(airframe)
+    assert unwanted == "[]"
+    broken = airframes / "b.xml"  # and the DTD is really proved: an unknown element is found
+    broken.write_text(text.replace("dtd/v6/airframe.dtd", "airframe.dtd").replace(
+        "</airframe>", "<nowhere/></airframe>"))  # fmt: skip
+    found = subprocess.run(
+        [sys.executable, "-m", "airlint", "check", "--no-cache", str(broken)],
+        cwd=tmp_path, capture_output=True, text=True, check=False,
+    )  # fmt: skip
+    assert "AL006" in found.stdout
 
 
 def test_a_configuration_is_still_read(tmp_path: Path) -> None:

@@ -8,7 +8,8 @@ the model that xml-light's prover works on (:func:`load_dtd`). libxml2, through 
 the declarations; the few things xml-light's own DTD reader refuses, or checks beyond
 libxml2, are judged here as xml-light does (see ``docs/design/xml-light.md``).
 
-lxml is imported only when a DTD is actually read.
+The DTDs of Paparazzi's trees are read in pure Python (:func:`_plain_declarations`); lxml is
+imported only for a DTD outside that plain grammar.
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from airlint.source.scanner import Document
 
 TYPE_CHECKING = False
 if TYPE_CHECKING:
-    from typing import Any
+    from typing import Any, Optional
 
 MAX_DTD_BYTES = 4 * 1024 * 1024
 
@@ -250,39 +251,29 @@ def _parse_dtd(path: Path, data: bytes) -> Dtd | DtdError:
                     path, f"attribute {key[1]!r} of element {name!r} is declared twice", line
                 )
             attribute_lines[key] = line + match.group(0).count(b"\n", 0, attdef.start())
-    from lxml import etree  # noqa: PLC0415 (lxml: the C DTD reader, needed only here)
-
-    try:
-        parsed: Any = etree.DTD(io.BytesIO(data))
-    except etree.DTDParseError as error:
-        first = error.error_log[0] if len(error.error_log) else None
-        return DtdError(path, f"the DTD is not well formed: {error}", first.line if first else 0)
+    declared = _plain_declarations(data) or _libxml2_declarations(path, data)
+    if isinstance(declared, DtdError):
+        return declared
     dtd = Dtd(path, attlist_lines=attlist_lines)
     dtd.lines = data.decode("utf-8", "replace").splitlines()
-    for declared in parsed.iterelements():
-        name = (declared.name or "").upper()
-        if declared.type not in ("empty", "any", "mixed", "element"):
+    for written, content, model, attributes in declared:
+        name = written.upper()
+        if content not in ("empty", "any", "mixed", "element"):
             continue
-        kind = declared.type if declared.type in ("empty", "any") else "children"
-        model = _particle(declared.content) if kind == "children" else None
-        text = texts.get(name, f"<!ELEMENT {declared.name} ...>")
-        dtd.elements[name] = ElementDecl(name, kind, model, text, lines.get(name, 0))
-        for attribute in declared.iterattributes():
-            kind_of = attribute.type or "cdata"
-            aname = (attribute.name or "").upper()
+        kind = content if content in ("empty", "any") else "children"
+        text = texts.get(name, f"<!ELEMENT {written} ...>")
+        dtd.elements[name] = ElementDecl(
+            name, kind, model if kind == "children" else None, text, lines.get(name, 0)
+        )
+        for attribute_name, kind_of, default, value, values in attributes:
+            aname = attribute_name.upper()
             line = attribute_lines.get((name, aname), 0)
             if kind_of not in _XML_LIGHT_TYPES:
                 return DtdError(
                     path, f"xml-light reads no attribute of type {kind_of.upper()}", line
                 )
             dtd.attributes.setdefault(name, {})[aname] = AttributeDecl(
-                name,
-                aname,
-                kind_of,
-                attribute.default or "implied",
-                attribute.default_value,
-                tuple(attribute.values()),
-                line,
+                name, aname, kind_of, default, value, values, line
             )
     for element, aname in attribute_lines:
         if element not in dtd.elements:
@@ -298,6 +289,272 @@ def _parse_dtd(path: Path, data: bytes) -> Dtd | DtdError:
                     path, f"element {tag!r} referenced by {decl.name!r} is not declared", decl.line
                 )
     return dtd
+
+
+if TYPE_CHECKING:
+    Attributes = list[tuple[str, str, str, Optional[str], tuple[str, ...]]]
+    Declared = tuple[str, str, Optional[Particle], Attributes]
+"""An element declaration as libxml2 reports it: the name as written, its content type
+(``empty``, ``any``, ``mixed``, ``element``, or ``undefined`` for one only an ATTLIST names),
+its content particle, and its attributes (name, type, default, default value, enumeration) in
+libxml2's order."""
+
+
+def _libxml2_declarations(path: Path, data: bytes) -> list[Declared] | DtdError:
+    """The declarations of ``data`` as libxml2 (lxml) reads them, or why it cannot."""
+    from lxml import etree  # noqa: PLC0415 (lxml: libxml2's DTD reader, for unusual DTDs only)
+
+    try:
+        parsed: Any = etree.DTD(io.BytesIO(data))
+    except etree.DTDParseError as error:
+        first = error.error_log[0] if len(error.error_log) else None
+        return DtdError(path, f"the DTD is not well formed: {error}", first.line if first else 0)
+    return [
+        (
+            declared.name or "",
+            declared.type,
+            _particle(declared.content) if declared.type in ("mixed", "element") else None,
+            [
+                (
+                    attribute.name or "",
+                    attribute.type or "cdata",
+                    attribute.default or "implied",
+                    attribute.default_value,
+                    tuple(attribute.values()),
+                )
+                for attribute in declared.iterattributes()
+            ],
+        )
+        for declared in parsed.iterelements()
+    ]
+
+
+def _plain_declarations(data: bytes) -> list[Declared] | None:
+    """The declarations of a DTD written in the plain grammar Paparazzi's DTDs use, as
+    :func:`_libxml2_declarations` gives them, without importing lxml (some 20 ms); None for
+    anything outside it, which libxml2 then reads: a text declaration, a processing
+    instruction, an entity or conditional section, a comment holding ``--``, a name that is
+    not ASCII or has a prefix, attribute types other than CDATA, ID, IDREF, NMTOKEN and
+    enumerations, a default value with a reference or a blank other than a space or for a type
+    other than CDATA, an ATTLIST before or without its element. A property test compares both readers on generated DTDs."""
+    position, end = 0, len(data)
+    order: list[str] = []
+    elements: dict[str, tuple[str, Particle | None]] = {}
+    attributes: dict[str, Attributes] = {}
+    pattern = _plain_patterns()
+    while True:
+        blank = pattern.blank(data, position)
+        position = blank.end() if blank else position
+        if position >= end:
+            break
+        comment = pattern.comment(data, position)
+        if comment is not None:
+            position = comment.end()
+            continue
+        declaration = pattern.declaration(data, position)
+        if declaration is None:
+            return None
+        position = declaration.end()
+        keyword, name, body = (
+            declaration.group(1),
+            declaration.group(2).decode(),
+            (declaration.group(3) or b""),
+        )
+        if keyword == b"ELEMENT":
+            content = _content_spec(body.strip(b" \t\r\n"))
+            if content is None or name in elements:
+                return None
+            elements[name] = content
+            order.append(name)
+            continue
+        if name not in elements:
+            return None
+        declared = _attribute_list(body)
+        if declared is None:
+            return None
+        listed = attributes.setdefault(name, [])
+        for attribute in declared:
+            if any(attribute[0] == seen[0] for seen in listed):
+                continue  # libxml2 keeps the first declaration of an attribute
+            listed.insert(1 if listed else 0, attribute)  # libxml2 inserts after the first
+    return [(name, *elements[name], attributes.get(name, [])) for name in order]
+
+
+class _PlainPatterns:
+    def __init__(self) -> None:
+        blank = rb"[ \t\r\n]"
+        name = rb"[A-Za-z_][-A-Za-z0-9_.]*"  # no prefix: libxml2 reports a:b as b
+        self.blank = re.compile(blank + rb"*").match
+        self.comment = re.compile(rb"<!--(?:[^-]|-(?!-))*-->").match
+        self.declaration = re.compile(
+            rb"<!(ELEMENT|ATTLIST)" + blank + rb"+(" + name + rb")(" + blank + rb"[^<>%&]*)?>"
+        ).match
+        self.token = re.compile(blank + rb"*(" + name + rb"|#PCDATA|[(),|?*+])").match
+        self.attdef = re.compile(
+            blank
+            + rb"+("
+            + name
+            + rb")"
+            + blank
+            + rb"+(CDATA|IDREF|ID|NMTOKEN|\("
+            + blank
+            + rb"*[-A-Za-z0-9_.:]+(?:"
+            + blank
+            + rb"*\|"
+            + blank
+            + rb"*[-A-Za-z0-9_.:]+)*"
+            + blank
+            + rb"*\))"
+            + blank
+            + rb"+(#REQUIRED|#IMPLIED|(?:#FIXED"
+            + blank
+            + rb"+)?(?:\"([^\"]*)\"|'([^']*)'))"
+        ).match
+        self.tail = re.compile(blank + rb"*\Z").match
+
+
+_plain_patterns = functools.cache(_PlainPatterns)
+
+
+def _content_spec(body: bytes) -> tuple[str, Particle | None] | None:
+    """``EMPTY``, ``ANY``, mixed or element content, as libxml2 types and shapes it."""
+    if body in (b"EMPTY", b"ANY"):
+        return body.decode().lower(), None
+    tokens = _tokens(body)
+    if tokens is None or not tokens or tokens[0] != b"(":
+        return None
+    if len(tokens) > 1 and tokens[1] == b"#PCDATA":
+        return _mixed(tokens)
+    parsed = _group(tokens, 0)
+    if parsed is None or parsed[1] != len(tokens):
+        return None
+    return "element", parsed[0]
+
+
+def _tokens(body: bytes) -> list[bytes] | None:
+    token, position = _plain_patterns().token, 0
+    found: list[bytes] = []
+    while position < len(body):
+        match = token(body, position)
+        if match is None:
+            return None if body[position:].strip(b" \t\r\n") else found
+        found.append(match.group(1))
+        position = match.end()
+    return found
+
+
+def _mixed(tokens: list[bytes]) -> tuple[str, Particle | None] | None:
+    """``(#PCDATA)``, ``(#PCDATA)*`` or ``(#PCDATA|a|b)*``."""
+    if tokens in ([b"(", b"#PCDATA", b")"],):
+        return "mixed", Particle("pcdata")
+    if tokens == [b"(", b"#PCDATA", b")", b"*"]:
+        return "mixed", Particle("star", items=(Particle("pcdata"),))
+    names = tokens[3:-2:2]
+    if (
+        len(tokens) < 6
+        or tokens[-2:] != [b")", b"*"]
+        or any(bar != b"|" for bar in tokens[2:-2:2])
+        or any(not _is_name(name) for name in names)
+    ):
+        return None
+    items = (Particle("pcdata"), *(_tag(name) for name in names))
+    return "mixed", Particle("star", items=(Particle("choice", items=items),))
+
+
+def _is_name(token: bytes) -> bool:
+    return token[:1].isalpha() or token[:1] == b"_"
+
+
+def _tag(token: bytes) -> Particle:
+    label = token.decode()
+    return Particle("tag", label.upper(), label=label)
+
+
+_OCCURS = {b"?": "opt", b"*": "star", b"+": "plus"}
+
+
+def _group(tokens: list[bytes], at: int) -> tuple[Particle, int] | None:
+    """The content particle from ``tokens[at]`` (a name or a group, with its occurrence), and
+    where it ends; libxml2 splices a group of the same kind without occurrence into its
+    parent, and a one-item group is its item."""
+    if at >= len(tokens):
+        return None
+    token = tokens[at]
+    if _is_name(token):
+        particle, at = _tag(token), at + 1
+    elif token == b"(":
+        items: list[Particle] = []
+        separator: bytes | None = None
+        at += 1
+        while True:
+            parsed = _group(tokens, at)
+            if parsed is None:
+                return None
+            items.append(parsed[0])
+            at = parsed[1]
+            if at >= len(tokens):
+                return None
+            if tokens[at] == b")":
+                at += 1
+                break
+            if tokens[at] not in (b",", b"|") or (separator and tokens[at] != separator):
+                return None
+            separator = tokens[at]
+            at += 1
+        if len(items) == 1:
+            particle = items[0]
+        else:
+            kind = "seq" if separator == b"," else "choice"
+            flat: list[Particle] = []
+            for item in items:
+                flat.extend(item.items if item.kind == kind else (item,))
+            particle = Particle(kind, items=tuple(flat))
+    else:
+        return None
+    if at < len(tokens) and tokens[at] in _OCCURS:
+        if particle.kind in _OCCURS.values() or (
+            particle.kind == "choice" and any(i.kind in _OCCURS.values() for i in particle.items)
+        ):
+            return None  # libxml2 rewrites these: (a*)+, (a | b?)* is (a | b)*
+        particle, at = Particle(_OCCURS[tokens[at]], items=(particle,)), at + 1
+    return particle, at
+
+
+def _attribute_list(body: bytes) -> Attributes | None:
+    """An ATTLIST's attribute definitions in declaration order, or None outside the grammar."""
+    patterns, position = _plain_patterns(), 0
+    found: Attributes = []
+    while not patterns.tail(body, position):
+        match = patterns.attdef(body, position)
+        if match is None:
+            return None
+        position = match.end()
+        kind = match.group(2)
+        value = match.group(4) if match.group(4) is not None else match.group(5)
+        default = match.group(3)
+        if value is None:
+            default_kind = "required" if default == b"#REQUIRED" else "implied"
+        else:
+            default_kind = "fixed" if default.startswith(b"#FIXED") else "none"
+            if b"&" in value or b"<" in value or any(c in value for c in b"\t\r\n"):
+                return None
+            if kind != b"CDATA":  # libxml2 normalizes, or drops, such a default
+                return None
+        if kind.startswith(b"("):
+            values = tuple(item.strip(b" \t\r\n").decode() for item in kind[1:-1].split(b"|"))
+            type_name = "enumeration"
+        else:
+            values, type_name = (), kind.decode().lower()
+        found.append(
+            (
+                match.group(1).decode(),
+                type_name,
+                default_kind,
+                None if value is None else value.decode(),
+                values,
+            )
+        )
+    return found
 
 
 def _particle(content: Any) -> Particle:
