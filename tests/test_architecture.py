@@ -10,7 +10,14 @@ import airlint
 PACKAGE = Path(airlint.__file__).parent
 
 LAYERS = (
-    ("airlint", "airlint.findings", "airlint.errors", "airlint.records", "airlint.toml"),
+    (
+        "airlint",
+        "airlint.findings",
+        "airlint.errors",
+        "airlint.records",
+        "airlint.toml",
+        "airlint.paths",
+    ),
     ("airlint.source",),
     ("airlint.math",),
     ("airlint.model",),

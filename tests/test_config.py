@@ -123,14 +123,14 @@ def test_per_file_ignores(project: Path, capsys: pytest.CaptureFixture[str]) -> 
 
 
 def test_globs() -> None:
-    root = Path("/p")
-    assert Glob(root, "airframes/*.xml").matches(Path("/p/airframes/a.xml"))
-    assert not Glob(root, "airframes/*.xml").matches(Path("/p/airframes/sub/a.xml"))
-    assert Glob(root, "airframes/**/*.xml").matches(Path("/p/airframes/sub/deep/a.xml"))
-    assert Glob(root, "**/a.xml").matches(Path("/p/a.xml"))
-    assert Glob(root, "a?.xml").matches(Path("/p/x/ab.xml"))  # no '/': the name anywhere
-    assert Glob(root, "[!b]*.xml").matches(Path("/p/a.xml"))
-    assert not Glob(root, "*.xml").matches(Path("/elsewhere/a.xml"))
+    root = "/p"
+    assert Glob(root, "airframes/*.xml").matches("/p/airframes/a.xml")
+    assert not Glob(root, "airframes/*.xml").matches("/p/airframes/sub/a.xml")
+    assert Glob(root, "airframes/**/*.xml").matches("/p/airframes/sub/deep/a.xml")
+    assert Glob(root, "**/a.xml").matches("/p/a.xml")
+    assert Glob(root, "a?.xml").matches("/p/x/ab.xml")  # no '/': the name anywhere
+    assert Glob(root, "[!b]*.xml").matches("/p/a.xml")
+    assert not Glob(root, "*.xml").matches("/elsewhere/a.xml")
 
 
 def test_severity_and_fail_on(project: Path, capsys: pytest.CaptureFixture[str]) -> None:

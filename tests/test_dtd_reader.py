@@ -3,8 +3,6 @@ the same declarations; on every other, it steps aside and libxml2 reads."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -99,7 +97,7 @@ def dtds(draw: st.DrawFn) -> bytes:
 
 
 def _libxml2(data: bytes) -> object:
-    return dtd._libxml2_declarations(Path("t.dtd"), data)
+    return dtd._libxml2_declarations("t.dtd", data)
 
 
 @settings(max_examples=400, deadline=None)
@@ -114,10 +112,10 @@ def test_what_the_plain_reader_reads_libxml2_reads_alike(data: bytes) -> None:
 @given(dtds())
 def test_a_dtd_is_modelled_as_libxml2_alone_models_it(data: bytes) -> None:
     """The whole reading (xml-light's own refusals included) with and without the plain reader."""
-    with_plain = dtd._parse_dtd(Path("t.dtd"), data)
+    with_plain = dtd._parse_dtd("t.dtd", data)
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(dtd, "_plain_declarations", lambda _data: None)
-        assert dtd._parse_dtd(Path("t.dtd"), data) == with_plain
+        assert dtd._parse_dtd("t.dtd", data) == with_plain
 
 
 @pytest.mark.parametrize(

@@ -372,10 +372,10 @@ def test_a_lattice_of_includes_is_followed_once_per_file(
         nested = f'<include href="conf/airframes/l{level + 1}.xml"/>' * 3
         (airframes / f"l{level}.xml").write_text(f'<airframe name="l{level}">{nested}</airframe>')
     (airframes / "l20.xml").write_text('<airframe name="end"/>')
-    reads: list[Path] = []
+    reads: list[str] = []
     original = airlint.model.includes.read_include
 
-    def counting(path: Path) -> bytes | None:
+    def counting(path: str) -> bytes | None:
         reads.append(path)
         return original(path)
 

@@ -46,7 +46,7 @@ def included_codes(tree: Path, href: str, **options: str) -> tuple[list[tuple[st
 
 def test_home_is_found_by_walking_up(tree: Path) -> None:
     airframe = tree / "conf" / "airframes" / "lab" / "quad.xml"
-    assert find_home(str(airframe), None) == tree.resolve()
+    assert find_home(str(airframe), None) == str(tree.resolve())
 
 
 def test_home_from_environment_and_option(
@@ -55,8 +55,8 @@ def test_home_from_environment_and_option(
     elsewhere = tmp_path / "elsewhere.xml"
     assert find_home(str(elsewhere), None) is None
     monkeypatch.setenv("PAPARAZZI_HOME", str(tree))
-    assert find_home(str(elsewhere), None) == tree.resolve()
-    assert find_home(str(elsewhere), str(tmp_path)) == tmp_path.resolve()
+    assert find_home(str(elsewhere), None) == str(tree.resolve())
+    assert find_home(str(elsewhere), str(tmp_path)) == str(tmp_path.resolve())
 
 
 def test_nested_includes_are_followed(tree: Path) -> None:
@@ -91,9 +91,9 @@ def test_cycle_is_reported_once_and_not_followed(tree: Path) -> None:
 
 
 def test_resolve_refuses_paths_outside(tree: Path) -> None:
-    assert resolve("/etc/passwd", tree).kind == "escapes"
-    assert resolve("conf/../../x.xml", tree).kind == "escapes"
-    assert resolve("conf/mag/site.xml", tree).kind == "ok"
+    assert resolve("/etc/passwd", str(tree)).kind == "escapes"
+    assert resolve("conf/../../x.xml", str(tree)).kind == "escapes"
+    assert resolve("conf/mag/site.xml", str(tree)).kind == "ok"
 
 
 def test_paparazzi_home_option_beats_the_tree(

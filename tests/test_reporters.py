@@ -193,7 +193,7 @@ def test_sarif_fingerprints_number_repeats(tmp_path: Path) -> None:
         Finding("a.xml", "AL107", "duplicate-define", Severity.WARNING, "m", 20, 24, 3, 3, 3, 7),
     ]
     result = RunResult([FileReport("a.xml", findings, document=scan(data))])
-    prints = [fingerprint for _, fingerprint in base.fingerprints(result, tmp_path)]
+    prints = [fingerprint for _, fingerprint in base.fingerprints(result, str(tmp_path))]
     assert prints[0].split(":")[0] == prints[1].split(":")[0]
     assert [p.split(":")[1] for p in prints] == ["1", "2"]
 
@@ -226,7 +226,7 @@ def test_github_escaping_and_notice_level(tmp_path: Path) -> None:
         1,
         2,
     )
-    line = github.annotation(finding, tmp_path)
+    line = github.annotation(finding, str(tmp_path))
     assert line == (
         "::notice file=a%2Cb%3Ac.xml,line=1,col=1,endLine=1,endColumn=2,title=airlint (AL108)"
         "::50%25 done%0D%0Anext"

@@ -82,7 +82,7 @@ def test_p1_a_long_include_href_costs_linear_memory(home: Path) -> None:
 )
 def test_p16_odd_include_hrefs_are_findings(home: Path, href: str, kind: str, words: str) -> None:
     (home / "conf" / "loop").symlink_to(home / "conf" / "loop")
-    resolution = resolve(href, home)
+    resolution = resolve(href, str(home))
     assert resolution.kind == kind and words in resolution.problem
 
 
@@ -816,5 +816,5 @@ def test_exchange_swaps_two_names(tmp_path: Path) -> None:
 
 def test_time_is_not_spent_on_a_long_href(home: Path) -> None:
     started = time.process_time()
-    resolve("a/" * 1_000_000, home)
+    resolve("a/" * 1_000_000, str(home))
     assert time.process_time() - started < 5

@@ -16,7 +16,9 @@ from tests.conftest import FIXTURES
 
 PLAIN = FIXTURES / "AL001_xml_not_well_formed_pass.xml"
 TABLE = FIXTURES / "AL101_coef_count_pass.xml"
-NEVER = ("typing", "tomllib", "dataclasses", "inspect", "shutil", "json", "tempfile", "lxml")
+NEVER = (
+    "typing", "tomllib", "dataclasses", "inspect", "shutil", "json", "tempfile", "lxml", "pathlib"
+)  # fmt: skip
 """Standard library modules a check of one airframe, with no configuration, does not import."""
 
 SCRIPT = """

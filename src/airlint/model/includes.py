@@ -14,9 +14,9 @@ import errno
 import functools
 import os
 import stat
-from pathlib import Path
 
 from airlint.model.airframe import Airframe, build
+from airlint.paths import ancestors, within
 from airlint.records import field, record, replace
 from airlint.source.reading import read_regular
 from airlint.source.scanner import Element, scan
@@ -42,7 +42,7 @@ class Resolution:
     """
 
     kind: str
-    path: Path | None = None
+    path: str | None = None
     problem: str = ""
 
 
@@ -50,7 +50,7 @@ class Resolution:
 class Home:
     """A Paparazzi root and how it was found (``how``: "given by PAPARAZZI_HOME", ...)."""
 
-    path: Path
+    path: str
     how: str
 
     @property
@@ -58,41 +58,44 @@ class Home:
         """Whether it looks like a whole Paparazzi tree (``conf/modules`` and ``sw``), in
         which a missing include really stops the build; the shared corpora and many
         checkouts of airframes alone hold only ``conf/airframes``."""
-        return (self.path / "conf" / "modules").is_dir() and (self.path / "sw").is_dir()
+        path = self.path
+        return os.path.isdir(os.path.join(path, "conf", "modules")) and os.path.isdir(
+            os.path.join(path, "sw")
+        )
 
 
 def locate_home(airframe: str | None, configured: str | None) -> Home | None:
     """The Paparazzi root: configured, then ``PAPARAZZI_HOME``, then the nearest ancestor with
     ``conf/airframes``."""
     if configured:
-        return Home(Path(configured).resolve(), "given by --paparazzi-home or the configuration")
+        return Home(os.path.realpath(configured), "given by --paparazzi-home or the configuration")
     environment = os.environ.get("PAPARAZZI_HOME")
     if environment:
-        return Home(Path(environment).resolve(), "given by PAPARAZZI_HOME")
+        return Home(os.path.realpath(environment), "given by PAPARAZZI_HOME")
     if not airframe or airframe == "-":
         return None
-    return _nearest_tree(Path(airframe).resolve().parent)
+    return _nearest_tree(os.path.dirname(os.path.realpath(airframe)))
 
 
 @functools.lru_cache(maxsize=1024)
-def _nearest_tree(folder: Path) -> Home | None:
+def _nearest_tree(folder: str) -> Home | None:
     """The nearest folder at or above ``folder`` (a real path) that holds ``conf/airframes``:
     looked up once per folder, as the airframes of one folder share it."""
-    for parent in (folder, *folder.parents):
-        if (parent / "conf" / "airframes").is_dir():
+    for parent in ancestors(folder):
+        if os.path.isdir(os.path.join(parent, "conf", "airframes")):
             return Home(
                 parent, "found as the nearest folder above the airframe that holds conf/airframes"
             )
     return None
 
 
-def find_home(airframe: str | None, configured: str | None) -> Path | None:
+def find_home(airframe: str | None, configured: str | None) -> str | None:
     """The path of :func:`locate_home`."""
     home = locate_home(airframe, configured)
     return None if home is None else home.path
 
 
-def resolve(href: str, home: Path, chain: tuple[Path, ...] = ()) -> Resolution:
+def resolve(href: str, home: str, chain: tuple[str, ...] = ()) -> Resolution:
     """Resolve one ``href`` under ``home``; ``chain`` holds the files that led here."""
     shown_home = shown(home)
     if AC_ID in href:
@@ -102,17 +105,18 @@ def resolve(href: str, home: Path, chain: tuple[Path, ...] = ()) -> Resolution:
     invalid = _invalid(href)
     if invalid:
         return Resolution("invalid", problem=f"{_shown_href(href)} {invalid}, so it names no file")
-    root = home.resolve()
+    root = os.path.realpath(home)
     try:
-        target = (root / href).resolve()
-    except (OSError, RuntimeError):  # RuntimeError: a symlink loop (Python < 3.13)
+        target = os.path.realpath(os.path.join(root, href))
+    except (OSError, ValueError):
         return Resolution("cycle", problem=f"{href!r} leads into a loop of symlinks")
-    if target != root and not target.is_relative_to(root):  # linear in the parts, not quadratic
+    if not within(target, root):  # linear in the parts, not quadratic
         return Resolution(
             "escapes", problem=f"{href!r} leads outside the Paparazzi root {shown_home}"
         )
     if target in chain:
-        return Resolution("cycle", target, f"{href!r} comes back to {target.name}: a cycle")
+        name = os.path.basename(target)
+        return Resolution("cycle", target, f"{href!r} comes back to {name}: a cycle")
     if len(chain) >= MAX_DEPTH:
         return Resolution("cycle", target, f"{href!r} is nested more than {MAX_DEPTH} deep")
     try:
@@ -144,16 +148,16 @@ def _shown_href(href: str) -> str:
     return repr(href) if len(href) <= 100 else f"{href[:40]!r}…{href[-40:]!r}"
 
 
-def shown(home: Path) -> str:
+def shown(home: str) -> str:
     """The root as messages show it: an absolute path, ending with a separator."""
-    return os.path.join(str(home), "")
+    return os.path.join(home, "")
 
 
-def read_include(path: Path) -> bytes | None:
+def read_include(path: str) -> bytes | None:
     """The bytes of an included file, or None if it cannot be read, is not a regular file (a
     FIFO, a device swapped in after :func:`resolve`) or is unreasonably large."""
     try:
-        return read_regular(str(path), MAX_INCLUDE_BYTES)
+        return read_regular(path, MAX_INCLUDE_BYTES)
     except OSError:
         return None
 
@@ -175,7 +179,7 @@ class Look:
     of the file's bytes, :data:`UNREADABLE`, or empty when it read nothing."""
 
     href: str
-    chain: tuple[Path, ...]
+    chain: tuple[str, ...]
     resolution: Resolution
     digest: bytes = b""
 
@@ -191,7 +195,7 @@ class IncludeTrace:
     sought: bool = False
     home: Home | None = None
     complete: bool = False
-    own: Path | None = None
+    own: str | None = None
     looks: list[Look] = field(default_factory=list)
 
 
@@ -219,10 +223,10 @@ def walk_includes(airframe: Airframe, path: str, configured: str | None) -> Incl
         return walk
     home, complete = located.path, located.complete
     trace.home, trace.complete = located, complete
-    own = trace.own = Path(path).resolve() if path != "-" else None
-    followed: set[Path] = set()
+    own = trace.own = os.path.realpath(path) if path != "-" else None
+    followed: set[str] = set()
     for include in airframe.includes:
-        pending: list[tuple[str, tuple[Path, ...]]] = [(include.href, (own,) if own else ())]
+        pending: list[tuple[str, tuple[str, ...]]] = [(include.href, (own,) if own else ())]
         while pending:
             href, chain = pending.pop()
             resolution = resolve(href, home, chain)
@@ -230,7 +234,7 @@ def walk_includes(airframe: Airframe, path: str, configured: str | None) -> Incl
             if resolution.kind == "missing" and not complete:
                 continue  # not in this partial tree: the command says so once per run
             if resolution.kind != "ok":
-                hops = [hop.name for hop in chain[1:]]
+                hops = [os.path.basename(hop) for hop in chain[1:]]
                 via = f" (through {' -> '.join(hops)})" if hops else ""
                 walk.problems.append(
                     IncludeProblem(resolution.kind, include.element, resolution.problem + via)
@@ -263,7 +267,7 @@ def walk_unchanged(trace: IncludeTrace, path: str, configured: str | None) -> bo
         return False
     if located is None:
         return not trace.looks
-    if (Path(path).resolve() if path != "-" else None) != trace.own:
+    if (os.path.realpath(path) if path != "-" else None) != trace.own:
         return False
     for look in trace.looks:
         if resolve(look.href, located.path, look.chain) != look.resolution:

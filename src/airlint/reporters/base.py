@@ -7,9 +7,9 @@ import os
 import re
 from collections import Counter
 from collections.abc import Iterator
-from pathlib import Path
 
 from airlint.findings import Finding, Severity
+from airlint.paths import ancestors, relative
 from airlint.reporters.result import RunResult
 
 LEVELS: dict[str, dict[Severity, str]] = {
@@ -24,26 +24,23 @@ def level(format_name: str, severity: Severity) -> str:
     return LEVELS[format_name][severity]
 
 
-def repository_root(start: Path | None = None) -> Path:
+def repository_root(start: str | None = None) -> str:
     """The enclosing git work tree of ``start`` (default: the current folder), else that folder."""
-    here = (start or Path.cwd()).resolve()
-    for folder in (here, *here.parents):
-        if (folder / ".git").exists():
+    here = os.path.realpath(start or os.getcwd())
+    for folder in ancestors(here):
+        if os.path.exists(os.path.join(folder, ".git")):
             return folder
     return here
 
 
-def relative_path(path: str, root: Path) -> str | None:
+def relative_path(path: str, root: str) -> str | None:
     """``path`` relative to ``root`` in POSIX form, or None when it lies outside ``root``."""
     if path == "-":
         return None
-    try:
-        return Path(os.path.realpath(path)).relative_to(root).as_posix()
-    except ValueError:
-        return None
+    return relative(os.path.realpath(path), root)
 
 
-def display_path(path: str, root: Path) -> str:
+def display_path(path: str, root: str) -> str:
     """The repository-relative path when there is one, else the path as given."""
     return relative_path(path, root) or path
 
@@ -104,7 +101,7 @@ def located(result: RunResult) -> Iterator[tuple[Finding, int, str]]:
             yield finding, last, text
 
 
-def fingerprints(result: RunResult, root: Path) -> Iterator[tuple[Finding, str]]:
+def fingerprints(result: RunResult, root: str) -> Iterator[tuple[Finding, str]]:
     """Every finding with a fingerprint that survives edits elsewhere in the file.
 
     It hashes the code, the repository-relative path and the finding's source line without

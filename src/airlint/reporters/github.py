@@ -12,7 +12,6 @@ import os
 import re
 import sys
 from collections import Counter
-from pathlib import Path
 
 from airlint.findings import Finding
 from airlint.reporters.base import (
@@ -40,7 +39,7 @@ def escape_property(text: str) -> str:
     return escape_data(text).replace(":", "%3A").replace(",", "%2C")
 
 
-def annotation(finding: Finding, root: Path) -> str:
+def annotation(finding: Finding, root: str) -> str:
     properties = {
         "file": escape_path(display_path(finding.path, root), percent=False),
         "line": finding.line,
@@ -68,7 +67,7 @@ def _cell(text: str) -> str:
     return _MARKDOWN.sub(r"\\\1", html.escape(flat, quote=False))
 
 
-def summary_table(findings: list[Finding], root: Path) -> str:
+def summary_table(findings: list[Finding], root: str) -> str:
     lines = [
         f"### airlint: {len(findings)} finding{'s' if len(findings) != 1 else ''}",
         "",

@@ -65,7 +65,7 @@ def rule_descriptors() -> list[dict[str, Any]]:
     return descriptors
 
 
-def _location(finding: Finding, root: Path) -> dict[str, Any]:
+def _location(finding: Finding, root: str) -> dict[str, Any]:
     relative = relative_path(finding.path, root)
     if relative is not None:
         artifact = {"uri": quote(os.fsencode(relative)), "uriBaseId": SRCROOT}
@@ -86,7 +86,7 @@ def _location(finding: Finding, root: Path) -> dict[str, Any]:
     }
 
 
-def sarif_log(result: RunResult, root: Path) -> dict[str, Any]:
+def sarif_log(result: RunResult, root: str) -> dict[str, Any]:
     rules = rule_descriptors()
     index = {rule["id"]: number for number, rule in enumerate(rules)}
     results = [
@@ -115,7 +115,7 @@ def sarif_log(result: RunResult, root: Path) -> dict[str, Any]:
                 "rules": rules,
             }
         },
-        "originalUriBaseIds": {SRCROOT: {"uri": root.as_uri() + "/"}},
+        "originalUriBaseIds": {SRCROOT: {"uri": Path(root).as_uri() + "/"}},
         "columnKind": "unicodeCodePoints",
         "invocations": [invocation],
         "results": results,

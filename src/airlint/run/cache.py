@@ -318,15 +318,15 @@ def _trace_entry(trace: IncludeTrace | None) -> dict[str, Any] | None:
     home = trace.home
     return {
         "sought": trace.sought,
-        "home": None if home is None else [str(home.path), home.how],
+        "home": None if home is None else [home.path, home.how],
         "complete": trace.complete,
-        "own": None if trace.own is None else str(trace.own),
+        "own": trace.own,
         "looks": [
             [
                 look.href,
-                [str(hop) for hop in look.chain],
+                list(look.chain),
                 look.resolution.kind,
-                None if look.resolution.path is None else str(look.resolution.path),
+                look.resolution.path,
                 look.resolution.problem,
                 look.digest.hex(),
             ]
@@ -360,13 +360,13 @@ def _trace(entry: Any) -> IncludeTrace | None:
         _expect(all(isinstance(text, str) for text in (href, kind, problem, digest)))
         _expect(isinstance(chain, list) and all(isinstance(hop, str) for hop in chain))
         _expect(target is None or isinstance(target, str))
-        resolution = Resolution(kind, None if target is None else Path(target), problem)
-        parsed.append(Look(href, tuple(map(Path, chain)), resolution, bytes.fromhex(digest)))
+        resolution = Resolution(kind, target, problem)
+        parsed.append(Look(href, tuple(chain), resolution, bytes.fromhex(digest)))
     return IncludeTrace(
         entry["sought"],
-        None if home is None else Home(Path(home[0]), home[1]),
+        None if home is None else Home(home[0], home[1]),
         entry["complete"],
-        None if own is None else Path(own),
+        own,
         parsed,
     )
 

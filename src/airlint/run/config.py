@@ -17,12 +17,12 @@ from __future__ import annotations
 import os
 import re
 from functools import cache
-from pathlib import Path
 
 from airlint import toml
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.math.conventions import NORMALIZATIONS
+from airlint.paths import ancestors, relative
 from airlint.records import field, fields, record, replace
 from airlint.reporters import FORMATS
 from airlint.rules.base import rule_codes
@@ -51,17 +51,17 @@ KEYS = (
 class Glob:
     """A glob relative to ``root``; without a ``/`` it also matches a file's name anywhere."""
 
-    root: Path
+    root: str
     pattern: str
 
-    def matches(self, path: Path) -> bool:
-        try:
-            relative = path.relative_to(self.root).as_posix()
-        except ValueError:
+    def matches(self, path: str) -> bool:
+        """Whether the absolute, normalized ``path`` matches."""
+        inside = relative(path, self.root)
+        if inside is None:
             return False
         regex = _glob_regex(self.pattern)
-        return bool(regex.fullmatch(relative)) or (
-            "/" not in self.pattern and bool(regex.fullmatch(path.name))
+        return bool(regex.fullmatch(inside)) or (
+            "/" not in self.pattern and bool(regex.fullmatch(os.path.basename(path)))
         )
 
 
@@ -169,18 +169,23 @@ def parse_codes(text: str, where: str) -> tuple[str, ...]:
     return codes
 
 
-def find_config(folder: Path) -> Path | None:
+def find_config(folder: str) -> str | None:
     """The closest configuration file at or above ``folder``."""
-    for candidate in (folder, *folder.parents):
+    for candidate in ancestors(folder):
         for name in CONFIG_NAMES:
-            path = candidate / name
-            if path.is_file() and (name != "pyproject.toml" or _has_airlint_table(path)):
+            path = os.path.join(candidate, name)
+            if os.path.isfile(path) and (name != "pyproject.toml" or _has_airlint_table(path)):
                 return path
     return None
 
 
-def _has_airlint_table(path: Path) -> bool:
-    data = path.read_bytes()
+def _read_bytes(path: str) -> bytes:
+    with open(path, "rb") as file:
+        return file.read()
+
+
+def _has_airlint_table(path: str) -> bool:
+    data = _read_bytes(path)
     if b"airlint" not in data and b"\\u" not in data and b"\\U" not in data:
         return False  # the table's name is neither written nor escaped: no TOML to parse
     try:
@@ -189,15 +194,15 @@ def _has_airlint_table(path: Path) -> bool:
         return b"[tool.airlint" in data  # a broken file: let load_config report it
 
 
-def _read_toml(path: Path) -> dict[str, Any]:
+def _read_toml(path: str) -> dict[str, Any]:
     try:
-        data = path.read_bytes()
+        data = _read_bytes(path)
     except OSError as error:
         raise UsageError(f"{shown_path(path)}: cannot read: {error.strerror or error}") from None
     return _parse_toml(path, data)
 
 
-def _parse_toml(path: Path, data: bytes) -> dict[str, Any]:
+def _parse_toml(path: str, data: bytes) -> dict[str, Any]:
     tomllib = toml.tomllib()
     try:
         table: dict[str, Any] = tomllib.loads(data.decode("utf-8"))
@@ -206,26 +211,27 @@ def _parse_toml(path: Path, data: bytes) -> dict[str, Any]:
     return table
 
 
-def shown_path(path: Path) -> str:
+def shown_path(path: str) -> str:
     """``path`` as messages show it: relative to the current folder when it is inside it."""
+    path = os.path.normpath(path)
     try:
-        relative = os.path.relpath(path)
+        inside = os.path.relpath(path)
     except ValueError:  # another drive
-        return str(path)
-    return str(path) if relative.startswith("..") else relative
+        return path
+    return path if inside.startswith("..") else inside
 
 
-def load_config(path: Path) -> Config:
+def load_config(path: str) -> Config:
     """Read and validate one configuration file."""
     table: Any = _read_toml(path)
-    if path.name == "pyproject.toml":
+    if os.path.basename(path) == "pyproject.toml":
         table = table.get("tool", {}).get("airlint", {})
         where = f"{shown_path(path)} [tool.airlint]"
     else:
         where = shown_path(path)
     if not isinstance(table, dict):
         raise UsageError(f"{where}: must be a table")
-    return parse_table(table, path.parent.resolve(), where)
+    return parse_table(table, os.path.realpath(os.path.dirname(path)), where)
 
 
 def parse_override(text: str) -> Config:
@@ -237,10 +243,10 @@ def parse_override(text: str) -> Config:
         raise UsageError(
             f"--config {text!r}: not a config file nor KEY=VALUE in TOML ({error})"
         ) from None
-    return parse_table(table, Path.cwd(), f"--config {text!r}")
+    return parse_table(table, os.getcwd(), f"--config {text!r}")
 
 
-def parse_table(table: dict[str, Any], root: Path, where: str) -> Config:
+def parse_table(table: dict[str, Any], root: str, where: str) -> Config:
     unknown = [key for key in table if key not in KEYS]
     if unknown:
         plural = "s" if len(unknown) > 1 else ""
@@ -257,7 +263,7 @@ def _fail(where: str, expected: str) -> UsageError:
     return UsageError(f"{where} must be {expected}")
 
 
-def _code_list(value: Any, root: Path, where: str) -> tuple[str, ...]:
+def _code_list(value: Any, root: str, where: str) -> tuple[str, ...]:
     if not isinstance(value, list) or not all(isinstance(code, str) for code in value):
         raise _fail(where, "a list of rule codes")
     codes = tuple(code.strip().upper() for code in value)
@@ -265,7 +271,7 @@ def _code_list(value: Any, root: Path, where: str) -> tuple[str, ...]:
     return codes
 
 
-def _severity(value: Any, root: Path, where: str) -> Severity:
+def _severity(value: Any, root: str, where: str) -> Severity:
     if not isinstance(value, str):
         raise _fail(where, "error, warning or info")
     try:
@@ -274,8 +280,8 @@ def _severity(value: Any, root: Path, where: str) -> Severity:
         raise _fail(where, "error, warning or info") from None
 
 
-def _choice(choices: tuple[str, ...]) -> Callable[[Any, Path, str], str]:
-    def parse(value: Any, root: Path, where: str) -> str:
+def _choice(choices: tuple[str, ...]) -> Callable[[Any, str, str], str]:
+    def parse(value: Any, root: str, where: str) -> str:
         if value not in choices:
             raise _fail(where, " or ".join(choices))
         return str(value)
@@ -288,7 +294,7 @@ def _formats() -> tuple[str, ...]:
     return FORMATS
 
 
-def _format(value: Any, root: Path, where: str) -> str:
+def _format(value: Any, root: str, where: str) -> str:
     return _choice(_formats())(value, root, where)
 
 
@@ -299,7 +305,7 @@ def _table(value: Any, where: str) -> dict[str, Any]:
 
 
 def _per_file_ignores(
-    value: Any, root: Path, where: str
+    value: Any, root: str, where: str
 ) -> tuple[tuple[Glob, tuple[str, ...]], ...]:
     return tuple(
         (Glob(root, glob), _code_list(codes, root, f"{where}: {glob!r}"))
@@ -307,7 +313,7 @@ def _per_file_ignores(
     )
 
 
-def _severities(value: Any, root: Path, where: str) -> dict[str, Severity]:
+def _severities(value: Any, root: str, where: str) -> dict[str, Severity]:
     table = _table(value, where)
     check_codes(tuple(code.upper() for code in table), where)
     return {
@@ -315,20 +321,20 @@ def _severities(value: Any, root: Path, where: str) -> dict[str, Severity]:
     }
 
 
-def _path(value: Any, root: Path, where: str) -> str:
+def _path(value: Any, root: str, where: str) -> str:
     if not isinstance(value, str) or not value:
         raise _fail(where, "a path")
-    return os.path.normpath(root / os.path.expanduser(value))
+    return os.path.normpath(os.path.join(root, os.path.expanduser(value)))
 
 
-def _folder(value: Any, root: Path, where: str) -> str:
+def _folder(value: Any, root: str, where: str) -> str:
     path = _path(value, root, where)
     if not os.path.isdir(path):
         raise UsageError(f"{where}: {value!r}: no such folder")
     return path
 
 
-def _geometry(value: Any, root: Path, where: str) -> tuple[tuple[Glob, str], ...]:
+def _geometry(value: Any, root: str, where: str) -> tuple[tuple[Glob, str], ...]:
     entries = []
     for glob, spec in _table(value, where).items():
         if not isinstance(spec, str) or not spec:
@@ -338,7 +344,7 @@ def _geometry(value: Any, root: Path, where: str) -> tuple[tuple[Glob, str], ...
     return tuple(entries)
 
 
-_PARSERS: dict[str, Callable[[Any, Path, str], Any]] = {
+_PARSERS: dict[str, Callable[[Any, str, str], Any]] = {
     "select": _code_list,
     "ignore": _code_list,
     "per-file-ignores": _per_file_ignores,
@@ -356,11 +362,11 @@ class Resolver:
     """Finds and caches the configuration of each file of a run."""
 
     overrides: Config = field(default_factory=Config)
-    config_file: Path | None = None  # --config FILE: used for every path
+    config_file: str | None = None  # --config FILE: used for every path
     isolated: bool = False
     home_given: bool = False  # --paparazzi-home: a configured paparazzi-home is not used
     _by_folder: dict[str, Config] = field(default_factory=dict)
-    _by_file: dict[Path, Config] = field(default_factory=dict)
+    _by_file: dict[str, Config] = field(default_factory=dict)
 
     @classmethod
     def from_arguments(
@@ -375,7 +381,7 @@ class Resolver:
                     raise UsageError(f"--config {value}: only one configuration file can be given")
                 if isolated:
                     raise UsageError("--config FILE and --isolated cannot be combined")
-                config_file = Path(value)
+                config_file = os.path.normpath(value)
             elif "=" in value:
                 overrides = overrides.merged(parse_override(value))
             else:
@@ -388,16 +394,16 @@ class Resolver:
         folder = target if os.path.isdir(target) else os.path.dirname(target)
         config = self._by_folder.get(folder)
         if config is None:
-            config = self._by_folder[folder] = self._base(Path(folder)).merged(self.overrides)
+            config = self._by_folder[folder] = self._base(folder).merged(self.overrides)
         return config
 
-    def _base(self, folder: Path) -> Config:
+    def _base(self, folder: str) -> Config:
         if self.isolated:
             return Config()
         found = self.config_file or find_config(folder)
         if found is None:
             return Config()
-        key = found.resolve()
+        key = os.path.realpath(found)
         if key not in self._by_file:
             config = load_config(found)
             if not self.home_given:
@@ -406,7 +412,7 @@ class Resolver:
         return self._by_file[key]
 
 
-def check_home(config: Config, path: Path) -> None:
+def check_home(config: Config, path: str) -> None:
     """Raise a UsageError when the ``paparazzi-home`` of the configuration file ``path`` lies
     outside the file's folder and the git work tree holding it, and ``PAPARAZZI_HOME`` does
     not name that same folder: a repository's configuration must not let its includes probe
@@ -417,14 +423,14 @@ def check_home(config: Config, path: Path) -> None:
     environment = os.environ.get("PAPARAZZI_HOME")
     if environment and os.path.realpath(environment) == home:
         return
-    folder = os.path.realpath(path.parent)
+    folder = os.path.realpath(os.path.dirname(path))
     bounds = [folder, *_work_tree(folder)]
     if any(home == bound or home.startswith(os.path.join(bound, "")) for bound in bounds):
         return
     where = "repository" if len(bounds) > 1 else "folder"
     raise UsageError(
-        f"{config.source}: paparazzi-home {shown_path(Path(config.paparazzi_home))} lies "
-        f"outside its {where} {shown_path(Path(bounds[-1]))}, and a configuration file may "
+        f"{config.source}: paparazzi-home {shown_path(config.paparazzi_home)} lies "
+        f"outside its {where} {shown_path(bounds[-1])}, and a configuration file may "
         "send includes only into its own folder or repository; name that tree with "
         "--paparazzi-home or PAPARAZZI_HOME"
     )
@@ -433,8 +439,7 @@ def check_home(config: Config, path: Path) -> None:
 def _work_tree(folder: str) -> list[str]:
     """The git work tree holding ``folder`` (the nearest folder at or above it with a
     ``.git``), as a one-item list; empty outside any."""
-    here = Path(folder)
-    for candidate in (here, *here.parents):
-        if (candidate / ".git").exists():
-            return [str(candidate)]
+    for candidate in ancestors(folder):
+        if os.path.exists(os.path.join(candidate, ".git")):
+            return [candidate]
     return []

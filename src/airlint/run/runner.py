@@ -5,9 +5,9 @@ from __future__ import annotations
 import os
 import sys
 from collections.abc import Iterable, Iterator, Sequence
-from pathlib import Path
 
 from airlint.errors import UsageError
+from airlint.paths import ancestors, lexical, without_suffix
 from airlint.records import record, replace
 from airlint.rules.base import LintOptions, load_all
 from airlint.rules.engine import FileReport, lint_bytes
@@ -55,9 +55,7 @@ def discover(paths: list[str], errors: list[str], ignores: bool = True) -> list[
             targets.append(Target("-", True))
         elif os.path.isdir(path):
             before = len(errors)
-            found = sorted(
-                str(file) for file in _walk_xml(Path(path), errors, ignores) if _is_file(file)
-            )
+            found = sorted(file for file in _walk_xml(path, errors, ignores) if _is_file(file))
             if ignores:
                 found = _not_git_ignored(path, found)
             if not found and len(errors) == before:  # an unreadable folder says so already
@@ -117,11 +115,10 @@ def _not_git_ignored(folder: str, files: list[str]) -> list[str]:
 
 def _in_git_work_tree(folder: str) -> bool:
     """Whether a ``.git`` is in ``folder`` or above it (git itself is run only then)."""
-    here = Path(os.path.abspath(folder))
-    return any((candidate / ".git").exists() for candidate in (here, *here.parents))
+    return any(os.path.exists(os.path.join(here, ".git")) for here in ancestors(folder))
 
 
-def _walk_xml(root: Path, errors: list[str], ignores: bool = False) -> Iterator[Path]:
+def _walk_xml(root: str, errors: list[str], ignores: bool = False) -> Iterator[str]:
     """``*.xml`` files under ``root``, following symlinks only while they stay inside it: a
     link to a file or folder elsewhere (``x.xml -> /proc/self/environ``) is never read.
     With ``ignores``, hidden files and folders and ``node_modules`` below ``root`` are
@@ -132,7 +129,7 @@ def _walk_xml(root: Path, errors: list[str], ignores: bool = False) -> Iterator[
     """
     seen: set[tuple[int, int]] = set()
     inside = os.path.realpath(root)
-    stack = [str(root)]
+    stack = [lexical(root)]
     while stack:
         folder = stack.pop()
         try:
@@ -162,16 +159,13 @@ def _walk_xml(root: Path, errors: list[str], ignores: bool = False) -> Iterator[
             if ignores and name.startswith("."):
                 continue
             if name.endswith(".xml") and _within(os.path.join(folder, name), inside):
-                yield Path(folder) / name
+                yield lexical(os.path.join(folder, name))
         below = sorted(d for d in dirs if _within(os.path.join(folder, d), inside))
         stack.extend(os.path.join(folder, d) for d in reversed(below))
 
 
-def _is_file(path: Path) -> bool:
-    try:
-        return path.is_file()
-    except OSError:  # a name too long to stat, say
-        return False
+def _is_file(path: str) -> bool:
+    return os.path.isfile(path)  # False, too, for a name too long to stat
 
 
 def _within(path: str, root: str) -> bool:
@@ -183,7 +177,7 @@ def sidecar_for(path: str) -> str | None:
     """The ``<stem>.geometry.toml`` beside an airframe, if it exists."""
     if path == "-":
         return None
-    candidate = Path(path).with_suffix("").as_posix() + SIDECAR_SUFFIX
+    candidate = without_suffix(path) + SIDECAR_SUFFIX
     return candidate if os.path.isfile(candidate) else None
 
 

@@ -10,7 +10,6 @@ from __future__ import annotations
 import os
 from collections.abc import Callable
 from functools import cached_property
-from pathlib import Path
 
 from airlint.errors import UsageError
 from airlint.findings import Severity
@@ -136,7 +135,7 @@ def _by_glob(config: Config, where: str) -> tuple[tuple[str, ...], str | None]:
     layout its geometry globs declare for it (the file's real path is found only for them)."""
     if not (config.per_file_ignores or config.geometry):
         return (), None
-    file = Path(os.path.realpath(where))
+    file = os.path.realpath(where)
     ignored = tuple(
         code
         for glob, codes in config.per_file_ignores or ()

@@ -18,7 +18,6 @@ import functools
 import io
 import os
 import re
-from pathlib import Path
 
 from airlint.records import field, record
 from airlint.source.scanner import Document
@@ -80,11 +79,11 @@ def doctype(document: Document) -> Doctype | None:
     return Doctype(root, system, begin, end, start, start + len(literal) - 2)
 
 
-def dtd_path(airframe: str, system: str) -> Path:
+def dtd_path(airframe: str, system: str) -> str:
     """Where xml-light looks for the DTD: ``system`` glued to the airframe's folder, even when
     it is absolute (``Xml.parse_file`` does ``dirname f ^ "/" ^ file``)."""
     folder = os.path.dirname(airframe)
-    return Path(system if folder in ("", ".") else folder + "/" + system)
+    return system if folder in ("", ".") else folder + "/" + system
 
 
 # -- The model xml-light proves with ----------------------------------------------------------
@@ -141,7 +140,7 @@ class Dtd:
     """A DTD as xml-light's prover sees it: names are upper-cased (xml-light compares element
     and attribute names case-insensitively). ``path`` is where it was read from."""
 
-    path: Path
+    path: str
     elements: dict[str, ElementDecl] = field(default_factory=dict)
     attributes: dict[str, dict[str, AttributeDecl]] = field(default_factory=dict)
     attlist_lines: dict[str, int] = field(default_factory=dict)
@@ -158,7 +157,7 @@ class Dtd:
 class DtdError:
     """xml-light cannot use the DTD at all: ``message`` says why (``line`` of the DTD, or 0)."""
 
-    path: Path
+    path: str
     message: str
     line: int = 0
 
@@ -179,13 +178,13 @@ _loaded: dict[tuple[str, int, int, int, int], Dtd | DtdError] = {}
 mostly share one DTD, read once."""
 
 
-def load_dtd(path: Path) -> Dtd | DtdError:
+def load_dtd(path: str) -> Dtd | DtdError:
     """Read the DTD at ``path`` into xml-light's model, or say why xml-light cannot use it."""
     try:
-        status = path.stat()
+        status = os.stat(path)
     except OSError as error:
         return DtdError(path, f"the DTD cannot be read: {error.strerror or error}")
-    key = (str(path), status.st_dev, status.st_ino, status.st_size, status.st_mtime_ns)
+    key = (path, status.st_dev, status.st_ino, status.st_size, status.st_mtime_ns)
     loaded = _loaded.get(key)
     if loaded is None:
         if len(_loaded) >= 64:
@@ -194,12 +193,13 @@ def load_dtd(path: Path) -> Dtd | DtdError:
     return loaded
 
 
-def _read_dtd(path: Path, size: int) -> Dtd | DtdError:
+def _read_dtd(path: str, size: int) -> Dtd | DtdError:
     """:func:`load_dtd` without the memo."""
     try:
         if size > MAX_DTD_BYTES:
             return DtdError(path, "the DTD is unreasonably large")
-        data = path.read_bytes()
+        with open(path, "rb") as file:
+            data = file.read()
     except OSError as error:
         return DtdError(path, f"the DTD cannot be read: {error.strerror or error}")
     return _parse_dtd(path, data)
@@ -215,11 +215,11 @@ def internal_dtd(document: Document, declared: Doctype) -> Dtd | DtdError:
     return _parse_dtd(INTERNAL_SUBSET, head + data[opening + 1 : closing])
 
 
-INTERNAL_SUBSET = Path("the DOCTYPE's internal subset")
+INTERNAL_SUBSET = "the DOCTYPE's internal subset"
 """The path an internal subset's DTD is said to come from."""
 
 
-def _parse_dtd(path: Path, data: bytes) -> Dtd | DtdError:
+def _parse_dtd(path: str, data: bytes) -> Dtd | DtdError:
     """The DTD text ``data`` (read from ``path``) in xml-light's model."""
     attdefs = re.compile(_ATTDEF).finditer
     blanked = re.compile(_COMMENT, re.DOTALL).sub(
@@ -300,7 +300,7 @@ its content particle, and its attributes (name, type, default, default value, en
 libxml2's order."""
 
 
-def _libxml2_declarations(path: Path, data: bytes) -> list[Declared] | DtdError:
+def _libxml2_declarations(path: str, data: bytes) -> list[Declared] | DtdError:
     """The declarations of ``data`` as libxml2 (lxml) reads them, or why it cannot."""
     from lxml import etree  # noqa: PLC0415 (lxml: libxml2's DTD reader, for unusual DTDs only)
 

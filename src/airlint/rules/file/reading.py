@@ -8,9 +8,10 @@ proves the file against it as xml-light does (AL006, AL007).
 
 from __future__ import annotations
 
-from pathlib import Path
+import os
 
 from airlint.model.includes import IncludeWalk, locate_home, walk_includes
+from airlint.paths import within
 from airlint.records import field, record, replace
 from airlint.source.dtd import (
     INTERNAL_SUBSET,
@@ -173,7 +174,7 @@ class DtdProof:
 
     state: str
     doctype: Doctype | None = None
-    path: Path | None = None
+    path: str | None = None
     rejections: list[Rejection] = field(default_factory=list)
     error: DtdError | None = None
 
@@ -193,10 +194,9 @@ def dtd_proof(context: Context) -> DtdProof:
         return DtdProof("none", declared)
     path = dtd_path(context.path, declared.system)
     home = locate_home(context.path, context.options.paparazzi_home)
-    found = path.is_file()
+    found = os.path.isfile(path)
     if found and home is not None:  # never read beyond the tree airlint was given
-        real = path.resolve()
-        found = home.path in (real, *real.parents)
+        found = within(os.path.realpath(path), home.path)
     if not found:
         if home is None or not home.complete:
             context.notes.add(DTD_UNCHECKED)
@@ -208,7 +208,7 @@ def dtd_proof(context: Context) -> DtdProof:
     return _proved(context, loaded, declared, path)
 
 
-def _proved(context: Context, dtd: Dtd, declared: Doctype, path: Path) -> DtdProof:
+def _proved(context: Context, dtd: Dtd, declared: Doctype, path: str) -> DtdProof:
     from airlint.source.dtdprove import prove  # noqa: PLC0415 (only where a DTD is read)
 
     return DtdProof("proved", declared, path, prove(context.document, dtd, declared))
@@ -234,7 +234,7 @@ def dtd_identity(path: str, data: bytes, configured: str | None) -> str | None:
             return None
         system = match.group(1)[1:-1].decode("ascii")
         try:
-            status = dtd_path(path, system).stat()
+            status = os.stat(dtd_path(path, system))
             parts.append(f"{system}:{status.st_ino}:{status.st_size}:{status.st_mtime_ns}")
         except (OSError, ValueError):
             parts.append(f"{system}:absent")

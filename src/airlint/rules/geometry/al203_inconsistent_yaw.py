@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from pathlib import PurePath
+import os
 
 from airlint.analysis.coaxial import weaker_groups, weaker_rotors
 from airlint.analysis.judgements import Implied, judge_tables
@@ -11,6 +11,7 @@ from airlint.findings import Severity
 from airlint.math.conventions import ENTRY_TOLERANCE
 from airlint.math.linalg import Matrix
 from airlint.model.mixing import ARRAY_NAMES
+from airlint.paths import lexical
 from airlint.rules.base import Context, FixAvailability, Rule
 
 TYPE_CHECKING = False
@@ -102,7 +103,7 @@ def coaxial_message(rotors: ImpliedRotors, path: str) -> str:
         factor = f"`thrust = {ratio}` for {'it' if len(weak) == 1 else 'them'}"
     else:
         factor = "their `thrust` factors"
-    name = PurePath(path).name
+    name = os.path.basename(lexical(path))
     where = f"{name[:-4]}.geometry.toml" if name.endswith(".xml") else "a geometry file"
     return f"{message}; declare {factor} in {where} to have the table checked exactly"
 
