@@ -7,7 +7,9 @@ Prints the figures of the performance table (README, "Performance"), cold runs (
 - the cost of ``airlint check FILE`` over ``python -c pass`` for one airframe with a mixing
   table (target: at most +60 ms) and one without (target: at most +40 ms), run in a folder of
   their own with no configuration, as in a Paparazzi checkout (a ``pyproject.toml`` with a
-  ``[tool.airlint]`` table adds the TOML parser, about 3 ms);
+  ``[tool.airlint]`` table adds the TOML parser, about 3 ms), and apart from those, one in a
+  whole Paparazzi tree, whose DOCTYPE's DTD is read and proved, as a pre-commit hook there
+  checks it;
 - the default ``-j`` on one folder of about 100 files against ``-j 1`` (never slower);
 - apart from those, ``fix --diff`` over the same files with the default ``-j`` and ``-j 1``;
 - airlint's peak memory on the whole corpus in one process (target: at most 60 MB);
@@ -37,6 +39,8 @@ FIXTURES = ROOT / "fixtures" / "airframes"
 CORPUS = ROOT.parent / "shared" / "corpus" / "paparazzi" / "conf" / "airframes"
 SMALL_PLAIN = ROOT / "fixtures" / "airframes" / "AL001_xml_not_well_formed_pass.xml"
 SMALL_TABLE = ROOT / "fixtures" / "airframes" / "AL101_coef_count_pass.xml"
+SMALL_WITH_DTD = ROOT / "fixtures" / "airframes" / "AL006_dtd_rejects_v6_pass.xml"
+DTD = ROOT / "fixtures" / "airframes" / "dtd" / "v6" / "airframe.dtd"
 
 
 def wall(command: list[str], cwd: str | None = None) -> tuple[float, float]:
@@ -119,21 +123,30 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory() as alone:  # as in a Paparazzi checkout: no pyproject
         for small in (SMALL_PLAIN, SMALL_TABLE):
             shutil.copyfile(small, Path(alone) / small.name)
+        tree = Path(alone) / "paparazzi"  # a whole tree: the DOCTYPE's DTD is read and proved
+        for part in ("conf/airframes", "conf/modules", "sw"):
+            (tree / part).mkdir(parents=True)
+        shutil.copyfile(DTD, tree / "conf" / "airframes" / "airframe.dtd")
+        text = SMALL_WITH_DTD.read_text(encoding="utf-8")
+        in_tree = tree / "conf" / "airframes" / "with_dtd.xml"
+        in_tree.write_text(text.replace("dtd/v6/airframe.dtd", "airframe.dtd"), encoding="utf-8")
         start_up = alternate(
             {
                 "plain": [*airlint, SMALL_PLAIN.name],
                 "table": [*airlint, SMALL_TABLE.name],
+                "tree": [*airlint, str(in_tree)],
                 "python": [sys.executable, "-c", "pass"],
             },
             runs * 4,
             cwd=alone,
         )
     for name, what, target in (
-        ("table", "one airframe with a mixing table", 60),
-        ("plain", "one airframe without a mixing table", 40),
+        ("table", "one airframe with a mixing table", "(target <= +60 ms)"),
+        ("plain", "one airframe without a mixing table", "(target <= +40 ms)"),
+        ("tree", "one without a table in a Paparazzi tree, its DTD proved", "(apart)"),
     ):
         overhead = (start_up[name][0] - start_up["python"][0]) * 1000
-        print(f"{what}: +{overhead:.0f} ms over python -c pass (target <= +{target} ms)")
+        print(f"{what}: +{overhead:.0f} ms over python -c pass {target}")
 
     count = len(list(folder.rglob("*.xml")))
     pool = alternate(
