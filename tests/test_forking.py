@@ -97,6 +97,18 @@ def test_stopping_early_stops_the_workers() -> None:
     assert _children() == before
 
 
+def test_without_a_process_to_fork_the_items_are_computed_here(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    def refuse() -> int:
+        raise BlockingIOError(11, "Resource temporarily unavailable")
+
+    monkeypatch.setattr(os, "fork", refuse)
+    assert list(fork_map(30, lambda index: index + 1, 2, _lost)) == [
+        (index, index + 1) for index in range(30)
+    ]
+
+
 def test_a_run_names_the_file_whose_worker_ended(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(runner, "BYTES_PER_WORKER", 1)  # the fixtures alone get workers
     targets = [Target(str(path), True) for path in sorted(FIXTURES.glob("*.xml"))[:40]]

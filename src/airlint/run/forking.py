@@ -62,15 +62,16 @@ def fork_map(
     live: dict[Connection, _Worker] = {}
     following = 0
     try:
-        for _ in range(min(workers, len(work))):
-            _feed(_spawn(live, run), work)
+        with contextlib.suppress(OSError):  # a process limit: as many workers as it allows
+            for _ in range(min(workers, len(work))):
+                _feed(_spawn(live, run), work)
         while following < count:
             if live:
                 for ready in wait(list(live)):
                     _receive(live, live[ready], work, done, lost, run)  # type: ignore[index]
-            else:  # no worker could be forked: nothing is left to lint the rest
+            else:  # no worker could be forked: the rest is computed in this process
                 for index in (index for chunk in work for index in chunk):
-                    done[index] = lost(index, "no worker process could be started to lint it")
+                    done[index] = run(index)
                 work.clear()
             while following in done:
                 yield following, done.pop(following)
@@ -84,7 +85,12 @@ def _spawn(live: dict[Connection, _Worker], run: Callable[[int], object]) -> _Wo
     each worker sees the end of its own task pipe when the parent goes."""
     task_reader, task_writer = Pipe(duplex=False)
     result_reader, result_writer = Pipe(duplex=False)
-    pid = os.fork()
+    try:
+        pid = os.fork()
+    except OSError:
+        for end in (task_reader, task_writer, result_reader, result_writer):
+            end.close()
+        raise
     if pid == 0:  # the worker: answer until told to stop, then leave without cleanup
         code = 1
         try:
