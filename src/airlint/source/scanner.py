@@ -603,7 +603,6 @@ def _fast_build(document: Document) -> bool:
     table = ElementTable(len(data))
     stack: list[int] = []  # the open elements' indices
     open_element, ends, self_closed = table.open, table.ends, table.self_closing
-    close_starts, close_ends, after = table.close_starts, table.close_ends, table.after
     start_match = _START_TAG_RE.match
     name_of = _NAME_RE.match
     find = data.find
@@ -630,10 +629,7 @@ def _fast_build(document: Document) -> bool:
                 raise _NotFast
             end, self_closing = closing
             name = data[position + 1 : head.end()].decode("ascii")
-        if spans and position < spans[-1]:
-            raise _NotFast
-        spans.append(position)
-        spans.append(end)
+        mark(position, end)
         stack.append(open_element(name, position, end, stack[-1] if stack else -1, self_closing))
 
     def end(_name: str) -> None:
@@ -644,13 +640,8 @@ def _fast_build(document: Document) -> bool:
                 raise _NotFast
             return
         close = find(b">", position) + 1
-        if close <= position or position < spans[-1]:
-            raise _NotFast
-        spans.append(position)
-        spans.append(close)
-        close_starts[index] = position
-        close_ends[index] = close
-        after[index] = table.count
+        mark(position, close)
+        table.close(index, position, close)
 
     def closed_by(terminator: bytes) -> None:
         position = parser.CurrentByteIndex
