@@ -22,7 +22,7 @@ from airlint import toml
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.math.conventions import NORMALIZATIONS
-from airlint.paths import ancestors, relative
+from airlint.paths import ancestors, relative, within
 from airlint.records import field, fields, record, replace
 from airlint.reporters import FORMATS
 from airlint.rules.base import rule_codes
@@ -425,7 +425,7 @@ def check_home(config: Config, path: str) -> None:
         return
     folder = os.path.realpath(os.path.dirname(path))
     bounds = [folder, *_work_tree(folder)]
-    if any(home == bound or home.startswith(os.path.join(bound, "")) for bound in bounds):
+    if any(within(home, bound) for bound in bounds):
         return
     where = "repository" if len(bounds) > 1 else "folder"
     raise UsageError(

@@ -7,7 +7,7 @@ import sys
 from collections.abc import Iterable, Iterator, Sequence
 
 from airlint.errors import UsageError
-from airlint.paths import ancestors, lexical, without_suffix
+from airlint.paths import ancestors, lexical, within, without_suffix
 from airlint.records import record, replace
 from airlint.rules.base import LintOptions, load_all
 from airlint.rules.engine import FileReport, lint_bytes
@@ -86,7 +86,7 @@ def _symlink_outside(path: str) -> str | None:
     if real == os.path.normpath(os.path.abspath(path)):
         return None
     roots = (os.path.realpath(os.curdir), os.path.realpath(os.path.dirname(path) or os.curdir))
-    return None if any(_within(real, root) for root in roots) else real
+    return None if any(within(real, root) for root in roots) else real
 
 
 def _not_git_ignored(folder: str, files: list[str]) -> list[str]:
@@ -158,9 +158,9 @@ def _walk_xml(root: str, errors: list[str], ignores: bool = False) -> Iterator[s
         for name in files:
             if ignores and name.startswith("."):
                 continue
-            if name.endswith(".xml") and _within(os.path.join(folder, name), inside):
+            if name.endswith(".xml") and _leads_inside(os.path.join(folder, name), inside):
                 yield lexical(os.path.join(folder, name))
-        below = sorted(d for d in dirs if _within(os.path.join(folder, d), inside))
+        below = sorted(d for d in dirs if _leads_inside(os.path.join(folder, d), inside))
         stack.extend(os.path.join(folder, d) for d in reversed(below))
 
 
@@ -168,9 +168,9 @@ def _is_file(path: str) -> bool:
     return os.path.isfile(path)  # False, too, for a name too long to stat
 
 
-def _within(path: str, root: str) -> bool:
-    real = os.path.realpath(path)
-    return real == root or real.startswith(root.rstrip(os.sep) + os.sep)
+def _leads_inside(path: str, root: str) -> bool:
+    """Whether ``path``, its symlinks followed, is the real folder ``root`` or below it."""
+    return within(os.path.realpath(path), root)
 
 
 def sidecar_for(path: str) -> str | None:
