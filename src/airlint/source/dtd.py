@@ -291,13 +291,12 @@ def _parse_dtd(path: str, data: bytes) -> Dtd | DtdError:
     return dtd
 
 
+# An element declaration as libxml2 reports it: the name as written, its content type (empty,
+# any, mixed, element, or undefined for one only an ATTLIST names), its content particle, and
+# its attributes (name, type, default, default value, enumeration) in libxml2's order.
 if TYPE_CHECKING:
     Attributes = list[tuple[str, str, str, Optional[str], tuple[str, ...]]]
     Declared = tuple[str, str, Optional[Particle], Attributes]
-"""An element declaration as libxml2 reports it: the name as written, its content type
-(``empty``, ``any``, ``mixed``, ``element``, or ``undefined`` for one only an ATTLIST names),
-its content particle, and its attributes (name, type, default, default value, enumeration) in
-libxml2's order."""
 
 
 def _libxml2_declarations(path: str, data: bytes) -> list[Declared] | DtdError:
@@ -336,7 +335,8 @@ def _plain_declarations(data: bytes) -> list[Declared] | None:
     instruction, an entity or conditional section, a comment holding ``--``, a name that is
     not ASCII or has a prefix, attribute types other than CDATA, ID, IDREF, NMTOKEN and
     enumerations, a default value with a reference or a blank other than a space or for a type
-    other than CDATA, an ATTLIST before or without its element. A property test compares both readers on generated DTDs."""
+    other than CDATA, an ATTLIST before or without its element. A property test compares both
+    readers on generated DTDs."""
     position, end = 0, len(data)
     order: list[str] = []
     elements: dict[str, tuple[str, Particle | None]] = {}
@@ -391,24 +391,10 @@ class _PlainPatterns:
         ).match
         self.token = re.compile(blank + rb"*(" + name + rb"|#PCDATA|[(),|?*+])").match
         self.attdef = re.compile(
-            blank
-            + rb"+("
-            + name
-            + rb")"
-            + blank
-            + rb"+(CDATA|IDREF|ID|NMTOKEN|\("
-            + blank
-            + rb"*[-A-Za-z0-9_.:]+(?:"
-            + blank
-            + rb"*\|"
-            + blank
-            + rb"*[-A-Za-z0-9_.:]+)*"
-            + blank
-            + rb"*\))"
-            + blank
-            + rb"+(#REQUIRED|#IMPLIED|(?:#FIXED"
-            + blank
-            + rb"+)?(?:\"([^\"]*)\"|'([^']*)'))"
+            rb"%(s)s+(%(name)s)"
+            rb"%(s)s+(CDATA|IDREF|ID|NMTOKEN|\(%(s)s*%(token)s(?:%(s)s*\|%(s)s*%(token)s)*%(s)s*\))"
+            rb"%(s)s+(#REQUIRED|#IMPLIED|(?:#FIXED%(s)s+)?(?:\"([^\"]*)\"|'([^']*)'))"
+            % {b"s": blank, b"name": name, b"token": rb"[-A-Za-z0-9_.:]+"}
         ).match
         self.tail = re.compile(blank + rb"*\Z").match
 
@@ -445,7 +431,7 @@ def _tokens(body: bytes) -> list[bytes] | None:
 
 def _mixed(tokens: list[bytes]) -> tuple[str, Particle | None] | None:
     """``(#PCDATA)``, ``(#PCDATA)*`` or ``(#PCDATA|a|b)*``."""
-    if tokens in ([b"(", b"#PCDATA", b")"],):
+    if tokens == [b"(", b"#PCDATA", b")"]:
         return "mixed", Particle("pcdata")
     if tokens == [b"(", b"#PCDATA", b")", b"*"]:
         return "mixed", Particle("star", items=(Particle("pcdata"),))
