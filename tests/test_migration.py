@@ -22,7 +22,7 @@ from airlint.model.mixing import mixing_tables
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import lint_bytes
 from airlint.source.scanner import Document
-from tests.conftest import CORPUS, FIXTURES, ROOT
+from tests.conftest import CORPUS, FIXTURES, ROOT, run_cli
 
 OUTCOMES = ROOT / "tests" / "corpus" / "migration_outcomes.toml"
 NAMED_CODE = re.compile(r"\[(AL\d{3})\]")
@@ -143,12 +143,21 @@ def test_front_rotor_cw_is_not_renamed() -> None:
 
 
 def test_pwm_supervision_gives_the_per_axis_gain_factor() -> None:
-    message = migration(fixture("pwm_supervision")).message
+    data = re.sub(rb"    <define name=\"STOP_MOTOR\".*\n", b"", fixture("pwm_supervision"))
+    message = migration(data).message
     undone = section(message, "left undone")
     assert "actuators_pwm_supervision.c doubled roll, pitch and yaw" in undone
     # 2 x 9600 / (1900 - 1100) for the attitude axes; 9600 x ((1900 - 1100) / 200) / 800
     assert "roll x24, pitch x24, yaw x24 and the thrust x48" in undone
     assert "if the file predates 2012-03-22" in undone  # a <subsystem> file does not show its date
+
+
+def test_stop_motor_shows_the_code_of_2012_with_gains_x1() -> None:
+    # only the supervision.c of the +-9600 commands read STOP_MOTOR
+    message = migration(fixture("pwm_supervision")).message
+    assert "the loop gains stay x1 on every axis" in section(message, "left undone")
+    assert "for the code of 2012-03-22 to 2012-10-18" in section(message, "did")
+    assert "doubled" not in message
 
 
 def test_a_booz2_makefile_airframe_is_from_before_the_pprz_range() -> None:
@@ -260,6 +269,30 @@ def test_every_fixture_keeps_the_check_promise() -> None:
             assert_check_promise(data, applied.fix, outcome.data)
 
 
+@pytest.mark.parametrize("diff", [True, False])
+def test_fix_explains_each_migration_on_stderr(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], diff: bool
+) -> None:
+    path = tmp_path / "mkk.xml"
+    path.write_bytes(fixture("booz2_mkk"))
+    status, out, err = run_cli(
+        capsys, "fix", "--unsafe-fixes", *(["--diff"] if diff else []), str(path)
+    )
+    assert ("+++ b/" in out) == diff and status == (1 if diff else 0)
+    lines = err.splitlines()
+    assert lines[0].startswith(f"airlint: migration: {path}:") and "AL109 migrate" in lines[0]
+    parts = [line.split(":")[0].strip() for line in lines if line.startswith("  did")]
+    assert parts == ["did"]
+    explained = " ".join(line.strip() for line in lines)
+    for told in ("left undone:", "roll x46.2", 'driver="Mkk"', "proven on 2000 seeded commands"):
+        assert told in explained
+    assert "[check does not report this]" in explained
+    # --show-fixes lists it once, as before
+    path.write_bytes(fixture("booz2_mkk"))
+    err = run_cli(capsys, "fix", "--unsafe-fixes", "--show-fixes", "--diff", str(path))[2]
+    assert "airlint: migration:" not in err and err.count("AL109 migrate") == 1
+
+
 # --- the reviewed corpus run --------------------------------------------------------------------------
 
 
@@ -300,6 +333,8 @@ def test_corpus_migration_matches_its_review(entry: dict[str, str]) -> None:
     assert _outcome_of(fix) == entry["outcome"], fix.message
     assert entry["expect"] in fix.message, fix.message
     assert entry["verdict"] != "wrong"
+    if entry["outcome"] == "migrated":  # every migration offered passed the proof
+        assert "proven on 2000 seeded commands, armed and disarmed" in fix.message
     if fix.edits:
         outcome = migrate(data)
         (applied,) = outcome.applied

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
+import textwrap
 
 from airlint import reporters
 from airlint.commands.check import add_lint_arguments, add_report_arguments, settings_from
@@ -94,6 +96,21 @@ def _write_stdout(data: bytes) -> None:
     sys.stdout.buffer.flush()
 
 
+MIGRATION_CODE = "AL109"
+_PARTS_RE = re.compile(r"; (?=(?:did|refused|left undone): )")
+
+
+def _explain(path: str, line: int, message: str) -> None:
+    """A migration on stderr: its target, then what it did, refused and left for the user to
+    check before flying (gain factors, disarmed values), one part a paragraph."""
+    head, *parts = _PARTS_RE.split(escape_path(message, percent=False))
+    print(f"airlint: migration: {path}:{line}: {MIGRATION_CODE} {head}", file=sys.stderr)
+    for part in parts:
+        print(
+            textwrap.fill(part, 100, initial_indent="  ", subsequent_indent="    "), file=sys.stderr
+        )
+
+
 def _report(settings: Settings, targets: list[Target], totals: FixRun) -> None:
     """Fixes applied (--show-fixes), remaining findings, errors and a summary line."""
 
@@ -109,6 +126,11 @@ def _report(settings: Settings, targets: list[Target], totals: FixRun) -> None:
                     f"{escape_path(applied.fix.message, percent=False)}",
                     file=listing,
                 )
+    else:  # a migration is always explained where the user looks, with --diff too
+        for outcome in totals.outcomes:
+            for applied in outcome.applied:
+                if MIGRATION_CODE in applied.codes.split(","):
+                    _explain(escape_path(outcome.path), applied.line, applied.fix.message)
     for outcome in totals.outcomes:  # a refused fix is always said, with what it would bring
         for refused in outcome.refused:
             codes = ",".join(sorted({finding.code for finding in refused.findings}))

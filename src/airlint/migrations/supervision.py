@@ -26,6 +26,14 @@ import re
 from collections.abc import Iterator
 from pathlib import Path
 
+from airlint.analysis.legacy_proof import (
+    TOLERANCE,
+    Target,
+    describe,
+    legacy_path,
+    target_path,
+)
+from airlint.analysis.legacy_proof import prove as prove_paths
 from airlint.findings import Edit, Fix
 from airlint.migrations.presets import preset_table
 from airlint.migrations.style import (
@@ -38,7 +46,14 @@ from airlint.migrations.style import (
     rename_name,
     style_of,
 )
-from airlint.model.airframe import MIXING_PREFIX, SUPERVISION_PREFIX, Airframe, Define, Servo
+from airlint.model.airframe import (
+    MIXING_PREFIX,
+    SUPERVISION_PREFIX,
+    Airframe,
+    Define,
+    Servo,
+    build,
+)
 from airlint.model.mixing import PRESET_NAMES, RUN_CALL, MixingTable
 from airlint.model.positions import from_signs, name_position
 from airlint.records import record
@@ -63,6 +78,14 @@ SUPERVISION_DRIVERS = ("pwm_supervision", "mkk", "asctec_v2")
 DRIVER_UNITS = {"pwm_supervision": "µs", "pwm": "µs", "mkk": "0..255", "asctec_v2": "0..255"}
 MIXER_DRIVERS = ("pwm", "mkk", "asctec_v2")
 """Servo drivers of a firmware that already runs motor_mixing."""
+SERVO_DRIVERS = {"mkk": "Mkk", "asctec_v2": "Asctec_v2"}
+"""The ``<servos driver>`` that v5 gives each I2C ESC driver (``Actuator<driver>Set``)."""
+V5_ACTUATORS = {
+    "mkk": '<subsystem name="actuators" type="mkk"/>',
+    "asctec_v2": '<subsystem name="actuators" type="asctec_v2"/>',
+}
+PROOF_COUNT = 2000
+ERA_TEXT = {"2010": "before 2012-03-22", "2012": "of 2012-03-22 to 2012-10-18"}
 OTHER_DRIVERS = {
     "skiron": "actuators_skiron.c runs supervision.c but sends output i to byte "
     "ACTUATORS_SKIRON_IDX[i] of one I2C frame; no servo driver is known that keeps that mapping "
@@ -164,6 +187,7 @@ class _Migration:
         self.limits: tuple[float, float] | None = None  # MIN_MOTOR, MAX_MOTOR once moved
         self.driver = Driver("", "", "")
         self.modern = False  # the firmware already loads motor_mixing as a <module>
+        self.eras: tuple[str, ...] = ("2010", "2012")  # the supervision.c the build may have run
         self.call = ERA_CALL
 
     def run(self) -> Fix:
@@ -171,6 +195,10 @@ class _Migration:
             self.driver = self.check_driver()
         except _Refused as refusal:
             return Fix("unsafe", f"no migration: {refusal}", ())
+        if self.driver.era.startswith("booz2"):
+            self.eras = ("2010",)
+        elif self.section.lookup("STOP_MOTOR") is not None:
+            self.eras = ("2012",)  # only the supervision.c of the +-9600 commands reads it
         self.rename_section()
         referenced = self.rewrite_laws()
         motors, why = self.motor_servos(referenced)
@@ -183,9 +211,15 @@ class _Migration:
         if not referenced and motors:
             wired = self.add_laws(motors)
         if wired and motors:
+            self.set_driver(motors)
             self.name_notes(motors)
         self.rewrite_references()
+        self.firmware_note()
         self.notes(wired)
+        if wired and motors:
+            failed = self.prove()
+            if failed is not None:
+                return Fix("unsafe", f"no migration: {failed}", ())
         target = TARGET_NOW if self.modern else TARGET
         message = f"migrate SUPERVISION_ to MOTOR_MIXING_ for {target}; did: " + "; ".join(
             self.done
@@ -297,6 +331,13 @@ class _Migration:
                 self.refused.append(
                     f"{define.name} {value} became a comment: it is in driver units, {new} is in "
                     f"pprz units (x9600 / (MAX_MOTOR - MIN_MOTOR)) and {why}"
+                )
+                continue
+            if self.eras == ("2012",):
+                self.edits.append(rename_name(self.document, define, new))
+                self.done.append(
+                    f"{define.name} {value} -> {new} {value} (pprz units already: the "
+                    "supervision.c that reads STOP_MOTOR took the commands in +-9600)"
                 )
                 continue
             low, high = self.limits
@@ -473,29 +514,36 @@ class _Migration:
                 "the build stops with #error until they are [AL105]"
             )
         if usable and "STOP_MOTOR" not in values:
-            self.check_stopped(motors)
+            self.check_stopped(motors, _number(values.get("MIN_MOTOR", "")))
         low = _number(values.get("MIN_MOTOR", ""))
         high = _number(values.get("MAX_MOTOR", ""))
         if usable and low is not None and high is not None and high > low:
             self.limits = (low, high)
 
-    def check_stopped(self, motors: list[Servo]) -> None:
+    def check_stopped(self, motors: list[Servo], idle: float | None) -> None:
         """Disarmed, supervision.c wrote 0 (pwm_supervision: PWM_OFF 1000 µs); motor_mixing
-        writes STOP_MOTOR -9600, which the laws map to the servo's min."""
+        writes STOP_MOTOR -9600, which the laws map to the servo's min: the min becomes the
+        old value, so the motors stay stopped as before."""
         if self.driver.era == MIXER_ERA:
             return
         stopped = 1000.0 if self.driver.name == "pwm_supervision" else 0.0
-        other = [
-            f"{servo.name} min {_text(number)}"
-            for servo in motors
-            if (number := _number((servo.field("min") or "").strip())) is not None
-            and number != stopped
-        ]
-        if other:
+        changed = []
+        if idle is not None and idle < stopped:
             self.undone.append(
-                f"disarmed motors got {_text(stopped)} from the old driver and now get the servo "
-                f"min: {', '.join(other)}; set min to {_text(stopped)} to keep them stopped "
-                f"{UNREPORTED}"
+                f"disarmed, the old driver sent {_text(stopped)}, above the idle MIN_MOTOR "
+                f"{_text(idle)}: one servo min cannot give both {UNREPORTED}"
+            )
+            return
+        for servo in motors:
+            number = _number((servo.field("min") or "").strip())
+            if number != stopped:
+                self._set_field(servo, "min", _text(stopped))
+                was = servo.field("min")
+                changed.append(f"{servo.name} (was {was.strip()})" if was else servo.name)
+        if changed:
+            self.done.append(
+                f"min {_text(stopped)} for {', '.join(changed)}: disarmed, the old driver sent "
+                f"{_text(stopped)} and motor_mixing's stop now sends the servo min"
             )
 
     def _unit_mismatch(self, motors: list[Servo], values: dict[str, str]) -> str | None:
@@ -573,6 +621,102 @@ class _Migration:
         block = [indent + b"<command_laws>", *inner, indent + b"</command_laws>"]
         return Edit(servos.outer_end, servos.outer_end, b"".join(eol + line for line in block))
 
+    def set_driver(self, motors: list[Servo]) -> None:
+        """The I2C ESC drivers read only the servos of a ``<servos driver="...">`` block of their
+        name; v5 gives a block without one the board's Default driver (PWM on the Lisa boards)."""
+        want = SERVO_DRIVERS.get(self.driver.name)
+        if want is None:
+            return
+        blocks = {
+            element.start: element
+            for servo in motors
+            for element in self.airframe.servos_elements
+            if element.start <= servo.element.start < element.outer_end
+        }
+        starts = {servo.element.start for servo in motors}
+        block = next(iter(blocks.values())) if len(blocks) == 1 else None
+        others = [c for c in block.children if c.name == "servo"] if block else []
+        if block is None or {c.start for c in others} != starts:
+            self.undone.append(
+                f"the motor servos share their <servos> block with other servos, or span several: "
+                f'move {", ".join(s.name for s in motors)} into their own <servos driver="{want}"> '
+                f"block {UNREPORTED}"
+            )
+            return
+        current = block.attr("driver")
+        if current is not None and current.value == want:
+            return
+        if current is not None:
+            self.edits.append(replace_value(self.document, current, want))
+        else:
+            at = block.start + 1 + len(block.name)
+            q = block.attributes[0].quote.decode("ascii") if block.attributes else '"'
+            self.edits.append(Edit(at, at, f" driver={q}{want}{q}".encode("ascii")))
+        self.done.append(
+            f'motor servos under <servos driver="{want}"> ({self.driver.name}: without it v5 sends '
+            "them to the board's Default driver, PWM on the Lisa boards, and the ESCs get nothing)"
+        )
+
+    def firmware_note(self) -> None:
+        """What v5 loads for the driver (actuators_mkk.makefile, actuators_asctec_v2.makefile)."""
+        form = V5_ACTUATORS.get(self.driver.name)
+        if form is None or self.driver.era == MIXER_ERA:
+            return
+        if not self.driver.era.startswith("booz2"):  # the booz2 note names the form
+            self.done.append(f"the firmware keeps {form}, v5's form of the driver")
+        if self.driver.name == "mkk":
+            mkk = self.airframe.sections_with_prefix("ACTUATORS_MKK_")
+            if not mkk or any(mkk[0].lookup(name) is None for name in ("NB", "ADDR")):
+                self.undone.append(
+                    "v5's actuators_mkk.makefile needs a section ACTUATORS_MKK_ with NB and ADDR "
+                    f"(the bus address of each servo no) {UNREPORTED}"
+                )
+
+    def prove(self) -> str | None:
+        """Run both paths on seeded commands (legacy_proof); the refusal text, or None."""
+        if self.driver.era == MIXER_ERA:
+            return None
+        legacy = legacy_path(self.airframe, self.table, self.driver.name)
+        target: Target | str = "the migration leaves the build incomplete"
+        if not isinstance(legacy, str) and self.limits is not None:
+            data = self.document.data
+            for edit in sorted(self.edits, key=lambda e: e.start, reverse=True):
+                data = data[: edit.start] + edit.content + data[edit.end :]
+            target = target_path(build(Document(data)))
+        if isinstance(legacy, str) or isinstance(target, str):
+            reason = legacy if isinstance(legacy, str) else target
+            self.undone.append(
+                f"not proven to drive the motors as before ({reason}): check each motor's "
+                f"value and destination before flying {UNREPORTED}"
+            )
+            return None
+        found = {era: prove_paths(legacy, target, era) for era in self.eras}
+        worst = found[self.eras[0]]
+        if worst is not None:
+            return (
+                "the migrated airframe does not drive the motors as the legacy build did "
+                f"(commands converted as advised below); worst case: {worst.text()}"
+            )
+        places = ", ".join(describe(out.destination) for out in target.outputs)
+        self.done.append(
+            f"proven on {PROOF_COUNT} seeded commands, armed and disarmed, for the code "
+            f"{ERA_TEXT[self.eras[0]]}: each motor gets the legacy value within {TOLERANCE} driver units at "
+            f"the same place ({places})"
+        )
+        later = found.get("2012")
+        if self.eras == ("2010", "2012"):
+            if later is None:
+                self.done.append(
+                    "for code from 2012-03-22 on (commands in +-9600) the same holds with the "
+                    "gains x1"
+                )
+            else:
+                self.undone.append(
+                    "for code from 2012-03-22 on (commands in +-9600, gains x1) the result "
+                    f"differs; worst case: {later.text()} {UNREPORTED}"
+                )
+        return None
+
     def name_notes(self, motors: list[Servo]) -> None:
         """Names the old build never compared with the table, and that check now compares."""
         columns = self.table.columns()
@@ -620,11 +764,13 @@ class _Migration:
     # --- what is left -----------------------------------------------------------------------------
 
     def notes(self, wired: bool) -> None:
+        form = V5_ACTUATORS.get(self.driver.name)
+        driver_form = f", here {form} for the driver" if form else ""
         if self.driver.era.startswith("booz2"):
             self.undone.append(
                 f"the build is a raw booz2 <makefile> ({self.driver.evidence}, 2008-2010): "
                 'rewrite it as <firmware name="rotorcraft"> with <subsystem> entries, which the '
-                f"target needs {UNREPORTED}"
+                f"target needs{driver_form} {UNREPORTED}"
             )
         elif self.driver.name == "pwm_supervision":
             self.undone.append(
@@ -672,6 +818,12 @@ class _Migration:
     def gain_note(self) -> str:
         """The per-axis factor the gains absorb (mixing-math §5): supervision wrote driver units,
         motor_mixing writes 0..9600 mapped onto neutral..max."""
+        if self.eras == ("2012",):
+            return (
+                "the loop gains stay x1 on every axis: the STOP_MOTOR define shows the "
+                "supervision.c of 2012-03-22 on, which took the commands in +-9600 and scaled "
+                "them onto MIN..MAX_MOTOR as the servo laws now do"
+            )
         if self.limits is None:
             return (
                 "the loop gains change (supervision wrote driver units, motor_mixing writes "
