@@ -26,6 +26,7 @@ from tests.conftest import CORPUS, FIXTURES, ROOT, run_cli
 
 OUTCOMES = ROOT / "tests" / "corpus" / "migration_outcomes.toml"
 NAMED_CODE = re.compile(r"\[(AL\d{3})\]")
+MOTORS = ("FRONT", "RIGHT", "BACK", "LEFT")
 
 
 def migration(data: bytes, home: str | Path | None = None) -> Fix:
@@ -158,6 +159,27 @@ def test_stop_motor_shows_the_code_of_2012_with_gains_x1() -> None:
     assert "the loop gains stay x1 on every axis" in section(message, "left undone")
     assert "for the code of 2012-03-22 to 2012-10-18" in section(message, "did")
     assert "doubled" not in message
+
+
+def test_constant_laws_that_pwm_supervision_overwrote_are_wired() -> None:
+    stubs = "".join(f'    <set servo="{n}" value="{i}"/>\n' for i, n in enumerate(MOTORS))
+    data = fixture("pwm_supervision").replace(
+        b"  <command_laws/>", f"  <command_laws>\n{stubs}  </command_laws>".encode()
+    )
+    outcome = migrate(data)
+    (applied,) = outcome.applied
+    assert "constant laws of the motor servos (FRONT 0, RIGHT 1, BACK 2, LEFT 3)" in (
+        section(applied.fix.message, "did")
+    )
+    laws = outcome.data.split(b"<command_laws>")[1].split(b"</command_laws>")[0]
+    assert laws.strip().splitlines()[0].strip().startswith(b'<call fun="motor_mixing_run(')
+    for index, name in enumerate(MOTORS):
+        law = f'<set servo="{name}" value="motor_mixing.commands[{index}]"/>'.encode()
+        assert laws.count(law) == 1
+    assert_check_promise(data, applied.fix, outcome.data)
+    # an MKK driver wrote no PWM channel over the laws: they stay, and nothing is wired
+    mkk = migration(data.replace(b'type="pwm_supervision"', b'type="mkk"')).message
+    assert "the command laws already set FRONT, RIGHT, BACK, LEFT" in mkk
 
 
 def test_a_booz2_makefile_airframe_is_from_before_the_pprz_range() -> None:

@@ -51,6 +51,7 @@ from airlint.model.airframe import (
     SUPERVISION_PREFIX,
     Airframe,
     Define,
+    Law,
     Servo,
     build,
 )
@@ -189,6 +190,7 @@ class _Migration:
         self.modern = False  # the firmware already loads motor_mixing as a <module>
         self.eras: tuple[str, ...] = ("2010", "2012")  # the supervision.c the build may have run
         self.call = ERA_CALL
+        self.stubs: list[Law] = []  # constant laws of motor servos that the old driver overwrote
 
     def run(self) -> Fix:
         try:
@@ -448,10 +450,17 @@ class _Migration:
         servos = [by_channel.get(index, []) for index in range(count)]
         if any(len(found) != 1 for found in servos):
             return [], f"servos no 0-{count - 1} are not each declared exactly once"
-        taken = {law.servo for law in self.airframe.laws if law.kind == "set"}
         motors = [found[0] for found in servos]
+        names = {servo.name for servo in motors}
+        sets = [law for law in self.airframe.laws if law.kind == "set"]
+        if self.driver.name == "pwm_supervision":  # its PWM loop overwrote channels 0..N-1
+            self.stubs = [
+                law for law in sets if law.servo in names and _NUMBER_RE.fullmatch(_stripped(law))
+            ]
+        taken = {law.servo for law in sets if law not in self.stubs}
         busy = [servo.name for servo in motors if servo.name in taken]
         if busy:
+            self.stubs = []
             return [], f"the command laws already set {', '.join(busy)}"
         return motors, ""
 
@@ -599,13 +608,21 @@ class _Migration:
             )
             return False
         style = style_of(self.document, motors[0].element)
-        lines = [style.element("call", ("fun", self.call))] + [
+        call = style.element("call", ("fun", self.call))
+        stubbed = {law.servo for law in self.stubs}
+        lines = [] if self.stubs else [call]
+        lines += [
             style.element(
                 "set", ("servo", servo.name), ("value", f"motor_mixing.commands[{index}]")
             )
             for index, servo in enumerate(motors)
+            if servo.name not in stubbed
         ]
-        if laws_elements:
+        if self.stubs:
+            self.wire_stubs(motors, call)
+            if lines:
+                self.edits.append(append_children(self.document, laws_elements[0], lines))
+        elif laws_elements:
             self.edits.append(append_children(self.document, laws_elements[0], lines))
         else:
             self.edits.append(self._new_laws(servos_elements[-1], lines))
@@ -613,6 +630,26 @@ class _Migration:
             f"command laws: {self.call} and motor i -> the servo with no i ({len(motors)} motors)"
         )
         return True
+
+    def wire_stubs(self, motors: list[Servo], call: str) -> None:
+        """Constant laws of the motor servos, which pwm_supervision overwrote with its output,
+        now read the mixer; the call goes on its own line before the first of them."""
+        index = {servo.name: number for number, servo in enumerate(motors)}
+        for law in self.stubs:
+            value = law.element.attr("value")
+            assert value is not None
+            text = f"motor_mixing.commands[{index[law.servo or '']}]"
+            self.edits.append(replace_value(self.document, value, text))
+        first = min(law.element.start for law in self.stubs)
+        indent = line_indent(self.document, first)
+        at = first - len(indent)
+        line = encode_lines(self.document, [call], indent)[0] + line_ending(self.document)
+        self.edits.append(Edit(at, at, line))
+        listed = ", ".join(dict.fromkeys(f"{law.servo} {_stripped(law)}" for law in self.stubs))
+        self.done.append(
+            f"constant laws of the motor servos ({listed}), which actuators_pwm_supervision.c "
+            "overwrote with the supervision output, now read motor_mixing.commands"
+        )
 
     def _new_laws(self, servos: Element, lines: list[str]) -> Edit:
         eol = line_ending(self.document)
@@ -925,6 +962,10 @@ def _unit_of(value: float) -> str | None:
     """Which driver units a limit can be in: µs (PWM), 0..255 (MKK, AscTec), or both."""
     pwm, byte = 500 <= value <= 2500, 0 <= value <= 255
     return "both" if pwm and byte else "µs" if pwm else "0..255" if byte else None
+
+
+def _stripped(law: Law) -> str:
+    return (law.value or "").strip()
 
 
 def _number(text: str) -> float | None:
