@@ -234,6 +234,35 @@ def test_modules_reading_the_old_names_are_listed(tmp_path: Path) -> None:
     assert "no loaded module's C reads" in migration(fixture("pwm_supervision"), tmp_path).message
 
 
+def test_modules_in_subfolders_are_searched_and_unread_ones_named(tmp_path: Path) -> None:
+    data = fixture("pwm_supervision").replace(
+        b'<module name="gps_reader"/>',
+        b'<module name="gps_reader"/>\n    <load name="ATMOS/hoverPropsOff.xml"/>',
+    )
+    (tmp_path / "sw" / "airborne").mkdir(parents=True)
+    message = migration(data, tmp_path).message  # no description of either module yet
+    assert (
+        "were searched in" in message
+        and "but not all: gps_reader, ATMOS/hoverPropsOff.xml" in message
+    )
+    assert "no loaded module's C reads" not in message
+    specs = tmp_path / "conf" / "modules"
+    (specs / "ATMOS").mkdir(parents=True)
+    (specs / "gps_reader.xml").write_text('<module name="gps_reader" dir="gps"/>')
+    (specs / "ATMOS" / "hoverPropsOff.xml").write_text(
+        '<module name="hoverPropsOff" dir="ATMOS"><makefile>'
+        '<file name="hoverPropsOff.c"/></makefile></module>'
+    )
+    source = tmp_path / "sw" / "airborne" / "modules" / "ATMOS"
+    source.mkdir(parents=True)
+    (source / "hoverPropsOff.c").write_text("v = SUPERVISION_STOP_MOTOR;\n")
+    message = migration(data, tmp_path).message
+    assert (
+        "loaded modules read the old names and stop compiling: ATMOS/hoverPropsOff "
+        "(SUPERVISION_STOP_MOTOR in sw/airborne/modules/ATMOS/hoverPropsOff.c)"
+    ) in message
+
+
 # --- 6. which Paparazzi the result targets ---------------------------------------------------------
 
 

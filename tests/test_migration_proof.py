@@ -54,7 +54,7 @@ def test_travel_fractions_are_close_and_small(span: int) -> None:
 
 def _legacy(driver: str) -> Legacy:
     table = Table((0, 0, -256, 256), (256, -256, 0, 0), (-256, -256, 256, 256), (256,) * 4, 256)
-    slots = {name: index for index, name in enumerate(ASCTEC)} if driver == "asctec_v2" else {}
+    slots = tuple((name, i) for i, name in enumerate(ASCTEC)) if driver == "asctec_v2" else ()
     return Legacy(driver, table, (0, 0, 0), 2, 210, None, slots)
 
 

@@ -99,7 +99,7 @@ class Legacy:
     low: int
     high: int
     stop: int | None
-    slots: dict[str, int]
+    slots: tuple[tuple[str, int], ...]  # (slot, SERVO_<slot>) for AscTec v2
 
     def supervision(self, era: str, command: Command, armed: bool) -> list[int]:
         count = len(self.table.thrust)
@@ -131,7 +131,7 @@ class Legacy:
                 ("pwm", str(i)): v if armed or off is None else off for i, v in enumerate(values)
             }
         if self.driver == "asctec_v2":
-            return {("asctec_v2", slot): values[self.slots[slot]] for slot in ASCTEC_SLOTS}
+            return {("asctec_v2", slot): values[number] for slot, number in self.slots}
         return {("mkk", str(i)): v for i, v in enumerate(values)}
 
 
@@ -313,6 +313,7 @@ def commands(era: str, count: int, seed: int) -> list[Command]:
     ]
 
 
+@functools.lru_cache(maxsize=256)
 def prove(
     legacy: Legacy,
     target: Target,
@@ -403,7 +404,8 @@ def legacy_path(airframe: Airframe, table: MixingTable, driver: str) -> Legacy |
             slots[slot] = number
     if limits[1] <= limits[0]:
         return "MAX_MOTOR is not above MIN_MOTOR"
-    return Legacy(driver, values, (trims[0], trims[1], trims[2]), limits[0], limits[1], stop, slots)
+    trim = (trims[0], trims[1], trims[2])
+    return Legacy(driver, values, trim, limits[0], limits[1], stop, tuple(slots.items()))
 
 
 def target_path(airframe: Airframe) -> Target | str:

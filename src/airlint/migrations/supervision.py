@@ -112,6 +112,7 @@ _MAKEFILE_DRIVERS = (  # the first that matches a line wins: v2 before v1
 _C_NAMES_RE = re.compile(rb"\bSUPERVISION_[A-Z][A-Z0-9_]*|\bsupervision(?:\s*\.\s*\w+|_run\w*)")
 
 UNREPORTED = "[check does not report this]"
+_MODULE_NAME_RE = re.compile(r"[A-Za-z0-9_]+(?:/[A-Za-z0-9_]+)*")
 
 
 @record(frozen=True)
@@ -768,7 +769,14 @@ class _Migration:
             named, placed = name_position(servo.name), where[index]
             if named is not None and placed is not None and named.contradicts(placed):
                 wrong.append(f"{servo.name} (motor {index}, {placed.label} by the table)")
-        if wrong:
+        if wrong and self.driver.name == "asctec_v2":
+            self.undone.append(
+                "AscTec v2 sent supervision.commands[SERVO_<NAME>] to the board's slot of that "
+                f"name, and these names contradict the table: {', '.join(wrong)}; each slot "
+                "keeps its output, so the motors turn as before: check the table against the "
+                "frame [AL304]"
+            )
+        elif wrong:
             self.undone.append(
                 "the old driver never read the servo names, and these contradict the table: "
                 f"{', '.join(wrong)}; the wiring by channel is kept, rename the servos or fix "
@@ -906,7 +914,13 @@ class _Migration:
                 f"modules that read SUPERVISION_* or supervision.* were not searched: "
                 f"{self.home} has no sw/airborne {UNREPORTED}"
             )
-        readers = modules_reading_supervision(self.airframe, self.home)
+        readers, unread = modules_reading_supervision(self.airframe, self.home)
+        if unread and not readers:
+            return (
+                f"modules that read SUPERVISION_* or supervision.* were searched in {airborne}, "
+                f"but not all: {', '.join(unread)} (description or sources not found); none of "
+                f"the others reads them {UNREPORTED}"
+            )
         if not readers:
             return (
                 f"no loaded module's C reads SUPERVISION_* or supervision.* (searched {airborne})"
@@ -914,36 +928,50 @@ class _Migration:
         listed = "; ".join(
             f"{module} ({', '.join(names)} in {path})" for module, path, names in readers
         )
-        return f"loaded modules read the old names and stop compiling: {listed} {UNREPORTED}"
+        rest = f"; not searched: {', '.join(unread)}" if unread else ""
+        return f"loaded modules read the old names and stop compiling: {listed}{rest} {UNREPORTED}"
 
 
-def modules_reading_supervision(airframe: Airframe, home: Path) -> list[tuple[str, str, list[str]]]:
+def modules_reading_supervision(
+    airframe: Airframe, home: Path
+) -> tuple[list[tuple[str, str, list[str]]], list[str]]:
     """(module, file, names) for each loaded module whose C sources use SUPERVISION_* or
-    supervision.* names, found through conf/modules/<name>.xml under ``home``."""
+    supervision.* names, found through conf/modules/<name>.xml under ``home`` (subfolders
+    too: ``ATMOS/hoverPropsOff.xml``); and the modules whose description or sources were not
+    read, so that nobody is told no module reads the old names when some were not looked at."""
     found = []
+    unread = []
     airborne = home / "sw" / "airborne"
     for module in airframe.modules:
         name = module.name.strip().removesuffix(".xml")
-        if module.name == "actuators" or not re.fullmatch(r"[A-Za-z0-9_]+", name):
+        if module.name == "actuators" or module.element.name == "subsystem":
+            continue
+        if not _MODULE_NAME_RE.fullmatch(name):
+            unread.append(module.name)
             continue
         spec = home / "conf" / "modules" / f"{name}.xml"
         try:
             text = spec.read_bytes()
         except OSError:
+            unread.append(module.name)
             continue
-        folders = [m.decode() for m in re.findall(rb'\bdir="([^"]+)"', text)] or [name]
+        folders = [m.decode() for m in re.findall(rb'\bdir="([^"]+)"', text)]
         files = [m.decode() for m in re.findall(rb'<(?:file|header)[^>]*\bname="([^"]+)"', text)]
-        for folder in folders:
+        missing = False
+        for folder in folders or [name.rpartition("/")[2]]:
             for file in files:
                 path = airborne / "modules" / folder / file
                 try:
                     source = path.read_bytes()
                 except OSError:
+                    missing = True
                     continue
                 names = sorted({m.decode() for m in _C_NAMES_RE.findall(source)})
                 if names:
                     found.append((name, str(path.relative_to(home)), names))
-    return found
+        if missing:
+            unread.append(module.name)
+    return found, unread
 
 
 def _equal_preset(table: MixingTable) -> tuple[str, bool] | None:
