@@ -153,6 +153,27 @@ def test_pwm_supervision_gives_the_per_axis_gain_factor() -> None:
     assert "if the file predates 2012-03-22" in undone  # a <subsystem> file does not show its date
 
 
+def test_pwm_supervision_gains_say_what_no_factor_carries() -> None:
+    data = re.sub(rb"    <define name=\"STOP_MOTOR\".*\n", b"", fixture("pwm_supervision"))
+    uneven = data.replace(b"{  256,  256,  256,  256 }", b"{  256,  256,  230,  230 }")
+    refused = migration(uneven)  # no one thrust command gives each motor its old idle
+    assert refused.edits == () and "worst case: PWM channel" in refused.message
+    data = data.replace(b"{  256,  256,  256,  256 }", b"{  230,  230,  230,  230 }")
+    data = data.replace(
+        b"  </servos>",
+        b'    <servo name="TAIL" no="4" min="1000" neutral="1500" max="2000"/>\n  </servos>',
+    ).replace(
+        b"  <command_laws/>",
+        b'  <command_laws>\n    <set servo="TAIL" value="@YAW"/>\n  </command_laws>',
+    )
+    undone = section(migration(data).message, "left undone")
+    assert "from 2012-03-22 on, x1" in undone
+    # 1100 x (230 - 256) / 256
+    assert "idled off MIN_MOTOR by -111.7 µs where THRUST_COEF is 230" in undone
+    assert "the surfaces (TAIL) are driven from the same commands" in undone
+    assert "no single factor keeps both" in undone
+
+
 def test_stop_motor_shows_the_code_of_2012_with_gains_x1() -> None:
     # only the supervision.c of the +-9600 commands read STOP_MOTOR
     message = migration(fixture("pwm_supervision")).message

@@ -191,6 +191,7 @@ class _Migration:
         self.modern = False  # the firmware already loads motor_mixing as a <module>
         self.eras: tuple[str, ...] = ("2010", "2012")  # the supervision.c the build may have run
         self.call = ERA_CALL
+        self.motors: list[Servo] = []
         self.stubs: list[Law] = []  # constant laws of motor servos that the old driver overwrote
 
     def run(self) -> Fix:
@@ -205,6 +206,7 @@ class _Migration:
         self.rename_section()
         referenced = self.rewrite_laws()
         motors, why = self.motor_servos(referenced)
+        self.motors = motors
         if why and (not referenced or any(self.section.all(name) for name, _ in MOVED)):
             laws = "" if referenced else ", so no command laws were added"
             self.undone.append(f"the motor servos are unknown ({why}){laws}")
@@ -895,12 +897,43 @@ class _Migration:
             else "if the file predates 2012-03-22, when the commands moved to +-9600 (the file "
             "does not show its date)"
         )
+        later = "" if self.driver.era.startswith("booz2") else "; from 2012-03-22 on, x1"
         return (
             f"the loop gains change: {how}; motor_mixing maps 0..9600 onto neutral..max "
             f"({_text(low)}..{_text(high)}), so with commands in driver units, {era}, multiply "
             f"the stabilization gains by roll x{factor_text(axis)}, pitch x{factor_text(axis)}, "
-            f"yaw x{factor_text(axis)} and the {thrust_text} {UNREPORTED}"
+            f"yaw x{factor_text(axis)} and the {thrust_text}{later}"
+            f"{self.pwm_gain_caveats(low)} {UNREPORTED}"
         )
+
+    def pwm_gain_caveats(self, low: float) -> str:
+        """What the factors of the 2010 pwm_supervision wrappers cannot carry."""
+        if self.driver.name != "pwm_supervision":
+            return ""
+        text = ""
+        columns, scale = self.table.columns(), self.table.usable_scale
+        if columns and scale:
+            off = sorted({c for c in columns[3] if c != scale})
+            if off:
+                residuals = ", ".join(
+                    f"{_text(round(low * (c - scale) / scale, 1))} µs where THRUST_COEF is {c}"
+                    for c in off
+                )
+                text += (
+                    "; the wrapper's + MIN_MOTOR went through THRUST_COEF / SCALE, so those "
+                    f"motors idled off MIN_MOTOR by {residuals}, which motor_mixing does not add"
+                )
+        motors = {servo.name for servo in self.motors}
+        surfaces = sorted(
+            {law.servo or "" for law in self.airframe.laws if law.kind == "set"} - motors
+        )
+        if surfaces:
+            text += (
+                f"; the surfaces ({', '.join(surfaces)}) are driven from the same commands, "
+                "which the 2010 wrapper of actuators_pwm_supervision.c@101c4113 fed to their "
+                "laws x96 (MAX_PPRZ / 100) while the motors got x2: no single factor keeps both"
+            )
+        return text
 
     def module_note(self) -> str:
         if self.home is None:
