@@ -11,6 +11,7 @@ from __future__ import annotations
 import io
 import math
 from contextlib import redirect_stdout
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -25,7 +26,6 @@ from airlint.math import mixmath as mm
 from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.layout import CCW, CW, LOWER, UPPER, Geometry
 from airlint.migrations.style import section_xml
-from airlint.records import replace
 from airlint.rules.engine import lint_bytes
 from tests.conftest import ROOT, run_cli
 

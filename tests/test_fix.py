@@ -7,6 +7,7 @@ import re
 import shutil
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -22,7 +23,6 @@ from airlint.migrations.request import FixRequest
 from airlint.migrations.style import section_xml
 from airlint.migrations.table_fixes import scale_fix
 from airlint.model.mixing import MixingTable
-from airlint.records import replace
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import lint_bytes
 from airlint.rules.structure import al106_coef_exceeds_scale, al107_duplicate_define

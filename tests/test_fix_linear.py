@@ -12,12 +12,8 @@ from collections.abc import Sequence
 from hypothesis import given
 from hypothesis import strategies as st
 
-from airlint.findings import Edit, Finding, Fix, Severity
+from airlint.findings import Applicability, Edit, Finding, Fix, Severity
 from airlint.fixes import engine as fixer
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.findings import Applicability
 
 # --- the plain walks ----------------------------------------------------------------------------
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 import re
 import shutil
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -22,7 +22,6 @@ import pytest
 
 from airlint.math.geometry import load_geometry
 from airlint.migrations.request import FixRequest
-from airlint.records import replace
 from airlint.rules.base import LintOptions, Rule, load_all
 from airlint.run.runner import lint_data
 from tests.conftest import FIXTURES, GEOMETRIES

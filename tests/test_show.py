@@ -13,6 +13,7 @@ import sys
 import xml.etree.ElementTree as ET
 import zlib
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -29,7 +30,6 @@ from airlint.migrations.style import section_xml
 from airlint.model.airframe import build
 from airlint.model.mixing import mixing_tables
 from airlint.model.wiring import Wiring
-from airlint.records import replace
 from airlint.reporters import picture
 from airlint.run.explaining import explain_file, explain_preset
 from airlint.source.scanner import scan

@@ -1,7 +1,7 @@
-"""What a one-file ``check`` loads: only the rule families the file can use, and none of the
-standard library modules that only a configuration, a geometry file or type checking needs.
+"""What a one-file ``check`` loads: only the rule families the file can use.
 
-These assert which modules are imported, not how long anything takes.
+These assert which rule modules are imported, not how long anything takes (``bench/`` times
+start-up).
 """
 
 from __future__ import annotations
@@ -16,11 +16,6 @@ from tests.conftest import FIXTURES
 
 PLAIN = FIXTURES / "AL001_xml_not_well_formed_pass.xml"
 TABLE = FIXTURES / "AL101_coef_count_pass.xml"
-NEVER = (
-    "typing", "tomllib", "dataclasses", "inspect", "shutil", "json", "tempfile", "lxml", "pathlib"
-)  # fmt: skip
-"""Standard library modules a check of one airframe, with no configuration, does not import."""
-
 SCRIPT = """
 import sys
 from airlint.cli import main
@@ -28,19 +23,18 @@ main(['check', '--no-cache', sys.argv[1]])
 rules = {m.split('.')[2] for m in sys.modules
          if m.startswith('airlint.rules.') and m.count('.') == 3 and m.split('.')[3][:2] == 'al'}
 print(sorted(rules))
-print(sorted(m for m in sys.modules if m in sys.argv[2].split(',')))
 """
 
 
-def _loaded(airframe: Path) -> tuple[str, str]:
+def _loaded(airframe: Path) -> str:
     out = subprocess.run(
-        [sys.executable, "-c", SCRIPT, str(airframe), ",".join(NEVER)],
+        [sys.executable, "-c", SCRIPT, str(airframe)],
         cwd=airframe.parent,
         capture_output=True,
         text=True,
         check=True,
     ).stdout.splitlines()
-    return out[-2], out[-1]
+    return out[-1]
 
 
 @pytest.mark.parametrize(
@@ -53,12 +47,11 @@ def _loaded(airframe: Path) -> tuple[str, str]:
 def test_one_file_loads_only_what_it_uses(tmp_path: Path, fixture: Path, families: str) -> None:
     airframe = tmp_path / fixture.name  # run outside any project: no pyproject.toml to read
     airframe.write_bytes(fixture.read_bytes())
-    assert _loaded(airframe) == (families, "[]")
+    assert _loaded(airframe) == families
 
 
-def test_a_paparazzi_dtd_is_read_without_lxml(tmp_path: Path) -> None:
-    """In a Paparazzi tree the DOCTYPE's DTD is read and proved, in pure Python (lxml alone
-    is some 20 ms): the plain grammar of Paparazzi's DTDs does not need libxml2."""
+def test_a_paparazzi_dtd_is_proved(tmp_path: Path) -> None:
+    """In a Paparazzi tree the DOCTYPE's DTD is read and proved: an unknown element is found."""
     airframes = tmp_path / "conf" / "airframes"
     airframes.mkdir(parents=True)
     (tmp_path / "conf" / "modules").mkdir()
@@ -67,11 +60,7 @@ def test_a_paparazzi_dtd_is_read_without_lxml(tmp_path: Path) -> None:
         (FIXTURES / "dtd" / "v6" / "airframe.dtd").read_bytes()
     )
     text = (FIXTURES / "AL006_dtd_rejects_v6_pass.xml").read_text()
-    airframe = airframes / "a.xml"
-    airframe.write_text(text.replace("dtd/v6/airframe.dtd", "airframe.dtd"))
-    _, unwanted = _loaded(airframe)
-    assert unwanted == "[]"
-    broken = airframes / "b.xml"  # and the DTD is really proved: an unknown element is found
+    broken = airframes / "b.xml"
     broken.write_text(text.replace("dtd/v6/airframe.dtd", "airframe.dtd").replace(
         "</airframe>", "<nowhere/></airframe>"))  # fmt: skip
     found = subprocess.run(
@@ -82,7 +71,7 @@ def test_a_paparazzi_dtd_is_read_without_lxml(tmp_path: Path) -> None:
 
 
 def test_a_configuration_is_still_read(tmp_path: Path) -> None:
-    """The lazy TOML import is not a skipped configuration: an ignored code stays ignored."""
+    """A configuration beside the airframe is read: an ignored code stays ignored."""
     airframe = tmp_path / "a.xml"
     airframe.write_bytes((FIXTURES / "AL101_coef_count_fail.xml").read_bytes())
     command = [sys.executable, "-m", "airlint", "check", "--no-cache", str(airframe)]

@@ -13,14 +13,11 @@ import atexit
 import importlib
 import os
 import sys
+from collections.abc import Iterable
+from typing import Any, NoReturn
 
 from airlint import __version__
 from airlint.errors import UsageError
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from collections.abc import Iterable
-    from typing import Any, NoReturn
 
 COMMANDS = ("check", "fix", "mix", "rule", "show")
 """The modules of ``airlint.commands``, one per command."""

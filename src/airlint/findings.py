@@ -2,15 +2,11 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from enum import IntEnum
+from typing import Literal
 
-from airlint.records import record
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Literal
-
-    Applicability = Literal["safe", "unsafe"]
+Applicability = Literal["safe", "unsafe"]
 
 
 class Severity(IntEnum):
@@ -32,7 +28,7 @@ class Severity(IntEnum):
             raise ValueError(f"unknown severity {text!r} (error, warning or info)") from None
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Edit:
     """Replace the bytes ``[start, end)`` of the original file with ``content``."""
 
@@ -41,14 +37,14 @@ class Edit:
     content: bytes
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Fix:
     applicability: Applicability
     message: str
     edits: tuple[Edit, ...]
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Finding:
     """One problem at a byte span of one file. Lines and columns are 1-based; columns count characters."""
 

@@ -9,10 +9,7 @@ than :mod:`os.path` are these.
 from __future__ import annotations
 
 import os
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from collections.abc import Iterator
+from collections.abc import Iterator
 
 
 def ancestors(path: str) -> Iterator[str]:

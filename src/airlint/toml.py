@@ -5,10 +5,7 @@ first use: a run that reads no configuration and no geometry file never loads it
 from __future__ import annotations
 
 import sys
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Any
+from typing import Any
 
 
 def tomllib() -> Any:

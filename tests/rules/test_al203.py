@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 
 from airlint.findings import Finding, Severity
 from airlint.math import mixmath as mm
 from airlint.math.geometry import COAXIAL_LAYOUTS
-from airlint.records import replace
 from airlint.rules.engine import lint_bytes
 from tests.conftest import FIXTURES
 from tests.rules.mixing import QUAD_X, airframe, codes, findings

@@ -11,14 +11,11 @@ index is the upper rotor, as ``airlint mix`` numbers X8 and Y6).
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 
 from airlint.math.layout import LOWER, UPPER
+from airlint.math.mixmath import ImpliedRotors
 from airlint.model.positions import name_level
-from airlint.records import record
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.math.mixmath import ImpliedRotors
 
 Pair = tuple[int, int]
 
@@ -31,7 +28,7 @@ SOURCES = {
 """Why a pair's levels are what they are, for messages, in order of precedence."""
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Levels:
     """``level`` of each paired motor (``"upper"`` or ``"lower"``) and, for each pair in order,
     the key of :data:`SOURCES` that decided it."""

@@ -36,12 +36,12 @@ from __future__ import annotations
 import functools
 import re
 from collections.abc import Callable
+from dataclasses import dataclass, field
 
 from airlint.findings import Edit, Fix, Severity
 from airlint.model.airframe import Reference
 from airlint.model.positions import Position, name_level
 from airlint.model.wiring import Wiring, parse_int
-from airlint.records import field, record
 
 
 @functools.cache
@@ -49,7 +49,7 @@ def _top_bottom_re() -> re.Pattern[str]:
     return re.compile(r"top|bottom", re.IGNORECASE)
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Judged:
     """One motor servo: its name's position and the position of the motor it is driven by."""
 
@@ -60,7 +60,7 @@ class Judged:
     reference: Reference
 
 
-@record
+@dataclass
 class Cause:
     """One reason to report: the servos it concerns, where to report it and what to say."""
 
@@ -74,7 +74,7 @@ class Cause:
         return min((judged.reference for judged in self.servos), key=lambda r: r.start)
 
 
-@record
+@dataclass
 class Crosswiring:
     """The causes found in one airframe's motor wiring."""
 

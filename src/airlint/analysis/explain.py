@@ -6,7 +6,9 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from airlint.analysis.coaxial import (
     Levels,
@@ -20,26 +22,18 @@ from airlint.analysis.judgements import judge_implied
 from airlint.analysis.readback import read_back
 from airlint.analysis.repairs import alternatives
 from airlint.analysis.tables import yaw_subset
+from airlint.findings import Finding
 from airlint.math.conventions import AXES, ENTRY_TOLERANCE, PRESET_SCALE
-from airlint.math.layout import UPPER
-from airlint.model.mixing import ARRAY_NAMES
+from airlint.math.layout import UPPER, Geometry
+from airlint.math.mixmath import Fit
+from airlint.model.airframe import Airframe
+from airlint.model.mixing import ARRAY_NAMES, MixingTable
 from airlint.model.wiring import Wiring
-from airlint.records import field, record
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Any
-
-    from airlint.findings import Finding
-    from airlint.math.layout import Geometry
-    from airlint.math.mixmath import Fit
-    from airlint.model.airframe import Airframe
-    from airlint.model.mixing import MixingTable
 
 ARRAYS = ARRAY_NAMES
 
 
-@record
+@dataclass
 class Motor:
     """One row: positions are in units of the longest arm; spins +1 CCW, -1 CW, 0 unknown."""
 
@@ -57,7 +51,7 @@ class Motor:
     thrust: float | None = None  # implied thrust factor, when the table implies per-rotor ones
 
 
-@record
+@dataclass
 class Explanation:
     """What ``show`` says about one table; ``problem`` is why it could not be evaluated."""
 

@@ -10,6 +10,9 @@ hover judged.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Protocol
+
 from airlint.analysis import readback as fitting
 from airlint.analysis import repairs
 from airlint.analysis.repairs import Repair
@@ -20,17 +23,10 @@ from airlint.analysis.tables import (
     declared_layout,
     zero_axes,
 )
+from airlint.math.layout import Geometry
+from airlint.math.mixmath import Fit, ImpliedRotors, Readback
+from airlint.model.airframe import Airframe
 from airlint.model.mixing import mixing_tables
-from airlint.records import field, record
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Protocol
-
-    from airlint.math.layout import Geometry
-    from airlint.math.mixmath import Fit, ImpliedRotors, Readback
-    from airlint.model.airframe import Airframe
-
 
 if TYPE_CHECKING:
 
@@ -44,7 +40,7 @@ if TYPE_CHECKING:
         def geometry(self) -> Geometry | None: ...
 
 
-@record
+@dataclass
 class ColumnSum:
     """A roll, pitch or yaw column that does not sum to zero (beyond half a unit per motor)."""
 
@@ -52,7 +48,7 @@ class ColumnSum:
     total: int
 
 
-@record
+@dataclass
 class Implied:
     """A full-rank table judged against the layout read back from it."""
 
@@ -127,7 +123,7 @@ def coaxial_factors(values: list[list[int]], scale: int, tolerance: float) -> Im
     return rotors if rotors.coaxial_explained() else None
 
 
-@record
+@dataclass
 class TableJudgement:
     columns: Columns
     declared: Geometry | None

@@ -7,18 +7,15 @@ is kept. With a declared layout the table is compared with that layout instead.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 
-from airlint import records
+from airlint.analysis.tables import Columns
 from airlint.math import linalg
 from airlint.math.conventions import ENTRY_TOLERANCE
+from airlint.math.layout import Geometry
 from airlint.math.linalg import Matrix
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.analysis.tables import Columns
-    from airlint.math.layout import Geometry
-    from airlint.math.mixmath import Fit, Readback
+from airlint.math.mixmath import Fit, Readback
 
 """A table agrees with a layout when every entry is within ±1 of the exact value."""
 
@@ -207,7 +204,7 @@ def refined(values: Sequence[Sequence[int]], scale: int, readback: Readback) -> 
     fits = mixmath.fits_for(mixmath.Table.from_array(actual, scale), xs, ys, spins)
     if not fits or fits[0].max_error >= start.max_error:
         return readback
-    return records.replace(
+    return dataclasses.replace(
         readback,
         positions=Matrix.from_columns([xs, ys]),
         hover_feasible=mixmath.hover_feasible(xs, ys, spins),

@@ -14,19 +14,16 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 
+from airlint.analysis.tables import Columns
 from airlint.findings import Fix
 from airlint.math import linalg
 from airlint.math.conventions import ENTRY_TOLERANCE
+from airlint.math.mixmath import Readback
 from airlint.model.mixing import ARRAY_NAMES
-from airlint.records import field, record
 from airlint.source.edits import replace_entry
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.analysis.tables import Columns
-    from airlint.math.mixmath import Readback
-    from airlint.source.scanner import Document
+from airlint.source.scanner import Document
 
 MAX_REPAIR_MOTORS = 32
 """Single-entry repairs (a few read-backs per entry, quadratic in the motor count) are searched
@@ -38,7 +35,7 @@ _UNIFORMITY_SCREEN = 2.0
 rotors; it is dropped before the (costlier) full read-back."""
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Repair:
     """Entry ``index`` of column ``column`` (0-3: roll, pitch, yaw, thrust) set to ``value``."""
 

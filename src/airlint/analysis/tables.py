@@ -5,21 +5,18 @@ from __future__ import annotations
 
 import math
 import re
+from dataclasses import dataclass
 
 from airlint.math.conventions import AXES as CONVENTIONAL_AXES
+from airlint.math.layout import Geometry
+from airlint.model.airframe import Airframe
+from airlint.model.coefs import CoefArray
 from airlint.model.mixing import ARRAY_NAMES, MixingTable
-from airlint.records import record
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.math.layout import Geometry
-    from airlint.model.airframe import Airframe
-    from airlint.model.coefs import CoefArray
 
 AXES = CONVENTIONAL_AXES[:3]
 
 
-@record
+@dataclass
 class Columns:
     """A table whose four arrays evaluate and have one length, with its SCALE: a positive
     integer, or, when SCALE is defined but unusable (AL110), the table's own largest magnitude

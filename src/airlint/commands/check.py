@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from typing import Any
 
 from airlint import reporters
 from airlint.errors import UsageError
@@ -15,10 +16,6 @@ from airlint.run.checking import check_files, exit_status
 from airlint.run.notes import partial_root_notes
 from airlint.run.settings import Settings
 from airlint.source.reading import DEFAULT_MAX_BYTES
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Any
 
 FORMATS_HELP = "text, concise, json, json-lines, sarif, github, gitlab or junit"
 

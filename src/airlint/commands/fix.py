@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from typing import Any
 
 from airlint import reporters
 from airlint.commands.check import add_lint_arguments, add_report_arguments, settings_from
@@ -13,13 +14,8 @@ from airlint.reporters.base import escape_path
 from airlint.reporters.result import RunResult
 from airlint.run.checking import exit_status
 from airlint.run.fixing import FixRun, fix_files
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Any
-
-    from airlint.run.runner import Target
-    from airlint.run.settings import Settings
+from airlint.run.runner import Target
+from airlint.run.settings import Settings
 
 _NORMALIZATIONS = ("paparazzi", "wiki", "per-axis")  # = mixmath.NORMALIZATIONS (kept light)
 

@@ -5,15 +5,11 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from typing import Any
 
 from airlint.errors import UsageError
+from airlint.math.layout import Geometry
 from airlint.migrations.style import section_xml
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Any
-
-    from airlint.math.layout import Geometry
 
 _NORMALIZATIONS = ("paparazzi", "wiki", "per-axis")  # = mixmath.NORMALIZATIONS (kept light)
 _MODELS = ("4dof", "3dof")

@@ -6,14 +6,11 @@
 from __future__ import annotations
 
 import argparse
+from typing import Any
 
 from airlint.errors import UsageError
 from airlint.reporters import ruledoc
 from airlint.rules.base import Rule, load_all
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Any
 
 RULES_PAGE_HEADER = """# Rules
 

@@ -13,6 +13,9 @@ import math
 import os
 import re
 import sys
+from typing import Any
+
+from rich.console import Console
 
 from airlint.analysis.explain import Explanation, finite, spin_name
 from airlint.errors import UsageError
@@ -20,12 +23,6 @@ from airlint.findings import Severity
 from airlint.math.conventions import AXES, ENTRY_TOLERANCE
 from airlint.reporters import picture
 from airlint.run.explaining import explain_file, explain_preset, geometry_of, preset_name
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Any
-
-    from rich.console import Console
 
 
 def register(subparsers: Any) -> None:

@@ -28,12 +28,12 @@ from bisect import bisect_left, bisect_right, insort
 from collections import Counter
 from collections.abc import Iterable, Iterator, Sequence
 from contextlib import contextmanager, suppress
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import BinaryIO, Union
 
 from airlint.findings import Edit, Finding, Fix, Severity
 from airlint.fixes import writer
-from airlint.records import field, record, replace
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import FileReport, lint_bytes
 from airlint.rules.suppressions import apply as apply_suppressions
@@ -47,7 +47,7 @@ collection (which costs more than it saves on small files)."""
 TEMP_MARKER = writer.TEMP_MARKER
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class FixOptions:
     """How to lint (rules, severities, geometry) and which fixes to apply."""
 
@@ -59,7 +59,7 @@ class FixOptions:
         return self.unsafe or code in self.consented
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Applied:
     """A fix that was applied and the findings it fixed.
 
@@ -78,7 +78,7 @@ class Applied:
         return ",".join(dict.fromkeys(finding.code for finding in self.findings))
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Refused:
     """A fix that was left out because its result had a finding it did not announce.
 
@@ -97,7 +97,7 @@ class Refused:
         return ",".join(dict.fromkeys(finding.code for finding in self.findings))
 
 
-@record
+@dataclass
 class FixOutcome:
     """The result of fixing one file's bytes.
 
@@ -724,7 +724,7 @@ class WriteError(Exception):
     """The fixed file could not be written; the original is unchanged. One line."""
 
 
-@record
+@dataclass
 class Locked:
     """A file opened and locked for fixing: its bytes as read under the lock."""
 

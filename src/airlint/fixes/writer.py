@@ -20,10 +20,7 @@ import errno
 import os
 import sys
 from contextlib import suppress
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Callable
+from typing import Callable
 
 TEMP_MARKER = ".airlint-tmp-"
 """Temporary files are ``.<name>.airlint-tmp-<random>`` beside the file they replace."""

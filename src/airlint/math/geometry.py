@@ -24,16 +24,13 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Callable
+from dataclasses import dataclass, replace
+from typing import Any, NoReturn
 
 from airlint import toml
 from airlint.math import mixmath
 from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.layout import CCW, CW, LEVELS, LOWER, UPPER, Geometry, Rotor, Spin, same_position
-from airlint.records import record, replace
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Any, NoReturn
 
 MAX_SCALE = 55924
 """Largest SCALE that keeps ``motor_mixing_run``'s int32 sums from overflowing."""
@@ -50,7 +47,7 @@ class GeometryError(ValueError):
     """A bad geometry; ``str(e)`` is one line naming the source, the rotor and the problem."""
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Preset:
     name: str
     number: int

@@ -10,8 +10,7 @@ scales its reaction torque per unit thrust, so the rotor's yaw entry is ``thrust
 from __future__ import annotations
 
 import math
-
-from airlint.records import record
+from dataclasses import dataclass
 
 Spin = int  # +1 CCW, -1 CW (as seen from above)
 CCW: Spin = 1
@@ -22,7 +21,7 @@ LOWER = "lower"
 LEVELS = (UPPER, LOWER)
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Rotor:
     x: float
     y: float
@@ -39,7 +38,7 @@ def same_position(a: Rotor, b: Rotor, reach: float) -> bool:
     return math.hypot(a.x - b.x, a.y - b.y) <= 1e-9 * reach
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Geometry:
     rotors: tuple[Rotor, ...]
     normalization: str | None = None

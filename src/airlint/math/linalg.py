@@ -16,12 +16,9 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from operator import add, mul, sub, truediv
+from typing import TYPE_CHECKING, Any, SupportsFloat, SupportsIndex, Union, overload
 
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Any, SupportsFloat, SupportsIndex, Union, overload
-
-    Rows = Union["Matrix", Sequence[Sequence[float]]]
+Rows = Union["Matrix", Sequence[Sequence[float]]]
 
 EPS = 2.0**-52
 """Machine epsilon of a float (numpy's ``finfo(float).eps``)."""

@@ -14,22 +14,17 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from typing import Optional
 
 from airlint.math import linalg
 from airlint.math.conventions import NORMALIZATIONS
+from airlint.math.layout import Geometry
 from airlint.math.linalg import Matrix, Vector
-from airlint.records import field, record
 
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Optional
-
-    from airlint.math.layout import Geometry
-
-    Values = Iterable[float]
-    """Per-rotor numbers: any iterable of floats."""
-    OptionalValues = Optional[Values]
-
+Values = Iterable[float]
+"""Per-rotor numbers: any iterable of floats."""
+OptionalValues = Optional[Values]
 
 MODELS = ("4dof", "3dof")
 YAW_RATIO = 0.1
@@ -278,7 +273,7 @@ def _normalized(
     return Matrix.of([tuple(map(_clean, (*row, t))) for row, t in zip(rpy, thrust)], 4)
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Table:
     """An integer mixing table, as the four ``MOTOR_MIXING_*_COEF`` arrays and ``SCALE``."""
 
@@ -418,7 +413,7 @@ def hover_feasible(
     return residual < 1e-7
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Fit:
     """How well a table matches a layout under one normalization and model."""
 
@@ -468,7 +463,7 @@ def fits_for(
     return sorted(fits, key=lambda f: round(f.max_error, 6))
 
 
-@record
+@dataclass
 class Readback:
     """What a table implies about its layout (docs/design/mixing-math.md §4).
 
@@ -606,7 +601,7 @@ PAIR_TOLERANCE = 0.03
 """Implied positions closer than this share of the layout's reach are one (coaxial) position."""
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class ImpliedRotors:
     """The rotors a table implies when each may have its own thrust and torque factor.
 

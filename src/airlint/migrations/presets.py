@@ -6,6 +6,7 @@ import functools
 
 from airlint.findings import Fix
 from airlint.math.conventions import PRESET_SCALE
+from airlint.math.mixmath import Table
 from airlint.migrations.style import (
     integer_table,
     law_index_edits,
@@ -19,10 +20,6 @@ from airlint.migrations.style import (
 from airlint.model.airframe import Airframe
 from airlint.model.mixing import PRESET_NAMES, TABLE_NAMES, MixingTable
 from airlint.source.scanner import Document
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.math.mixmath import Table
 
 
 @functools.cache

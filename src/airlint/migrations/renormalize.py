@@ -2,20 +2,18 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from airlint.findings import Fix
 from airlint.math.conventions import ENTRY_TOLERANCE
+from airlint.math.layout import Geometry
 from airlint.migrations.style import entry_edits, gain_text, integer_table
+from airlint.model.coefs import CoefArray
 from airlint.model.mixing import ARRAY_NAMES, MixingTable
-from airlint.records import record
 from airlint.source.scanner import Document
 
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.math.layout import Geometry
-    from airlint.model.coefs import CoefArray
 
-
-@record(frozen=True)
+@dataclass(frozen=True)
 class Renormalization:
     """The convention a table follows and, when provable, the fix to the requested one."""
 

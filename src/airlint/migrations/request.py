@@ -2,16 +2,13 @@
 
 from __future__ import annotations
 
-from airlint.records import record
+from dataclasses import dataclass
+from typing import Literal
 
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Literal
-
-    Prefer = Literal["type", "table"]
+Prefer = Literal["type", "table"]
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class FixRequest:
     """The fix options that change which fixes rules offer."""
 

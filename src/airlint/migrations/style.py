@@ -5,11 +5,13 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 from airlint.findings import Edit
+from airlint.math.mixmath import Table
 from airlint.model.airframe import Airframe, Define
+from airlint.model.coefs import CoefArray
 from airlint.model.mixing import MixingTable
-from airlint.records import record
 from airlint.source.edits import (
     line_ending,
     line_indent,
@@ -18,13 +20,8 @@ from airlint.source.edits import (
 )
 from airlint.source.scanner import Document, Element
 
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.math.mixmath import Table
-    from airlint.model.coefs import CoefArray
 
-
-@record(frozen=True)
+@dataclass(frozen=True)
 class Style:
     """How the file writes a define: quote character and ``/>`` or `` />``."""
 

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
 
 from airlint.findings import Edit, Fix
@@ -41,7 +42,6 @@ from airlint.migrations.style import (
 from airlint.model.airframe import MIXING_PREFIX, SUPERVISION_PREFIX, Airframe, Define, Servo
 from airlint.model.mixing import PRESET_NAMES, RUN_CALL, MixingTable
 from airlint.model.positions import from_signs, name_position
-from airlint.records import record
 from airlint.source.edits import line_ending, line_indent, replace_value
 from airlint.source.scanner import Document, Element
 
@@ -90,7 +90,7 @@ _C_NAMES_RE = re.compile(rb"\bSUPERVISION_[A-Z][A-Z0-9_]*|\bsupervision(?:\s*\.\
 UNREPORTED = "[check does not report this]"
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Driver:
     """The actuators driver of the flight target, and the text that shows it."""
 

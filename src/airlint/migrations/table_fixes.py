@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from airlint.findings import Fix
 from airlint.math.conventions import PRESET_SCALE
+from airlint.math.mixmath import Table
 from airlint.migrations.presets import preset_table
+from airlint.migrations.request import Prefer
 from airlint.migrations.style import (
     factor_text,
     gain_text,
@@ -22,11 +24,6 @@ from airlint.source.edits import (
     replace_value,
 )
 from airlint.source.scanner import Document
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.math.mixmath import Table
-    from airlint.migrations.request import Prefer
 
 
 def scale_fix(document: Document, table: MixingTable) -> Fix | None:

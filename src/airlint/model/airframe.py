@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import functools
 import re
+from dataclasses import dataclass, field
 
 from airlint.model.coefs import CoefArray, evaluate, parse_array
-from airlint.records import field, record
 from airlint.source.scanner import Attribute, Document, Element
 
 MIXING_PREFIX = "MOTOR_MIXING_"
@@ -24,7 +24,7 @@ def _index_re() -> re.Pattern[str]:
     return re.compile(r"(motor_mixing|supervision)\s*\.\s*commands\s*\[\s*([^\]]*?)\s*\]")
 
 
-@record
+@dataclass
 class Define:
     name: str
     element: Element
@@ -44,7 +44,7 @@ class Define:
         return self.element.get("type")
 
 
-@record
+@dataclass
 class Section:
     __slots__ = ("_defines", "_winners", "element", "name", "prefix")  # many: no __dict__
 
@@ -117,7 +117,7 @@ class _Resolver:
         )
 
 
-@record
+@dataclass
 class Servo:
     name: str
     element: Element
@@ -127,7 +127,7 @@ class Servo:
         return self.element.get(name)
 
 
-@record
+@dataclass
 class Law:
     """One child of ``<command_laws>``: kind is ``set``, ``call``, ``let`` or ``ratelimit``."""
 
@@ -152,20 +152,20 @@ class Law:
         return match.group(2) if match else None
 
 
-@record
+@dataclass
 class Module:
     name: str
     type: str | None
     element: Element
 
 
-@record
+@dataclass
 class Include:
     href: str
     element: Element
 
 
-@record
+@dataclass
 class Airframe:
     """The content of one airframe file, in document order."""
 
@@ -287,7 +287,7 @@ def _variable_re() -> re.Pattern[str]:
     return re.compile(r"\$([_a-z0-9]+)")
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Reference:
     """``motor_mixing.commands[i]``, legacy ``supervision.commands[i]`` or ``actuators_pprz[i]``
     in the value of a command law.

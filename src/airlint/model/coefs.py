@@ -5,8 +5,8 @@ from __future__ import annotations
 import functools
 import math
 import re
-
-from airlint.records import record
+from dataclasses import dataclass
+from typing import Callable, Optional
 
 
 @functools.cache
@@ -30,14 +30,10 @@ def _name_re() -> re.Pattern[str]:
 INT32_MIN = -(2**31)
 INT32_MAX = 2**31 - 1
 
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Callable, Optional
-
-    Resolver = Callable[[str], Optional[float]]
+Resolver = Callable[[str], Optional[float]]
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Entry:
     """One array entry: its exact text, absolute byte span, and value (None if not evaluable)."""
 
@@ -55,7 +51,7 @@ class Entry:
         return None if self.value is None else int(self.value)
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class CoefArray:
     """A parsed array. ``braced`` tells whether it was written with ``{ }``."""
 

@@ -14,10 +14,10 @@ import errno
 import functools
 import os
 import stat
+from dataclasses import dataclass, field, replace
 
 from airlint.model.airframe import Airframe, build
 from airlint.paths import ancestors, within
-from airlint.records import field, record, replace
 from airlint.source.reading import read_regular
 from airlint.source.scanner import Element, scan
 
@@ -30,7 +30,7 @@ MAX_NAME_BYTES = 255
 """The longest name of one path part (NAME_MAX)."""
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Resolution:
     """Where an include leads: ``path`` when it can be followed, else ``problem`` says why.
 
@@ -46,7 +46,7 @@ class Resolution:
     problem: str = ""
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Home:
     """A Paparazzi root and how it was found (``how``: "given by PAPARAZZI_HOME", ...)."""
 
@@ -162,7 +162,7 @@ def read_include(path: str) -> bytes | None:
         return None
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class IncludeProblem:
     """An include that cannot be followed: ``kind`` as in :class:`Resolution`, at ``element``
     (the include of the airframe itself that leads to it), with ``message`` saying why."""
@@ -172,7 +172,7 @@ class IncludeProblem:
     message: str
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Look:
     """One look at the file system that a walk rests on: ``href``, followed from the files of
     ``chain``, resolved to ``resolution``; ``digest`` is what the walk then read: the SHA-256
@@ -184,7 +184,7 @@ class Look:
     digest: bytes = b""
 
 
-@record
+@dataclass
 class IncludeTrace:
     """What a walk saw of the file system, all its airframes and problems rest on: whether it
     looked for the Paparazzi root (``sought``: the airframe has includes), the root it found
@@ -199,7 +199,7 @@ class IncludeTrace:
     looks: list[Look] = field(default_factory=list)
 
 
-@record
+@dataclass
 class IncludeWalk:
     """What following an airframe's includes found: the airframes they bring, in the order
     they were read, the includes that could not be followed, and what it saw on the way."""

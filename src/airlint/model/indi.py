@@ -8,16 +8,13 @@ rotor G1_THRUST < 0, and G2 has the sign of G1_YAW.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from airlint.model.airframe import INDI_PREFIX, Airframe, Section
 from airlint.model.coefs import CoefArray, parse_array
 from airlint.model.positions import Position, from_signs, sign
-from airlint.model.wiring import parse_int
-from airlint.records import record
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.model.wiring import Wiring
-    from airlint.source.scanner import Element
+from airlint.model.wiring import Wiring, parse_int
+from airlint.source.scanner import Element
 
 G1_ROWS = ("G1_ROLL", "G1_PITCH", "G1_YAW", "G1_THRUST")
 PER_ACTUATOR = (
@@ -32,7 +29,7 @@ PER_ACTUATOR = (
 )
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class IndiArray:
     """One per-actuator array and the element holding it (a define, or a row of the G1 matrix)."""
 

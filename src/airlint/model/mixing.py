@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from airlint.model.airframe import SUPERVISION_PREFIX, Airframe, Define, Section
 from airlint.model.coefs import INT32_MAX, CoefArray
-from airlint.records import record
 
 ARRAY_NAMES = ("ROLL_COEF", "PITCH_COEF", "YAW_COEF", "THRUST_COEF")
 TABLE_NAMES = ("NB_MOTOR", "SCALE", *ARRAY_NAMES)
@@ -14,7 +15,7 @@ RUN_CALL = "motor_mixing_run(autopilot_get_motors_on(),FALSE,values)"
 PRESET_NAMES = ("QUAD_PLUS", "QUAD_X", "HEXA_X", "HEXA_PLUS", "OCTO_X", "OCTO_PLUS")
 
 
-@record
+@dataclass
 class MixingTable:
     """One mixing section with its arrays parsed and its scalars evaluated."""
 

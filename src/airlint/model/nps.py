@@ -3,15 +3,11 @@
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass
 
+from airlint.model.airframe import Airframe, Define
 from airlint.model.positions import name_level
-from airlint.model.wiring import run_calls
-from airlint.records import record
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.model.airframe import Airframe, Define
-    from airlint.model.wiring import Wiring
+from airlint.model.wiring import Wiring, run_calls
 
 NPS_PREFIX = "NPS_"
 PER_ACTUATOR = ("ACTUATOR_THRUSTS", "ACTUATOR_TORQUES")
@@ -20,7 +16,7 @@ _TRUE = ("TRUE", "true", "1")
 _NAME_RE = re.compile(rb"[^\s,;{}\"'\\]+")
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class ActuatorName:
     text: str
     start: int

@@ -33,12 +33,9 @@ import functools
 import math
 import re
 from collections.abc import Iterable
+from dataclasses import dataclass
 
-from airlint.records import record
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.math.layout import Geometry
+from airlint.math.layout import Geometry
 
 # A word's meaning: (x, y) in the body frame, x > 0 forward, y > 0 right; 0 = not told.
 _FULL_WORDS: dict[str, tuple[int, int]] = {
@@ -136,7 +133,7 @@ _CHUNK_RE = re.compile(r"[a-z]+")
 _CAMEL_RE = re.compile(r"(?<=[a-z])(?=[A-Z])")
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Position:
     """Signs of a rotor's place: ``x`` +1 front / -1 back, ``y`` +1 right / -1 left, 0 not told."""
 

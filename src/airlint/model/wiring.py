@@ -14,16 +14,13 @@ from __future__ import annotations
 
 import functools
 import re
+from dataclasses import dataclass
 
+from airlint.math.geometry import Preset
+from airlint.math.layout import Geometry
 from airlint.model.airframe import Airframe, Law, Reference, law_references, servo_indices
 from airlint.model.mixing import MixingTable, mixing_tables
 from airlint.model.positions import Namer, Position, from_signs, is_surface, sign
-from airlint.records import record
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.math.geometry import Preset
-    from airlint.math.layout import Geometry
 
 
 @functools.cache
@@ -45,7 +42,7 @@ MAX_MOTORS = 64
 """Larger NB_MOTOR values are taken as unknown rather than checked index by index."""
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Grouping:
     """Servos driven in groups from shared motor indices: a design (a test rig, ganged rotors),
     not a slip of one index.

@@ -3,14 +3,11 @@
 from __future__ import annotations
 
 import importlib
+from typing import Callable, TextIO
 
 from airlint.reporters.result import RunResult
 
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Callable, TextIO
-
-    Reporter = Callable[[RunResult, TextIO, bool], None]
+Reporter = Callable[[RunResult, TextIO, bool], None]
 
 _REPORTERS = {
     "text": ("text", "report"),

@@ -12,6 +12,7 @@ import os
 import re
 import sys
 from collections import Counter
+from typing import TextIO
 
 from airlint.findings import Finding
 from airlint.reporters.base import (
@@ -22,10 +23,6 @@ from airlint.reporters.base import (
     repository_root,
 )
 from airlint.reporters.result import RunResult
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import TextIO
 
 PER_LEVEL_LIMIT = 10
 TOTAL_LIMIT = 50

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from typing import Any, TextIO
 
 from airlint.reporters.base import (
     display_path,
@@ -12,10 +13,6 @@ from airlint.reporters.base import (
     repository_root,
 )
 from airlint.reporters.result import RunResult
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Any, TextIO
 
 
 def report(result: RunResult, stream: TextIO, color: bool) -> None:

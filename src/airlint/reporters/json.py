@@ -3,13 +3,10 @@
 from __future__ import annotations
 
 import json
+from typing import Any, TextIO
 
 from airlint.findings import Finding
 from airlint.reporters.result import RunResult
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Any, TextIO
 
 
 def finding_dict(finding: Finding) -> dict[str, Any]:

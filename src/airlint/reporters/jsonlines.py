@@ -3,14 +3,11 @@
 from __future__ import annotations
 
 import json
+from typing import TextIO
 
 from airlint.reporters.base import json_text
 from airlint.reporters.json import finding_dict
 from airlint.reporters.result import RunResult
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import TextIO
 
 
 def report(result: RunResult, stream: TextIO, color: bool) -> None:

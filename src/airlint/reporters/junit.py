@@ -3,14 +3,11 @@
 from __future__ import annotations
 
 import re
+from typing import TextIO
 from xml.etree import ElementTree
 
 from airlint.reporters.base import escape_path
 from airlint.reporters.result import RunResult
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import TextIO
 
 _NOT_XML = re.compile("[^\t\n\r\x20-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
 

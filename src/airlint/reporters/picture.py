@@ -10,13 +10,10 @@ from __future__ import annotations
 import math
 import textwrap
 from collections.abc import Iterable
+from dataclasses import dataclass
 from xml.sax.saxutils import escape, quoteattr
 
-from airlint.records import record
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.analysis.explain import Explanation
+from airlint.analysis.explain import Explanation
 
 WIDTH, HEIGHT = 800, 640
 CX, CY = 300.0, 350.0
@@ -36,7 +33,7 @@ QUADRANTS = (  # (sign of ROLL_COEF, sign of PITCH_COEF), Okabe-Ito colours
 )
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Rotor:
     """One rotor as drawn: ``x`` forward, ``y`` right, in units of the longest arm.
 
@@ -61,7 +58,7 @@ class Rotor:
     thrust: float | None = None
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Diagram:
     title: str
     subtitle: str

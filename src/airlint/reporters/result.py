@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
+from dataclasses import dataclass, field
 
 from airlint.findings import Finding
-from airlint.records import field, record
 from airlint.rules.engine import FileReport
 
 
-@record
+@dataclass
 class RunResult:
     """The reports of a run, in input order, and one error line per path that could not be read."""
 

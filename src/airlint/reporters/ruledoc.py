@@ -10,9 +10,7 @@ from __future__ import annotations
 
 import re
 
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Rule
+from airlint.rules.base import Rule
 
 _LITERAL_RE = re.compile(r"::\n\n((?:(?: {4}.*)?\n)+)", re.MULTILINE)
 """A paragraph ending in ``::`` and the indented literal block after it."""

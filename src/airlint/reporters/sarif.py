@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 from pathlib import Path
+from typing import Any, TextIO
 from urllib.parse import quote
 
 from airlint import __version__
@@ -20,10 +21,6 @@ from airlint.reporters.base import (
 from airlint.reporters.result import RunResult
 from airlint.reporters.ruledoc import fix_summary, markdown, paragraphs, plain
 from airlint.rules.base import load_all
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Any, TextIO
 
 SCHEMA = "https://json.schemastore.org/sarif-2.1.0.json"
 SRCROOT = "%SRCROOT%"

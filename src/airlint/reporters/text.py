@@ -6,15 +6,12 @@
 from __future__ import annotations
 
 from collections import Counter
+from typing import TextIO
 
 from airlint.findings import Finding
 from airlint.reporters.base import escape_path
 from airlint.reporters.result import RunResult
 from airlint.source.scanner import Source
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import TextIO
 
 _STYLES = {"error": "bold red", "warning": "yellow", "info": "cyan"}
 

@@ -11,25 +11,20 @@ from __future__ import annotations
 
 import functools
 import importlib
+from dataclasses import dataclass, field
 from enum import Enum
+from types import ModuleType
+from typing import Any, Callable, ClassVar, TypeVar
 
-from airlint.findings import Finding, Fix, Severity
+from airlint.findings import Applicability, Finding, Fix, Severity
+from airlint.math.layout import Geometry
 from airlint.migrations.request import FixRequest
 from airlint.model.airframe import Airframe, build
+from airlint.model.includes import IncludeTrace
 from airlint.model.mixing import mixing_tables
-from airlint.records import field, record
 from airlint.source.scanner import Document
 
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from types import ModuleType
-    from typing import Any, Callable, ClassVar, TypeVar
-
-    from airlint.findings import Applicability
-    from airlint.math.layout import Geometry
-    from airlint.model.includes import IncludeTrace
-
-    T = TypeVar("T")
+T = TypeVar("T")
 
 FAMILIES = ("file", "structure", "geometry", "wiring", "indi", "nps", "presets", "suppression")
 """Rule families in the order they run; ``file`` decides whether the others run at all, and
@@ -85,7 +80,7 @@ class Rule:
 RULES: dict[str, type[Rule]] = {}
 
 
-@record
+@dataclass
 class LintOptions:
     """What a lint run of one file knows besides its bytes."""
 

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from airlint.findings import Finding
 from airlint.model.airframe import Airframe
-from airlint.records import record
+from airlint.model.includes import IncludeTrace
 from airlint.rules.base import (
     FAMILIES,
     Context,
@@ -17,12 +19,8 @@ from airlint.rules.base import (
 from airlint.rules.file import gate as file_rules
 from airlint.source.scanner import Document, Source, scan
 
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.model.includes import IncludeTrace
 
-
-@record
+@dataclass
 class FileReport:
     """One file's findings; ``source`` quotes the file, ``document`` and ``airframe`` are the
     scanned tree and model, kept only in the process that linted it."""

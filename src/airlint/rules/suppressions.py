@@ -12,18 +12,14 @@ import functools
 import re
 from bisect import bisect_right
 from collections.abc import Iterable
+from dataclasses import dataclass, replace
 
 from airlint.findings import Edit, Finding, Fix
-from airlint.records import record, replace
-from airlint.rules.base import rule_codes
+from airlint.rules.base import LintOptions, rule_codes
+from airlint.rules.engine import FileReport
 from airlint.rules.suppression.al900_unused_suppression import UnusedSuppression
 from airlint.source.edits import line_ending, line_indent
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import LintOptions
-    from airlint.rules.engine import FileReport
-    from airlint.source.scanner import Document, Token
+from airlint.source.scanner import Document, Token
 
 FILE_LEVEL_CODES = ("AL001", "AL002")
 """Findings about the file as a whole: ``--add-suppressions`` disables them file-wide."""
@@ -48,7 +44,7 @@ def _code_re() -> re.Pattern[bytes]:
     return re.compile(rb"[A-Za-z0-9]+")
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Directive:
     """One suppression comment: its token, kind, codes and the lines a ``disable`` covers."""
 

@@ -30,6 +30,7 @@ import re
 import stat
 from contextlib import suppress
 from pathlib import Path
+from typing import Any
 
 from airlint import __version__
 from airlint.findings import Edit, Finding, Fix, Severity
@@ -39,10 +40,6 @@ from airlint.rules.base import LintOptions, rule_codes
 from airlint.rules.engine import FileReport
 from airlint.rules.file.reading import KNOWN_NOTES, dtd_identity
 from airlint.source.scanner import Source
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Any
 
 CACHE_DIR_NAME = ".airlint_cache"
 _FORMAT = "4"

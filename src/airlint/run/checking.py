@@ -4,21 +4,24 @@ when asked, add suppression comments. The command prints what this returns."""
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass, field
 
 from airlint.findings import Severity
-from airlint.records import field, record
 from airlint.reporters.result import RunResult
+from airlint.rules.engine import FileReport
 from airlint.rules.suppressions import add_suppressions
-from airlint.run.runner import default_jobs, discover, lint_target, map_targets, with_progress
+from airlint.run.runner import (
+    Target,
+    default_jobs,
+    discover,
+    lint_target,
+    map_targets,
+    with_progress,
+)
 from airlint.run.settings import Settings
 
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.engine import FileReport
-    from airlint.run.runner import Target
 
-
-@record
+@dataclass
 class CheckRun:
     """What a run found: the result to report, each file's fail level, and, after
     ``--add-suppressions``, how many comments went into how many files."""

@@ -16,22 +16,18 @@ from __future__ import annotations
 
 import os
 import re
+from collections.abc import Iterable
+from dataclasses import dataclass, field, fields, replace
 from functools import cache
+from typing import Any, Callable
 
 from airlint import toml
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.math.conventions import NORMALIZATIONS
 from airlint.paths import ancestors, relative, within
-from airlint.records import field, fields, record, replace
 from airlint.reporters import FORMATS
 from airlint.rules.base import rule_codes
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from collections.abc import Iterable
-    from typing import Any, Callable
-
 
 CONFIG_NAMES = ("airlint.toml", "pyproject.toml")
 KEYS = (
@@ -47,7 +43,7 @@ KEYS = (
 )
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Glob:
     """A glob relative to ``root``; without a ``/`` it also matches a file's name anywhere."""
 
@@ -65,7 +61,7 @@ class Glob:
         )
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Config:
     """One configuration file (or the overrides); ``None`` and empty fields are unset."""
 
@@ -90,7 +86,7 @@ class Config:
         return replace(self, **changes)
 
 
-@record
+@dataclass
 class Selection:
     """Which rules run: each layer's ``select`` (if set) restarts the set, its ``ignore`` removes."""
 
@@ -357,7 +353,7 @@ _PARSERS: dict[str, Callable[[Any, str, str], Any]] = {
 }
 
 
-@record
+@dataclass
 class Resolver:
     """Finds and caches the configuration of each file of a run."""
 

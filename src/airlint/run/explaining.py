@@ -8,14 +8,11 @@ from pathlib import Path
 from airlint.analysis import explain
 from airlint.analysis.explain import Explanation, explain_table
 from airlint.errors import UsageError
+from airlint.math.layout import Geometry
 from airlint.model.mixing import mixing_tables
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import lint_bytes
 from airlint.run.runner import Target, load_geometry_spec, read_target, sidecar_for
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.math.layout import Geometry
 
 
 def geometry_of(spec: str | None) -> Geometry | None:

@@ -5,13 +5,17 @@ what this returns."""
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from typing import BinaryIO
 
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.fixes import engine as fixer
-from airlint.records import field, record, replace
+from airlint.fixes.engine import FixOutcome
+from airlint.rules.engine import FileReport
 from airlint.run.checking import folders_without_airframes
 from airlint.run.runner import (
+    Target,
     declared_geometry,
     default_jobs,
     discover,
@@ -22,16 +26,8 @@ from airlint.run.runner import (
 from airlint.run.settings import Settings
 from airlint.source.reading import read_capped
 
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import BinaryIO
 
-    from airlint.fixes.engine import FixOutcome
-    from airlint.rules.engine import FileReport
-    from airlint.run.runner import Target
-
-
-@record
+@dataclass
 class FixRun:
     """What a run did: one outcome per file read, each file's fail level, how many files
     changed (or would, with ``--diff``), and the errors to print."""
@@ -43,7 +39,7 @@ class FixRun:
     changed: int = 0
 
 
-@record
+@dataclass
 class _Fixed:
     """One file's share of a run: its outcome (the report without its tree), its fail level,
     the error to print, and the bytes to write out (its diff, or the fixed standard input)."""

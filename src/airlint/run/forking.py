@@ -16,15 +16,11 @@ import contextlib
 import os
 import signal
 from collections import deque
-from multiprocessing.connection import Pipe, wait
+from collections.abc import Callable, Generator
+from multiprocessing.connection import Connection, Pipe, wait
+from typing import TypeVar
 
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from collections.abc import Callable, Generator
-    from multiprocessing.connection import Connection
-    from typing import TypeVar
-
-    T = TypeVar("T")
+T = TypeVar("T")
 
 CHUNKS_PER_WORKER = 8
 """Chunks per worker over a run: enough for the fast ones to take over the slow ones' share."""

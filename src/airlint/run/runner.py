@@ -5,31 +5,28 @@ from __future__ import annotations
 import os
 import sys
 from collections.abc import Iterable, Iterator, Sequence
+from dataclasses import dataclass, replace
+from typing import Callable, TypeVar
 
 from airlint.errors import UsageError
+from airlint.math.layout import Geometry
 from airlint.paths import ancestors, lexical, within, without_suffix
-from airlint.records import record, replace
 from airlint.rules.base import LintOptions, load_all
 from airlint.rules.engine import FileReport, lint_bytes
 from airlint.rules.suppressions import apply as apply_suppressions
+from airlint.run.cache import Cache
 from airlint.source.reading import DEFAULT_MAX_BYTES, read_capped, read_regular
 
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Callable, TypeVar
+T = TypeVar("T")
+R = TypeVar("R")
 
-    from airlint.math.layout import Geometry
-    from airlint.run.cache import Cache
-
-    T = TypeVar("T")
-    R = TypeVar("R")
 PROGRESS_THRESHOLD = 20
 """Runs over more files than this show a progress bar (on a terminal, outside CI)."""
 
 SIDECAR_SUFFIX = ".geometry.toml"
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Target:
     """A file to lint; ``named`` when it was given on the command line rather than found."""
 

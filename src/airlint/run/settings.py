@@ -9,12 +9,13 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable
+from dataclasses import dataclass, field
 from functools import cached_property
 
 from airlint.errors import UsageError
 from airlint.findings import Severity
+from airlint.math.layout import Geometry
 from airlint.migrations.request import FixRequest
-from airlint.records import field, record
 from airlint.reporters import FORMATS
 from airlint.rules.base import LintOptions, rule_codes
 from airlint.run.config import (
@@ -27,12 +28,8 @@ from airlint.run.config import (
 from airlint.run.runner import load_geometry_spec
 from airlint.source.reading import DEFAULT_MAX_BYTES
 
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.math.layout import Geometry
 
-
-@record
+@dataclass
 class _Resolved:
     resolver: Resolver
     select: tuple[str, ...] | None
@@ -42,7 +39,7 @@ class _Resolved:
     """One ``enabled`` per distinct selection: the engine plans a run once per selection."""
 
 
-@record
+@dataclass
 class Settings:
     """The command line of one invocation (``check`` and ``fix`` share the lint part)."""
 

@@ -18,13 +18,10 @@ import functools
 import io
 import os
 import re
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Optional
 
-from airlint.records import field, record
 from airlint.source.scanner import Document
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Any, Optional
 
 MAX_DTD_BYTES = 4 * 1024 * 1024
 
@@ -47,7 +44,7 @@ def doctype_system_re() -> re.Pattern[bytes]:
     )
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Doctype:
     """A DOCTYPE: the root it names, and the DTD file (``system``, as written; None for an
     internal subset). ``start``/``end`` span the declaration, ``system_start``/``system_end``
@@ -89,7 +86,7 @@ def dtd_path(airframe: str, system: str) -> str:
 # -- The model xml-light proves with ----------------------------------------------------------
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Particle:
     """A content particle as xml-light holds it: ``kind`` is ``tag`` (``name`` upper-cased, as
     xml-light compares), ``pcdata``, ``opt``, ``star``, ``plus`` (one item), ``choice`` or
@@ -108,7 +105,7 @@ class Particle:
         return [tag for item in self.items for tag in item.tags()]
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class ElementDecl:
     """``<!ELEMENT name ...>``: ``kind`` is ``empty``, ``any`` or ``children`` (then ``model``
     is its content particle); ``text`` is the declaration as written, ``line`` its line."""
@@ -120,7 +117,7 @@ class ElementDecl:
     line: int
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class AttributeDecl:
     """One attribute of an ``<!ATTLIST>``: ``type`` (``cdata``, ``nmtoken``, ``enumeration``,
     ``id``, ``idref``), ``default`` (``required``, ``implied``, ``fixed``, ``none``: a default
@@ -135,7 +132,7 @@ class AttributeDecl:
     line: int
 
 
-@record
+@dataclass
 class Dtd:
     """A DTD as xml-light's prover sees it: names are upper-cased (xml-light compares element
     and attribute names case-insensitively). ``path`` is where it was read from."""
@@ -153,7 +150,7 @@ class Dtd:
         return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class DtdError:
     """xml-light cannot use the DTD at all: ``message`` says why (``line`` of the DTD, or 0)."""
 

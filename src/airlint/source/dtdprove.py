@@ -13,14 +13,15 @@ does not fit is skipped (the content model stays where it was), so that each cau
 
 from __future__ import annotations
 
-from airlint.records import record
+from dataclasses import dataclass
+
 from airlint.source.dtd import AttributeDecl, Doctype, Dtd, ElementDecl, Particle
 from airlint.source.scanner import Document, Element, tokens_between
 
 _BLANK = b" \t\r\n"
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Rejection:
     """One thing the prover rejects, at ``[start, end)`` of the airframe. ``message`` says it in
     words, ``xml_light`` is xml-light's own message, ``line`` the DTD line that rules it out (0
@@ -34,7 +35,7 @@ class Rejection:
     declaration: str
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class _Text:
     start: int
     end: int

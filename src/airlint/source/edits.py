@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Protocol
+
 from airlint.findings import Edit
 from airlint.source.scanner import Attribute, Document, Element
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Protocol
 
 
 def replace_value(document: Document, attribute: Attribute, text: str) -> Edit:

@@ -11,10 +11,7 @@ from __future__ import annotations
 import errno
 import os
 import stat
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import BinaryIO
+from typing import BinaryIO
 
 DEFAULT_MAX_BYTES = 64 * 1024 * 1024
 """The default cap of a named file (``--max-file-size``) and of an included one."""

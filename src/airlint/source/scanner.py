@@ -20,14 +20,10 @@ from array import array
 from bisect import bisect_right
 from collections import Counter, namedtuple
 from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
 from sys import intern
+from typing import TYPE_CHECKING, NamedTuple, overload
 from xml.parsers import expat
-
-from airlint.records import record
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import NamedTuple, overload
 
 _NAME = rb"[A-Za-z_:][-A-Za-z0-9_:.]*"
 # Attributes are separated by blanks, or follow a closing quote directly, as xml-light allows
@@ -153,7 +149,7 @@ class Tokens(Sequence[Token]):
         return f"Tokens({list(self)!r})"
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Problem:
     """A place where the input is not what xml-light accepts. ``[start, end)`` are byte offsets."""
 

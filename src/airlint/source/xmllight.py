@@ -13,8 +13,7 @@ is lexed, as xml-light lexes it even then.
 from __future__ import annotations
 
 import re
-
-from airlint.records import record
+from dataclasses import dataclass
 
 MESSAGES = {
     "UnterminatedComment": "Unterminated comment",
@@ -39,7 +38,7 @@ DTD_MESSAGES = {
 """``Dtd.parse_error_msg`` texts: an internal subset xml-light's lexer cannot read."""
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class XmlLightError:
     """xml-light's first error. ``message`` is ``Xml.error_msg`` (or ``Dtd.parse_error_msg``
     when ``dtd``); ``line`` is ``Xml.line``; ``first``/``last`` are ``Xml.abs_range`` (byte

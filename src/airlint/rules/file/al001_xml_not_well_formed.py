@@ -7,13 +7,9 @@ import re
 from bisect import bisect_right
 
 from airlint.findings import Severity
-from airlint.rules.base import Rule
+from airlint.rules.base import Context, Rule
+from airlint.source.scanner import Document
 from airlint.source.xmlcheck import first_error
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
-    from airlint.source.scanner import Document
 
 
 class XmlNotWellFormed(Rule):

@@ -3,12 +3,8 @@
 from __future__ import annotations
 
 from airlint.findings import Severity
-from airlint.rules.base import Rule
+from airlint.rules.base import Context, Rule
 from airlint.rules.file.reading import readability
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
 
 
 class UnreadableAirframe(Rule):

@@ -5,12 +5,8 @@ from __future__ import annotations
 import os
 
 from airlint.findings import Severity
-from airlint.rules.base import Rule
+from airlint.rules.base import Context, Rule
 from airlint.rules.file.reading import dtd_proof
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
 
 MAX_REJECTIONS = 20
 """At most this many per file: the build stops at the first, and a DTD of another Paparazzi

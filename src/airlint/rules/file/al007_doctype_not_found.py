@@ -5,12 +5,8 @@ from __future__ import annotations
 import os
 
 from airlint.findings import Severity
-from airlint.rules.base import Rule
+from airlint.rules.base import Context, Rule
 from airlint.rules.file.reading import dtd_proof
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
 
 
 class DoctypeNotFound(Rule):

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-from airlint.records import replace
-from airlint.rules.base import RULES
+from dataclasses import replace
+
+from airlint.rules.base import RULES, Context
 from airlint.rules.file.al001_xml_not_well_formed import XmlNotWellFormed
 from airlint.rules.file.al002_unreadable_airframe import UnreadableAirframe
 from airlint.rules.file.al003_include_not_found import IncludeNotFound
@@ -12,10 +13,6 @@ from airlint.rules.file.al005_include_uses_ac_id import IncludeUsesAcId
 from airlint.rules.file.al006_dtd_rejects import DtdRejects
 from airlint.rules.file.al007_doctype_not_found import DoctypeNotFound
 from airlint.rules.file.reading import include_walk, intact_sections, readability
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
 
 
 def check(context: Context) -> bool:

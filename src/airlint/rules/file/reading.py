@@ -9,13 +9,15 @@ proves the file against it as xml-light does (AL006, AL007).
 from __future__ import annotations
 
 import os
+from dataclasses import dataclass, field, replace
 
 from airlint.model.includes import IncludeWalk, locate_home, walk_includes
 from airlint.paths import within
-from airlint.records import field, record, replace
+from airlint.rules.base import Context
 from airlint.source.dtd import (
     INTERNAL_SUBSET,
     Doctype,
+    Dtd,
     DtdError,
     doctype,
     doctype_system_re,
@@ -23,20 +25,15 @@ from airlint.source.dtd import (
     internal_dtd,
     load_dtd,
 )
+from airlint.source.dtdprove import Rejection
 from airlint.source.scanner import Document, Problem
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
-    from airlint.source.dtd import Dtd
-    from airlint.source.dtdprove import Rejection
-    from airlint.source.xmllight import XmlLightError
+from airlint.source.xmllight import XmlLightError
 
 MAX_STRUCTURE_PROBLEMS = 5
 """At most this many structural problems are reported per file: the first ones tell the cause."""
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Readability:
     """Whether the other families may lint the file, and the AL002 findings ``(start, end,
     message)`` that say why not. ``damaged``: the file has structural errors but its root is
@@ -163,7 +160,7 @@ def include_walk(context: Context) -> IncludeWalk:
     return walk_includes(context.airframe, context.path, context.options.paparazzi_home)
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class DtdProof:
     """What became of the DTD the DOCTYPE names or holds (an internal subset: ``path`` is
     :data:`INTERNAL_SUBSET`): ``state`` is ``none`` (no DOCTYPE, or one xml-light cannot

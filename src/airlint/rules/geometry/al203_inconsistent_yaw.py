@@ -10,13 +10,10 @@ from airlint.analysis.tables import AXES, yaw_subset
 from airlint.findings import Severity
 from airlint.math.conventions import ENTRY_TOLERANCE
 from airlint.math.linalg import Matrix
+from airlint.math.mixmath import ImpliedRotors
 from airlint.model.mixing import ARRAY_NAMES
 from airlint.paths import lexical
 from airlint.rules.base import Context, FixAvailability, Rule
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.math.mixmath import ImpliedRotors
 
 YAW_UNIFORMITY_LIMIT = 1.1
 

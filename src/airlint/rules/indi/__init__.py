@@ -6,11 +6,8 @@ drives, by :class:`airlint.model.wiring.Wiring`.
 
 from __future__ import annotations
 
+from airlint.rules.base import Context
 from airlint.rules.indi.shared import indi_of
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
 
 
 def applies(context: Context) -> bool:

@@ -6,13 +6,9 @@ from collections import Counter
 
 from airlint.findings import Fix, Severity
 from airlint.model.indi import IndiTable
-from airlint.rules.base import FixAvailability, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.rules.indi.shared import indi_of
 from airlint.source.edits import replace_value
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
 
 
 class IndiCountMismatch(Rule):

@@ -6,13 +6,9 @@ from airlint.analysis.tables import AXES
 from airlint.findings import Severity
 from airlint.model.indi import IndiTable
 from airlint.model.wiring import Wiring, motor_label
-from airlint.rules.base import FixAvailability, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.rules.indi.shared import indi_of
 from airlint.rules.wiring.shared import wiring_of
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
 
 
 class IndiContradictsMixing(Rule):

@@ -3,10 +3,7 @@
 from __future__ import annotations
 
 from airlint.model.indi import IndiTable, indi_table
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
+from airlint.rules.base import Context
 
 
 def indi_of(context: Context) -> IndiTable | None:

@@ -3,10 +3,7 @@
 from __future__ import annotations
 
 from airlint.model.nps import nps_define
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
+from airlint.rules.base import Context
 
 
 def applies(context: Context) -> bool:

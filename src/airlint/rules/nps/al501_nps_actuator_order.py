@@ -3,22 +3,18 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
 from airlint.analysis.crosswiring import contradicts
 from airlint.findings import Severity
+from airlint.model.airframe import Airframe
 from airlint.model.indi import IndiTable
 from airlint.model.nps import ActuatorName, actuator_names, nps_define, without_mixing
 from airlint.model.positions import Position, name_level
 from airlint.model.wiring import Wiring, parse_int
-from airlint.records import record
-from airlint.rules.base import FixAvailability, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.rules.indi.shared import indi_of
 from airlint.rules.wiring.shared import crosswiring_of, wiring_of
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.model.airframe import Airframe
-    from airlint.rules.base import Context
 
 
 class NpsActuatorOrder(Rule):
@@ -150,7 +146,7 @@ class NpsActuatorOrder(Rule):
             )
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class _Slot:
     """One simulator name and the output it is fed: where each says the rotor is."""
 

@@ -5,11 +5,7 @@ from __future__ import annotations
 from airlint.findings import Severity
 from airlint.migrations.presets import matching_preset, preset_fix
 from airlint.model.mixing import mixing_tables
-from airlint.rules.base import FixAvailability, Rule
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
+from airlint.rules.base import Context, FixAvailability, Rule
 
 
 class TableEqualsPreset(Rule):

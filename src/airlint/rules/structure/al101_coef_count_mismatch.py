@@ -5,15 +5,11 @@ from __future__ import annotations
 from collections import Counter
 
 from airlint.findings import Fix, Severity, excerpt
+from airlint.model.airframe import Define
 from airlint.model.coefs import evaluate_unbounded, names_something
 from airlint.model.mixing import ARRAY_NAMES, MixingTable, explicit_tables
-from airlint.rules.base import FixAvailability, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.source.edits import replace_value
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.model.airframe import Define
-    from airlint.rules.base import Context
 
 
 class CoefCountMismatch(Rule):

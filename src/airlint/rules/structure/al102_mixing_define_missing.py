@@ -4,11 +4,7 @@ from __future__ import annotations
 
 from airlint.findings import Severity
 from airlint.model.mixing import ARRAY_NAMES, mixing_tables
-from airlint.rules.base import FixAvailability, Rule
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
+from airlint.rules.base import Context, FixAvailability, Rule
 
 
 class MixingDefineMissing(Rule):

@@ -2,16 +2,13 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from airlint.analysis.scale import thrust_spreads_around_scale
 from airlint.findings import Severity
 from airlint.migrations.table_fixes import scale_fix
 from airlint.model.mixing import ARRAY_NAMES, MixingTable, explicit_tables
-from airlint.records import replace
-from airlint.rules.base import FixAvailability, Rule
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
+from airlint.rules.base import Context, FixAvailability, Rule
 
 
 class CoefExceedsScale(Rule):

@@ -6,12 +6,8 @@ from collections import Counter
 
 from airlint.findings import Fix, Severity
 from airlint.model.mixing import mixing_tables
-from airlint.rules.base import FixAvailability, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.source.edits import remove_element
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
 
 
 class DuplicateDefine(Rule):

@@ -3,18 +3,13 @@
 from __future__ import annotations
 
 import re
+from dataclasses import replace
 
 from airlint.findings import Severity
+from airlint.model.airframe import Airframe
 from airlint.model.includes import find_home
-from airlint.model.mixing import mixing_tables
-from airlint.records import replace
-from airlint.rules.base import FixAvailability, Rule
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.model.airframe import Airframe
-    from airlint.model.mixing import MixingTable
-    from airlint.rules.base import Context
+from airlint.model.mixing import MixingTable, mixing_tables
+from airlint.rules.base import Context, FixAvailability, Rule
 
 
 class LegacySupervisionSection(Rule):

@@ -7,11 +7,7 @@ import math
 from airlint.findings import Severity, excerpt
 from airlint.model.coefs import INT32_MAX, evaluate_unbounded, names_something
 from airlint.model.mixing import MixingTable, explicit_tables
-from airlint.rules.base import FixAvailability, Rule
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
+from airlint.rules.base import Context, FixAvailability, Rule
 
 GEOMETRY_NOTE = " (until SCALE is fixed, the geometry rules check only the table's rank)"
 

@@ -7,11 +7,7 @@ import math
 from airlint.findings import Severity, excerpt
 from airlint.model.coefs import evaluate_unbounded
 from airlint.model.mixing import explicit_tables
-from airlint.rules.base import FixAvailability, Rule
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
+from airlint.rules.base import Context, FixAvailability, Rule
 
 
 class CoefOutOfRange(Rule):

@@ -5,14 +5,10 @@ from __future__ import annotations
 from airlint.findings import Edit, Fix, Severity
 from airlint.model.mixing import RUN_CALL
 from airlint.model.wiring import Wiring, mixing_loaded, run_calls
-from airlint.rules.base import FixAvailability, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.rules.wiring.shared import line_of, wiring_of
 from airlint.source.edits import line_ending, line_indent, remove_element
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
-    from airlint.source.scanner import Element
+from airlint.source.scanner import Element
 
 
 class MixingNotRun(Rule):

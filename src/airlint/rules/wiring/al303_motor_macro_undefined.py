@@ -5,12 +5,8 @@ from __future__ import annotations
 from airlint.findings import Edit, Fix, Severity
 from airlint.model.positions import name_position
 from airlint.model.wiring import Wiring, motor_macro_re
-from airlint.rules.base import FixAvailability, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.rules.wiring.shared import wiring_of
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
 
 
 class MotorMacroUndefined(Rule):

@@ -14,12 +14,8 @@ from airlint.model.nps import (
 )
 from airlint.model.positions import name_level
 from airlint.model.wiring import Wiring
-from airlint.rules.base import FixAvailability, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.rules.wiring.shared import crosswiring_of, wiring_of
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
 
 
 class ServoNameContradictsTable(Rule):

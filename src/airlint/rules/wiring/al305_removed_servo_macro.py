@@ -5,12 +5,8 @@ from __future__ import annotations
 from airlint.findings import Edit, Fix, Severity
 from airlint.model.era import old_era_marker
 from airlint.model.wiring import SERVO_MACRO_RE, Wiring, parse_int
-from airlint.rules.base import FixAvailability, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.rules.wiring.shared import wiring_of
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
 
 
 class RemovedServoMacro(Rule):

@@ -9,12 +9,8 @@ from airlint.model.coefs import evaluate
 from airlint.model.indi import indi_table
 from airlint.model.positions import is_surface
 from airlint.model.wiring import Wiring
-from airlint.rules.base import FixAvailability, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.rules.wiring.shared import wiring_of
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
 
 
 class ServoRangeOrder(Rule):

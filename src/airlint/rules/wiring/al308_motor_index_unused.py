@@ -4,12 +4,8 @@ from __future__ import annotations
 
 from airlint.findings import Severity
 from airlint.model.wiring import Wiring, motor_label
-from airlint.rules.base import FixAvailability, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.rules.wiring.shared import wiring_of
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
 
 
 class MotorIndexUnused(Rule):

@@ -4,10 +4,7 @@ from __future__ import annotations
 
 from airlint.analysis.crosswiring import Crosswiring, analyse
 from airlint.model.wiring import Wiring
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
+from airlint.rules.base import Context
 
 
 def wiring_of(context: Context) -> Wiring:
