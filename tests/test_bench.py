@@ -25,3 +25,20 @@ def test_bench_corpus_quick(capsys: pytest.CaptureFixture[str]) -> None:
         assert figure in out
     if "xmllint not found" not in out:
         assert "xmllint" in out.split("target:")[0]
+
+
+@pytest.mark.slow
+def test_bench_startup_quick(capsys: pytest.CaptureFixture[str]) -> None:
+    spec = importlib.util.spec_from_file_location(
+        "bench_startup", ROOT / "bench" / "bench_startup.py"
+    )
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["bench_startup"] = module
+    spec.loader.exec_module(module)
+    assert module.main(["--quick"]) == 0
+    out = capsys.readouterr().out
+    for case in module.CASES.values():
+        line = next(line for line in out.splitlines() if line.startswith(case))
+        assert "+" in line and "(" in line  # a time over python -c pass and a module count
+    assert "budget <= +150" in out
