@@ -66,8 +66,12 @@ SECTIONS = {  # where a define goes, by its name
         '<section name="STABILIZATION_ATTITUDE_INDI" prefix="STABILIZATION_INDI_">',
         re.compile(r"G1_|G2"),
     ),
-    "SIMULATOR": ('<section name="SIMULATOR" prefix="NPS_">', re.compile(r"ACTUATOR_NAMES")),
+    "SIMULATOR": (
+        '<section name="SIMULATOR" prefix="NPS_">',
+        re.compile(r"ACTUATOR_NAMES|JSBSIM_MODEL"),
+    ),
 }
+JSBSIM_MODELS = FIXTURES.parent / "conf" / "simulator" / "jsbsim" / "aircraft"
 INCLUDED = ("calib/imu_present.xml", "calib/imu.xml", "calib/imu_7.xml")
 """Files the include examples name, created under conf/airframes/mine of a Paparazzi root."""
 
@@ -75,6 +79,8 @@ CONTEXT: dict[str, dict[str, object]] = {
     "AL006": {"dtd": "v6"},
     "AL007": {"folder": "old", "dtd": "v6"},
     "AL204": {"geometry": "seed_hexa.toml"},
+    "AL502": {"jsbsim": True},
+    "AL503": {"jsbsim": True},
     "AL602": {"normalization": "paparazzi"},
     "AL603": {"fix_request": FixRequest(expand_type=True)},
 }
@@ -309,6 +315,9 @@ def lint_example(rule: type[Rule], snippet: str, root: Path) -> tuple[str, set[s
         doctype = doctype or '<!DOCTYPE airframe SYSTEM "../airframe.dtd">'
     if doctype:
         text = text.replace("?>\n", f"?>\n{doctype}\n", 1)
+    if "jsbsim" in context:  # the tree's JSBSim models, where NPS loads them from
+        models = root / "conf" / "simulator" / "jsbsim" / "aircraft"
+        shutil.copytree(JSBSIM_MODELS, models, dirs_exist_ok=True)
     if "folder" in context:
         folder = folder / str(context["folder"])
         folder.mkdir(parents=True, exist_ok=True)

@@ -28,6 +28,8 @@ EXPECTED = {
     "AL404": (NEVER, None),
     "AL405": (NEVER, None),
     "AL501": (NEVER, None),
+    "AL502": (NEVER, None),
+    "AL503": (NEVER, None),
 }
 
 

@@ -39,6 +39,7 @@ from airlint.model.includes import Home, IncludeTrace, Look, Resolution, walk_un
 from airlint.rules.base import LintOptions, rule_codes
 from airlint.rules.engine import FileReport
 from airlint.rules.file.reading import KNOWN_NOTES, dtd_identity
+from airlint.rules.nps.shared import NPS_UNCHECKED, model_identity
 from airlint.source.scanner import Source
 
 CACHE_DIR_NAME = ".airlint_cache"
@@ -93,6 +94,7 @@ class Cache:
             ",".join(code for code in rule_codes() if options.enabled(code)),
             repr((options.normalization, options.paparazzi_home, options.named)),
             dtd,
+            model_identity(path, data, options.paparazzi_home),
         ):
             digest.update(part.encode("utf-8", "surrogateescape") + b"\0")
         digest.update(data)
@@ -297,7 +299,9 @@ def _report(entry: Any, data: bytes, path: str | None) -> FileReport:
     _expect(isinstance(entry["path"], str) and (path is None or entry["path"] == path))
     _expect(isinstance(entry["skipped"], bool) and isinstance(entry["findings"], list))
     notes = entry["notes"]
-    _expect(isinstance(notes, list) and all(note in KNOWN_NOTES for note in notes))
+    _expect(
+        isinstance(notes, list) and all(note in KNOWN_NOTES | {NPS_UNCHECKED} for note in notes)
+    )
     findings = [_finding(item, entry["path"], len(data)) for item in entry["findings"]]
     return FileReport(
         entry["path"],

@@ -7,6 +7,7 @@ import os
 from airlint.model.includes import locate_home, shown
 from airlint.reporters.result import RunResult
 from airlint.rules.file.reading import DTD_UNCHECKED
+from airlint.rules.nps.shared import NPS_UNCHECKED
 from airlint.run.settings import Settings
 
 
@@ -45,5 +46,13 @@ def partial_root_notes(settings: Settings, result: RunResult) -> list[str]:
             "is not there, outside a whole Paparazzi tree, so they were not proved against it "
             "(AL006) and the DOCTYPE was not reported (AL007); lint them in a Paparazzi checkout "
             "to check them"
+        )
+    simulators = sum(1 for report in result.checked if NPS_UNCHECKED in report.notes)
+    if simulators:
+        notes.append(
+            f"{simulators} file{'s' if simulators != 1 else ''} name a JSBSim model "
+            "(NPS_JSBSIM_MODEL) that is not there, outside a whole Paparazzi tree, so the "
+            "simulator was not checked against it (AL502, AL503); lint them in a Paparazzi "
+            "checkout to check them"
         )
     return notes

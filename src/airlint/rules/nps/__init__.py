@@ -7,11 +7,15 @@ from airlint.rules.base import Context
 
 
 def applies(context: Context) -> bool:
-    """Whether an NPS_ section defines ACTUATOR_NAMES, the list the family's one rule checks."""
-    return nps_define(context.airframe, "ACTUATOR_NAMES") is not None
+    """Whether an NPS_ section defines ACTUATOR_NAMES or JSBSIM_MODEL, what the family checks."""
+    airframe = context.airframe
+    return (
+        nps_define(airframe, "ACTUATOR_NAMES") is not None
+        or nps_define(airframe, "JSBSIM_MODEL") is not None
+    )
 
 
-MODULES = ("al501_nps_actuator_order",)
+MODULES = ("al501_nps_actuator_order", "al502_nps_model_missing", "al503_nps_model_mismatch")
 """The modules of the family's rules, one per rule, named by its code (imported when the
 family runs)."""
 
