@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
 
 from airlint.analysis.legacy_proof import (
@@ -57,7 +58,6 @@ from airlint.model.airframe import (
 )
 from airlint.model.mixing import PRESET_NAMES, RUN_CALL, MixingTable
 from airlint.model.positions import from_signs, name_position
-from airlint.records import record
 from airlint.source.edits import line_ending, line_indent, replace_value
 from airlint.source.scanner import Document, Element
 
@@ -115,7 +115,7 @@ UNREPORTED = "[check does not report this]"
 _MODULE_NAME_RE = re.compile(r"[A-Za-z0-9_]+(?:/[A-Za-z0-9_]+)*")
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Driver:
     """The actuators driver of the flight target, and the text that shows it."""
 
