@@ -7,7 +7,7 @@ from __future__ import annotations
 import re
 from fractions import Fraction
 
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from airlint.analysis.legacy_proof import (
@@ -153,6 +153,35 @@ def legacy_airframes(draw: st.DrawFn) -> tuple[str, bytes]:
     return driver, text.encode()
 
 
+_OFFSET_CASE = (
+    b'<airframe name="generated">\n  <servos>\n'
+    + b"".join(
+        f'    <servo name="M{i}" no="{i}" min="1000" neutral="1000" max="1700"/>\n'.encode()
+        for i in range(8)
+    )
+    + b"""  </servos>
+  <section name="SUPERVISION" prefix="SUPERVISION_">
+    <define name="MIN_MOTOR" value="1049"/>
+    <define name="MAX_MOTOR" value="1700"/>
+    <define name="TRIM_A" value="2"/>
+    <define name="TRIM_E" value="1"/>
+    <define name="TRIM_R" value="-3"/>
+    <define name="NB_MOTOR" value="8"/>
+    <define name="SCALE" value="256"/>
+    <define name="ROLL_COEF" value="{ -102, -51, 38, 181, -32, -209, 156, 176 }"/>
+    <define name="PITCH_COEF" value="{ -193, -150, 245, 0, 0, 0, 136, 0 }"/>
+    <define name="YAW_COEF" value="{ 70, 0, 247, 0, 0, 0, 0, 0 }"/>
+    <define name="THRUST_COEF" value="{ 256, 256, 256, 256, 256, 256, 256, 256 }"/>
+  </section>
+  <firmware name="rotorcraft">
+    <target name="ap" board="lisa_l_1.1"/>
+    <subsystem name="actuators" type="pwm_supervision"/>
+  </firmware>
+</airframe>
+"""
+)
+
+
 def _paths(original: bytes, migrated: bytes, driver: str) -> tuple[Legacy, Target]:
     airframe = build(Document(original))
     (table,) = [t for t in mixing_tables(airframe) if t.section.prefix == SUPERVISION_PREFIX]
@@ -164,6 +193,7 @@ def _paths(original: bytes, migrated: bytes, driver: str) -> tuple[Legacy, Targe
 
 @settings(max_examples=15, deadline=None)
 @given(legacy_airframes())
+@example(("pwm_supervision", _OFFSET_CASE))  # the shift by the lowest motor truncates too
 def test_generated_sections_migrate_proven_and_their_proof_sees_the_driver(
     generated: tuple[str, bytes],
 ) -> None:

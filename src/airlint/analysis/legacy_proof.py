@@ -39,9 +39,10 @@ from airlint.model.mixing import MixingTable, mixing_tables
 MAX_PPRZ = 9600
 PWM_OFF = 1000
 ASCTEC_SLOTS = ("FRONT", "BACK", "LEFT", "RIGHT")
-TOLERANCE = 2
-"""Driver units two paths may differ by: each truncates in its own places (the division by
-SCALE, the travel fraction, the product by it)."""
+TOLERANCE = 3
+"""Driver units two paths may differ by: each truncates in its own places. The old one divides
+by SCALE in driver units, once for the motor and once for the lowest motor that sets the shift
+(up to 2 units, opposite ways); the new one truncates the product by the travel (1 more)."""
 
 Destination = tuple[str, str]
 """(driver, channel): ("mkk", "0") is MKK address ACTUATORS_MKK_ADDR[0], ("pwm", "3") is PWM

@@ -102,9 +102,15 @@ def _explain(path: str, line: int, message: str) -> None:
     head, *parts = _PARTS_RE.split(escape_path(message, percent=False))
     print(f"airlint: migration: {path}:{line}: {MIGRATION_CODE} {head}", file=sys.stderr)
     for part in parts:
-        print(
-            textwrap.fill(part, 100, initial_indent="  ", subsequent_indent="    "), file=sys.stderr
+        wrapped = textwrap.fill(
+            part,
+            100,
+            initial_indent="  ",
+            subsequent_indent="    ",
+            break_long_words=False,  # paths and calls stay whole
+            break_on_hyphens=False,
         )
+        print(wrapped, file=sys.stderr)
 
 
 def _report(settings: Settings, targets: list[Target], totals: FixRun) -> None:
