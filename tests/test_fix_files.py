@@ -156,13 +156,13 @@ def test_a_failed_rename_leaves_the_original(
     bad, good, original = _two_files(tmp_path)
     real_replace = os.replace
 
-    def replace(source: str, target: str) -> None:
+    def replace(source: str, target: str, **folders: int) -> None:
         if os.path.basename(target) == "bad.xml":
             raise OSError(errno.EXDEV, os.strerror(errno.EXDEV))
-        real_replace(source, target)
+        real_replace(source, target, **folders)
 
     monkeypatch.setattr(os, "replace", replace)
-    monkeypatch.setattr(writer, "exchange", lambda first, second: False)  # rename, not exchange
+    monkeypatch.setattr(writer, "exchange", lambda folder, first, second: False)  # a rename
     status, _, err = run_cli(capsys, "fix", str(bad), str(good))
     _assert_refused(
         status, err, bad, good, original, f"cannot write it: {os.strerror(errno.EXDEV)}"
@@ -189,19 +189,6 @@ def test_a_file_changed_on_disk_meanwhile_is_not_overwritten(
     assert temp_files(tmp_path) == []
 
 
-def test_stale_temp_files_of_a_killed_run_are_removed(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    path = tmp_path / "a[1].xml"
-    shutil.copyfile(FIXTURES / "fix_latin1.xml", path)
-    stale = tmp_path / f".a[1].xml{fixer.TEMP_MARKER}k1ll3d"
-    other = tmp_path / f".b.xml{fixer.TEMP_MARKER}k1ll3d"
-    stale.write_bytes(b"half")
-    other.write_bytes(b"half")
-    assert run_cli(capsys, "fix", str(path))[0] == 0
-    assert not stale.exists() and other.exists()  # only the file being fixed is cleaned
-
-
 # --- many files, killed or concurrent ------------------------------------------------------------
 
 
@@ -220,11 +207,12 @@ def test_sigkill_leaves_every_file_original_or_fully_fixed(tmp_path: Path) -> No
         for temp in temp_files(tmp_path):  # what a SIGKILL may leave: named as airlint's
             assert temp.name.startswith(".") and fixer.TEMP_MARKER in temp.name
         print(f"killed after {delay}s: {done} of {len(tree)} files fixed")
+    left = temp_files(tmp_path)  # airlint cannot prove they are its own: they stay
     finish = airlint("--unsafe-fixes", str(tmp_path / "tree"))
     _, err = finish.communicate()
     assert finish.returncode in (0, 1), err
     assert_states(tree, require_fixed=True)
-    assert temp_files(tmp_path) == []
+    assert temp_files(tmp_path) == left
     assert interrupted, "every run finished before its kill; the machine is too fast for this test"
 
 

@@ -25,6 +25,7 @@ import pytest
 
 import airlint.model.includes
 from airlint.fixes.engine import FixOptions, fix_bytes
+from airlint.paths import ancestors
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import lint_bytes
 from airlint.source.xmlcheck import first_error
@@ -415,10 +416,24 @@ import json, os, sys
 events = []
 recording = True
 
+resolved = []  # an os.open in a folder opened before: recorded by its full path
+real_open = os.open
+
+def os_open(path, flags, mode=0o777, *, dir_fd=None):
+    if dir_fd is not None and recording and not isinstance(path, int):
+        folder = os.readlink(f"/proc/self/fd/{dir_fd}")
+        events.append(["open", os.path.join(folder, os.fsdecode(path))])
+        resolved.append(True)
+    return real_open(path, flags, mode, dir_fd=dir_fd)
+
+os.open = os_open
+
 def hook(event, args):
     if not recording:
         return
-    if event == "open" and not isinstance(args[0], int):
+    if event == "open" and resolved:
+        resolved.pop()  # the event of the os.open just recorded
+    elif event == "open" and not isinstance(args[0], int):
         events.append(["open", os.fsdecode(args[0])])
     elif event in ("os.listdir", "os.scandir") and args and args[0] is not None:
         events.append([event, os.fsdecode(args[0]) if not isinstance(args[0], int) else ""])
@@ -474,6 +489,7 @@ def test_audit_hook_sees_no_access_beyond_the_named_files(world: dict[str, Any])
     allowed_files = {os.path.realpath(path) for path in world["files"]}
     allowed_files.add(os.path.realpath(world["allowed_include"]))
     tmp_real = os.path.realpath(tmp)
+    on_the_way = set(ancestors(os.path.dirname(airframes)))  # the writer opens them, down
     for kind, path in events:
         real = os.path.realpath(os.path.join(tmp, path)) if path else ""
         assert real != secret, f"{kind} {path}: the secret was touched"
@@ -485,7 +501,8 @@ def test_audit_hook_sees_no_access_beyond_the_named_files(world: dict[str, Any])
             beside = os.path.dirname(real) == airframes
             assert (
                 real in allowed_files
-                or real == airframes  # fsync of the folder after a replace
+                or real == airframes  # the folder the file is replaced in
+                or (kind == "open" and real in on_the_way)
                 or (beside and ".airlint-tmp-" in name)  # the atomic write's temporary file
             ), f"airlint opened {path}, which is neither named nor an include in the root"
         else:

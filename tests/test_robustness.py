@@ -553,7 +553,7 @@ def test_p7_add_suppressions_refuses_a_file_changed_after_the_check(
     edited = path.read_bytes() + b"<!-- an edit made meanwhile -->\n"
     real_locked = fixer.locked
 
-    def editing(name: str, cap: int = 1 << 26) -> Any:
+    def editing(name: str, cap: int = 1 << 26) -> Any:  # airlint.fixes.engine.locked
         path.write_bytes(edited)
         return real_locked(name, cap)
 
@@ -591,11 +591,11 @@ def test_p8_an_edit_between_the_last_compare_and_the_rename_is_kept(
     real_exchange = writer.exchange
     used: list[bool] = []
 
-    def late_edit(first: str, second: str) -> bool:
+    def late_edit(folder: int, first: str, second: str) -> bool:
         if not used:
-            with open(second, "r+b") as handle:  # an editor writing in place
+            with open(path, "r+b") as handle:  # an editor writing in place
                 handle.write(edited)
-        done = real_exchange(first, second)
+        done = real_exchange(folder, first, second)
         used.append(done)
         return done
 
@@ -701,16 +701,22 @@ def test_p13_escape_path_escapes_exactly_the_unsafe_characters(text: str, percen
     """Against the definition, one character at a time (the quick return for printable ASCII
     must not skip anything)."""
 
-    def unsafe(c: str) -> bool:
+    bidi = "\u061c\u200e\u200f\u202a\u202b\u202c\u202d\u202e\u2066\u2067\u2068\u2069"
+
+    def unsafe(c: str, first: bool) -> bool:
         return (
-            c < " " or "\x7f" <= c <= "\x9f" or "\ud800" <= c <= "\udfff" or (percent and c == "%")
+            c < " "
+            or "\x7f" <= c <= "\x9f"
+            or "\ud800" <= c <= "\udfff"
+            or c in bidi
+            or (percent and (c == "%" or (first and c == ":")))
         )
 
     def escaped(c: str) -> str:
         errors = "surrogateescape" if "\udc80" <= c <= "\udcff" else "surrogatepass"
         return "".join(f"%{byte:02X}" for byte in c.encode("utf-8", errors))
 
-    expected = "".join(escaped(c) if unsafe(c) else c for c in text)
+    expected = "".join(escaped(c) if unsafe(c, i == 0) else c for i, c in enumerate(text))
     assert escape_path(text, percent) == expected
     document = json.dumps({"path": text}, ensure_ascii=False)
     assert json.loads(json_text(document)) == {"path": text}
@@ -809,8 +815,12 @@ def test_exchange_swaps_two_names(tmp_path: Path) -> None:
     first, second = tmp_path / "a", tmp_path / "b"
     first.write_text("a")
     second.write_text("b")
-    if not writer.exchange(str(first), str(second)):
-        pytest.skip("no atomic exchange here")
+    folder = os.open(tmp_path, os.O_RDONLY)
+    try:
+        if not writer.exchange(folder, "a", "b"):
+            pytest.skip("no atomic exchange here")
+    finally:
+        os.close(folder)
     assert (first.read_text(), second.read_text()) == ("b", "a")
 
 

@@ -51,7 +51,7 @@ def test_a_failed_rename_leaves_the_original(
     target = tmp_path / "a.xml"
     target.write_bytes(b"old")
 
-    def failing(*args: object) -> None:
+    def failing(*args: object, **folders: int) -> None:
         raise OSError(5, "Input/output error")
 
     monkeypatch.setattr(os, "replace", failing)

@@ -13,6 +13,7 @@ import atexit
 import importlib
 import os
 import sys
+from contextlib import suppress
 
 from airlint import __version__
 from airlint.errors import UsageError
@@ -162,7 +163,19 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:  # the reader went away (`| head`): stop quietly, as other tools do
         _quiet_stdout()
         return 1
+    except OSError as error:  # the output cannot be written (a full disk, /dev/full)
+        if error.filename is not None:
+            raise  # not the output's: a defect, as any other
+        _quiet_stdout()
+        _say(f"airlint: error: cannot write the output: {error.strerror or error}")
+        return 2
     return status
+
+
+def _say(line: str) -> None:
+    """``line`` on standard error, when that can be written at all."""
+    with suppress(OSError, ValueError, AttributeError):
+        print(line, file=sys.stderr, flush=True)
 
 
 def run() -> NoReturn:
@@ -176,13 +189,23 @@ def run() -> NoReturn:
     before ``main`` returns, so nothing else is left to flush. Where a flush fails (the reader
     of a pipe went away), the normal exit reports it as Python does.
     """
+    if sys.stdout is None:  # started with standard output closed (`>&-`)
+        _say("airlint: error: standard output is closed; nothing can be reported")
+        sys.exit(2)
+    for stream in (sys.stdout, sys.stderr):  # PYTHONIOENCODING=ascii: escape, never crash
+        if getattr(stream, "errors", None) == "strict" and hasattr(stream, "reconfigure"):
+            stream.reconfigure(errors="backslashreplace")
     status = main()
     atexit._run_exitfuncs()
     try:
         sys.stdout.flush()
         sys.stderr.flush()
-    except (OSError, ValueError):
+    except BrokenPipeError:
         sys.exit(status)
+    except (OSError, ValueError) as error:
+        _quiet_stdout()
+        _say(f"airlint: error: cannot write the output: {getattr(error, 'strerror', error)}")
+        os._exit(2)
     os._exit(status)
 
 

@@ -63,3 +63,28 @@ def without_suffix(path: str) -> str:
     if 0 < dot < len(name) - 1:
         name = name[:dot]
     return folder + slash + name
+
+
+def work_tree(folder: str) -> str | None:
+    """The git work tree holding the real folder ``folder``: the nearest folder at or above
+    it with a ``.git``; None outside any."""
+    for candidate in ancestors(folder):
+        if os.path.lexists(os.path.join(candidate, ".git")):
+            return candidate
+    return None
+
+
+def repository(path: str) -> str:
+    """The repository of a path named on the command line: the real folder that nothing the
+    path leads airlint to (a symlink, a DOCTYPE, a sidecar, a configuration file) may leave.
+
+    For a path inside the current folder, as written, it is the git work tree holding the
+    current folder, else the current folder; for a path elsewhere, the git work tree holding
+    its real folder (a named folder, or the folder of a named file), else that folder.
+    """
+    here = os.getcwd()  # the kernel's answer: a real path
+    if within(os.path.abspath(path), here):
+        return work_tree(here) or here
+    folder = path if os.path.isdir(path) else os.path.dirname(path) or os.curdir
+    real = os.path.realpath(folder)
+    return work_tree(real) or real

@@ -11,13 +11,15 @@ message); see :func:`unannounced`. A fix that does is refused (:class:`Refused`)
 out, and the file is what the other fixes make it.
 
 :func:`write_atomic` writes through :mod:`airlint.fixes.writer` (a temporary file in the same
-folder, fsync, then ``os.replace``), so a file is always either the original or the whole
-result; :func:`locked` serializes airlint processes on one file with ``flock``.
+folder, fsync, then a rename), so a file is always either the original or the whole result;
+:func:`locked` opens the file without following symlinks and serializes airlint processes on
+it with ``flock``.
 """
 
 from __future__ import annotations
 
 import difflib
+import errno
 import gc
 import hashlib
 import os
@@ -27,17 +29,18 @@ import sys
 from bisect import bisect_left, bisect_right, insort
 from collections import Counter
 from collections.abc import Iterable, Iterator, Sequence
-from contextlib import contextmanager, suppress
+from contextlib import contextmanager
 from pathlib import Path
 from typing import BinaryIO, Union
 
 from airlint.findings import Edit, Finding, Fix, Severity
 from airlint.fixes import writer
+from airlint.paths import relative, repository
 from airlint.records import field, record, replace
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import FileReport, lint_bytes
 from airlint.rules.suppressions import apply as apply_suppressions
-from airlint.source.reading import DEFAULT_MAX_BYTES, open_regular, read_capped
+from airlint.source.reading import DEFAULT_MAX_BYTES, Outside, open_regular, read_capped
 from airlint.source.scanner import Source
 
 MAX_ROUNDS = 10
@@ -701,8 +704,8 @@ def unified_diff(original: bytes, new: bytes, path: str) -> bytes:
         difflib.unified_diff,
         _LINE_RE.findall(original),
         _LINE_RE.findall(new),
-        b"a/" + name,
-        b"b/" + name,
+        quote_diff_name(b"a/" + name),
+        quote_diff_name(b"b/" + name),
         lineterm=b"\n",
     )
     out = []
@@ -711,6 +714,28 @@ def unified_diff(original: bytes, new: bytes, path: str) -> bytes:
         if not line.endswith(b"\n"):
             out.append(b"\n\\ No newline at end of file\n")
     return b"".join(out)
+
+
+_GIT_ESCAPES = {7: b"\\a", 8: b"\\b", 9: b"\\t", 10: b"\\n", 11: b"\\v", 12: b"\\f", 13: b"\\r"}
+_GIT_ESCAPES.update({ord('"'): b'\\"', ord("\\"): b"\\\\"})
+
+
+def quote_diff_name(name: bytes) -> bytes:
+    """A diff header's name as git writes it: as is when it is printable ASCII without ``"``
+    or ``\\``, else in double quotes with C escapes and every other byte (controls, DEL,
+    and each byte of a non-ASCII name: bidi controls too) as ``\\ooo``; ``git apply`` reads
+    both. A newline in a name then cannot start a forged line, nor ESC drive a terminal."""
+    if all(32 <= byte < 127 and byte not in (34, 92) for byte in name):
+        return name
+    out = bytearray(b'"')
+    for byte in name:
+        if byte in _GIT_ESCAPES:
+            out += _GIT_ESCAPES[byte]
+        elif 32 <= byte < 127:
+            out.append(byte)
+        else:
+            out += b"\\%03o" % byte
+    return bytes(out + b'"')
 
 
 def _diff_path(path: str) -> bytes:
@@ -726,31 +751,69 @@ class WriteError(Exception):
 
 @record
 class Locked:
-    """A file opened and locked for fixing: its bytes as read under the lock."""
+    """A file opened and locked for fixing: its bytes as read under the lock, the folder it is
+    in (opened, every folder from the repository down, without following a symlink) and the
+    file's identity and status as read."""
 
     path: str
     data: bytes
     mode: int
+    folder_fd: int = -1
+    name: str = ""
+    status: os.stat_result | None = None
+    fd: int = -1
+
+
+_FOLDER = os.O_RDONLY | getattr(os, "O_DIRECTORY", 0) | getattr(os, "O_CLOEXEC", 0)
+_NOFOLLOW = getattr(os, "O_NOFOLLOW", 0)
 
 
 @contextmanager
 def locked(path: str, max_bytes: int = DEFAULT_MAX_BYTES) -> Iterator[Locked]:
     """Open ``path``, take an exclusive ``flock`` on it and read it; released on exit.
 
-    Another airlint that replaced the file meanwhile leaves this one holding a lock on a
-    dead inode, so the lock is retaken until it is on the file that ``path`` names. Only a
-    regular file is opened (a FIFO would block forever) and at most ``max_bytes`` are read;
+    The file's real path must lie in its repository (:func:`airlint.paths.repository`); the
+    folders from there down to the file, and the file itself, are opened with ``O_NOFOLLOW``
+    (through ``dir_fd``), so a folder or the file swapped for a symlink meanwhile is not
+    followed out. Another airlint that replaced the file meanwhile leaves this one holding a
+    lock on a dead inode, so the lock is retaken until it is on the file the name holds. Only
+    a regular file is opened (a FIFO would block forever) and at most ``max_bytes`` are read;
     OSError otherwise.
     """
-    while True:
-        with open_regular(path) as handle:
-            _flock(handle.fileno())
-            status = os.fstat(handle.fileno())
-            current = os.stat(path)
-            if (status.st_dev, status.st_ino) == (current.st_dev, current.st_ino):
-                data = read_capped(handle, max_bytes)
-                yield Locked(path, data, stat.S_IMODE(status.st_mode))
-                return
+    real = os.path.realpath(path)
+    bound = repository(path)
+    inside = relative(real, bound)
+    if inside is None or inside == ".":
+        raise Outside(errno.EXDEV, f"it leads to {real}, outside its repository {bound}")
+    *folders, name = inside.split("/")
+    folder_fd = _open_folders(bound, folders)
+    try:
+        while True:
+            with open_regular(name, dir_fd=folder_fd, follow=False) as handle:
+                _flock(handle.fileno())
+                status = os.fstat(handle.fileno())
+                current = os.stat(name, dir_fd=folder_fd, follow_symlinks=False)
+                if (status.st_dev, status.st_ino) == (current.st_dev, current.st_ino):
+                    data = read_capped(handle, max_bytes)
+                    mode = stat.S_IMODE(status.st_mode)
+                    yield Locked(path, data, mode, folder_fd, name, status, handle.fileno())
+                    return
+    finally:
+        os.close(folder_fd)
+
+
+def _open_folders(root: str, folders: list[str]) -> int:
+    """The folder ``root/folders...`` opened, each part below ``root`` with ``O_NOFOLLOW``."""
+    fd = os.open(root, _FOLDER)
+    try:
+        for folder in folders:
+            below = os.open(folder, _FOLDER | _NOFOLLOW, dir_fd=fd)
+            os.close(fd)
+            fd = below
+    except BaseException:
+        os.close(fd)
+        raise
+    return fd
 
 
 def _flock(fd: int) -> None:
@@ -761,53 +824,52 @@ def _flock(fd: int) -> None:
     fcntl.flock(fd, fcntl.LOCK_EX)
 
 
-def remove_stale_temps(path: str) -> None:
-    """Remove temporary files a killed airlint left beside ``path`` (call holding its lock)."""
-    target = Path(os.path.realpath(path))
-    for stale in target.parent.glob(f".{glob_escape(target.name)}{TEMP_MARKER}*"):
-        with suppress(OSError):
-            stale.unlink()
-
-
-def glob_escape(name: str) -> str:
-    return re.sub(r"([*?\[])", r"[\1]", name)
-
-
 def write_atomic(locked_file: Locked, data: bytes) -> None:
     """Replace the locked file's content by ``data``, or raise :class:`WriteError`.
 
-    The file must still hold the bytes read under the lock (another writer is detected, just
-    before the rename and, where names can be exchanged atomically, again just after it, the
-    exchange then undone), be writable (its permission bits, not only ``os.access``, so that
-    root respects them too) and have no other hard link (a new file would leave the other
-    names with the old content). Owner, group and every mode bit (set-ID too) are kept.
+    Everything goes through the folder and the file opened by :func:`locked`, never through a
+    path. The file must still be the one read (same device and inode, not a symlink) and hold
+    the bytes read under the lock (another writer is detected, just before the rename and,
+    where names can be exchanged atomically, again just after it, the exchange then undone),
+    be writable (its permission bits, not only ``access``, so that root respects them too) and
+    have no other hard link (a new file would leave the other names with the old content).
+    Owner, group, every mode bit (set-ID too) and the extended attributes are kept.
     """
-    real = os.path.realpath(locked_file.path)
-    folder = os.path.dirname(real) or "."
-    status = os.stat(real)
-    if not status.st_mode & 0o222 or not os.access(real, os.W_OK):
+    folder_fd, name, status = locked_file.folder_fd, locked_file.name, locked_file.status
+    assert status is not None, "a Locked made by locked()"
+    if not status.st_mode & 0o222 or not os.access(
+        name, os.W_OK, dir_fd=folder_fd, follow_symlinks=False
+    ):
         raise WriteError("the file is read-only")
-    folder_status = os.stat(folder)
-    if not folder_status.st_mode & 0o222 or not os.access(folder, os.W_OK):
+    folder_status = os.fstat(folder_fd)
+    if not folder_status.st_mode & 0o222 or not os.access(".", os.W_OK, dir_fd=folder_fd):
         raise WriteError("its folder is read-only")
     if status.st_nlink > 1:
         raise WriteError(
             f"the file has {status.st_nlink} hard links, and replacing it would leave the "
             "other names with the old content"
         )
+    identity = (status.st_dev, status.st_ino)
 
-    def same(name: str) -> None:
-        with open(name, "rb") as handle:
-            if not _holds(handle, locked_file.data):
-                raise WriteError("the file changed on disk while airlint was fixing it")
+    def same(current: str) -> None:
+        try:
+            with open_regular(current, dir_fd=folder_fd, follow=False) as handle:
+                seen = os.fstat(handle.fileno())
+                if (seen.st_dev, seen.st_ino) == identity and _holds(handle, locked_file.data):
+                    return
+        except OSError:
+            pass
+        raise WriteError("the file changed on disk while airlint was fixing it")
 
     try:
-        writer.write_atomic(
-            real,
+        writer.write_in(
+            folder_fd,
+            name,
             data,
             mode=stat.S_IMODE(status.st_mode),
             owner=status,
-            before_rename=lambda: same(real),
+            attributes_of=locked_file.fd,
+            before_rename=lambda: same(name),
             after_exchange=same,
         )
     except writer.TempFileError as error:

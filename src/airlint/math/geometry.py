@@ -30,6 +30,7 @@ from airlint.math import mixmath
 from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.layout import CCW, CW, LEVELS, LOWER, UPPER, Geometry, Rotor, Spin, same_position
 from airlint.records import record, replace
+from airlint.source.reading import read_regular
 
 TYPE_CHECKING = False
 if TYPE_CHECKING:
@@ -148,14 +149,21 @@ def find_layout(spec: str) -> Geometry | None:
     return COAXIAL_LAYOUTS.get(spec.strip().upper())
 
 
-def load_geometry(spec: str) -> Geometry:
-    """A preset (name or number), a coaxial layout (X8, Y6) or a TOML geometry file."""
+MAX_GEOMETRY_BYTES = 1 << 20
+"""The most a geometry file may hold (a 1000-rotor layout is some 60 kB)."""
+
+
+def load_geometry(spec: str, inside: str | None = None) -> Geometry:
+    """A preset (name or number), a coaxial layout (X8, Y6) or a TOML geometry file: a regular
+    file of at most :data:`MAX_GEOMETRY_BYTES`, whose real path lies in the real folder
+    ``inside`` when that is given."""
     layout = find_layout(spec)
     if layout is not None:
         return layout
+    if not spec:
+        raise GeometryError("an empty geometry: name a preset or a geometry file")
     try:
-        with open(spec, "rb") as handle:
-            data = handle.read()
+        data = read_regular(spec, MAX_GEOMETRY_BYTES, inside)
     except FileNotFoundError:
         names = ", ".join([*PRESETS, *COAXIAL_LAYOUTS])
         raise GeometryError(f"{spec}: no such file or preset (presets: {names})") from None
@@ -257,6 +265,8 @@ def parse_geometry_toml(data: bytes, source: str) -> Geometry:
     except ValueError as error:  # tomllib's int() and datetime() raise their own
         problem = "a number of too many digits" if "digits" in str(error) else str(error)
         raise GeometryError(f"{source}: unreadable TOML: {problem}") from None
+    except RecursionError:
+        raise GeometryError(f"{source}: unreadable TOML: nested too deeply") from None
     for key in doc:
         if key not in _TOP_KEYS:
             fail(f"unknown key {_shown(key)} (expected {', '.join(_TOP_KEYS)})")

@@ -49,7 +49,12 @@ class MixingTable:
         value = define.value.strip()
         if value in PRESET_NAMES:
             return value
-        if value.isascii() and value.isdigit() and 1 <= int(value) <= len(PRESET_NAMES):
+        if (
+            value.isascii()
+            and value.isdigit()
+            and len(value.lstrip("0")) < 4
+            and 1 <= int(value) <= len(PRESET_NAMES)
+        ):
             return PRESET_NAMES[int(value) - 1]
         return None
 

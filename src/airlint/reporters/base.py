@@ -55,9 +55,13 @@ def _escape_char(char: str) -> str:
 def _needs_escape(percent: bool) -> re.Pattern[str]:
     """The characters :func:`escape_path` writes as ``%XX`` (compiled on first use: a
     surrogate range is slow to compile, and most paths are printable ASCII)."""
-    return re.compile(
-        "[%\x00-\x1f\x7f-\x9f\ud800-\udfff]" if percent else "[\x00-\x1f\x7f-\x9f\ud800-\udfff]"
-    )
+    unsafe = "\x00-\x1f\x7f-\x9f\ud800-\udfff" + BIDI_CONTROLS
+    return re.compile(f"^:|[%{unsafe}]" if percent else f"[{unsafe}]")
+
+
+BIDI_CONTROLS = "\u061c\u200e\u200f\u202a-\u202e\u2066-\u2069"
+"""The bidirectional controls (as a regex class body), which reorder what a terminal or a
+review page shows ("Trojan Source"): escaped like control characters."""
 
 
 def escape_path(text: str, percent: bool = True) -> str:
@@ -65,10 +69,16 @@ def escape_path(text: str, percent: bool = True) -> str:
 
     As in GitHub's workflow commands, a character is written as ``%XX`` of its UTF-8 bytes:
     control characters (CR and LF, which could start a forged ``::error`` line; ESC, which
-    drives terminals), the C1 controls, and each byte of a name that is not UTF-8. With
-    ``percent``, ``%`` itself becomes ``%25``, so that the escaping can be undone.
+    drives terminals), the C1 controls, the bidirectional controls (U+202E and its kin), and
+    each byte of a name that is not UTF-8. With ``percent``, ``%`` itself becomes ``%25``, so
+    that the escaping can be undone, and a leading ``:`` becomes ``%3A``: a line that starts
+    with the path then never starts with ``::``, a workflow command.
     """
-    if text.isascii() and text.isprintable() and not (percent and "%" in text):
+    if (
+        text.isascii()
+        and text.isprintable()
+        and not (percent and ("%" in text or text.startswith(":")))
+    ):
         return text  # no control character, no byte that is not UTF-8: nothing to escape
     return _needs_escape(percent).sub(lambda match: _escape_char(match.group()), text)
 

@@ -21,13 +21,28 @@ _STYLES = {"error": "bold red", "warning": "yellow", "info": "cyan"}
 
 SNIPPET_CONTEXT = 60
 """Characters of a long source line shown before and after a finding's span."""
-_CONTROL = {code: "\ufffd" for code in (*range(0x20), 0x7F, *range(0x80, 0xA0)) if code != 0x09}
+_BIDI = (0x061C, 0x200E, 0x200F, *range(0x202A, 0x202F), *range(0x2066, 0x206A))
+_CONTROL = {
+    code: "\ufffd" for code in (*range(0x20), 0x7F, *range(0x80, 0xA0), *_BIDI) if code != 0x09
+}
 
 
 def printable(text: str) -> str:
-    """``text`` with control characters (escape sequences, BEL, CR, C1) shown as U+FFFD, so a
-    file cannot drive the terminal it is reported on; one character each, columns stay."""
+    """``text`` with control characters (escape sequences, BEL, CR, C1, bidirectional
+    controls) shown as U+FFFD, so a file cannot drive the terminal it is reported on; one
+    character each, columns stay."""
     return text.translate(_CONTROL)
+
+
+def not_a_command(text: str) -> str:
+    """``text`` as a line of output that a CI log cannot read as a workflow command: one
+    that would start with ``::`` (after blanks, as GitHub reads it) shows its first colon as
+    U+2236, which looks the same and keeps the columns."""
+    stripped = text.lstrip()
+    if not stripped.startswith("::"):
+        return text
+    at = len(text) - len(stripped)
+    return text[:at] + "\u2236" + text[at + 1 :]
 
 
 def snippet(document: Source, finding: Finding, line: str | None = None) -> tuple[str, str]:
@@ -91,7 +106,7 @@ def _lines(result: RunResult, full: bool) -> list[tuple[str, str]]:
                 if finding.line != last:
                     last, line = finding.line, shown_line(file_report.source, finding.line)
                 source, caret = snippet(file_report.source, finding, line)
-                lines.append((f"  {source}", ""))
+                lines.append((not_a_command(f"  {source}"), ""))
                 lines.append((f"  {caret}", _STYLES[label]))
     if full:
         lines.append((summary(result), "bold"))

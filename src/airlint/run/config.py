@@ -1,15 +1,16 @@
 """Configuration: ``[tool.airlint]`` in ``pyproject.toml`` or the top level of ``airlint.toml``.
 
-The configuration of a file is the closest one found walking up from its folder (``airlint.toml``
-before ``pyproject.toml`` in one folder; a ``pyproject.toml`` counts only with a
-``[tool.airlint]`` table). ``--config KEY=VALUE`` overrides single keys; ``--config FILE`` uses one
+The configuration of a file is the closest one found walking up from its folder, never above its
+repository (:func:`airlint.paths.repository`; ``airlint.toml`` before ``pyproject.toml`` in one
+folder; a ``pyproject.toml`` counts only with a ``[tool.airlint]`` table). ``--config KEY=VALUE`` overrides single keys; ``--config FILE`` uses one
 file for every path; ``--isolated`` ignores configuration files. Globs and paths in a file are
 relative to its folder; in an override, to the current folder.
 
 A configuration file cannot send includes out of its repository: its ``paparazzi-home`` must
 lie inside the file's folder or the git work tree that holds it, unless the invocation names
 that same tree (``PAPARAZZI_HOME``); ``--paparazzi-home`` and ``--config paparazzi-home=...``
-are the invocation's own and may name any folder.
+are the invocation's own and may name any folder. Its geometry files, too, must lie in its
+folder or the git work tree holding it.
 """
 
 from __future__ import annotations
@@ -22,10 +23,11 @@ from airlint import toml
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.math.conventions import NORMALIZATIONS
-from airlint.paths import ancestors, relative, within
+from airlint.paths import ancestors, relative, repository, within, work_tree
 from airlint.records import field, fields, record, replace
 from airlint.reporters import FORMATS
 from airlint.rules.base import rule_codes
+from airlint.source.reading import read_regular
 
 TYPE_CHECKING = False
 if TYPE_CHECKING:
@@ -169,23 +171,41 @@ def parse_codes(text: str, where: str) -> tuple[str, ...]:
     return codes
 
 
-def find_config(folder: str) -> str | None:
-    """The closest configuration file at or above ``folder``."""
+def find_config(folder: str, bound: str) -> str | None:
+    """The closest configuration file at or above ``folder`` and inside the real folder
+    ``bound`` (the repository): discovery never climbs above it, and never reads a file that
+    a symlink takes out of it."""
     for candidate in ancestors(folder):
+        real = os.path.realpath(candidate)
+        if not within(real, bound):
+            break
         for name in CONFIG_NAMES:
             path = os.path.join(candidate, name)
-            if os.path.isfile(path) and (name != "pyproject.toml" or _has_airlint_table(path)):
+            if (
+                os.path.lexists(path)
+                and not os.path.isdir(path)
+                and within(os.path.realpath(path), bound)
+                and (name != "pyproject.toml" or _has_airlint_table(path))
+            ):
                 return path
+        if real == bound:
+            break
     return None
 
 
+MAX_CONFIG_BYTES = 1 << 20
+"""The most a configuration file may hold."""
+
+
 def _read_bytes(path: str) -> bytes:
-    with open(path, "rb") as file:
-        return file.read()
+    return read_regular(path, MAX_CONFIG_BYTES)
 
 
 def _has_airlint_table(path: str) -> bool:
-    data = _read_bytes(path)
+    try:
+        data = _read_bytes(path)
+    except OSError:
+        return True  # let load_config say why it cannot be read
     if b"airlint" not in data and b"\\u" not in data and b"\\U" not in data:
         return False  # the table's name is neither written nor escaped: no TOML to parse
     try:
@@ -208,6 +228,10 @@ def _parse_toml(path: str, data: bytes) -> dict[str, Any]:
         table: dict[str, Any] = tomllib.loads(data.decode("utf-8"))
     except (UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
         raise UsageError(f"{shown_path(path)}: invalid TOML: {error}") from None
+    except ValueError as error:  # tomllib's int() and datetime() raise their own
+        raise UsageError(f"{shown_path(path)}: invalid TOML: {error}") from None
+    except RecursionError:
+        raise UsageError(f"{shown_path(path)}: invalid TOML: nested too deeply") from None
     return table
 
 
@@ -231,7 +255,14 @@ def load_config(path: str) -> Config:
         where = shown_path(path)
     if not isinstance(table, dict):
         raise UsageError(f"{where}: must be a table")
-    return parse_table(table, os.path.realpath(os.path.dirname(path)), where)
+    folder = os.path.realpath(os.path.dirname(path))
+    return parse_table(table, folder, where, reach(folder))
+
+
+def reach(folder: str) -> str:
+    """Where the files a configuration file in the real ``folder`` names may lie: the git
+    work tree holding it, else that folder."""
+    return work_tree(folder) or folder
 
 
 def parse_override(text: str) -> Config:
@@ -239,14 +270,16 @@ def parse_override(text: str) -> Config:
     tomllib = toml.tomllib()
     try:
         table = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
+    except (tomllib.TOMLDecodeError, ValueError, RecursionError) as error:
         raise UsageError(
             f"--config {text!r}: not a config file nor KEY=VALUE in TOML ({error})"
         ) from None
     return parse_table(table, os.getcwd(), f"--config {text!r}")
 
 
-def parse_table(table: dict[str, Any], root: str, where: str) -> Config:
+def parse_table(table: dict[str, Any], root: str, where: str, bound: str | None = None) -> Config:
+    """Validate one table; paths in it are relative to ``root``, and the files it names must
+    lie in the real folder ``bound`` (a configuration file's repository; None: anywhere)."""
     unknown = [key for key in table if key not in KEYS]
     if unknown:
         plural = "s" if len(unknown) > 1 else ""
@@ -255,7 +288,10 @@ def parse_table(table: dict[str, Any], root: str, where: str) -> Config:
         )
     parsed: dict[str, Any] = {}
     for key, value in table.items():
-        parsed[key.replace("-", "_")] = _PARSERS[key](value, root, f"{where}: {key}")
+        if key == "geometry":
+            parsed[key] = _geometry(value, root, f"{where}: {key}", bound)
+        else:
+            parsed[key.replace("-", "_")] = _PARSERS[key](value, root, f"{where}: {key}")
     return Config(source=where, **parsed)
 
 
@@ -334,13 +370,25 @@ def _folder(value: Any, root: str, where: str) -> str:
     return path
 
 
-def _geometry(value: Any, root: str, where: str) -> tuple[tuple[Glob, str], ...]:
+def _geometry(
+    value: Any, root: str, where: str, bound: str | None = None
+) -> tuple[tuple[Glob, str], ...]:
+    """Globs to presets or geometry files; a file must lie in ``bound`` (when given), its
+    symlinks resolved, and is named in no message when it does not (nor are its keys)."""
     entries = []
     for glob, spec in _table(value, where).items():
         if not isinstance(spec, str) or not spec:
             raise _fail(f"{where}: {glob!r}", "a preset name or a geometry file")
         is_file = spec.endswith(".toml") or "/" in spec or os.sep in spec
-        entries.append((Glob(root, glob), _path(spec, root, where) if is_file else spec))
+        if is_file:
+            spec = _path(spec, root, where)
+            if bound is not None and not within(os.path.realpath(spec), bound):
+                raise UsageError(
+                    f"{where}: {glob!r}: the geometry file lies outside the repository "
+                    f"{shown_path(bound)}; a configuration file may name only files in it "
+                    "(name that file with --geometry)"
+                )
+        entries.append((Glob(root, glob), spec))
     return tuple(entries)
 
 
@@ -352,7 +400,7 @@ _PARSERS: dict[str, Callable[[Any, str, str], Any]] = {
     "fail-on": _severity,
     "paparazzi-home": _folder,
     "normalization": _choice(NORMALIZATIONS),
-    "geometry": _geometry,
+    "geometry": _geometry,  # with the file's bound: see parse_table
     "format": _format,
 }
 
@@ -376,6 +424,8 @@ class Resolver:
         whether ``--paparazzi-home`` was given."""
         overrides, config_file = Config(source="--config"), None
         for value in values:
+            if os.path.exists(value) and not os.path.isfile(value) and "=" not in value:
+                raise UsageError(f"--config {value}: not a regular file")
             if os.path.isfile(value):
                 if config_file is not None:
                     raise UsageError(f"--config {value}: only one configuration file can be given")
@@ -394,13 +444,14 @@ class Resolver:
         folder = target if os.path.isdir(target) else os.path.dirname(target)
         config = self._by_folder.get(folder)
         if config is None:
-            config = self._by_folder[folder] = self._base(folder).merged(self.overrides)
+            base = self._base(folder, path)
+            config = self._by_folder[folder] = base.merged(self.overrides)
         return config
 
-    def _base(self, folder: str) -> Config:
+    def _base(self, folder: str, path: str) -> Config:
         if self.isolated:
             return Config()
-        found = self.config_file or find_config(folder)
+        found = self.config_file or find_config(folder, repository(path))
         if found is None:
             return Config()
         key = os.path.realpath(found)
@@ -424,7 +475,8 @@ def check_home(config: Config, path: str) -> None:
     if environment and os.path.realpath(environment) == home:
         return
     folder = os.path.realpath(os.path.dirname(path))
-    bounds = [folder, *_work_tree(folder)]
+    tree = work_tree(folder)
+    bounds = [folder] if tree is None else [folder, tree]
     if any(within(home, bound) for bound in bounds):
         return
     where = "repository" if len(bounds) > 1 else "folder"
@@ -434,12 +486,3 @@ def check_home(config: Config, path: str) -> None:
         "send includes only into its own folder or repository; name that tree with "
         "--paparazzi-home or PAPARAZZI_HOME"
     )
-
-
-def _work_tree(folder: str) -> list[str]:
-    """The git work tree holding ``folder`` (the nearest folder at or above it with a
-    ``.git``), as a one-item list; empty outside any."""
-    for candidate in ancestors(folder):
-        if os.path.exists(os.path.join(candidate, ".git")):
-            return [candidate]
-    return []

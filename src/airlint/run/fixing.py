@@ -106,7 +106,6 @@ def _fix_target(settings: Settings, target: Target, stdin: BinaryIO) -> _Fixed:
                 output = outcome.data
         else:
             with fixer.locked(target.path, settings.max_file_size) as locked:
-                fixer.remove_stale_temps(target.path)
                 outcome = fixer.fix_bytes(locked.data, path, options)
                 if outcome.changed and not settings.diff:
                     fixer.write_atomic(locked, outcome.data)

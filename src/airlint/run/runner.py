@@ -7,7 +7,7 @@ import sys
 from collections.abc import Iterable, Iterator, Sequence
 
 from airlint.errors import UsageError
-from airlint.paths import ancestors, lexical, within, without_suffix
+from airlint.paths import lexical, repository, within, without_suffix, work_tree
 from airlint.records import record, replace
 from airlint.rules.base import LintOptions, load_all
 from airlint.rules.engine import FileReport, lint_bytes
@@ -53,6 +53,13 @@ def discover(paths: list[str], errors: list[str], ignores: bool = True) -> list[
     for path in paths:
         if path == "-":
             targets.append(Target("-", True))
+            continue
+        outside = _outside(path) if os.path.exists(path) else None
+        if outside is not None:
+            errors.append(
+                f"{path}: a symlink to {outside[0]}, outside its repository {outside[1]}; "
+                "airlint does not follow it (name that file or folder itself to check it)"
+            )
         elif os.path.isdir(path):
             before = len(errors)
             found = sorted(file for file in _walk_xml(path, errors, ignores) if _is_file(file))
@@ -62,14 +69,7 @@ def discover(paths: list[str], errors: list[str], ignores: bool = True) -> list[
                 errors.append(f"{path}: no XML files in this folder")
             targets.extend(Target(file, False, path) for file in found)
         elif os.path.exists(path):
-            outside = _symlink_outside(path)
-            if outside is not None:
-                errors.append(
-                    f"{path}: a symlink to {outside}, outside the current folder and the link's "
-                    "own; airlint does not follow it (name that file itself to check it)"
-                )
-            else:
-                targets.append(Target(path, True))
+            targets.append(Target(path, True))
         elif os.path.islink(path):
             errors.append(f"{path}: a symlink that leads nowhere (dangling, or a loop)")
         else:
@@ -77,16 +77,16 @@ def discover(paths: list[str], errors: list[str], ignores: bool = True) -> list[
     return targets
 
 
-def _symlink_outside(path: str) -> str | None:
-    """Where a named ``path`` really leads, when a symlink takes it out of both the current
-    folder and the folder that holds the link (None when it stays in one of them, or when no
-    symlink is on its way): the rule of folder walks, so that ``ln -s /proc/self/environ
-    e.xml`` named by CI or pre-commit is not read either."""
+def _outside(path: str) -> tuple[str, str] | None:
+    """Where a named ``path`` really leads and its repository (:func:`repository`), when a
+    symlink on its way (the path itself or a folder above it) takes it out of that
+    repository; None when it stays in. So ``ln -s /proc/self/environ e.xml``, or a folder
+    ``conf/airframes/linkdir -> /home``, named by CI or pre-commit is not read either."""
     real = os.path.realpath(path)
     if real == os.path.normpath(os.path.abspath(path)):
         return None
-    roots = (os.path.realpath(os.curdir), os.path.realpath(os.path.dirname(path) or os.curdir))
-    return None if any(within(real, root) for root in roots) else real
+    bound = repository(path)
+    return None if within(real, bound) else (real, bound)
 
 
 def _not_git_ignored(folder: str, files: list[str]) -> list[str]:
@@ -115,7 +115,7 @@ def _not_git_ignored(folder: str, files: list[str]) -> list[str]:
 
 def _in_git_work_tree(folder: str) -> bool:
     """Whether a ``.git`` is in ``folder`` or above it (git itself is run only then)."""
-    return any(os.path.exists(os.path.join(here, ".git")) for here in ancestors(folder))
+    return work_tree(os.path.abspath(folder)) is not None
 
 
 def _walk_xml(root: str, errors: list[str], ignores: bool = False) -> Iterator[str]:
@@ -125,7 +125,8 @@ def _walk_xml(root: str, errors: list[str], ignores: bool = False) -> Iterator[s
     skipped.
 
     The walk keeps its own stack, so a tree nested thousands of folders deep ends without a
-    RecursionError; a folder reached twice (a symlink loop) is listed once.
+    RecursionError; a folder reached twice (a symlink loop) is listed once. Only the real
+    paths of symlinks are looked up: an entry that is none is where its folder is.
     """
     seen: set[tuple[int, int]] = set()
     inside = os.path.realpath(root)
@@ -142,11 +143,14 @@ def _walk_xml(root: str, errors: list[str], ignores: bool = False) -> Iterator[s
         seen.add(key)
         dirs: list[str] = []
         files: list[str] = []
+        linked: set[str] = set()  # the entries that are symlinks: only they may lead out
         try:
             with os.scandir(folder) as entries:
                 for entry in entries:
                     try:
                         is_dir = entry.is_dir()
+                        if entry.is_symlink():
+                            linked.add(entry.name)
                     except OSError:
                         is_dir = False
                     (dirs if is_dir else files).append(entry.name)
@@ -158,9 +162,12 @@ def _walk_xml(root: str, errors: list[str], ignores: bool = False) -> Iterator[s
         for name in files:
             if ignores and name.startswith("."):
                 continue
-            if name.endswith(".xml") and _leads_inside(os.path.join(folder, name), inside):
-                yield lexical(os.path.join(folder, name))
-        below = sorted(d for d in dirs if _leads_inside(os.path.join(folder, d), inside))
+            path = os.path.join(folder, name)
+            if name.endswith(".xml") and (name not in linked or _leads_inside(path, inside)):
+                yield lexical(path)
+        below = sorted(
+            d for d in dirs if d not in linked or _leads_inside(os.path.join(folder, d), inside)
+        )
         stack.extend(os.path.join(folder, d) for d in reversed(below))
 
 
@@ -174,11 +181,12 @@ def _leads_inside(path: str, root: str) -> bool:
 
 
 def sidecar_for(path: str) -> str | None:
-    """The ``<stem>.geometry.toml`` beside an airframe, if it exists."""
+    """The ``<stem>.geometry.toml`` beside an airframe, if it exists (as a file or a symlink
+    to anything: :func:`declared_geometry` then reads it only inside the repository)."""
     if path == "-":
         return None
     candidate = without_suffix(path) + SIDECAR_SUFFIX
-    return candidate if os.path.isfile(candidate) else None
+    return candidate if os.path.lexists(candidate) else None
 
 
 def read_target(
@@ -226,8 +234,12 @@ def lint_target(
 def declared_geometry(path: str, spec: str | None, configured: Geometry | None) -> Geometry | None:
     """The declared layout of ``path``: ``spec`` (``--geometry``), else the sidecar
     ``<stem>.geometry.toml``, else ``configured`` (from the configuration)."""
-    chosen = spec or sidecar_for(path)
-    return configured if chosen is None else load_geometry_spec(chosen)
+    if spec is not None:
+        return load_geometry_spec(spec)
+    sidecar = sidecar_for(path)
+    if sidecar is None:
+        return configured
+    return load_geometry_spec(sidecar, repository(path))
 
 
 def lint_data(data: bytes, path: str, options: LintOptions) -> FileReport:
@@ -235,12 +247,13 @@ def lint_data(data: bytes, path: str, options: LintOptions) -> FileReport:
     return apply_suppressions(lint_bytes(data, path, options), options)
 
 
-def load_geometry_spec(spec: str) -> Geometry:
-    """A preset or geometry file; UsageError (one line) when it is bad."""
+def load_geometry_spec(spec: str, inside: str | None = None) -> Geometry:
+    """A preset or geometry file (one that lies in the real folder ``inside``, when given);
+    UsageError (one line) when it is bad."""
     from airlint.math.geometry import GeometryError, load_geometry  # noqa: PLC0415 (the mixing math, only for a table)
 
     try:
-        return load_geometry(spec)
+        return load_geometry(spec, inside)
     except GeometryError as error:
         raise UsageError(str(error)) from None
 

@@ -3,7 +3,9 @@
 A FIFO would block ``open`` (and ``read``) forever, ``/dev/zero`` or ``/dev/urandom`` would
 fill memory, and a file can grow while it is read. :func:`read_regular` opens without
 blocking, refuses anything that is not a regular file, and reads at most ``cap`` bytes,
-raising :class:`TooBig` past them.
+raising :class:`TooBig` past them; given the folder a file must stay in, it refuses one that a
+symlink or ``..`` takes out of it. Every file airlint reads goes through it: airframes,
+includes, configuration files, sidecars and geometry files (the DTD reader has its own).
 """
 
 from __future__ import annotations
@@ -11,6 +13,8 @@ from __future__ import annotations
 import errno
 import os
 import stat
+
+from airlint.paths import within
 
 TYPE_CHECKING = False
 if TYPE_CHECKING:
@@ -42,11 +46,14 @@ def describe(mode: int) -> str:
     return "not a regular file"
 
 
-def open_regular(path: str) -> BinaryIO:
-    """``path`` opened for binary reading, without blocking on a FIFO; raises
-    :class:`NotRegular` for anything but a regular file (and OSError as ``open`` does)."""
+def open_regular(path: str, dir_fd: int | None = None, follow: bool = True) -> BinaryIO:
+    """``path`` (relative to the folder ``dir_fd``, when given) opened for binary reading,
+    without blocking on a FIFO; raises :class:`NotRegular` for anything but a regular file (and
+    OSError as ``open`` does). With ``follow`` False a symlink is not followed (ELOOP)."""
     flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0)
-    fd = os.open(path, flags | getattr(os, "O_BINARY", 0))
+    if not follow:
+        flags |= getattr(os, "O_NOFOLLOW", 0)
+    fd = os.open(path, flags | getattr(os, "O_BINARY", 0) | _CLOEXEC, dir_fd=dir_fd)
     try:
         mode = os.fstat(fd).st_mode
         if not stat.S_ISREG(mode):
@@ -59,6 +66,13 @@ def open_regular(path: str) -> BinaryIO:
     except BaseException:
         os.close(fd)
         raise
+
+
+_CLOEXEC = getattr(os, "O_CLOEXEC", 0)
+
+
+class Outside(OSError):
+    """The path leads, through a symlink or ``..``, out of the folder it must stay in."""
 
 
 def too_big(cap: int) -> TooBig:
@@ -76,10 +90,20 @@ def read_capped(handle: BinaryIO, cap: int) -> bytes:
     return data
 
 
-def read_regular(path: str, cap: int = DEFAULT_MAX_BYTES) -> bytes:
+def read_regular(path: str, cap: int = DEFAULT_MAX_BYTES, inside: str | None = None) -> bytes:
     """The bytes of the regular file ``path``; :class:`NotRegular` or :class:`TooBig` (both
-    OSError) when it is not one or holds more than ``cap`` bytes."""
-    with open_regular(path) as handle:
-        if os.fstat(handle.fileno()).st_size > cap:
+    OSError) when it is not one or holds more than ``cap`` bytes.
+
+    With ``inside`` (a real folder), the file's real path must lie in that folder: a symlink
+    or ``..`` that leads out raises :class:`Outside` before anything is opened, and the file
+    opened must be the one that was checked (a link swapped in meanwhile is refused)."""
+    real = None
+    if inside is not None:
+        real = os.path.realpath(path)
+        if not within(real, inside):
+            raise Outside(errno.EXDEV, f"it leads to {real}, outside {inside}: not read")
+    with open_regular(path if real is None else real, follow=real is None) as handle:
+        status = os.fstat(handle.fileno())
+        if status.st_size > cap:
             raise too_big(cap)
         return read_capped(handle, cap)

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import os
 
-from airlint.model.includes import IncludeWalk, locate_home, walk_includes
-from airlint.paths import within
+from airlint.model.includes import Home, IncludeWalk, locate_home, walk_includes
+from airlint.paths import repository, within
 from airlint.records import field, record, replace
 from airlint.source.dtd import (
     INTERNAL_SUBSET,
@@ -195,8 +195,8 @@ def dtd_proof(context: Context) -> DtdProof:
     path = dtd_path(context.path, declared.system)
     home = locate_home(context.path, context.options.paparazzi_home)
     found = os.path.isfile(path)
-    if found and home is not None:  # never read beyond the tree airlint was given
-        found = within(os.path.realpath(path), home.path)
+    if found:  # never read beyond the tree airlint was given, or else the repository
+        found = within(os.path.realpath(path), _dtd_bound(context.path, home))
     if not found:
         if home is None or not home.complete:
             context.notes.add(DTD_UNCHECKED)
@@ -206,6 +206,12 @@ def dtd_proof(context: Context) -> DtdProof:
     if isinstance(loaded, DtdError):
         return DtdProof("unusable", declared, path, error=loaded)
     return _proved(context, loaded, declared, path)
+
+
+def _dtd_bound(path: str, home: Home | None) -> str:
+    """Where the DTD of the airframe at ``path`` may be read: the Paparazzi tree, else the
+    airframe's repository (:func:`airlint.paths.repository`)."""
+    return home.path if home is not None else repository(path)
 
 
 def _proved(context: Context, dtd: Dtd, declared: Doctype, path: str) -> DtdProof:
@@ -229,13 +235,16 @@ def dtd_identity(path: str, data: bytes, configured: str | None) -> str | None:
         return ""
     home = locate_home(path, configured)
     parts = [repr((home.path, home.complete) if home is not None else None)]
+    bound = _dtd_bound(path, home)
     for match in doctype_system_re().finditer(data):
         if not match.group(1).isascii():
             return None
         system = match.group(1)[1:-1].decode("ascii")
         try:
-            status = os.stat(dtd_path(path, system))
-            parts.append(f"{system}:{status.st_ino}:{status.st_size}:{status.st_mtime_ns}")
+            located = dtd_path(path, system)
+            status = os.stat(located)
+            inside = within(os.path.realpath(located), bound)
+            parts.append(f"{system}:{status.st_ino}:{status.st_size}:{status.st_mtime_ns}:{inside}")
         except (OSError, ValueError):
             parts.append(f"{system}:absent")
     return "\n".join(parts)

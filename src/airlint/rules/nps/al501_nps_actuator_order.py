@@ -232,24 +232,118 @@ def _frames_note(slots: list[_Slot]) -> str:
 
 def _orders(slots: list[_Slot], fits: Callable[[_Slot, _Slot], bool]) -> list[tuple[int, ...]]:
     """Orders of the names (order[k] is the slot whose name output slots[k] should have) in
-    which every name fits its output, up to :data:`_MAX_ORDERS`."""
+    which every name fits its output, up to :data:`_MAX_ORDERS`, in the order a search that
+    tries names by their index finds them.
+
+    The search is an enumeration of the perfect matchings of names to outputs. It keeps one
+    perfect matching of the outputs still open, and takes a name for the next output only
+    when the others can still be matched (one augmenting path, found by a search over the
+    open outputs): no branch is a dead end, so the work is polynomial, at most
+    :data:`_MAX_ORDERS` orders times the outputs times the names tried for each, each tried
+    in time linear in the pairs that fit, and nothing recurses.
+    """
+    count = len(slots)
+    allowed = [[j for j, name in enumerate(slots) if fits(name, output)] for output in slots]
+    partner = _perfect_matching(allowed, count)
+    if partner is None:
+        return []
+    if count == 0:
+        return [()]
     found: list[tuple[int, ...]] = []
     order: list[int] = []
-
-    def place(k: int) -> None:
-        if len(found) >= _MAX_ORDERS:
-            return
-        if k == len(slots):
+    used = [False] * count
+    stack: list[tuple[int, list[int]]] = [(0, partner)]  # (next name to try, the matching)
+    while stack and len(found) < _MAX_ORDERS:
+        k = len(order)
+        if k == count:
             found.append(tuple(order))
-            return
-        for j, candidate in enumerate(slots):
-            if j not in order and fits(candidate, slots[k]):
-                order.append(j)
-                place(k + 1)
-                order.pop()
-
-    place(0)
+            stack.pop()
+            used[order.pop()] = False
+            continue
+        position, matching = stack[-1]
+        choices = allowed[k]
+        while position < len(choices) and used[choices[position]]:
+            position += 1
+        if position == len(choices):  # every name tried for output k: back up
+            stack.pop()
+            if order:
+                used[order.pop()] = False
+            continue
+        name = choices[position]
+        stack[-1] = (position + 1, matching)
+        below = _rematched(allowed, matching, used, k, name)
+        if below is not None:
+            order.append(name)
+            used[name] = True
+            stack.append((0, below))
     return found
+
+
+def _perfect_matching(allowed: list[list[int]], count: int) -> list[int] | None:
+    """A name for every output (``partner[output]``), each name once, among the ``allowed``
+    ones; None when there is none. Augmenting paths, searched without recursion."""
+    partner = [-1] * count
+    owner = [-1] * count
+    for start in range(count):
+        if not _augment(allowed, partner, owner, start, lambda name: True):
+            return None
+    return partner
+
+
+def _augment(
+    allowed: list[list[int]],
+    partner: list[int],
+    owner: list[int],
+    start: int,
+    usable: Callable[[int], bool],
+    target: int | None = None,
+) -> bool:
+    """Give output ``start`` a name by an augmenting path through usable names (ending at a
+    free one, or at ``target``), updating ``partner`` and ``owner``; False when none exists."""
+    came: dict[int, tuple[int, int]] = {}  # output -> (the output before it, the name between)
+    queue, seen = [start], {start}
+    for output in queue:
+        for name in allowed[output]:
+            if not usable(name):
+                continue
+            holder = owner[name]
+            if (holder == -1) if target is None else (name == target):
+                while True:  # flip the path: each output takes the name after it
+                    previous = partner[output]
+                    partner[output], owner[name] = name, output
+                    if output == start:
+                        return True
+                    output, name = came[output][0], previous
+            if holder != -1 and holder not in seen:
+                seen.add(holder)
+                came[holder] = (output, name)
+                queue.append(holder)
+    return False
+
+
+def _rematched(
+    allowed: list[list[int]], matching: list[int], used: list[bool], k: int, name: int
+) -> list[int] | None:
+    """A perfect matching of the outputs after ``k`` to the names still free once output
+    ``k`` takes ``name`` (``matching`` matches outputs ``k`` on); None when there is none."""
+    freed = matching[k]
+    if freed == name:
+        return matching
+    partner = list(matching)
+    owner = [-1] * len(partner)
+    for output in range(k, len(partner)):
+        owner[partner[output]] = output
+    holder = owner[name]  # the output that had ``name``: it needs another one
+    partner[k], owner[name] = name, k
+    owner[freed] = -1
+    partner[holder] = -1
+
+    def usable(candidate: int) -> bool:
+        return not used[candidate] and candidate != name
+
+    if not _augment(allowed, partner, owner, holder, usable, freed):
+        return None
+    return partner
 
 
 def _channel_order(wiring: Wiring, array: str, slots: list[_Slot], order: tuple[int, ...]) -> bool:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from airlint.findings import Severity
+from airlint.findings import Severity, excerpt
 from airlint.model.mixing import PRESET_NAMES, mixing_tables
 from airlint.rules.base import FixAvailability, Rule
 
@@ -54,5 +54,5 @@ class UnknownMixingType(Rule):
                 cls,
                 span.value_start,
                 span.value_end,
-                f"TYPE {value!r} is not one of {', '.join(PRESET_NAMES)} or 1-6{hint}",
+                f"TYPE {excerpt(value)} is not one of {', '.join(PRESET_NAMES)} or 1-6{hint}",
             )

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections import Counter
 
-from airlint.findings import Fix, Severity
+from airlint.findings import Fix, Severity, excerpt
 from airlint.model.mixing import mixing_tables
 from airlint.rules.base import FixAvailability, Rule
 from airlint.source.edits import remove_element
@@ -59,15 +59,12 @@ class DuplicateDefine(Rule):
                             f"remove the earlier {name}",
                             (remove_element(document, earlier.element),),
                         )
+                    value = "None" if earlier.value is None else excerpt(earlier.value)
                     context.report(
                         cls,
                         later.element.start,
                         later.element.end,
                         f"{name} is defined again (first at line {first_line}"
-                        + (
-                            ", same value)"
-                            if fix
-                            else f", value {earlier.value!r}); the last one wins"
-                        ),
+                        + (", same value)" if fix else f", value {value}); the last one wins"),
                         fix,
                     )

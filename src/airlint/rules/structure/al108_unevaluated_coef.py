@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from airlint.analysis.scale import thrust_spreads_around_scale
-from airlint.findings import Severity
+from airlint.findings import Severity, excerpt
 from airlint.model.mixing import explicit_tables
 from airlint.rules.base import FixAvailability, Rule
 
@@ -62,5 +62,5 @@ class UnevaluatedCoef(Rule):
                             cls,
                             entry.start,
                             entry.end,
-                            f"{name}[{index}] {entry.text!r} cannot be evaluated",
+                            f"{name}[{index}] {excerpt(entry.text)} cannot be evaluated",
                         )

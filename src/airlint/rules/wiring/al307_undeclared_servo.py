@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from airlint.findings import Severity
+from airlint.findings import Severity, excerpt
 from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.wiring.shared import line_of
 
@@ -69,6 +69,6 @@ def _check_servos(context: Context) -> None:
             UndeclaredServo,
             attribute.value_start,
             attribute.value_end,
-            f"servo {attribute.value!r} is not declared in <servos>"
+            f"servo {excerpt(attribute.value)} is not declared in <servos>"
             + (f"; names are case-sensitive: {hint!r}" if hint else ""),
         )
