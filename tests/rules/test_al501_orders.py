@@ -15,8 +15,12 @@ from airlint.rules.nps import al501_nps_actuator_order as al501
 
 def _orders(matrix: list[list[bool]]) -> list[tuple[int, ...]]:
     """The search on slots 0..n-1, where name j fits output k when ``matrix[k][j]``."""
-    slots: list[Any] = list(range(len(matrix)))
-    return al501._orders(slots, lambda name, output: matrix[output][name])
+    slots: list[Any] = list(range(len(matrix)))  # the search only passes slots back to fits
+
+    def fits(name: Any, output: Any) -> bool:
+        return matrix[output][name]
+
+    return al501._orders(slots, fits)
 
 
 def _every_permutation(matrix: list[list[bool]]) -> list[tuple[int, ...]]:
