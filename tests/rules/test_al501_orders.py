@@ -18,7 +18,7 @@ def _orders(matrix: list[list[bool]]) -> list[tuple[int, ...]]:
     slots: list[Any] = list(range(len(matrix)))  # the search only passes slots back to fits
 
     def fits(name: Any, output: Any) -> bool:
-        return matrix[output][name]
+        return matrix[int(output)][int(name)]
 
     return al501._orders(slots, fits)
 
