@@ -414,3 +414,32 @@ def test_a_long_value_is_quoted_in_part(code: str, section: str) -> None:
     messages = [finding.message for finding in report.findings if finding.code == code]
     assert messages and all(len(message) < 400 for message in messages)
     assert all("(1000000 characters)" in message for message in messages)
+
+
+def test_a_folder_3000_deep_is_walked_without_a_real_path_per_folder(
+    repo: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Looking up the real path of every entry cost the depth each time: a tree 3000 deep
+    took minutes. Only symlinks are looked up now (counted: none here, one link below)."""
+    from airlint.run import runner  # noqa: PLC0415
+
+    folder = os.open(repo, os.O_RDONLY)
+    for _ in range(3000):
+        os.mkdir("d", dir_fd=folder)
+        below = os.open("d", os.O_RDONLY, dir_fd=folder)
+        os.close(folder)
+        folder = below
+    os.close(folder)
+    (repo / "d" / "link.xml").symlink_to(repo / "conf" / "airframes" / "a.xml")
+    looked_up: list[str] = []
+    real = runner._leads_inside
+
+    def counting(path: str, root: str) -> bool:
+        looked_up.append(path)
+        return real(path, root)
+
+    monkeypatch.setattr(runner, "_leads_inside", counting)
+    status, out, err = run_cli(capsys, "check", "--format", "concise", ".")
+    assert status in (0, 1), err
+    assert "link.xml" in out and "a.xml" in out
+    assert looked_up == ["./d/link.xml"]
