@@ -416,6 +416,7 @@ def test_a_long_value_is_quoted_in_part(code: str, section: str) -> None:
     assert all("(1000000 characters)" in message for message in messages)
 
 
+@pytest.mark.slow
 def test_a_folder_3000_deep_is_walked_without_a_real_path_per_folder(
     repo: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -439,7 +440,80 @@ def test_a_folder_3000_deep_is_walked_without_a_real_path_per_folder(
         return real(path, root)
 
     monkeypatch.setattr(runner, "_leads_inside", counting)
-    status, out, err = run_cli(capsys, "check", "--format", "concise", ".")
+    try:
+        status, out, err = run_cli(capsys, "check", "--format", "concise", ".")
+    finally:
+        monkeypatch.undo()
+        _remove_chain(repo)
     assert status in (0, 1), err
     assert "link.xml" in out and "a.xml" in out
     assert looked_up == ["./d/link.xml"]
+
+
+def _remove_chain(folder: Path) -> None:
+    """Remove ``folder/d/d/...`` one level at a time (a recursive removal would overflow)."""
+    top = folder / "d"
+    (top / "link.xml").unlink()
+    while (top / "d").exists():
+        (top / "d").rename(folder / "next")
+        top.rmdir()
+        (folder / "next").rename(top)
+    shutil.rmtree(top)
+
+
+# --- denial of service ---------------------------------------------------------------------------
+
+
+def _nps_table(count: int) -> bytes:
+    """``count`` position-named motor servos, one command law each, and NPS names for them."""
+    corners = ["FRONT_LEFT", "FRONT_RIGHT", "BACK_RIGHT", "BACK_LEFT"]
+    names = [f"{corners[i % 4]}_{i}" for i in range(count)]
+    roll, pitch = [256, -256, -256, 256], [256, 256, -256, -256]
+
+    def row(values: list[int]) -> str:
+        return ",".join(str(values[i % len(values)]) for i in range(count))
+
+    return (
+        '<airframe name="big">\n<servos driver="Pwm">\n'
+        + "".join(
+            f'<servo name="{n}" no="{i}" min="1000" neutral="1000" max="2000"/>\n'
+            for i, n in enumerate(names)
+        )
+        + '</servos>\n<command_laws>\n<call fun="motor_mixing_run(autopilot_get_motors_on(),FALSE,values)"/>\n'
+        + "".join(
+            f'<set servo="{n}" value="motor_mixing.commands[{i}]"/>\n' for i, n in enumerate(names)
+        )
+        + '</command_laws>\n<section name="MIXING" prefix="MOTOR_MIXING_">\n'
+        + f'<define name="NB_MOTOR" value="{count}"/>\n<define name="SCALE" value="256"/>\n'
+        + f'<define name="ROLL_COEF" value="{{{row(roll)}}}"/>\n'
+        + f'<define name="PITCH_COEF" value="{{{row(pitch)}}}"/>\n'
+        + f'<define name="YAW_COEF" value="{{{row([-256, 256])}}}"/>\n'
+        + f'<define name="THRUST_COEF" value="{{{row([256])}}}"/>\n</section>\n'
+        + '<section name="SIMULATOR" prefix="NPS_">\n'
+        + f'<define name="ACTUATOR_NAMES" value="{",".join(names)}" type="string[]"/>\n'
+        + "</section>\n</airframe>\n"
+    ).encode()
+
+
+def test_the_servos_of_each_motor_cost_linear_work(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Asking which servos each motor drives walked every command law per motor (AL304,
+    AL501, AL305 ask for every motor): a 10 000-motor table with an NPS section took minutes.
+    Counted at 200 and 400 motors: the command laws resolved grow as the table, not its square."""
+    from airlint.model.wiring import Wiring  # noqa: PLC0415
+    from airlint.rules.base import LintOptions  # noqa: PLC0415
+    from airlint.rules.engine import lint_bytes  # noqa: PLC0415
+
+    resolved = [0]
+    real = Wiring.motor_index
+
+    def counting(self: Wiring, *args: Any, **kwargs: Any) -> int | None:
+        resolved[0] += 1
+        return real(self, *args, **kwargs)
+
+    monkeypatch.setattr(Wiring, "motor_index", counting)
+    counts = []
+    for count in (200, 400):
+        resolved[0] = 0
+        lint_bytes(_nps_table(count), "big.xml", LintOptions())
+        counts.append(resolved[0])
+    assert counts[0] > 200 and counts[1] <= 2.2 * counts[0]

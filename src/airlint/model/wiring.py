@@ -71,6 +71,7 @@ class Wiring:
         self.preset = _preset(self.table)
         self.references = law_references(airframe)
         self.servo_idx = servo_indices(airframe)
+        self._driven: dict[str, dict[int, list[str]]] = {}
 
     @property
     def nb_motor(self) -> int | None:
@@ -119,15 +120,23 @@ class Wiring:
         return parse_int(servo.field("no")) if servo is not None else None
 
     def servos_of(self, array: str, index: int) -> list[str]:
-        """The servos that motor ``index`` (``motor_mixing``) or INDI actuator ``index`` drives."""
-        resolve = self.motor_index if array == "motor_mixing" else self.actuator_index
-        servos = [
-            servo
-            for reference in self.references
-            if reference.array == array and resolve(reference) == index
-            for servo in reference.servos
-        ]
-        return list(dict.fromkeys(servos))
+        """The servos that motor ``index`` (``motor_mixing``) or INDI actuator ``index`` drives.
+
+        The command laws are indexed once per array: asking for every motor of a table is
+        linear in the laws, not their number times the motors'."""
+        driven = self._driven.get(array)
+        if driven is None:
+            resolve = self.motor_index if array == "motor_mixing" else self.actuator_index
+            lists: dict[int, list[str]] = {}
+            for reference in self.references:
+                if reference.array == array:
+                    number = resolve(reference)
+                    if number is not None:
+                        lists.setdefault(number, []).extend(reference.servos)
+            driven = self._driven[array] = {
+                number: list(dict.fromkeys(servos)) for number, servos in lists.items()
+            }
+        return list(driven.get(index, ()))
 
     def resolved_motor_references(
         self, table: MixingTable | None = None
