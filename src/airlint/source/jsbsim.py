@@ -16,6 +16,8 @@ from dataclasses import dataclass
 
 from lxml import etree
 
+from airlint.source.reading import TooBig, read_regular
+
 MAX_MODEL_BYTES = 8 * 1024 * 1024
 INCHES_PER_UNIT = {"IN": 1.0, "FT": 12.0, "M": 1 / 0.0254, "CM": 1 / 2.54, "MM": 1 / 25.4}
 """Lengths in JSBSim's units, as inches (JSBSim's default unit of location)."""
@@ -102,13 +104,12 @@ def _fcs_properties(element: etree._Element | None) -> frozenset[str]:
 
 def read_model(path: str) -> JsbsimModel:
     """The model at ``path``; :class:`ModelError` when it cannot be read."""
-    try:
-        with open(path, "rb") as stream:
-            data = stream.read(MAX_MODEL_BYTES + 1)
+    try:  # a regular file only (a FIFO swapped in would block), never past the cap
+        data = read_regular(path, MAX_MODEL_BYTES)
+    except TooBig:
+        raise ModelError(f"larger than {MAX_MODEL_BYTES // (1024 * 1024)} MB") from None
     except OSError as error:
         raise ModelError(error.strerror or str(error)) from None
-    if len(data) > MAX_MODEL_BYTES:
-        raise ModelError(f"larger than {MAX_MODEL_BYTES // (1024 * 1024)} MB")
     try:
         root = etree.fromstring(data, _parser())
     except etree.XMLSyntaxError as error:
