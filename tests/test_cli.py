@@ -54,12 +54,70 @@ def test_no_command_or_a_typo_prints_the_usage_and_a_help_hint(
     assert lines[-1] == "Run 'airlint --help' for more information."
 
 
-def test_a_mistyped_option_of_a_command_is_named_with_a_suggestion(
-    capsys: pytest.CaptureFixture[str],
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (("check", "--strcit"), "unrecognized arguments: --strcit (did you mean --strict?)"),
+        (("check", "--add"), "unrecognized arguments: --add (did you mean --add-suppressions?)"),
+        (("fix", "--unsafe"), "unrecognized arguments: --unsafe (did you mean --unsafe-fixes?)"),
+        (("fix", "--selct=AL1"), "unrecognized arguments: --selct=AL1 (did you mean --select?)"),
+        (("check", "--bogus"), "unrecognized arguments: --bogus"),
+        (("show", "--tabel"), "unrecognized arguments: --tabel (did you mean --table?)"),
+        (("check", "--jobs", "x"), "argument -j/--jobs: 'x' is not a number of processes"),
+        (("rule", "--format", "html"), "argument --format: invalid choice: 'html'"),
+    ],
+)
+def test_a_mistyped_option_of_a_command_prints_its_usage_and_a_help_hint(
+    capsys: pytest.CaptureFixture[str], argv: tuple[str, ...], message: str
 ) -> None:
-    status, out, err = run_cli(capsys, "check", "--strcit", str(AIRFRAME))
+    status, out, err = run_cli(capsys, *argv, str(AIRFRAME))
     assert status == 2 and out == ""
-    assert err == "airlint: error: unrecognized arguments: --strcit (did you mean --strict?)\n"
+    lines = err.splitlines()
+    assert lines[0].startswith(f"usage: airlint {argv[0]} ")
+    assert f"airlint {argv[0]}: error: {message}" in err
+    assert "did you mean" in message or "did you mean" not in err  # no implausible guess
+    assert lines[-1] == f"Run 'airlint {argv[0]} --help' for more information."
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ("check", "--add", "FILE"),  # not --add-suppressions, which would rewrite the file
+        ("check", "--sel", "AL1", "FILE"),
+        ("fix", "--unsafe", "FILE"),  # not --unsafe-fixes
+        ("fix", "--exit-non", "FILE"),
+        ("fix", "--norm", "wiki", "FILE"),
+        ("show", "FILE", "--tab", "1"),
+        ("rule", "--al"),
+        ("mix", "--pres", "QUAD_X"),
+    ],
+)
+def test_an_abbreviated_option_is_refused_and_changes_nothing(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, argv: tuple[str, ...]
+) -> None:
+    target = tmp_path / "a.xml"
+    shutil.copyfile(AIRFRAME, target)
+    before = target.read_bytes()
+    status, out, err = run_cli(capsys, *(str(target) if a == "FILE" else a for a in argv))
+    assert status == 2 and out == "" and "unrecognized arguments" in err
+    assert target.read_bytes() == before
+
+
+def test_every_parser_refuses_abbreviations() -> None:
+    parser = cli.build_parser()
+    parsers = [parser, *cli.commands_of(parser).values()]
+    assert len(parsers) == 6 and not any(p.allow_abbrev for p in parsers)
+
+
+@pytest.mark.parametrize("jobs", ["0", "-1", "1.5", "two"])
+def test_jobs_must_be_at_least_one(capsys: pytest.CaptureFixture[str], jobs: str) -> None:
+    status, out, err = run_cli(capsys, "check", "-j", jobs, str(AIRFRAME))
+    assert status == 2 and out == ""
+    assert f"argument -j/--jobs: {jobs!r} is not a number of processes (1 or more)" in err
+
+
+def test_one_job_checks(capsys: pytest.CaptureFixture[str]) -> None:
+    assert run_cli(capsys, "check", "-j", "1", str(AIRFRAME))[0] in (0, 1)
 
 
 def test_help_says_check_lints_the_current_folder_without_a_path(
@@ -374,6 +432,110 @@ def test_help_reads_as_argparse_writes_it(monkeypatch: pytest.MonkeyPatch, colum
     monkeypatch.setattr(cli, "_Formatter", argparse.HelpFormatter)
     stock = cli.build_parser()
     assert ours.format_help() == stock.format_help()
-    for name, parser in cli._commands(ours).items():
+    for name, parser in cli.commands_of(ours).items():
         assert parser.formatter_class is not argparse.HelpFormatter
-        assert parser.format_help() == cli._commands(stock)[name].format_help()
+        assert parser.format_help() == cli.commands_of(stock)[name].format_help()
+
+
+# Rule selection and configuration on the command line ----------------------------------------
+
+
+def test_select_and_ignore_take_rule_names_as_rule_does(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    by_code = run_cli(
+        capsys, "check", "--isolated", "--select", "AL107", "--format", "json", str(AIRFRAME)
+    )
+    by_name = run_cli(
+        capsys,
+        "check",
+        "--isolated",
+        "--select",
+        "Duplicate-Define",
+        "--format",
+        "json",
+        str(AIRFRAME),
+    )
+    assert by_name == by_code and json.loads(by_code[1])["findings"]
+    ignored = run_cli(
+        capsys,
+        "check",
+        "--isolated",
+        "--select",
+        "al1",
+        "--ignore",
+        "duplicate-define",
+        str(AIRFRAME),
+    )
+    assert ignored[:2] == (0, "no problems in 1 file\n")
+
+
+@pytest.mark.parametrize("option", ["--select", "--ignore"])
+def test_an_unknown_selector_is_quoted_as_written(
+    capsys: pytest.CaptureFixture[str], option: str
+) -> None:
+    status, out, err = run_cli(capsys, "check", option, "al1, Bogus-Name,al2x", str(AIRFRAME))
+    assert (status, out) == (2, "")
+    assert err == (
+        f"airlint: error: {option}: unknown rule codes or names Bogus-Name, al2x "
+        "(airlint rule --all lists them)\n"
+    )
+
+
+@pytest.mark.parametrize(
+    ("override", "example"),
+    [
+        ("format=json", 'format="json"'),
+        ("select=AL1,AL2", 'select=["AL1", "AL2"]'),
+        ("fail-on = warning", 'fail-on="warning"'),
+    ],
+)
+def test_a_bare_word_in_config_is_told_to_be_quoted(
+    capsys: pytest.CaptureFixture[str], override: str, example: str
+) -> None:
+    status, out, err = run_cli(capsys, "check", "--config", override, str(AIRFRAME))
+    assert (status, out) == (2, "") and err.count("\n") == 1
+    assert err.rstrip().endswith(f"; a string needs quotes in TOML, e.g. --config '{example}'")
+    assert run_cli(capsys, "check", "--config", example, str(AIRFRAME))[0] in (0, 1)
+
+
+@pytest.mark.parametrize("override", ["fail-on = 3", "select = [", "format = true"])
+def test_no_quoting_hint_where_quotes_are_not_the_problem(
+    capsys: pytest.CaptureFixture[str], override: str
+) -> None:
+    status, _, err = run_cli(capsys, "check", "--config", override, str(AIRFRAME))
+    assert status == 2 and "needs quotes" not in err
+
+
+DTD_NOTE = "a DTD in"
+
+
+@pytest.mark.parametrize("count", [1, 2])
+def test_the_dtd_note_is_grammatical_and_can_be_silenced(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch, count: int
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("PAPARAZZI_HOME", raising=False)
+    names = [f"a{i}.xml" for i in range(count)]
+    for name in names:
+        shutil.copyfile(FIXTURES / "AL007_doctype_not_found_fail.xml", tmp_path / name)
+    _, _, err = run_cli(capsys, "check", "--isolated", *names)
+    notes = [line for line in err.splitlines() if DTD_NOTE in line]
+    if count == 1:
+        assert notes == [
+            "airlint: note: 1 file names a DTD in its DOCTYPE that is not there (outside a "
+            "whole Paparazzi tree), so it was not validated against it (AL006) and its DOCTYPE "
+            "was not reported (AL007); lint in a Paparazzi checkout to check it, or set "
+            "dtd-note = false to silence this note"
+        ]
+    else:
+        assert notes and notes[0].startswith(
+            "airlint: note: 2 files name a DTD in their DOCTYPE that is not there (outside a "
+            "whole Paparazzi tree), so they were not validated against it"
+        )
+    (tmp_path / "airlint.toml").write_text("dtd-note = false\n")
+    assert DTD_NOTE not in run_cli(capsys, "check", *names)[2]
+    assert (
+        DTD_NOTE
+        not in run_cli(capsys, "check", "--isolated", "--config", "dtd-note=false", *names)[2]
+    )

@@ -199,8 +199,8 @@ def test_lint_options_for_other_commands(project: Path) -> None:
     ("config", "message"),
     [
         ('selct = ["AL1"]\nformats = "json"\n', "unknown keys selct, formats"),
-        ('select = ["AL1", "AL777", "XY"]\n', "select: unknown rule codes AL777, XY"),
-        ('[per-file-ignores]\n"*.xml" = ["AL3000"]\n', "unknown rule code AL3000"),
+        ('select = ["AL1", "AL777", "XY"]\n', "select: unknown rule codes or names AL777, XY"),
+        ('[per-file-ignores]\n"*.xml" = ["AL3000"]\n', "unknown rule code or name AL3000"),
         ('[severity]\nAL107 = "fatal"\n', "severity: AL107 must be error, warning or info"),
         ('[severity]\nAL1077 = "info"\n', "unknown rule code AL1077"),
         ('fail-on = "never"\n', "fail-on must be error, warning or info"),
@@ -228,7 +228,6 @@ def test_bad_configuration_is_a_usage_error(
         ["--config", "bogus"],
         ["--config", "select = ["],
         ["--config", "colour = 'red'"],
-        ["--fail-on", "fatal"],
     ],
 )
 def test_bad_command_line_is_a_usage_error(

@@ -58,8 +58,59 @@ def test_text_shows_snippet_and_summary(capsys: pytest.CaptureFixture[str]) -> N
     assert re.search(r"eco_multiline\.xml:6:20: AL104 \[error\] TYPE 'QUAD_X_CCW'", out)
     assert '            value="QUAD_X_CCW"/>' in out
     assert "^~~~~~~~~" in out
-    assert out.rstrip().endswith("1 error in 1 file")
+    assert out.rstrip().endswith("1 error in 1 file, 1 file checked")
     assert "\x1b[" not in out  # no colour on a pipe
+
+
+def test_the_summary_counts_the_files_with_findings_apart_from_those_checked(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    clean = FIXTURES / "eco_clean.xml"
+    findings = as_json(capsys, PROBLEMS, clean, MULTILINE)
+    having = len({finding["path"] for finding in findings})
+    _, out, _ = check(capsys, str(PROBLEMS), str(clean), str(MULTILINE))
+    assert having == 2
+    assert "1 error, 2 warnings in 2 files, 3 files checked" in out.splitlines()
+    assert check(capsys, str(clean))[1].splitlines()[-1] == "no problems in 1 file"
+
+
+def _fixable(findings: list[dict[str, Any]], applicability: str) -> list[dict[str, Any]]:
+    return [f for f in findings if f["fix"] and f["fix"]["applicability"] == applicability]
+
+
+@pytest.mark.parametrize("name", ["concise", "text"])
+def test_fixable_findings_are_marked_and_counted(
+    capsys: pytest.CaptureFixture[str], name: str
+) -> None:
+    paths = [
+        FIXTURES / "AL305_removed_servo_macro_fail.xml",
+        FIXTURES / "AL103_type_overrides_fail.xml",
+    ]
+    findings = [f for f in _all_json(capsys, *paths)]
+    safe, unsafe = _fixable(findings, "safe"), _fixable(findings, "unsafe")
+    assert safe and unsafe  # both kinds, or this test shows nothing
+    _, out, _ = run_cli(capsys, "check", "--isolated", "--format", name, *map(str, paths))
+    lines = [line for line in out.splitlines() if re.match(r"\S+:\d+:\d+: AL", line)]
+    assert len(lines) == len(findings)
+    for line, finding in zip(lines, findings):
+        marked = f"{finding['code']} [{finding['severity']}] [*] " in line
+        assert marked == (finding in safe), line
+    summary = (
+        f"[*] {len(safe)} fixable with 'airlint fix'; {len(unsafe)} more with "
+        "'airlint fix --unsafe-fixes' (they change behaviour)"
+    )
+    assert (summary in out.splitlines()) == (name == "text")
+
+
+def test_no_fixable_line_without_fixes(capsys: pytest.CaptureFixture[str]) -> None:
+    assert not any(f["fix"] for f in as_json(capsys, MULTILINE))
+    assert "fixable" not in check(capsys, str(MULTILINE))[1]
+
+
+def _all_json(capsys: pytest.CaptureFixture[str], *paths: Path) -> list[dict[str, Any]]:
+    _, out, _ = run_cli(capsys, "check", "--isolated", "--format", "json", *map(str, paths))
+    findings: list[dict[str, Any]] = json.loads(out)["findings"]
+    return findings
 
 
 def test_concise_is_one_line_per_finding(capsys: pytest.CaptureFixture[str]) -> None:
@@ -295,6 +346,26 @@ def test_junit(capsys: pytest.CaptureFixture[str]) -> None:
     failure = problems.find("testcase/failure")
     assert failure is not None and failure.get("type") == "warning"
     assert clean.find("testcase/failure") is None
+
+
+def test_junit_counts_no_info_finding_as_a_failure(capsys: pytest.CaptureFixture[str]) -> None:
+    path = FIXTURES / "AL107_duplicate_define_fail.xml"
+    findings = _all_json(capsys, path)
+    infos = [f for f in findings if f["severity"] == "info"]
+    assert infos and len(infos) < len(findings)  # infos beside a failure
+    _, out, _ = run_cli(capsys, "check", "--isolated", "--format", "junit", str(path))
+    suites = ElementTree.fromstring(out)
+    failed = len(findings) - len(infos)
+    assert (suites.get("tests"), suites.get("failures")) == (str(len(findings)), str(failed))
+    cases = suites.findall("testsuite/testcase")
+    assert len(cases) == len(findings)
+    for case, finding in zip(cases, findings):
+        failure, output = case.find("failure"), case.find("system-out")
+        if finding["severity"] == "info":
+            assert failure is None and output is not None
+            assert output.text is not None and finding["message"] in output.text
+        else:
+            assert failure is not None and failure.get("type") == finding["severity"]
 
 
 def test_every_format_is_available(capsys: pytest.CaptureFixture[str]) -> None:

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from airlint.rules.base import load_all
+from airlint.reporters import ruledoc
+from airlint.rules.base import load_all, rule_names
 from tests.conftest import run_cli
 
 SECTIONS = ("What it does:", "Why it matters:", "Failing example", "Passing example", "Fix safety:")
@@ -18,7 +19,7 @@ def test_rule_prints_its_documentation(capsys: pytest.CaptureFixture[str]) -> No
     assert (rule.fix_availability.value, rule.fix_applicability) == ("sometimes", "safe")
     fix = "Fix: sometimes (safe)"
     assert lines[:4] == ["AL900 unused-suppression", "Default severity: warning", fix, ""]
-    assert lines[4] == rule.summary()
+    assert lines[4] == ruledoc.plain(rule.summary())
     assert all(section in out for section in SECTIONS)
     assert "    <!-- airlint: disable=AL107 kept from an old table -->" in out
 
@@ -36,7 +37,22 @@ def test_rule_all_lists_the_catalog(capsys: pytest.CaptureFixture[str]) -> None:
     assert status == 0 and len(lines) == len(rules)
     for line, (code, rule) in zip(lines, rules.items()):
         assert line.split()[:3] == [code, rule.name, rule.severity.label]
-        assert line.endswith(rule.summary())
+        assert line.endswith(ruledoc.plain(rule.summary()))
+    marked = [rule for rule in rules.values() if "``" in rule.summary()]
+    assert marked and "``" not in out  # the reST markup is rendered, as `rule CODE` does
+
+
+def test_rule_all_with_a_code_says_to_give_either(capsys: pytest.CaptureFixture[str]) -> None:
+    status, out, err = run_cli(capsys, "rule", "--all", "AL204")
+    assert (status, out) == (2, "")
+    assert err == (
+        "airlint: error: --all lists every rule, and AL204 names one: give either, not both "
+        "(airlint rule AL204 explains that rule)\n"
+    )
+
+
+def test_rule_names_are_the_names_of_the_rule_modules() -> None:
+    assert rule_names() == {rule.name: code for code, rule in load_all().items()}
 
 
 @pytest.mark.parametrize("argv", [["AL999"], ["nonsense"], [], ["AL107", "--all"]])

@@ -59,14 +59,16 @@ class _Formatter(argparse.HelpFormatter):
 
 
 class _Parser(argparse.ArgumentParser):
+    """argparse's parser that never guesses: an abbreviated option (``--add`` for
+    ``--add-suppressions``) is refused, not expanded; an error shows the usage and a hint."""
+
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         kwargs.setdefault("formatter_class", _Formatter)
+        kwargs["allow_abbrev"] = False
         super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> NoReturn:
-        if self.prog == "airlint":  # no command yet: show the usage, as git and ruff do
-            raise ArgumentError(message, self.format_usage(), self.prog)
-        raise UsageError(message)  # a command's bad argument: one line, as every usage error
+        raise ArgumentError(message, self.format_usage(), self.prog)
 
 
 TOP_LEVEL_OPTIONS = ("-h", "--help", "-V", "--version")
@@ -89,25 +91,38 @@ def build_parser(commands: tuple[str, ...] = COMMANDS) -> argparse.ArgumentParse
     return parser
 
 
-def _commands(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentParser]:
+def commands_of(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentParser]:
     for action in parser._actions:
         if isinstance(action, argparse._SubParsersAction):
             return dict(action.choices)
     return {}
 
 
+SIMILARITY = 0.75
+"""How alike (:class:`difflib.SequenceMatcher` ratio) a known word must be to a mistyped one
+to be suggested: ``--strcit`` gives ``--strict`` (0.86), ``--bogus`` gives no ``--jobs`` (0.62)."""
+
+
 def _close_matches(word: str, candidates: Iterable[str]) -> list[str]:
-    """The one candidate closest to a mistyped ``word``, if any is close."""
+    """The one candidate a mistyped ``word`` plausibly meant: the only one it begins (``--add``
+    for ``--add-suppressions``), else the most alike at :data:`SIMILARITY` or more."""
     import difflib  # noqa: PLC0415 (only for a mistyped word)
 
-    return difflib.get_close_matches(word, candidates, n=1)
+    candidates = list(candidates)
+    started = [c for c in candidates if c.startswith(word) and len(word.lstrip("-")) >= 2]
+    if len(started) == 1:
+        return started
+    return difflib.get_close_matches(word, candidates, n=1, cutoff=SIMILARITY)
 
 
 def _unrecognized(command: argparse.ArgumentParser, extra: list[str]) -> NoReturn:
     options = [option for action in command._actions for option in action.option_strings]
-    close = _close_matches(extra[0], options) if extra[0].startswith("-") else []
+    word = extra[0].partition("=")[0]
+    close = _close_matches(word, options) if word.startswith("-") else []
     hint = f" (did you mean {close[0]}?)" if close else ""
-    raise UsageError(f"unrecognized arguments: {' '.join(extra)}{hint}")
+    raise ArgumentError(
+        f"unrecognized arguments: {' '.join(extra)}{hint}", command.format_usage(), command.prog
+    )
 
 
 def _usage() -> str:
@@ -147,7 +162,7 @@ def main(argv: list[str] | None = None) -> int:
         parser = build_parser(COMMANDS if command is None else (command,))
         args, extra = parser.parse_known_args(arguments)
         if extra:
-            _unrecognized(_commands(parser)[args.command], extra)
+            _unrecognized(commands_of(parser)[args.command], extra)
         status: int = args.func(args)
     except ArgumentError as error:
         sys.stderr.write(error.usage)

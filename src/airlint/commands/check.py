@@ -75,9 +75,10 @@ def add_lint_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "-j",
         "--jobs",
-        type=int,
+        type=job_count,
         metavar="N",
-        help="work in up to N processes (default: one per megabyte of input, at most one per core)",
+        help="work in up to N processes, N at least 1 (default: one per megabyte of input, at "
+        "most one per core)",
     )
     parser.add_argument(
         "--no-ignore",
@@ -116,6 +117,14 @@ def add_lint_arguments(parser: argparse.ArgumentParser) -> None:
         help="refuse a named file (or standard input) larger than this; a number of bytes, "
         f"or with K, M or G (default: {DEFAULT_MAX_BYTES // 2**20}M)",
     )
+
+
+def job_count(text: str) -> int:
+    """``-j/--jobs``: a whole number of processes, at least 1 (``-j 1`` works in this one)."""
+    number = text.strip()
+    if not number.isascii() or not number.isdigit() or int(number) < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of processes (1 or more)")
+    return int(number)
 
 
 def byte_count(text: str) -> int:

@@ -48,15 +48,22 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     rules = load_all()
-    if args.all == (args.code is not None):
-        raise UsageError("give a rule code or --all")
+    if args.all and args.code is not None:
+        raise UsageError(
+            f"--all lists every rule, and {args.code} names one: give either, not both "
+            f"(airlint rule {args.code} explains that rule)"
+        )
+    if not args.all and args.code is None:
+        raise UsageError("give a rule CODE or name to explain, or --all to list every rule")
     if args.all:
         if args.format == "markdown":
             print(rules_page(rules), end="")
             return 0
         width = max(len(rule.name) for rule in rules.values())
         for code, rule in rules.items():
-            print(f"{code}  {rule.name:<{width}}  {rule.severity.label:<7}  {rule.summary()}")
+            print(
+                f"{code}  {rule.name:<{width}}  {rule.severity.label:<7}  {ruledoc.plain(rule.summary())}"
+            )
         return 0
     wanted = args.code.strip()
     found = rules.get(wanted.upper()) or next(

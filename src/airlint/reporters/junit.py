@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 from xml.etree import ElementTree
 
+from airlint.findings import Severity
 from airlint.reporters.base import escape_path
 from airlint.reporters.result import RunResult
 
@@ -22,16 +23,20 @@ def xml_text(text: str) -> str:
 
 
 def report(result: RunResult, stream: TextIO, color: bool) -> None:
+    """One test suite per file, one test case per finding. A warning or error is a failure;
+    an info finding is a passing case with its message as output: harmless or style by
+    definition, it fails no run by default and should not turn a CI dashboard red."""
     suites = ElementTree.Element("testsuites", name="airlint")
     total = failures = 0
     for file_report in result.checked:
         findings = file_report.findings
+        failed = sum(1 for finding in findings if finding.severity > Severity.INFO)
         suite = ElementTree.SubElement(
             suites,
             "testsuite",
             name=xml_text(escape_path(file_report.path)),
             tests=str(max(len(findings), 1)),
-            failures=str(len(findings)),
+            failures=str(failed),
             errors="0",
         )
         if not findings:
@@ -47,15 +52,19 @@ def report(result: RunResult, stream: TextIO, color: bool) -> None:
                 file=xml_text(escape_path(finding.path)),
                 line=str(finding.line),
             )
-            failure = ElementTree.SubElement(
-                case, "failure", message=xml_text(finding.message), type=finding.severity.label
-            )
-            failure.text = xml_text(
+            text = xml_text(
                 f"{escape_path(finding.path)}:{finding.line}:{finding.column}: "
                 f"{finding.code} {finding.message}"
             )
+            if finding.severity == Severity.INFO:
+                ElementTree.SubElement(case, "system-out").text = text
+                continue
+            failure = ElementTree.SubElement(
+                case, "failure", message=xml_text(finding.message), type=finding.severity.label
+            )
+            failure.text = text
         total += max(len(findings), 1)
-        failures += len(findings)
+        failures += failed
     if result.errors:
         suite = ElementTree.SubElement(
             suites,

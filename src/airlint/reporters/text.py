@@ -1,6 +1,8 @@
-"""``--format text`` and ``concise``: ``path:line:col: CODE [severity] message`` lines.
+"""``--format text`` and ``concise``: ``path:line:col: CODE [severity] message`` lines, with
+``[*]`` after the severity of a finding that ``airlint fix`` fixes.
 
-``text`` adds the source line with a caret under the span, and a summary.
+``text`` adds the source line with a caret under the span, and a summary that counts the
+findings, the files that have them and the files checked, and says how many are fixable.
 """
 
 from __future__ import annotations
@@ -58,18 +60,58 @@ def shown_line(document: Source, line: int) -> str:
     return printable(document.line_text(line).expandtabs(1))
 
 
+FIXABLE = "[*]"
+"""The mark of a finding that ``airlint fix`` fixes (a safe fix), as ruff marks them."""
+
+
+def _plural(count: int, word: str, plural: str = "s") -> str:
+    return f"{count} {word}{plural if count != 1 else ''}"
+
+
 def summary(result: RunResult) -> str:
+    """``6 warnings in 1 file, 6 files checked``: the findings by severity, the files that
+    have them, the files checked, and the non-airframe files skipped."""
     counts = Counter(finding.severity.label for finding in result.findings())
     parts = [
-        f"{counts[label]} {label}{'s' if counts[label] != 1 else ''}"
-        for label in ("error", "warning", "info")
-        if counts[label]
+        _plural(counts[label], label) for label in ("error", "warning", "info") if counts[label]
     ]
     checked = len(result.checked)
-    line = f"{', '.join(parts) if parts else 'no problems'} in {checked} file{'s' if checked != 1 else ''}"
+    if parts:
+        having = sum(1 for report in result.checked if report.findings)
+        line = (
+            f"{', '.join(parts)} in {_plural(having, 'file')}, {_plural(checked, 'file')} checked"
+        )
+    else:
+        line = f"no problems in {_plural(checked, 'file')}"
     if result.files_skipped:
-        line += f" ({result.files_skipped} non-airframe XML file{'s' if result.files_skipped != 1 else ''} skipped)"
+        line += f" ({_plural(result.files_skipped, 'non-airframe XML file')} skipped)"
     return line
+
+
+def fixable_summary(result: RunResult) -> str | None:
+    """How many findings ``airlint fix`` would fix, and how many more need ``--unsafe-fixes``
+    (None when no finding has a fix)."""
+    safe = unsafe = 0
+    for finding in result.findings():
+        if finding.fix is not None and finding.fix.edits:
+            if finding.fix.applicability == "safe":
+                safe += 1
+            else:
+                unsafe += 1
+    if not safe and not unsafe:
+        return None
+    parts = []
+    if safe:
+        parts.append(f"{FIXABLE} {safe} fixable with 'airlint fix'")
+    if unsafe:
+        more = "more " if safe else ""
+        parts.append(f"{unsafe} {more}with 'airlint fix --unsafe-fixes' (they change behaviour)")
+    return parts[0] if len(parts) == 1 else f"{parts[0]}; {parts[1]}"
+
+
+def _mark(finding: Finding) -> str:
+    fix = finding.fix
+    return f" {FIXABLE}" if fix is not None and fix.edits and fix.applicability == "safe" else ""
 
 
 def _lines(result: RunResult, full: bool) -> list[tuple[str, str]]:
@@ -82,7 +124,7 @@ def _lines(result: RunResult, full: bool) -> list[tuple[str, str]]:
                 (
                     printable(
                         f"{escape_path(finding.path)}:{finding.line}:{finding.column}: "
-                        f"{finding.code} [{label}] {finding.message}"
+                        f"{finding.code} [{label}]{_mark(finding)} {finding.message}"
                     ),
                     _STYLES[label],
                 )
@@ -95,6 +137,9 @@ def _lines(result: RunResult, full: bool) -> list[tuple[str, str]]:
                 lines.append((f"  {caret}", _STYLES[label]))
     if full:
         lines.append((summary(result), "bold"))
+        fixable = fixable_summary(result)
+        if fixable is not None:
+            lines.append((fixable, ""))
     return lines
 
 

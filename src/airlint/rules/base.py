@@ -180,6 +180,17 @@ def rule_codes() -> tuple[str, ...]:
     return tuple(sorted(code for family in FAMILIES for code in family_codes(family)))
 
 
+@functools.cache
+def rule_names() -> dict[str, str]:
+    """Every rule's code by its name, read from the names of the rule modules
+    (``al203_inconsistent_yaw`` holds AL203 inconsistent-yaw) without importing them."""
+    return {
+        module[6:].replace("_", "-"): module[:5].upper()
+        for family in FAMILIES
+        for module in family_package(family).MODULES
+    }
+
+
 def family_rules(family: str) -> list[type[Rule]]:
     """The rules of one family, by code, their modules imported (and so registered)."""
     package = family_package(family)

@@ -25,7 +25,7 @@ from airlint.math.conventions import NORMALIZATIONS
 from airlint.paths import ancestors, relative, within
 from airlint.records import field, fields, record, replace
 from airlint.reporters import FORMATS
-from airlint.rules.base import rule_codes
+from airlint.rules.base import rule_codes, rule_names
 
 TYPE_CHECKING = False
 if TYPE_CHECKING:
@@ -44,6 +44,7 @@ KEYS = (
     "normalization",
     "geometry",
     "format",
+    "dtd-note",
 )
 
 
@@ -79,6 +80,7 @@ class Config:
     normalization: str | None = None
     geometry: tuple[tuple[Glob, str], ...] | None = None  # glob -> preset name or file path
     format: str | None = None
+    dtd_note: bool | None = None  # false: no note about DTDs that could not be checked
 
     def merged(self, overrides: Config) -> Config:
         """This configuration with every key that ``overrides`` sets replaced."""
@@ -162,11 +164,30 @@ def check_codes(codes: tuple[str, ...], where: str) -> None:
         raise UsageError(f"{where}: unknown rule code{plural} {', '.join(unknown)}")
 
 
+def selectors(words: Iterable[str], where: str) -> tuple[str, ...]:
+    """Rule selectors as codes: a code or prefix in any case (``al2``), ``ALL``, or a rule's
+    name (``inconsistent-yaw``), as ``airlint rule`` takes them. A word that selects no rule is
+    a one-line UsageError that quotes it as written."""
+    names = rule_names()
+    known = rule_codes()
+    codes, unknown = [], []
+    for word in words:
+        code = names.get(word.strip().lower()) or word.strip().upper()
+        if code != "ALL" and not any(k.startswith(code) for k in known):
+            unknown.append(word.strip())
+        codes.append(code)
+    if unknown:
+        plural = "s" if len(unknown) > 1 else ""
+        raise UsageError(
+            f"{where}: unknown rule code{plural} or name{plural} {', '.join(unknown)} "
+            "(airlint rule --all lists them)"
+        )
+    return tuple(codes)
+
+
 def parse_codes(text: str, where: str) -> tuple[str, ...]:
-    """A comma list from the command line, e.g. ``AL2,AL101``."""
-    codes = tuple(code.strip().upper() for code in text.split(",") if code.strip())
-    check_codes(codes, where)
-    return codes
+    """A comma list from the command line, e.g. ``AL2,AL101,inconsistent-yaw``."""
+    return selectors((word for word in text.split(",") if word.strip()), where)
 
 
 def find_config(folder: str) -> str | None:
@@ -241,9 +262,26 @@ def parse_override(text: str) -> Config:
         table = tomllib.loads(text)
     except tomllib.TOMLDecodeError as error:
         raise UsageError(
-            f"--config {text!r}: not a config file nor KEY=VALUE in TOML ({error})"
+            f"--config {text!r}: not a config file nor KEY=VALUE in TOML ({error}){_quoting(text)}"
         ) from None
     return parse_table(table, os.getcwd(), f"--config {text!r}")
+
+
+def _quoting(text: str) -> str:
+    """A hint for ``KEY=VALUE`` whose value is a bare word: TOML strings need quotes."""
+    key, equals, value = (part.strip() for part in text.partition("="))
+    if not equals or not key or not value or value[0] in "\"'[{" or value in ("true", "false"):
+        return ""
+    if value.replace(".", "", 1).lstrip("+-").isdigit():
+        return ""
+    words = [word.strip() for word in value.split(",")] if key in ("select", "ignore") else []
+    strings = [_toml_string(word) for word in words if word]
+    example = f"{key}=[{', '.join(strings)}]" if strings else f"{key}={_toml_string(value)}"
+    return f"; a string needs quotes in TOML, e.g. --config '{example}'"
+
+
+def _toml_string(text: str) -> str:
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
 
 def parse_table(table: dict[str, Any], root: str, where: str) -> Config:
@@ -266,9 +304,7 @@ def _fail(where: str, expected: str) -> UsageError:
 def _code_list(value: Any, root: str, where: str) -> tuple[str, ...]:
     if not isinstance(value, list) or not all(isinstance(code, str) for code in value):
         raise _fail(where, "a list of rule codes")
-    codes = tuple(code.strip().upper() for code in value)
-    check_codes(codes, where)
-    return codes
+    return selectors(value, where)
 
 
 def _severity(value: Any, root: str, where: str) -> Severity:
@@ -296,6 +332,12 @@ def _formats() -> tuple[str, ...]:
 
 def _format(value: Any, root: str, where: str) -> str:
     return _choice(_formats())(value, root, where)
+
+
+def _boolean(value: Any, root: str, where: str) -> bool:
+    if not isinstance(value, bool):
+        raise _fail(where, "true or false")
+    return value
 
 
 def _table(value: Any, where: str) -> dict[str, Any]:
@@ -354,6 +396,7 @@ _PARSERS: dict[str, Callable[[Any, str, str], Any]] = {
     "normalization": _choice(NORMALIZATIONS),
     "geometry": _geometry,
     "format": _format,
+    "dtd-note": _boolean,
 }
 
 

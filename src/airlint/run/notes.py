@@ -39,11 +39,15 @@ def partial_root_notes(settings: Settings, result: RunResult) -> list[str]:
         for root, how in roots.items()
     ]
     unchecked = sum(1 for report in result.checked if DTD_UNCHECKED in report.notes)
-    if unchecked:
+    if unchecked and settings.config_for(".")[0].dtd_note is not False:
+        files = "1 file names" if unchecked == 1 else f"{unchecked} files name"
+        its, it, them = (
+            ("its", "it was", "it") if unchecked == 1 else ("their", "they were", "them")
+        )
         notes.append(
-            f"{unchecked} file{'s' if unchecked != 1 else ''} name a DTD in their DOCTYPE that "
-            "is not there, outside a whole Paparazzi tree, so they were not proved against it "
-            "(AL006) and the DOCTYPE was not reported (AL007); lint them in a Paparazzi checkout "
-            "to check them"
+            f"{files} a DTD in {its} DOCTYPE that is not there (outside a whole Paparazzi "
+            f"tree), so {it} not validated against it (AL006) and {its} DOCTYPE was not "
+            f"reported (AL007); lint in a Paparazzi checkout to check {them}, or set "
+            "dtd-note = false to silence this note"
         )
     return notes
