@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib
+import json
 import math
 import os
 import re
@@ -732,3 +733,107 @@ def test_rotors_left_out_of_yaw_have_no_implied_spin() -> None:
     airframe = build(scan(data))
     explanation = explain_table(mixing_tables(airframe)[0], airframe, None)
     assert explanation.motors[0].spin == 1 and "unknown" not in dict(explanation.facts)["spins"]
+
+
+MISFIT = b"""<airframe name="misfit">
+  <firmware name="rotorcraft"><module name="motor_mixing"/></firmware>
+  <servos driver="Pwm">
+    <servo name="BACK_LEFT" no="0" min="1000" neutral="1000" max="2000"/>
+    <servo name="BACK_RIGHT" no="1" min="1000" neutral="1000" max="2000"/>
+    <servo name="FRONT_RIGHT" no="2" min="1000" neutral="1000" max="2000"/>
+    <servo name="FRONT_LEFT" no="3" min="1000" neutral="1000" max="2000"/>
+  </servos>
+  <section name="MIXING" prefix="MOTOR_MIXING_">
+    <define name="NB_MOTOR" value="4"/>
+    <define name="SCALE" value="256"/>
+    <define name="ROLL_COEF" value="{ 256, -256, -128, 128 }"/>
+    <define name="PITCH_COEF" value="{ -256, -256, 256, 256 }"/>
+    <define name="YAW_COEF" value="{ 256, -256, 256, -256 }"/>
+    <define name="THRUST_COEF" value="{ 256, 256, 256, 256 }"/>
+  </section>
+  <command_laws>
+    <call fun="motor_mixing_run(autopilot_get_motors_on(),FALSE,values)"/>
+    <set servo="BACK_LEFT" value="motor_mixing.commands[SERVO_BACK_LEFT]"/>
+    <set servo="BACK_RIGHT" value="motor_mixing.commands[SERVO_BACK_RIGHT]"/>
+    <set servo="FRONT_RIGHT" value="motor_mixing.commands[SERVO_FRONT_RIGHT]"/>
+    <set servo="FRONT_LEFT" value="motor_mixing.commands[SERVO_FRONT_LEFT]"/>
+  </command_laws>
+</airframe>
+"""
+"""A table no layout of identical rotors fits (AL203: roll off by 64 at every rotor), wired
+through the removed SERVO_<NAME> macros (AL305)."""
+
+
+@pytest.fixture
+def misfit(tmp_path: Path) -> Path:
+    path = tmp_path / "misfit.xml"
+    path.write_bytes(MISFIT)
+    return path
+
+
+def test_legacy_servo_macros_name_the_servos_as_check_reads_them(
+    capsys: pytest.CaptureFixture[str], misfit: Path
+) -> None:
+    _, checked, _ = run_cli(capsys, "check", "--format", "json", "--select", "AL305", str(misfit))
+    fixes = {f["fix"]["message"] for f in json.loads(checked)["findings"]}
+    (message,) = fixes  # one fix for the block: each macro and the number check reads
+    numbers = dict(re.findall(r"SERVO_(\w+) with (\d+)", message))
+    _, out, _ = run_cli(capsys, "show", str(misfit))
+    rows = _rows(out)
+    assert len(numbers) == len(rows) == 4
+    assert {name: str(index) for index, row in rows.items() for name in [row[1]]} == numbers
+    assert out.count("AL305 [warning]") == 4  # the laws' findings belong to the table
+
+
+def test_show_names_the_best_fit_that_al203_names(
+    capsys: pytest.CaptureFixture[str], misfit: Path
+) -> None:
+    _, checked, _ = run_cli(
+        capsys, "check", "--select", "AL203", "--format", "concise", str(misfit)
+    )
+    named = re.search(r"the best fit \((\w+) normalization, (\w+) model\)", checked)
+    assert named is not None, checked
+    _, out, _ = run_cli(capsys, "show", str(misfit))
+    assert f"best fit  {named[1]} normalization, {named[2]} model, max error 64.00" in out
+    deviations = re.findall(r"\[(\d)\] ([+-]\d+)", checked.split("differs at ")[1].split(";")[0])
+    rows = _rows(out)
+    for index, value in deviations:  # each rotor's deviation, as AL203 lists it
+        assert f"roll {value}" in " ".join(rows[int(index)])
+
+
+def test_a_table_that_fits_no_layout_is_marked_on_the_picture(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, misfit: Path
+) -> None:
+    text = _svg(capsys, tmp_path, str(misfit))
+    texts = [element.text or "" for element in ET.fromstring(text).iter(f"{SVG_NS}text")]
+    assert any("no layout of identical rotors fits this table" in t for t in texts)
+    assert sorted(t for t in texts if t.startswith("roll ")) == ["roll +64"] * 2 + ["roll -64"] * 2
+    assert text.count(f'stroke="{picture.MARK}" stroke-width="4"') == 4  # every rotor ringed
+    healthy = _svg(capsys, tmp_path, str(SWAPPED))  # a table that fits: no mark, no warning
+    assert "no layout" not in healthy and f'stroke="{picture.MARK}"' not in healthy
+
+
+def test_without_cairosvg_the_svg_is_still_written(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setitem(sys.modules, "cairosvg", None)  # importing it raises ImportError
+    svg, png = tmp_path / "a.svg", tmp_path / "b.png"
+    status, _, err = run_cli(capsys, "show", str(SEED), "--svg", str(svg), "--png", str(png))
+    assert status == 2 and "--png needs cairosvg" in err
+    assert svg.read_text(encoding="utf-8").startswith("<?xml") and not png.exists()
+    status, out, _ = run_cli(capsys, "show", str(SEED), "--png", str(png))
+    assert (status, out) == (2, "") and not png.exists()  # --png alone: fails before output
+
+
+@pytest.mark.parametrize("argv", [[str(SEED)], ["--preset", "QUAD_X"], [str(TYPE_HEXA)]])
+def test_no_trailing_blank_line(capsys: pytest.CaptureFixture[str], argv: list[str]) -> None:
+    _, out, _ = run_cli(capsys, "show", *argv)
+    assert out.endswith("\n") and not out.endswith("\n\n")
+
+
+def test_tables_are_separated_by_one_blank_line() -> None:
+    airframe = build(scan(LAW_FORMS))
+    explanations = [explain_table(table, airframe, None) for table in mixing_tables(airframe)]
+    text = show.render_text("laws", explanations)
+    assert len(explanations) == 2 and "\n\nlaws: section OLD" in text
+    assert not text.endswith("\n\n")

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from airlint.findings import Severity
+from airlint.findings import Finding, Severity
+from airlint.fixes.engine import FixOptions, fix_bytes
 from airlint.model.era import old_era_marker
 from airlint.rules.engine import lint_bytes
 from tests.conftest import FIXTURES
@@ -19,11 +20,58 @@ def test_removed_servo_macro() -> None:
     ] + [("AL305", line_of(name, "fs_landing"))]
     assert "use 3 to keep the old meaning" in found[3].message
     assert [f.fix.applicability for f in found if f.fix] == ["safe"] * 4 + ["unsafe"]
+    assert len({f.fix for f in found[:4]}) == 1  # the block's motor indices: one fix
     data = (FIXTURES / name).read_bytes()
-    for finding in reversed(found):
-        data = apply(data, finding)
+    for fix_of in reversed(list(dict.fromkeys(f.fix for f in found))):
+        data = apply(data, next(f for f in found if f.fix == fix_of))
     assert b"commands[3]" in data and b"fs_landing.commands[0]" in data
     assert [f for f in lint_bytes(data, name).findings if f.code.startswith("AL3")] == []
+
+
+BLOCK = FIXTURES / "wiring_removed_servo_macro.xml"
+
+
+def _variant(old: bytes, new: bytes) -> bytes:
+    data = BLOCK.read_bytes()
+    assert data.count(old) == 1
+    return data.replace(old, new)
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "why"),
+    [
+        (b'name="LEFT" no="3"', b'name="LEFT" no="7"', "LEFT's no is not below NB_MOTOR"),
+        (b'name="LEFT" no="3"', b'name="LEFT" no="x"', "LEFT's no is not a number"),
+    ],
+)
+def test_a_block_is_converted_whole_or_not_by_the_safe_fixes(
+    old: bytes, new: bytes, why: str
+) -> None:
+    data = _variant(old, new)
+    motors = [f for f in lint_bytes(data, "x.xml").findings if f.code == "AL305"][:4]
+    fixes = {f.fix for f in motors if f.fix is not None}
+    assert len(fixes) == 1, why  # one fix for the macros that have a number
+    (fix,) = fixes
+    assert fix.applicability == "unsafe", why  # never three of four converted by `airlint fix`
+    outcome = fix_bytes(data, "x.xml")
+    assert outcome.data.count(b"[SERVO_") == data.count(b"[SERVO_"), why
+    unsafe = fix_bytes(data, "x.xml", FixOptions(unsafe=True))
+    left = [f for f in motors if f.fix is not None and _kept(f, unsafe.data)]
+    assert left in ([], [f for f in motors if f.fix is not None]), why  # together, or none
+    if left:  # none: the engine refused the block's fix as a whole, and says why
+        assert [r.fix for r in unsafe.refused] == [fix], why
+
+
+def _kept(finding: Finding, data: bytes) -> bool:
+    name = finding.message.split()[0].encode("ascii")  # SERVO_FRONT
+    return b"[" + name + b"]" in data
+
+
+def test_the_block_fix_is_applied_whole() -> None:
+    outcome = fix_bytes(BLOCK.read_bytes(), str(BLOCK))
+    (applied,) = [a for a in outcome.applied if "SERVO_FRONT with 0" in a.fix.message]
+    assert [f.code for f in applied.findings] == ["AL305"] * 4
+    assert len(applied.fix.edits) == 4 and b"motor_mixing.commands[SERVO_" not in outcome.data
 
 
 def test_removed_servo_macro_is_a_warning_in_a_current_file() -> None:

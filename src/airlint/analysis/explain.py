@@ -72,6 +72,7 @@ class Explanation:
     declared_source: str = ""
     servo_heading: str = "servo"  # "macro" for a preset alone: its motor macros, not servos
     pairs: tuple[tuple[int, int], ...] = ()  # coaxial pairs, as drawn
+    misfit: str = ""  # why no layout of identical rotors gives the table, when none does
 
     @property
     def factors(self) -> bool:
@@ -126,8 +127,9 @@ def explain_table(
     explanation = Explanation(f"section {section.name or '?'} (prefix {section.prefix})")
     preset = PRESETS[table.preset_name] if table.preset_name else None
     wiring = Wiring(airframe, geometry)
-    servos = wiring.servos_by_motor(table)
-    laws = [reference.law.element for _, reference in wiring.resolved_motor_references(table)]
+    servos = wiring.servos_by_motor(table, legacy=True)  # SERVO_<NAME> read as check reads it
+    resolved = wiring.resolved_motor_references(table, legacy=True)
+    laws = [reference.law.element for _, reference in resolved]
     spans = [(element.start, element.outer_end) for element in (*laws, section.element)]
     explanation.findings = [f for f in findings if any(a <= f.start < b for a, b in spans)]
     if table.type_define is not None and preset is None:
@@ -232,6 +234,7 @@ def _analyse(
         explanation.problem = f"the table cannot be read back: {error}"
         return
     coaxial = None
+    named: Fit | None = None  # the best fit AL203 names, for a table that fits no layout
     if readback.rank < 3:
         facts.append(
             (
@@ -257,6 +260,8 @@ def _analyse(
             )
         elif relevant:
             facts.append(("note", f"no layout fits the table as written; {alternatives(relevant)}"))
+        if implied.unexplained:
+            readback, named = implied.readback, implied.best  # as AL203 reads it back
     actual = Matrix.from_columns([tuple(map(float, column)) for column in columns])
     if coaxial is not None:  # rotors with their own thrust factors explain the table
         points, spins, all_fits = coaxial.positions, coaxial.spins, coaxial.fits
@@ -296,6 +301,8 @@ def _analyse(
             )
         )
     fits = _natural_first(all_fits, columns[3])
+    if named is not None:
+        fits = [named, *(fit for fit in fits if fit is not named)]
     if fits:
         best = fits[0]
         for motor, row in zip(explanation.motors, actual - best.expected):
@@ -307,6 +314,10 @@ def _analyse(
             verdict = ""
         else:
             verdict = "; no layout of identical rotors fits"
+            explanation.misfit = (
+                "no layout of identical rotors fits this table: it is off the best fit by up "
+                f"to {best.max_error:.0f}"
+            )
         facts.append(("best fit", _fit_text(fits) + verdict))
     if coaxial is not None:
         uniform = (

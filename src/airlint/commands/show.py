@@ -60,7 +60,7 @@ def register(subparsers: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     if (args.airframe is None) == (args.preset is None):
         raise UsageError("show needs an AIRFRAME or --preset NAME (not both)")
-    if args.png:
+    if args.png and not args.svg:
         _renderer()  # fail before any output when the renderer is missing
     if args.preset is not None:
         declared = geometry_of(args.geometry)
@@ -75,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
             drawn = False
         else:
             text = svg_for(name, chosen)
-            if args.svg:
+            if args.svg:  # first: without cairosvg, --svg still writes what it can
                 _write(args.svg, text.encode("utf-8"))
             if args.png:
                 _write(args.png, render_png(text))
@@ -101,15 +101,18 @@ def quiet_stdout() -> None:
 
 def render_text(name: str, explanations: list[Explanation]) -> str:
     """The explanations as ``show`` prints them: wrapped at the terminal's width (``COLUMNS``,
-    else 80), coloured only on a terminal, and with no trailing spaces."""
+    else 80), coloured only on a terminal, with no trailing spaces and no trailing blank line."""
     from rich.console import Console  # noqa: PLC0415 (rich: slow to import)
 
     color = sys.stdout.isatty() and "NO_COLOR" not in os.environ
     console = Console(highlight=False, force_terminal=color, no_color=not color)
     with console.capture() as capture:
-        for explanation in explanations:
+        for number, explanation in enumerate(explanations):
+            if number:
+                console.print()  # a blank line between tables, none after the last
             print_explanation(console, name, explanation)
-    return re.sub(r"[ \t]+((?:\x1b\[[0-9;]*m)*)$", r"\1", capture.get(), flags=re.MULTILINE)
+    text = re.sub(r"[ \t]+((?:\x1b\[[0-9;]*m)*)$", r"\1", capture.get(), flags=re.MULTILINE)
+    return re.sub(r"\n\n+\Z", "\n", text)  # no blank line at the end
 
 
 def _ok(explanation: Explanation) -> bool:
@@ -232,7 +235,6 @@ def print_explanation(console: Console, name: str, explanation: Explanation) -> 
                 Text(f"    {f.line}:{f.column}"), Text(f"{f.code} [{f.severity.label}] {f.message}")
             )
         console.print(grid)
-    console.print()
 
 
 def svg_for(name: str, explanation: Explanation) -> str:

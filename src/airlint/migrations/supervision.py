@@ -41,6 +41,7 @@ from airlint.migrations.style import (
 from airlint.model.airframe import MIXING_PREFIX, SUPERVISION_PREFIX, Airframe, Define, Servo
 from airlint.model.mixing import PRESET_NAMES, RUN_CALL, MixingTable
 from airlint.model.positions import from_signs, name_position
+from airlint.model.wiring import legacy_servo_index
 from airlint.records import record
 from airlint.source.edits import line_ending, line_indent, replace_value
 from airlint.source.scanner import Document, Element
@@ -787,11 +788,7 @@ def _literal_index(index: str, airframe: Airframe) -> int | None:
     text = index.strip()
     if text.isascii() and text.isdigit():
         return int(text)
-    if text.startswith("SERVO_"):
-        servo = airframe.servo(text[len("SERVO_") :])
-        number = (servo.field("no") or "").strip() if servo else ""
-        return int(number) if number.isascii() and number.isdigit() else None
-    return None
+    return legacy_servo_index(airframe, text)
 
 
 def _prefix_counts(airframe: Airframe) -> dict[str, int]:

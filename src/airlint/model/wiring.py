@@ -92,15 +92,21 @@ class Wiring:
     def actuator_references(self) -> list[Reference]:
         return [r for r in self.references if r.array == "actuators_pprz"]
 
-    def motor_index(self, reference: Reference, table: MixingTable | None = None) -> int | None:
+    def motor_index(
+        self, reference: Reference, table: MixingTable | None = None, legacy: bool = False
+    ) -> int | None:
         """The motor a ``commands[...]`` index selects, when it can be told: a number, a
         ``SERVO_<NAME>_IDX``/``_DRIVER_NO`` macro, or a motor macro of ``table``'s preset (by
-        default :attr:`table`'s)."""
+        default :attr:`table`'s); with ``legacy``, also a removed ``SERVO_<NAME>`` macro, as
+        the servo's channel number it stood for (:func:`legacy_servo_index`)."""
         text = reference.index.strip()
         preset = self.preset if table is None else _preset(table)
         if preset is not None and text in preset.motor_macros:
             return preset.motor_macros.index(text)
-        return self._number(text)
+        number = self._number(text)
+        if number is None and legacy:
+            number = legacy_servo_index(self.airframe, text)
+        return number
 
     def actuator_index(self, reference: Reference) -> int | None:
         return self._number(reference.index.strip())
@@ -130,22 +136,26 @@ class Wiring:
         return list(dict.fromkeys(servos))
 
     def resolved_motor_references(
-        self, table: MixingTable | None = None
+        self, table: MixingTable | None = None, legacy: bool = False
     ) -> list[tuple[int, Reference]]:
         """The references to ``table``'s motor commands (:meth:`motor_references`) whose index
-        resolves, each with its motor index, in the order of the command laws."""
+        resolves (``legacy``: as in :meth:`motor_index`), each with its motor index, in the
+        order of the command laws."""
         resolved = []
         for reference in self.motor_references(table):
-            index = self.motor_index(reference, table)
+            index = self.motor_index(reference, table, legacy)
             if index is not None:
                 resolved.append((index, reference))
         return resolved
 
-    def servos_by_motor(self, table: MixingTable | None = None) -> dict[int, list[str]]:
+    def servos_by_motor(
+        self, table: MixingTable | None = None, legacy: bool = False
+    ) -> dict[int, list[str]]:
         """The servos each resolved motor index of ``table`` (by default :attr:`table`) drives,
-        by index, in the order of the command laws (unresolved indices are left out)."""
+        by index, in the order of the command laws (unresolved indices are left out;
+        ``legacy``: as in :meth:`motor_index`)."""
         servos: dict[int, list[str]] = {}
-        for index, reference in self.resolved_motor_references(table):
+        for index, reference in self.resolved_motor_references(table, legacy):
             driven = servos.setdefault(index, [])
             driven.extend(servo for servo in reference.servos if servo not in driven)
         return servos
@@ -238,6 +248,17 @@ def commands_array(table: MixingTable) -> str:
     """The array whose ``commands[i]`` the command laws read for ``table``'s motors:
     ``supervision`` for a legacy SUPERVISION_ table, else ``motor_mixing``."""
     return "supervision" if table.legacy else "motor_mixing"
+
+
+def legacy_servo_index(airframe: Airframe, text: str) -> int | None:
+    """What a ``SERVO_<NAME>`` index, removed in Paparazzi #3206 (AL305), stood for: the
+    channel number ``no`` of servo NAME; None when ``text`` is no such macro or ``no`` is not
+    a number. The one reading of the macro that the rules, ``show`` and the fixes share."""
+    text = text.strip()
+    if not text.startswith("SERVO_"):
+        return None
+    servo = airframe.servo(text[len("SERVO_") :])
+    return parse_int(servo.field("no")) if servo is not None else None
 
 
 def parse_int(text: str | None) -> int | None:

@@ -12,6 +12,7 @@ import textwrap
 from collections.abc import Iterable
 from xml.sax.saxutils import escape, quoteattr
 
+from airlint.math.conventions import AXES, ENTRY_TOLERANCE
 from airlint.records import record
 
 TYPE_CHECKING = False
@@ -69,6 +70,7 @@ class Diagram:
     placement: str = "positions implied by the table"
     notes: tuple[str, ...] = ()
     compared: bool = False  # a declared layout was compared: explain the marks
+    misfit: str = ""  # the table fits no layout: said under the title, rotors marked
 
 
 GHOST_DISTANCE = 0.05
@@ -82,6 +84,11 @@ def diagram_of(name: str, explanation: Explanation) -> Diagram:
     rotors = []
     for m in explanation.motors:
         x, y, ghost = m.x, m.y, None
+        mark = m.mismatch
+        if explanation.misfit and not compared and m.deviation is not None:
+            mark = ", ".join(
+                f"{AXES[a]} {e:+.0f}" for a, e in enumerate(m.deviation) if abs(e) > ENTRY_TOLERANCE
+            )
         if m.declared is not None:
             x, y = m.declared[0], m.declared[1]
             placed = math.isfinite(m.x) and math.isfinite(m.y)
@@ -96,7 +103,7 @@ def diagram_of(name: str, explanation: Explanation) -> Diagram:
                 m.coefs[1],
                 m.spin,
                 ", ".join(m.servos),
-                m.mismatch,
+                mark,
                 ghost,
                 m.level,
                 m.partner,
@@ -111,7 +118,9 @@ def diagram_of(name: str, explanation: Explanation) -> Diagram:
             f"Positions: declared ({explanation.declared_source}); spins and colours: the table."
         )
     notes = tuple(f"{label}: {text}" for label, text in explanation.facts if label == "note")
-    return Diagram(name, " · ".join(parts), tuple(rotors), placement, notes, compared)
+    return Diagram(
+        name, " · ".join(parts), tuple(rotors), placement, notes, compared, explanation.misfit
+    )
 
 
 def colour(roll: int, pitch: int) -> str:
@@ -349,6 +358,17 @@ def _legend(diagram: Diagram) -> list[str]:
         out.append(_text(x + 28, y - 8, "inside, on top: the upper rotor", 11))
         out.append(_text(x + 28, y + 6, "outer ring: the lower rotor", 11))
         y += 6
+    if diagram.misfit and not diagram.compared:
+        y += 32
+        out.append(_text(x, y, "Marks", 12, bold=True))
+        y += 24
+        out.append(
+            f'<circle cx="{_n(x + 9)}" cy="{_n(y - 4)}" r="9" fill="none" '
+            f'stroke="{MARK}" stroke-width="3"/>'
+        )
+        out.append(_text(x + 28, y, "off the best-fitting layout", 11))
+        out.append(_text(x + 28, y + 14, "(the deviation, in red)", 11))
+        y += 14
     if diagram.compared:
         y += 32
         out.append(_text(x, y, "Marks", 12, bold=True))
@@ -395,6 +415,8 @@ def svg(diagram: Diagram) -> str:
         _text(20, 32, diagram.title, 18, bold=True),
         _text(20, 54, diagram.subtitle, 12, fill="#555555"),
     ]
+    if diagram.misfit:  # not a healthy airframe: said where the eye starts
+        out.append(_text(20, 76, f"\u26a0 {diagram.misfit}", 13, fill=MARK, bold=True))
     for site in sites:  # one arm per place: a coaxial pair shares its arm
         sx, sy = _screen(site[0].x, site[0].y)
         out.append(

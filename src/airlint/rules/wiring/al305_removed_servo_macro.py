@@ -5,12 +5,14 @@ from __future__ import annotations
 from airlint.findings import Edit, Fix, Severity
 from airlint.model.era import old_era_marker
 from airlint.model.wiring import SERVO_MACRO_RE, Wiring, parse_int
+from airlint.records import record
 from airlint.rules.base import FixAvailability, Rule
 from airlint.rules.wiring.shared import wiring_of
 
 TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import Context
+    from airlint.source.scanner import Element
 
 
 class RemovedServoMacro(Rule):
@@ -53,9 +55,25 @@ class RemovedServoMacro(Rule):
         _check_removed_macros(context, context.shared(wiring_of))
 
 
+@record(frozen=True)
+class _Macro:
+    """One ``SERVO_<name>`` of a command law, with the servo's ``no`` when it is a number."""
+
+    start: int
+    end: int
+    name: str
+    number: int | None
+    message: str
+    severity: Severity | None
+    block: int | None  # the <command_laws> block, when the macro is a whole motor index
+    safe: bool
+
+
 def _check_removed_macros(context: Context, wiring: Wiring) -> None:
     airframe = context.airframe
     data = context.document.data
+    macros: list[_Macro] = []
+    whole = {r.start: r for r in wiring.motor_references() if r.index.startswith("SERVO_")}
     for law in airframe.laws:
         attribute = law.element.attr("fun" if law.kind == "call" else "value")
         if attribute is None:
@@ -75,19 +93,74 @@ def _check_removed_macros(context: Context, wiring: Wiring) -> None:
                 else f"SERVO_{name} only compiles with Paparazzi before #3206 (2023-12); this file "
                 f"is of an older era ({era})"
             )
-            fix = None
             if number is not None:
                 message += (
                     f"; it was servo {name}'s channel number: use {number} to keep the old meaning"
                 )
-                safe = _removed_macro_fix_is_safe(wiring, start, number, name)
-                fix = Fix(
-                    "safe" if safe else "unsafe",
-                    f"replace SERVO_{name} with {number}",
-                    (Edit(start, end, str(number).encode("ascii")),),
+            reference = whole.get(start)
+            motor = reference is not None and reference.index == f"SERVO_{name}"
+            macros.append(
+                _Macro(
+                    start,
+                    end,
+                    name,
+                    number,
+                    message,
+                    Severity.INFO if era is not None else None,
+                    _block(airframe.laws_elements, start) if motor else None,
+                    number is not None and _removed_macro_fix_is_safe(wiring, start, number, name),
                 )
-            severity = Severity.INFO if era is not None else None
-            context.report(RemovedServoMacro, start, end, message, fix, severity)
+            )
+    fixes = _fixes(macros)
+    for macro in macros:
+        context.report(
+            RemovedServoMacro, macro.start, macro.end, macro.message, fixes.get(macro.start),
+            macro.severity,
+        )  # fmt: skip
+
+
+def _fixes(macros: list[_Macro]) -> dict[int, Fix]:
+    """The fix of each macro, by its start. The motor indices of one ``<command_laws>`` block
+    share one fix, applied whole or not at all, so that no block is left half converted: safe
+    when each of them is, and when none lacks a number."""
+    fixes: dict[int, Fix] = {}
+    blocks: dict[int, list[_Macro]] = {}
+    for macro in macros:
+        if macro.block is not None:
+            blocks.setdefault(macro.block, []).append(macro)
+        elif macro.number is not None:
+            fixes[macro.start] = Fix("unsafe", _replacement([macro]), (_edit(macro),))
+    for members in blocks.values():
+        fixable = [macro for macro in members if macro.number is not None]
+        if not fixable:
+            continue
+        safe = len(fixable) == len(members) and all(macro.safe for macro in members)
+        fix = Fix(
+            "safe" if safe else "unsafe",
+            _replacement(fixable),
+            tuple(_edit(macro) for macro in fixable),
+        )
+        for macro in fixable:
+            fixes[macro.start] = fix
+    return fixes
+
+
+def _edit(macro: _Macro) -> Edit:
+    return Edit(macro.start, macro.end, str(macro.number).encode("ascii"))
+
+
+def _replacement(macros: list[_Macro]) -> str:
+    """``replace SERVO_FRONT with 0``, or for a block ``replace SERVO_FRONT with 0, SERVO_BACK
+    with 1 (the block's motor indices, together)``."""
+    pairs = ", ".join(f"SERVO_{macro.name} with {macro.number}" for macro in macros)
+    return f"replace {pairs}" + (
+        " (the block's motor indices, together)" if len(macros) > 1 else ""
+    )
+
+
+def _block(blocks: list[Element], offset: int) -> int:
+    """The index of the ``<command_laws>`` element that holds ``offset``."""
+    return next((i for i, b in enumerate(blocks) if b.start <= offset < b.outer_end), -1)
 
 
 def _era(context: Context) -> str | None:
@@ -109,10 +182,7 @@ def _removed_macro_fix_is_safe(wiring: Wiring, start: int, number: int, name: st
     for other in wiring.motor_references():
         if other is reference:
             continue
-        index = wiring.motor_index(other)
-        if index is None and other.index.startswith("SERVO_"):
-            servo = wiring.airframe.servo(other.index[len("SERVO_") :])
-            index = parse_int(servo.field("no")) if servo is not None else None
+        index = wiring.motor_index(other, legacy=True)
         if index == number and set(other.servos) != set(reference.servos):
             return False
     return True
