@@ -103,3 +103,14 @@ def test_removed_servo_macro_is_info_in_a_file_of_an_older_era() -> None:
 )
 def test_old_era_markers(text: bytes, marker: str | None) -> None:
     assert old_era_marker(text) == marker
+
+
+def test_a_block_with_a_suppressed_macro_is_left_whole() -> None:
+    law = b'    <set servo="RIGHT" value="motor_mixing.commands[SERVO_RIGHT]"/>\n'
+    data = _variant(law, b"    <!-- airlint: disable=AL305 kept for an old build -->\n" + law)
+    outcome = fix_bytes(data, "x.xml")
+    assert outcome.data.count(b"motor_mixing.commands[SERVO_") == 4  # none, not three of four
+    visible = [f for f in outcome.report.findings if f.code == "AL305"]
+    assert len(visible) == 4 and not any(f.code == "AL900" for f in outcome.report.findings)
+    whole = fix_bytes(BLOCK.read_bytes(), "x.xml")  # the same block unsuppressed: all four
+    assert whole.data.count(b"motor_mixing.commands[SERVO_") == 0

@@ -182,6 +182,10 @@ class _Lint:
     enabled rules, suppression comments applied (and AL900): only its fixes are applied. Both
     are detached: the scanned tree is dropped as soon as the findings are known, so a fix
     holds one tree at a time, not one per round.
+
+    ``held`` are the fixes shared by several findings (a block's edits, made whole or not at
+    all) of which a suppression comment silenced some: applying one would edit a suppressed
+    finding's bytes, and applying part of it would leave the block half done, so it waits.
     """
 
     def __init__(self, data: bytes, path: str, options: LintOptions) -> None:
@@ -191,6 +195,14 @@ class _Lint:
         self.visible = replace(
             shown.detached(), findings=[f for f in shown.findings if options.enabled(f.code)]
         )
+        self.held: frozenset[Fix] = frozenset()
+        if shown is not raw:  # suppression comments: some findings may have been silenced
+            kept = {id(finding) for finding in shown.findings}
+            self.held = frozenset(
+                f.fix
+                for f in raw.findings
+                if f.fix is not None and id(f) not in kept and options.enabled(f.code)
+            )
         del raw, shown
         if len(data) >= _COLLECT_BYTES:
             gc.collect()  # a tree is a cycle (elements and their document): free it now
@@ -206,7 +218,11 @@ def fix_bytes(data: bytes, path: str, options: FixOptions | None = None) -> FixO
     left_out: set[tuple[str, str]] = set()  # (code, message) of refused fixes: not offered again
     seen = {hashlib.sha256(current).digest()}  # digests: not a copy of the bytes per round
     for round_number in range(1, MAX_ROUNDS + 1):
-        offered = [f for f in lint.visible.findings if not _was_refused(f, left_out)]
+        offered = [
+            f
+            for f in lint.visible.findings
+            if not _was_refused(f, left_out) and not (lint.held and f.fix in lint.held)
+        ]
         accepted = _select(offered, options.unsafe, options.consented)
         if not accepted:
             break
