@@ -432,3 +432,15 @@ def test_parallel_run_reports_the_same_in_the_same_order(
     parallel = run_cli(capsys, "check", "--format", "json", "-j", "2", str(FIXTURES))
     assert serial == parallel
     assert '"findings": [' in serial[1]
+
+
+def test_fix_reports_what_remains_without_fix_hints(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    target = tmp_path / "a.xml"
+    target.write_bytes((FIXTURES / "AL305_removed_servo_macro_fail.xml").read_bytes())
+    assert "[*]" in run_cli(capsys, "check", "--isolated", str(target))[1]
+    status, out, err = run_cli(capsys, "fix", "--isolated", str(target))
+    assert status == 0 and "AL305 [warning] SERVO_FRONT" in out  # the unsafe one remains, unmarked
+    assert "[*]" not in out and "fixable" not in out
+    assert "1 unsafe fix left out (--unsafe-fixes)" in err

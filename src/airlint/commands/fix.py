@@ -117,7 +117,7 @@ def _report(settings: Settings, targets: list[Target], totals: FixRun) -> None:
                 f"applied: {escape_path(refused.reason, percent=False)}",
                 file=sys.stderr,
             )
-    result = RunResult([outcome.report for outcome in totals.outcomes])
+    result = RunResult([outcome.report for outcome in totals.outcomes], fix_hints=False)
     if not settings.diff and (result.checked or format_name not in ("text", "concise")):
         color = stream.isatty() and "NO_COLOR" not in os.environ
         reporters.get(format_name)(result, stream, color)

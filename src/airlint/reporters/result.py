@@ -15,6 +15,9 @@ class RunResult:
 
     reports: list[FileReport] = field(default_factory=list)
     errors: list[str] = field(default_factory=list)  # one line per path that could not be read
+    fix_hints: bool = True
+    """Whether text and concise mark what ``airlint fix`` would fix: not after ``fix`` itself,
+    whose own summary says what it fixed and what it left out."""
 
     @property
     def checked(self) -> list[FileReport]:

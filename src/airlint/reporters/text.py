@@ -124,7 +124,8 @@ def _lines(result: RunResult, full: bool) -> list[tuple[str, str]]:
                 (
                     printable(
                         f"{escape_path(finding.path)}:{finding.line}:{finding.column}: "
-                        f"{finding.code} [{label}]{_mark(finding)} {finding.message}"
+                        f"{finding.code} [{label}]{_mark(finding) if result.fix_hints else ''} "
+                        f"{finding.message}"
                     ),
                     _STYLES[label],
                 )
@@ -137,7 +138,7 @@ def _lines(result: RunResult, full: bool) -> list[tuple[str, str]]:
                 lines.append((f"  {caret}", _STYLES[label]))
     if full:
         lines.append((summary(result), "bold"))
-        fixable = fixable_summary(result)
+        fixable = fixable_summary(result) if result.fix_hints else None
         if fixable is not None:
             lines.append((fixable, ""))
     return lines
