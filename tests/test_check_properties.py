@@ -81,6 +81,7 @@ def can_hover(rotors: list[tuple[float, float, int]], model: str = "4dof") -> bo
     return hover_feasible(x, y, spin)
 
 
+@pytest.mark.slow
 @PROPERTY_SETTINGS
 @given(layouts(), st.sampled_from(NORMALIZATIONS))
 def test_mix_output_checks_clean(
@@ -91,6 +92,7 @@ def test_mix_output_checks_clean(
     assert loud(data) == []
 
 
+@pytest.mark.slow
 @PROPERTY_SETTINGS
 @given(st.one_of(layouts(centred=True), layouts(offset=0.3)), st.sampled_from(NORMALIZATIONS))
 def test_three_row_tables_couple_thrust_exactly_when_off_centre(

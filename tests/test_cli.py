@@ -355,6 +355,7 @@ def run_module(*argv: str, code: str = "") -> subprocess.CompletedProcess[bytes]
     return subprocess.run([sys.executable, "-c", program, *argv], capture_output=True, check=False)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "argv",
     [
@@ -386,6 +387,7 @@ def test_the_quick_exit_runs_the_exit_handlers() -> None:
     assert done.returncode == 0 and done.stdout.endswith(b"handler ran\n")
 
 
+@pytest.mark.slow
 def test_a_reader_that_goes_away_still_ends_quietly() -> None:
     reader = subprocess.Popen(  # reads one byte, then closes the pipe
         [sys.executable, "-c", "import sys; sys.stdin.buffer.read(1)"], stdin=subprocess.PIPE

@@ -464,6 +464,7 @@ def _toml(rotors: list[tuple[float, float, int]]) -> str:
     )
 
 
+@pytest.mark.slow
 @settings(
     max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
 )

@@ -100,6 +100,7 @@ def _libxml2(data: bytes) -> object:
     return dtd._libxml2_declarations("t.dtd", data)
 
 
+@pytest.mark.slow
 @settings(max_examples=400, deadline=None)
 @given(dtds())
 def test_what_the_plain_reader_reads_libxml2_reads_alike(data: bytes) -> None:
@@ -108,6 +109,7 @@ def test_what_the_plain_reader_reads_libxml2_reads_alike(data: bytes) -> None:
         assert plain == _libxml2(data)
 
 
+@pytest.mark.slow
 @settings(max_examples=200, deadline=None)
 @given(dtds())
 def test_a_dtd_is_modelled_as_libxml2_alone_models_it(data: bytes) -> None:

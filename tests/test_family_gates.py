@@ -66,6 +66,7 @@ def _assert_gates_lose_nothing(data: bytes, path: str) -> None:
             assert _findings(data, path, options) == gated, path
 
 
+@pytest.mark.slow
 def test_the_gates_lose_no_finding_on_the_fixtures() -> None:
     for path in sorted(FIXTURES.glob("*.xml")):
         _assert_gates_lose_nothing(path.read_bytes(), str(path))
@@ -80,6 +81,7 @@ def test_a_gate_that_skips_too_much_is_seen() -> None:
         assert _findings(data, "a.xml", LintOptions()) != gated
 
 
+@pytest.mark.slow
 @settings(max_examples=120, deadline=None)
 @given(
     name=st.sampled_from(sorted(p.name for p in FIXTURES.glob("AL[1-6]*.xml"))),

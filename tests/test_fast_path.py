@@ -46,6 +46,7 @@ def _same(data: bytes, path: str) -> Document:
     return fast
 
 
+@pytest.mark.slow
 def test_fixtures_read_alike() -> None:
     for path in sorted(FIXTURES.glob("*.xml")):
         _same(path.read_bytes(), str(path))
@@ -149,6 +150,7 @@ _PROLOGS = st.sampled_from(
 )
 
 
+@pytest.mark.slow
 @given(st.tuples(_PROLOGS, near_xml(), _TEXT).map(b"".join))
 def test_the_fast_path_means_strictly_well_formed(data: bytes) -> None:
     """AL001 trusts the fast builder's expat pass instead of parsing again: sound only if no

@@ -473,6 +473,7 @@ def test_findings_are_matched_across_the_edits_by_place_then_by_message() -> Non
     assert fixer.announced("left undone: x [AL105]; y [AL301], z [ALxyz]") == {"AL105", "AL301"}
 
 
+@pytest.mark.slow
 def test_every_fixture_fixed_with_unsafe_fixes_brings_no_unannounced_finding() -> None:
     """What check reports after `fix --unsafe-fixes` was there before, or an applied fix's
     message names its code; info findings (a table that now equals a preset) aside."""

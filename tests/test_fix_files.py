@@ -243,6 +243,7 @@ def test_two_concurrent_runs_lose_no_edit(tmp_path: Path) -> None:
     assert sum(fixed) == sum(1 for original, new in tree.values() if original != new)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mode", [(), ("--diff",), ("--unsafe-fixes", "--show-fixes")])
 def test_a_parallel_fix_does_what_a_serial_one_does(
     tmp_path: Path,

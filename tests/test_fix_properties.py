@@ -8,6 +8,7 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
@@ -55,6 +56,7 @@ def broken_text(text: str, width: int, choice: int) -> str:
     return str(-value).rjust(width)
 
 
+@pytest.mark.slow
 @settings(
     max_examples=80,
     deadline=None,

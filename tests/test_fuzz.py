@@ -322,12 +322,14 @@ def render_all(report: FileReport) -> None:
 # --- the fuzz tests -------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 @FUZZ
 @given(mutated_airframes())
 def test_mutated_airframes(data: bytes) -> None:
     run_pipeline(data)
 
 
+@pytest.mark.slow
 @FUZZ
 @given(st.binary(max_size=1500))
 @example(b"")
@@ -339,6 +341,7 @@ def test_random_bytes(data: bytes) -> None:
     run_pipeline(data)
 
 
+@pytest.mark.slow
 @FUZZ
 @given(xml_soup)
 def test_xml_token_soup(data: bytes) -> None:
@@ -438,6 +441,7 @@ def test_deep_parentheses_are_refused_not_recursed() -> None:
 # --- the atheris harness's fallback loop -----------------------------------------------------
 
 
+@pytest.mark.slow
 def test_fuzz_harness_fallback_loop_runs() -> None:
     """``fuzz/fuzz_lint.py`` without atheris: a plain random loop, for a few seconds."""
     harness = ROOT / "fuzz" / "fuzz_lint.py"

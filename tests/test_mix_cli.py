@@ -232,8 +232,14 @@ def test_bad_geometry_exits_2_with_one_line(
 )
 def test_bad_arguments(capsys: pytest.CaptureFixture[str], argv: list[str], problem: str) -> None:
     status, out, err = run(capsys, *argv)
-    assert status == 2 and out == ""
-    assert err.startswith("airlint: error: ") and err.count("\n") == 1 and problem in err
+    assert status == 2 and out == "" and problem in err
+    if problem == "no such file or preset":  # a bad value: one line
+        assert err.startswith("airlint: error: ") and err.count("\n") == 1
+    else:  # what argparse rejects: the usage, the error and a --help hint
+        lines = err.splitlines()
+        assert lines[0].startswith("usage: airlint mix ")
+        assert any(line.startswith("airlint mix: error: ") for line in lines)
+        assert lines[-1] == "Run 'airlint mix --help' for more information."
 
 
 def test_subprocess_has_no_traceback_and_imports_stay_light() -> None:

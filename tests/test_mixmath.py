@@ -283,6 +283,7 @@ def _no_ties(*tables: np.typing.ArrayLike) -> bool:
     return all(np.all(np.abs(np.abs(t) % 1 - 0.5) > 1e-6) for t in tables)
 
 
+@pytest.mark.slow
 @PROPERTY
 @given(ring_layouts(), st.floats(0.05, 20))
 def test_tables_invariant_to_uniform_scaling(layout: Layout, s: float) -> None:
@@ -301,6 +302,7 @@ def test_tables_invariant_to_uniform_scaling(layout: Layout, s: float) -> None:
             ) == mm.compute_table(x, y, spin, normalization, 256, model)
 
 
+@pytest.mark.slow
 @PROPERTY
 @given(ring_layouts())
 def test_read_back_recovers_spins_and_positions(layout: Layout) -> None:

@@ -4,6 +4,7 @@ the one true repair; check and show say the same."""
 
 from __future__ import annotations
 
+import pytest
 from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
@@ -39,6 +40,7 @@ def typos(draw: st.DrawFn) -> tuple[list[list[int]], tuple[int, int, int]]:
     return columns, (column, index, value)
 
 
+@pytest.mark.slow
 @settings(max_examples=80, deadline=None)
 @given(typos())
 def test_hints_include_the_true_repair_and_a_single_hint_is_it(
@@ -57,6 +59,7 @@ def test_hints_include_the_true_repair_and_a_single_hint_is_it(
         assert hints == [truth]
 
 
+@pytest.mark.slow
 @settings(max_examples=25, deadline=None)
 @given(typos())
 @example(  # five single-entry repairs fit: more than are named

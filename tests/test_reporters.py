@@ -421,6 +421,7 @@ def test_plain_check_does_not_import_rich() -> None:
     assert not {"rich", "numpy"} & imported
 
 
+@pytest.mark.slow
 def test_parallel_run_reports_the_same_in_the_same_order(
     capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:

@@ -639,6 +639,7 @@ def test_implied_thrust_factors_are_shown_not_called_inconsistent(
     assert "lower 4, thrust 0.80" in texts and "upper 0" in texts
 
 
+@pytest.mark.slow
 @settings(max_examples=12, deadline=None)
 @given(
     factor=st.floats(0.6, 0.95),

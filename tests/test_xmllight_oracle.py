@@ -379,6 +379,7 @@ def first_al006(data: bytes, path: Path) -> str | None:
     return first
 
 
+@pytest.mark.slow
 def test_al006_agrees_with_xml_light_s_prover(prover: Path, tmp_path: Path) -> None:
     dtds = ROOT / "fixtures" / "airframes" / "dtd"
     shutil.copy(dtds / "old" / "airframe.dtd", tmp_path / "old.dtd")
