@@ -2,17 +2,14 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from airlint.findings import Edit, Fix, Severity
 from airlint.model.era import old_era_marker
 from airlint.model.wiring import SERVO_MACRO_RE, Wiring, parse_int
-from airlint.records import record
-from airlint.rules.base import FixAvailability, Rule
+from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.rules.wiring.shared import wiring_of
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from airlint.rules.base import Context
-    from airlint.source.scanner import Element
+from airlint.source.scanner import Element
 
 
 class RemovedServoMacro(Rule):
@@ -55,7 +52,7 @@ class RemovedServoMacro(Rule):
         _check_removed_macros(context, context.shared(wiring_of))
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class _Macro:
     """One ``SERVO_<name>`` of a command law, with the servo's ``no`` when it is a number."""
 
