@@ -541,3 +541,16 @@ def test_the_dtd_note_is_grammatical_and_can_be_silenced(
         DTD_NOTE
         not in run_cli(capsys, "check", "--isolated", "--config", "dtd-note=false", *names)[2]
     )
+
+
+def test_a_bare_word_in_a_config_file_is_told_to_be_quoted(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    config = tmp_path / "airlint.toml"
+    config.write_text("format = json\n")
+    status, out, err = run_cli(capsys, "check", "--config", str(config), str(AIRFRAME))
+    assert (status, out) == (2, "") and err.count("\n") == 1
+    assert "invalid TOML: Invalid value (at line 1, column 10)" in err
+    assert err.rstrip().endswith('; a string needs quotes in TOML, e.g. format = "json"')
+    config.write_text('format = "json"\n')
+    assert run_cli(capsys, "check", "--config", str(config), str(AIRFRAME))[0] in (0, 1)

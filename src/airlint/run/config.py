@@ -224,7 +224,10 @@ def _parse_toml(path: str, data: bytes) -> dict[str, Any]:
     try:
         table: dict[str, Any] = tomllib.loads(data.decode("utf-8"))
     except (UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
-        raise UsageError(f"{shown_path(path)}: invalid TOML: {error}") from None
+        hint = ""
+        if str(error).startswith("Invalid value"):  # most often a bare word: format = json
+            hint = '; a string needs quotes in TOML, e.g. format = "json"'
+        raise UsageError(f"{shown_path(path)}: invalid TOML: {error}{hint}") from None
     return table
 
 
