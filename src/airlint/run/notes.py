@@ -7,6 +7,7 @@ import os
 from airlint.model.includes import locate_home, shown
 from airlint.reporters.result import RunResult
 from airlint.rules.file.reading import DTD_UNCHECKED
+from airlint.rules.nps.shared import NPS_UNCHECKED
 from airlint.run.settings import Settings
 
 
@@ -49,5 +50,13 @@ def partial_root_notes(settings: Settings, result: RunResult) -> list[str]:
             f"tree), so {it} not validated against it (AL006) and {its} DOCTYPE was not "
             f"reported (AL007); lint in a Paparazzi checkout to check {them}, or set "
             "dtd-note = false to silence this note"
+        )
+    simulators = sum(1 for report in result.checked if NPS_UNCHECKED in report.notes)
+    if simulators:
+        notes.append(
+            f"{simulators} file{'s' if simulators != 1 else ''} name a JSBSim model "
+            "(NPS_JSBSIM_MODEL) that is not there, outside a whole Paparazzi tree, so the "
+            "simulator was not checked against it (AL502, AL503); lint them in a Paparazzi "
+            "checkout to check them"
         )
     return notes
