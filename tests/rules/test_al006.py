@@ -61,9 +61,10 @@ def test_text_and_attributes(tmp_path: Path) -> None:
 
 
 def test_a_dtd_xml_light_cannot_read_is_one_finding(tmp_path: Path) -> None:
-    dtd = '<!ENTITY % e "x">\n<!ELEMENT airframe EMPTY>\n'
+    dtd = '<!ELEMENT airframe EMPTY>\n<!ENTITY % e "x">\n'
     found = _lint(tmp_path, dtd, "<airframe/>")
-    assert len(found) == 1 and "xml-light reads no <!ENTITY>" in found[0]
+    assert len(found) == 1 and "no <!ENTITY>" in found[0]
+    assert found[0].endswith("xml-light: DTD parse error: Invalid DTD tag line 2 character 2")
     dtd = "<!ELEMENT airframe (x)>\n"
     found = _lint(tmp_path, dtd, "<airframe/>")
     assert len(found) == 1 and "'X' referenced by 'AIRFRAME' is not declared" in found[0]
@@ -93,3 +94,39 @@ def test_an_internal_subset_xml_light_cannot_read_is_al002_alone() -> None:
     data = b'<!DOCTYPE airframe [\n<!ENTITY x "y">\n]>\n<airframe name="a"/>\n'
     codes = [f.code for f in lint_bytes(data, "a.xml").findings]
     assert "AL002" in codes and "AL006" not in codes
+
+
+def test_the_build_stops_at_the_dtd_before_a_later_syntax_error(tmp_path: Path) -> None:
+    """xml-light reads the DTD as soon as it has read the DOCTYPE: an unusable DTD (or a
+    missing one, AL007) comes before the file's own syntax error, which AL002 reports after
+    it; a usable DTD proves nothing in a file xml-light cannot read."""
+    broken = '<airframe name="a">\n  <section>\n</airframe>'
+    found = _lint(tmp_path, '<?xml version="1.0"?>\n<!ELEMENT airframe ANY>\n', broken)
+    assert len(found) == 1 and "DTD parse error: DTD item expected line 1" in found[0]
+    data = (tmp_path / "x.xml").read_bytes()
+    codes = [f.code for f in lint_bytes(data, str(tmp_path / "x.xml"), LintOptions()).findings]
+    assert codes[:2] == ["AL006", "AL002"]
+    assert _lint(tmp_path, "<!ELEMENT airframe EMPTY>\n", broken) == []
+    tree = tmp_path / "pprz"
+    (tree / "conf" / "modules").mkdir(parents=True)
+    (tree / "sw").mkdir()
+    path = tree / "conf" / "airframes" / "x.xml"
+    path.parent.mkdir()
+    data = f'<!DOCTYPE airframe SYSTEM "none.dtd">\n{broken}\n'.encode()
+    codes = [f.code for f in lint_bytes(data, str(path), LintOptions()).findings]
+    assert codes[:2] == ["AL007", "AL002"]
+
+
+def test_the_rejection_xml_light_reports_is_marked_when_it_is_not_first_in_the_file(
+    tmp_path: Path,
+) -> None:
+    """xml-light checks the attributes a tag has before those it lacks: the undeclared one
+    is what the build reports, though the missing one is found at the tag's name, before it."""
+    dtd = "<!ELEMENT airframe (x)*>\n<!ELEMENT x EMPTY>\n<!ATTLIST x name CDATA #REQUIRED>\n"
+    found = _lint(tmp_path, dtd, '<airframe><x nam="a"/></airframe>')
+    assert [m.rsplit("; xml-light: ", 1)[1] for m in found] == [
+        "Required attribute not found : 'NAME'",
+        "Unexpected attribute : 'NAM'",
+    ]
+    assert "where the build stops first" in found[1] and "stops first" not in found[0]
+    assert not any("stops first" in m for m in _lint(tmp_path, dtd, "<airframe><y/></airframe>"))

@@ -2,29 +2,26 @@
 
 Paparazzi reads an airframe with ``Xml.parse_file`` (xml-light 2.4), which looks the DTD of a
 ``<!DOCTYPE airframe SYSTEM "path">`` up by gluing ``path`` to the airframe's own folder
-(``dirname file ^ "/" ^ path``), reads it and proves the document against it. This module
-finds the DOCTYPE (:func:`doctype`), resolves it (:func:`dtd_path`) and reads the DTD into
-the model that xml-light's prover works on (:func:`load_dtd`). libxml2, through lxml, reads
-the declarations; the few things xml-light's own DTD reader refuses, or checks beyond
-libxml2, are judged here as xml-light does (see ``docs/design/xml-light.md``).
-
-The DTDs of Paparazzi's trees are read in pure Python (:func:`_plain_declarations`); lxml is
-imported only for a DTD outside that plain grammar.
+(``dirname file ^ "/" ^ path``), reads it with its own DTD reader (the DTD rules of
+``xml_lexer.mll`` and the content-model grammar of ``xml_parser.mly``), checks it
+(``Dtd.check``) and proves the document against it. This module finds the DOCTYPE
+(:func:`doctype`), resolves it (:func:`dtd_path`) and reads the DTD as xml-light does
+(:func:`load_dtd`, :func:`read_dtd`): the same items, the same first error, in the same words
+and at the same position. Like xml-light, it knows only ``<!ELEMENT>``, ``<!ATTLIST>`` and
+comments: anything else is an error, so no entity is ever declared, let alone loaded.
+``docs/design/xml-light.md`` lists what was checked against the real library.
 """
 
 from __future__ import annotations
 
+import errno
 import functools
-import io
 import os
 import re
+import stat
+from dataclasses import dataclass, field
 
-from airlint.records import field, record
 from airlint.source.scanner import Document
-
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Any, Optional
 
 MAX_DTD_BYTES = 4 * 1024 * 1024
 
@@ -47,7 +44,7 @@ def doctype_system_re() -> re.Pattern[bytes]:
     )
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Doctype:
     """A DOCTYPE: the root it names, and the DTD file (``system``, as written; None for an
     internal subset). ``start``/``end`` span the declaration, ``system_start``/``system_end``
@@ -89,11 +86,11 @@ def dtd_path(airframe: str, system: str) -> str:
 # -- The model xml-light proves with ----------------------------------------------------------
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Particle:
-    """A content particle as xml-light holds it: ``kind`` is ``tag`` (``name`` upper-cased, as
-    xml-light compares), ``pcdata``, ``opt``, ``star``, ``plus`` (one item), ``choice`` or
-    ``seq`` (a list of items)."""
+    """A content particle as xml-light holds it (``Dtd.dtd_child``): ``kind`` is ``tag``
+    (``name`` upper-cased, as xml-light compares), ``pcdata``, ``opt``, ``star``, ``plus`` (one
+    item), ``choice`` or ``seq`` (a list of items), nested as the DTD writes it."""
 
     kind: str
     name: str = ""
@@ -102,13 +99,22 @@ class Particle:
     """The name as the DTD spells it (xml-light's "Child expected" quotes it so)."""
 
     def tags(self) -> list[str]:
-        """Every element name the particle refers to."""
+        """Every element name the particle refers to, upper-cased, in the DTD's order."""
         if self.kind == "tag":
             return [self.name]
         return [tag for item in self.items for tag in item.tags()]
 
+    def written(self) -> str:
+        """The particle in one line (``seq(tag:a,star(tag:b))``), as the tests' oracle prints
+        ``Dtd.dtd_child``."""
+        if self.kind == "tag":
+            return f"tag:{self.label}"
+        if self.kind == "pcdata":
+            return "pcdata"
+        return f"{self.kind}({','.join(item.written() for item in self.items)})"
 
-@record(frozen=True)
+
+@dataclass(frozen=True)
 class ElementDecl:
     """``<!ELEMENT name ...>``: ``kind`` is ``empty``, ``any`` or ``children`` (then ``model``
     is its content particle); ``text`` is the declaration as written, ``line`` its line."""
@@ -118,13 +124,16 @@ class ElementDecl:
     model: Particle | None
     text: str
     line: int
+    written: str = ""
+    """The name as the DTD spells it."""
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class AttributeDecl:
     """One attribute of an ``<!ATTLIST>``: ``type`` (``cdata``, ``nmtoken``, ``enumeration``,
     ``id``, ``idref``), ``default`` (``required``, ``implied``, ``fixed``, ``none``: a default
-    value), ``value`` the default or fixed value, ``values`` the enumeration."""
+    value, written as a string or after ``#DEFAULT``), ``value`` the default or fixed value,
+    ``values`` the enumeration."""
 
     element: str
     name: str
@@ -133,12 +142,15 @@ class AttributeDecl:
     value: str | None
     values: tuple[str, ...]
     line: int
+    written: tuple[str, str] = ("", "")
+    """The element's and the attribute's names as the DTD spells them."""
 
 
-@record
+@dataclass
 class Dtd:
     """A DTD as xml-light's prover sees it: names are upper-cased (xml-light compares element
-    and attribute names case-insensitively). ``path`` is where it was read from."""
+    and attribute names case-insensitively). ``path`` is where it was read from; ``items``
+    the declarations in the DTD's order (xml-light's ``Dtd.dtd``)."""
 
     path: str
     elements: dict[str, ElementDecl] = field(default_factory=dict)
@@ -146,6 +158,7 @@ class Dtd:
     attlist_lines: dict[str, int] = field(default_factory=dict)
     """The line of each element's first ``<!ATTLIST>``."""
     lines: list[str] = field(default_factory=list)
+    items: list[ElementDecl | AttributeDecl] = field(default_factory=list)
 
     def line_text(self, line: int, limit: int = 120) -> str:
         """The DTD's ``line`` (1-based) as written, blanks squeezed, cut at ``limit``."""
@@ -153,416 +166,471 @@ class Dtd:
         return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class DtdError:
-    """xml-light cannot use the DTD at all: ``message`` says why (``line`` of the DTD, or 0)."""
+    """xml-light cannot use the DTD at all. ``kind`` says which stage stops:
+
+    - ``parse``: its DTD reader (``Dtd.Parse_error``; ``message`` is ``Dtd.parse_error``);
+    - ``xml``: its lexer, inside the DTD (an unterminated comment: an ``Xml.Error``, whose
+      range ends at a position of the airframe, see :meth:`xml_text`);
+    - ``check``: ``Dtd.check`` (``Dtd.check_error``);
+    - ``read``: the file cannot be read (``Sys_error``: a directory);
+    - ``refused``: airlint does not read the file (not a regular file, or too large).
+
+    ``line`` is the DTD's line (0 when there is none)."""
 
     path: str
+    kind: str
     message: str
     line: int = 0
+    line_start: int = 0
+    first: int = 0
+
+    def xml_text(self, document_position: int) -> str:
+        """``Xml.error`` of an ``xml`` error: its range ends at ``document_position``, where
+        the airframe's lexer stands after the DOCTYPE (xml-light's positions are global)."""
+        first, last = self.first - self.line_start, document_position - self.line_start
+        where = f"character {first}" if first == last else f"characters {first}-{last}"
+        return f"{self.message} line {self.line} {where}"
 
 
-_COMMENT = rb"<!--.*?-->"
-_DECL = rb"<!([A-Za-z]*)[ \t\r\n]*([A-Za-z_0-9:-]*)([^>]*)>"
-_ATTDEF = (
-    rb"([A-Za-z_0-9:-]+)[ \t\r\n]+(\([^)]*\)|[A-Z]+(?:[ \t\r\n]*\([^)]*\))?)[ \t\r\n]*"
-    rb"(#REQUIRED|#IMPLIED|(?:#FIXED[ \t\r\n]*)?(?:\"[^\"]*\"|'[^']*'))"
-)
-"""The declarations xml-light reads; compiled in :func:`_parse_dtd`, as a DTD is read at most
-once per process and most runs read none."""
-_XML_LIGHT_TYPES = {"cdata", "nmtoken", "enumeration", "id", "idref"}
+# -- xml-light's DTD reader (xml_lexer.mll's DTD rules, xml_parser.mly, Dtd.check) -------------
+
+_IDENT = re.compile(rb"[A-Za-z_0-9:-]+")
+_BLANKS = re.compile(rb"[ \t\r]+")
+_CONTENT_TOKEN = re.compile(rb"[()|,*+?>]|#PCDATA|[A-Za-z_0-9:-]+")
+_OCCURS = {b"?": "opt", b"*": "star", b"+": "plus"}
+_PARSE_MESSAGES = {
+    "InvalidDTDDecl": "Invalid DOCTYPE declaration",
+    "InvalidDTDElement": "Invalid DTD element declaration",
+    "InvalidDTDAttribute": "Invalid DTD attribute declaration",
+    "InvalidDTDTag": "Invalid DTD tag",
+    "DTDItemExpected": "DTD item expected",
+}
+"""``Dtd.parse_error_msg``."""
 
 
-_loaded: dict[tuple[str, int, int, int, int], Dtd | DtdError] = {}
-"""DTDs already read in this process, keyed by path and file identity: a tree's airframes
-mostly share one DTD, read once."""
+class _Stop(Exception):
+    """A DTD error of xml-light's lexer: ``kind`` is a ``Dtd.parse_error_msg`` constructor, or
+    ``UnterminatedComment`` (an ``Xml_lexer.Error``)."""
+
+    def __init__(self, kind: str) -> None:
+        self.kind = kind
 
 
-def load_dtd(path: str) -> Dtd | DtdError:
-    """Read the DTD at ``path`` into xml-light's model, or say why xml-light cannot use it."""
+class _Reader:
+    """xml_lexer.mll's DTD rules on ``data``, from ``at``: ``start`` is ``lexeme_start``,
+    ``last`` xml-light's ``last_pos``, ``line``/``line_start`` its line and where it starts.
+    Each method is the rule of the same name; the content model is read by recursive descent
+    on one token of lookahead, failing at the token that xml_parser.mly's parser fails at."""
+
+    def __init__(self, data: bytes, at: int = 0, line: int = 1, line_start: int = 0) -> None:
+        self.data = data
+        self.at = self.start = at
+        self.last = self.line_start = line_start
+        self.line = line
+        self.items: list[ElementDecl | AttributeDecl] = []
+
+    def match(self, start: int, end: int) -> None:
+        self.start, self.at = start, end
+
+    def newline(self) -> None:
+        self.line += 1
+        self.last = self.line_start = self.at
+
+    def fail(self, kind: str) -> _Stop:
+        """A rule's ``_ | eof`` case with ``dtd_error``: one byte (none at the end) is the
+        lexeme, and ``last_pos`` moves to it."""
+        self.match(self.at, min(self.at + 1, len(self.data)))
+        self.last = self.start
+        return _Stop(kind)
+
+    def looking_at(self, text: bytes) -> bool:
+        if self.data.startswith(text, self.at):
+            self.match(self.at, self.at + len(text))
+            return True
+        return False
+
+    def ignore_spaces(self) -> None:
+        data = self.data
+        while self.at < len(data):
+            if data[self.at] == 0x0A:
+                self.match(self.at, self.at + 1)
+                self.newline()
+            elif data[self.at] in b" \t\r":
+                blanks = _BLANKS.match(data, self.at)
+                assert blanks is not None
+                self.match(self.at, blanks.end())
+            else:
+                break
+        self.match(self.at, self.at)
+
+    def dtd(self) -> None:
+        """Rule ``dtd``: a DTD file, item after item to the end."""
+        data = self.data
+        while True:
+            if self.at >= len(data):
+                self.match(self.at, self.at)
+                return
+            if data[self.at] == 0x0A:
+                self.match(self.at, self.at + 1)
+                self.newline()
+            elif data[self.at] in b" \t\r":
+                blanks = _BLANKS.match(data, self.at)
+                assert blanks is not None
+                self.match(self.at, blanks.end())
+            else:
+                self.match(self.at, self.at)
+                self.dtd_item()
+
+    def dtd_intern(self) -> int:
+        """Rule ``dtd_intern``: an internal subset, to its ``]`` (no blank skipped between
+        items but those after a declaration). Returns where the ``]`` is."""
+        while self.data[self.at : self.at + 1] != b"]":
+            self.match(self.at, self.at)
+            self.dtd_item()
+        return self.at
+
+    def comment(self) -> None:
+        data = self.data
+        found = data.find(b"-->", self.at)
+        stop = len(data) if found < 0 else found
+        newline = data.find(b"\n", self.at, stop)
+        while newline >= 0:
+            self.match(newline, newline + 1)
+            self.newline()
+            newline = data.find(b"\n", self.at, stop)
+        if found < 0:
+            self.match(len(data), len(data))
+            raise _Stop("UnterminatedComment")
+        self.match(found, found + 3)
+
+    def dtd_item(self) -> None:
+        if self.looking_at(b"<!--"):
+            self.comment()
+            return
+        if not self.looking_at(b"<!"):
+            raise self.fail("DTDItemExpected")
+        begin, line = self.start, self.line
+        self.ignore_spaces()
+        if self.looking_at(b"ELEMENT"):
+            element = True
+        elif self.looking_at(b"ATTLIST"):
+            element = False
+        else:
+            raise self.fail("InvalidDTDTag")
+        self.ignore_spaces()
+        name = self.ident_name("InvalidDTDDecl")
+        self.ignore_spaces()
+        if element:
+            kind, model, end = self.dtd_element_type()
+            text = " ".join(self.data[begin:end].decode("utf-8", "replace").split())
+            self.items.append(ElementDecl(name.upper(), kind, model, text, line, name))
+        else:
+            self.dtd_attributes(name)
+
+    def ident_name(self, kind: str) -> str:
+        ident = _IDENT.match(self.data, self.at)
+        if ident is None:
+            raise self.fail(kind)
+        self.match(self.at, ident.end())
+        return ident.group().decode("ascii")
+
+    def dtd_element_type(self) -> tuple[str, Particle | None, int]:
+        """The content specification: its kind, its particle, and where the ``>`` ends."""
+        for keyword in (b"EMPTY", b"ANY"):
+            if self.looking_at(keyword):
+                self.ignore_spaces()
+                if not self.looking_at(b">"):
+                    raise self.fail("InvalidDTDElement")
+                end = self.at
+                self.ignore_spaces()
+                return keyword.decode().lower(), None, end
+        if not self.looking_at(b"("):
+            raise self.fail("InvalidDTDElement")
+        model, token = self.sequence(self.token())
+        if token != b">":
+            raise self.parse_error()
+        end = self.at
+        self.ignore_spaces()
+        return "children", model, end
+
+    def parse_error(self) -> _Stop:
+        """``Parsing.Parse_error``: ``dtd_error`` at the lookahead token."""
+        self.last = self.start
+        return _Stop("InvalidDTDElement")
+
+    def token(self) -> bytes:
+        """Rule ``dtd_element_token``."""
+        self.ignore_spaces()
+        token = _CONTENT_TOKEN.match(self.data, self.at)
+        if token is None:
+            raise self.fail("InvalidDTDElement")
+        self.match(self.at, token.end())
+        return token.group()
+
+    def sequence(self, token: bytes) -> tuple[Particle, bytes]:
+        """``dtd_full_seq``: items joined by one separator, ``)``, operators; the particle and
+        the lookahead after it."""
+        item, token = self.item(token)
+        items, separator = [item], token
+        while token in (b",", b"|") and token == separator:
+            item, token = self.item(self.token())
+            items.append(item)
+        if token != b")":
+            raise self.parse_error()
+        particle = items[0]
+        if len(items) > 1:
+            particle = Particle("seq" if separator == b"," else "choice", items=tuple(items))
+        return self.operators(particle, self.token())
+
+    def item(self, token: bytes) -> tuple[Particle, bytes]:
+        """``dtd_item``: a group, a name or ``#PCDATA``, with its operators."""
+        if token == b"(":
+            return self.sequence(self.token())
+        if token == b"#PCDATA":
+            return self.operators(Particle("pcdata"), self.token())
+        if _IDENT.fullmatch(token):
+            name = token.decode("ascii")
+            return self.operators(Particle("tag", name.upper(), label=name), self.token())
+        raise self.parse_error()
+
+    def operators(self, particle: Particle, token: bytes) -> tuple[Particle, bytes]:
+        """``dtd_op``: the first operator applies first (``a*?`` is optional zero-or-more)."""
+        while token in _OCCURS:
+            particle = Particle(_OCCURS[token], items=(particle,))
+            token = self.token()
+        return particle, token
+
+    def dtd_attributes(self, element: str) -> None:
+        while not self.looking_at(b">"):
+            self.match(self.at, self.at)
+            line = self.line
+            name = self.ident_name("InvalidDTDAttribute")
+            self.ignore_spaces()
+            kind, values = self.dtd_attr_type()
+            default, value = self.dtd_attr_default()
+            self.items.append(
+                AttributeDecl(
+                    element.upper(),
+                    name.upper(),
+                    kind,
+                    default,
+                    value,
+                    values,
+                    line,
+                    (element, name),
+                )
+            )
+        self.ignore_spaces()
+
+    def dtd_attr_type(self) -> tuple[str, tuple[str, ...]]:
+        for keyword in (b"CDATA", b"NMTOKEN", b"IDREF", b"ID"):  # the longest match first
+            if self.looking_at(keyword):
+                self.ignore_spaces()
+                return keyword.decode().lower(), ()
+        if not self.looking_at(b"("):
+            raise self.fail("InvalidDTDAttribute")
+        self.ignore_spaces()
+        values = []
+        while True:
+            values.append(self.ident_name("InvalidDTDAttribute"))
+            self.ignore_spaces()
+            if self.looking_at(b")"):
+                self.ignore_spaces()
+                return "enumeration", tuple(values)
+            if not self.looking_at(b"|"):
+                raise self.fail("InvalidDTDAttribute")
+            self.ignore_spaces()
+
+    def dtd_attr_default(self) -> tuple[str, str | None]:
+        for keyword, default in ((b"#REQUIRED", "required"), (b"#IMPLIED", "implied")):
+            if self.looking_at(keyword):
+                self.ignore_spaces()
+                return default, None
+        default = "fixed" if self.looking_at(b"#FIXED") else "none"
+        if default == "fixed" or self.looking_at(b"#DEFAULT"):
+            self.ignore_spaces()
+        quote = self.data[self.at : self.at + 1]
+        if quote not in (b'"', b"'"):
+            raise self.fail("InvalidDTDAttribute")
+        self.match(self.at, self.at + 1)
+        value = self.string(quote)
+        self.ignore_spaces()
+        return default, value
+
+    def string(self, quote: bytes) -> str:
+        """Rules ``dq_string``, ``q_string``: to the closing quote; ``\\`` escapes the quote
+        and itself; line breaks are not counted. At the end of the file, xml-light's
+        ``EUnterminatedString`` becomes ``InvalidDTDAttribute`` with ``last_pos`` unmoved."""
+        data, at = self.data, self.at
+        value = bytearray()
+        while True:
+            if at >= len(data):
+                self.match(at, at)
+                raise _Stop("InvalidDTDAttribute")
+            byte = data[at : at + 1]
+            if byte == quote:
+                self.match(at, at + 1)
+                return value.decode("utf-8", "surrogateescape")
+            if byte == b"\\" and data[at + 1 : at + 2] in (quote, b"\\"):
+                value += data[at + 1 : at + 2]
+                at += 2
+                continue
+            value += byte
+            at += 1
+
+
+def parse_dtd(path: str, data: bytes) -> list[ElementDecl | AttributeDecl] | DtdError:
+    """``Dtd.parse``: the declarations of the DTD text ``data`` (read from ``path``) in its
+    order, or xml-light's first error on it."""
+    reader = _Reader(data)
     try:
-        status = os.stat(path)
-    except OSError as error:
-        return DtdError(path, f"the DTD cannot be read: {error.strerror or error}")
-    key = (path, status.st_dev, status.st_ino, status.st_size, status.st_mtime_ns)
-    loaded = _loaded.get(key)
-    if loaded is None:
-        if len(_loaded) >= 64:
-            _loaded.clear()
-        loaded = _loaded[key] = _read_dtd(path, status.st_size)
-    return loaded
+        reader.dtd()
+    except _Stop as stop:
+        return _stopped(path, reader, stop)
+    return reader.items
 
 
-def _read_dtd(path: str, size: int) -> Dtd | DtdError:
-    """:func:`load_dtd` without the memo."""
-    try:
-        if size > MAX_DTD_BYTES:
-            return DtdError(path, "the DTD is unreasonably large")
-        with open(path, "rb") as file:
-            data = file.read()
-    except OSError as error:
-        return DtdError(path, f"the DTD cannot be read: {error.strerror or error}")
-    return _parse_dtd(path, data)
+def read_dtd(path: str, data: bytes) -> Dtd | DtdError:
+    """The DTD text ``data`` (read from ``path``) as xml-light reads and checks it
+    (``Dtd.parse_file``, then ``Dtd.check``), or its first error."""
+    items = parse_dtd(path, data)
+    if isinstance(items, DtdError):
+        return items
+    return check_dtd(path, items, data.decode("utf-8", "replace").splitlines())
 
 
-def internal_dtd(document: Document, declared: Doctype) -> Dtd | DtdError:
+def internal_dtd(document: Document, declared: Doctype) -> Dtd | DtdError | None:
     """The DOCTYPE's internal subset (``<!DOCTYPE airframe [ ... ]>``) as a DTD, which
-    xml-light proves the file against as it does a DTD file. Its lines are the airframe's."""
+    xml-light checks and proves the file against as it does a DTD file; its lines are the
+    airframe's. None when xml-light's lexer cannot read it (AL002 says so)."""
     data = document.data
     opening = data.index(b"[", declared.start, declared.end)
-    closing = data.rindex(b"]", opening, declared.end)
-    head = re.sub(rb"[^\n]", b" ", data[: opening + 1])  # keep the airframe's line numbers
-    return _parse_dtd(INTERNAL_SUBSET, head + data[opening + 1 : closing])
+    line = data.count(b"\n", 0, opening) + 1
+    reader = _Reader(data, opening + 1, line, data.rfind(b"\n", 0, opening) + 1)
+    reader.ignore_spaces()
+    try:
+        reader.dtd_intern()
+    except _Stop:
+        return None
+    return check_dtd(INTERNAL_SUBSET, reader.items, data.decode("utf-8", "replace").splitlines())
 
 
 INTERNAL_SUBSET = "the DOCTYPE's internal subset"
 """The path an internal subset's DTD is said to come from."""
 
 
-def _parse_dtd(path: str, data: bytes) -> Dtd | DtdError:
-    """The DTD text ``data`` (read from ``path``) in xml-light's model."""
-    attdefs = re.compile(_ATTDEF).finditer
-    blanked = re.compile(_COMMENT, re.DOTALL).sub(
-        lambda m: re.sub(rb"[^\n]", b" ", m.group(0)), data
-    )
-    lines: dict[str, int] = {}
-    texts: dict[str, str] = {}
-    attribute_lines: dict[tuple[str, str], int] = {}
-    attlist_lines: dict[str, int] = {}
-    for match in re.compile(_DECL, re.DOTALL).finditer(blanked):
-        line = blanked.count(b"\n", 0, match.start()) + 1
-        keyword = match.group(1).decode("ascii", "replace")
-        name = match.group(2).decode("ascii", "replace").upper()
-        if keyword not in ("ELEMENT", "ATTLIST") or not name:
-            return DtdError(path, f"xml-light reads no <!{keyword}> declaration", line)
-        if b"%" in match.group(0):
-            return DtdError(path, "xml-light reads no parameter entity (%name;)", line)
-        if keyword == "ELEMENT":
-            if name in lines:
-                return DtdError(path, f"element {name!r} is declared twice", line)
-            lines[name] = line
-            texts[name] = " ".join(match.group(0).decode("utf-8", "replace").split())
-            continue
-        attlist_lines.setdefault(name, line)
-        for attdef in attdefs(match.group(3)):
-            key = (name, attdef.group(1).decode("ascii").upper())
-            if key in attribute_lines:
-                return DtdError(
-                    path, f"attribute {key[1]!r} of element {name!r} is declared twice", line
-                )
-            attribute_lines[key] = line + match.group(0).count(b"\n", 0, attdef.start())
-    declared = _plain_declarations(data) or _libxml2_declarations(path, data)
-    if isinstance(declared, DtdError):
-        return declared
-    dtd = Dtd(path, attlist_lines=attlist_lines)
-    dtd.lines = data.decode("utf-8", "replace").splitlines()
-    for written, content, model, attributes in declared:
-        name = written.upper()
-        if content not in ("empty", "any", "mixed", "element"):
-            continue
-        kind = content if content in ("empty", "any") else "children"
-        text = texts.get(name, f"<!ELEMENT {written} ...>")
-        dtd.elements[name] = ElementDecl(
-            name, kind, model if kind == "children" else None, text, lines.get(name, 0)
+def _stopped(path: str, reader: _Reader, stop: _Stop) -> DtdError:
+    """The error ``stop`` as ``Dtd.parse_error`` (or ``Xml.error``) words it."""
+    if stop.kind == "UnterminatedComment":
+        return DtdError(
+            path, "xml", "Unterminated comment", reader.line, reader.line_start, reader.last
         )
-        for attribute_name, kind_of, default, value, values in attributes:
-            aname = attribute_name.upper()
-            line = attribute_lines.get((name, aname), 0)
-            if kind_of not in _XML_LIGHT_TYPES:
+    first, last = reader.last - reader.line_start, reader.start - reader.line_start
+    where = f"character {first}" if first == last else f"characters {first}-{last}"
+    message = f"{_PARSE_MESSAGES[stop.kind]} line {reader.line} {where}"
+    return DtdError(path, "parse", message, reader.line, reader.line_start, reader.last)
+
+
+def check_dtd(
+    path: str, items: list[ElementDecl | AttributeDecl], lines: list[str]
+) -> Dtd | DtdError:
+    """``Dtd.check``: the DTD of ``items``, or the first error it raises, in its order (an
+    error about one item at once; an undeclared element at the end, the first by name)."""
+    dtd = Dtd(path, lines=lines, items=items)
+    todo: dict[str, str | None] = {}
+    """The elements named but not yet declared, with the element naming them (None: only an
+    ATTLIST)."""
+    for item in items:
+        if isinstance(item, AttributeDecl):
+            tag = item.element
+            if tag not in dtd.elements and todo.get(tag) is None:
+                todo[tag] = None
+            if item.type == "id" and item.default not in ("required", "implied"):
                 return DtdError(
-                    path, f"xml-light reads no attribute of type {kind_of.upper()}", line
+                    path,
+                    "check",
+                    f"Attribute '{item.name}' of type ID of element '{tag}' not defined with "
+                    "implicit value #REQUIRED or #IMPLIED",
+                    item.line,
                 )
-            dtd.attributes.setdefault(name, {})[aname] = AttributeDecl(
-                name, aname, kind_of, default, value, values, line
-            )
-    for element, aname in attribute_lines:
-        if element not in dtd.elements:
-            return DtdError(
-                path,
-                f"element {element!r} has attributes but is not declared",
-                attribute_lines[(element, aname)],
-            )
-    for decl in dtd.elements.values():
-        for tag in decl.model.tags() if decl.model is not None else []:
-            if tag not in dtd.elements:
+            declared = dtd.attributes.setdefault(tag, {})
+            if item.name in declared:
                 return DtdError(
-                    path, f"element {tag!r} referenced by {decl.name!r} is not declared", decl.line
+                    path,
+                    "check",
+                    f"Attribute '{item.name}' of element '{tag}' defined twice",
+                    item.line,
                 )
+            declared[item.name] = item
+            dtd.attlist_lines.setdefault(tag, item.line)
+            continue
+        if item.name in dtd.elements:
+            return DtdError(path, "check", f"Element '{item.name}' defined twice", item.line)
+        todo.pop(item.name, None)
+        dtd.elements[item.name] = item
+        for tag in item.model.tags() if item.model is not None else []:
+            if tag not in dtd.elements and todo.get(tag) is None:
+                todo[tag] = item.name
+    if todo:
+        tag = min(todo)  # OCaml's Map iterates in the order of its keys
+        referrer = todo[tag]
+        line = dtd.elements[referrer].line if referrer is not None else dtd.attlist_lines[tag]
+        if referrer is None:
+            return DtdError(path, "check", f"Element '{tag}' needed but is not declared", line)
+        return DtdError(
+            path, "check", f"Element '{tag}' referenced by '{referrer}' is not declared", line
+        )
     return dtd
 
 
-# An element declaration as libxml2 reports it: the name as written, its content type (empty,
-# any, mixed, element, or undefined for one only an ATTLIST names), its content particle, and
-# its attributes (name, type, default, default value, enumeration) in libxml2's order.
-if TYPE_CHECKING:
-    Attributes = list[tuple[str, str, str, Optional[str], tuple[str, ...]]]
-    Declared = tuple[str, str, Optional[Particle], Attributes]
+# -- Reading the DTD file, as xml-light opens it, without what it would hang on ---------------
+
+_loaded: dict[tuple[str, int, int, int, int], Dtd | DtdError] = {}
+"""DTDs already read in this process, keyed by path and file identity: a tree's airframes
+mostly share one DTD, read once."""
 
 
-def _libxml2_declarations(path: str, data: bytes) -> list[Declared] | DtdError:
-    """The declarations of ``data`` as libxml2 (lxml) reads them, or why it cannot."""
-    from lxml import etree  # noqa: PLC0415 (lxml: libxml2's DTD reader, for unusual DTDs only)
+def load_dtd(path: str) -> Dtd | DtdError | None:
+    """Read the DTD at ``path`` as xml-light does, or say why it cannot be used; None when
+    xml-light cannot open it (``File_not_found``: the build stops there).
 
+    xml-light opens any file; airlint opens only a regular file, without blocking (a FIFO) and
+    without reading more than :data:`MAX_DTD_BYTES` (``/dev/zero``), and reads a directory as
+    xml-light fails on it, with ``Is a directory``."""
     try:
-        parsed: Any = etree.DTD(io.BytesIO(data))
-    except etree.DTDParseError as error:
-        first = error.error_log[0] if len(error.error_log) else None
-        return DtdError(path, f"the DTD is not well formed: {error}", first.line if first else 0)
-    return [
-        (
-            declared.name or "",
-            declared.type,
-            _particle(declared.content) if declared.type in ("mixed", "element") else None,
-            [
-                (
-                    attribute.name or "",
-                    attribute.type or "cdata",
-                    attribute.default or "implied",
-                    attribute.default_value,
-                    tuple(attribute.values()),
-                )
-                for attribute in declared.iterattributes()
-            ],
-        )
-        for declared in parsed.iterelements()
-    ]
-
-
-def _plain_declarations(data: bytes) -> list[Declared] | None:
-    """The declarations of a DTD written in the plain grammar Paparazzi's DTDs use, as
-    :func:`_libxml2_declarations` gives them, without importing lxml (some 20 ms); None for
-    anything outside it, which libxml2 then reads: a text declaration, a processing
-    instruction, an entity or conditional section, a comment holding ``--``, a name that is
-    not ASCII or has a prefix, attribute types other than CDATA, ID, IDREF, NMTOKEN and
-    enumerations, a default value with a reference or a blank other than a space or for a type
-    other than CDATA, an ATTLIST before or without its element. A property test compares both
-    readers on generated DTDs."""
-    position, end = 0, len(data)
-    order: list[str] = []
-    elements: dict[str, tuple[str, Particle | None]] = {}
-    attributes: dict[str, Attributes] = {}
-    pattern = _plain_patterns()
-    while True:
-        blank = pattern.blank(data, position)
-        position = blank.end() if blank else position
-        if position >= end:
-            break
-        comment = pattern.comment(data, position)
-        if comment is not None:
-            position = comment.end()
-            continue
-        declaration = pattern.declaration(data, position)
-        if declaration is None:
-            return None
-        position = declaration.end()
-        keyword, name, body = (
-            declaration.group(1),
-            declaration.group(2).decode(),
-            (declaration.group(3) or b""),
-        )
-        if keyword == b"ELEMENT":
-            content = _content_spec(body.strip(b" \t\r\n"))
-            if content is None or name in elements:
-                return None
-            elements[name] = content
-            order.append(name)
-            continue
-        if name not in elements:
-            return None
-        declared = _attribute_list(body)
-        if declared is None:
-            return None
-        listed = attributes.setdefault(name, [])
-        for attribute in declared:
-            if any(attribute[0] == seen[0] for seen in listed):
-                continue  # libxml2 keeps the first declaration of an attribute
-            listed.insert(1 if listed else 0, attribute)  # libxml2 inserts after the first
-    return [(name, *elements[name], attributes.get(name, [])) for name in order]
-
-
-class _PlainPatterns:
-    def __init__(self) -> None:
-        blank = rb"[ \t\r\n]"
-        name = rb"[A-Za-z_][-A-Za-z0-9_.]*"  # no prefix: libxml2 reports a:b as b
-        self.blank = re.compile(blank + rb"*").match
-        self.comment = re.compile(rb"<!--(?:[^-]|-(?!-))*-->").match
-        self.declaration = re.compile(
-            rb"<!(ELEMENT|ATTLIST)" + blank + rb"+(" + name + rb")(" + blank + rb"[^<>%&]*)?>"
-        ).match
-        self.token = re.compile(blank + rb"*(" + name + rb"|#PCDATA|[(),|?*+])").match
-        self.attdef = re.compile(
-            rb"%(s)s+(%(name)s)"
-            rb"%(s)s+(CDATA|IDREF|ID|NMTOKEN|\(%(s)s*%(token)s(?:%(s)s*\|%(s)s*%(token)s)*%(s)s*\))"
-            rb"%(s)s+(#REQUIRED|#IMPLIED|(?:#FIXED%(s)s+)?(?:\"([^\"]*)\"|'([^']*)'))"
-            % {b"s": blank, b"name": name, b"token": rb"[-A-Za-z0-9_.:]+"}
-        ).match
-        self.tail = re.compile(blank + rb"*\Z").match
-
-
-_plain_patterns = functools.cache(_PlainPatterns)
-
-
-def _content_spec(body: bytes) -> tuple[str, Particle | None] | None:
-    """``EMPTY``, ``ANY``, mixed or element content, as libxml2 types and shapes it."""
-    if body in (b"EMPTY", b"ANY"):
-        return body.decode().lower(), None
-    tokens = _tokens(body)
-    if tokens is None or not tokens or tokens[0] != b"(":
+        status = os.stat(path)  # looked at before anything is opened
+        if not stat.S_ISREG(status.st_mode):
+            return _unread(path, status)
+        descriptor = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+    except OSError:
         return None
-    if len(tokens) > 1 and tokens[1] == b"#PCDATA":
-        return _mixed(tokens)
-    parsed = _group(tokens, 0)
-    if parsed is None or parsed[1] != len(tokens):
-        return None
-    return "element", parsed[0]
+    try:
+        status = os.fstat(descriptor)  # what was opened, should the path have changed
+        if not stat.S_ISREG(status.st_mode) or status.st_size > MAX_DTD_BYTES:
+            return _unread(path, status)
+        key = (path, status.st_dev, status.st_ino, status.st_size, status.st_mtime_ns)
+        loaded = _loaded.get(key)
+        if loaded is None:
+            with os.fdopen(descriptor, "rb", closefd=False) as file:
+                data = file.read(MAX_DTD_BYTES + 1)
+            if len(_loaded) >= 64:
+                _loaded.clear()
+            loaded = _loaded[key] = read_dtd(path, data[:MAX_DTD_BYTES])
+        return loaded
+    except OSError as error:
+        return DtdError(path, "read", error.strerror or str(error))
+    finally:
+        os.close(descriptor)
 
 
-def _tokens(body: bytes) -> list[bytes] | None:
-    token, position = _plain_patterns().token, 0
-    found: list[bytes] = []
-    while position < len(body):
-        match = token(body, position)
-        if match is None:
-            return None if body[position:].strip(b" \t\r\n") else found
-        found.append(match.group(1))
-        position = match.end()
-    return found
-
-
-def _mixed(tokens: list[bytes]) -> tuple[str, Particle | None] | None:
-    """``(#PCDATA)``, ``(#PCDATA)*`` or ``(#PCDATA|a|b)*``."""
-    if tokens == [b"(", b"#PCDATA", b")"]:
-        return "mixed", Particle("pcdata")
-    if tokens == [b"(", b"#PCDATA", b")", b"*"]:
-        return "mixed", Particle("star", items=(Particle("pcdata"),))
-    names = tokens[3:-2:2]
-    if (
-        len(tokens) < 6
-        or tokens[-2:] != [b")", b"*"]
-        or any(bar != b"|" for bar in tokens[2:-2:2])
-        or any(not _is_name(name) for name in names)
-    ):
-        return None
-    items = (Particle("pcdata"), *(_tag(name) for name in names))
-    return "mixed", Particle("star", items=(Particle("choice", items=items),))
-
-
-def _is_name(token: bytes) -> bool:
-    return token[:1].isalpha() or token[:1] == b"_"
-
-
-def _tag(token: bytes) -> Particle:
-    label = token.decode()
-    return Particle("tag", label.upper(), label=label)
-
-
-_OCCURS = {b"?": "opt", b"*": "star", b"+": "plus"}
-
-
-def _group(tokens: list[bytes], at: int) -> tuple[Particle, int] | None:
-    """The content particle from ``tokens[at]`` (a name or a group, with its occurrence), and
-    where it ends; libxml2 splices a group of the same kind without occurrence into its
-    parent, and a one-item group is its item."""
-    if at >= len(tokens):
-        return None
-    token = tokens[at]
-    if _is_name(token):
-        particle, at = _tag(token), at + 1
-    elif token == b"(":
-        items: list[Particle] = []
-        separator: bytes | None = None
-        at += 1
-        while True:
-            parsed = _group(tokens, at)
-            if parsed is None:
-                return None
-            items.append(parsed[0])
-            at = parsed[1]
-            if at >= len(tokens):
-                return None
-            if tokens[at] == b")":
-                at += 1
-                break
-            if tokens[at] not in (b",", b"|") or (separator and tokens[at] != separator):
-                return None
-            separator = tokens[at]
-            at += 1
-        if len(items) == 1:
-            particle = items[0]
-        else:
-            kind = "seq" if separator == b"," else "choice"
-            flat: list[Particle] = []
-            for item in items:
-                flat.extend(item.items if item.kind == kind else (item,))
-            particle = Particle(kind, items=tuple(flat))
-    else:
-        return None
-    if at < len(tokens) and tokens[at] in _OCCURS:
-        if particle.kind in _OCCURS.values() or (
-            particle.kind == "choice" and any(i.kind in _OCCURS.values() for i in particle.items)
-        ):
-            return None  # libxml2 rewrites these: (a*)+, (a | b?)* is (a | b)*
-        particle, at = Particle(_OCCURS[tokens[at]], items=(particle,)), at + 1
-    return particle, at
-
-
-def _attribute_list(body: bytes) -> Attributes | None:
-    """An ATTLIST's attribute definitions in declaration order, or None outside the grammar."""
-    patterns, position = _plain_patterns(), 0
-    found: Attributes = []
-    while not patterns.tail(body, position):
-        match = patterns.attdef(body, position)
-        if match is None:
-            return None
-        position = match.end()
-        kind = match.group(2)
-        value = match.group(4) if match.group(4) is not None else match.group(5)
-        default = match.group(3)
-        if value is None:
-            default_kind = "required" if default == b"#REQUIRED" else "implied"
-        else:
-            default_kind = "fixed" if default.startswith(b"#FIXED") else "none"
-            if b"&" in value or b"<" in value or any(c in value for c in b"\t\r\n"):
-                return None
-            if kind != b"CDATA":  # libxml2 normalizes, or drops, such a default
-                return None
-        if kind.startswith(b"("):
-            values = tuple(item.strip(b" \t\r\n").decode() for item in kind[1:-1].split(b"|"))
-            type_name = "enumeration"
-        else:
-            values, type_name = (), kind.decode().lower()
-        found.append(
-            (
-                match.group(1).decode(),
-                type_name,
-                default_kind,
-                None if value is None else value.decode(),
-                values,
-            )
-        )
-    return found
-
-
-def _particle(content: Any) -> Particle:
-    """libxml2's binary content tree as xml-light's particle: lists for sequences and choices."""
-    kind = content.type
-    occur = content.occur
-    inner: Particle
-    if kind == "pcdata":
-        inner = Particle("pcdata")
-    elif kind == "element":
-        inner = Particle("tag", (content.name or "").upper(), label=content.name or "")
-    else:
-        items: list[Particle] = []
-        stack = [content.right, content.left]
-        while stack:
-            node = stack.pop()
-            if node is None:
-                continue
-            if node.type == kind and node.occur == "once":
-                stack.extend([node.right, node.left])
-            else:
-                items.append(_particle(node))
-        inner = Particle("seq" if kind == "seq" else "choice", items=tuple(items))
-    wrapper = {"opt": "opt", "mult": "star", "plus": "plus"}.get(occur)
-    return inner if wrapper is None else Particle(wrapper, items=(inner,))
+def _unread(path: str, status: os.stat_result) -> DtdError:
+    """Why the file at ``path`` is not read: a directory fails in xml-light too (``Sys_error``);
+    airlint refuses any other special file (a FIFO, a device: xml-light would wait on it or
+    read forever) and a file larger than :data:`MAX_DTD_BYTES`."""
+    if stat.S_ISDIR(status.st_mode):
+        return DtdError(path, "read", os.strerror(errno.EISDIR))
+    if not stat.S_ISREG(status.st_mode):
+        return DtdError(path, "refused", "not a regular file: xml-light would wait on it")
+    return DtdError(path, "refused", f"larger than {MAX_DTD_BYTES} bytes")

@@ -232,7 +232,11 @@ class _Prover:
         return None
 
     def check_ids(self) -> None:
-        for value, start, end, decl in self.idrefs:
+        """The IDREFs that match no ID, in the order of their values (xml-light walks a map)."""
+        first: dict[str, tuple[str, int, int, AttributeDecl]] = {}
+        for idref in self.idrefs:
+            first.setdefault(idref[0], idref)
+        for value, start, end, decl in (first[value] for value in sorted(first)):
             if value not in self.ids:
                 self.reject(
                     start,
@@ -310,6 +314,7 @@ def _missing(particle: Particle, has_children: bool) -> str | None:
     """xml-light's end-of-element check: None when what is left may be empty, else the name of
     the child it expects (``#PCDATA`` for text)."""
     name = [""]
+    filled = [has_children]  # xml-light gives a childless element an empty text, once
 
     def check(node: Particle) -> bool:
         kind = node.kind
@@ -317,7 +322,8 @@ def _missing(particle: Particle, has_children: bool) -> str | None:
             name[0] = node.label or node.name
             return False
         if kind == "pcdata":
-            if not has_children:
+            if not filled[0]:
+                filled[0] = True
                 return True
             name[0] = "#PCDATA"
             return False

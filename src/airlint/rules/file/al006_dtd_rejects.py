@@ -11,6 +11,7 @@ from airlint.rules.file.reading import dtd_proof
 TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.rules.base import Context
+    from airlint.source.dtd import DtdError
 
 MAX_REJECTIONS = 20
 """At most this many per file: the build stops at the first, and a DTD of another Paparazzi
@@ -67,23 +68,84 @@ class DtdRejects(Rule):
             return
         shown = os.path.normpath(str(proof.path))
         if proof.state == "unusable" and proof.error is not None:
-            where = f" (line {proof.error.line})" if proof.error.line else ""
-            context.report(
-                cls,
-                proof.doctype.system_start,
-                proof.doctype.system_end,
-                f"xml-light cannot prove the file against {shown}{where}: {proof.error.message}",
-            )
+            error, declared = proof.error, proof.doctype
+            message = f"xml-light cannot use {shown}, and the build stops there: "
+            message += _explanation(error)
+            if error.kind != "refused":
+                message += "; xml-light: " + _xml_light(error, context.document.data, declared.end)
+            context.report(cls, declared.system_start, declared.system_end, message)
             return
-        for rejection in proof.rejections[:MAX_REJECTIONS]:
+        shown_rejections = proof.rejections[:MAX_REJECTIONS]
+        for rejection in shown_rejections:
             rule = (
                 f"{shown} line {rejection.line}: {rejection.declaration}"
                 if rejection.line
                 else f"the DOCTYPE and {shown}"
             )
+            # findings are listed by position; xml-light stops at the first in its own order
+            first = rejection is shown_rejections[0] and any(
+                other.start < rejection.start for other in shown_rejections
+            )
             context.report(
                 cls,
                 rejection.start,
                 rejection.end,
-                f"{rejection.message} ({rule}); xml-light: {rejection.xml_light}",
+                f"{rejection.message} ({rule}){_FIRST if first else ''}; "
+                f"xml-light: {rejection.xml_light}",
             )
+
+
+_FIRST = ", where the build stops first"
+"""Said of the rejection xml-light reports when a finding before it in the file comes later in
+xml-light's order (a missing child is found at the element's end, a missing attribute after
+the undeclared ones)."""
+
+_PARSE_EXPLANATIONS = {
+    "DTD item expected": (
+        "its DTD reader takes only <!ELEMENT>, <!ATTLIST> and comments (no processing "
+        "instruction, byte order mark, parameter entity reference or text)"
+    ),
+    "Invalid DTD tag": (
+        "its DTD reader takes no declaration but <!ELEMENT> and <!ATTLIST> (no <!ENTITY>, "
+        "<!NOTATION> or conditional section)"
+    ),
+    "Invalid DOCTYPE declaration": (
+        "the declaration's name is missing or has a character other than letters, digits, "
+        "'_', ':' and '-'"
+    ),
+    "Invalid DTD element declaration": (
+        "xml-light cannot read this content model (names of letters, digits, '_', ':' and "
+        "'-'; one separator per group)"
+    ),
+    "Invalid DTD attribute declaration": (
+        "xml-light cannot read this attribute declaration (types CDATA, NMTOKEN, ID, IDREF "
+        "and enumerations of names of letters, digits, '_', ':' and '-')"
+    ),
+}
+_EXPLANATIONS = {
+    "xml": "a comment in it is never closed",
+    "check": "Dtd.check refuses it",
+    "read": "it cannot be read",
+    "refused": "airlint does not read it",
+}
+
+
+def _explanation(error: DtdError) -> str:
+    """What the error means, in words."""
+    if error.kind == "parse":
+        return f"line {error.line}: " + _PARSE_EXPLANATIONS[error.message.rsplit(" line ", 1)[0]]
+    if error.kind in ("read", "refused"):
+        return f"{_EXPLANATIONS[error.kind]} ({error.message})"
+    where = f" (line {error.line})" if error.line else ""
+    return _EXPLANATIONS[error.kind] + where
+
+
+def _xml_light(error: DtdError, data: bytes, doctype_end: int) -> str:
+    """What xml-light says, as Paparazzi's ``ExtXml.parse_file`` prints it (without the
+    airframe's name)."""
+    if error.kind == "xml":  # xml-light's lexer stands after the DOCTYPE and its blanks
+        at = doctype_end + len(data[doctype_end:]) - len(data[doctype_end:].lstrip(b" \t\r\n"))
+        return f"XML error: {error.xml_text(at)}"
+    if error.kind == "read":  # a Sys_error
+        return f"Error loading xml file: {error.message}"
+    return f"DTD {error.kind} error: {error.message}"

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from airlint.records import replace
-from airlint.rules.base import RULES
+from airlint.rules.base import RULES, Rule
 from airlint.rules.file.al001_xml_not_well_formed import XmlNotWellFormed
 from airlint.rules.file.al002_unreadable_airframe import UnreadableAirframe
 from airlint.rules.file.al003_include_not_found import IncludeNotFound
@@ -11,7 +11,7 @@ from airlint.rules.file.al004_include_escapes_root import IncludeEscapesRoot
 from airlint.rules.file.al005_include_uses_ac_id import IncludeUsesAcId
 from airlint.rules.file.al006_dtd_rejects import DtdRejects
 from airlint.rules.file.al007_doctype_not_found import DoctypeNotFound
-from airlint.rules.file.reading import include_walk, intact_sections, readability
+from airlint.rules.file.reading import include_walk, intact_sections, readability, syntax_error
 
 TYPE_CHECKING = False
 if TYPE_CHECKING:
@@ -26,16 +26,23 @@ def check(context: Context) -> bool:
     """
     UnreadableAirframe.check(context)
     readable = context.shared(readability)
+    enabled = context.options.enabled
+    dtd_rules: tuple[type[Rule], ...] = (DoctypeNotFound, DtdRejects)
+    if context.shared(syntax_error) is not None:  # the build reads the DTD before the error
+        for rule in dtd_rules:
+            if enabled(rule.code):
+                rule.check(context)
+        dtd_rules = ()
     if not readable.lint:
         return False
     if readable.damaged:  # strict XML and includes would only repeat or guess: AL002 first
         _follow_includes(context)
         return True
-    enabled = context.options.enabled
     if enabled(XmlNotWellFormed.code):
         XmlNotWellFormed.check(context)
     _follow_includes(context)
-    for rule in (IncludeNotFound, IncludeEscapesRoot, IncludeUsesAcId, DoctypeNotFound, DtdRejects):
+    rules: tuple[type[Rule], ...] = (IncludeNotFound, IncludeEscapesRoot, IncludeUsesAcId)
+    for rule in rules + dtd_rules:
         if enabled(rule.code):
             rule.check(context)
     return True

@@ -61,8 +61,7 @@ def readability(context: Context) -> Readability:
             [(0, len(data), _xml_light(context.shared(xml_light_error), "the file is empty"))],
         )
     root = document.root
-    # the fast path's expat pass read what xml-light reads: only other files are asked again
-    error = context.shared(xml_light_error) if document.problems or not document.fast else None
+    error = syntax_error(context)
     if document.problems:
         causes = document.problems
         if not any(element.name == "airframe" for element in document.roots):
@@ -166,11 +165,13 @@ def include_walk(context: Context) -> IncludeWalk:
 @record(frozen=True)
 class DtdProof:
     """What became of the DTD the DOCTYPE names or holds (an internal subset: ``path`` is
-    :data:`INTERNAL_SUBSET`): ``state`` is ``none`` (no DOCTYPE, or one xml-light cannot
-    read), ``proved`` (found and proved: ``rejections`` holds what the prover rejects),
-    ``unusable`` (found, but xml-light cannot use it: ``error``), ``missing`` (not found in a
-    whole Paparazzi tree: the build fails) or ``unchecked`` (not found, in a partial tree or
-    with no tree at all: the file alone cannot tell)."""
+    :data:`INTERNAL_SUBSET`): ``state`` is ``none`` (no DOCTYPE, one xml-light cannot read,
+    or a file xml-light stops reading before its DTD), ``proved`` (found and proved:
+    ``rejections`` holds what the prover rejects), ``read`` (found and usable, but xml-light
+    stops at the file's own syntax error before it proves), ``unusable`` (found, but
+    xml-light cannot use it: ``error``), ``missing`` (not found in a whole Paparazzi tree: the
+    build fails) or ``unchecked`` (not found, in a partial tree or with no tree at all: the
+    file alone cannot tell)."""
 
     state: str
     doctype: Doctype | None = None
@@ -180,35 +181,53 @@ class DtdProof:
 
 
 def dtd_proof(context: Context) -> DtdProof:
-    """Find the DTD as xml-light does (relative to the airframe's folder) and prove the file."""
+    """Find the DTD as xml-light does (relative to the airframe's folder), read it as
+    xml-light does, and prove the file against it, in the build's order: xml-light reads the
+    DTD as soon as it has read the DOCTYPE, so a missing or unusable DTD stops the build
+    before a syntax error further on, and a file with a syntax error is never proved."""
     declared = doctype(context.document)
-    if declared is not None and declared.system is None:  # an internal subset: proved too
-        error = context.shared(xml_light_error)
-        if error is not None and error.dtd:  # xml-light cannot read it: AL002 says so
-            return DtdProof("none", declared)
+    if declared is None:
+        return DtdProof("none")
+    syntax = syntax_error(context)
+    if syntax is not None and syntax.first < declared.end:  # the build stops before the DTD
+        return DtdProof("none", declared)
+    if declared.system is None:  # an internal subset: read, checked and proved too
         internal = internal_dtd(context.document, declared)
+        if internal is None:  # xml-light's lexer cannot read it: AL002 says so
+            return DtdProof("none", declared)
         if isinstance(internal, DtdError):
             return DtdProof("unusable", declared, INTERNAL_SUBSET, error=internal)
-        return _proved(context, internal, declared, INTERNAL_SUBSET)
-    if declared is None or declared.system is None or context.path in ("", "-"):
+        return _proved(context, internal, declared, INTERNAL_SUBSET, syntax)
+    if context.path in ("", "-"):
         return DtdProof("none", declared)
     path = dtd_path(context.path, declared.system)
     home = locate_home(context.path, context.options.paparazzi_home)
-    found = os.path.isfile(path)
-    if found and home is not None:  # never read beyond the tree airlint was given
-        found = within(os.path.realpath(path), home.path)
-    if not found:
+    # never read beyond the tree airlint was given
+    inside = home is None or within(os.path.realpath(path), home.path)
+    loaded = load_dtd(path) if inside else None
+    if loaded is None:  # xml-light's File_not_found
         if home is None or not home.complete:
-            context.notes.add(DTD_UNCHECKED)
+            if syntax is None:
+                context.notes.add(DTD_UNCHECKED)
             return DtdProof("unchecked", declared, path)
         return DtdProof("missing", declared, path)
-    loaded = load_dtd(path)
     if isinstance(loaded, DtdError):
         return DtdProof("unusable", declared, path, error=loaded)
-    return _proved(context, loaded, declared, path)
+    return _proved(context, loaded, declared, path, syntax)
 
 
-def _proved(context: Context, dtd: Dtd, declared: Doctype, path: str) -> DtdProof:
+def syntax_error(context: Context) -> XmlLightError | None:
+    """xml-light's first error on the file, where there may be one: a file that expat reads
+    on the fast path is read by xml-light too."""
+    document = context.document
+    return context.shared(xml_light_error) if document.problems or not document.fast else None
+
+
+def _proved(
+    context: Context, dtd: Dtd, declared: Doctype, path: str, syntax: XmlLightError | None
+) -> DtdProof:
+    if syntax is not None:  # xml-light stops at the file's syntax error, before it proves
+        return DtdProof("read", declared, path)
     from airlint.source.dtdprove import prove  # noqa: PLC0415 (only where a DTD is read)
 
     return DtdProof("proved", declared, path, prove(context.document, dtd, declared))
