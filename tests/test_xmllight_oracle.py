@@ -9,9 +9,11 @@ recorded in ``test_recorded_verdicts`` are checked without them.
 
 from __future__ import annotations
 
+import random
 import re
 import shutil
 import subprocess
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,9 +24,11 @@ from hypothesis import strategies as st
 from airlint.rules.base import Context, LintOptions
 from airlint.rules.engine import lint_bytes
 from airlint.rules.file.reading import dtd_proof
+from airlint.source.dtd import AttributeDecl, DtdError, ElementDecl, parse_dtd, read_dtd
 from airlint.source.scanner import scan
 from airlint.source.xmllight import first_error
 from tests.conftest import CORPUS, ROOT
+from tests.test_dtd_reader import DTD_PROBES
 
 PROBES: list[tuple[bytes, bool]] = [
     # (file, whether xml-light 2.4 accepts it), as the oracle answered
@@ -417,3 +421,349 @@ def test_the_fixture_dtds_prove_the_fixtures_as_xml_light_does(prover: Path) -> 
     result = subprocess.run([str(prover), *map(str, fixtures)], capture_output=True, check=True)
     for path, line in zip(fixtures, result.stdout.decode().splitlines()):
         assert (line == "OK") == ("_pass" in path.name), (path.name, line)
+
+
+# -- The DTD reader against xml-light's own (Dtd.parse_file, Dtd.check) ----------------------
+
+
+@pytest.fixture(scope="module")
+def dtd_reader(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return build(tmp_path_factory, "xmllight_dtd")
+
+
+def _escaped(value: str) -> str:
+    """OCaml's ``String.escaped`` of the value's bytes."""
+    named = {0x22: '\\"', 0x5C: "\\\\", 0x0A: "\\n", 0x09: "\\t", 0x0D: "\\r", 0x08: "\\b"}
+    return "".join(
+        named.get(byte, chr(byte) if 32 <= byte < 127 else f"\\{byte:03d}")
+        for byte in value.encode("utf-8", "surrogateescape")
+    )
+
+
+def _item(item: ElementDecl | AttributeDecl) -> str:
+    if isinstance(item, ElementDecl):
+        return f"element {item.written} " + (item.model.written() if item.model else item.kind)
+    kind = f"enum({'|'.join(item.values)})" if item.type == "enumeration" else item.type
+    default = item.default
+    if item.value is not None:
+        default = ("fixed:" if default == "fixed" else "default:") + _escaped(item.value)
+    return f"attribute {item.written[0]} {item.written[1]} {kind} {default}"
+
+
+def reader_line(data: bytes) -> str:
+    """What the port says of the DTD ``data``, in the words tests/xmllight_dtd.ml prints."""
+    items = parse_dtd("t.dtd", data)
+    if isinstance(items, DtdError):
+        if items.kind == "xml":  # Dtd.parse_file lets the lexer's own exception through
+            return "REJECT\tother\tXml_lexer.Error(0)"
+        return f"REJECT\tparse\t{items.message}"
+    shown = ";".join(_item(item) for item in items)
+    read = read_dtd("t.dtd", data)
+    if isinstance(read, DtdError):
+        return f"REJECT\tcheck\t{read.message}\t{shown}"
+    return f"OK\t{shown}"
+
+
+def dtd_answers(dtd_reader: Path, folder: Path, batch: list[bytes]) -> list[str]:
+    paths = []
+    for index, data in enumerate(batch):
+        path = folder / f"d{index}.dtd"
+        path.write_bytes(data)
+        paths.append(path)
+    result = subprocess.run([str(dtd_reader), *map(str, paths)], capture_output=True, check=True)
+    lines = result.stdout.decode("latin-1").splitlines()
+    assert len(lines) == len(batch)
+    return lines
+
+
+def dtd_disagreements(dtd_reader: Path, folder: Path, batch: list[bytes]) -> list[object]:
+    """The DTDs of ``batch`` on which the port and xml-light differ, each minimized."""
+    found: list[object] = []
+    for data, line in zip(batch, dtd_answers(dtd_reader, folder, batch)):
+        if reader_line(data) != line.encode("latin-1").decode("utf-8", "replace"):
+            found.append(minimized(dtd_reader, folder, data))
+    return found
+
+
+def minimized(dtd_reader: Path, folder: Path, data: bytes) -> tuple[bytes, str, str]:
+    """A smallest-found DTD on which the port still differs from xml-light (chunks removed
+    while the disagreement stays), with both answers."""
+
+    def differs(candidate: bytes) -> bool:
+        [line] = dtd_answers(dtd_reader, folder / "min", [candidate])
+        return reader_line(candidate) != line.encode("latin-1").decode("utf-8", "replace")
+
+    (folder / "min").mkdir(exist_ok=True)
+    size = max(1, len(data) // 2)
+    while size >= 1:
+        start = 0
+        while start < len(data):
+            candidate = data[:start] + data[start + size :]
+            if candidate != data and differs(candidate):
+                data = candidate
+            else:
+                start += size
+        size //= 2
+    [line] = dtd_answers(dtd_reader, folder / "min", [data])
+    return data, line, reader_line(data)
+
+
+def test_the_recorded_dtd_verdicts_are_the_oracle_s(dtd_reader: Path, tmp_path: Path) -> None:
+    lines = dtd_answers(dtd_reader, tmp_path, [data for data, _ in DTD_PROBES])
+    told = [
+        "OK" if line.startswith("OK") else line.split("\t")[2] for line in lines
+    ]  # an unterminated comment is the lexer's Error 0, EUnterminatedComment
+    expected = [
+        text if text != "Unterminated comment" else "Xml_lexer.Error(0)" for _, text in DTD_PROBES
+    ]
+    assert told == expected
+    assert dtd_disagreements(dtd_reader, tmp_path, [data for data, _ in DTD_PROBES]) == []
+
+
+def test_every_dtd_of_the_trees_is_read_as_xml_light_reads_it(
+    dtd_reader: Path, tmp_path: Path
+) -> None:
+    paths = sorted((ROOT / "fixtures").rglob("*.dtd"))
+    paths += sorted(CORPUS.parent.parent.rglob("*.dtd")) if CORPUS.is_dir() else []
+    assert paths
+    batch = [path.read_bytes() for path in paths]
+    assert dtd_disagreements(dtd_reader, tmp_path, batch) == []
+    assert all(line.startswith("OK") for line in dtd_answers(dtd_reader, tmp_path, batch))
+
+
+# Generated DTDs: a grammar of what xml-light and XML write, then the mutations the issue's
+# fuzz found to matter ('.' in names, PIs, BOMs, blanks after '<!', #DEFAULT, glued keywords,
+# names starting with a digit, #PCDATA anywhere, '--' in comments, entities, unclosed strings
+# and comments, multi-line declarations).
+
+DTD_NAMES = ["airframe", "a", "b", "Define", "x_1", "1a", "c.d", "sec:tion", "-", "servo"]
+DTD_BLANKS = ["", " ", "  ", "\t", "\n", "\r\n ", "\n  "]
+DTD_PIECES = [
+    "<!ELEMENT", "<!ATTLIST", "<! ELEMENT", "<!--", "-->", "--", '<?xml version="1.0"?>',
+    "\ufeff", " ", "\n", "\t", "(", ")", "|", ",", "*", "+", "?", ">", "#PCDATA", "EMPTY",
+    "ANY", "CDATA", "ID", "IDREF", "IDREFS", "NMTOKEN", "ENTITY", "#REQUIRED", "#IMPLIED",
+    "#FIXED", "#DEFAULT", '"v"', "'w'", '"a\\"b"', '"', "'", "%s;", "a.b", "1x",
+    '<!ENTITY % s SYSTEM "/dev/zero">', "<!NOTATION n SYSTEM 'x'>", "<![INCLUDE[", "]]>", "&",
+]  # fmt: skip
+
+
+@st.composite
+def content_models(draw: st.DrawFn, names: list[str], depth: int = 0) -> str:
+    occur = draw(st.sampled_from(["", "", "?", "*", "+", "*?"]))
+    if depth >= 2 or draw(st.booleans()):
+        return draw(st.sampled_from([*names, "#PCDATA"])) + occur
+    items = draw(st.lists(content_models(names, depth + 1), min_size=1, max_size=3))
+    separator = draw(st.sampled_from([",", "|"]))
+    blank = draw(st.sampled_from(DTD_BLANKS))
+    return "(" + (blank + separator + blank).join(items) + ")" + occur
+
+
+@st.composite
+def element_declaration(draw: st.DrawFn, name: str, names: list[str]) -> str:
+    blank = draw(st.sampled_from(DTD_BLANKS[1:]))
+    spec = draw(st.sampled_from(["EMPTY", "ANY", "model", "model"]))
+    if spec == "model":
+        spec = draw(content_models(names))
+        spec = spec if spec.startswith("(") else f"({spec})"
+    return f"<!ELEMENT{blank}{name}{blank}{spec}>"
+
+
+@st.composite
+def attribute_list(draw: st.DrawFn, name: str) -> str:
+    blank = draw(st.sampled_from(DTD_BLANKS[1:]))
+    definitions = []
+    for attribute in draw(st.lists(st.sampled_from(DTD_NAMES), min_size=1, max_size=3)):
+        kind = draw(
+            st.sampled_from(["CDATA", "CDATA", "ID", "IDREF", "NMTOKEN", "(p|q)", "( p | 1-q )"])
+        )
+        default = draw(
+            st.sampled_from(["#REQUIRED", "#IMPLIED", '#FIXED "k"', '"d"', "#DEFAULT 'e'"])
+        )
+        gap = draw(st.sampled_from(DTD_BLANKS))
+        definitions.append(f"{blank}{attribute}{blank}{kind}{gap}{default}")
+    return f"<!ATTLIST{blank}{name}{''.join(definitions)}>"
+
+
+@st.composite
+def generated_dtds(draw: st.DrawFn) -> bytes:
+    """Mostly DTDs that xml-light can use (each name declared once), now and then mutated."""
+    names = draw(st.lists(st.sampled_from(DTD_NAMES[1:]), max_size=4, unique=True))
+    names.insert(draw(st.integers(0, len(names))), "airframe")
+    parts = [draw(element_declaration(name, names)) for name in names]
+    for name in draw(st.lists(st.sampled_from(names), max_size=3)):
+        parts.insert(draw(st.integers(0, len(parts))), draw(attribute_list(name)))
+    if draw(st.integers(0, 3)) == 0:
+        comment = draw(st.sampled_from(["<!-- c -->", "<!-- a -- b -->", "<!---->"]))
+        parts.insert(draw(st.integers(0, len(parts))), comment)
+    text = "".join(draw(st.sampled_from(DTD_BLANKS)) + part for part in parts)
+    for _ in range(draw(st.sampled_from([0, 0, 1, 2]))):  # a mutation now and then
+        at = draw(st.integers(0, len(text)))
+        if draw(st.booleans()):
+            text = text[:at] + draw(st.sampled_from(DTD_PIECES)) + text[at:]
+        else:
+            text = text[:at] + text[at + draw(st.integers(1, 4)) :]
+    return text.encode("utf-8")
+
+
+def test_generated_dtds_are_read_as_xml_light_reads_them(dtd_reader: Path, tmp_path: Path) -> None:
+    @settings(
+        max_examples=20,
+        deadline=None,
+        suppress_health_check=list(HealthCheck),
+        phases=[Phase.generate],
+    )
+    @given(st.lists(generated_dtds(), min_size=50, max_size=50))
+    def agree(batch: list[bytes]) -> None:
+        assert dtd_disagreements(dtd_reader, tmp_path, batch) == []
+
+    agree()
+
+
+def mutated_dtd(rng: random.Random, base: bytes) -> bytes:
+    """``base`` with one to four byte, token or piece mutations."""
+    data = bytearray(base)
+    for _ in range(rng.randint(1, 4)):
+        at = rng.randint(0, len(data))
+        operation = rng.randrange(5)
+        if operation == 0:
+            data[at:at] = rng.choice(DTD_PIECES).encode()
+        elif operation == 1:
+            del data[at : at + rng.randint(1, 6)]
+        elif operation == 2:
+            data[at : at + rng.randint(1, 3)] = rng.choice(DTD_PIECES).encode()
+        elif operation == 3:
+            data[at:at] = bytes([rng.randrange(256)])
+        else:  # a declaration moved: duplicates, order
+            lines = bytes(data).split(b"\n")
+            line = lines.pop(rng.randrange(len(lines)))
+            lines.insert(rng.randrange(len(lines) + 1), line)
+            data = bytearray(b"\n".join(lines))
+    return bytes(data)
+
+
+@pytest.mark.slow  # thousands of variants: the full suite and CI run it
+@pytest.mark.parametrize("seed", [20261223, int(time.time())])
+def test_mutated_real_dtds_are_read_as_xml_light_reads_them(
+    dtd_reader: Path, tmp_path: Path, seed: int
+) -> None:
+    """Real DTDs, mutated; the seed is printed so that a failure can be replayed."""
+    print(f"DTD mutation seed: {seed}")
+    rng = random.Random(seed)
+    bases = [path.read_bytes() for path in sorted((ROOT / "fixtures").rglob("*.dtd"))]
+    bases += [QUIRKS_DTD.encode()]
+    for _ in range(6):
+        batch = [mutated_dtd(rng, rng.choice(bases)) for _ in range(500)]
+        assert dtd_disagreements(dtd_reader, tmp_path, batch) == [], f"seed {seed}"
+
+
+# -- The whole build's DTD stage: Xml.parse_file against AL006/AL007 -------------------------
+
+PIPELINE_CASES: list[tuple[bytes | None, str]] = [
+    # (the DTD, or None for none at all; the airframe's body after its DOCTYPE)
+    (b'<?xml version="1.0"?>\n<!ELEMENT airframe ANY>\n', '<airframe name="a">\n<x>\n</airframe>'),
+    (None, '<airframe name="a">\n<x>\n</airframe>'),  # missing, and a syntax error after
+    (b"<!ELEMENT airframe ANY>\n<!-- never closed\n", "<airframe/>"),
+    (b"<!ELEMENT airframe (x)*>\n<!ELEMENT x EMPTY>\n<!ATTLIST x name CDATA #REQUIRED>\n",
+     '<airframe><x nam="a"/></airframe>'),
+    (b"<!ELEMENT airframe (z, b)>\n<!ELEMENT b (y)>\n", "<airframe/>"),
+    (b'<!ENTITY % s SYSTEM "/dev/zero">\n%s;\n', "<airframe/>"),
+    (b'<?pi <!-- ?>\n<!ENTITY % s SYSTEM "/dev/zero">\n%s;\n<!-- -->\n', "<airframe/>"),
+    (b"<!ELEMENT airframe (x?, x)>\n<!ELEMENT x EMPTY>\n", "<airframe><x/></airframe>"),
+    (b"<!ELEMENT airframe (#PCDATA, #PCDATA)>\n", "<airframe/>"),
+    (b"<!ELEMENT airframe (x)*>\n<!ELEMENT x EMPTY>\n<!ATTLIST x r IDREF #IMPLIED>\n",
+     '<airframe><x r="b"/><x r="a"/></airframe>'),
+]  # fmt: skip
+
+
+def whole_tree(root: Path) -> Path:
+    (root / "conf" / "modules").mkdir(parents=True)
+    (root / "sw").mkdir()
+    (root / "conf" / "airframes").mkdir()
+    return root / "conf" / "airframes"
+
+
+def pipeline_disagreement(data: bytes, path: Path, line: str) -> str | None:
+    """How airlint's DTD findings differ from what ``Xml.parse_file`` raised first."""
+    report = lint_bytes(data, str(path), LintOptions(named=False))
+    dtd = [f for f in report.findings if f.code in ("AL006", "AL007")]
+    kind, _, message = line.partition("\t")[2].partition("\t")
+    if line == "OK" or (kind == "parse" and not any("XML error" in f.message for f in dtd)):
+        return None if not dtd else f"airlint: {dtd[0].message}"  # AL002's, tested above
+    if kind == "notfound":
+        return None if [f.code for f in dtd] == ["AL007"] else f"airlint: {dtd}"
+    checked = any("DTD check error: " in f.message for f in dtd)
+    if kind == "prove" or (kind == "dtdcheck" and not checked):  # the root: Dtd.prove's
+        told = first_al006(data, path)
+        return None if told == message else f"airlint: {told}"
+    expected = {
+        "dtdparse": f"DTD parse error: {message}",
+        "dtdcheck": f"DTD check error: {message}",
+        "parse": f"XML error: {message}",
+        "other": "Error loading xml file: Is a directory" if "Is a directory" in message else "?",
+    }[kind]
+    if len(dtd) == 1 and dtd[0].message.endswith(f"; xml-light: {expected}"):
+        return None
+    return f"airlint: {[f.message for f in dtd]}"
+
+
+def prove_all(prover: Path, airframes: Path, cases: list[tuple[bytes | None, str]]) -> list[object]:
+    paths, datas = [], []
+    for index, (dtd, body) in enumerate(cases):
+        name = f"d{index}.dtd" if dtd is not None else f"missing{index}.dtd"
+        if dtd is not None:
+            (airframes / name).write_bytes(dtd)
+        data = f'<!DOCTYPE airframe SYSTEM "{name}">\n{body}\n'.encode()
+        path = airframes / f"p{index}.xml"
+        path.write_bytes(data)
+        paths.append(path)
+        datas.append(data)
+    result = subprocess.run([str(prover), *map(str, paths)], capture_output=True, check=True)
+    lines = result.stdout.decode("utf-8", "replace").splitlines()
+    found: list[object] = []
+    for data, path, line in zip(datas, paths, lines):
+        why = pipeline_disagreement(data, path, line)
+        if why is not None:
+            found.append((data, line, why))
+    return found
+
+
+def test_the_crafted_dtd_cases_stop_the_build_as_xml_light_does(
+    prover: Path, tmp_path: Path
+) -> None:
+    airframes = whole_tree(tmp_path / "pprz")
+    (airframes / "folder.dtd").mkdir()
+    cases = [*PIPELINE_CASES]
+    assert prove_all(prover, airframes, cases) == []
+    data = b'<!DOCTYPE airframe SYSTEM ".">\n<airframe/>\n'  # "Is a directory", not missing
+    (airframes / "dot.xml").write_bytes(data)
+    result = subprocess.run([str(prover), str(airframes / "dot.xml")], capture_output=True)
+    line = result.stdout.decode().strip()
+    assert "Is a directory" in line
+    assert pipeline_disagreement(data, airframes / "dot.xml", line) is None
+
+
+def test_airframes_against_generated_dtds_stop_the_build_as_xml_light_does(
+    prover: Path, tmp_path: Path
+) -> None:
+    airframes = whole_tree(tmp_path / "pprz")
+    bodies = st.sampled_from(
+        [
+            '<airframe name="a"/>',
+            "<airframe><a/><b/></airframe>",
+            '<airframe><servo name="s"/><Define value="1"/></airframe>',
+            "<airframe>text<a/></airframe>",
+            "<airframe>\n<a>\n</airframe>",  # a syntax error after the DOCTYPE
+        ]
+    )
+
+    @settings(
+        max_examples=10,
+        deadline=None,
+        suppress_health_check=list(HealthCheck),
+        phases=[Phase.generate],
+    )
+    @given(st.lists(st.tuples(generated_dtds(), bodies), min_size=30, max_size=30))
+    def agree(batch: list[tuple[bytes | None, str]]) -> None:
+        assert prove_all(prover, airframes, batch) == []
+
+    agree()
