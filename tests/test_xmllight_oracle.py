@@ -767,3 +767,29 @@ def test_airframes_against_generated_dtds_stop_the_build_as_xml_light_does(
         assert prove_all(prover, airframes, batch) == []
 
     agree()
+
+
+@pytest.mark.slow  # thousands of variants: the full suite and CI run it
+@pytest.mark.parametrize("seed", [20261224, int(time.time())])
+def test_real_airframes_against_mutated_real_dtds_stop_the_build_as_xml_light_does(
+    prover: Path, tmp_path: Path, seed: int
+) -> None:
+    """The fixtures' airframes, now and then mutated, against their DTDs, mutated; the seed is
+    printed so that a failure can be replayed."""
+    print(f"airframe and DTD mutation seed: {seed}")
+    rng = random.Random(seed)
+    dtds = [path.read_bytes() for path in sorted((ROOT / "fixtures").rglob("*.dtd"))]
+    bodies = [
+        re.sub(r"<!DOCTYPE[^>]*>\n", "", path.read_text())
+        for path in sorted((ROOT / "fixtures" / "airframes").glob("AL006_*.xml"))
+    ]
+    airframes = whole_tree(tmp_path / "pprz")
+    for _ in range(4):
+        batch: list[tuple[bytes | None, str]] = []
+        for _ in range(250):
+            body = rng.choice(bodies)
+            if rng.random() < 0.3:  # a syntax error, or an element or attribute renamed
+                at = rng.randrange(len(body))
+                body = body[:at] + rng.choice(["<", "</x>", "x", '"', " q", ">"]) + body[at:]
+            batch.append((mutated_dtd(rng, rng.choice(dtds)), body))
+        assert prove_all(prover, airframes, batch) == [], f"seed {seed}"

@@ -28,10 +28,11 @@ MAX_DTD_BYTES = 4 * 1024 * 1024
 
 @functools.cache
 def _doctype_re() -> re.Pattern[bytes]:
+    string = rb"(?:\"(?:\\[\"\\]|[^\"])*\"|'(?:\\['\\]|[^'])*')"  # dq_string, q_string
     return re.compile(
         rb"<!DOCTYPE[ \t\r\n]*([A-Za-z_0-9:-]+)[ \t\r\n]*"
-        rb"(?:SYSTEM[ \t\r\n]*(\"[^\"]*\"|'[^']*')|PUBLIC[ \t\r\n]*(?:\"[^\"]*\"|'[^']*')[ \t\r\n]*"
-        rb"(\"[^\"]*\"|'[^']*')|(\[))"
+        rb"(?:SYSTEM[ \t\r\n]*(" + string + rb")|PUBLIC[ \t\r\n]*" + string + rb"[ \t\r\n]*"
+        rb"(" + string + rb")|(\[))"
     )
 
 
@@ -72,7 +73,9 @@ def doctype(document: Document) -> Doctype | None:
         return Doctype(root, None, begin, end, begin, end)
     literal = match.group(group)
     start = match.start(group) + 1
-    system = literal[1:-1].decode(document.encoding, "replace")
+    quote = literal[:1]
+    unescaped = re.sub(rb"\\([" + quote + rb"\\])", rb"\1", literal[1:-1])  # as xml-light reads it
+    system = unescaped.decode(document.encoding, "replace")
     return Doctype(root, system, begin, end, start, start + len(literal) - 2)
 
 
@@ -198,6 +201,7 @@ class DtdError:
 
 _IDENT = re.compile(rb"[A-Za-z_0-9:-]+")
 _BLANKS = re.compile(rb"[ \t\r]+")
+_SPACES = re.compile(rb"[ \t\r\n]+")
 _CONTENT_TOKEN = re.compile(rb"[()|,*+?>]|#PCDATA|[A-Za-z_0-9:-]+")
 _OCCURS = {b"?": "opt", b"*": "star", b"+": "plus"}
 _PARSE_MESSAGES = {
@@ -252,18 +256,16 @@ class _Reader:
         return False
 
     def ignore_spaces(self) -> None:
-        data = self.data
-        while self.at < len(data):
-            if data[self.at] == 0x0A:
-                self.match(self.at, self.at + 1)
-                self.newline()
-            elif data[self.at] in b" \t\r":
-                blanks = _BLANKS.match(data, self.at)
-                assert blanks is not None
-                self.match(self.at, blanks.end())
-            else:
-                break
-        self.match(self.at, self.at)
+        """Rule ``ignore_spaces``: blanks and line breaks, each break counted."""
+        blanks = _SPACES.match(self.data, self.at)
+        if blanks is not None:
+            end = blanks.end()
+            breaks = self.data.count(b"\n", self.at, end)
+            if breaks:
+                self.line += breaks
+                self.last = self.line_start = self.data.rindex(b"\n", self.at, end) + 1
+            self.at = end
+        self.start = self.at
 
     def dtd(self) -> None:
         """Rule ``dtd``: a DTD file, item after item to the end."""
@@ -596,9 +598,9 @@ def load_dtd(path: str) -> Dtd | DtdError | None:
     """Read the DTD at ``path`` as xml-light does, or say why it cannot be used; None when
     xml-light cannot open it (``File_not_found``: the build stops there).
 
-    xml-light opens any file; airlint opens only a regular file, without blocking (a FIFO) and
-    without reading more than :data:`MAX_DTD_BYTES` (``/dev/zero``), and reads a directory as
-    xml-light fails on it, with ``Is a directory``."""
+    xml-light opens any file; airlint opens only a regular file of at most
+    :data:`MAX_DTD_BYTES`, without blocking (should a FIFO take its place), and says of a
+    directory what xml-light fails with, ``Is a directory``."""
     try:
         status = os.stat(path)  # looked at before anything is opened
         if not stat.S_ISREG(status.st_mode):
@@ -615,9 +617,11 @@ def load_dtd(path: str) -> Dtd | DtdError | None:
         if loaded is None:
             with os.fdopen(descriptor, "rb", closefd=False) as file:
                 data = file.read(MAX_DTD_BYTES + 1)
+            if len(data) > MAX_DTD_BYTES:  # it grew since it was looked at
+                return _unread(path, status)
             if len(_loaded) >= 64:
                 _loaded.clear()
-            loaded = _loaded[key] = read_dtd(path, data[:MAX_DTD_BYTES])
+            loaded = _loaded[key] = read_dtd(path, data)
         return loaded
     except OSError as error:
         return DtdError(path, "read", error.strerror or str(error))

@@ -13,6 +13,7 @@ does not fit is skipped (the content model stays where it was), so that each cau
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 from airlint.source.dtd import AttributeDecl, Doctype, Dtd, ElementDecl, Particle
@@ -45,8 +46,6 @@ def prove(document: Document, dtd: Dtd, declared: Doctype) -> list[Rejection]:
     """Everything xml-light's prover rejects in ``document`` against ``dtd``."""
     prover = _Prover(document, dtd)
     root = document.root
-    if root is None:
-        return []
     name = declared.root.upper()
     if name not in dtd.elements:
         return [
@@ -59,10 +58,39 @@ def prove(document: Document, dtd: Dtd, declared: Doctype) -> list[Rejection]:
                 "",
             )
         ]
+    text = _text_first(document.data, declared.end)
+    if text is not None:  # xml-light proves its first node: a text, which the root cannot be
+        return [
+            Rejection(
+                text,
+                text + 1,
+                f"text comes before the root element <{declared.root}>",
+                "Unexpected PCData",
+                0,
+                "",
+            )
+        ]
+    if root is None:
+        return []
     state = _State(Particle("tag", name), "DOCTYPE", None)
     prover.child(state, root)
     prover.check_ids()
     return prover.found
+
+
+_SKIPPED = re.compile(rb"(?:[ \t\r\n]+|<!--.*?-->|<\?.*?\?>)*", re.DOTALL)
+
+
+def _text_first(data: bytes, at: int) -> int | None:
+    """Where the document's first node starts when it is text (or CDATA), not an element:
+    xml-light's lexer skips blanks, comments and processing instructions after the DOCTYPE."""
+    skipped = _SKIPPED.match(data, at)
+    begin = skipped.end() if skipped is not None else at
+    if begin >= len(data):
+        return None
+    if data[begin] != 0x3C or re.match(rb"<!\[[cC][dD][aA][tT][aA]\[", data[begin : begin + 9]):
+        return begin
+    return None
 
 
 class _State:

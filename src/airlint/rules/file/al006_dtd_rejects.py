@@ -24,12 +24,16 @@ class DtdRejects(Rule):
     text where only elements may come, attributes the DTD does not declare, required
     attributes that are missing, and values outside an enumeration or a ``#FIXED`` value.
     Each finding names the element or attribute, the DTD line that rules it out, and
-    xml-light's own message. xml-light's prover is greedy and compares names without regard
-    to case; where it and a strict validator (libxml2) disagree, airlint follows xml-light,
-    because that is what the build runs. A DTD that xml-light cannot use at all (it declares
-    entities, or names an element it never declares) is one finding at the DOCTYPE. An
-    internal subset (``<!DOCTYPE airframe [ ... ]>``) is proved too, as xml-light proves it,
-    with the airframe's own line numbers; one that xml-light's lexer cannot read is AL002's.
+    xml-light's own message; the one xml-light stops at is marked when a finding before it in
+    the file comes later in xml-light's order. xml-light's prover is greedy and compares names
+    without regard to case; where it and a strict validator (libxml2) disagree, airlint
+    follows xml-light, because that is what the build runs. The DTD is read by xml-light's own
+    DTD reader too: one it cannot use (a processing instruction, a byte order mark, an
+    ``<!ENTITY>``, a ``.`` in a name, an element named but never declared, ...) is one finding
+    at the DOCTYPE with xml-light's message and position, even when the file also has a
+    syntax error further on, since the build reads the DTD first. An internal subset
+    (``<!DOCTYPE airframe [ ... ]>``) is checked and proved too, with the airframe's own line
+    numbers; one that xml-light's lexer cannot read is AL002's.
 
     Why it matters: Paparazzi's generators read the airframe with ``ExtXml.parse_file``, which
     proves it against this DTD; the first rejection stops the build. The DTD changes with the

@@ -181,7 +181,8 @@ def dtd_proof(context: Context) -> DtdProof:
     """Find the DTD as xml-light does (relative to the airframe's folder), read it as
     xml-light does, and prove the file against it, in the build's order: xml-light reads the
     DTD as soon as it has read the DOCTYPE, so a missing or unusable DTD stops the build
-    before a syntax error further on, and a file with a syntax error is never proved."""
+    before a syntax error further on, and it proves the file's first node as soon as it has
+    read it, so a syntax error inside it comes first, one after it last."""
     declared = doctype(context.document)
     if declared is None:
         return DtdProof("none")
@@ -223,7 +224,9 @@ def syntax_error(context: Context) -> XmlLightError | None:
 def _proved(
     context: Context, dtd: Dtd, declared: Doctype, path: str, syntax: XmlLightError | None
 ) -> DtdProof:
-    if syntax is not None:  # xml-light stops at the file's syntax error, before it proves
+    # xml-light proves the first node as soon as it has read it: it stops before on a syntax
+    # error inside it, after on text or elements left after it ("End of file expected")
+    if syntax is not None and syntax.message != "End of file expected":
         return DtdProof("read", declared, path)
     from airlint.source.dtdprove import prove  # noqa: PLC0415 (only where a DTD is read)
 
