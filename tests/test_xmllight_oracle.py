@@ -1,7 +1,8 @@
-"""AL002 and AL006 agree with Paparazzi's own parser, xml-light 2.4, on what it rejects.
+"""AL002, AL006, AL007 and the DTD reader agree with Paparazzi's own parser, xml-light 2.4.
 
-The oracles are built from ``tests/xmllight_verdict.ml`` (the parser alone, DTD off) and
-``tests/xmllight_prove.ml`` (``Xml.parse_file``: the DTD the DOCTYPE names, proved) when the
+The oracles are built from ``tests/xmllight_verdict.ml`` (the parser alone, DTD off),
+``tests/xmllight_prove.ml`` (``Xml.parse_file``: the DTD the DOCTYPE names, proved) and
+``tests/xmllight_dtd.ml`` (``Dtd.parse_file`` and ``Dtd.check`` on a DTD) when the
 Debian packages ``libxml-light-ocaml-dev ocaml-nox ocaml-findlib`` are installed (``.ci/run``
 installs them where it can); otherwise these tests are skipped with a message. The verdicts
 recorded in ``test_recorded_verdicts`` are checked without them.

@@ -200,7 +200,6 @@ class DtdError:
 # -- xml-light's DTD reader (xml_lexer.mll's DTD rules, xml_parser.mly, Dtd.check) -------------
 
 _IDENT = re.compile(rb"[A-Za-z_0-9:-]+")
-_BLANKS = re.compile(rb"[ \t\r]+")
 _SPACES = re.compile(rb"[ \t\r\n]+")
 _CONTENT_TOKEN = re.compile(rb"[()|,*+?>]|#PCDATA|[A-Za-z_0-9:-]+")
 _OCCURS = {b"?": "opt", b"*": "star", b"+": "plus"}
@@ -268,22 +267,13 @@ class _Reader:
         self.start = self.at
 
     def dtd(self) -> None:
-        """Rule ``dtd``: a DTD file, item after item to the end."""
-        data = self.data
+        """Rule ``dtd``: a DTD file, item after item to the end (blanks and line breaks
+        between items are skipped as ``ignore_spaces`` skips them)."""
         while True:
-            if self.at >= len(data):
-                self.match(self.at, self.at)
+            self.ignore_spaces()
+            if self.at >= len(self.data):
                 return
-            if data[self.at] == 0x0A:
-                self.match(self.at, self.at + 1)
-                self.newline()
-            elif data[self.at] in b" \t\r":
-                blanks = _BLANKS.match(data, self.at)
-                assert blanks is not None
-                self.match(self.at, blanks.end())
-            else:
-                self.match(self.at, self.at)
-                self.dtd_item()
+            self.dtd_item()
 
     def dtd_intern(self) -> int:
         """Rule ``dtd_intern``: an internal subset, to its ``]`` (no blank skipped between
