@@ -685,6 +685,8 @@ def whole_tree(root: Path) -> Path:
 
 def pipeline_disagreement(data: bytes, path: Path, line: str) -> str | None:
     """How airlint's DTD findings differ from what ``Xml.parse_file`` raised first."""
+    if scan(data).problems and first_error(data) is None:
+        return None  # airlint's reading and xml-light's differ: AL002's, tested above
     report = lint_bytes(data, str(path), LintOptions(named=False))
     dtd = [f for f in report.findings if f.code in ("AL006", "AL007")]
     kind, _, message = line.partition("\t")[2].partition("\t")
