@@ -13,6 +13,7 @@ does not fit is skipped (the content model stays where it was), so that each cau
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 from airlint.source.dtd import AttributeDecl, Doctype, Dtd, ElementDecl, Particle
@@ -45,8 +46,6 @@ def prove(document: Document, dtd: Dtd, declared: Doctype) -> list[Rejection]:
     """Everything xml-light's prover rejects in ``document`` against ``dtd``."""
     prover = _Prover(document, dtd)
     root = document.root
-    if root is None:
-        return []
     name = declared.root.upper()
     if name not in dtd.elements:
         return [
@@ -59,10 +58,39 @@ def prove(document: Document, dtd: Dtd, declared: Doctype) -> list[Rejection]:
                 "",
             )
         ]
+    text = _text_first(document.data, declared.end)
+    if text is not None:  # xml-light proves its first node: a text, which the root cannot be
+        return [
+            Rejection(
+                text,
+                text + 1,
+                f"text comes before the root element <{declared.root}>",
+                "Unexpected PCData",
+                0,
+                "",
+            )
+        ]
+    if root is None:
+        return []
     state = _State(Particle("tag", name), "DOCTYPE", None)
     prover.child(state, root)
     prover.check_ids()
     return prover.found
+
+
+_SKIPPED = re.compile(rb"(?:[ \t\r\n]+|<!--.*?-->|<\?.*?\?>)*", re.DOTALL)
+
+
+def _text_first(data: bytes, at: int) -> int | None:
+    """Where the document's first node starts when it is text (or CDATA), not an element:
+    xml-light's lexer skips blanks, comments and processing instructions after the DOCTYPE."""
+    skipped = _SKIPPED.match(data, at)
+    begin = skipped.end() if skipped is not None else at
+    if begin >= len(data):
+        return None
+    if data[begin] != 0x3C or re.match(rb"<!\[[cC][dD][aA][tT][aA]\[", data[begin : begin + 9]):
+        return begin
+    return None
 
 
 class _State:
@@ -233,7 +261,11 @@ class _Prover:
         return None
 
     def check_ids(self) -> None:
-        for value, start, end, decl in self.idrefs:
+        """The IDREFs that match no ID, in the order of their values (xml-light walks a map)."""
+        first: dict[str, tuple[str, int, int, AttributeDecl]] = {}
+        for idref in self.idrefs:
+            first.setdefault(idref[0], idref)
+        for value, start, end, decl in (first[value] for value in sorted(first)):
             if value not in self.ids:
                 self.reject(
                     start,
@@ -311,6 +343,7 @@ def _missing(particle: Particle, has_children: bool) -> str | None:
     """xml-light's end-of-element check: None when what is left may be empty, else the name of
     the child it expects (``#PCDATA`` for text)."""
     name = [""]
+    filled = [has_children]  # xml-light gives a childless element an empty text, once
 
     def check(node: Particle) -> bool:
         kind = node.kind
@@ -318,7 +351,8 @@ def _missing(particle: Particle, has_children: bool) -> str | None:
             name[0] = node.label or node.name
             return False
         if kind == "pcdata":
-            if not has_children:
+            if not filled[0]:
+                filled[0] = True
                 return True
             name[0] = "#PCDATA"
             return False
