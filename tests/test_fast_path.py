@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 from airlint.rules.engine import lint_bytes
 from airlint.source.scanner import Document, scan
 from airlint.source.xmlcheck import first_error
+from airlint.source.xmllight import first_error as xml_light_error
 from tests.conftest import CORPUS, FIXTURES, corpus_files
 
 
@@ -80,6 +81,23 @@ def test_other_files_are_read_losslessly(data: bytes) -> None:
         assert not document.fast
 
 
+@pytest.mark.parametrize(
+    "data",
+    [
+        b"<airframe><a.b/></airframe>",  # XML names that xml-light does not read
+        b'<airframe a.b="1"/>',
+        b"<airframe>\n  <d\xc3\xa9f/>\n</airframe>",
+        b"<!DOCTYPE airframe>\n<airframe/>",  # DOCTYPEs that xml-light rejects
+        b'<!DOCTYPE airframe SYSTEM "a.dtd" []>\n<airframe/>',
+        b'<!DOCTYPE air.frame SYSTEM "a.dtd">\n<airframe/>',
+    ],
+)
+def test_well_formed_files_that_xml_light_rejects_are_read_losslessly(data: bytes) -> None:
+    assert first_error(data) is None
+    assert xml_light_error(data) is not None
+    assert not _same(data, "a.xml").fast
+
+
 @pytest.mark.slow  # whole-corpus or heavy: the full suite and CI run it
 def test_corpus_fast_and_lossless_agree() -> None:
     """Every well-formed file of the shared corpus: the same findings, positions included."""
@@ -102,7 +120,9 @@ _TEXT = st.lists(_PIECES, max_size=6).map(b"".join)
 @st.composite
 def near_xml(draw: st.DrawFn, depth: int = 0) -> bytes:
     """An element tree, mostly well-formed, with the bytes xml-light and expat read apart."""
-    name = draw(st.sampled_from([b"airframe", b"section", b"define", b"a:b"]))
+    name = draw(
+        st.sampled_from([b"airframe", b"section", b"define", b"a:b", b"a.b", b"1a", b"-a", b"a-1"])
+    )
     attributes = b"".join(
         draw(st.sampled_from([b" ", b"", b"\t", b"\n  "]))
         + key
@@ -113,7 +133,8 @@ def near_xml(draw: st.DrawFn, depth: int = 0) -> bytes:
         for key, quote in draw(
             st.lists(
                 st.tuples(
-                    st.sampled_from([b"name", b"value", b"x"]), st.sampled_from([b'"', b"'"])
+                    st.sampled_from([b"name", b"value", b"x", b"x.y", b"2", b"-x"]),
+                    st.sampled_from([b'"', b"'"]),
                 ),
                 max_size=3,
             )
@@ -142,6 +163,11 @@ _PROLOGS = st.sampled_from(
         b'<?xml version="1.0"?>\n',
         b'<?xml version="1.0" encoding="ISO-8859-1"?>\n',
         b'<!DOCTYPE airframe SYSTEM "airframe.dtd">\n',
+        b'<!DOCTYPE airframe PUBLIC "-//p" "airframe.dtd" >\n',
+        b"<!DOCTYPE airframe>\n",
+        b'<!DOCTYPE airframe SYSTEM "a.dtd" []>\n',
+        b'<!DOCTYPE air.frame SYSTEM "a.dtd">\n',
+        b"<!DOCTYPE airframe [<!-- c -->]>\n",
         b'<!DOCTYPE airframe [<!ENTITY x "y">]>\n',
         b"<!DOCTYPE airframe [<!ELEMENT airframe ANY>]>\n",
         b"<!-- c -->\n",
@@ -151,11 +177,13 @@ _PROLOGS = st.sampled_from(
 
 @given(st.tuples(_PROLOGS, near_xml(), _TEXT).map(b"".join))
 def test_the_fast_path_means_strictly_well_formed(data: bytes) -> None:
-    """AL001 trusts the fast builder's expat pass instead of parsing again: sound only if no
-    file it accepts is one that the strict pass rejects; and both builders read it alike."""
+    """AL001 trusts the fast builder's expat pass instead of parsing again, and AL002 trusts
+    that xml-light reads what it reads: sound only if no file it accepts is one that the
+    strict pass or xml-light rejects; and both builders read it alike."""
     document = scan(data)
     if document.fast:
         assert first_error(data) is None
+        assert xml_light_error(data) is None
     lossless = scan(data, lossless=True)
     assert _tree(document) == _tree(lossless)
     assert document.problems == lossless.problems

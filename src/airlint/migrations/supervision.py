@@ -524,7 +524,7 @@ class _Migration:
         if attribute is None:
             anchor = servo.element.attributes[-1] if servo.element.attributes else None
             q = anchor.quote.decode("ascii") if anchor else '"'
-            at = anchor.end if anchor else servo.element.start + 1 + len(servo.element.name)
+            at = anchor.end if anchor else servo.element.name_end
             self.edits.append(Edit(at, at, f" {field}={q}{value}{q}".encode("ascii")))
         elif attribute.value.strip() != value:
             self.edits.append(replace_value(self.document, attribute, value))

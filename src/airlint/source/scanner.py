@@ -29,13 +29,22 @@ TYPE_CHECKING = False
 if TYPE_CHECKING:
     from typing import NamedTuple, overload
 
-_NAME = rb"[A-Za-z_:][-A-Za-z0-9_:.]*"
+# xml-light's lexical rules, not XML's: a name is a run of ``identchar`` (letters, digits,
+# ``_``, ``:`` and ``-``, in any order, no ``.``); its blanks (``ignore_spaces``) are space,
+# tab, CR and LF, and only space and tab around ``=`` and after ``<`` or ``</``.
+_NAME = rb"[A-Za-z0-9_:-]+"
+_BLANKS = rb"[ \t\r\n]"
 # Attributes are separated by blanks, or follow a closing quote directly, as xml-light allows
 # (``value="0.08"unit="rad"``; strict XML rejects that, which AL001 reports).
-_ATTR_GAP = rb"""(?:\s+|(?<=["']))"""
+_ATTR_GAP = rb"""(?:""" + _BLANKS + rb"""+|(?<=["']))"""
 # A start tag whose quoted values hold no backslash: the common case, matched in one go.
 # Each repetition is deterministic, so a failing match costs linear time.
 _FAST_ATTR = _ATTR_GAP + _NAME + rb"""[ \t]*=[ \t]*(?:"[^"\\]*"|'[^'\\]*')"""
+# A quoted literal as xml-light's ``dq_string``/``q_string`` read it: a backslash escapes the
+# quote and itself (and is kept before any other byte).
+_LITERAL = rb"""(?:"(?:[^"\\]|\\["\\]|\\(?!["\\]))*"|'(?:[^'\\]|\\['\\]|\\(?!['\\]))*')"""
+_CDATA_OPEN = rb"<!\[[cC][dD][aA][tT][aA]\["  # xml-light reads the keyword in any case
+_DOCTYPE = rb"<!DOCTYPE(?:[^>\[\"']|" + _LITERAL + rb"|\[(?:[^\]\"']|" + _LITERAL + rb")*\])*>"
 
 
 @functools.cache
@@ -44,28 +53,30 @@ def _token_pattern() -> re.Pattern[bytes]:
     needs it only for what asks for tokens."""
     return re.compile(
         rb"(?P<text>[^<]+)"
-        rb"|(?P<start><" + _NAME + rb"(?:" + _FAST_ATTR + rb")*\s*/?>)"
-        rb"|(?P<end></" + _NAME + rb"\s*>)"
+        rb"|(?P<start><[ \t]*" + _NAME + rb"(?:" + _FAST_ATTR + rb")*" + _BLANKS + rb"*/?>)"
+        rb"|(?P<end><[ \t]*/[ \t]*" + _NAME + _BLANKS + rb"*>)"
         rb"|(?P<comment><!--.*?-->)"
-        rb"|(?P<cdata><!\[CDATA\[.*?\]\]>)"
+        rb"|(?P<cdata>" + _CDATA_OPEN + rb".*?\]\]>)"
         rb"|(?P<pi><\?.*?\?>)"
-        rb"|(?P<doctype><!DOCTYPE(?:[^>\[\"']|\"[^\"]*\"|'[^']*'|\[[^\]]*\])*>)"
-        rb"|(?P<slowtag><" + _NAME + rb")"
-        rb"|(?P<unterminated><!--.*|<!\[CDATA\[.*|<\?.*|<!DOCTYPE.*)"
+        rb"|(?P<doctype>" + _DOCTYPE + rb")"
+        rb"|(?P<slowtag><[ \t]*" + _NAME + rb")"
+        rb"|(?P<unterminated><!--.*|" + _CDATA_OPEN + rb".*|<\?.*|<!DOCTYPE.*)"
         rb"|(?P<stray><)",
         re.DOTALL,
     )
 
 
 _NAME_RE = re.compile(_NAME)
+_START_NAME_RE = re.compile(rb"<[ \t]*(" + _NAME + rb")")
 _PLAIN_ATTR_RE = re.compile(
     _ATTR_GAP + rb"""(""" + _NAME + rb""")[ \t]*=[ \t]*(?:"([^"\\]*)"|'([^'\\]*)')"""
 )
 _ATTR_HEAD_RE = re.compile(rb"(" + _ATTR_GAP + rb")(" + _NAME + rb")[ \t]*=[ \t]*([\"'])")
 _BARE_AMPERSAND_RE = re.compile(rb"&(?![A-Za-z0-9]+;|#[0-9]+;)")  # xml-light's entities
-_TAG_CLOSE_RE = re.compile(rb"\s*(/?)>")
-_END_NAME_RE = re.compile(rb"</(" + _NAME + rb")")
+_TAG_CLOSE_RE = re.compile(_BLANKS + rb"*(/?)>")
+_END_NAME_RE = re.compile(rb"<[ \t]*/[ \t]*(" + _NAME + rb")")
 _XML_DECL_ENCODING_RE = re.compile(rb"""^<\?xml[^>]*?encoding\s*=\s*["']([A-Za-z0-9._-]+)["']""")
+_BLANK_BYTES = b" \t\r\n"
 _BOM = b"\xef\xbb\xbf"
 _MARK_BYTES = 4096
 _CHARACTER_START_RE = re.compile(rb"[^\x80-\xbf]")  # any byte but a UTF-8 continuation byte
@@ -323,6 +334,15 @@ class Element:
         return self.document.table.ends[self.index]
 
     @property
+    def name_end(self) -> int:
+        """The offset just past the name in the start tag: xml-light allows blanks after
+        ``<`` (``< section``)."""
+        data, at = self.document.data, self.start + 1
+        while data[at : at + 1] in (b" ", b"\t"):
+            at += 1
+        return at + len(self.name)
+
+    @property
     def self_closing(self) -> bool:
         return bool(self.document.table.self_closing[self.index])
 
@@ -547,7 +567,7 @@ class Document(Source):
         if attributes is None:
             table = self.table
             data, end = self.data, table.ends[index]
-            name_end = table.starts[index] + 1 + len(table.names[table.name_ids[index]])
+            name_end = Element(self, index).name_end
             if self.fast and data.find(b"\\", name_end, end) < 0:
                 attributes = _plain_attributes(data, name_end, end, self.encoding)
             else:
@@ -578,8 +598,17 @@ def scan(data: bytes, lossless: bool = False) -> Document:
 
 # A start tag as xml-light reads it when no quoted value holds a backslash; the tag name is
 # matched at the position expat gives, so this only has to find the tag's end.
-_START_TAG_RE = re.compile(rb"<" + _NAME + rb"(?:" + _FAST_ATTR + rb")*\s*/?>")
-_DOCTYPE_RE = re.compile(rb"<!DOCTYPE(?:[^>\[\"']|\"[^\"]*\"|'[^']*'|\[[^\]]*\])*>")
+_START_TAG_RE = re.compile(rb"<" + _NAME + rb"(?:" + _FAST_ATTR + rb")*" + _BLANKS + rb"*/?>")
+# A DOCTYPE in the one form xml-light reads as expat does: a root name, SYSTEM with one
+# literal or PUBLIC with two, no internal subset, no backslash in the literals. xml-light
+# rejects ``<!DOCTYPE airframe>``, ``SYSTEM "a.dtd" [...]`` and a root name with a ``.``,
+# which expat accepts; any other DOCTYPE is left to the lossless builder.
+_PLAIN_LITERAL = rb"""(?:"[^"\\]*"|'[^'\\]*')"""
+_DOCTYPE_RE = re.compile(
+    rb"<!DOCTYPE" + _BLANKS + rb"*" + _NAME + _BLANKS + rb"*(?:SYSTEM" + _BLANKS + rb"*"
+    + _PLAIN_LITERAL + rb"|PUBLIC" + _BLANKS + rb"*" + _PLAIN_LITERAL + _BLANKS + rb"*"
+    + _PLAIN_LITERAL + rb")" + _BLANKS + rb"*>"
+)  # fmt: skip
 
 
 class _NotFast(Exception):
@@ -852,6 +881,7 @@ class _Builder:
         self.stack: list[int] = []  # the open elements' indices
         self.open_names: Counter[str] = Counter()  # names on the stack: O(1) end-tag matching
         self.broken_tag = False  # the last token was bytes that form no construct
+        self.sealed: list[str] = []  # the elements the last mismatched end tag closed
 
     def run(self, build: bool = True) -> None:
         """Tokenize the document and, with ``build``, build its tree and record its problems."""
@@ -867,9 +897,9 @@ class _Builder:
             end = match.end()
             if kind == "start":
                 if build:
-                    name = _NAME_RE.match(data, position + 1)
+                    name = _START_NAME_RE.match(data, position)
                     assert name is not None
-                    self.open(position, end, name.end(), data[end - 2] == 0x2F)
+                    self.open(position, end, name.span(1), data[end - 2] == 0x2F)
             elif kind == "slowtag":
                 name_end = match.end()
                 _, closing = _parse_tag_attributes(data, name_end, document)
@@ -882,7 +912,9 @@ class _Builder:
                     kind = "start"
                     end = closing[0]
                     if build:
-                        self.open(position, end, name_end, closing[1])
+                        name = _START_NAME_RE.match(data, position)
+                        assert name is not None
+                        self.open(position, end, name.span(1), closing[1])
             elif kind == "unterminated":
                 kind = "error"
                 if build:
@@ -907,15 +939,19 @@ class _Builder:
         if not build:
             return
         table = self.table
-        for index in reversed(self.stack):
-            table.seal(index)
+        if self.stack:  # one cause: the end of the file leaves them all open
+            for index in self.stack:
+                table.seal(index)
+            innermost = self.stack[-1]
             problem(
-                table.starts[index],
-                table.ends[index],
-                f"element <{self.name(index)}> is never closed",
+                table.starts[innermost],
+                table.ends[innermost],
+                f"element <{self.name(innermost)}> is never closed"
+                + self.around(self.stack[:-1], "nor is", "nor are"),
             )
         if not table.roots:
-            problem(0, min(length, 1), "no root element")
+            if not document.problems:  # else a consequence of the problems already found
+                problem(0, min(length, 1), "no root element")
         else:
             for extra in table.roots[1:]:
                 problem(table.starts[extra], table.ends[extra], "more than one root element")
@@ -932,8 +968,8 @@ class _Builder:
         if start == 0 and data.startswith(_BOM):
             start = len(_BOM)
         if not self.stack:
-            if data[start:end].strip():
-                offset = start + len(data[start:end]) - len(data[start:end].lstrip())
+            if data[start:end].strip(_BLANK_BYTES):
+                offset = start + len(data[start:end]) - len(data[start:end].lstrip(_BLANK_BYTES))
                 self.problem(offset, offset + 1, "text outside the root element")
             return
         greater = data.find(b">", start, end)
@@ -948,8 +984,9 @@ class _Builder:
     def name(self, index: int) -> str:
         return self.table.names[self.table.name_ids[index]]
 
-    def open(self, start: int, end: int, name_end: int, self_closing: bool) -> None:
-        name = self.document.data[start + 1 : name_end].decode("ascii")
+    def open(self, start: int, end: int, name_span: tuple[int, int], self_closing: bool) -> None:
+        """Open the element whose start tag spans ``[start, end)``, its name ``name_span``."""
+        name = self.document.data[name_span[0] : name_span[1]].decode("ascii")
         parent = self.stack[-1] if self.stack else -1
         index = self.table.open(name, start, end, parent, self_closing)
         if not self_closing:
@@ -962,6 +999,9 @@ class _Builder:
         name = head.group(1).decode("ascii")
         table, stack = self.table, self.stack
         if not self.open_names[name]:
+            if name in self.sealed:  # the end tag of an element an earlier one sealed: one cause
+                self.sealed.remove(name)
+                return
             if stack and self.name(stack[-1]).lower() == name.lower():
                 index = stack.pop()  # read as meant, so that one cause is one problem
                 self.open_names[self.name(index)] -= 1
@@ -972,15 +1012,28 @@ class _Builder:
                 return
             self.problem(start, end, f"end tag </{name}> matches no open element")
             return
+        sealed = []
         while stack:
             index = stack.pop()
             self.open_names[self.name(index)] -= 1
             if self.name(index) == name:
                 table.close(index, start, end)
-                return
+                break
             table.seal(index)
+            sealed.append(index)
+        if sealed:  # one cause, one problem: at the innermost element the end tag closes
+            self.sealed = [self.name(index) for index in sealed]
             self.problem(
-                table.starts[index],
-                table.ends[index],
-                f"element <{self.name(index)}> is closed by </{name}>",
+                table.starts[sealed[0]],
+                table.ends[sealed[0]],
+                f"element <{self.name(sealed[0])}> is closed by </{name}>"
+                + self.around(sealed[:0:-1], "as is", "as are"),
             )
+
+    def around(self, outer: list[int], one: str, many: str) -> str:
+        """``, as is the <a> around it``: the other elements (outermost first) that the same
+        cause leaves open, or nothing."""
+        if not outer:
+            return ""
+        names = ", ".join(f"<{self.name(index)}>" for index in outer)
+        return f", {one if len(outer) == 1 else many} the {names} around it"

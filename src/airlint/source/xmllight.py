@@ -43,7 +43,8 @@ DTD_MESSAGES = {
 class XmlLightError:
     """xml-light's first error. ``message`` is ``Xml.error_msg`` (or ``Dtd.parse_error_msg``
     when ``dtd``); ``line`` is ``Xml.line``; ``first``/``last`` are ``Xml.abs_range`` (byte
-    offsets) and ``line_start`` the offset ``Xml.range`` counts from."""
+    offsets) and ``line_start`` the offset ``Xml.range`` counts from; ``subset``: the error is
+    inside the DOCTYPE's internal subset."""
 
     message: str
     line: int
@@ -51,6 +52,7 @@ class XmlLightError:
     first: int
     last: int
     dtd: bool = False
+    subset: bool = False
 
     @property
     def range(self) -> tuple[int, int]:
@@ -96,6 +98,7 @@ class _Lexer:
         self.data = data
         self.at = self.start = self.last = self.line_start = 0
         self.line = 1
+        self.subset = False  # the lexer is inside the DOCTYPE's internal subset
 
     def match(self, start: int, end: int) -> None:
         self.start, self.at = start, end
@@ -350,8 +353,10 @@ class _Lexer:
                 self.ignore_spaces()
         elif data.startswith(b"[", self.at):
             self.match(self.at, self.at + 1)
+            self.subset = True
             self.ignore_spaces()
             self.dtd_intern()
+            self.subset = False
         else:
             raise self.dtd_fail()
         self.dtd_end(">", "InvalidDTDDecl")
@@ -553,6 +558,12 @@ def first_error(data: bytes) -> XmlLightError | None:
         else:
             message = (DTD_MESSAGES if raised.dtd else MESSAGES)[kind]
         return XmlLightError(
-            message, lexer.line, lexer.line_start, lexer.last, lexer.start, raised.dtd
+            message,
+            lexer.line,
+            lexer.line_start,
+            lexer.last,
+            lexer.start,
+            raised.dtd,
+            raised.dtd and lexer.subset,
         )
     return None

@@ -18,7 +18,9 @@ class UnreadableAirframe(Rule):
     what xml-light 2.4 rejects too: mismatched or unclosed tags, an end tag in another case, an
     unterminated tag or comment, a ``<`` that starts no tag, an unquoted attribute value, text
     outside the root element, a ``>`` in text (a stray ``/>``), and a ``&`` in text that starts
-    no entity, and a DOCTYPE internal subset that xml-light's lexer cannot read. The first
+    no entity, a tag or attribute name with a ``.`` (xml-light's names are letters, digits,
+    ``_``, ``:`` and ``-``, in any order), a DOCTYPE with no SYSTEM, PUBLIC or internal subset,
+    and an internal subset that xml-light's lexer cannot read. The first
     finding is xml-light's own error: its message (``Xml.error_msg``) and its position (line
     and character range, where xml-light puts them even when that is odd: after a stray text
     before the root it points into the root's start tag), then airlint's word for the cause.

@@ -55,11 +55,10 @@ def readability(context: Context) -> Readability:
     the causes after it keep airlint's position, as xml-light stops at the first.
     """
     document, data = context.document, context.document.data
-    if document.blank:
-        return Readability(
-            False,
-            [(0, len(data), _xml_light(context.shared(xml_light_error), "the file is empty"))],
-        )
+    if document.blank:  # at xml-light's position: the end of the file, past the blanks
+        error = context.shared(xml_light_error)
+        start = error.first if error is not None else 0
+        return Readability(False, [(start, len(data), _xml_light(error, "the file is empty"))])
     root = document.root
     # the fast path's expat pass read what xml-light reads: only other files are asked again
     error = context.shared(xml_light_error) if document.problems or not document.fast else None
@@ -81,7 +80,7 @@ def readability(context: Context) -> Readability:
             problems.append(
                 (
                     root.start,
-                    root.start + 1 + len(root.name),
+                    root.name_end,
                     f"the root element is <{root.name}>, not <airframe>",
                 )
             )
@@ -106,7 +105,7 @@ def _problems(
     if error is None:  # xml-light reads what the scanner does not: the scanner's word stands
         return [(p.start, p.end, p.message) for p in causes]
     first = causes[0] if causes else None
-    explanation = first.message if first is not None else _UNNAMED_CAUSE[error.dtd]
+    explanation = first.message if first is not None else _unnamed_cause(error)
     end = max(error.last, min(error.first + 1, len(document.data)))
     if first is not None and not error.first <= first.start < end:
         line, column = document.position(first.start)
@@ -132,10 +131,19 @@ def _xml_light(error: XmlLightError | None, explanation: str) -> str:
 
 
 _NO_AIRFRAME_START = "the file has no <airframe> start tag: this </airframe> closes nothing"
-_UNNAMED_CAUSE = {
-    False: "the file is not what xml-light reads",
-    True: "xml-light cannot read the DOCTYPE's internal subset",
-}
+
+
+def _unnamed_cause(error: XmlLightError) -> str:
+    """airlint's word for an error its own reading does not see: the DOCTYPE's."""
+    if not error.dtd:
+        return "the file is not what xml-light reads"
+    if error.subset:
+        return "xml-light cannot read the DOCTYPE's internal subset"
+    return (
+        'xml-light reads a DOCTYPE only as <!DOCTYPE root SYSTEM "file">, '
+        '<!DOCTYPE root PUBLIC "id" "file"> or <!DOCTYPE root [subset]>, '
+        "its root a name of letters, digits, '_', ':' and '-'"
+    )
 
 
 _ORPHAN_AIRFRAME_END = "end tag </airframe> matches no open element"
