@@ -55,6 +55,9 @@ CAUSES: list[tuple[bytes, bool]] = [
     (b"<airframe>\n<description>quad<description>\n</airframe>\n", False),
     (b" ", False),
     (b"  \n ", False),
+    # found by the differential test: a value that an escaped quote leaves open across a line
+    # break, which xml-light does not count
+    (b'<airframe a="x\\">\n<b c="1"/>\n<d e=1/></airframe>', False),
 ]
 
 
@@ -98,6 +101,7 @@ def test_names_keep_their_blanks_out() -> None:
         (b"<airframe><a><b></a></b></airframe>", ["element <b> is closed by </a>"]),
         (b"<airframe><a><b>", ["element <b> is never closed, nor are the <airframe>, <a>"]),
         (b'<airframe a.b="1"/>', ["start tag is not terminated properly"]),
+        (b'<airframe a.b="1">\n</airframe>', ["start tag is not terminated properly"]),
     ],
 )
 def test_one_cause_gives_one_finding(data: bytes, messages: list[str]) -> None:

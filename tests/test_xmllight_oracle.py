@@ -146,7 +146,11 @@ def verdicts(oracle: Path, paths: list[Path]) -> list[bool]:
     return [answer.accepted for answer in answers(oracle, paths)]
 
 
-_QUOTED_LINE_BREAK_RE = re.compile(rb"=[ \t]*(?:\"[^\"]*\n[^\"]*\"|'[^']*\n[^']*')")
+_DQ = rb'(?:[^"\\]|\\["\\]|\\(?!["\\]))*'  # xml-light's dq_string: \" and \\ escape
+_Q = rb"(?:[^'\\]|\\['\\]|\\(?!['\\]))*"
+_QUOTED_LINE_BREAK_RE = re.compile(
+    rb'=[ \t]*(?:"' + _DQ + rb"\n" + _DQ + rb"\"|'" + _Q + rb"\n" + _Q + rb"')"
+)
 
 
 def disagreement(data: bytes, answer: Answer) -> str | None:

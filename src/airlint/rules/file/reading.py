@@ -9,6 +9,7 @@ proves the file against it as xml-light does (AL006, AL007).
 from __future__ import annotations
 
 import os
+import re
 from dataclasses import dataclass, field, replace
 
 from airlint.model.includes import IncludeWalk, locate_home, walk_includes
@@ -63,7 +64,14 @@ def readability(context: Context) -> Readability:
         causes = document.problems
         if not any(element.name == "airframe" for element in document.roots):
             orphan = next((p for p in causes if p.message.startswith(_ORPHAN_AIRFRAME_END)), None)
-            if orphan is not None:  # one cause: the many roots and the stray end tag follow
+            broken = any(
+                _BROKEN_AIRFRAME_START.match(data, p.start) is not None
+                and p.message == _UNTERMINATED_TAG
+                for p in causes
+            )  # the start tag is there, unreadable: that is the cause
+            if broken:  # its </airframe> is then no cause of its own
+                causes = [p for p in causes if not p.message.startswith(_ORPHAN_AIRFRAME_END)]
+            elif orphan is not None:  # one cause: the roots and the end tag follow
                 causes = [replace(orphan, message=_NO_AIRFRAME_START)]
         problems = _problems(document, causes[:MAX_STRUCTURE_PROBLEMS], error)
         damaged = root is not None and root.name == "airframe"
@@ -144,6 +152,8 @@ def _unnamed_cause(error: XmlLightError) -> str:
 
 
 _ORPHAN_AIRFRAME_END = "end tag </airframe> matches no open element"
+_UNTERMINATED_TAG = "start tag is not terminated properly"
+_BROKEN_AIRFRAME_START = re.compile(rb"<[ \t]*airframe(?![A-Za-z0-9_:-])")
 
 
 def intact_sections(context: Context) -> list[tuple[int, int]]:
