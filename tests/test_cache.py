@@ -13,10 +13,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import airlint
 from airlint.cli import main
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import FileReport
+from airlint.rules.geometry import al202_thrust_coupling
 from airlint.run import runner
+from airlint.run.cache import code_modules
 from tests.conftest import FIXTURES, run_cli
 
 
@@ -213,3 +216,11 @@ def test_a_damaged_entry_is_ignored(
         entry.write_text("{not json")
     counted.clear()
     assert check(capsys, ".") == cold and len(counted) == 3
+
+
+def test_the_code_fingerprint_covers_every_module_of_airlint() -> None:
+    """A rule changed in a checkout (an editable install) invalidates its cached findings."""
+    package, modules = code_modules()
+    assert package == Path(airlint.__file__).resolve().parent
+    assert Path(al202_thrust_coupling.__file__).resolve() in modules
+    assert Path(airlint.__file__).resolve() in modules

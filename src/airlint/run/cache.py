@@ -267,10 +267,16 @@ def _secret_key(path: Path) -> bytes:
     return key
 
 
+def code_modules() -> tuple[Path, list[Path]]:
+    """The airlint package's folder and every module in it, whose findings a cache entry holds."""
+    package = Path(__file__).resolve().parents[1]  # airlint, not airlint.run
+    return package, sorted(package.rglob("*.py"))
+
+
 def _code_fingerprint() -> str:
-    package = Path(__file__).resolve().parent
+    package, modules = code_modules()
     digest = hashlib.sha256(__version__.encode())
-    for module in sorted(package.rglob("*.py")):
+    for module in modules:
         stat = module.stat()
         digest.update(f"{module.relative_to(package)}:{stat.st_size}:{stat.st_mtime_ns}".encode())
     return digest.hexdigest()
