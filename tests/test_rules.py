@@ -19,6 +19,7 @@ from airlint.findings import Finding, Severity
 from airlint.migrations.request import FixRequest
 from airlint.rules.base import RULES, LintOptions, load_all
 from airlint.rules.engine import lint_bytes
+from airlint.rules.file.reading import OTHER_DOCUMENTS
 from airlint.run.runner import Target, lint_target
 from tests.conftest import FIXTURES, GEOMETRIES
 
@@ -128,13 +129,37 @@ def test_seed_typo_without_geometry_warns_on_the_define() -> None:
     assert on_roll and "ROLL_COEF[5] = -72" in on_roll[0].message
 
 
-def test_named_non_airframe_is_reported_and_found_one_skipped(tmp_path: Path) -> None:
-    other = tmp_path / "conf.xml"
-    other.write_bytes(b"<conf><aircraft name='a'/></conf>\n")
-    named = lint_bytes(other.read_bytes(), str(other), LintOptions(named=True))
+@pytest.mark.parametrize("root", sorted(OTHER_DOCUMENTS))
+@pytest.mark.parametrize("named", [True, False])
+def test_another_paparazzi_document_is_skipped_named_or_found(root: str, named: bool) -> None:
+    data = f'<?xml version="1.0"?>\n<!-- a comment -->\n<{root} name="a">\n  <x/>\n</{root}>\n'
+    report = lint_bytes(data.encode(), "other.xml", LintOptions(named=named))
+    assert report.skipped and not report.findings
+
+
+@pytest.mark.parametrize(
+    "data",
+    [
+        b"<servos><servo name='M0' no='0' min='1000' neutral='1000' max='2000'/></servos>\n",
+        b"<airfrane name='typo'><section name='MIXING'/></airfrane>\n",
+        b"<Airframe name='case'/>\n",
+    ],
+)
+def test_a_named_file_with_another_root_is_a_broken_airframe(data: bytes) -> None:
+    named = lint_bytes(data, "x.xml", LintOptions(named=True))
     assert [f.code for f in named.findings] == ["AL002"] and not named.skipped
-    found = lint_bytes(other.read_bytes(), str(other), LintOptions(named=False))
+    assert "not <airframe>" in named.findings[0].message
+    found = lint_bytes(data, "x.xml", LintOptions(named=False))
     assert found.skipped and not found.findings
+
+
+def test_a_broken_paparazzi_document_is_reported_all_the_same() -> None:
+    """The root is evidence only in a file that can be read: a fragment of airframe without
+    its start tag, beginning with a section, is AL002."""
+    data = b"<section name='IMU'><define name='A' value='1'/></section>\n<servos/>\n</airframe>\n"
+    for named in (True, False):
+        report = lint_bytes(data, "x.xml", LintOptions(named=named))
+        assert [f.code for f in report.findings] == ["AL002"] and not report.skipped
 
 
 def test_symbolic_entries_resolve_from_the_section() -> None:

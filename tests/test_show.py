@@ -99,14 +99,14 @@ def test_corrected_seed_rows(capsys: pytest.CaptureFixture[str], corrected_seed:
 
 def test_typo_is_pointed_at(capsys: pytest.CaptureFixture[str]) -> None:
     status, out, _ = run_cli(capsys, "show", str(SEED))
-    assert status == 0  # warnings only
+    assert status == 1  # AL202 is an error: one exact repair
     rows = _rows(out)
     assert rows[5][9:11] == ["roll", "+144"]
     assert all(len(rows[i]) == 10 for i in range(5))  # other rows deviate within rounding
     assert [rows[i][8] for i in range(6)] == SEED_SPINS
     assert "ROLL_COEF[5] = 72 looks like a typo for -72" in out
     assert re.search(r"thrust\s+coupled: ROLL_COEF sums to 144", out)
-    assert "AL202 [warning]" in out and "AL109 [warning]" in out
+    assert "AL202 [error]" in out and "AL109 [warning]" in out
 
 
 def test_typo_against_declared_layout(capsys: pytest.CaptureFixture[str]) -> None:
@@ -291,7 +291,7 @@ def test_png_renders(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None
     _renderer_or_skip()
     target = tmp_path / "seed.png"
     status, _, err = run_cli(capsys, "show", str(SEED), "--png", str(target))
-    assert status == 0, err
+    assert status == 1, err  # the seed's AL202 error; the picture is written all the same
     width, height, distinct = _png_facts(target.read_bytes())
     assert (width, height) == (1600, 1280)
     assert distinct > 20  # not blank

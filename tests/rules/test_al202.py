@@ -7,9 +7,11 @@ from contextlib import redirect_stderr, redirect_stdout
 from pathlib import Path
 
 from airlint.cli import main
+from airlint.findings import Severity
+from airlint.rules.base import LintOptions
 from airlint.rules.engine import lint_bytes
 from tests.conftest import FIXTURES
-from tests.rules.mixing import QUAD_X, codes, findings
+from tests.rules.mixing import QUAD_X, airframe, codes, findings
 
 
 def test_a_sign_typo_names_its_repair() -> None:
@@ -17,12 +19,14 @@ def test_a_sign_typo_names_its_repair() -> None:
     assert codes(found) == ["AL202"]
     assert found[0].message.startswith("ROLL_COEF sums to 362, not 0")
     assert "ROLL_COEF[2] = -181" in found[0].message
+    assert found[0].severity is Severity.ERROR  # one exact repair: a rotor pushes the wrong way
 
 
 def test_a_three_row_table_of_an_off_centre_layout() -> None:
     found = findings([[173, -173, -173, 173], [200, 200, -133, -133], *QUAD_X[2:]])
     assert codes(found) == ["AL202"]
     assert "centroid off the CG" in found[0].message
+    assert found[0].severity is Severity.WARNING  # a real layout: the axis only couples
 
 
 def test_half_a_unit_per_motor_is_rounding() -> None:
@@ -50,6 +54,13 @@ def test_alternatives_are_all_named_and_not_fixed() -> None:
     found = [f for f in findings(columns) if f.code == "AL202"]
     assert "one of ROLL_COEF[1] = -256, ROLL_COEF[3] = -256" in found[0].message
     assert found[0].fix is None
+    assert found[0].severity is Severity.WARNING  # which rotor is wrong is not known
+
+
+def test_a_configured_severity_still_wins() -> None:
+    data = airframe([[181, -181, 181, 181], *QUAD_X[1:]])
+    found = lint_bytes(data, "t.xml", LintOptions(severities={"AL202": Severity.INFO})).findings
+    assert [f.severity for f in found if f.code == "AL202"] == [Severity.INFO]
 
 
 def test_fix_unsafe_repairs_the_seed_typo_without_a_geometry(tmp_path: Path) -> None:

@@ -90,7 +90,8 @@ class LintOptions:
     """What a lint run of one file knows besides its bytes."""
 
     geometry: Geometry | None = None
-    named: bool = True  # named on the command line: a non-airframe is reported, not skipped
+    named: bool = True  # named on the command line: a root that is not <airframe> is reported
+    # (AL002), unless it is one of Paparazzi's other documents (reading.OTHER_DOCUMENTS)
     severities: dict[str, Severity] = field(default_factory=dict)
     enabled: Callable[[str], bool] = lambda code: True
     normalization: str | None = None  # configured normalization (paparazzi, wiki, per-axis)

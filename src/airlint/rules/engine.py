@@ -15,6 +15,7 @@ from airlint.rules.base import (
     family_rules,
 )
 from airlint.rules.file import gate as file_rules
+from airlint.rules.file.reading import readability
 from airlint.source.scanner import Document, Source, scan
 
 TYPE_CHECKING = False
@@ -99,7 +100,8 @@ def lint_bytes(
     document = scan(data, lossless)
     context = Context(path, document, options)
     if not file_rules.check(context):
-        return _report(context, skipped=not options.named and not context.findings)
+        skip = not options.named or context.shared(readability).other
+        return _report(context, skipped=skip and not context.findings)
     for family in rules_to_run(options):
         if applies(family.name, context):
             for rule in family.rules():

@@ -14,8 +14,10 @@ if TYPE_CHECKING:
 class UnreadableAirframe(Rule):
     """The file is not an airframe that Paparazzi's parser can read.
 
-    What it does: reports an empty file, a file whose root element is not ``<airframe>``, and
-    what xml-light 2.4 rejects too: mismatched or unclosed tags, an end tag in another case, an
+    What it does: reports an empty file, a named file whose root element is not
+    ``<airframe>`` (a file whose root is one of Paparazzi's other documents, ``<conf>``,
+    ``<control_panel>``, ``<flight_plan>``, a calibration ``<section>`` and the like, is
+    skipped, named or found in a folder), and what xml-light 2.4 rejects too: mismatched or unclosed tags, an end tag in another case, an
     unterminated tag or comment, a ``<`` that starts no tag, an unquoted attribute value, text
     outside the root element, a ``>`` in text (a stray ``/>``), and a ``&`` in text that starts
     no entity, and a DOCTYPE internal subset that xml-light's lexer cannot read. The first

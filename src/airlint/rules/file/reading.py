@@ -40,11 +40,36 @@ MAX_STRUCTURE_PROBLEMS = 5
 class Readability:
     """Whether the other families may lint the file, and the AL002 findings ``(start, end,
     message)`` that say why not. ``damaged``: the file has structural errors but its root is
-    ``<airframe>``, so the other families lint what was read without ambiguity."""
+    ``<airframe>``, so the other families lint what was read without ambiguity. ``other``: the
+    file is another of Paparazzi's documents (:data:`OTHER_DOCUMENTS`), skipped even when named."""
 
     lint: bool
     problems: list[tuple[int, int, str]] = field(default_factory=list)
     damaged: bool = False
+    other: bool = False
+
+
+OTHER_DOCUMENTS = frozenset(
+    {
+        "autopilot",  # conf/autopilot: a state machine
+        "conf",  # conf.xml: the aircraft list (many are kept beside the airframes)
+        "control_panel",  # the ground station's programs and sessions
+        "fdm_config",  # a JSBSim aircraft model (conf/simulator/jsbsim)
+        "flight_plan",
+        "joystick",
+        "layout",  # a GCS layout (conf/gcs)
+        "module",  # conf/modules: a module's description
+        "procedure",  # a flight plan procedure
+        "protocol",  # messages.xml, abi.xml
+        "radio",
+        "section",  # a fragment to paste into an airframe (IMU calibrations)
+        "settings",
+        "telemetry",
+    }
+)
+"""The roots of Paparazzi's other XML documents: a well-formed file whose root is one of them
+is not an airframe, and is skipped and counted whether it was named or found in a folder (see
+docs/design/airframe-format.md §1.6). Any other root is a broken airframe when named (AL002)."""
 
 
 def readability(context: Context) -> Readability:
@@ -76,6 +101,8 @@ def readability(context: Context) -> Readability:
         return Readability(True, _problems(document, [], error))
     assert root is not None  # a document without problems has a root
     if root.name != "airframe":
+        if root.name in OTHER_DOCUMENTS:
+            return Readability(False, other=True)
         problems = []
         if context.options.named:
             problems.append(

@@ -24,6 +24,11 @@ class ThrustCoupling(Rule):
     and also of a 3-row table (the seed's method) for a layout whose rotor centroid is off the CG
     or whose spins do not balance; the thrust-decoupled 4-row model avoids it.
 
+    Severity: an error when exactly one single-entry change makes the table fit a layout
+    exactly: the evidence is then exact, one rotor pushes the wrong way on that axis, and the
+    aircraft flips on take-off. A warning otherwise (several repairs fit, none does, or a 3-row
+    table of a real layout: the axis only couples with thrust).
+
     Failing example (the seed's typo)::
 
         <define name="ROLL_COEF" value="{ 25, -25, 97, -97, 72, 72}"/>
@@ -58,7 +63,7 @@ class ThrustCoupling(Rule):
                     f"{name} sums to {column.total}, not 0: a {AXES[column.axis]} command "
                     "changes total thrust"
                 )
-                fix = None
+                fix, severity = None, None
                 mine = [r for r in relevant if r.column == column.axis]
                 if mine and len(relevant) == 1:
                     repair = mine[0]
@@ -66,6 +71,7 @@ class ThrustCoupling(Rule):
                     effect = "balance it and fit" if balanced else "make the table fit"
                     message += f"; {repair.text} would {effect} a layout exactly"
                     fix = repair_fix(context.document, judgement.columns, repair)
+                    severity = Severity.ERROR  # one entry is wrong, and which one is known
                 elif mine:
                     message += "; " + alternatives(relevant)
                 elif implied.consistent:
@@ -78,4 +84,6 @@ class ThrustCoupling(Rule):
                         f" (no single-entry repair was searched: the table has {count} motors, "
                         f"more than {MAX_REPAIR_MOTORS})"
                     )
-                context.report(cls, define.element.start, define.element.end, message, fix)
+                context.report(
+                    cls, define.element.start, define.element.end, message, fix, severity
+                )
