@@ -7,6 +7,7 @@
   types: [xml]
   files: airframes/
   require_serial: false
+  verbose: true  # warnings do not fail the commit: show them all the same
   minimum_pre_commit_version: "2.9.2"
 - id: airlint-fix
   name: airlint (fix)

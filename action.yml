@@ -1,5 +1,5 @@
-# A composite GitHub action: `uses: <this repository>@<commit>` installs airlint from the
-# repository at that commit (the runner checks it out into the action's folder) and runs
+# A composite GitHub action: `uses: <this repository>@v<version>` installs airlint from the
+# repository at that release tag (the runner checks it out into the action's folder) and runs
 # `airlint check`: findings become annotations, or a SARIF file for code scanning when `sarif`
 # names one. Linux and macOS runners. Documented in docs/ecosystem.md.
 name: airlint

@@ -1,6 +1,6 @@
 """The composite GitHub action (action.yml), its steps run in bash as a runner runs them.
 
-The runner would check the action out at the pinned commit into ``github.action_path``; here a
+The runner would check the action out at the pinned release tag into ``github.action_path``; here a
 copy of the project's package files stands for it. Expressions (``${{ inputs.X }}``,
 ``${{ github.action_path }}``) are replaced as the runner replaces them, and the runner's files
 (``GITHUB_PATH``, ``GITHUB_OUTPUT``, ``GITHUB_STEP_SUMMARY``) are temporary files. Installing
@@ -20,6 +20,7 @@ from typing import Any
 
 import pytest
 
+from airlint import __version__
 from tests.conftest import FIXTURES, ROOT
 
 yaml = pytest.importorskip("yaml")  # PyYAML comes with pre-commit, a test extra
@@ -116,12 +117,15 @@ def workspace(tmp_path: Path) -> Path:
 @pytest.mark.slow
 def test_the_action_annotates_and_writes_sarif(tmp_path: Path, workspace: Path) -> None:
     status, output, _ = _run_steps(tmp_path / "one", {"paths": "conf/airframes"}, workspace)
-    assert status == 0  # AL202 and AL109 are warnings
-    assert "::warning file=conf/airframes/hexa.xml,line=13" in output
+    assert status == 1  # the typo's AL202 is an error
+    assert "::error file=conf/airframes/hexa.xml,line=13" in output
+    assert "::warning file=conf/airframes/hexa.xml,line=5" in output  # AL109
 
-    status, output, _ = _run_steps(
-        tmp_path / "two", {"paths": "conf/airframes", "args": "--strict"}, workspace
-    )
+    arguments = {"paths": "conf/airframes", "args": "--ignore AL202"}
+    status, output, _ = _run_steps(tmp_path / "two", arguments, workspace)
+    assert status == 0 and "::warning file=conf/airframes/hexa.xml,line=5" in output
+    arguments["args"] += " --strict"
+    status, output, _ = _run_steps(tmp_path / "two-strict", arguments, workspace)
     assert status == 1
 
     status, _, outputs = _run_steps(
@@ -146,4 +150,4 @@ def test_the_documented_workflow_uses_the_action() -> None:
         step for workflow in workflows for job in workflow["jobs"].values() for step in job["steps"]
     ]
     uses = [step["uses"] for step in steps if "uses" in step]
-    assert any(re.fullmatch(r"[\w.-]+/airlint@[0-9a-f]{40}", use) for use in uses), uses
+    assert f"OWNER/airlint@v{__version__}" in uses, uses

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 from airlint import __version__, cli
 from airlint.fixes import engine
 from airlint.reporters import github
-from tests.conftest import FIXTURES, run_cli
+from tests.conftest import FIXTURES, GEOMETRIES, run_cli
 
 AIRFRAME = FIXTURES / "AL107_duplicate_define_fail.xml"
 NOT_AN_AIRFRAME = b'<?xml version="1.0"?>\n<flight_plan name="x"/>\n'
@@ -149,10 +149,13 @@ def test_fix_format(capsys: pytest.CaptureFixture[str], duplicate: Path) -> None
 
 def test_fix_fail_on_and_strict(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     source = FIXTURES / "seed_supervision_typo.xml"  # AL109 (warning) stays after fixing
+    geometry = str(GEOMETRIES / "seed_hexa.toml")  # AL204 fixes the typo, safely
     for argv, expected in (([], 0), (["--strict"], 1), (["--fail-on", "warning"], 1)):
         target = tmp_path / f"seed{len(argv)}.xml"
         shutil.copy(source, target)
-        status, _, _ = run_cli(capsys, "fix", "--isolated", *argv, str(target))
+        status, _, _ = run_cli(
+            capsys, "fix", "--isolated", "--geometry", geometry, *argv, str(target)
+        )
         assert status == expected, argv
 
 

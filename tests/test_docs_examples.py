@@ -29,6 +29,7 @@ from pathlib import Path
 
 import pytest
 
+from airlint import __version__
 from tests.conftest import ROOT
 
 DOCUMENTS = sorted([ROOT / "README.md", ROOT / "CONTRIBUTING.md", *(ROOT / "docs").glob("*.md")])
@@ -281,4 +282,4 @@ def test_no_document_promises_a_package_index_or_a_missing_tag(document: str) ->
     assert "airlint[render]" not in text or ".[render]" in text
     for config in _yaml_blocks(ROOT / document):
         for rev in re.findall(r"rev:\s*(\S+)", config):
-            assert re.fullmatch(r"[0-9a-f]{40}", rev), f"rev {rev} is no commit"
+            assert rev == f"v{__version__}", f"rev {rev} is not the release v{__version__}"

@@ -37,9 +37,11 @@ from airlint.reporters import FORMATS, get
 from airlint.reporters.result import RunResult
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import FileReport, lint_bytes
+from airlint.rules.file.reading import OTHER_DOCUMENTS
 from airlint.rules.suppressions import apply as apply_suppressions
 from airlint.source.scanner import scan
 from airlint.source.xmlcheck import first_error
+from airlint.source.xmllight import first_error as xml_light_error
 from tests.conftest import FIXTURES, ROOT, assert_only_inside_edits
 
 EXAMPLES = int(os.environ.get("AIRLINT_FUZZ_EXAMPLES", "150"))
@@ -274,7 +276,11 @@ def assert_findings_or_clear_error(data: bytes, report: FileReport) -> None:
     document = scan(data)
     root = document.root
     if not data.strip() or document.problems or root is None or root.name != "airframe":
-        assert "AL002" in codes
+        other = root is not None and root.name in OTHER_DOCUMENTS and not document.problems
+        if other and xml_light_error(data) is None:  # another Paparazzi document: skipped
+            assert report.skipped and not codes
+        else:
+            assert "AL002" in codes
         return
     if first_error(data) is not None:
         assert "AL001" in codes

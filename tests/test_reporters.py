@@ -13,6 +13,7 @@ from xml.etree import ElementTree
 
 import pytest
 
+from airlint import __version__
 from airlint.commands import check as check_command
 from airlint.findings import Finding, Severity
 from airlint.reporters import FORMATS, base, github, ruledoc
@@ -112,7 +113,8 @@ def test_sarif_meets_github_code_scanning(capsys: pytest.CaptureFixture[str]) ->
     assert log["version"] == "2.1.0" and log["$schema"]
     (run,) = log["runs"]
     driver = run["tool"]["driver"]
-    assert driver["name"] == "airlint" and driver["version"] and driver["informationUri"]
+    assert driver["name"] == "airlint" and driver["version"] == __version__
+    assert "informationUri" not in driver  # no project URL in the metadata, no index release
     rules = driver["rules"]
     assert [rule["id"] for rule in rules] == list(load_all())
     for rule in rules:

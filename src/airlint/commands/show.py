@@ -132,7 +132,7 @@ def _renderer() -> Any:
         return importlib.import_module("cairosvg")
     except (ImportError, OSError) as error:  # OSError: the cairo library itself is missing
         raise UsageError(
-            f"--png needs cairosvg and libcairo (pip install '.[render]' from a checkout, or 'airlint[render]'): {error}"
+            f"--png needs cairosvg and libcairo (pip install cairosvg, or pip install '.[render]' in a checkout of airlint): {error}"
         ) from None
 
 

@@ -131,8 +131,9 @@ def by_importance(findings: list[Finding]) -> list[Finding]:
     return sorted(findings, key=lambda f: (-f.severity, f.path, f.line, f.column, f.code))
 
 
-def information_uri() -> str:
-    """The project's home page from the installed metadata, else its package page."""
+def information_uri() -> str | None:
+    """The project's home page from the installed metadata, else None: airlint has no release
+    on a package index whose page could stand for it."""
     from importlib import metadata  # noqa: PLC0415 (30 ms to import; only SARIF needs it)
 
     try:
@@ -146,4 +147,4 @@ def information_uri() -> str:
                 return url.strip()
         if "Home-page" in meta:
             return str(meta["Home-page"])
-    return "https://pypi.org/project/airlint/"
+    return None

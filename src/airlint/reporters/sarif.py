@@ -105,16 +105,16 @@ def sarif_log(result: RunResult, root: str) -> dict[str, Any]:
         invocation["toolExecutionNotifications"] = [
             {"level": "error", "message": {"text": message}} for message in result.errors
         ]
+    driver: dict[str, Any] = {
+        "name": "airlint",
+        "version": __version__,
+        "semanticVersion": __version__,
+    }
+    home = information_uri()
+    if home is not None:  # SARIF allows none; a made-up one would mislead
+        driver["informationUri"] = home
     run = {
-        "tool": {
-            "driver": {
-                "name": "airlint",
-                "version": __version__,
-                "semanticVersion": __version__,
-                "informationUri": information_uri(),
-                "rules": rules,
-            }
-        },
+        "tool": {"driver": {**driver, "rules": rules}},
         "originalUriBaseIds": {SRCROOT: {"uri": Path(root).as_uri() + "/"}},
         "columnKind": "unicodeCodePoints",
         "invocations": [invocation],
