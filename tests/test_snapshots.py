@@ -42,9 +42,15 @@ def _cwd(folder: Path) -> Iterator[None]:
         os.chdir(before)
 
 
+def _token(path: Path) -> str:
+    """How a snapshot writes ``path``: ``PROJECT`` for the checkout, whatever its folder is
+    called, else the folder's name in capitals."""
+    return "PROJECT" if path == ROOT else path.name.upper()
+
+
 def _run(argv: list[str], *paths: Path) -> tuple[bytes, bytes, bytes]:
     """``airlint argv`` in-process: a header with its exit status, its stdout and its stderr,
-    as bytes (a fixture may be Latin-1), each of ``paths`` written as its name in capitals."""
+    as bytes (a fixture may be Latin-1), each of ``paths`` written as its :func:`_token`."""
     out = io.TextIOWrapper(io.BytesIO(), "utf-8", newline="")
     err = io.TextIOWrapper(io.BytesIO(), "utf-8", newline="")
     with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
@@ -54,7 +60,7 @@ def _run(argv: list[str], *paths: Path) -> tuple[bytes, bytes, bytes]:
         stream.flush()
         data = stream.buffer.getvalue()
         for path in paths:
-            data = data.replace(os.fsencode(path), path.name.upper().encode())
+            data = data.replace(os.fsencode(path), _token(path).encode())
         texts.append(data)
     return texts[0], texts[1], texts[2]
 
