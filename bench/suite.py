@@ -20,6 +20,7 @@ import platform
 import re
 import subprocess
 import sys
+import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -118,10 +119,12 @@ def readme_block(text: str) -> str:
 def measure(run: str) -> Measured:
     _, _, arguments = RUNS[run]
     env = {key: value for key, value in os.environ.items() if key != "PYTHONDONTWRITEBYTECODE"}
+    scratch = tempfile.mkdtemp(prefix="airlint-suite-")  # pytest's own, not shared with others
     load = os.getloadavg()[0]
     began = time.monotonic()
     done = subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *arguments],
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *arguments]
+        + ["--basetemp", os.path.join(scratch, "t")],
         cwd=ROOT,
         env=env,
         capture_output=True,
@@ -129,6 +132,7 @@ def measure(run: str) -> Measured:
         check=False,
     )
     seconds = time.monotonic() - began
+    subprocess.run(["rm", "-rf", scratch], check=False)
     summary = done.stdout.strip().splitlines()[-1] if done.stdout.strip() else ""
 
     def count(word: str) -> int:
