@@ -139,6 +139,8 @@ def measure(run: str) -> Measured:
         found = re.search(rf"(\d+) {word}", summary)
         return int(found.group(1)) if found else 0
 
+    if count("failed") or count("error"):
+        print(done.stdout[-4000:], file=sys.stderr)
     if not count("passed"):
         raise SystemExit(f"pytest reported no passed test: {summary!r}\n{done.stderr[-2000:]}")
     return Measured(
