@@ -123,8 +123,17 @@ def measure(run: str) -> Measured:
     load = os.getloadavg()[0]
     began = time.monotonic()
     done = subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", *arguments]
-        + ["--basetemp", os.path.join(scratch, "t")],
+        [
+            sys.executable,
+            "-m",
+            "pytest",
+            "-q",
+            "-p",
+            "no:cacheprovider",
+            *arguments,
+            "--basetemp",
+            os.path.join(scratch, "t"),
+        ],
         cwd=ROOT,
         env=env,
         capture_output=True,

@@ -139,15 +139,17 @@ def _suite_script() -> ModuleType:
 
 
 def test_the_readme_states_the_suite_as_the_script_measured_it() -> None:
-    """The test counts and times are bench/suite.py's lines, dated, for both runs."""
+    """The test counts and times are bench/suite.py's lines, dated: the fast loop's always,
+    the whole suite's once it was measured."""
     suite = _suite_script()
     block = suite.readme_block(README)
     runs = suite.parse(block)
-    assert set(runs) == {"full", "fast"}
+    assert "fast" in runs and set(runs) <= {"full", "fast"}
     assert suite.render(runs) == block
     for measured in runs.values():
         assert datetime.date.fromisoformat(measured.date) <= datetime.date.today()
-    assert runs["fast"].passed < runs["full"].passed  # the fast loop leaves the slow tests out
+    if "full" in runs:  # the fast loop leaves the slow tests out
+        assert runs["fast"].passed < runs["full"].passed
 
 
 def test_the_suite_script_reads_back_what_it_writes() -> None:

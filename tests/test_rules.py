@@ -137,6 +137,13 @@ def test_another_paparazzi_document_is_skipped_named_or_found(root: str, named: 
     assert report.skipped and not report.findings
 
 
+def test_the_documents_paparazzi_keeps_beside_airframes_are_known() -> None:
+    """Those the corpus's conf/airframes holds, and the other conf/ documents a user names."""
+    kept = {"conf", "control_panel", "section", "flight_plan", "settings", "telemetry", "module"}
+    assert kept <= OTHER_DOCUMENTS
+    assert not {"airframe", "servos", "commands", "firmware", "modules"} & OTHER_DOCUMENTS
+
+
 @pytest.mark.parametrize(
     "data",
     [
