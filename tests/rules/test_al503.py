@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import pytest
 
 from airlint.model.jsbsim import rotors
 from airlint.source.jsbsim import read_model
-from tests.conftest import FIXTURES
+from tests.conftest import FIXTURES, run_cli
 from tests.rules.crosscheck import lint
 
 MODELS = FIXTURES.parent / "conf" / "simulator" / "jsbsim" / "aircraft"
@@ -63,3 +66,21 @@ def test_names_whose_spelling_is_wrong_are_left_to_al501() -> None:
     path = FIXTURES / "AL503_nps_model_mismatch_pass.xml"
     codes = [f.code for f in lint_data(rotated.encode(), str(path), LintOptions()).findings]
     assert codes.count("AL501") == 1 and "AL503" not in codes
+
+
+def test_show_draws_the_model_s_rotors(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """``show`` draws each output's rotor in the model, red where AL503 says it is against the
+    table, and says so in its text."""
+    for fixture, against in (
+        ("AL503_rotated_names_fail.xml", 4),
+        ("AL503_nps_model_mismatch_pass.xml", 0),
+    ):
+        picture = tmp_path / f"{fixture}.svg"
+        status, out, _ = run_cli(capsys, "show", str(FIXTURES / fixture), "--svg", str(picture))
+        assert status in (0, 1)
+        drawn = picture.read_text()
+        squares = re.findall(r'<rect [^>]*fill-opacity="0.85" stroke="(#[0-9A-F]+)"', drawn)
+        assert len(squares) == 4
+        assert squares.count("#D00000") == against
+        assert "NPS's JSBSim model" in drawn
+        assert ("against the table" in out) == bool(against)

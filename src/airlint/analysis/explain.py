@@ -27,6 +27,7 @@ from airlint.math.conventions import AXES, ENTRY_TOLERANCE, PRESET_SCALE
 from airlint.math.layout import UPPER, Geometry
 from airlint.math.mixmath import Fit
 from airlint.model.airframe import Airframe
+from airlint.model.jsbsim import SimulatedOutput
 from airlint.model.mixing import ARRAY_NAMES, MixingTable
 from airlint.model.wiring import Wiring
 
@@ -67,6 +68,9 @@ class Explanation:
     servo_heading: str = "servo"  # "macro" for a preset alone: its motor macros, not servos
     pairs: tuple[tuple[int, int], ...] = ()  # coaxial pairs, as drawn
     misfit: str = ""  # why no layout of identical rotors gives the table, when none does
+    simulator: str = ""  # the JSBSim model NPS flies, when it was found and read
+    simulated: tuple[tuple[SimulatedOutput, bool], ...] = ()
+    """Each output NPS feeds, with its rotor in the model, and whether it is against the table."""
 
     @property
     def factors(self) -> bool:

@@ -22,10 +22,12 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-
-from lxml import etree
+from typing import TYPE_CHECKING
 
 from airlint.source.jsbsim import JsbsimModel, component_outputs
+
+if TYPE_CHECKING:
+    from lxml import etree
 
 METRES_PER_INCH = 0.0254
 THRUST_SHARE = 0.1
@@ -203,3 +205,49 @@ def rotors(model: JsbsimModel) -> list[ActuatorEffect] | None:
     if strongest <= 0:
         return []
     return [effect for effect in effects if effect.lift >= THRUST_SHARE * strongest]
+
+
+AXIS_SHARE = 0.1
+"""A rotor's roll or pitch moment below this share of the largest one's on that axis says
+nothing of its side (a rotor on the axis)."""
+
+
+@dataclass(frozen=True)
+class SimulatedOutput:
+    """What NPS does with output ``index``: the actuator ``name`` it writes, that actuator's
+    rotor in the model (None: it lifts nothing), and the signs of the rotor's roll, pitch and
+    yaw moments (0 where the model tells none), comparable with a table row's signs."""
+
+    index: int
+    name: str
+    effect: ActuatorEffect | None
+    signs: tuple[int, int, int] | None
+
+    def against(self, table: tuple[int, int, int]) -> bool:
+        """Whether the model's rotor rolls, pitches or yaws the other way than ``table``."""
+        if self.signs is None:
+            return True
+        return any(t and m and t != m for t, m in zip(table, self.signs))
+
+
+def simulated_outputs(lifting: list[ActuatorEffect], names: list[str]) -> list[SimulatedOutput]:
+    """Output ``i`` of ``names`` (the ACTUATOR_NAMES NPS reaches) against the model's rotors."""
+    by_name = {effect.name: effect for effect in lifting}
+    largest = [max((abs(e.moment[axis]) for e in lifting), default=0.0) for axis in (0, 1)]
+    outputs = []
+    for index, name in enumerate(names):
+        effect = by_name.get(name)
+        signs = None
+        if effect is not None:
+            roll, pitch, _ = effect.moment
+            signs = (
+                _sign(roll) if abs(roll) >= AXIS_SHARE * largest[0] else 0,
+                _sign(pitch) if abs(pitch) >= AXIS_SHARE * largest[1] else 0,
+                effect.spin or 0,
+            )
+        outputs.append(SimulatedOutput(index, name, effect, signs))
+    return outputs
+
+
+def _sign(value: float) -> int:
+    return (value > 0) - (value < 0)

@@ -68,6 +68,21 @@ class Diagram:
     notes: tuple[str, ...] = ()
     compared: bool = False  # a declared layout was compared: explain the marks
     misfit: str = ""  # the table fits no layout: said under the title, rotors marked
+    simulator: str = ""  # the JSBSim model NPS flies, whose rotors are drawn too
+    simulated: tuple[SimulatedRotor, ...] = ()
+
+
+@dataclass(frozen=True)
+class SimulatedRotor:
+    """Where NPS's model has the rotor output ``index`` drives (``x``, ``y`` in units of the
+    model's longest arm), its spin, and whether it is ``against`` the table's row."""
+
+    index: int
+    name: str
+    x: float
+    y: float
+    spin: int
+    against: bool
 
 
 GHOST_DISTANCE = 0.05
@@ -115,8 +130,30 @@ def diagram_of(name: str, explanation: Explanation) -> Diagram:
             f"Positions: declared ({explanation.declared_source}); spins and colours: the table."
         )
     notes = tuple(f"{label}: {text}" for label, text in explanation.facts if label == "note")
+    places = [out.effect.place for out, _ in explanation.simulated if out.effect is not None]
+    arm = max((math.hypot(*place) for place in places if place is not None), default=0.0)
+    simulated = tuple(
+        SimulatedRotor(
+            output.index,
+            output.name,
+            output.effect.place[0] / arm,
+            output.effect.place[1] / arm,
+            output.effect.spin or 0,
+            against,
+        )
+        for output, against in explanation.simulated
+        if output.effect is not None and output.effect.place is not None and arm > 0
+    )
     return Diagram(
-        name, " · ".join(parts), tuple(rotors), placement, notes, compared, explanation.misfit
+        name,
+        " · ".join(parts),
+        tuple(rotors),
+        placement,
+        notes,
+        compared,
+        explanation.misfit,
+        explanation.simulator if simulated else "",
+        simulated,
     )
 
 
@@ -279,6 +316,26 @@ def _rotor(site: tuple[Rotor, ...], radius: float) -> list[str]:
     return out
 
 
+def _simulated_rotor(rotor: SimulatedRotor, radius: float) -> list[str]:
+    """The model's rotor for one output: a small square with its spin arrow and the output's
+    index, red when it is against the table."""
+    half = max(7.0, radius * 0.32)
+    sx, sy = _screen(rotor.x, rotor.y)
+    reach = math.hypot(sx - CX, sy - CY)
+    if reach > 0:  # beside the table's rotor at that place, outward, so that both show
+        sx += (sx - CX) / reach * (radius + half + 8)
+        sy += (sy - CY) / reach * (radius + half + 8)
+    ink = MARK if rotor.against else GREY
+    out = [
+        f'<rect x="{_n(sx - half)}" y="{_n(sy - half)}" width="{_n(2 * half)}" '
+        f'height="{_n(2 * half)}" fill="#FFFFFF" fill-opacity="0.85" stroke="{ink}" '
+        f'stroke-width="{2.5 if rotor.against else 1.5}"/>'
+    ]
+    out += _spin_arrow(sx, sy, half * 0.75, rotor.spin, 1.2, head_scale=0.5)
+    out.append(_text(sx + half + 3, sy - half - 2, f"{rotor.index}: {rotor.name}", 10, fill=ink))
+    return out
+
+
 def _arrow(x0: float, y0: float, x1: float, y1: float) -> list[str]:
     length = math.hypot(x1 - x0, y1 - y0)
     ux, uy = (x1 - x0) / length, (y1 - y0) / length
@@ -392,6 +449,22 @@ def _legend(diagram: Diagram) -> list[str]:
             out.append(_text(x + 28, y + 14, "two rotors joined both ways:", 11))
             out.append(_text(x + 28, y + 28, "a swapped pair", 11))
             y += 28
+    if diagram.simulated:
+        y += 32
+        out.append(_text(x, y, "NPS's JSBSim model", 12, bold=True))
+        y += 18
+        out.append(_text(x, y, diagram.simulator[:34], 11))
+        y += 24
+        out.append(
+            f'<rect x="{_n(x + 2)}" y="{_n(y - 11)}" width="14" height="14" fill="#FFFFFF" '
+            f'stroke="{GREY}" stroke-width="1.5"/>'
+        )
+        out.append(_text(x + 28, y, "i: name, the model's rotor that", 11))
+        out.append(_text(x + 28, y + 14, "output i drives, beside where", 11))
+        out.append(_text(x + 28, y + 28, "the model has it (red: against", 11))
+        out.append(_text(x + 28, y + 42, "the table, AL503)", 11))
+        y += 28
+        y += 14
     notes, _ = _wrapped(x, y + 34, (diagram.placement, *diagram.notes))
     axes = _arrow(x + 10, 615, x + 10, 550) + _arrow(x + 10, 615, x + 75, 615)
     labels = [_text(x + 18, 560, "x forward (nose)", 11), _text(x + 82, 619, "y right", 11)]
@@ -436,6 +509,8 @@ def svg(diagram: Diagram) -> str:
             out.append(_text(gx, gy + 4, str(rotor.index), 11, "middle"))
     for site in sites:
         out += _rotor(site, radius)
+    for simulated in diagram.simulated:
+        out += _simulated_rotor(simulated, radius)
     out += _legend(diagram)
     out.append("</svg>")
     return "\n".join(out) + "\n"

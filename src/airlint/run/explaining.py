@@ -3,16 +3,24 @@ and linted as ``check`` would (with its sidecar geometry, if it has one)."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 from airlint.analysis import explain
 from airlint.analysis.explain import Explanation, explain_table
 from airlint.errors import UsageError
 from airlint.math.layout import Geometry
+from airlint.model.airframe import Airframe
+from airlint.model.jsbsim import SimulatedOutput, rotors, simulated_outputs
 from airlint.model.mixing import mixing_tables
+from airlint.model.nps import actuator_names, nps_define, without_mixing
+from airlint.model.wiring import Wiring
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import lint_bytes
+from airlint.rules.nps.al503_nps_model_mismatch import describe
+from airlint.rules.nps.shared import find_model, read_found
 from airlint.run.runner import Target, load_geometry_spec, read_target, sidecar_for
+from airlint.source.jsbsim import JsbsimModel
 
 
 def geometry_of(spec: str | None) -> Geometry | None:
@@ -68,4 +76,47 @@ def explain_file(
         if airframe.is_airframe:
             why = "no MOTOR_MIXING_ or SUPERVISION_ section"
         return name, [Explanation("", problem=why)]
-    return name, [explain_table(t, airframe, geometry, report.findings) for t in tables]
+    simulator, simulated = _simulated(shown, airframe, geometry)
+    explanations = [explain_table(t, airframe, geometry, report.findings) for t in tables]
+    if simulated:
+        fact = ("simulator", _simulator_fact(simulator, simulated))
+        explanations = [
+            replace(e, simulator=simulator, simulated=simulated, facts=[*e.facts, fact])
+            for e in explanations
+        ]
+    return name, explanations
+
+
+def _simulator_fact(model: str, simulated: tuple[tuple[SimulatedOutput, bool], ...]) -> str:
+    against = [output for output, wrong in simulated if wrong]
+    if not against:
+        return f"NPS flies model {model}: every output drives the model's rotor at its place"
+    listed = ", ".join(
+        f"output {output.index} -> {output.name} ("
+        + (describe(output.signs) if output.signs is not None else "no rotor")
+        + ")"
+        for output in against
+    )
+    return f"NPS flies model {model}, against the table: {listed} (AL503)"
+
+
+def _simulated(
+    path: str, airframe: Airframe, geometry: Geometry | None
+) -> tuple[str, tuple[tuple[SimulatedOutput, bool], ...]]:
+    """The JSBSim model NPS flies (found as AL503 finds it), and what each output NPS feeds
+    reaches in it, with whether that is against the table's row."""
+    model = read_found(find_model(path, airframe, None))
+    define = nps_define(airframe, "ACTUATOR_NAMES")
+    if not isinstance(model, JsbsimModel) or define is None or without_mixing(airframe):
+        return "", ()
+    lifting = rotors(model)
+    wiring = Wiring(airframe, geometry)
+    if not lifting or wiring.nb_motor is None:
+        return "", ()
+    names = [name.text for name in actuator_names(define)][: wiring.nb_motor]
+    shown = []
+    for output in simulated_outputs(lifting, names):
+        signs = wiring.motor_signs(output.index)
+        shown.append((output, signs is not None and output.against(signs)))
+    lookup = find_model(path, airframe, None)
+    return (lookup.name if lookup is not None else ""), tuple(shown)

@@ -13,8 +13,10 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from lxml import etree
+if TYPE_CHECKING:
+    from lxml import etree
 
 from airlint.source.reading import TooBig, read_regular
 
@@ -68,6 +70,8 @@ class JsbsimModel:
 
 
 def _parser() -> etree.XMLParser:
+    from lxml import etree  # noqa: PLC0415 (lxml, only when a model is read)
+
     return etree.XMLParser(
         resolve_entities=False,
         no_network=True,
@@ -111,6 +115,8 @@ def read_model(path: str) -> JsbsimModel:
     except OSError as error:
         raise ModelError(error.strerror or str(error)) from None
     try:
+        from lxml import etree  # noqa: PLC0415 (lxml, only when a model is read)
+
         root = etree.fromstring(data, _parser())
     except etree.XMLSyntaxError as error:
         raise ModelError(f"not well-formed XML: {error}") from None

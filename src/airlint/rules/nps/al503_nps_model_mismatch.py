@@ -3,19 +3,15 @@
 from __future__ import annotations
 
 from airlint.findings import Severity
-from airlint.model.jsbsim import ActuatorEffect, rotors
+from airlint.model.jsbsim import rotors, simulated_outputs
 from airlint.model.nps import actuator_names, nps_define, without_mixing
-from airlint.model.positions import Position, sign
+from airlint.model.positions import Position
 from airlint.model.wiring import parse_int
 from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.rules.indi.shared import indi_of
 from airlint.rules.nps.shared import lookup_of, model_of
 from airlint.rules.wiring.shared import wiring_of
 from airlint.source.jsbsim import JsbsimModel
-
-AXIS_SHARE = 0.1
-"""A model rotor's roll or pitch moment below this share of the largest one's on that axis
-says nothing of its side (a rotor on the axis)."""
 
 
 class NpsModelMismatch(Rule):
@@ -129,15 +125,14 @@ class NpsModelMismatch(Rule):
             return
         if without_mixing(context.airframe) or wiring.nb_motor is None:
             return
-        by_name = {effect.name: effect for effect in lifting}
-        largest = [max(abs(e.moment[axis]) for e in lifting) for axis in (0, 1)]
         spelled = wiring.namer.positions(name.text for name in reached)
+        outputs = simulated_outputs(lifting, [name.text for name in reached[: wiring.nb_motor]])
         wrong: list[str] = []
         first = None
-        for index, name in enumerate(reached[: wiring.nb_motor]):
-            signs = wiring.motor_signs(index)
-            table_position = wiring.motor_position(index)
-            if signs is None:
+        for output, name in zip(outputs, reached):
+            signs = wiring.motor_signs(output.index)
+            table_position = wiring.motor_position(output.index)
+            if signs is None or not output.against(signs):
                 continue
             named = spelled.get(name.text)
             if (
@@ -146,16 +141,12 @@ class NpsModelMismatch(Rule):
                 and named.contradicts(table_position)
             ):
                 continue  # the spelling already says so: AL501's finding
-            effect = by_name.get(name.text)
-            if effect is None:
-                wrong.append(f"[{index}] {name.text} drives no rotor of the model")
+            if output.signs is None:
+                wrong.append(f"[{output.index}] {name.text} drives no rotor of the model")
             else:
-                judged = _model_signs(effect, largest)
-                if not any(t and m and t != m for t, m in zip(signs, judged)):
-                    continue
                 wrong.append(
-                    f"[{index}] {name.text} is the model's {_describe(judged)} rotor, "
-                    f"output {index} the table's {_describe(signs)} one"
+                    f"[{output.index}] {name.text} is the model's {describe(output.signs)} rotor, "
+                    f"output {output.index} the table's {describe(signs)} one"
                 )
             first = first or name
         if first is None:
@@ -172,16 +163,8 @@ class NpsModelMismatch(Rule):
         )
 
 
-def _model_signs(effect: ActuatorEffect, largest: list[float]) -> tuple[int, int, int]:
-    roll, pitch, _ = effect.moment
-    return (
-        sign(roll) if abs(roll) >= AXIS_SHARE * largest[0] else 0,
-        sign(pitch) if abs(pitch) >= AXIS_SHARE * largest[1] else 0,
-        effect.spin or 0,
-    )
-
-
-def _describe(signs: tuple[int, int, int]) -> str:
+def describe(signs: tuple[int, int, int]) -> str:
+    """``front-left CW``: a place and a spin from roll, pitch and yaw signs."""
     place = Position(signs[1], -signs[0]).label
     spin = {1: " CCW", -1: " CW"}.get(signs[2], "")
     return place + spin

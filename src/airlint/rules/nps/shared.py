@@ -57,18 +57,24 @@ def model_path(home: str, name: str) -> str | None:
 
 def lookup_of(context: Context) -> ModelLookup | None:
     """Where the model the airframe names is; None when it names none it can be looked for by."""
-    define = model_define(context.airframe)
+    return find_model(context.path, context.airframe, context.options.paparazzi_home)
+
+
+def find_model(path: str, airframe: Airframe, configured: str | None) -> ModelLookup | None:
+    """Where the model that ``airframe`` at ``path`` names is, in its Paparazzi tree (found as
+    the DTD's and the includes' are); None when it names none it can be looked for by."""
+    define = model_define(airframe)
     if define is None:
         return None
     name = model_name(define)
     if name is None:
         return None
-    home = locate_home(context.path, context.options.paparazzi_home)
+    home = locate_home(path, configured)
     if home is None:
         return ModelLookup(define, name, None, False, False)
-    path = model_path(home.path, name)
-    found = path is not None and _is_model_file(path, os.path.join(home.path, *MODEL_FOLDER))
-    return ModelLookup(define, name, path, found, home.complete)
+    where = model_path(home.path, name)
+    found = where is not None and _is_model_file(where, os.path.join(home.path, *MODEL_FOLDER))
+    return ModelLookup(define, name, where, found, home.complete)
 
 
 def _is_model_file(path: str, folder: str) -> bool:
@@ -90,7 +96,12 @@ def _read(path: str, size: int, mtime: int) -> object:
 def model_of(context: Context) -> object:
     """The :class:`~airlint.source.jsbsim.JsbsimModel` the airframe names, its reading error
     (a string), or None when it names none or it is not there."""
-    lookup = context.shared(lookup_of)
+    return read_found(context.shared(lookup_of))
+
+
+def read_found(lookup: ModelLookup | None) -> object:
+    """The model ``lookup`` found (read once per process and file state), its reading error,
+    or None."""
     if lookup is None or not lookup.found or lookup.path is None:
         return None
     status = os.stat(lookup.path)
