@@ -259,15 +259,16 @@ def many_motors(count: int, typo: bool = True) -> bytes:
 
 @pytest.fixture
 def read_backs(monkeypatch: pytest.MonkeyPatch) -> list[int]:
-    """Record the motor count of every read-back the geometry rules compute."""
+    """Record the motor count of every implied layout (the read-back's, and each repair
+    candidate's) the geometry rules compute."""
     calls: list[int] = []
-    original = mixmath.read_back
+    original = mixmath.implied_layout
 
-    def counting(*args: Any, **kwargs: Any) -> mixmath.Readback:
+    def counting(*args: Any, **kwargs: Any) -> mixmath.ImpliedLayout:
         calls.append(len(args[0]))
         return original(*args, **kwargs)
 
-    monkeypatch.setattr(mixmath, "read_back", counting)
+    monkeypatch.setattr(mixmath, "implied_layout", counting)
     return calls
 
 

@@ -337,3 +337,53 @@ def test_hover_infeasible_when_all_rotors_on_one_side(layout: Layout, shift: flo
     reach = float(np.hypot(x, y).max())
     assert not mm.hover_feasible(x + shift * reach, y, spin)  # all ahead of the CG
     assert not mm.hover_feasible(x, y - shift * reach, spin)  # all left of the CG
+
+
+@PROPERTY
+@given(
+    st.integers(3, 10),
+    st.sampled_from(NORMALIZATIONS),
+    st.sampled_from(mm.MODELS),
+    st.floats(1e-9, 0.5),
+    st.integers(0, 2**32 - 1),
+)
+def test_a_stack_of_layouts_gives_each_layouts_exact_table(
+    n: int, normalization: str, model: str, spread: float, seed: int
+) -> None:
+    """The refinement's stacked tables are the tables one at a time, to the bit, and the stack is
+    refused exactly when one of its layouts has no mixer (nearly collinear with a small
+    spread, or a one-spin quad in 4dof)."""
+    rng = np.random.default_rng(seed)
+    base = rng.uniform(-1, 1, (2, n))
+    spins = rng.choice((-1, 1), n)
+    xs = base[0] + rng.normal(0, spread, (5, n))
+    ys = base[1] + rng.normal(0, spread, (5, n))
+    try:
+        singles = np.array(
+            [mm.exact_table(x, y, spins, normalization, 256, model) for x, y in zip(xs, ys)]
+        )
+    except mm.LayoutError:
+        with pytest.raises(mm.LayoutError):
+            mm.exact_tables(xs, ys, spins, normalization, 256, model)
+        return
+    np.testing.assert_array_equal(
+        mm.exact_tables(xs, ys, spins, normalization, 256, model), singles
+    )
+
+
+@PROPERTY
+@given(st.integers(3, 8), st.integers(0, 2**32 - 1))
+def test_best_errors_of_a_stack_are_each_tables_best_fit(n: int, seed: int) -> None:
+    """The repair search's stacked best fits are fits_for's, table by table, including layouts
+    without a mixer (None when no normalization and model has one)."""
+    rng = np.random.default_rng(seed)
+    xs, ys = rng.uniform(-1, 1, (6, n)), rng.uniform(-1, 1, (6, n))
+    xs[0, 1:] = xs[0, 0]  # collinear: no mixer
+    spins = rng.choice((-1, 1), (6, n))
+    tables = rng.integers(-256, 257, (6, n, 4)).astype(float)
+    expected = []
+    for table, x, y, spin in zip(tables, xs, ys, spins):
+        fits = mm.fits_for(mm.Table.from_array(table, 256), x, y, spin)
+        expected.append(fits[0].max_error if fits else None)
+    assert expected[0] is None
+    assert mm.best_errors(tables, xs, ys, spins, 256) == expected

@@ -32,6 +32,13 @@ print(sorted(m for m in sys.modules if m in sys.argv[2].split(',')))
 """
 
 
+def _numpy_loads() -> list[str]:
+    """The modules of NEVER that numpy imports itself (loaded to analyse a table)."""
+    code = f"import sys, numpy; print(*sorted(m for m in {NEVER!r} if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return out.stdout.split()
+
+
 def _loaded(airframe: Path) -> tuple[str, str]:
     out = subprocess.run(
         [sys.executable, "-c", SCRIPT, str(airframe), ",".join(NEVER)],
@@ -53,7 +60,8 @@ def _loaded(airframe: Path) -> tuple[str, str]:
 def test_one_file_loads_only_what_it_uses(tmp_path: Path, fixture: Path, families: str) -> None:
     airframe = tmp_path / fixture.name  # run outside any project: no pyproject.toml to read
     airframe.write_bytes(fixture.read_bytes())
-    assert _loaded(airframe) == (families, "[]")
+    allowed = _numpy_loads() if fixture == TABLE else []
+    assert _loaded(airframe) == (families, str(allowed))
 
 
 def test_a_paparazzi_dtd_is_read_without_lxml(tmp_path: Path) -> None:

@@ -17,7 +17,7 @@ from airlint.analysis.coaxial import (
     weaker_rotors,
 )
 from airlint.analysis.judgements import judge_implied
-from airlint.analysis.readback import read_back
+from airlint.analysis.readback import read_back, table_rows
 from airlint.analysis.repairs import alternatives
 from airlint.analysis.tables import yaw_subset
 from airlint.math.conventions import AXES, ENTRY_TOLERANCE, PRESET_SCALE
@@ -217,7 +217,6 @@ def _analyse(
     ``own`` is the layout the table was computed from (a preset's): its levels name the
     coaxial pairs."""
     from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
-    from airlint.math.linalg import Matrix  # noqa: PLC0415 (beside mixmath)
 
     count = len(columns[0])
     explanation.scale = scale
@@ -257,12 +256,12 @@ def _analyse(
             )
         elif relevant:
             facts.append(("note", f"no layout fits the table as written; {alternatives(relevant)}"))
-    actual = Matrix.from_columns([tuple(map(float, column)) for column in columns])
+    actual = table_rows(columns)
     if coaxial is not None:  # rotors with their own thrust factors explain the table
         points, spins, all_fits = coaxial.positions, coaxial.spins, coaxial.fits
         pairs, thrust = coaxial.pairs, coaxial.thrust
         hover_feasible = mixmath.hover_feasible(
-            points.column(0), points.column(1), spins, km=coaxial.torque
+            points[:, 0], points[:, 1], spins, km=coaxial.torque
         )
         for motor, factor in zip(explanation.motors, thrust):
             motor.thrust = factor

@@ -10,15 +10,13 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from airlint import records
-from airlint.math import linalg
 from airlint.math.conventions import ENTRY_TOLERANCE
-from airlint.math.linalg import Matrix
 
 TYPE_CHECKING = False
 if TYPE_CHECKING:
     from airlint.analysis.tables import Columns
     from airlint.math.layout import Geometry
-    from airlint.math.mixmath import Fit, Readback
+    from airlint.math.mixmath import Fit, FloatArray, Readback
 
 """A table agrees with a layout when every entry is within ±1 of the exact value."""
 
@@ -53,19 +51,25 @@ def best_fit(values: Sequence[Sequence[int]], scale: int, readback: Readback) ->
         for fit in uniform.fits:
             errors = errors_against(values, fit.expected)
             candidates.append(
-                mixmath.Fit(fit.normalization, fit.model, fit.expected, errors, abs(errors).max())
+                mixmath.Fit(
+                    fit.normalization, fit.model, fit.expected, errors, float(abs(errors).max())
+                )
             )
     return min(candidates, key=lambda fit: fit.max_error, default=None)
 
 
-def errors_against(values: Sequence[Sequence[int]], expected: Matrix) -> Matrix:
+def errors_against(values: Sequence[Sequence[int]], expected: FloatArray) -> FloatArray:
     """The table (columns) minus an n×4 ``expected`` table."""
-    return _as_rows(values) - expected
+    errors: FloatArray = table_rows(values) - expected
+    return errors
 
 
-def _as_rows(values: Sequence[Sequence[int]]) -> Matrix:
+def table_rows(values: Sequence[Sequence[int]]) -> FloatArray:
     """The n×4 table of the four columns, as floats."""
-    return Matrix.from_columns([tuple(map(float, column)) for column in values])
+    import numpy as np  # noqa: PLC0415 (the mixing math, only for a table)
+
+    rows: FloatArray = np.array(values, dtype=np.float64).T
+    return rows
 
 
 def uniform_thrust_fits(columns: Columns) -> bool:
@@ -108,7 +112,7 @@ class Comparison:
         best = min(
             self.fits,
             key=lambda fit: (
-                sum(abs(e) > ENTRY_TOLERANCE for row in fit.errors.rows for e in row),
+                int((abs(fit.errors) > ENTRY_TOLERANCE).sum()),
                 fit.max_error,
                 fit.model != natural,
             ),
@@ -126,11 +130,7 @@ class Comparison:
         ).columns
         count = columns.count
         self.wrong = [
-            [
-                index
-                for index in range(count)
-                if abs(best.errors.rows[index][column]) > ENTRY_TOLERANCE
-            ]
+            [index for index in range(count) if abs(best.errors[index, column]) > ENTRY_TOLERANCE]
             for column in range(4)
         ]
 
@@ -150,58 +150,62 @@ def refined(values: Sequence[Sequence[int]], scale: int, readback: Readback) -> 
     ``readback`` itself when it has no fit or the refinement does not improve it.
     """
 
+    import numpy as np  # noqa: PLC0415 (the mixing math, only for a table)
+
     from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
 
     if readback.rank < 3 or not readback.fits or len(values[0]) > REFINE_MAX_MOTORS:
         return readback
     start = readback.fits[0]
     normalization, model = start.normalization, start.model
-    actual = _as_rows(values)
+    actual = table_rows(values)
     spins = readback.spins
     count = actual.shape[0]
 
-    def residual(point: list[float]) -> list[float] | None:
+    def residual(point: FloatArray) -> FloatArray | None:
         try:
             table = mixmath.exact_table(
                 point[:count], point[count:], spins, normalization, scale, model
             )
         except ValueError:
             return None
-        return [
-            t - a for t_row, a_row in zip(table.rows, actual.rows) for t, a in zip(t_row, a_row)
-        ]
+        flat: FloatArray = (table - actual).reshape(-1)
+        return flat
 
-    point = [*readback.positions.column(0), *readback.positions.column(1)]
+    point = np.concatenate([readback.positions[:, 0], readback.positions[:, 1]])
     current = residual(point)
     if current is None:
         return readback
     damping = 1e-3
-    step = 1e-6 * (max(map(abs, point)) or 1.0)
+    step = 1e-6 * (float(np.abs(point).max()) or 1.0)
+    moves = np.eye(point.size) * step
     for _ in range(REFINE_ITERATIONS):
-        columns = []
-        for k in range(len(point)):
-            moved = list(point)
-            moved[k] += step
-            value = residual(moved)
-            if value is None:
-                return readback
-            columns.append([(v - c) / step for v, c in zip(value, current)])
-        normal = [[linalg.dot(a, b) for b in columns] for a in columns]
-        gradient = [-linalg.dot(a, current) for a in columns]
+        moved = point + moves  # row k: point with coordinate k moved by step
+        try:
+            tables = mixmath.exact_tables(
+                moved[:, :count], moved[:, count:], spins, normalization, scale, model
+            )
+            jacobian = ((tables - actual).reshape(point.size, -1) - current).T / step
+        except ValueError:  # some move has no mixer: tell which, one move at a time
+            columns = []
+            for k in range(point.size):
+                value = residual(moved[k])
+                if value is None:
+                    return readback
+                columns.append((value - current) / step)
+            jacobian = np.column_stack(columns)
+        normal = jacobian.T @ jacobian
+        gradient = jacobian.T @ current
         improved = False
         for _ in range(8):
-            damped = [
-                [v + damping * (row[k] + 1e-12) if j == k else v for j, v in enumerate(row)]
-                for k, row in enumerate(normal)
-            ]
-            delta = linalg.solve(damped, gradient)
-            moved = [p + d for p, d in zip(point, delta)]
-            trial = residual(moved)
-            if trial is not None and linalg.dot(trial, trial) < linalg.dot(current, current):
-                point, current, damping, improved = moved, trial, damping / 3, True
+            damped = normal + damping * np.diag(np.diag(normal) + 1e-12)
+            trial_point = point + np.linalg.solve(damped, -gradient)
+            trial = residual(trial_point)
+            if trial is not None and float(trial @ trial) < float(current @ current):
+                point, current, damping, improved = trial_point, trial, damping / 3, True
                 break
             damping *= 10
-        if not improved or max(map(abs, current)) <= ENTRY_TOLERANCE / 2:
+        if not improved or float(np.abs(current).max()) <= ENTRY_TOLERANCE / 2:
             break
     xs, ys = point[:count], point[count:]
     fits = mixmath.fits_for(mixmath.Table.from_array(actual, scale), xs, ys, spins)
@@ -209,7 +213,7 @@ def refined(values: Sequence[Sequence[int]], scale: int, readback: Readback) -> 
         return readback
     return records.replace(
         readback,
-        positions=Matrix.from_columns([xs, ys]),
+        positions=np.column_stack([xs, ys]),
         hover_feasible=mixmath.hover_feasible(xs, ys, spins),
         fits=fits,
     )

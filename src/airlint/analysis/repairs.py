@@ -16,7 +16,6 @@ import math
 from collections.abc import Sequence
 
 from airlint.findings import Fix
-from airlint.math import linalg
 from airlint.math.conventions import ENTRY_TOLERANCE
 from airlint.model.mixing import ARRAY_NAMES
 from airlint.records import field, record
@@ -66,32 +65,46 @@ def _candidates(values: Sequence[Sequence[int]], scale: int) -> list[tuple[int, 
     return found
 
 
-def _screened(candidate: list[list[int]]) -> bool:
-    """Whether the candidate's implied yaw torques are near enough to one magnitude to try."""
-    arr = linalg.Matrix.from_columns([tuple(map(float, column)) for column in candidate])
-    rpy = arr[:, :3]
-    if linalg.matrix_rank(rpy) < 3:
-        return False
-    uniform = len(set(candidate[3])) == 1
-    cols = arr if not uniform and linalg.matrix_rank(arr) == 4 else rpy
-    d = [abs(v) for v in linalg.pinv(cols).rows[2]]
-    low = min(d)
-    return low > 0 and max(d) / low <= _UNIFORMITY_SCREEN
+def _screened(
+    values: Sequence[Sequence[int]], candidates: list[tuple[int, int, int]]
+) -> list[bool]:
+    """Whether each candidate's implied yaw torques are near enough to one magnitude to try: a
+    candidate whose roll, pitch and yaw have rank < 3 is not. All candidates at once, as a stack
+    of tables."""
+    import numpy as np  # noqa: PLC0415 (the mixing math, only for a table)
+
+    count = len(candidates)
+    if not count:
+        return []
+    stack = np.repeat(np.array(values, dtype=np.float64).T[None], count, axis=0)
+    for k, (column, index, value) in enumerate(candidates):
+        stack[k, index, column] = value
+    rpy = stack[:, :, :3]
+    full = np.linalg.matrix_rank(rpy) >= 3
+    uniform = (stack[:, :, 3] == stack[:, :1, 3]).all(axis=1)
+    four = ~uniform & (np.linalg.matrix_rank(stack) == 4)
+    d = np.empty(stack.shape[:2])
+    if four.any():
+        d[four] = np.abs(np.linalg.pinv(stack[four])[:, 2])
+    if not four.all():
+        d[~four] = np.abs(np.linalg.pinv(rpy[~four])[:, 2])
+    low, high = d.min(axis=1), d.max(axis=1)
+    spread = np.divide(high, low, out=np.full(count, np.inf), where=low > 0)
+    return [bool(ok) for ok in full & (low > 0) & (spread <= _UNIFORMITY_SCREEN)]
 
 
 STACKED_DISTANCE = 0.05
 """Two rotors closer than this (in longest arms) are at one place."""
 
 
-def _stacked(readback: Readback) -> bool:
+def _stacked(positions: list[list[float]], spins: tuple[int, ...]) -> bool:
     """Whether two rotors of the same spin sit at one place: no vehicle stacks two rotors that
     turn the same way (coaxial pairs turn opposite ways), so such a repair is not a layout."""
-    positions = readback.positions.rows
     reach = max(math.hypot(x, y) for x, y in positions) or 1.0
     count = len(positions)
     for i in range(count):
         for j in range(i + 1, count):
-            if readback.spins[i] != readback.spins[j]:
+            if spins[i] != spins[j]:
                 continue
             gap = math.hypot(positions[i][0] - positions[j][0], positions[i][1] - positions[j][1])
             if gap < STACKED_DISTANCE * reach:
@@ -100,29 +113,46 @@ def _stacked(readback: Readback) -> bool:
 
 
 def search(values: Sequence[Sequence[int]], scale: int) -> list[Repair]:
-    """Every single-entry repair that makes the table fit a layout exactly, in column order."""
+    """Every single-entry repair that makes the table fit a layout exactly, in column order.
+
+    A candidate must pass the cheaper tests (the screen, a full rank, no stacked rotors) before
+    the costlier ones: the best fit of every survivor at once, then the hover."""
+    import numpy as np  # noqa: PLC0415 (the mixing math, only for a table)
+
     from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
 
-    repairs = []
-    for column, index, value in _candidates(values, scale):
+    candidates = _candidates(values, scale)
+    layouts = []  # the screened candidates with a full-rank layout and no stacked rotors
+    for (column, index, value), screened in zip(candidates, _screened(values, candidates)):
+        if not screened:
+            continue
         candidate = [list(c) for c in values]
         candidate[column][index] = value
-        if not _screened(candidate):
-            continue
         try:
-            readback = mixmath.read_back(
+            layout = mixmath.implied_layout(
                 candidate[0], candidate[1], candidate[2], candidate[3], scale
             )
         except ValueError:  # mixmath.LayoutError included
             continue
-        if (
-            readback.rank == 3
-            and readback.hover_feasible
-            and readback.fits
-            and readback.fits[0].max_error <= ENTRY_TOLERANCE
-            and not _stacked(readback)
-        ):
-            repairs.append(Repair(column, index, values[column][index], value, readback))
+        positions = layout.positions
+        full = layout.rank == 3 and np.isfinite(positions).all()
+        if full and not _stacked(positions.tolist(), layout.spins):
+            layouts.append((column, index, value, layout))
+    if not layouts:
+        return []
+    best = mixmath.best_errors(
+        np.array([layout.table.as_array() for *_, layout in layouts]),
+        np.array([layout.positions[:, 0] for *_, layout in layouts]),
+        np.array([layout.positions[:, 1] for *_, layout in layouts]),
+        np.array([layout.spins for *_, layout in layouts]),
+        scale,
+    )
+    repairs = []
+    for (column, index, value, layout), error in zip(layouts, best):
+        if error is None or error > ENTRY_TOLERANCE or not layout.hover_feasible():
+            continue
+        readback = layout.readback(True, layout.fits())
+        repairs.append(Repair(column, index, values[column][index], value, readback))
     return repairs
 
 

@@ -1,7 +1,7 @@
 """Motor-mixing math: effectiveness, pseudo-inverse, normalizations and read-back.
 
 Conventions (body frame FRD, spins seen from above): a rotor at ``(x, y)`` with spin ``d``
-(+1 CCW, -1 CW) makes roll ``-y``, pitch ``+x`` and yaw ``k*d`` per unit thrust. Pure Python (:mod:`airlint.math.linalg`), no I/O.
+(+1 CCW, -1 CW) makes roll ``-y``, pitch ``+x`` and yaw ``k*d`` per unit thrust. numpy, no I/O.
 
 Per-rotor factors (keyword arguments ``ct`` and ``km``, default 1 for every rotor; PX4's
 ``CA_ROTORn_CT`` and ``KM`` relative to a nominal rotor) weight the effectiveness matrix: rotor i's
@@ -13,21 +13,24 @@ about 0.7-0.85.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 
-from airlint.math import linalg
+import numpy as np
+
 from airlint.math.conventions import NORMALIZATIONS
-from airlint.math.linalg import Matrix, Vector
 from airlint.records import field, record
 
 TYPE_CHECKING = False
 if TYPE_CHECKING:
     from typing import Optional
 
+    import numpy.typing as npt
+
     from airlint.math.layout import Geometry
 
-    Values = Iterable[float]
-    """Per-rotor numbers: any iterable of floats."""
+    FloatArray = npt.NDArray[np.float64]
+    Values = npt.ArrayLike
+    """Per-rotor numbers: any sequence of floats."""
     OptionalValues = Optional[Values]
 
 
@@ -45,33 +48,31 @@ class LayoutError(ValueError):
     """The rotor layout has no usable mixer; the message says why."""
 
 
-def _floats(values: Values) -> tuple[float, ...]:
-    return tuple(map(float, values))
+def _floats(values: Values) -> FloatArray:
+    return np.asarray(values, dtype=np.float64).reshape(-1)
 
 
-def _arrays(
-    x: Values, y: Values, spin: Values
-) -> tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]:
+def _arrays(x: Values, y: Values, spin: Values) -> tuple[FloatArray, FloatArray, FloatArray]:
     xa, ya, da = _floats(x), _floats(y), _floats(spin)
-    if not len(xa) == len(ya) == len(da):
+    if not xa.size == ya.size == da.size:
         raise ValueError("x, y and spin must have the same length")
-    if not (all(map(math.isfinite, xa + ya)) and all(d != 0 and d == d for d in da)):
+    if not (np.isfinite(xa).all() and np.isfinite(ya).all() and (np.abs(da) > 0).all()):
         raise ValueError("positions must be finite and spins non-zero")
-    return xa, ya, tuple(1.0 if d > 0 else -1.0 for d in da)
+    return xa, ya, np.sign(da)
 
 
 MAX_FACTOR = 10.0
 """Largest accepted thrust or torque factor (and 1/MAX_FACTOR the smallest)."""
 
 
-def factors(n: int, values: OptionalValues, what: str = "factor") -> tuple[float, ...]:
+def factors(n: int, values: OptionalValues, what: str = "factor") -> FloatArray:
     """Per-rotor factors as ``n`` positive finite floats (ones for ``None``)."""
     if values is None:
-        return (1.0,) * n
+        return np.ones(n)
     f = _floats(values)
-    if len(f) != n:
-        raise ValueError(f"{what}s: {len(f)} values for {n} rotors")
-    if not all(math.isfinite(v) and v > 0 for v in f):
+    if f.size != n:
+        raise ValueError(f"{what}s: {f.size} values for {n} rotors")
+    if not (np.isfinite(f).all() and (f > 0).all()):
         raise ValueError(f"{what}s must be finite and positive")
     return f
 
@@ -90,38 +91,49 @@ def effectiveness(
     *,
     ct: OptionalValues = None,
     km: OptionalValues = None,
-) -> Matrix:
+) -> FloatArray:
     """The effectiveness matrix ``[-y; x; k*d]`` (3×n), with a row of ones for ``4dof``;
     each rotor's column times its thrust factor, its yaw entry also times its torque factor."""
     _check_model(model)
-    xa, ya, da = _arrays(x, y, spin)
-    n = len(xa)
-    rows = [tuple(-v for v in ya), xa, tuple(k * d for d in da)]
-    if model == "4dof":
-        rows.append((1.0,) * n)
+    return _effectiveness(*_arrays(x, y, spin), model, k, ct, km)
+
+
+def _effectiveness(
+    xa: FloatArray,
+    ya: FloatArray,
+    da: FloatArray,
+    model: str,
+    k: float,
+    ct: OptionalValues,
+    km: OptionalValues,
+) -> FloatArray:
+    """:func:`effectiveness` of checked arrays; of a stack of layouts when ``xa`` and ``ya`` are
+    K×n (one spin and factor per rotor for all)."""
+    rows = [-ya, xa, np.broadcast_to(k * da, xa.shape)]
+    a = np.stack([*rows, np.ones_like(xa)] if model == "4dof" else rows, axis=-2)
     if ct is None and km is None:
-        return Matrix.of(rows, n)
-    rows[2] = tuple(map(float.__mul__, rows[2], factors(n, km, "torque factor")))
-    thrust = factors(n, ct, "thrust factor")
-    return Matrix.of([tuple(map(float.__mul__, row, thrust)) for row in rows], n)
+        return a
+    a[..., 2, :] *= factors(xa.shape[-1], km, "torque factor")
+    weighted: FloatArray = a * factors(xa.shape[-1], ct, "thrust factor")
+    return weighted
 
 
-def _rows(matrix: Iterable[Iterable[float]]) -> list[tuple[float, ...]]:
-    if isinstance(matrix, Matrix):
-        return list(matrix.rows)
-    return [tuple(map(float, row)) for row in matrix]
-
-
-def rank_and_condition(matrix: Iterable[Iterable[float]]) -> tuple[int, float]:
+def rank_and_condition(matrix: npt.ArrayLike) -> tuple[int, float]:
     """Numerical rank and 2-norm condition number (``inf`` when rank-deficient)."""
-    rows = _rows(matrix)
-    if not rows or not rows[0]:
+    m = np.asarray(matrix, dtype=np.float64)
+    if m.size == 0:
         return 0, float("inf")
-    s = linalg.singular_values(rows)
-    rank = sum(1 for v in s if v > s[0] * _RANK_TOL) if s[0] > 0 else 0
-    if rank < len(s):
-        return rank, float("inf")
-    return rank, s[0] / s[-1]
+    rank, cond = _ranks_and_conditions(m)
+    return int(rank), float(cond)
+
+
+def _ranks_and_conditions(m: FloatArray) -> tuple[npt.NDArray[np.intp], FloatArray]:
+    """:func:`rank_and_condition` of a matrix or of a stack of matrices."""
+    s = np.linalg.svd(m, compute_uv=False)
+    top = s[..., 0]
+    rank = np.where(top > 0, np.sum(s > top[..., None] * _RANK_TOL, axis=-1), 0)
+    cond = np.divide(top, s[..., -1], out=np.full_like(top, np.inf), where=rank == s.shape[-1])
+    return rank, cond
 
 
 def check_layout(
@@ -140,26 +152,29 @@ def check_layout(
     """
     _check_model(model)
     xa, ya, da = _arrays(x, y, spin)
-    n, need = len(xa), (4 if model == "4dof" else 3)
+    _check(xa, ya, da, model, _effectiveness(xa, ya, da, model, YAW_RATIO, ct, km))
+
+
+def _check(xa: FloatArray, ya: FloatArray, da: FloatArray, model: str, a: FloatArray) -> None:
+    """:func:`check_layout` of checked arrays, ``a`` their effectiveness matrix."""
+    n, need = xa.size, (4 if model == "4dof" else 3)
     if n < 3:
         raise LayoutError(f"fewer than 3 rotors ({n})")
     if n < need:
         raise LayoutError(f"fewer than 4 rotors ({n})")
-    radius = [math.hypot(a, b) for a, b in zip(xa, ya)]
-    reach = max(radius)
+    radius = np.hypot(xa, ya)
+    reach = float(radius.max())
     on_cg = [i + 1 for i in range(n) if radius[i] <= reach * _RANK_TOL]
     cg_note = "".join(f"; rotor {i} is on the CG" for i in on_cg)
     if reach == 0:
         raise LayoutError("all rotors are on the CG")
-    prank, pcond = rank_and_condition([[v / reach for v in xa], [v / reach for v in ya], [1.0] * n])
+    prank, pcond = rank_and_condition(np.vstack([xa / reach, ya / reach, np.ones(n)]))
     if prank < 3:
         raise LayoutError(f"rotors are collinear{cg_note}")
-    a = effectiveness(xa, ya, da, model, ct=ct, km=km)
-    # row equilibration: scale-free condition
-    norms = [linalg.norm(row) for row in a.rows]
-    rank, cond = rank_and_condition([[v / d for v in row] for row, d in zip(a.rows, norms)])
+    a = a / np.linalg.norm(a, axis=1, keepdims=True)  # row equilibration: scale-free condition
+    rank, cond = rank_and_condition(a)
     if rank < need:
-        if model == "4dof" and all(d == da[0] for d in da):
+        if model == "4dof" and bool(np.all(da == da[0])):
             why = "all rotors spin the same way, so yaw cannot be separated from thrust"
         else:
             axes = "roll, pitch and thrust" if model == "4dof" else "roll and pitch"
@@ -173,6 +188,67 @@ def check_layout(
             )
 
 
+def _conditioned(xa: FloatArray, ya: FloatArray, a: FloatArray, need: int) -> npt.NDArray[np.bool_]:
+    """Which layouts of a stack (``xa``, ``ya``: K×n, ``a`` their K×rows×n effectiveness
+    matrices) :func:`check_layout` accepts."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        reach = np.hypot(xa, ya).max(axis=-1, keepdims=True)
+        unit = np.stack([xa / reach, ya / reach, np.ones_like(xa)], axis=-2)
+        prank, pcond = _ranks_and_conditions(np.nan_to_num(unit))
+        rank, cond = _ranks_and_conditions(
+            np.nan_to_num(a / np.linalg.norm(a, axis=-1, keepdims=True))
+        )
+    conditioned: npt.NDArray[np.bool_] = (
+        (reach[..., 0] > 0)
+        & (prank >= 3)
+        & (rank >= need)
+        & (pcond <= COND_LIMIT)
+        & (cond <= COND_LIMIT)
+    )
+    return conditioned
+
+
+def exact_tables(
+    xs: FloatArray, ys: FloatArray, spin: Values, normalization: str, scale: float, model: str
+) -> FloatArray:
+    """:func:`exact_table` of a stack of layouts of identical rotors (``xs``, ``ys``: K×n, one
+    spin per rotor for all), K×n×4, in one computation; :class:`LayoutError` if any of them has
+    none."""
+    _check_model(model)
+    xa, ya = np.asarray(xs, dtype=np.float64), np.asarray(ys, dtype=np.float64)
+    da = np.sign(_floats(spin))
+    a = _effectiveness(xa, ya, da, model, YAW_RATIO, None, None)
+    if xa.shape[-1] < a.shape[-2] or not _conditioned(xa, ya, a, a.shape[-2]).all():
+        raise LayoutError("a layout of the stack has no well-conditioned mixer")
+    b4 = np.asarray(np.linalg.pinv(a), dtype=np.float64)
+    return _normalized(b4, xa, ya, normalization, scale, model)
+
+
+def best_errors(
+    tables: FloatArray, xs: FloatArray, ys: FloatArray, spins: FloatArray, scale: float
+) -> list[float | None]:
+    """For a stack of tables (K×n×4) and layouts of identical rotors (``xs``, ``ys``, ``spins``:
+    K×n, finite), the max error of each table's best fit against its layout, as
+    ``fits_for(...)[0].max_error`` gives it; ``None`` where no normalization and model has a
+    mixer. One computation per model and normalization for the whole stack."""
+    xa, ya = np.asarray(xs, dtype=np.float64), np.asarray(ys, dtype=np.float64)
+    da = np.sign(np.asarray(spins, dtype=np.float64))
+    mixers = {}
+    for model in MODELS:
+        a = _effectiveness(xa, ya, da, model, YAW_RATIO, None, None)
+        usable = _conditioned(xa, ya, a, a.shape[-2]) & (xa.shape[-1] >= a.shape[-2])
+        mixers[model] = (np.asarray(np.linalg.pinv(a), dtype=np.float64), usable)
+    errors: list[list[float]] = [[] for _ in range(xa.shape[0])]
+    for normalization in NORMALIZATIONS:
+        for model in MODELS:
+            b4, usable = mixers[model]
+            expected, defined = _normalized_stack(b4, xa, ya, normalization, scale, model)
+            worst = np.abs(tables - expected).max(axis=(-2, -1))
+            for k in np.flatnonzero(usable & defined):
+                errors[k].append(float(worst[k]))
+    return [min(found, key=lambda e: round(e, 6)) if found else None for found in errors]
+
+
 def mixing_matrix(
     x: Values,
     y: Values,
@@ -182,35 +258,33 @@ def mixing_matrix(
     *,
     ct: OptionalValues = None,
     km: OptionalValues = None,
-) -> Matrix:
+) -> FloatArray:
     """``pinv`` of the (weighted) effectiveness matrix: n×3 (``3dof``) or n×4 (``4dof``)."""
+    _check_model(model)
     xa, ya, da = _arrays(x, y, spin)
-    check_layout(xa, ya, da, model, ct=ct, km=km)
-    return linalg.pinv(effectiveness(xa, ya, da, model, k, ct=ct, km=km))
+    a = _effectiveness(xa, ya, da, model, k, ct, km)
+    _check(
+        xa,
+        ya,
+        da,
+        model,
+        a if k == YAW_RATIO else _effectiveness(xa, ya, da, model, YAW_RATIO, ct, km),
+    )
+    return np.asarray(np.linalg.pinv(a), dtype=np.float64)
 
 
-def _half_away(v: float) -> float:
-    return (1.0 if v > 0 else -1.0 if v < 0 else 0.0) * math.floor(abs(v) + 0.5)
-
-
-def round_half_away(values: Values) -> Vector:
+def round_half_away(values: Values) -> FloatArray:
     """Round halves away from zero (octave's ``round``)."""
-    return Vector(_half_away(float(v)) for v in values)
+    v = np.asarray(values, dtype=np.float64)
+    rounded: FloatArray = np.sign(v) * np.floor(np.abs(v) + 0.5)
+    return rounded
 
 
-def _round(values: Matrix, normalization: str) -> Matrix:
-    op = (lambda v: float(round(v))) if normalization == "paparazzi" else _half_away
-    return Matrix.of([tuple(map(op, row)) for row in values.rows], values.shape[1])
-
-
-_CLEAN_FACTOR = 10.0**_CLEAN_DECIMALS
-
-
-def _clean(v: float) -> float:
-    """``v`` rounded to ``_CLEAN_DECIMALS`` decimals as numpy rounds (``rint(v * 1e9) / 1e9``,
-    halves to even), with -0.0 made 0.0."""
-    scaled = v * _CLEAN_FACTOR
-    return round(scaled) / _CLEAN_FACTOR if math.isfinite(scaled) else scaled / _CLEAN_FACTOR
+def _round(values: FloatArray, normalization: str) -> FloatArray:
+    if normalization == "paparazzi":
+        rounded: FloatArray = np.round(values)  # halves to even
+        return rounded
+    return round_half_away(values)
 
 
 def exact_table(
@@ -224,7 +298,7 @@ def exact_table(
     *,
     ct: OptionalValues = None,
     km: OptionalValues = None,
-) -> Matrix:
+) -> FloatArray:
     """The n×4 (roll, pitch, yaw, thrust) table before rounding (docs/design/mixing-math.md §3).
 
     Values are cleaned to 9 decimals so that floating noise does not decide rounding ties. With
@@ -233,49 +307,64 @@ def exact_table(
     """
     if normalization not in NORMALIZATIONS:
         raise ValueError(f"unknown normalization {normalization!r} ({', '.join(NORMALIZATIONS)})")
-    b4 = mixing_matrix(x, y, spin, model, k, ct=ct, km=km).rows
+    b4 = mixing_matrix(x, y, spin, model, k, ct=ct, km=km)
     return _normalized(b4, x, y, normalization, scale, model)
 
 
 def _normalized(
-    b4: Sequence[tuple[float, ...]],
+    b4: FloatArray,
     x: Values,
     y: Values,
     normalization: str,
     scale: float,
     model: str,
-) -> Matrix:
-    """:func:`exact_table` from the rows ``b4`` of the layout's mixing matrix."""
-    b = [row[:3] for row in b4]
-    if normalization == "wiki":
-        top = max(max(row) for row in b)
-        if top <= 0:
+) -> FloatArray:
+    """:func:`exact_table` from the layout's mixing matrix ``b4`` (n×rows, or a stack of them
+    with ``x`` and ``y`` K×n)."""
+    table, defined = _normalized_stack(b4, x, y, normalization, scale, model)
+    if not defined.all():
+        if normalization == "wiki":
             raise LayoutError("no positive coefficient: the wiki normalization is undefined")
-        rpy = [[v * scale / top for v in row] for row in b]
-    elif normalization == "per-axis":
-        peaks = [max(map(abs, col)) for col in zip(*b)]
-        rpy = [[v * scale / p for v, p in zip(row, peaks)] for row in b]
-    else:
-        xa, ya = _floats(x), _floats(y)  # checked by mixing_matrix
-        norms = [math.sqrt(b_ * b_ + a_ * a_) for a_, b_ in zip(xa, ya)]
-        floor = max(norms) * _RANK_TOL
-        levers = [
-            v / d if d > floor else 0.0 for a_, b_, d in zip(xa, ya, norms) for v in (-b_, a_)
-        ]
-        max_lever = max(levers)
-        if max_lever <= 0:
-            raise LayoutError("no rotor ahead of or left of the CG: paparazzi lever arm undefined")
-        rp = max(max(abs(row[0]), abs(row[1])) for row in b) / max_lever
-        yw = 2 * max(abs(row[2]) for row in b)
-        divisors = (rp, rp, yw)
-        rpy = [[scale * v / d for v, d in zip(row, divisors)] for row in b]
-    if model == "4dof":
-        column = [row[3] for row in b4]
-        mean = sum(column) / len(column)
-        thrust = [v * scale / mean for v in column]
-    else:
-        thrust = [float(scale)] * len(b)
-    return Matrix.of([tuple(map(_clean, (*row, t))) for row, t in zip(rpy, thrust)], 4)
+        raise LayoutError("no rotor ahead of or left of the CG: paparazzi lever arm undefined")
+    return table
+
+
+def _normalized_stack(
+    b4: FloatArray,
+    x: Values,
+    y: Values,
+    normalization: str,
+    scale: float,
+    model: str,
+) -> tuple[FloatArray, npt.NDArray[np.bool_]]:
+    """:func:`_normalized`, and whether the normalization is defined, layout by layout."""
+    b = b4[..., :3]
+    defined = np.ones(b.shape[:-2], dtype=bool)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if normalization == "wiki":
+            top = b.max(axis=(-2, -1), keepdims=True)
+            defined = top[..., 0, 0] > 0
+            rpy = b * scale / top
+        elif normalization == "per-axis":
+            rpy = b * scale / np.abs(b).max(axis=-2, keepdims=True)
+        else:
+            xa, ya = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+            arms = np.stack([-ya, xa], -2)
+            norms = np.hypot(arms[..., :1, :], arms[..., 1:, :])  # checked by mixing_matrix
+            floor = norms.max(axis=-1, keepdims=True) * _RANK_TOL
+            levers = arms / np.where(norms > floor, norms, np.inf)
+            max_lever = levers.max(axis=(-2, -1))[..., None, None]
+            defined = max_lever[..., 0, 0] > 0
+            rp = np.abs(b[..., :2]).max(axis=(-2, -1), keepdims=True) / max_lever
+            yw = 2 * np.abs(b[..., 2:]).max(axis=(-2, -1), keepdims=True)
+            rpy = scale * b / np.concatenate([rp, rp, yw], axis=-1)
+        if model == "4dof":
+            thrust = b4[..., 3:] * scale / b4[..., 3:].mean(axis=-2, keepdims=True)
+        else:
+            thrust = np.full((*b.shape[:-1], 1), float(scale))
+        table = np.concatenate([rpy, thrust], axis=-1)
+        cleaned = np.asarray(np.round(table, _CLEAN_DECIMALS) + 0.0, dtype=np.float64)  # no -0.0
+    return cleaned, np.asarray(defined, dtype=bool)
 
 
 @record(frozen=True)
@@ -297,15 +386,16 @@ class Table:
     def nb_motor(self) -> int:
         return len(self.roll)
 
-    def as_array(self) -> Matrix:
+    def as_array(self) -> FloatArray:
         """The n×4 table as floats."""
-        return Matrix.from_columns([tuple(map(float, c)) for c in self.columns], len(self.roll))
+        arr: FloatArray = np.array(self.columns, dtype=np.float64).reshape(4, -1).T
+        return arr
 
     @classmethod
-    def from_array(cls, table: Iterable[Iterable[float]], scale: int) -> Table:
+    def from_array(cls, table: npt.ArrayLike, scale: int) -> Table:
         """Build from n×4 rows of (already rounded) values."""
-        rows = _rows(table)
-        cols = [tuple(int(row[j]) for row in rows) for j in range(4)]
+        t = np.asarray(table, dtype=np.float64).reshape(-1, 4)
+        cols = [tuple(int(v) for v in t[:, j]) for j in range(4)]
         return cls(cols[0], cols[1], cols[2], cols[3], int(scale))
 
 
@@ -356,33 +446,28 @@ def geometry_factors(
     return ct, km
 
 
-def _nnls(m: Matrix, b: Sequence[float], tol: float = 1e-12) -> tuple[list[float], float]:
+def _nnls(m: FloatArray, b: FloatArray, tol: float = 1e-12) -> tuple[FloatArray, float]:
     """Lawson–Hanson non-negative least squares: ``argmin ||m t - b||, t >= 0``."""
     n = m.shape[1]
-    mt = m.columns
-    t = [0.0] * n
-    passive = [False] * n
+    t = np.zeros(n)
+    passive = np.zeros(n, dtype=bool)
     for _ in range(3 * n + 3):
-        r = [bi - fi for bi, fi in zip(b, linalg.matvec(m.rows, t))]
-        w = [linalg.dot(col, r) for col in mt]
-        if all(passive) or max(wi for wi, p in zip(w, passive) if not p) <= tol:
+        w = m.T @ (b - m @ t)
+        if passive.all() or w[~passive].max() <= tol:
             break
-        passive[max((i for i in range(n) if not passive[i]), key=w.__getitem__)] = True
+        passive[int(np.argmax(np.where(passive, -np.inf, w)))] = True
         while True:
-            chosen = [i for i in range(n) if passive[i]]
-            z = [0.0] * n
-            solution = linalg.lstsq(Matrix.from_columns([mt[i] for i in chosen]), b)
-            for i, v in zip(chosen, solution):
-                z[i] = v
-            if all(z[i] > tol for i in chosen):
+            z = np.zeros(n)
+            z[passive] = np.linalg.lstsq(m[:, passive], b, rcond=None)[0]
+            if np.all(z[passive] > tol):
                 t = z
                 break
-            alpha = min(t[i] / (t[i] - z[i]) for i in chosen if z[i] <= tol)
-            t = [ti + alpha * (zi - ti) for ti, zi in zip(t, z)]
-            passive = [p and ti > tol for p, ti in zip(passive, t)]
-            t = [ti if p else 0.0 for ti, p in zip(t, passive)]
-    residual = [fi - bi for fi, bi in zip(linalg.matvec(m.rows, t), b)]
-    return t, linalg.norm(residual)
+            bad = passive & (z <= tol)
+            alpha = float(np.min(t[bad] / (t[bad] - z[bad])))
+            t = t + alpha * (z - t)
+            passive &= t > tol
+            t[~passive] = 0.0
+    return t, float(np.linalg.norm(m @ t - b))
 
 
 HOVER_MIN_SHARE = 1e-3
@@ -405,15 +490,14 @@ def hover_feasible(
     """
     xa, ya, da = _arrays(x, y, spin)
     if km is not None:
-        da = tuple(map(float.__mul__, da, factors(len(xa), km, "torque factor")))
-    n = len(xa)
-    reach = max(map(math.hypot, xa, ya)) if n else 0.0
+        da = da * factors(xa.size, km, "torque factor")
+    n = xa.size
+    reach = float(np.hypot(xa, ya).max()) if n else 0.0
     if reach == 0:
-        return bool(n and any(d > 0 for d in da) and any(d < 0 for d in da))
-    m = Matrix.of([[-v / reach for v in ya], [v / reach for v in xa], da, [1.0] * n], n)
+        return bool(n and np.any(da > 0) and np.any(da < 0))
+    m = np.vstack([-ya / reach, xa / reach, da, np.ones(n)])
     floor = HOVER_MIN_SHARE / n
-    lifted = linalg.matvec(m.rows, [floor] * n)
-    target = [want - v for want, v in zip((0.0, 0.0, 0.0, 1.0), lifted)]
+    target = np.array([0.0, 0.0, 0.0, 1.0]) - m @ np.full(n, floor)
     _, residual = _nnls(m, target)
     return residual < 1e-7
 
@@ -424,8 +508,8 @@ class Fit:
 
     normalization: str
     model: str
-    expected: Matrix  # n×4 exact table at the table's SCALE
-    errors: Matrix  # n×4, table - expected
+    expected: FloatArray  # n×4 exact table at the table's SCALE
+    errors: FloatArray  # n×4, table - expected
     max_error: float
 
 
@@ -446,12 +530,12 @@ def fits_for(
     """
     actual = table.as_array()
     fits = []
-    mixers: dict[str, Sequence[tuple[float, ...]] | None] = {}  # one per model, not per fit
+    mixers: dict[str, FloatArray | None] = {}  # one per model, not per fit
     for normalization in NORMALIZATIONS:
         for model in MODELS:
             if model not in mixers:
                 try:
-                    mixers[model] = mixing_matrix(x, y, spin, model, k, ct=ct, km=km).rows
+                    mixers[model] = mixing_matrix(x, y, spin, model, k, ct=ct, km=km)
                 except LayoutError:
                     mixers[model] = None
             b4 = mixers[model]
@@ -464,7 +548,7 @@ def fits_for(
             if expected.shape != actual.shape:
                 raise ValueError("table and layout have different rotor counts")
             errors = actual - expected
-            fits.append(Fit(normalization, model, expected, errors, abs(errors).max()))
+            fits.append(Fit(normalization, model, expected, errors, float(np.abs(errors).max())))
     return sorted(fits, key=lambda f: round(f.max_error, 6))
 
 
@@ -479,7 +563,7 @@ class Readback:
     layout, spins snapped to ±1, best first.
     """
 
-    positions: Matrix
+    positions: FloatArray
     spins: tuple[int, ...]
     yaw_uniformity: float
     spin_sum: int
@@ -491,11 +575,14 @@ class Readback:
     fits: list[Fit] = field(default_factory=list)
 
 
-def _orth(m: Matrix) -> Matrix:
-    return linalg.orth(m, _RANK_TOL)
+def _orth(m: FloatArray) -> FloatArray:
+    """An orthonormal basis of the column space of ``m``, strongest direction first."""
+    u, sv, _ = np.linalg.svd(m, full_matrices=False)
+    basis: FloatArray = u[:, sv > sv[0] * _RANK_TOL]
+    return basis
 
 
-def _snap_rows(cols: Matrix, rows: Matrix, known: Matrix) -> Matrix:
+def _snap_rows(cols: FloatArray, rows: FloatArray, known: FloatArray) -> FloatArray:
     """Project implied position rows onto a space that contains the snapped known rows.
 
     A table's columns span the effectiveness rows ``(-y, x, d[, 1])``. After snapping ``d``
@@ -505,13 +592,14 @@ def _snap_rows(cols: Matrix, rows: Matrix, known: Matrix) -> Matrix:
     q = _orth(cols)
     v = _orth(q @ (q.T @ known))
     rest = _orth(q - v @ (v.T @ q))[:, : q.shape[1] - known.shape[1]]
-    basis = _orth(Matrix.from_columns([*rest.columns, *known.columns]))
-    return (basis @ (basis.T @ rows.T)).T
+    basis = _orth(np.column_stack([rest, known]))
+    snapped: FloatArray = (basis @ (basis.T @ rows.T)).T
+    return snapped
 
 
 def _arm_scale(
-    cols: Matrix,
-    shape: Matrix,
+    cols: FloatArray,
+    shape: FloatArray,
     spins: tuple[int, ...],
     model: str,
     *,
@@ -522,21 +610,89 @@ def _arm_scale(
     relative to the roll and pitch columns (columns ``B * (a, a, b)`` give a scale ``b / a``).
     """
     try:
-        b = mixing_matrix(shape.column(0), shape.column(1), spins, model, ct=ct, km=km).rows
+        b = mixing_matrix(shape[:, 0], shape[:, 1], spins, model, ct=ct, km=km)[:, :3]
     except LayoutError:
         return 1.0
-    c = cols.rows
-    a_rp = sum(ci[j] * bi[j] for ci, bi in zip(c, b) for j in (0, 1)) / sum(
-        bi[j] * bi[j] for bi in b for j in (0, 1)
-    )
-    a_y = linalg.dot([ci[2] for ci in c], [bi[2] for bi in b]) / sum(bi[2] * bi[2] for bi in b)
+    a_rp = float(np.sum(cols[:, :2] * b[:, :2]) / np.sum(b[:, :2] ** 2))
+    a_y = float(cols[:, 2] @ b[:, 2] / (b[:, 2] @ b[:, 2]))
     return a_y / a_rp if a_rp > 0 and a_y > 0 else 1.0
 
 
-def _unit_reach(points: list[list[float]]) -> list[list[float]]:
-    """Points divided by the largest distance from the origin."""
-    reach = max(math.hypot(x, y) for x, y in points)
-    return [[x / reach, y / reach] for x, y in points]
+def _unit_reach(points: FloatArray) -> FloatArray:
+    """Points (n×2) divided by the largest distance from the origin."""
+    unit: FloatArray = points / float(np.hypot(points[:, 0], points[:, 1]).max())
+    return unit
+
+
+@record(frozen=True)
+class ImpliedLayout:
+    """The layout a table implies, before it is judged (:func:`implied_layout`)."""
+
+    table: Table
+    rank: int
+    condition: float
+    uniform_thrust: bool
+    column_sums: tuple[int, int, int]
+    positions: FloatArray
+    spins: tuple[int, ...]
+    yaw_uniformity: float
+
+    def fits(self) -> list[Fit]:
+        """The table against this layout under every normalization and model, best first."""
+        if self.rank < 3:
+            return []
+        return fits_for(self.table, self.positions[:, 0], self.positions[:, 1], self.spins)
+
+    def hover_feasible(self) -> bool:
+        return self.rank >= 3 and hover_feasible(
+            self.positions[:, 0], self.positions[:, 1], self.spins
+        )
+
+    def readback(self, hover_feasible: bool, fits: list[Fit]) -> Readback:
+        """The read-back, with the hover and fits judged of this layout."""
+        return Readback(
+            positions=self.positions,
+            spins=self.spins,
+            yaw_uniformity=self.yaw_uniformity,
+            spin_sum=sum(self.spins),
+            column_sums=self.column_sums,
+            hover_feasible=hover_feasible,
+            rank=self.rank,
+            condition=self.condition,
+            uniform_thrust=self.uniform_thrust,
+            fits=fits,
+        )
+
+
+def implied_layout(
+    roll: Sequence[int],
+    pitch: Sequence[int],
+    yaw: Sequence[int],
+    thrust: Sequence[int],
+    scale: int,
+) -> ImpliedLayout:
+    """The positions and spins an integer table implies (see :func:`read_back`)."""
+    r, p, w, t = (tuple(int(v) for v in c) for c in (roll, pitch, yaw, thrust))
+    table = Table(r, p, w, t, int(scale))
+    arr = table.as_array()
+    rpy = arr[:, :3]
+    n = rpy.shape[0]
+    rank, cond = rank_and_condition(rpy)
+    uniform = bool(n) and len(set(table.thrust)) == 1
+    sums = (sum(table.roll), sum(table.pitch), sum(table.yaw))
+    if rank < 3:
+        spins = tuple((v > 0) - (v < 0) for v in table.yaw)
+        nowhere = np.full((n, 2), np.nan)
+        return ImpliedLayout(table, rank, cond, uniform, sums, nowhere, spins, float("nan"))
+    cols = arr if not uniform and rank_and_condition(arr)[0] == 4 else rpy
+    implied = np.asarray(np.linalg.pinv(cols), dtype=np.float64)
+    d = implied[2]
+    spins = tuple(1 if v > 0 else -1 for v in d)
+    known = [np.array(spins, dtype=np.float64)] + ([np.ones(n)] if cols is arr else [])
+    rows = _snap_rows(cols, implied[:2], np.column_stack(known))
+    shape = _unit_reach(np.column_stack([rows[1], -rows[0]]))
+    positions = shape * _arm_scale(cols, shape, spins, "4dof" if cols is arr else "3dof")
+    return ImpliedLayout(table, rank, cond, uniform, sums, positions, spins, _uniformity(d))
 
 
 def read_back(
@@ -551,49 +707,8 @@ def read_back(
     A table of rank < 3 does not raise: it returns its rank, NaN positions, the signs of its
     yaw column as spins, ``hover_feasible=False`` and no fits.
     """
-    r, p, w, t = (tuple(int(v) for v in c) for c in (roll, pitch, yaw, thrust))
-    table = Table(r, p, w, t, int(scale))
-    arr = table.as_array()
-    rpy = arr[:, :3]
-    n = rpy.shape[0]
-    rank, cond = rank_and_condition(rpy)
-    uniform = bool(n) and len(set(table.thrust)) == 1
-    sums = (sum(table.roll), sum(table.pitch), sum(table.yaw))
-    if rank < 3:
-        spins = tuple((v > 0) - (v < 0) for v in table.yaw)
-        return Readback(
-            Matrix.of([(math.nan, math.nan)] * n, 2),
-            spins,
-            float("nan"),
-            sum(spins),
-            sums,
-            False,
-            rank,
-            cond,
-            uniform,
-        )
-    cols = arr if not uniform and rank_and_condition(arr)[0] == 4 else rpy
-    implied = linalg.pinv(cols)
-    d = implied.rows[2]
-    spins = tuple(1 if v > 0 else -1 for v in d)
-    known = [tuple(map(float, spins))] + ([(1.0,) * n] if cols is arr else [])
-    rows = _snap_rows(cols, implied[:2], Matrix.from_columns(known))
-    shape = Matrix.of(_unit_reach([[y, -x] for x, y in zip(*rows.rows)]), 2)
-    positions = shape * _arm_scale(cols, shape, spins, "4dof" if cols is arr else "3dof")
-    uniformity = _uniformity(d)
-    xs, ys = positions.column(0), positions.column(1)
-    return Readback(
-        positions=positions,
-        spins=spins,
-        yaw_uniformity=uniformity,
-        spin_sum=sum(spins),
-        column_sums=sums,
-        hover_feasible=hover_feasible(xs, ys, spins),
-        rank=rank,
-        condition=cond,
-        uniform_thrust=uniform,
-        fits=fits_for(table, xs, ys, spins),
-    )
+    layout = implied_layout(roll, pitch, yaw, thrust, scale)
+    return layout.readback(layout.hover_feasible(), layout.fits())
 
 
 FACTOR_TOLERANCE = 0.03
@@ -632,7 +747,7 @@ class ImpliedRotors:
     """
 
     separable: bool
-    positions: Matrix
+    positions: FloatArray
     spins: tuple[int, ...]
     thrust: tuple[float, ...]
     torque: tuple[float, ...]
@@ -690,10 +805,10 @@ def implied_rotors(
     if rank_and_condition(rpy)[0] < 3:
         return None
     separable = len(set(table.thrust)) > 1 and rank_and_condition(arr)[0] == 4
-    implied = linalg.pinv(arr if separable else rpy).rows
+    implied = np.linalg.pinv(arr if separable else rpy).tolist()
     if separable and not all(v > 0 for v in implied[3]):
         separable = False
-        implied = linalg.pinv(rpy).rows
+        implied = np.linalg.pinv(rpy).tolist()
     spins = tuple(1 if v > 0 else -1 for v in implied[2])
     arms = [(y, -x) for x, y in zip(implied[0], implied[1])]
     torque_thrust = [abs(v) for v in implied[2]]  # ct * km, up to one scale
@@ -719,15 +834,14 @@ def implied_rotors(
     km = [q / c for q, c in zip(torque_thrust, ct)]
     middle = _median(km)
     km = [v / middle for v in km]
-    shape = _unit_reach([[ax / c, ay / c] for (ax, ay), c in zip(arms, ct)])
+    shape = _unit_reach(np.array([[ax / c, ay / c] for (ax, ay), c in zip(arms, ct)]))
     for i, j in pairs:
-        shape[i] = shape[j] = [(a + b) / 2 for a, b in zip(shape[i], shape[j])]
+        shape[i] = shape[j] = (shape[i] + shape[j]) / 2
     model = "4dof" if separable else "3dof"
     cols = arr if separable else rpy
-    unit = Matrix.of(shape, 2)
-    positions = unit * _arm_scale(cols, unit, spins, model, ct=ct, km=km)
+    positions = shape * _arm_scale(cols, shape, spins, model, ct=ct, km=km)
     try:
-        fits = fits_for(table, positions.column(0), positions.column(1), spins, ct=ct, km=km)
+        fits = fits_for(table, positions[:, 0], positions[:, 1], spins, ct=ct, km=km)
     except ValueError:
         fits = []
     return ImpliedRotors(
@@ -793,6 +907,6 @@ def gain_factors(old: Table, new: Table) -> tuple[float, float, float]:
     for o_col, n_col in zip(old.columns[:3], new.columns[:3]):
         o = [v / old.scale for v in o_col]
         nw = [v / new.scale for v in n_col]
-        denom = linalg.dot(nw, nw)
-        factors.append(linalg.dot(o, nw) / denom if denom > 0 else float("nan"))
+        denom = sum(v * v for v in nw)
+        factors.append(sum(a * b for a, b in zip(o, nw)) / denom if denom > 0 else float("nan"))
     return factors[0], factors[1], factors[2]

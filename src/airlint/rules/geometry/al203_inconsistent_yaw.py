@@ -9,7 +9,6 @@ from airlint.analysis.judgements import Implied, judge_tables
 from airlint.analysis.tables import AXES, yaw_subset
 from airlint.findings import Severity
 from airlint.math.conventions import ENTRY_TOLERANCE
-from airlint.math.linalg import Matrix
 from airlint.model.mixing import ARRAY_NAMES
 from airlint.paths import lexical
 from airlint.rules.base import Context, FixAvailability, Rule
@@ -111,6 +110,8 @@ def coaxial_message(rotors: ImpliedRotors, path: str) -> str:
 def entries_at_fault(implied: Implied) -> tuple[int, str] | None:
     """The column with the largest deviation from the best fit, and a message naming every entry
     off by more than ±1, with the cross-coupling the table makes on the layout read back."""
+    import numpy as np  # noqa: PLC0415 (the mixing math, only for a table)
+
     from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
 
     best = implied.best
@@ -125,16 +126,16 @@ def entries_at_fault(implied: Implied) -> tuple[int, str] | None:
             parts.append(f"{ARRAY_NAMES[column]} {listed}")
     if not parts:
         return None
-    magnitudes = [abs(e) for row in errors.rows for e in row]
-    column = magnitudes.index(max(magnitudes)) % errors.shape[1]
+    column = int(np.unravel_index(int(np.abs(errors).argmax()), errors.shape)[1])
     message = (
         f"no layout of identical rotors gives this table: the best fit ({best.normalization} "
         f"normalization, {best.model} model) differs at {'; '.join(parts)}"
     )
     readback = implied.readback
     xs, ys = readback.positions[:, 0], readback.positions[:, 1]
-    moments = mixmath.effectiveness(xs, ys, readback.spins) @ Matrix.from_columns(
-        [tuple(map(float, column)) for column in implied.values[:3]]
+    moments = (
+        mixmath.effectiveness(xs, ys, readback.spins)
+        @ np.array(implied.values[:3], dtype=np.float64).T
     )
     worst = max(
         ((abs(moments[i][j] / moments[i][i]), i, j) for i in range(3) for j in range(3) if i != j),
