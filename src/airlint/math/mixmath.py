@@ -14,25 +14,20 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Optional
 
 import numpy as np
+import numpy.typing as npt
 
 from airlint.math.conventions import NORMALIZATIONS
-from airlint.records import field, record
+from airlint.math.layout import Geometry
 
-TYPE_CHECKING = False
-if TYPE_CHECKING:
-    from typing import Optional
+FloatArray = npt.NDArray[np.float64]
 
-    import numpy.typing as npt
-
-    from airlint.math.layout import Geometry
-
-    FloatArray = npt.NDArray[np.float64]
-    Values = npt.ArrayLike
-    """Per-rotor numbers: any sequence of floats."""
-    OptionalValues = Optional[Values]
-
+Values = npt.ArrayLike
+"""Per-rotor numbers: any sequence of floats."""
+OptionalValues = Optional[Values]
 
 MODELS = ("4dof", "3dof")
 YAW_RATIO = 0.1
@@ -367,7 +362,7 @@ def _normalized_stack(
     return cleaned, np.asarray(defined, dtype=bool)
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Table:
     """An integer mixing table, as the four ``MOTOR_MIXING_*_COEF`` arrays and ``SCALE``."""
 
@@ -502,7 +497,7 @@ def hover_feasible(
     return residual < 1e-7
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class Fit:
     """How well a table matches a layout under one normalization and model."""
 
@@ -552,7 +547,7 @@ def fits_for(
     return sorted(fits, key=lambda f: round(f.max_error, 6))
 
 
-@record
+@dataclass
 class Readback:
     """What a table implies about its layout (docs/design/mixing-math.md §4).
 
@@ -624,7 +619,7 @@ def _unit_reach(points: FloatArray) -> FloatArray:
     return unit
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class ImpliedLayout:
     """The layout a table implies, before it is judged (:func:`implied_layout`)."""
 
@@ -721,7 +716,7 @@ PAIR_TOLERANCE = 0.03
 """Implied positions closer than this share of the layout's reach are one (coaxial) position."""
 
 
-@record(frozen=True)
+@dataclass(frozen=True)
 class ImpliedRotors:
     """The rotors a table implies when each may have its own thrust and torque factor.
 
