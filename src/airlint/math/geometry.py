@@ -28,7 +28,6 @@ from dataclasses import dataclass, replace
 from typing import Any, NoReturn
 
 from airlint import toml
-from airlint.math import mixmath
 from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.layout import CCW, CW, LEVELS, LOWER, UPPER, Geometry, Rotor, Spin, same_position
 
@@ -309,6 +308,8 @@ def validate(geometry: Geometry) -> None:
         j = partners.get(i, 0)
         if j > i:
             _check_levels(source, i, rotor, j, rotors[j - 1])
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy, only to check a layout)
+
     ct, km = mixmath.geometry_factors(geometry)
     try:
         mixmath.check_layout(geometry.xs, geometry.ys, geometry.spins, "3dof", ct=ct, km=km)
