@@ -106,8 +106,17 @@ def test_hover_feasible_against_the_oracle(n: int, data: st.DataObject) -> None:
     assert hover_feasible(x, y, spin, km=km) == (residual < 1e-7)
 
 
-def _imported(airframe: Path) -> tuple[str, set[str]]:
-    command = [sys.executable, "-X", "importtime", "-m", "airlint", "check", str(airframe)]
+def _imported(airframe: Path, *options: str) -> tuple[str, set[str]]:
+    command = [
+        sys.executable,
+        "-X",
+        "importtime",
+        "-m",
+        "airlint",
+        "check",
+        *options,
+        str(airframe),
+    ]
     completed = subprocess.run(command, capture_output=True, text=True, cwd=ROOT, check=False)
     return completed.stdout, {
         line.rsplit("|", 1)[-1].strip() for line in completed.stderr.splitlines()
@@ -120,4 +129,6 @@ def test_numpy_is_loaded_only_to_analyse_a_table() -> None:
     assert {"numpy", "airlint.math.mixmath"} <= imported
     out, imported = _imported(FIXTURES / "AL001_xml_not_well_formed_pass.xml")
     assert "airlint.model.mixing" in imported  # checked, and found no table
+    assert not {"numpy", "airlint.math.mixmath"} & imported
+    _, imported = _imported(FIXTURES / "AL001_xml_not_well_formed_pass.xml", "--format", "sarif")
     assert not {"numpy", "airlint.math.mixmath"} & imported

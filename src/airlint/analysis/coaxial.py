@@ -12,10 +12,13 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from airlint.math.layout import LOWER, UPPER
-from airlint.math.mixmath import ImpliedRotors
 from airlint.model.positions import name_level
+
+if TYPE_CHECKING:
+    from airlint.math.mixmath import ImpliedRotors  # numpy: only for a table
 
 Pair = tuple[int, int]
 

@@ -8,7 +8,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from airlint.analysis.coaxial import (
     Levels,
@@ -25,10 +25,12 @@ from airlint.analysis.tables import yaw_subset
 from airlint.findings import Finding
 from airlint.math.conventions import AXES, ENTRY_TOLERANCE, PRESET_SCALE
 from airlint.math.layout import UPPER, Geometry
-from airlint.math.mixmath import Fit
 from airlint.model.airframe import Airframe
 from airlint.model.mixing import ARRAY_NAMES, MixingTable
 from airlint.model.wiring import Wiring
+
+if TYPE_CHECKING:
+    from airlint.math.mixmath import Fit  # numpy: only for a table
 
 ARRAYS = ARRAY_NAMES
 

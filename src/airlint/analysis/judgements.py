@@ -24,11 +24,11 @@ from airlint.analysis.tables import (
     zero_axes,
 )
 from airlint.math.layout import Geometry
-from airlint.math.mixmath import Fit, ImpliedRotors, Readback
 from airlint.model.airframe import Airframe
 from airlint.model.mixing import mixing_tables
 
 if TYPE_CHECKING:
+    from airlint.math.mixmath import Fit, ImpliedRotors, Readback  # numpy: only for a table
 
     class Subject(Protocol):
         """What the judgements need of a lint context."""

@@ -9,11 +9,14 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 from airlint.analysis.tables import Columns
 from airlint.math.conventions import ENTRY_TOLERANCE
 from airlint.math.layout import Geometry
-from airlint.math.mixmath import Fit, FloatArray, Readback
+
+if TYPE_CHECKING:
+    from airlint.math.mixmath import Fit, FloatArray, Readback  # numpy: only for a table
 
 """A table agrees with a layout when every entry is within ±1 of the exact value."""
 

@@ -15,14 +15,17 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from airlint.analysis.tables import Columns
 from airlint.findings import Fix
 from airlint.math.conventions import ENTRY_TOLERANCE
-from airlint.math.mixmath import Readback
 from airlint.model.mixing import ARRAY_NAMES
 from airlint.source.edits import replace_entry
 from airlint.source.scanner import Document
+
+if TYPE_CHECKING:
+    from airlint.math.mixmath import Readback  # numpy: only for a table
 
 MAX_REPAIR_MOTORS = 32
 """Single-entry repairs (a few read-backs per entry, quadratic in the motor count) are searched

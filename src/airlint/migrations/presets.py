@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import functools
+from typing import TYPE_CHECKING
 
 from airlint.findings import Fix
 from airlint.math.conventions import PRESET_SCALE
-from airlint.math.mixmath import Table
 from airlint.migrations.style import (
     integer_table,
     law_index_edits,
@@ -20,6 +20,9 @@ from airlint.migrations.style import (
 from airlint.model.airframe import Airframe
 from airlint.model.mixing import PRESET_NAMES, TABLE_NAMES, MixingTable
 from airlint.source.scanner import Document
+
+if TYPE_CHECKING:
+    from airlint.math.mixmath import Table  # numpy: imported where a table is analysed
 
 
 @functools.cache

@@ -6,9 +6,9 @@ import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from airlint.findings import Edit
-from airlint.math.mixmath import Table
 from airlint.model.airframe import Airframe, Define
 from airlint.model.coefs import CoefArray
 from airlint.model.mixing import MixingTable
@@ -19,6 +19,9 @@ from airlint.source.edits import (
     replace_entry,
 )
 from airlint.source.scanner import Document, Element
+
+if TYPE_CHECKING:
+    from airlint.math.mixmath import Table  # numpy: imported where a table is analysed
 
 
 @dataclass(frozen=True)

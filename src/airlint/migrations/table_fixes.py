@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from airlint.findings import Fix
 from airlint.math.conventions import PRESET_SCALE
-from airlint.math.mixmath import Table
 from airlint.migrations.presets import preset_table
 from airlint.migrations.request import Prefer
 from airlint.migrations.style import (
@@ -24,6 +25,9 @@ from airlint.source.edits import (
     replace_value,
 )
 from airlint.source.scanner import Document
+
+if TYPE_CHECKING:
+    from airlint.math.mixmath import Table  # numpy: imported where a table is analysed
 
 
 def scale_fix(document: Document, table: MixingTable) -> Fix | None:

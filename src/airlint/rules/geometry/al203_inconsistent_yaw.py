@@ -3,16 +3,19 @@
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
 from airlint.analysis.coaxial import weaker_groups, weaker_rotors
 from airlint.analysis.judgements import Implied, judge_tables
 from airlint.analysis.tables import AXES, yaw_subset
 from airlint.findings import Severity
 from airlint.math.conventions import ENTRY_TOLERANCE
-from airlint.math.mixmath import ImpliedRotors
 from airlint.model.mixing import ARRAY_NAMES
 from airlint.paths import lexical
 from airlint.rules.base import Context, FixAvailability, Rule
+
+if TYPE_CHECKING:
+    from airlint.math.mixmath import ImpliedRotors  # numpy: only for a table
 
 YAW_UNIFORMITY_LIMIT = 1.1
 
