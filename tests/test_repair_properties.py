@@ -6,6 +6,7 @@ candidate in full finds."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 
@@ -42,6 +43,7 @@ def typos(draw: st.DrawFn) -> tuple[list[list[int]], tuple[int, int, int]]:
     return columns, (column, index, value)
 
 
+@pytest.mark.slow
 @settings(max_examples=80, deadline=None)
 @given(typos())
 def test_hints_include_the_true_repair_and_a_single_hint_is_it(
@@ -60,6 +62,7 @@ def test_hints_include_the_true_repair_and_a_single_hint_is_it(
         assert hints == [truth]
 
 
+@pytest.mark.slow
 @settings(max_examples=25, deadline=None)
 @given(typos())
 @example(  # five single-entry repairs fit: more than are named
