@@ -37,9 +37,11 @@ from airlint.reporters import FORMATS, get
 from airlint.reporters.result import RunResult
 from airlint.rules.base import LintOptions
 from airlint.rules.engine import FileReport, lint_bytes
+from airlint.rules.file.reading import OTHER_DOCUMENTS
 from airlint.rules.suppressions import apply as apply_suppressions
 from airlint.source.scanner import scan
 from airlint.source.xmlcheck import first_error
+from airlint.source.xmllight import first_error as xml_light_error
 from tests.conftest import FIXTURES, ROOT, assert_only_inside_edits
 
 EXAMPLES = int(os.environ.get("AIRLINT_FUZZ_EXAMPLES", "150"))
@@ -274,7 +276,11 @@ def assert_findings_or_clear_error(data: bytes, report: FileReport) -> None:
     document = scan(data)
     root = document.root
     if not data.strip() or document.problems or root is None or root.name != "airframe":
-        assert "AL002" in codes
+        other = root is not None and root.name in OTHER_DOCUMENTS and not document.problems
+        if other and xml_light_error(data) is None:  # another Paparazzi document: skipped
+            assert report.skipped and not codes
+        else:
+            assert "AL002" in codes
         return
     if first_error(data) is not None:
         assert "AL001" in codes
@@ -322,12 +328,14 @@ def render_all(report: FileReport) -> None:
 # --- the fuzz tests -------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 @FUZZ
 @given(mutated_airframes())
 def test_mutated_airframes(data: bytes) -> None:
     run_pipeline(data)
 
 
+@pytest.mark.slow
 @FUZZ
 @given(st.binary(max_size=1500))
 @example(b"")
@@ -339,6 +347,7 @@ def test_random_bytes(data: bytes) -> None:
     run_pipeline(data)
 
 
+@pytest.mark.slow
 @FUZZ
 @given(xml_soup)
 def test_xml_token_soup(data: bytes) -> None:
@@ -438,6 +447,7 @@ def test_deep_parentheses_are_refused_not_recursed() -> None:
 # --- the atheris harness's fallback loop -----------------------------------------------------
 
 
+@pytest.mark.slow
 def test_fuzz_harness_fallback_loop_runs() -> None:
     """``fuzz/fuzz_lint.py`` without atheris: a plain random loop, for a few seconds."""
     harness = ROOT / "fuzz" / "fuzz_lint.py"

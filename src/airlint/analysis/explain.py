@@ -8,7 +8,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from airlint.analysis.coaxial import (
     Levels,
@@ -19,16 +19,19 @@ from airlint.analysis.coaxial import (
     weaker_rotors,
 )
 from airlint.analysis.judgements import judge_implied
-from airlint.analysis.readback import read_back
+from airlint.analysis.readback import read_back, table_rows
 from airlint.analysis.repairs import alternatives
 from airlint.analysis.tables import yaw_subset
 from airlint.findings import Finding
 from airlint.math.conventions import AXES, ENTRY_TOLERANCE, PRESET_SCALE
 from airlint.math.layout import UPPER, Geometry
-from airlint.math.mixmath import Fit
 from airlint.model.airframe import Airframe
+from airlint.model.jsbsim import SimulatedOutput
 from airlint.model.mixing import ARRAY_NAMES, MixingTable
 from airlint.model.wiring import Wiring
+
+if TYPE_CHECKING:
+    from airlint.math.mixmath import Fit  # numpy: only for a table
 
 ARRAYS = ARRAY_NAMES
 
@@ -66,6 +69,10 @@ class Explanation:
     declared_source: str = ""
     servo_heading: str = "servo"  # "macro" for a preset alone: its motor macros, not servos
     pairs: tuple[tuple[int, int], ...] = ()  # coaxial pairs, as drawn
+    misfit: str = ""  # why no layout of identical rotors gives the table, when none does
+    simulator: str = ""  # the JSBSim model NPS flies, when it was found and read
+    simulated: tuple[tuple[SimulatedOutput, bool], ...] = ()
+    """Each output NPS feeds, with its rotor in the model, and whether it is against the table."""
 
     @property
     def factors(self) -> bool:
@@ -120,8 +127,9 @@ def explain_table(
     explanation = Explanation(f"section {section.name or '?'} (prefix {section.prefix})")
     preset = PRESETS[table.preset_name] if table.preset_name else None
     wiring = Wiring(airframe, geometry)
-    servos = wiring.servos_by_motor(table)
-    laws = [reference.law.element for _, reference in wiring.resolved_motor_references(table)]
+    servos = wiring.servos_by_motor(table, legacy=True)  # SERVO_<NAME> read as check reads it
+    resolved = wiring.resolved_motor_references(table, legacy=True)
+    laws = [reference.law.element for _, reference in resolved]
     spans = [(element.start, element.outer_end) for element in (*laws, section.element)]
     explanation.findings = [f for f in findings if any(a <= f.start < b for a, b in spans)]
     if table.type_define is not None and preset is None:
@@ -211,7 +219,6 @@ def _analyse(
     ``own`` is the layout the table was computed from (a preset's): its levels name the
     coaxial pairs."""
     from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
-    from airlint.math.linalg import Matrix  # noqa: PLC0415 (beside mixmath)
 
     count = len(columns[0])
     explanation.scale = scale
@@ -226,6 +233,7 @@ def _analyse(
         explanation.problem = f"the table cannot be read back: {error}"
         return
     coaxial = None
+    named: Fit | None = None  # the best fit AL203 names, for a table that fits no layout
     if readback.rank < 3:
         facts.append(
             (
@@ -251,12 +259,14 @@ def _analyse(
             )
         elif relevant:
             facts.append(("note", f"no layout fits the table as written; {alternatives(relevant)}"))
-    actual = Matrix.from_columns([tuple(map(float, column)) for column in columns])
+        if implied.unexplained:
+            readback, named = implied.readback, implied.best  # as AL203 reads it back
+    actual = table_rows(columns)
     if coaxial is not None:  # rotors with their own thrust factors explain the table
         points, spins, all_fits = coaxial.positions, coaxial.spins, coaxial.fits
         pairs, thrust = coaxial.pairs, coaxial.thrust
         hover_feasible = mixmath.hover_feasible(
-            points.column(0), points.column(1), spins, km=coaxial.torque
+            points[:, 0], points[:, 1], spins, km=coaxial.torque
         )
         for motor, factor in zip(explanation.motors, thrust):
             motor.thrust = factor
@@ -290,6 +300,8 @@ def _analyse(
             )
         )
     fits = _natural_first(all_fits, columns[3])
+    if named is not None:
+        fits = [named, *(fit for fit in fits if fit is not named)]
     if fits:
         best = fits[0]
         for motor, row in zip(explanation.motors, actual - best.expected):
@@ -301,6 +313,10 @@ def _analyse(
             verdict = ""
         else:
             verdict = "; no layout of identical rotors fits"
+            explanation.misfit = (
+                "no layout of identical rotors fits this table: it is off the best fit by up "
+                f"to {best.max_error:.0f}"
+            )
         facts.append(("best fit", _fit_text(fits) + verdict))
     if coaxial is not None:
         uniform = (

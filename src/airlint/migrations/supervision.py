@@ -58,6 +58,7 @@ from airlint.model.airframe import (
 )
 from airlint.model.mixing import PRESET_NAMES, RUN_CALL, MixingTable
 from airlint.model.positions import from_signs, name_position
+from airlint.model.wiring import legacy_servo_index
 from airlint.source.edits import line_ending, line_indent, replace_value
 from airlint.source.scanner import Document, Element
 
@@ -584,7 +585,7 @@ class _Migration:
         if attribute is None:
             anchor = servo.element.attributes[-1] if servo.element.attributes else None
             q = anchor.quote.decode("ascii") if anchor else '"'
-            at = anchor.end if anchor else servo.element.start + 1 + len(servo.element.name)
+            at = anchor.end if anchor else servo.element.name_end
             self.edits.append(Edit(at, at, f" {field}={q}{value}{q}".encode("ascii")))
         elif attribute.value.strip() != value:
             self.edits.append(replace_value(self.document, attribute, value))
@@ -1041,11 +1042,7 @@ def _literal_index(index: str, airframe: Airframe) -> int | None:
     text = index.strip()
     if text.isascii() and text.isdigit():
         return int(text)
-    if text.startswith("SERVO_"):
-        servo = airframe.servo(text[len("SERVO_") :])
-        number = (servo.field("no") or "").strip() if servo else ""
-        return int(number) if number.isascii() and number.isdigit() else None
-    return None
+    return legacy_servo_index(airframe, text)
 
 
 def _prefix_counts(airframe: Airframe) -> dict[str, int]:

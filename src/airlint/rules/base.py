@@ -85,7 +85,8 @@ class LintOptions:
     """What a lint run of one file knows besides its bytes."""
 
     geometry: Geometry | None = None
-    named: bool = True  # named on the command line: a non-airframe is reported, not skipped
+    named: bool = True  # named on the command line: a root that is not <airframe> is reported
+    # (AL002), unless it is one of Paparazzi's other documents (reading.OTHER_DOCUMENTS)
     severities: dict[str, Severity] = field(default_factory=dict)
     enabled: Callable[[str], bool] = lambda code: True
     normalization: str | None = None  # configured normalization (paparazzi, wiki, per-axis)
@@ -173,6 +174,17 @@ def family_codes(family: str) -> tuple[str, ...]:
 def rule_codes() -> tuple[str, ...]:
     """Every rule code, in order, without importing the rules."""
     return tuple(sorted(code for family in FAMILIES for code in family_codes(family)))
+
+
+@functools.cache
+def rule_names() -> dict[str, str]:
+    """Every rule's code by its name, read from the names of the rule modules
+    (``al203_inconsistent_yaw`` holds AL203 inconsistent-yaw) without importing them."""
+    return {
+        module[6:].replace("_", "-"): module[:5].upper()
+        for family in FAMILIES
+        for module in family_package(family).MODULES
+    }
 
 
 def family_rules(family: str) -> list[type[Rule]]:

@@ -1,15 +1,16 @@
 """Configuration: ``[tool.airlint]`` in ``pyproject.toml`` or the top level of ``airlint.toml``.
 
-The configuration of a file is the closest one found walking up from its folder (``airlint.toml``
-before ``pyproject.toml`` in one folder; a ``pyproject.toml`` counts only with a
-``[tool.airlint]`` table). ``--config KEY=VALUE`` overrides single keys; ``--config FILE`` uses one
+The configuration of a file is the closest one found walking up from its folder, never above its
+repository (:func:`airlint.paths.repository`; ``airlint.toml`` before ``pyproject.toml`` in one
+folder; a ``pyproject.toml`` counts only with a ``[tool.airlint]`` table). ``--config KEY=VALUE`` overrides single keys; ``--config FILE`` uses one
 file for every path; ``--isolated`` ignores configuration files. Globs and paths in a file are
 relative to its folder; in an override, to the current folder.
 
 A configuration file cannot send includes out of its repository: its ``paparazzi-home`` must
 lie inside the file's folder or the git work tree that holds it, unless the invocation names
 that same tree (``PAPARAZZI_HOME``); ``--paparazzi-home`` and ``--config paparazzi-home=...``
-are the invocation's own and may name any folder.
+are the invocation's own and may name any folder. Its geometry files, too, must lie in its
+folder or the git work tree holding it.
 """
 
 from __future__ import annotations
@@ -25,9 +26,10 @@ from airlint import toml
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.math.conventions import NORMALIZATIONS
-from airlint.paths import ancestors, relative, within
+from airlint.paths import ancestors, relative, repository, within, work_tree
 from airlint.reporters import FORMATS
-from airlint.rules.base import rule_codes
+from airlint.rules.base import rule_codes, rule_names
+from airlint.source.reading import read_regular
 
 CONFIG_NAMES = ("airlint.toml", "pyproject.toml")
 KEYS = (
@@ -40,6 +42,7 @@ KEYS = (
     "normalization",
     "geometry",
     "format",
+    "dtd-note",
 )
 
 
@@ -75,6 +78,7 @@ class Config:
     normalization: str | None = None
     geometry: tuple[tuple[Glob, str], ...] | None = None  # glob -> preset name or file path
     format: str | None = None
+    dtd_note: bool | None = None  # false: no note about DTDs that could not be checked
 
     def merged(self, overrides: Config) -> Config:
         """This configuration with every key that ``overrides`` sets replaced."""
@@ -158,30 +162,67 @@ def check_codes(codes: tuple[str, ...], where: str) -> None:
         raise UsageError(f"{where}: unknown rule code{plural} {', '.join(unknown)}")
 
 
+def selectors(words: Iterable[str], where: str) -> tuple[str, ...]:
+    """Rule selectors as codes: a code or prefix in any case (``al2``), ``ALL``, or a rule's
+    name (``inconsistent-yaw``), as ``airlint rule`` takes them. A word that selects no rule is
+    a one-line UsageError that quotes it as written."""
+    names = rule_names()
+    known = rule_codes()
+    codes, unknown = [], []
+    for word in words:
+        code = names.get(word.strip().lower()) or word.strip().upper()
+        if code != "ALL" and not any(k.startswith(code) for k in known):
+            unknown.append(word.strip())
+        codes.append(code)
+    if unknown:
+        plural = "s" if len(unknown) > 1 else ""
+        raise UsageError(
+            f"{where}: unknown rule code{plural} or name{plural} {', '.join(unknown)} "
+            "(airlint rule --all lists them)"
+        )
+    return tuple(codes)
+
+
 def parse_codes(text: str, where: str) -> tuple[str, ...]:
-    """A comma list from the command line, e.g. ``AL2,AL101``."""
-    codes = tuple(code.strip().upper() for code in text.split(",") if code.strip())
-    check_codes(codes, where)
-    return codes
+    """A comma list from the command line, e.g. ``AL2,AL101,inconsistent-yaw``."""
+    return selectors((word for word in text.split(",") if word.strip()), where)
 
 
-def find_config(folder: str) -> str | None:
-    """The closest configuration file at or above ``folder``."""
+def find_config(folder: str, bound: str) -> str | None:
+    """The closest configuration file at or above ``folder`` and inside the real folder
+    ``bound`` (the repository): discovery never climbs above it, and never reads a file that
+    a symlink takes out of it."""
     for candidate in ancestors(folder):
+        real = os.path.realpath(candidate)
+        if not within(real, bound):
+            break
         for name in CONFIG_NAMES:
             path = os.path.join(candidate, name)
-            if os.path.isfile(path) and (name != "pyproject.toml" or _has_airlint_table(path)):
+            if (
+                os.path.lexists(path)
+                and not os.path.isdir(path)
+                and within(os.path.realpath(path), bound)
+                and (name != "pyproject.toml" or _has_airlint_table(path))
+            ):
                 return path
+        if real == bound:
+            break
     return None
 
 
+MAX_CONFIG_BYTES = 1 << 20
+"""The most a configuration file may hold."""
+
+
 def _read_bytes(path: str) -> bytes:
-    with open(path, "rb") as file:
-        return file.read()
+    return read_regular(path, MAX_CONFIG_BYTES)
 
 
 def _has_airlint_table(path: str) -> bool:
-    data = _read_bytes(path)
+    try:
+        data = _read_bytes(path)
+    except OSError:
+        return True  # let load_config say why it cannot be read
     if b"airlint" not in data and b"\\u" not in data and b"\\U" not in data:
         return False  # the table's name is neither written nor escaped: no TOML to parse
     try:
@@ -203,7 +244,14 @@ def _parse_toml(path: str, data: bytes) -> dict[str, Any]:
     try:
         table: dict[str, Any] = tomllib.loads(data.decode("utf-8"))
     except (UnicodeDecodeError, tomllib.TOMLDecodeError) as error:
+        hint = ""
+        if str(error).startswith("Invalid value"):  # most often a bare word: format = json
+            hint = '; a string needs quotes in TOML, e.g. format = "json"'
+        raise UsageError(f"{shown_path(path)}: invalid TOML: {error}{hint}") from None
+    except ValueError as error:  # tomllib's int() and datetime() raise their own
         raise UsageError(f"{shown_path(path)}: invalid TOML: {error}") from None
+    except RecursionError:
+        raise UsageError(f"{shown_path(path)}: invalid TOML: nested too deeply") from None
     return table
 
 
@@ -227,7 +275,14 @@ def load_config(path: str) -> Config:
         where = shown_path(path)
     if not isinstance(table, dict):
         raise UsageError(f"{where}: must be a table")
-    return parse_table(table, os.path.realpath(os.path.dirname(path)), where)
+    folder = os.path.realpath(os.path.dirname(path))
+    return parse_table(table, folder, where, reach(folder))
+
+
+def reach(folder: str) -> str:
+    """Where the files a configuration file in the real ``folder`` names may lie: the git
+    work tree holding it, else that folder."""
+    return work_tree(folder) or folder
 
 
 def parse_override(text: str) -> Config:
@@ -235,14 +290,33 @@ def parse_override(text: str) -> Config:
     tomllib = toml.tomllib()
     try:
         table = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as error:
+    except (tomllib.TOMLDecodeError, ValueError, RecursionError) as error:
         raise UsageError(
-            f"--config {text!r}: not a config file nor KEY=VALUE in TOML ({error})"
+            f"--config {text!r}: not a config file nor KEY=VALUE in TOML ({error}){_quoting(text)}"
         ) from None
     return parse_table(table, os.getcwd(), f"--config {text!r}")
 
 
-def parse_table(table: dict[str, Any], root: str, where: str) -> Config:
+def _quoting(text: str) -> str:
+    """A hint for ``KEY=VALUE`` whose value is a bare word: TOML strings need quotes."""
+    key, equals, value = (part.strip() for part in text.partition("="))
+    if not equals or not key or not value or value[0] in "\"'[{" or value in ("true", "false"):
+        return ""
+    if value.replace(".", "", 1).lstrip("+-").isdigit():
+        return ""
+    words = [word.strip() for word in value.split(",")] if key in ("select", "ignore") else []
+    strings = [_toml_string(word) for word in words if word]
+    example = f"{key}=[{', '.join(strings)}]" if strings else f"{key}={_toml_string(value)}"
+    return f"; a string needs quotes in TOML, e.g. --config '{example}'"
+
+
+def _toml_string(text: str) -> str:
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def parse_table(table: dict[str, Any], root: str, where: str, bound: str | None = None) -> Config:
+    """Validate one table; paths in it are relative to ``root``, and the files it names must
+    lie in the real folder ``bound`` (a configuration file's repository; None: anywhere)."""
     unknown = [key for key in table if key not in KEYS]
     if unknown:
         plural = "s" if len(unknown) > 1 else ""
@@ -251,7 +325,10 @@ def parse_table(table: dict[str, Any], root: str, where: str) -> Config:
         )
     parsed: dict[str, Any] = {}
     for key, value in table.items():
-        parsed[key.replace("-", "_")] = _PARSERS[key](value, root, f"{where}: {key}")
+        if key == "geometry":
+            parsed[key] = _geometry(value, root, f"{where}: {key}", bound)
+        else:
+            parsed[key.replace("-", "_")] = _PARSERS[key](value, root, f"{where}: {key}")
     return Config(source=where, **parsed)
 
 
@@ -262,9 +339,7 @@ def _fail(where: str, expected: str) -> UsageError:
 def _code_list(value: Any, root: str, where: str) -> tuple[str, ...]:
     if not isinstance(value, list) or not all(isinstance(code, str) for code in value):
         raise _fail(where, "a list of rule codes")
-    codes = tuple(code.strip().upper() for code in value)
-    check_codes(codes, where)
-    return codes
+    return selectors(value, where)
 
 
 def _severity(value: Any, root: str, where: str) -> Severity:
@@ -292,6 +367,12 @@ def _formats() -> tuple[str, ...]:
 
 def _format(value: Any, root: str, where: str) -> str:
     return _choice(_formats())(value, root, where)
+
+
+def _boolean(value: Any, root: str, where: str) -> bool:
+    if not isinstance(value, bool):
+        raise _fail(where, "true or false")
+    return value
 
 
 def _table(value: Any, where: str) -> dict[str, Any]:
@@ -330,13 +411,25 @@ def _folder(value: Any, root: str, where: str) -> str:
     return path
 
 
-def _geometry(value: Any, root: str, where: str) -> tuple[tuple[Glob, str], ...]:
+def _geometry(
+    value: Any, root: str, where: str, bound: str | None = None
+) -> tuple[tuple[Glob, str], ...]:
+    """Globs to presets or geometry files; a file must lie in ``bound`` (when given), its
+    symlinks resolved, and is named in no message when it does not (nor are its keys)."""
     entries = []
     for glob, spec in _table(value, where).items():
         if not isinstance(spec, str) or not spec:
             raise _fail(f"{where}: {glob!r}", "a preset name or a geometry file")
         is_file = spec.endswith(".toml") or "/" in spec or os.sep in spec
-        entries.append((Glob(root, glob), _path(spec, root, where) if is_file else spec))
+        if is_file:
+            spec = _path(spec, root, where)
+            if bound is not None and not within(os.path.realpath(spec), bound):
+                raise UsageError(
+                    f"{where}: {glob!r}: the geometry file lies outside the repository "
+                    f"{shown_path(bound)}; a configuration file may name only files in it "
+                    "(name that file with --geometry)"
+                )
+        entries.append((Glob(root, glob), spec))
     return tuple(entries)
 
 
@@ -348,8 +441,9 @@ _PARSERS: dict[str, Callable[[Any, str, str], Any]] = {
     "fail-on": _severity,
     "paparazzi-home": _folder,
     "normalization": _choice(NORMALIZATIONS),
-    "geometry": _geometry,
+    "geometry": _geometry,  # with the file's bound: see parse_table
     "format": _format,
+    "dtd-note": _boolean,
 }
 
 
@@ -372,6 +466,8 @@ class Resolver:
         whether ``--paparazzi-home`` was given."""
         overrides, config_file = Config(source="--config"), None
         for value in values:
+            if os.path.exists(value) and not os.path.isfile(value) and "=" not in value:
+                raise UsageError(f"--config {value}: not a regular file")
             if os.path.isfile(value):
                 if config_file is not None:
                     raise UsageError(f"--config {value}: only one configuration file can be given")
@@ -390,13 +486,14 @@ class Resolver:
         folder = target if os.path.isdir(target) else os.path.dirname(target)
         config = self._by_folder.get(folder)
         if config is None:
-            config = self._by_folder[folder] = self._base(folder).merged(self.overrides)
+            base = self._base(folder, path)
+            config = self._by_folder[folder] = base.merged(self.overrides)
         return config
 
-    def _base(self, folder: str) -> Config:
+    def _base(self, folder: str, path: str) -> Config:
         if self.isolated:
             return Config()
-        found = self.config_file or find_config(folder)
+        found = self.config_file or find_config(folder, repository(path))
         if found is None:
             return Config()
         key = os.path.realpath(found)
@@ -420,7 +517,8 @@ def check_home(config: Config, path: str) -> None:
     if environment and os.path.realpath(environment) == home:
         return
     folder = os.path.realpath(os.path.dirname(path))
-    bounds = [folder, *_work_tree(folder)]
+    tree = work_tree(folder)
+    bounds = [folder] if tree is None else [folder, tree]
     if any(within(home, bound) for bound in bounds):
         return
     where = "repository" if len(bounds) > 1 else "folder"
@@ -430,12 +528,3 @@ def check_home(config: Config, path: str) -> None:
         "send includes only into its own folder or repository; name that tree with "
         "--paparazzi-home or PAPARAZZI_HOME"
     )
-
-
-def _work_tree(folder: str) -> list[str]:
-    """The git work tree holding ``folder`` (the nearest folder at or above it with a
-    ``.git``), as a one-item list; empty outside any."""
-    for candidate in ancestors(folder):
-        if os.path.exists(os.path.join(candidate, ".git")):
-            return [candidate]
-    return []
