@@ -7,6 +7,7 @@ from __future__ import annotations
 import re
 from fractions import Fraction
 
+import numpy as np
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
@@ -17,6 +18,7 @@ from airlint.analysis.legacy_proof import (
     Table,
     Target,
     cdiv,
+    cdivs,
     legacy_path,
     prove,
     target_path,
@@ -35,6 +37,15 @@ def test_c_division_truncates_toward_zero(a: int, b: int) -> None:
     quotient = cdiv(a, b)
     rest = a - quotient * b
     assert abs(rest) < abs(b) and (rest == 0 or (rest > 0) == (a > 0))
+
+
+@given(
+    st.lists(st.integers(-(10**9), 10**9), min_size=1, max_size=20),
+    st.integers(-5000, 5000).filter(bool),
+)
+def test_c_division_of_arrays_is_c_division_of_each(values: list[int], b: int) -> None:
+    """The paths divide all commands at once; each quotient is the scalar one."""
+    assert cdivs(np.array(values, dtype=np.int64), b).tolist() == [cdiv(a, b) for a in values]
 
 
 def test_travel_fractions_match_what_gen_airframe_wrote() -> None:

@@ -33,6 +33,9 @@ import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
+import numpy as np
+import numpy.typing as npt
+
 from airlint.model.airframe import MIXING_PREFIX, Airframe, Section
 from airlint.model.mixing import MixingTable, mixing_tables
 
@@ -49,12 +52,21 @@ Destination = tuple[str, str]
 channel 3, ("asctec_v2", "FRONT") is the AscTec v2 FRONT slot."""
 Command = tuple[int, int, int, int]
 """thrust, roll, pitch, yaw."""
+Ints = npt.NDArray[np.int64]
+"""Integers per command (rows) and motor or destination (columns); commands are rows of
+thrust, roll, pitch, yaw. Every path is computed for all commands at once."""
 
 
 def cdiv(a: int, b: int) -> int:
     """C integer division: the quotient truncated toward zero."""
     quotient = abs(a) // abs(b)
     return quotient if (a >= 0) == (b > 0) else -quotient
+
+
+def cdivs(a: Ints, b: Ints | int) -> Ints:
+    """:func:`cdiv` elementwise."""
+    quotient = np.abs(a) // np.abs(b)
+    return np.where((a >= 0) == (np.asarray(b) > 0), quotient, -quotient)
 
 
 @dataclass(frozen=True)
@@ -65,29 +77,22 @@ class Table:
     thrust: tuple[int, ...]
     scale: int
 
-    def mix(self, command: Command, trims: tuple[int, int, int]) -> list[int]:
-        """``coef . cmd + trim[i]`` per motor, before any division."""
-        thrust, roll, pitch, yaw = command
-        return [
-            self.thrust[i] * thrust
-            + self.roll[i] * roll
-            + self.pitch[i] * pitch
-            + self.yaw[i] * yaw
-            + self.roll[i] * trims[0]
-            + self.pitch[i] * trims[1]
-            + self.yaw[i] * trims[2]
-            for i in range(len(self.thrust))
-        ]
+    def mix(self, commands: Ints, trims: tuple[int, int, int]) -> Ints:
+        """``coef . cmd + trim[i]`` per command and motor, before any division."""
+        coefs = np.array([self.thrust, self.roll, self.pitch, self.yaw], dtype=np.int64)
+        trimmed = coefs[1:].T @ np.array(trims, dtype=np.int64)
+        mixed: Ints = commands @ coefs + trimmed
+        return mixed
 
 
-def _shift_and_bound(values: list[int], low: int, high: int) -> list[int]:
+def _shift_and_bound(values: Ints, low: int, high: int) -> Ints:
     """supervision.c / motor_mixing.c: offset by the pre-offset extremes, then Bound."""
-    smallest, largest = min(values), max(values)
-    if smallest < low:
-        values = [v + low - smallest for v in values]
-    if largest > high:
-        values = [v - (largest - high) for v in values]
-    return [min(max(v, low), high) for v in values]
+    smallest = values.min(axis=1, keepdims=True)
+    largest = values.max(axis=1, keepdims=True)
+    values = values + np.where(smallest < low, low - smallest, 0)
+    values = values - np.where(largest > high, largest - high, 0)
+    bounded: Ints = np.clip(values, low, high)
+    return bounded
 
 
 @dataclass(frozen=True)
@@ -102,38 +107,30 @@ class Legacy:
     stop: int | None
     slots: tuple[tuple[str, int], ...]  # (slot, SERVO_<slot>) for AscTec v2
 
-    def supervision(self, era: str, command: Command, armed: bool) -> list[int]:
-        count = len(self.table.thrust)
+    def supervision(self, era: str, commands: Ints, armed: bool) -> Ints:
+        """Each motor's value per command, as supervision.c of ``era`` computed it."""
+        shape = (len(commands), len(self.table.thrust))
         if not armed:
-            return [0 if era == "2010" or self.stop is None else self.stop] * count
-        thrust, roll, pitch, yaw = command
+            return np.full(shape, 0 if era == "2010" or self.stop is None else self.stop)
         if self.driver == "pwm_supervision" and era == "2010":
-            command = (
-                thrust * cdiv(self.high - self.low, 200) + self.low,
-                2 * roll,
-                2 * pitch,
-                2 * yaw,
-            )
-        sums = self.table.mix(command, self.trims)
-        if era == "2010":
-            values = [cdiv(s, self.table.scale) for s in sums]
-        else:
-            values = [
-                self.low + cdiv(cdiv(s, self.table.scale) * (self.high - self.low), MAX_PPRZ)
-                for s in sums
-            ]
+            step = cdiv(self.high - self.low, 200)
+            commands = commands * np.array([step, 2, 2, 2]) + np.array([self.low, 0, 0, 0])
+        sums = self.table.mix(commands, self.trims)
+        values = cdivs(sums, self.table.scale)
+        if era != "2010":
+            values = self.low + cdivs(values * (self.high - self.low), MAX_PPRZ)
         return _shift_and_bound(values, self.low, self.high)
 
-    def outputs(self, era: str, command: Command, armed: bool) -> dict[Destination, int]:
-        values = self.supervision(era, command, armed)
+    def outputs(self, era: str, commands: Ints, armed: bool) -> dict[Destination, Ints]:
+        """What each destination receives, per command."""
+        values = self.supervision(era, commands, armed)
         if self.driver == "pwm_supervision":
-            off = PWM_OFF if era == "2010" else None
-            return {
-                ("pwm", str(i)): v if armed or off is None else off for i, v in enumerate(values)
-            }
+            if not armed and era == "2010":
+                values = np.full_like(values, PWM_OFF)
+            return {("pwm", str(i)): values[:, i] for i in range(values.shape[1])}
         if self.driver == "asctec_v2":
-            return {("asctec_v2", slot): values[number] for slot, number in self.slots}
-        return {("mkk", str(i)): v for i, v in enumerate(values)}
+            return {("asctec_v2", slot): values[:, number] for slot, number in self.slots}
+        return {("mkk", str(i)): values[:, i] for i in range(values.shape[1])}
 
 
 @functools.cache
@@ -172,13 +169,15 @@ class Output:
     low: int
     high: int
 
-    def scaled(self, command: int) -> int:
+    def scaled(self, commands: Ints) -> Ints:
+        """The servo's value for each motor_mixing command (gen_airframe's servo law)."""
         up = travel_fraction((self.high - self.neutral) / MAX_PPRZ)
         down = travel_fraction((self.neutral - self.low) / MAX_PPRZ)
-        value = command * (up[0] if command > 0 else down[0])
-        value = cdiv(value, up[1] if value > 0 else down[1])
+        value = commands * np.where(commands > 0, up[0], down[0])
+        value = cdivs(value, np.where(value > 0, up[1], down[1]))
         low, high = min(self.low, self.high), max(self.low, self.high)
-        return min(max(self.neutral + value, low), high)
+        scaled: Ints = np.clip(self.neutral + value, low, high)
+        return scaled
 
 
 def destination_of(driver: str | None, servo: str, number: int) -> Destination:
@@ -200,18 +199,21 @@ class Target:
     stop: int
     outputs: tuple[Output, ...]
 
-    def motor_mixing(self, command: Command, armed: bool) -> list[int]:
+    def motor_mixing(self, commands: Ints, armed: bool) -> Ints:
+        """motor_mixing.commands per command."""
         if not armed:
-            return [self.stop] * len(self.table.thrust)
-        values = [cdiv(s, self.table.scale) for s in self.table.mix(command, self.trims)]
+            return np.full((len(commands), len(self.table.thrust)), self.stop)
+        values = cdivs(self.table.mix(commands, self.trims), self.table.scale)
         return _shift_and_bound(values, 0, MAX_PPRZ)
 
-    def sent(self, command: Command, armed: bool) -> dict[Destination, int]:
-        values = self.motor_mixing(command, armed)
+    def sent(self, commands: Ints, armed: bool) -> dict[Destination, Ints]:
+        """What each destination receives, per command (a later law for the same destination
+        wins, as the later assignment in the generated code does)."""
+        values = self.motor_mixing(commands, armed)
         return {
-            out.destination: out.scaled(values[out.motor])
+            out.destination: out.scaled(values[:, out.motor])
             for out in self.outputs
-            if 0 <= out.motor < len(values)
+            if 0 <= out.motor < values.shape[1]
         }
 
 
@@ -226,14 +228,12 @@ class Conversion:
     thrust: float
     offset: float
 
-    def __call__(self, command: Command) -> Command:
-        thrust, roll, pitch, yaw = command
-        return (
-            round((thrust - self.offset) * self.thrust),
-            round(roll * self.roll),
-            round(pitch * self.pitch),
-            round(yaw * self.yaw),
-        )
+    def __call__(self, commands: Ints) -> Ints:
+        """The commands, converted (rounded half to even, as Python's ``round``)."""
+        shifted = commands - np.array([self.offset, 0, 0, 0])
+        factors = np.array([self.thrust, self.roll, self.pitch, self.yaw])
+        converted: Ints = np.round(shifted * factors).astype(np.int64)
+        return converted
 
 
 def conversion(legacy: Legacy, era: str) -> Conversion:
@@ -294,8 +294,10 @@ def describe(destination: Destination) -> str:
     return f"{driver} output {channel}"
 
 
-def commands(era: str, count: int, seed: int) -> list[Command]:
-    """Seeded commands over the era's range, with the corners."""
+@functools.cache
+def commands(era: str, count: int, seed: int) -> Ints:
+    """Seeded commands over the era's range, with the corners (the same for every file: made
+    once per process, and read-only)."""
     thrust, attitude = (255, 255) if era == "2010" else (MAX_PPRZ, MAX_PPRZ)
     rng = random.Random(seed)
     corners: list[Command] = [
@@ -303,7 +305,7 @@ def commands(era: str, count: int, seed: int) -> list[Command]:
         (thrust, 0, 0, 0),
         (thrust // 2, attitude, -attitude, attitude),
     ]
-    return corners + [
+    drawn = [
         (
             rng.randint(0, thrust),
             rng.randint(-attitude, attitude),
@@ -312,6 +314,9 @@ def commands(era: str, count: int, seed: int) -> list[Command]:
         )
         for _ in range(count)
     ]
+    table = np.array(corners + drawn, dtype=np.int64)
+    table.setflags(write=False)
+    return table
 
 
 @functools.lru_cache(maxsize=256)
@@ -319,27 +324,42 @@ def prove(
     legacy: Legacy,
     target: Target,
     era: str,
-    convert: Callable[[Command], Command] | None = None,
+    convert: Callable[[Ints], Ints] | None = None,
     count: int = 2000,
     seed: int = 26,
 ) -> Mismatch | None:
-    """The worst disagreement beyond TOLERANCE of value or destination, or None."""
+    """The worst disagreement beyond TOLERANCE of value or destination, or None: the first one
+    of the largest size, commands taken armed then (the first eight) disarmed, destinations in
+    order."""
     convert = convert or conversion(legacy, era)
-    worst: Mismatch | None = None
-    samples: Sequence[Command] = commands(era, count, seed)
-    for armed in (True, False):
-        for command in samples if armed else samples[:8]:
-            old = legacy.outputs(era, command, armed)
-            new = target.sent(convert(command), armed)
-            if old.keys() == new.keys():
-                size = max(abs(old[place] - new[place]) for place in old)
-                if size <= TOLERANCE or (worst is not None and size <= worst.size):
-                    continue
-            for place in sorted(set(old) | set(new)):
-                found = Mismatch(era, armed, command, place, old.get(place), new.get(place))
-                if found.size > TOLERANCE and (worst is None or found.size > worst.size):
-                    worst = found
-    return worst
+    samples = commands(era, count, seed)
+    differences = []
+    for armed, rows in ((True, samples), (False, samples[:8])):
+        old, new = legacy.outputs(era, rows, armed), target.sent(convert(rows), armed)
+        places = sorted(old.keys() | new.keys())
+        if old.keys() != new.keys():  # a destination only one path reaches: from the first
+            place = next(place for place in places if (place in old) != (place in new))
+            sent = [old.get(place), new.get(place)]
+            values = [None if column is None else int(column[0]) for column in sent]
+            return Mismatch(era, armed, _command(rows[0]), place, values[0], values[1])
+        differences.append(
+            (armed, rows, places, np.abs(np.stack([old[p] - new[p] for p in places], axis=1)))
+        )
+    worst = max(int(difference.max()) for *_, difference in differences)
+    if worst <= TOLERANCE:
+        return None
+    for armed, rows, places, difference in differences:
+        if difference.max() == worst:
+            row, column = divmod(int(difference.argmax()), difference.shape[1])
+            place = places[column]
+            old_value = int(legacy.outputs(era, rows[row : row + 1], armed)[place][0])
+            new_value = int(target.sent(convert(rows[row : row + 1]), armed)[place][0])
+            return Mismatch(era, armed, _command(rows[row]), place, old_value, new_value)
+    return None
+
+
+def _command(row: Ints) -> Command:
+    return int(row[0]), int(row[1]), int(row[2]), int(row[3])
 
 
 # --- the two paths, read from the airframe model ---------------------------------------------------
