@@ -348,7 +348,7 @@ def test_job_summary_cells_escape_html_and_markdown() -> None:
     assert r"\[link\]\(x\)" in cell and "\n" not in cell
 
 
-# The command's quick exit ---------------------------------------------------------------------
+# The command's exit ---------------------------------------------------------------------------
 
 
 def run_module(*argv: str, code: str = "") -> subprocess.CompletedProcess[bytes]:
@@ -369,7 +369,7 @@ def run_module(*argv: str, code: str = "") -> subprocess.CompletedProcess[bytes]
         ("rule", "--all"),
     ],
 )
-def test_the_quick_exit_writes_what_main_returns(
+def test_the_command_writes_what_main_returns(
     capsys: pytest.CaptureFixture[str], argv: tuple[str, ...]
 ) -> None:
     """All of the output and the exit status, as the in-process ``main`` gives them."""
@@ -382,7 +382,7 @@ def test_the_quick_exit_writes_what_main_returns(
     assert len(done.stdout) > 0 or len(done.stderr) > 0
 
 
-def test_the_quick_exit_runs_the_exit_handlers() -> None:
+def test_the_command_runs_the_exit_handlers() -> None:
     done = run_module(
         "check", "--no-cache", "--isolated", str(AIRFRAME),
         code="import atexit\natexit.register(lambda: print('handler ran'))",

@@ -9,7 +9,6 @@ that ``airlint check`` does not pay for what ``show`` draws with.
 from __future__ import annotations
 
 import argparse
-import atexit
 import importlib
 import os
 import sys
@@ -192,14 +191,11 @@ def _say(line: str) -> None:
 
 def run() -> NoReturn:
     """The ``airlint`` command (console script and ``python -m airlint``): :func:`main`, then
-    a quick exit.
+    exit with its status.
 
-    Once ``main`` returns, the work is done and its output written; the interpreter's teardown
-    would then free every object and module one by one, about 10 ms of a 70 ms one-file check
-    (measured). So the exit handlers run and the standard streams are flushed, as at a normal
-    exit, and the process then ends without the teardown. Every file airlint writes is closed
-    before ``main`` returns, so nothing else is left to flush. Where a flush fails (the reader
-    of a pipe went away), the normal exit reports it as Python does.
+    The standard streams are flushed first, so that an output that cannot be written (a full
+    disk, ``/dev/full``) is one line and exit 2 rather than a traceback at shutdown; a reader
+    of a pipe that went away is reported as Python does.
     """
     if sys.stdout is None:  # started with standard output closed (`>&-`)
         _say("airlint: error: standard output is closed; nothing can be reported")
@@ -208,7 +204,6 @@ def run() -> NoReturn:
         if getattr(stream, "errors", None) == "strict" and hasattr(stream, "reconfigure"):
             stream.reconfigure(errors="backslashreplace")
     status = main()
-    atexit._run_exitfuncs()
     try:
         sys.stdout.flush()
         sys.stderr.flush()
@@ -217,8 +212,8 @@ def run() -> NoReturn:
     except (OSError, ValueError) as error:
         _quiet_stdout()
         _say(f"airlint: error: cannot write the output: {getattr(error, 'strerror', error)}")
-        os._exit(2)
-    os._exit(status)
+        os._exit(2)  # the streams still hold what cannot be written: no second attempt
+    sys.exit(status)
 
 
 def _quiet_stdout() -> None:
