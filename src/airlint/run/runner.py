@@ -313,12 +313,12 @@ def map_targets(
             yield (target, *_run(job, target))
         return
     _preload()
-    from airlint.run.forking import fork_map  # noqa: PLC0415 (only for a worker pool)
+    from airlint.run.pool import pool_map  # noqa: PLC0415 (only for a worker pool)
 
     def lost(index: int, why: str) -> tuple[R | None, str | None]:
         return None, f"{targets[index].path}: {why}; airlint checked the other files"
 
-    for index, (result, failure) in fork_map(
+    for index, (result, failure) in pool_map(
         len(targets), lambda index: _run(job, targets[index]), workers, lost
     ):
         yield targets[index], result, failure
