@@ -9,11 +9,9 @@ from typing import Any
 
 from airlint import reporters
 from airlint.errors import UsageError
-from airlint.findings import Severity
 from airlint.migrations.request import FixRequest
 from airlint.reporters.base import escape_path
-from airlint.run.checking import check_files, exit_status
-from airlint.run.notes import partial_root_notes
+from airlint.run.checking import check_files
 from airlint.run.settings import Settings
 from airlint.source.reading import DEFAULT_MAX_BYTES
 
@@ -168,8 +166,13 @@ def run(args: argparse.Namespace) -> int:
     format_name = settings.output_format()
     if settings.add_suppressions and "-" in settings.paths:
         raise UsageError("--add-suppressions cannot rewrite standard input")
-    checked = check_files(settings, lambda text: print(f"airlint: note: {text}", file=sys.stderr))
-    result = checked.result
+    color = sys.stdout.isatty() and "NO_COLOR" not in os.environ
+    reporter = reporters.start(format_name, sys.stdout, color)
+    checked = check_files(
+        settings,
+        lambda text: print(f"airlint: note: {text}", file=sys.stderr),
+        (lambda report: None) if settings.add_suppressions else reporter.add,
+    )
     if checked.added is not None:
         comments, files = checked.added
         print(
@@ -177,13 +180,12 @@ def run(args: argparse.Namespace) -> int:
             f"to {files} file{'s' if files != 1 else ''}",
             file=sys.stderr,
         )
-    elif result.checked or format_name not in ("text", "concise"):  # no "no problems in 0"
-        color = sys.stdout.isatty() and "NO_COLOR" not in os.environ
-        reporters.get(format_name)(result, sys.stdout, color)
-    for note in partial_root_notes(settings, result):
+    elif checked.checked or format_name not in ("text", "concise"):  # no "no problems in 0"
+        reporter.finish(checked.errors)
+    for note in checked.notes:
         print(f"airlint: note: {escape_path(note, percent=False)}", file=sys.stderr)
-    for message in result.errors:
+    for message in checked.errors:
         print(f"airlint: error: {escape_path(message, percent=False)}", file=sys.stderr)
-    if settings.add_suppressions:
-        return 2 if result.errors else 0
-    return exit_status(result, Severity.ERROR, checked.levels)
+    if checked.errors:
+        return 2
+    return 0 if settings.add_suppressions or not checked.failing else 1

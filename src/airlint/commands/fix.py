@@ -3,18 +3,15 @@
 from __future__ import annotations
 
 import argparse
+import io
 import os
 import sys
 from typing import Any
 
 from airlint import reporters
 from airlint.commands.check import add_lint_arguments, add_report_arguments, settings_from
-from airlint.findings import Severity
-from airlint.reporters.base import escape_path
-from airlint.reporters.result import RunResult
-from airlint.run.checking import exit_status
-from airlint.run.fixing import FixRun, fix_files
-from airlint.run.runner import Target
+from airlint.reporters.base import Reporter, escape_path
+from airlint.run.fixing import FileFixed, FixRun, fix_files
 from airlint.run.settings import Settings
 
 _NORMALIZATIONS = ("paparazzi", "wiki", "per-axis")  # = mixmath.NORMALIZATIONS (kept light)
@@ -74,14 +71,14 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run(settings: Settings) -> int:
-    totals = fix_files(settings, sys.stdin.buffer, _write_stdout)
-    _report(settings, totals.targets, totals)
+    printer = _Printer(settings)
+    totals = fix_files(settings, sys.stdin.buffer, _write_stdout, printer.add)
+    printer.finish(totals)
     if totals.errors:
         return 2
     if settings.diff or settings.exit_non_zero_on_fix:
         return 1 if totals.changed else 0
-    result = RunResult([outcome.report for outcome in totals.outcomes])
-    return exit_status(result, Severity.ERROR, totals.levels)
+    return 1 if totals.failing else 0
 
 
 def _write_stdout(data: bytes) -> None:
@@ -90,44 +87,69 @@ def _write_stdout(data: bytes) -> None:
     sys.stdout.buffer.flush()
 
 
-def _report(settings: Settings, targets: list[Target], totals: FixRun) -> None:
-    """Fixes applied (--show-fixes), remaining findings, errors and a summary line."""
+class _Printer:
+    """What ``fix`` prints, file by file as each is done: the fixes applied (--show-fixes),
+    the fixes refused, the findings that remain, then the errors and a summary line.
 
-    to_stdout = not settings.diff and not any(target.path == "-" for target in targets)
-    stream = sys.stdout if to_stdout else sys.stderr
-    format_name = settings.output_format()
-    if settings.show_fixes:
-        listing = stream if format_name in ("text", "concise") else sys.stderr
-        for outcome in totals.outcomes:
-            for applied in outcome.applied:
-                print(
-                    f"{escape_path(outcome.path)}:{applied.line}: {applied.codes} "
-                    f"{escape_path(applied.fix.message, percent=False)}",
-                    file=listing,
-                )
-    for outcome in totals.outcomes:  # a refused fix is always said, with what it would bring
-        for refused in outcome.refused:
-            codes = ",".join(sorted({finding.code for finding in refused.findings}))
-            print(
-                f"airlint: note: {escape_path(outcome.path)}:{refused.line}: {codes} fix not "
-                f"applied: {escape_path(refused.reason, percent=False)}",
-                file=sys.stderr,
+    Each stream gets them in that order over the whole run. The remaining findings go to
+    standard output as they come, unless the list of fixes applied goes there too (it comes
+    first), or they go to standard error (after the refused fixes): then their text is held
+    until the end. A line per fix is kept until the end, never a file's bytes.
+    """
+
+    def __init__(self, settings: Settings) -> None:
+        self.settings = settings
+        self.format = settings.output_format()
+        to_stdout = not settings.diff and "-" not in settings.paths
+        self.stream = sys.stdout if to_stdout else sys.stderr
+        self.listing = self.stream if self.format in ("text", "concise") else sys.stderr
+        self.fixes: list[str] = []
+        self.refusals: list[str] = []
+        self.held: io.StringIO | None = None
+        self.reporter: Reporter | None = None
+        if not settings.diff:
+            if not to_stdout or (settings.show_fixes and self.listing is self.stream):
+                self.held = io.StringIO()
+            color = self.stream.isatty() and "NO_COLOR" not in os.environ
+            self.reporter = reporters.start(self.format, self.held or self.stream, color)
+
+    def add(self, fix: FileFixed) -> None:
+        path = escape_path(fix.path)
+        if self.settings.show_fixes:
+            self.fixes += (
+                f"{path}:{applied.line}: {applied.codes} "
+                f"{escape_path(applied.fix.message, percent=False)}"
+                for applied in fix.applied
             )
-    result = RunResult([outcome.report for outcome in totals.outcomes])
-    if not settings.diff and (result.checked or format_name not in ("text", "concise")):
-        color = stream.isatty() and "NO_COLOR" not in os.environ
-        reporters.get(format_name)(result, stream, color)
-    for message in totals.errors:
-        print(f"airlint: error: {escape_path(message, percent=False)}", file=sys.stderr)
-    if not totals.outcomes:
-        return  # nothing was read: no summary of zero fixes
-    fixed = sum(len(applied.findings) for o in totals.outcomes for applied in o.applied)
-    verb = "Would fix" if settings.diff else "Fixed"
-    line = (
-        f"airlint: {verb} {fixed} finding{'s' if fixed != 1 else ''} in {totals.changed} "
-        f"file{'s' if totals.changed != 1 else ''}"
-    )
-    hidden = sum(outcome.hidden_unsafe for outcome in totals.outcomes)
-    if hidden:
-        line += f"; {hidden} unsafe fix{'es' if hidden != 1 else ''} left out (--unsafe-fixes)"
-    print(line, file=sys.stderr)
+        for refused in fix.refused:  # a refused fix is always said, with what it would bring
+            codes = ",".join(sorted({finding.code for finding in refused.findings}))
+            self.refusals.append(
+                f"airlint: note: {path}:{refused.line}: {codes} fix not applied: "
+                f"{escape_path(refused.reason, percent=False)}"
+            )
+        if self.reporter is not None:
+            self.reporter.add(fix.report)
+
+    def finish(self, totals: FixRun) -> None:
+        for line in self.fixes:
+            print(line, file=self.listing)
+        for line in self.refusals:
+            print(line, file=sys.stderr)
+        reporter = self.reporter
+        if reporter is not None and (reporter.checked or self.format not in ("text", "concise")):
+            reporter.finish([])
+            if self.held is not None:
+                self.stream.write(self.held.getvalue())
+        for message in totals.errors:
+            print(f"airlint: error: {escape_path(message, percent=False)}", file=sys.stderr)
+        if not totals.read:
+            return  # nothing was read: no summary of zero fixes
+        fixed, changed, hidden = totals.fixed, totals.changed, totals.hidden_unsafe
+        verb = "Would fix" if self.settings.diff else "Fixed"
+        line = (
+            f"airlint: {verb} {fixed} finding{'s' if fixed != 1 else ''} in {changed} "
+            f"file{'s' if changed != 1 else ''}"
+        )
+        if hidden:
+            line += f"; {hidden} unsafe fix{'es' if hidden != 1 else ''} left out (--unsafe-fixes)"
+        print(line, file=sys.stderr)

@@ -1,30 +1,41 @@
-"""Reporters: render a run's findings in one output format."""
+"""Reporters: render a run's findings in one output format, file by file as they are done."""
 
 from __future__ import annotations
 
 import importlib
 from typing import Callable, TextIO
 
+from airlint.reporters.base import Reporter, render
 from airlint.reporters.result import RunResult
 
-Reporter = Callable[[RunResult, TextIO, bool], None]
-
 _REPORTERS = {
-    "text": ("text", "report"),
-    "concise": ("text", "report_concise"),
-    "json": ("json", "report"),
-    "json-lines": ("jsonlines", "report"),
-    "sarif": ("sarif", "report"),
-    "github": ("github", "report"),
-    "gitlab": ("gitlab", "report"),
-    "junit": ("junit", "report"),
+    "text": ("text", "TextReporter"),
+    "concise": ("text", "ConciseReporter"),
+    "json": ("json", "JsonReporter"),
+    "json-lines": ("jsonlines", "JsonLinesReporter"),
+    "sarif": ("sarif", "SarifReporter"),
+    "github": ("github", "GithubReporter"),
+    "gitlab": ("gitlab", "GitlabReporter"),
+    "junit": ("junit", "JunitReporter"),
 }
 
 FORMATS = tuple(_REPORTERS)
 
 
-def get(name: str) -> Reporter:
-    """The reporter for format ``name``; each takes (result, stream, color)."""
-    module, function = _REPORTERS[name]
-    reporter: Reporter = getattr(importlib.import_module(f"airlint.reporters.{module}"), function)
+def start(name: str, stream: TextIO, color: bool) -> Reporter:
+    """A reporter of format ``name`` writing to ``stream``: hand it each file's report with
+    :meth:`~Reporter.add`, then end with :meth:`~Reporter.finish`."""
+    module, kind = _REPORTERS[name]
+    reporter: Reporter = getattr(importlib.import_module(f"airlint.reporters.{module}"), kind)(
+        stream, color
+    )
     return reporter
+
+
+def get(name: str) -> Callable[[RunResult, TextIO, bool], None]:
+    """A function rendering a whole run in format ``name``: (result, stream, color)."""
+
+    def report(result: RunResult, stream: TextIO, color: bool) -> None:
+        render(start(name, stream, color), result)
+
+    return report

@@ -7,10 +7,12 @@ import os
 import re
 from collections import Counter
 from collections.abc import Iterator
+from typing import TextIO
 
 from airlint.findings import Finding, Severity
 from airlint.paths import ancestors, relative
 from airlint.reporters.result import RunResult
+from airlint.rules.engine import FileReport
 
 LEVELS: dict[str, dict[Severity, str]] = {
     "sarif": {Severity.ERROR: "error", Severity.WARNING: "warning", Severity.INFO: "note"},
@@ -87,43 +89,90 @@ def json_text(document: str) -> str:
     return _lone_surrogate().sub(lambda match: f"\\u{ord(match.group()):04x}", document)
 
 
-def located(result: RunResult) -> Iterator[tuple[Finding, int, str]]:
-    """Every finding with the text of its first source line (empty when unknown) and the
-    number of that line. Each line is decoded once however many findings it holds, so a
-    one-line file with thousands of findings costs its length, not length times findings."""
-    for report in result.checked:
-        source = report.source
-        last, text = 0, ""
-        for finding in report.findings:
-            if finding.line != last:
-                last = finding.line
-                text = source.line_text(last) if source is not None and source.data else ""
-            yield finding, last, text
+class Reporter:
+    """One format's rendering of a run, handed each file's report as soon as it is done, in
+    input order, then the paths that failed. A file's source is read while it is handed
+    over; what a format writes at the end (its counts, or a whole document) keeps only
+    findings, so a run's memory does not grow with its files."""
+
+    def __init__(self, stream: TextIO, color: bool) -> None:
+        self.stream = stream
+        self.color = color
+        self.checked = 0
+        self.skipped = 0
+
+    def add(self, report: FileReport) -> None:
+        """Render, or take note of, one file's report."""
+        if report.skipped:
+            self.skipped += 1
+        else:
+            self.checked += 1
+            self.file(report)
+
+    def file(self, report: FileReport) -> None:
+        """One checked file's findings."""
+
+    def finish(self, errors: list[str]) -> None:
+        """The end of the run; ``errors``: one line per path that could not be read."""
 
 
-def fingerprints(result: RunResult, root: str) -> Iterator[tuple[Finding, str]]:
-    """Every finding with a fingerprint that survives edits elsewhere in the file.
+def render(reporter: Reporter, result: RunResult) -> None:
+    """A whole run at once: each report, then the errors."""
+    for report in result.reports:
+        reporter.add(report)
+    reporter.finish(result.errors)
 
-    It hashes the code, the repository-relative path and the finding's source line without
+
+def located(report: FileReport) -> Iterator[tuple[Finding, int, str]]:
+    """Every finding of ``report`` with the text of its first source line (empty when unknown)
+    and the number of that line. Each line is decoded once however many findings it holds,
+    so a one-line file with thousands of findings costs its length, not length times
+    findings."""
+    source = report.source
+    last, text = 0, ""
+    for finding in report.findings:
+        if finding.line != last:
+            last = finding.line
+            text = source.line_text(last) if source is not None and source.data else ""
+        yield finding, last, text
+
+
+class Fingerprints:
+    """Fingerprints of a run's findings that survive edits elsewhere in the file.
+
+    Each hashes the code, the repository-relative path and the finding's source line without
     surrounding blanks (not the line number), and ends in ``:N`` to number repeats. A line is
     hashed once per code and path, not once per finding on it.
     """
-    import hashlib  # noqa: PLC0415 (only the formats with fingerprints)
 
-    seen: Counter[str] = Counter()
-    digests: dict[tuple[str, str, int], str] = {}
-    current: object = None
-    for finding, line, text in located(result):
-        if text is not current:
-            current, digests = text, {}
-        shown = display_path(finding.path, root)
-        digest = digests.get((finding.code, shown, line))
-        if digest is None:
-            key = "\0".join((finding.code, shown, text.strip()))
-            digest = hashlib.sha256(key.encode("utf-8", "replace")).hexdigest()[:32]
-            digests[(finding.code, shown, line)] = digest
-        seen[digest] += 1
-        yield finding, f"{digest}:{seen[digest]}"
+    def __init__(self, root: str) -> None:
+        self.root = root
+        self.seen: Counter[str] = Counter()
+
+    def of(self, report: FileReport) -> Iterator[tuple[Finding, str]]:
+        """Every finding of ``report`` with its fingerprint."""
+        import hashlib  # noqa: PLC0415 (only the formats with fingerprints)
+
+        digests: dict[tuple[str, str, int], str] = {}
+        current: object = None
+        for finding, line, text in located(report):
+            if text is not current:
+                current, digests = text, {}
+            shown = display_path(finding.path, self.root)
+            digest = digests.get((finding.code, shown, line))
+            if digest is None:
+                key = "\0".join((finding.code, shown, text.strip()))
+                digest = hashlib.sha256(key.encode("utf-8", "replace")).hexdigest()[:32]
+                digests[(finding.code, shown, line)] = digest
+            self.seen[digest] += 1
+            yield finding, f"{digest}:{self.seen[digest]}"
+
+
+def fingerprints(result: RunResult, root: str) -> Iterator[tuple[Finding, str]]:
+    """:class:`Fingerprints` of every finding of ``result``."""
+    numbered = Fingerprints(root)
+    for report in result.checked:
+        yield from numbered.of(report)
 
 
 def by_importance(findings: list[Finding]) -> list[Finding]:

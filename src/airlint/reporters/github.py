@@ -16,13 +16,14 @@ from typing import TextIO
 
 from airlint.findings import Finding
 from airlint.reporters.base import (
+    Reporter,
     by_importance,
     display_path,
     escape_path,
     level,
     repository_root,
 )
-from airlint.reporters.result import RunResult
+from airlint.rules.engine import FileReport
 
 PER_LEVEL_LIMIT = 10
 TOTAL_LIMIT = 50
@@ -81,15 +82,26 @@ def summary_table(findings: list[Finding], root: str) -> str:
     return "\n".join(lines) + "\n\n"
 
 
-def report(result: RunResult, stream: TextIO, color: bool) -> None:
-    root = repository_root()
-    findings = by_importance(list(result.findings()))
-    for finding in findings:
-        stream.write(annotation(finding, root) + "\n")
-    summary_file = os.environ.get("GITHUB_STEP_SUMMARY")
-    if summary_file and exceeds_limits(findings):
-        try:
-            with open(summary_file, "a", encoding="utf-8") as handle:
-                handle.write(summary_table(findings, root))
-        except OSError as error:
-            print(f"airlint: warning: {summary_file}: {error.strerror or error}", file=sys.stderr)
+class GithubReporter(Reporter):
+    def __init__(self, stream: TextIO, color: bool) -> None:
+        super().__init__(stream, color)
+        self.findings: list[Finding] = []  # written most severe first
+
+    def file(self, report: FileReport) -> None:
+        self.findings += report.findings
+
+    def finish(self, errors: list[str]) -> None:
+        root = repository_root()
+        findings = by_importance(self.findings)
+        for finding in findings:
+            self.stream.write(annotation(finding, root) + "\n")
+        summary_file = os.environ.get("GITHUB_STEP_SUMMARY")
+        if summary_file and exceeds_limits(findings):
+            try:
+                with open(summary_file, "a", encoding="utf-8") as handle:
+                    handle.write(summary_table(findings, root))
+            except OSError as error:
+                print(
+                    f"airlint: warning: {summary_file}: {error.strerror or error}",
+                    file=sys.stderr,
+                )

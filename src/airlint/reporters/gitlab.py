@@ -5,29 +5,40 @@ from __future__ import annotations
 import json
 from typing import Any, TextIO
 
+from airlint.findings import Finding
 from airlint.reporters.base import (
+    Fingerprints,
+    Reporter,
     display_path,
-    fingerprints,
     json_text,
     level,
     repository_root,
 )
-from airlint.reporters.result import RunResult
+from airlint.rules.engine import FileReport
 
 
-def report(result: RunResult, stream: TextIO, color: bool) -> None:
-    root = repository_root()
-    issues: list[dict[str, Any]] = [
-        {
-            "description": f"{finding.code} {finding.message}",
-            "check_name": f"{finding.code} {finding.name}",
-            "fingerprint": fingerprint.replace(":", "-"),
-            "severity": level("gitlab", finding.severity),
-            "location": {
-                "path": display_path(finding.path, root),
-                "lines": {"begin": finding.line, "end": finding.end_line},
-            },
-        }
-        for finding, fingerprint in fingerprints(result, root)
-    ]
-    stream.write(json_text(json.dumps(issues, indent=2, ensure_ascii=False)) + "\n")
+class GitlabReporter(Reporter):
+    def __init__(self, stream: TextIO, color: bool) -> None:
+        super().__init__(stream, color)
+        self.root = repository_root()
+        self.fingerprints = Fingerprints(self.root)
+        self.findings: list[tuple[Finding, str]] = []  # one JSON array, written at the end
+
+    def file(self, report: FileReport) -> None:
+        self.findings += self.fingerprints.of(report)
+
+    def finish(self, errors: list[str]) -> None:
+        issues: list[dict[str, Any]] = [
+            {
+                "description": f"{finding.code} {finding.message}",
+                "check_name": f"{finding.code} {finding.name}",
+                "fingerprint": fingerprint.replace(":", "-"),
+                "severity": level("gitlab", finding.severity),
+                "location": {
+                    "path": display_path(finding.path, self.root),
+                    "lines": {"begin": finding.line, "end": finding.end_line},
+                },
+            }
+            for finding, fingerprint in self.findings
+        ]
+        self.stream.write(json_text(json.dumps(issues, indent=2, ensure_ascii=False)) + "\n")

@@ -6,7 +6,8 @@ import json
 from typing import Any, TextIO
 
 from airlint.findings import Finding
-from airlint.reporters.result import RunResult
+from airlint.reporters.base import Reporter
+from airlint.rules.engine import FileReport
 
 
 def finding_dict(finding: Finding) -> dict[str, Any]:
@@ -40,11 +41,19 @@ def finding_dict(finding: Finding) -> dict[str, Any]:
     }
 
 
-def report(result: RunResult, stream: TextIO, color: bool) -> None:
-    document = {
-        "files_checked": len(result.checked),
-        "files_skipped": result.files_skipped,
-        "findings": [finding_dict(finding) for finding in result.findings()],
-    }
-    json.dump(document, stream, indent=2)
-    stream.write("\n")
+class JsonReporter(Reporter):
+    def __init__(self, stream: TextIO, color: bool) -> None:
+        super().__init__(stream, color)
+        self.findings: list[Finding] = []  # the document starts with the counts
+
+    def file(self, report: FileReport) -> None:
+        self.findings += report.findings
+
+    def finish(self, errors: list[str]) -> None:
+        document = {
+            "files_checked": self.checked,
+            "files_skipped": self.skipped,
+            "findings": [finding_dict(finding) for finding in self.findings],
+        }
+        json.dump(document, self.stream, indent=2)
+        self.stream.write("\n")

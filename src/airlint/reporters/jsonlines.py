@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import json
-from typing import TextIO
 
-from airlint.reporters.base import json_text
+from airlint.reporters.base import Reporter, json_text
 from airlint.reporters.json import finding_dict
-from airlint.reporters.result import RunResult
+from airlint.rules.engine import FileReport
 
 
-def report(result: RunResult, stream: TextIO, color: bool) -> None:
-    for finding in result.findings():
-        stream.write(json_text(json.dumps(finding_dict(finding), ensure_ascii=False)) + "\n")
+class JsonLinesReporter(Reporter):
+    def file(self, report: FileReport) -> None:
+        for finding in report.findings:
+            line = json.dumps(finding_dict(finding), ensure_ascii=False)
+            self.stream.write(json_text(line) + "\n")

@@ -6,8 +6,8 @@ import re
 from typing import TextIO
 from xml.etree import ElementTree
 
-from airlint.reporters.base import escape_path
-from airlint.reporters.result import RunResult
+from airlint.reporters.base import Reporter, escape_path
+from airlint.rules.engine import FileReport
 
 _NOT_XML = re.compile("[^\t\n\r\x20-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
 
@@ -18,29 +18,32 @@ def xml_text(text: str) -> str:
     return _NOT_XML.sub(lambda match: escape_path(match.group(), percent=False), text)
 
 
-def report(result: RunResult, stream: TextIO, color: bool) -> None:
-    suites = ElementTree.Element("testsuites", name="airlint")
-    total = failures = 0
-    for file_report in result.checked:
-        findings = file_report.findings
+class JunitReporter(Reporter):
+    def __init__(self, stream: TextIO, color: bool) -> None:
+        super().__init__(stream, color)
+        self.suites = ElementTree.Element("testsuites", name="airlint")  # one document
+        self.total = self.failures = 0
+
+    def file(self, report: FileReport) -> None:
+        findings = report.findings
         suite = ElementTree.SubElement(
-            suites,
+            self.suites,
             "testsuite",
-            name=xml_text(escape_path(file_report.path)),
+            name=xml_text(escape_path(report.path)),
             tests=str(max(len(findings), 1)),
             failures=str(len(findings)),
             errors="0",
         )
         if not findings:
             ElementTree.SubElement(
-                suite, "testcase", name="airlint", classname=xml_text(escape_path(file_report.path))
+                suite, "testcase", name="airlint", classname=xml_text(escape_path(report.path))
             )
         for finding in findings:
             case = ElementTree.SubElement(
                 suite,
                 "testcase",
                 name=f"{finding.code} {finding.name}",
-                classname=xml_text(escape_path(file_report.path)),
+                classname=xml_text(escape_path(report.path)),
                 file=xml_text(escape_path(finding.path)),
                 line=str(finding.line),
             )
@@ -51,24 +54,27 @@ def report(result: RunResult, stream: TextIO, color: bool) -> None:
                 f"{escape_path(finding.path)}:{finding.line}:{finding.column}: "
                 f"{finding.code} {finding.message}"
             )
-        total += max(len(findings), 1)
-        failures += len(findings)
-    if result.errors:
-        suite = ElementTree.SubElement(
-            suites,
-            "testsuite",
-            name="unreadable paths",
-            tests=str(len(result.errors)),
-            failures="0",
-            errors=str(len(result.errors)),
-        )
-        for message in result.errors:
-            shown = xml_text(escape_path(message, percent=False))
-            case = ElementTree.SubElement(suite, "testcase", name=shown, classname="airlint")
-            ElementTree.SubElement(case, "error", message=shown)
-    suites.set("tests", str(total + len(result.errors)))
-    suites.set("failures", str(failures))
-    suites.set("errors", str(len(result.errors)))
-    ElementTree.indent(suites)
-    stream.write('<?xml version="1.0" encoding="UTF-8"?>\n')
-    stream.write(ElementTree.tostring(suites, encoding="unicode") + "\n")
+        self.total += max(len(findings), 1)
+        self.failures += len(findings)
+
+    def finish(self, errors: list[str]) -> None:
+        suites = self.suites
+        if errors:
+            suite = ElementTree.SubElement(
+                suites,
+                "testsuite",
+                name="unreadable paths",
+                tests=str(len(errors)),
+                failures="0",
+                errors=str(len(errors)),
+            )
+            for message in errors:
+                shown = xml_text(escape_path(message, percent=False))
+                case = ElementTree.SubElement(suite, "testcase", name=shown, classname="airlint")
+                ElementTree.SubElement(case, "error", message=shown)
+        suites.set("tests", str(self.total + len(errors)))
+        suites.set("failures", str(self.failures))
+        suites.set("errors", str(len(errors)))
+        ElementTree.indent(suites)
+        self.stream.write('<?xml version="1.0" encoding="UTF-8"?>\n')
+        self.stream.write(ElementTree.tostring(suites, encoding="unicode") + "\n")

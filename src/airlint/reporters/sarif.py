@@ -11,16 +11,17 @@ from urllib.parse import quote
 from airlint import __version__
 from airlint.findings import Finding
 from airlint.reporters.base import (
-    fingerprints,
+    Fingerprints,
+    Reporter,
     information_uri,
     json_text,
     level,
     relative_path,
     repository_root,
 )
-from airlint.reporters.result import RunResult
 from airlint.reporters.ruledoc import fix_summary, markdown, paragraphs, plain
 from airlint.rules.base import load_all
+from airlint.rules.engine import FileReport
 
 SCHEMA = "https://json.schemastore.org/sarif-2.1.0.json"
 SRCROOT = "%SRCROOT%"
@@ -83,7 +84,8 @@ def _location(finding: Finding, root: str) -> dict[str, Any]:
     }
 
 
-def sarif_log(result: RunResult, root: str) -> dict[str, Any]:
+def sarif_log(found: list[tuple[Finding, str]], errors: list[str], root: str) -> dict[str, Any]:
+    """The log of a run: its ``found`` findings with their fingerprints, and its ``errors``."""
     rules = rule_descriptors()
     index = {rule["id"]: number for number, rule in enumerate(rules)}
     results = [
@@ -95,12 +97,12 @@ def sarif_log(result: RunResult, root: str) -> dict[str, Any]:
             "locations": [_location(finding, root)],
             "partialFingerprints": {"primaryLocationLineHash": fingerprint},
         }
-        for finding, fingerprint in fingerprints(result, root)
+        for finding, fingerprint in found
     ]
-    invocation: dict[str, Any] = {"executionSuccessful": not result.errors}
-    if result.errors:
+    invocation: dict[str, Any] = {"executionSuccessful": not errors}
+    if errors:
         invocation["toolExecutionNotifications"] = [
-            {"level": "error", "message": {"text": message}} for message in result.errors
+            {"level": "error", "message": {"text": message}} for message in errors
         ]
     run = {
         "tool": {
@@ -120,6 +122,16 @@ def sarif_log(result: RunResult, root: str) -> dict[str, Any]:
     return {"$schema": SCHEMA, "version": "2.1.0", "runs": [run]}
 
 
-def report(result: RunResult, stream: TextIO, color: bool) -> None:
-    log = json.dumps(sarif_log(result, repository_root()), indent=2, ensure_ascii=False)
-    stream.write(json_text(log) + "\n")
+class SarifReporter(Reporter):
+    def __init__(self, stream: TextIO, color: bool) -> None:
+        super().__init__(stream, color)
+        self.root = repository_root()
+        self.fingerprints = Fingerprints(self.root)
+        self.found: list[tuple[Finding, str]] = []  # one document, written at the end
+
+    def file(self, report: FileReport) -> None:
+        self.found += self.fingerprints.of(report)
+
+    def finish(self, errors: list[str]) -> None:
+        log = json.dumps(sarif_log(self.found, errors, self.root), indent=2, ensure_ascii=False)
+        self.stream.write(json_text(log) + "\n")

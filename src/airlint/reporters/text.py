@@ -6,12 +6,15 @@
 from __future__ import annotations
 
 from collections import Counter
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
 from airlint.findings import Finding
-from airlint.reporters.base import escape_path
-from airlint.reporters.result import RunResult
+from airlint.reporters.base import Reporter, escape_path
+from airlint.rules.engine import FileReport
 from airlint.source.scanner import Source
+
+if TYPE_CHECKING:
+    from rich.console import Console
 
 _STYLES = {"error": "bold red", "warning": "yellow", "info": "cyan"}
 
@@ -55,63 +58,76 @@ def shown_line(document: Source, line: int) -> str:
     return printable(document.line_text(line).expandtabs(1))
 
 
-def summary(result: RunResult) -> str:
-    counts = Counter(finding.severity.label for finding in result.findings())
+def _summary(counts: Counter[str], checked: int, skipped: int) -> str:
     parts = [
         f"{counts[label]} {label}{'s' if counts[label] != 1 else ''}"
         for label in ("error", "warning", "info")
         if counts[label]
     ]
-    checked = len(result.checked)
     line = f"{', '.join(parts) if parts else 'no problems'} in {checked} file{'s' if checked != 1 else ''}"
-    if result.files_skipped:
-        line += f" ({result.files_skipped} non-airframe XML file{'s' if result.files_skipped != 1 else ''} skipped)"
+    if skipped:
+        line += f" ({skipped} non-airframe XML file{'s' if skipped != 1 else ''} skipped)"
     return line
 
 
-def _lines(result: RunResult, full: bool) -> list[tuple[str, str]]:
+def _lines(file_report: FileReport, full: bool) -> list[tuple[str, str]]:
     lines: list[tuple[str, str]] = []  # (text, style)
-    for file_report in result.checked:
-        last, line = 0, ""  # each source line is prepared once, however many findings it holds
-        for finding in file_report.findings:
-            label = finding.severity.label
-            lines.append(
-                (
-                    printable(
-                        f"{escape_path(finding.path)}:{finding.line}:{finding.column}: "
-                        f"{finding.code} [{label}] {finding.message}"
-                    ),
-                    _STYLES[label],
-                )
+    last, line = 0, ""  # each source line is prepared once, however many findings it holds
+    for finding in file_report.findings:
+        label = finding.severity.label
+        lines.append(
+            (
+                printable(
+                    f"{escape_path(finding.path)}:{finding.line}:{finding.column}: "
+                    f"{finding.code} [{label}] {finding.message}"
+                ),
+                _STYLES[label],
             )
-            if full and file_report.source is not None and file_report.source.data:
-                if finding.line != last:
-                    last, line = finding.line, shown_line(file_report.source, finding.line)
-                source, caret = snippet(file_report.source, finding, line)
-                lines.append((f"  {source}", ""))
-                lines.append((f"  {caret}", _STYLES[label]))
-    if full:
-        lines.append((summary(result), "bold"))
+        )
+        if full and file_report.source is not None and file_report.source.data:
+            if finding.line != last:
+                last, line = finding.line, shown_line(file_report.source, finding.line)
+            source, caret = snippet(file_report.source, finding, line)
+            lines.append((f"  {source}", ""))
+            lines.append((f"  {caret}", _STYLES[label]))
     return lines
 
 
-def _write(lines: list[tuple[str, str]], stream: TextIO, color: bool) -> None:
-    if not color:
-        stream.write("".join(text + "\n" for text, _ in lines))
-        return
-    from rich.console import Console  # noqa: PLC0415 (rich: slow to import)
-    from rich.text import Text  # noqa: PLC0415 (rich: slow to import)
-
-    console = Console(file=stream, force_terminal=True, highlight=False, soft_wrap=True)
-    for text, style in lines:
-        console.print(Text(text, style=style))
-
-
-def report(result: RunResult, stream: TextIO, color: bool) -> None:
+class TextReporter(Reporter):
     """Each finding with its source line and a caret under its span, then a summary."""
-    _write(_lines(result, full=True), stream, color)
+
+    full = True
+
+    def __init__(self, stream: TextIO, color: bool) -> None:
+        super().__init__(stream, color)
+        self.counts: Counter[str] = Counter()
+        self._console: Console | None = None
+
+    def file(self, report: FileReport) -> None:
+        self.counts.update(finding.severity.label for finding in report.findings)
+        self._write(_lines(report, self.full))
+
+    def finish(self, errors: list[str]) -> None:
+        if self.full:
+            self._write([(_summary(self.counts, self.checked, self.skipped), "bold")])
+
+    def _write(self, lines: list[tuple[str, str]]) -> None:
+        if not self.color:
+            self.stream.write("".join(text + "\n" for text, _ in lines))
+            return
+        from rich.text import Text  # noqa: PLC0415 (rich: slow to import)
+
+        if self._console is None:
+            from rich.console import Console  # noqa: PLC0415 (rich: slow to import)
+
+            self._console = Console(
+                file=self.stream, force_terminal=True, highlight=False, soft_wrap=True
+            )
+        for text, style in lines:
+            self._console.print(Text(text, style=style))
 
 
-def report_concise(result: RunResult, stream: TextIO, color: bool) -> None:
+class ConciseReporter(TextReporter):
     """``--format concise``: one line per finding and nothing else."""
-    _write(_lines(result, full=False), stream, color)
+
+    full = False

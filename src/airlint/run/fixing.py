@@ -1,6 +1,6 @@
 """One ``fix`` run: find the files, and fix each under its lock, writing it atomically (or
-only computing the diff), in up to ``--jobs`` processes as ``check`` lints. The command prints
-what this returns."""
+only computing the diff), in up to ``--jobs`` processes as ``check`` lints. Each file goes to
+the command as soon as it is done; the command prints it, and what this returns."""
 
 from __future__ import annotations
 
@@ -11,9 +11,9 @@ from typing import BinaryIO
 from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.fixes import engine as fixer
-from airlint.fixes.engine import FixOutcome
+from airlint.fixes.engine import Applied, Refused
 from airlint.rules.engine import FileReport
-from airlint.run.checking import folders_without_airframes
+from airlint.run.checking import AirframeFolders, fails
 from airlint.run.runner import (
     Target,
     declared_geometry,
@@ -29,56 +29,85 @@ from airlint.source.reading import read_capped
 
 @dataclass
 class FixRun:
-    """What a run did: one outcome per file read, each file's fail level, how many files
-    changed (or would, with ``--diff``), and the errors to print."""
+    """What a run leaves once every file has been handed over: how many files were read and
+    how many changed (or would, with ``--diff``), how many findings the applied fixes fixed,
+    how many unsafe fixes were left out, whether a finding that remains is at or above its
+    file's fail level, and the errors to print."""
 
-    targets: list[Target] = field(default_factory=list)
     errors: list[str] = field(default_factory=list)
-    outcomes: list[FixOutcome] = field(default_factory=list)
-    levels: dict[str, Severity] = field(default_factory=dict)
+    read: int = 0
     changed: int = 0
+    fixed: int = 0
+    hidden_unsafe: int = 0
+    failing: bool = False
+
+
+@dataclass
+class FileFixed:
+    """One file's fix, as the command prints it: the fixes applied and those refused, the
+    report of what remains (without its tree), the unsafe fixes left out, and whether the
+    file changed (or would, with ``--diff``)."""
+
+    path: str
+    applied: list[Applied]
+    refused: list[Refused]
+    report: FileReport
+    hidden_unsafe: int
+    changed: bool
 
 
 @dataclass
 class _Fixed:
-    """One file's share of a run: its outcome (the report without its tree), its fail level,
-    the error to print, and the bytes to write out (its diff, or the fixed standard input)."""
+    """One file's share of a run, as a worker sends it: its fix, its fail level, the error to
+    print, and the bytes to write out (its diff, or the fixed standard input)."""
 
-    outcome: FixOutcome | None = None
+    fix: FileFixed | None = None
     level: Severity = Severity.ERROR
     error: str | None = None
     output: bytes | None = None
 
 
-def fix_files(settings: Settings, stdin: BinaryIO, write_out: Callable[[bytes], None]) -> FixRun:
-    """Fix every file ``settings`` names. ``write_out`` receives, as each file is done, its
-    unified diff (``--diff``) or, for standard input, the fixed bytes."""
+def fix_files(
+    settings: Settings,
+    stdin: BinaryIO,
+    write_out: Callable[[bytes], None],
+    each: Callable[[FileFixed], None],
+) -> FixRun:
+    """Fix every file ``settings`` names, handing each file read to ``each`` as soon as it is
+    done, in input order. ``write_out`` receives, as each file is done, its unified diff
+    (``--diff``) or, for standard input, the fixed bytes."""
     run = FixRun()
     settings.output_format()  # an unknown --format is a usage error up front
-    run.targets = discover(settings.paths, run.errors, not settings.no_ignore)
+    targets = discover(settings.paths, run.errors, not settings.no_ignore)
     if settings.geometry is not None:
         load_geometry_spec(settings.geometry)  # a bad --geometry is a usage error up front
     results = map_targets(
-        run.targets,
+        targets,
         lambda target: _fix_target(settings, target, stdin),
         settings.jobs or default_jobs(),
     )
-    found: list[tuple[Target, FileReport]] = []
-    for target, fixed, failure in with_progress(results, len(run.targets), "fixing"):
-        if fixed is None:
-            run.errors.append(failure or target.path)
-            continue
-        if fixed.error is not None:
-            run.errors.append(fixed.error)
-        outcome = fixed.outcome
-        if outcome is not None:
-            run.outcomes.append(outcome)
-            run.levels[outcome.report.path] = fixed.level
-            found.append((target, outcome.report))
-            run.changed += outcome.changed
-        if fixed.output is not None:
-            write_out(fixed.output)
-    run.errors += folders_without_airframes(settings.paths, found)
+    folders = AirframeFolders()
+    try:
+        for target, fixed, failure in with_progress(results, len(targets), "fixing"):
+            if fixed is None:
+                run.errors.append(failure or target.path)
+                continue
+            if fixed.error is not None:
+                run.errors.append(fixed.error)
+            fix = fixed.fix
+            if fix is not None:
+                each(fix)
+                folders.add(target, fix.report)
+                run.read += 1
+                run.changed += fix.changed
+                run.fixed += sum(len(applied.findings) for applied in fix.applied)
+                run.hidden_unsafe += fix.hidden_unsafe
+                run.failing |= not fix.report.skipped and fails(fix.report, fixed.level)
+            if fixed.output is not None:
+                write_out(fixed.output)
+    finally:
+        results.close()
+    run.errors += folders.errors(settings.paths)
     return run
 
 
@@ -112,8 +141,16 @@ def _fix_target(settings: Settings, target: Target, stdin: BinaryIO) -> _Fixed:
         return _Fixed(error=f"{path}: {error.strerror or error}")
     if outcome.changed and settings.diff:
         output = fixer.unified_diff(outcome.original, outcome.data, path)
+    fix = FileFixed(  # not the bytes nor the tree: small to send and keep
+        outcome.path,
+        outcome.applied,
+        outcome.refused,
+        outcome.report.detached(),
+        outcome.hidden_unsafe,
+        outcome.changed,
+    )
     return _Fixed(
-        replace(outcome, report=outcome.report.detached()),  # trees: memory bounded over a run
+        fix,
         settings.fail_level(target.path),
         None if outcome.error is None else f"{path}: {outcome.error}; the file is unchanged",
         output,

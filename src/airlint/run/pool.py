@@ -89,11 +89,12 @@ def pool_map(
             else:
                 try:
                     while todo and len(outstanding) < workers * AHEAD:
-                        submitted = pool.executor.submit(_work, todo[0])
-                        outstanding.append((todo.popleft(), submitted))
+                        outstanding.append((todo[0], pool.executor.submit(_work, todo[0])))
+                        todo.popleft()  # once submitted: a refused fork leaves it to do
                     chunk, future = outstanding[0]
                     done.update(zip(chunk, future.result()))
                     outstanding.popleft()
+                    del future  # its results live on in ``done`` only, until each is yielded
                     pool.answered = True
                 except (BrokenProcessPool, OSError) as error:  # a worker ended, or a fork failed
                     pool.stop(at_once=False)  # the pool has stopped the others already

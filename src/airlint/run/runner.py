@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 import sys
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Generator, Iterable, Iterator, Sequence
 from dataclasses import dataclass, replace
 from typing import Callable, TypeVar
 
@@ -293,7 +293,7 @@ def pool_size(targets: Sequence[Target], jobs: int) -> int:
 
 def map_targets(
     targets: Sequence[Target], job: Callable[[Target], R], jobs: int, in_process: bool = False
-) -> Iterator[tuple[Target, R | None, str | None]]:
+) -> Generator[tuple[Target, R | None, str | None], None, None]:
     """Run ``job`` on every target, in up to ``jobs`` processes for big runs (:func:`pool_size`);
     results in input order.
 
