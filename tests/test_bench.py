@@ -25,3 +25,20 @@ def test_bench_corpus_quick(capsys: pytest.CaptureFixture[str]) -> None:
         assert figure in out
     if "xmllint not found" not in out:
         assert "xmllint" in out.split("target:")[0]
+
+
+@pytest.mark.slow
+def test_bench_memory_quick(capsys: pytest.CaptureFixture[str]) -> None:
+    spec = importlib.util.spec_from_file_location(
+        "bench_memory", ROOT / "bench" / "bench_memory.py"
+    )
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["bench_memory"] = module
+    spec.loader.exec_module(module)
+    assert module.main(["--quick", "--formats", "text"]) == 0
+    out = capsys.readouterr().out
+    assert "machine:" in out and "parent MiB" in out
+    assert [line.split()[2] for line in out.splitlines() if line.startswith("text ")] == [
+        "1x", "2x", "1x", "2x"
+    ]  # fmt: skip
