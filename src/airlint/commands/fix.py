@@ -112,6 +112,7 @@ class _Printer:
                 self.held = io.StringIO()
             color = self.stream.isatty() and "NO_COLOR" not in os.environ
             self.reporter = reporters.start(self.format, self.held or self.stream, color)
+            self.reporter.fix_hints = False  # the summary says what was fixed and left out
 
     def add(self, fix: FileFixed) -> None:
         path = escape_path(fix.path)

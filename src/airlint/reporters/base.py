@@ -100,6 +100,9 @@ class Reporter:
         self.color = color
         self.checked = 0
         self.skipped = 0
+        self.fix_hints = True
+        """Whether text and concise mark what ``airlint fix`` would fix: not after ``fix``
+        itself, whose own summary says what it fixed and what it left out."""
 
     def add(self, report: FileReport) -> None:
         """Render, or take note of, one file's report."""
@@ -118,6 +121,7 @@ class Reporter:
 
 def render(reporter: Reporter, result: RunResult) -> None:
     """A whole run at once: each report, then the errors."""
+    reporter.fix_hints = result.fix_hints
     for report in result.reports:
         reporter.add(report)
     reporter.finish(result.errors)

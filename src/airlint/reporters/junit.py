@@ -6,6 +6,7 @@ import re
 from typing import TextIO
 from xml.etree import ElementTree
 
+from airlint.findings import Severity
 from airlint.reporters.base import Reporter, escape_path
 from airlint.rules.engine import FileReport
 
@@ -19,6 +20,10 @@ def xml_text(text: str) -> str:
 
 
 class JunitReporter(Reporter):
+    """One test suite per file, one test case per finding. A warning or error is a failure;
+    an info finding is a passing case with its message as output: harmless or style by
+    definition, it fails no run by default and should not turn a CI dashboard red."""
+
     def __init__(self, stream: TextIO, color: bool) -> None:
         super().__init__(stream, color)
         self.suites = ElementTree.Element("testsuites", name="airlint")  # one document
@@ -26,12 +31,13 @@ class JunitReporter(Reporter):
 
     def file(self, report: FileReport) -> None:
         findings = report.findings
+        failed = sum(1 for finding in findings if finding.severity > Severity.INFO)
         suite = ElementTree.SubElement(
             self.suites,
             "testsuite",
             name=xml_text(escape_path(report.path)),
             tests=str(max(len(findings), 1)),
-            failures=str(len(findings)),
+            failures=str(failed),
             errors="0",
         )
         if not findings:
@@ -47,15 +53,19 @@ class JunitReporter(Reporter):
                 file=xml_text(escape_path(finding.path)),
                 line=str(finding.line),
             )
-            failure = ElementTree.SubElement(
-                case, "failure", message=xml_text(finding.message), type=finding.severity.label
-            )
-            failure.text = xml_text(
+            text = xml_text(
                 f"{escape_path(finding.path)}:{finding.line}:{finding.column}: "
                 f"{finding.code} {finding.message}"
             )
+            if finding.severity == Severity.INFO:
+                ElementTree.SubElement(case, "system-out").text = text
+                continue
+            failure = ElementTree.SubElement(
+                case, "failure", message=xml_text(finding.message), type=finding.severity.label
+            )
+            failure.text = text
         self.total += max(len(findings), 1)
-        self.failures += len(findings)
+        self.failures += failed
 
     def finish(self, errors: list[str]) -> None:
         suites = self.suites

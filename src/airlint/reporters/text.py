@@ -1,6 +1,8 @@
-"""``--format text`` and ``concise``: ``path:line:col: CODE [severity] message`` lines.
+"""``--format text`` and ``concise``: ``path:line:col: CODE [severity] message`` lines, with
+``[*]`` after the severity of a finding that ``airlint fix`` fixes.
 
-``text`` adds the source line with a caret under the span, and a summary.
+``text`` adds the source line with a caret under the span, and a summary that counts the
+findings, the files that have them and the files checked, and says how many are fixable.
 """
 
 from __future__ import annotations
@@ -58,19 +60,51 @@ def shown_line(document: Source, line: int) -> str:
     return printable(document.line_text(line).expandtabs(1))
 
 
-def _summary(counts: Counter[str], checked: int, skipped: int) -> str:
+FIXABLE = "[*]"
+"""The mark of a finding that ``airlint fix`` fixes (a safe fix), as ruff marks them."""
+
+
+def _plural(count: int, word: str, plural: str = "s") -> str:
+    return f"{count} {word}{plural if count != 1 else ''}"
+
+
+def _summary(counts: Counter[str], having: int, checked: int, skipped: int) -> str:
+    """``6 warnings in 1 file, 6 files checked``: the findings by severity, the files that
+    have them, the files checked, and the non-airframe files skipped."""
     parts = [
-        f"{counts[label]} {label}{'s' if counts[label] != 1 else ''}"
-        for label in ("error", "warning", "info")
-        if counts[label]
+        _plural(counts[label], label) for label in ("error", "warning", "info") if counts[label]
     ]
-    line = f"{', '.join(parts) if parts else 'no problems'} in {checked} file{'s' if checked != 1 else ''}"
+    if parts:
+        line = (
+            f"{', '.join(parts)} in {_plural(having, 'file')}, {_plural(checked, 'file')} checked"
+        )
+    else:
+        line = f"no problems in {_plural(checked, 'file')}"
     if skipped:
-        line += f" ({skipped} non-airframe XML file{'s' if skipped != 1 else ''} skipped)"
+        line += f" ({_plural(skipped, 'non-airframe XML file')} skipped)"
     return line
 
 
-def _lines(file_report: FileReport, full: bool) -> list[tuple[str, str]]:
+def _fixable_summary(safe: int, unsafe: int) -> str | None:
+    """How many findings ``airlint fix`` would fix, and how many more need ``--unsafe-fixes``
+    (None when no finding has a fix)."""
+    if not safe and not unsafe:
+        return None
+    parts = []
+    if safe:
+        parts.append(f"{FIXABLE} {safe} fixable with 'airlint fix'")
+    if unsafe:
+        more = "more " if safe else ""
+        parts.append(f"{unsafe} {more}with 'airlint fix --unsafe-fixes' (they change behaviour)")
+    return parts[0] if len(parts) == 1 else f"{parts[0]}; {parts[1]}"
+
+
+def _mark(finding: Finding) -> str:
+    fix = finding.fix
+    return f" {FIXABLE}" if fix is not None and fix.edits and fix.applicability == "safe" else ""
+
+
+def _lines(file_report: FileReport, full: bool, hints: bool) -> list[tuple[str, str]]:
     lines: list[tuple[str, str]] = []  # (text, style)
     last, line = 0, ""  # each source line is prepared once, however many findings it holds
     for finding in file_report.findings:
@@ -79,7 +113,8 @@ def _lines(file_report: FileReport, full: bool) -> list[tuple[str, str]]:
             (
                 printable(
                     f"{escape_path(finding.path)}:{finding.line}:{finding.column}: "
-                    f"{finding.code} [{label}] {finding.message}"
+                    f"{finding.code} [{label}]{_mark(finding) if hints else ''} "
+                    f"{finding.message}"
                 ),
                 _STYLES[label],
             )
@@ -101,15 +136,26 @@ class TextReporter(Reporter):
     def __init__(self, stream: TextIO, color: bool) -> None:
         super().__init__(stream, color)
         self.counts: Counter[str] = Counter()
+        self.having = 0  # files with findings
+        self.fixable = [0, 0]  # findings with an unsafe fix, with a safe fix
         self._console: Console | None = None
 
     def file(self, report: FileReport) -> None:
         self.counts.update(finding.severity.label for finding in report.findings)
-        self._write(_lines(report, self.full))
+        self.having += bool(report.findings)
+        for finding in report.findings:
+            if finding.fix is not None and finding.fix.edits:
+                self.fixable[finding.fix.applicability == "safe"] += 1
+        self._write(_lines(report, self.full, self.fix_hints))
 
     def finish(self, errors: list[str]) -> None:
-        if self.full:
-            self._write([(_summary(self.counts, self.checked, self.skipped), "bold")])
+        if not self.full:
+            return
+        lines = [(_summary(self.counts, self.having, self.checked, self.skipped), "bold")]
+        fixable = _fixable_summary(self.fixable[True], self.fixable[False])
+        if self.fix_hints and fixable is not None:
+            lines.append((fixable, ""))
+        self._write(lines)
 
     def _write(self, lines: list[tuple[str, str]]) -> None:
         if not self.color:

@@ -7,6 +7,7 @@ import os
 from airlint.model.includes import locate_home, shown
 from airlint.rules.engine import FileReport
 from airlint.rules.file.reading import DTD_UNCHECKED
+from airlint.rules.nps.shared import NPS_UNCHECKED
 from airlint.run.settings import Settings
 
 
@@ -15,7 +16,7 @@ class RunNotes:
 
     Once per run and root: the includes of the linted files were resolved against a root that
     is not a whole Paparazzi tree, so AL003 did not report the ones missing from it; and how
-    many files name a DTD that is not there. This is said on standard error, not as a
+    many files name a DTD or a JSBSim model that is not there. This is said on standard error, not as a
     finding: it is about where airlint looked, not about a file, and one line per run says it
     where a finding per include or per file would repeat it hundreds of times over a corpus.
     """
@@ -24,11 +25,13 @@ class RunNotes:
         self.settings = settings
         self.roots: dict[str, str] = {}
         self.looked: set[tuple[str, str | None]] = set()
-        self.unchecked = 0
+        self.unchecked = 0  # files whose DTD is not there
+        self.simulators = 0  # files whose JSBSim model is not there
 
     def add(self, report: FileReport) -> None:
         """Take note of one checked file."""
         self.unchecked += DTD_UNCHECKED in report.notes
+        self.simulators += NPS_UNCHECKED in report.notes
         source = report.source
         if source is None or b"<include" not in source.data or report.path == "-":
             return
@@ -48,11 +51,24 @@ class RunNotes:
             "reported (AL003); give --paparazzi-home a whole Paparazzi checkout to check them"
             for root, how in self.roots.items()
         ]
-        if self.unchecked:
+        unchecked = self.unchecked
+        if unchecked and self.settings.config_for(".")[0].dtd_note is not False:
+            files = "1 file names" if unchecked == 1 else f"{unchecked} files name"
+            its, it, them = (
+                ("its", "it was", "it") if unchecked == 1 else ("their", "they were", "them")
+            )
             notes.append(
-                f"{self.unchecked} file{'s' if self.unchecked != 1 else ''} name a DTD in their "
-                "DOCTYPE that is not there, outside a whole Paparazzi tree, so they were not "
-                "proved against it (AL006) and the DOCTYPE was not reported (AL007); lint them "
-                "in a Paparazzi checkout to check them"
+                f"{files} a DTD in {its} DOCTYPE that is not there (outside a whole Paparazzi "
+                f"tree), so {it} not validated against it (AL006) and {its} DOCTYPE was not "
+                f"reported (AL007); lint in a Paparazzi checkout to check {them}, or set "
+                "dtd-note = false to silence this note"
+            )
+        simulators = self.simulators
+        if simulators:
+            notes.append(
+                f"{simulators} file{'s' if simulators != 1 else ''} name a JSBSim model "
+                "(NPS_JSBSIM_MODEL) that is not there, outside a whole Paparazzi tree, so the "
+                "simulator was not checked against it (AL502, AL503); lint them in a Paparazzi "
+                "checkout to check them"
             )
         return notes
