@@ -28,9 +28,9 @@ from dataclasses import dataclass, replace
 from typing import Any, NoReturn
 
 from airlint import toml
-from airlint.math import mixmath
 from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.layout import CCW, CW, LEVELS, LOWER, UPPER, Geometry, Rotor, Spin, same_position
+from airlint.source.reading import read_regular
 
 MAX_SCALE = 55924
 """Largest SCALE that keeps ``motor_mixing_run``'s int32 sums from overflowing."""
@@ -145,14 +145,21 @@ def find_layout(spec: str) -> Geometry | None:
     return COAXIAL_LAYOUTS.get(spec.strip().upper())
 
 
-def load_geometry(spec: str) -> Geometry:
-    """A preset (name or number), a coaxial layout (X8, Y6) or a TOML geometry file."""
+MAX_GEOMETRY_BYTES = 1 << 20
+"""The most a geometry file may hold (a 1000-rotor layout is some 60 kB)."""
+
+
+def load_geometry(spec: str, inside: str | None = None) -> Geometry:
+    """A preset (name or number), a coaxial layout (X8, Y6) or a TOML geometry file: a regular
+    file of at most :data:`MAX_GEOMETRY_BYTES`, whose real path lies in the real folder
+    ``inside`` when that is given."""
     layout = find_layout(spec)
     if layout is not None:
         return layout
+    if not spec:
+        raise GeometryError("an empty geometry: name a preset or a geometry file")
     try:
-        with open(spec, "rb") as handle:
-            data = handle.read()
+        data = read_regular(spec, MAX_GEOMETRY_BYTES, inside)
     except FileNotFoundError:
         names = ", ".join([*PRESETS, *COAXIAL_LAYOUTS])
         raise GeometryError(f"{spec}: no such file or preset (presets: {names})") from None
@@ -254,6 +261,8 @@ def parse_geometry_toml(data: bytes, source: str) -> Geometry:
     except ValueError as error:  # tomllib's int() and datetime() raise their own
         problem = "a number of too many digits" if "digits" in str(error) else str(error)
         raise GeometryError(f"{source}: unreadable TOML: {problem}") from None
+    except RecursionError:
+        raise GeometryError(f"{source}: unreadable TOML: nested too deeply") from None
     for key in doc:
         if key not in _TOP_KEYS:
             fail(f"unknown key {_shown(key)} (expected {', '.join(_TOP_KEYS)})")
@@ -309,6 +318,8 @@ def validate(geometry: Geometry) -> None:
         j = partners.get(i, 0)
         if j > i:
             _check_levels(source, i, rotor, j, rotors[j - 1])
+    from airlint.math import mixmath  # noqa: PLC0415 (numpy, only to check a layout)
+
     ct, km = mixmath.geometry_factors(geometry)
     try:
         mixmath.check_layout(geometry.xs, geometry.ys, geometry.spins, "3dof", ct=ct, km=km)

@@ -9,10 +9,11 @@ proves the file against it as xml-light does (AL006, AL007).
 from __future__ import annotations
 
 import os
+import re
 from dataclasses import dataclass, field, replace
 
-from airlint.model.includes import IncludeWalk, locate_home, walk_includes
-from airlint.paths import within
+from airlint.model.includes import Home, IncludeWalk, locate_home, walk_includes
+from airlint.paths import repository, within
 from airlint.rules.base import Context
 from airlint.source.dtd import (
     INTERNAL_SUBSET,
@@ -37,11 +38,36 @@ MAX_STRUCTURE_PROBLEMS = 5
 class Readability:
     """Whether the other families may lint the file, and the AL002 findings ``(start, end,
     message)`` that say why not. ``damaged``: the file has structural errors but its root is
-    ``<airframe>``, so the other families lint what was read without ambiguity."""
+    ``<airframe>``, so the other families lint what was read without ambiguity. ``other``: the
+    file is another of Paparazzi's documents (:data:`OTHER_DOCUMENTS`), skipped even when named."""
 
     lint: bool
     problems: list[tuple[int, int, str]] = field(default_factory=list)
     damaged: bool = False
+    other: bool = False
+
+
+OTHER_DOCUMENTS = frozenset(
+    {
+        "autopilot",  # conf/autopilot: a state machine
+        "conf",  # conf.xml: the aircraft list (many are kept beside the airframes)
+        "control_panel",  # the ground station's programs and sessions
+        "fdm_config",  # a JSBSim aircraft model (conf/simulator/jsbsim)
+        "flight_plan",
+        "joystick",
+        "layout",  # a GCS layout (conf/gcs)
+        "module",  # conf/modules: a module's description
+        "procedure",  # a flight plan procedure
+        "protocol",  # messages.xml, abi.xml
+        "radio",
+        "section",  # a fragment to paste into an airframe (IMU calibrations)
+        "settings",
+        "telemetry",
+    }
+)
+"""The roots of Paparazzi's other XML documents: a well-formed file whose root is one of them
+is not an airframe, and is skipped and counted whether it was named or found in a folder (see
+docs/design/airframe-format.md §1.6). Any other root is a broken airframe when named (AL002)."""
 
 
 def readability(context: Context) -> Readability:
@@ -52,18 +78,24 @@ def readability(context: Context) -> Readability:
     the causes after it keep airlint's position, as xml-light stops at the first.
     """
     document, data = context.document, context.document.data
-    if document.blank:
-        return Readability(
-            False,
-            [(0, len(data), _xml_light(context.shared(xml_light_error), "the file is empty"))],
-        )
+    if document.blank:  # at xml-light's position: the end of the file, past the blanks
+        error = context.shared(xml_light_error)
+        start = error.first if error is not None else 0
+        return Readability(False, [(start, len(data), _xml_light(error, "the file is empty"))])
     root = document.root
     error = syntax_error(context)
     if document.problems:
         causes = document.problems
         if not any(element.name == "airframe" for element in document.roots):
             orphan = next((p for p in causes if p.message.startswith(_ORPHAN_AIRFRAME_END)), None)
-            if orphan is not None:  # one cause: the many roots and the stray end tag follow
+            broken = any(
+                _BROKEN_AIRFRAME_START.match(data, p.start) is not None
+                and p.message == _UNTERMINATED_TAG
+                for p in causes
+            )  # the start tag is there, unreadable: that is the cause
+            if broken:  # its </airframe> is then no cause of its own
+                causes = [p for p in causes if not p.message.startswith(_ORPHAN_AIRFRAME_END)]
+            elif orphan is not None:  # one cause: the roots and the end tag follow
                 causes = [replace(orphan, message=_NO_AIRFRAME_START)]
         problems = _problems(document, causes[:MAX_STRUCTURE_PROBLEMS], error)
         damaged = root is not None and root.name == "airframe"
@@ -72,12 +104,14 @@ def readability(context: Context) -> Readability:
         return Readability(True, _problems(document, [], error))
     assert root is not None  # a document without problems has a root
     if root.name != "airframe":
+        if root.name in OTHER_DOCUMENTS:
+            return Readability(False, other=True)
         problems = []
         if context.options.named:
             problems.append(
                 (
                     root.start,
-                    root.start + 1 + len(root.name),
+                    root.name_end,
                     f"the root element is <{root.name}>, not <airframe>",
                 )
             )
@@ -102,7 +136,7 @@ def _problems(
     if error is None:  # xml-light reads what the scanner does not: the scanner's word stands
         return [(p.start, p.end, p.message) for p in causes]
     first = causes[0] if causes else None
-    explanation = first.message if first is not None else _UNNAMED_CAUSE[error.dtd]
+    explanation = first.message if first is not None else _unnamed_cause(error)
     end = max(error.last, min(error.first + 1, len(document.data)))
     if first is not None and not error.first <= first.start < end:
         line, column = document.position(first.start)
@@ -128,13 +162,24 @@ def _xml_light(error: XmlLightError | None, explanation: str) -> str:
 
 
 _NO_AIRFRAME_START = "the file has no <airframe> start tag: this </airframe> closes nothing"
-_UNNAMED_CAUSE = {
-    False: "the file is not what xml-light reads",
-    True: "xml-light cannot read the DOCTYPE's internal subset",
-}
+
+
+def _unnamed_cause(error: XmlLightError) -> str:
+    """airlint's word for an error its own reading does not see: the DOCTYPE's."""
+    if not error.dtd:
+        return "the file is not what xml-light reads"
+    if error.subset:
+        return "xml-light cannot read the DOCTYPE's internal subset"
+    return (
+        'xml-light reads a DOCTYPE only as <!DOCTYPE root SYSTEM "file">, '
+        '<!DOCTYPE root PUBLIC "id" "file"> or <!DOCTYPE root [subset]>, '
+        "its root a name of letters, digits, '_', ':' and '-'"
+    )
 
 
 _ORPHAN_AIRFRAME_END = "end tag </airframe> matches no open element"
+_UNTERMINATED_TAG = "start tag is not terminated properly"
+_BROKEN_AIRFRAME_START = re.compile(rb"<[ \t]*airframe(?![A-Za-z0-9_:-])")
 
 
 def intact_sections(context: Context) -> list[tuple[int, int]]:
@@ -200,8 +245,8 @@ def dtd_proof(context: Context) -> DtdProof:
         return DtdProof("none", declared)
     path = dtd_path(context.path, declared.system)
     home = locate_home(context.path, context.options.paparazzi_home)
-    # never read beyond the tree airlint was given
-    inside = home is None or within(os.path.realpath(path), home.path)
+    # never read beyond the tree airlint was given, or else the airframe's repository
+    inside = within(os.path.realpath(path), _dtd_bound(context.path, home))
     loaded = load_dtd(path) if inside else None
     if loaded is None:  # xml-light's File_not_found
         if home is None or not home.complete:
@@ -212,6 +257,12 @@ def dtd_proof(context: Context) -> DtdProof:
     if isinstance(loaded, DtdError):
         return DtdProof("unusable", declared, path, error=loaded)
     return _proved(context, loaded, declared, path, syntax)
+
+
+def _dtd_bound(path: str, home: Home | None) -> str:
+    """Where the DTD of the airframe at ``path`` may be read: the Paparazzi tree, else the
+    airframe's repository (:func:`airlint.paths.repository`)."""
+    return home.path if home is not None else repository(path)
 
 
 def syntax_error(context: Context) -> XmlLightError | None:
@@ -248,13 +299,16 @@ def dtd_identity(path: str, data: bytes, configured: str | None) -> str | None:
         return ""
     home = locate_home(path, configured)
     parts = [repr((home.path, home.complete) if home is not None else None)]
+    bound = _dtd_bound(path, home)
     for match in doctype_system_re().finditer(data):
         if not match.group(1).isascii():
             return None
         system = match.group(1)[1:-1].decode("ascii")
         try:
-            status = os.stat(dtd_path(path, system))
-            parts.append(f"{system}:{status.st_ino}:{status.st_size}:{status.st_mtime_ns}")
+            located = dtd_path(path, system)
+            status = os.stat(located)
+            inside = within(os.path.realpath(located), bound)
+            parts.append(f"{system}:{status.st_ino}:{status.st_size}:{status.st_mtime_ns}:{inside}")
         except (OSError, ValueError):
             parts.append(f"{system}:absent")
     return "\n".join(parts)
