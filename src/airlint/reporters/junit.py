@@ -7,8 +7,8 @@ from typing import TextIO
 from xml.etree import ElementTree
 
 from airlint.findings import Severity
-from airlint.reporters.base import escape_path
-from airlint.reporters.result import RunResult
+from airlint.reporters.base import Reporter, escape_path
+from airlint.rules.engine import FileReport
 
 _NOT_XML = re.compile("[^\t\n\r\x20-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
 
@@ -19,33 +19,37 @@ def xml_text(text: str) -> str:
     return _NOT_XML.sub(lambda match: escape_path(match.group(), percent=False), text)
 
 
-def report(result: RunResult, stream: TextIO, color: bool) -> None:
+class JunitReporter(Reporter):
     """One test suite per file, one test case per finding. A warning or error is a failure;
     an info finding is a passing case with its message as output: harmless or style by
     definition, it fails no run by default and should not turn a CI dashboard red."""
-    suites = ElementTree.Element("testsuites", name="airlint")
-    total = failures = 0
-    for file_report in result.checked:
-        findings = file_report.findings
+
+    def __init__(self, stream: TextIO, color: bool) -> None:
+        super().__init__(stream, color)
+        self.suites = ElementTree.Element("testsuites", name="airlint")  # one document
+        self.total = self.failures = 0
+
+    def file(self, report: FileReport) -> None:
+        findings = report.findings
         failed = sum(1 for finding in findings if finding.severity > Severity.INFO)
         suite = ElementTree.SubElement(
-            suites,
+            self.suites,
             "testsuite",
-            name=xml_text(escape_path(file_report.path)),
+            name=xml_text(escape_path(report.path)),
             tests=str(max(len(findings), 1)),
             failures=str(failed),
             errors="0",
         )
         if not findings:
             ElementTree.SubElement(
-                suite, "testcase", name="airlint", classname=xml_text(escape_path(file_report.path))
+                suite, "testcase", name="airlint", classname=xml_text(escape_path(report.path))
             )
         for finding in findings:
             case = ElementTree.SubElement(
                 suite,
                 "testcase",
                 name=f"{finding.code} {finding.name}",
-                classname=xml_text(escape_path(file_report.path)),
+                classname=xml_text(escape_path(report.path)),
                 file=xml_text(escape_path(finding.path)),
                 line=str(finding.line),
             )
@@ -60,24 +64,27 @@ def report(result: RunResult, stream: TextIO, color: bool) -> None:
                 case, "failure", message=xml_text(finding.message), type=finding.severity.label
             )
             failure.text = text
-        total += max(len(findings), 1)
-        failures += failed
-    if result.errors:
-        suite = ElementTree.SubElement(
-            suites,
-            "testsuite",
-            name="unreadable paths",
-            tests=str(len(result.errors)),
-            failures="0",
-            errors=str(len(result.errors)),
-        )
-        for message in result.errors:
-            shown = xml_text(escape_path(message, percent=False))
-            case = ElementTree.SubElement(suite, "testcase", name=shown, classname="airlint")
-            ElementTree.SubElement(case, "error", message=shown)
-    suites.set("tests", str(total + len(result.errors)))
-    suites.set("failures", str(failures))
-    suites.set("errors", str(len(result.errors)))
-    ElementTree.indent(suites)
-    stream.write('<?xml version="1.0" encoding="UTF-8"?>\n')
-    stream.write(ElementTree.tostring(suites, encoding="unicode") + "\n")
+        self.total += max(len(findings), 1)
+        self.failures += failed
+
+    def finish(self, errors: list[str]) -> None:
+        suites = self.suites
+        if errors:
+            suite = ElementTree.SubElement(
+                suites,
+                "testsuite",
+                name="unreadable paths",
+                tests=str(len(errors)),
+                failures="0",
+                errors=str(len(errors)),
+            )
+            for message in errors:
+                shown = xml_text(escape_path(message, percent=False))
+                case = ElementTree.SubElement(suite, "testcase", name=shown, classname="airlint")
+                ElementTree.SubElement(case, "error", message=shown)
+        suites.set("tests", str(self.total + len(errors)))
+        suites.set("failures", str(self.failures))
+        suites.set("errors", str(len(errors)))
+        ElementTree.indent(suites)
+        self.stream.write('<?xml version="1.0" encoding="UTF-8"?>\n')
+        self.stream.write(ElementTree.tostring(suites, encoding="unicode") + "\n")

@@ -8,12 +8,15 @@ findings, the files that have them and the files checked, and says how many are 
 from __future__ import annotations
 
 from collections import Counter
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
 from airlint.findings import Finding
-from airlint.reporters.base import escape_path
-from airlint.reporters.result import RunResult
+from airlint.reporters.base import Reporter, escape_path
+from airlint.rules.engine import FileReport
 from airlint.source.scanner import Source
+
+if TYPE_CHECKING:
+    from rich.console import Console
 
 _STYLES = {"error": "bold red", "warning": "yellow", "info": "cyan"}
 
@@ -80,36 +83,26 @@ def _plural(count: int, word: str, plural: str = "s") -> str:
     return f"{count} {word}{plural if count != 1 else ''}"
 
 
-def summary(result: RunResult) -> str:
+def _summary(counts: Counter[str], having: int, checked: int, skipped: int) -> str:
     """``6 warnings in 1 file, 6 files checked``: the findings by severity, the files that
     have them, the files checked, and the non-airframe files skipped."""
-    counts = Counter(finding.severity.label for finding in result.findings())
     parts = [
         _plural(counts[label], label) for label in ("error", "warning", "info") if counts[label]
     ]
-    checked = len(result.checked)
     if parts:
-        having = sum(1 for report in result.checked if report.findings)
         line = (
             f"{', '.join(parts)} in {_plural(having, 'file')}, {_plural(checked, 'file')} checked"
         )
     else:
         line = f"no problems in {_plural(checked, 'file')}"
-    if result.files_skipped:
-        line += f" ({_plural(result.files_skipped, 'non-airframe XML file')} skipped)"
+    if skipped:
+        line += f" ({_plural(skipped, 'non-airframe XML file')} skipped)"
     return line
 
 
-def fixable_summary(result: RunResult) -> str | None:
+def _fixable_summary(safe: int, unsafe: int) -> str | None:
     """How many findings ``airlint fix`` would fix, and how many more need ``--unsafe-fixes``
     (None when no finding has a fix)."""
-    safe = unsafe = 0
-    for finding in result.findings():
-        if finding.fix is not None and finding.fix.edits:
-            if finding.fix.applicability == "safe":
-                safe += 1
-            else:
-                unsafe += 1
     if not safe and not unsafe:
         return None
     parts = []
@@ -126,53 +119,76 @@ def _mark(finding: Finding) -> str:
     return f" {FIXABLE}" if fix is not None and fix.edits and fix.applicability == "safe" else ""
 
 
-def _lines(result: RunResult, full: bool) -> list[tuple[str, str]]:
+def _lines(file_report: FileReport, full: bool, hints: bool) -> list[tuple[str, str]]:
     lines: list[tuple[str, str]] = []  # (text, style)
-    for file_report in result.checked:
-        last, line = 0, ""  # each source line is prepared once, however many findings it holds
-        for finding in file_report.findings:
-            label = finding.severity.label
-            lines.append(
-                (
-                    printable(
-                        f"{escape_path(finding.path)}:{finding.line}:{finding.column}: "
-                        f"{finding.code} [{label}]{_mark(finding) if result.fix_hints else ''} "
-                        f"{finding.message}"
-                    ),
-                    _STYLES[label],
-                )
+    last, line = 0, ""  # each source line is prepared once, however many findings it holds
+    for finding in file_report.findings:
+        label = finding.severity.label
+        lines.append(
+            (
+                printable(
+                    f"{escape_path(finding.path)}:{finding.line}:{finding.column}: "
+                    f"{finding.code} [{label}]{_mark(finding) if hints else ''} "
+                    f"{finding.message}"
+                ),
+                _STYLES[label],
             )
-            if full and file_report.source is not None and file_report.source.data:
-                if finding.line != last:
-                    last, line = finding.line, shown_line(file_report.source, finding.line)
-                source, caret = snippet(file_report.source, finding, line)
-                lines.append((not_a_command(f"  {source}"), ""))
-                lines.append((f"  {caret}", _STYLES[label]))
-    if full:
-        lines.append((summary(result), "bold"))
-        fixable = fixable_summary(result) if result.fix_hints else None
-        if fixable is not None:
-            lines.append((fixable, ""))
+        )
+        if full and file_report.source is not None and file_report.source.data:
+            if finding.line != last:
+                last, line = finding.line, shown_line(file_report.source, finding.line)
+            source, caret = snippet(file_report.source, finding, line)
+            lines.append((not_a_command(f"  {source}"), ""))
+            lines.append((f"  {caret}", _STYLES[label]))
     return lines
 
 
-def _write(lines: list[tuple[str, str]], stream: TextIO, color: bool) -> None:
-    if not color:
-        stream.write("".join(text + "\n" for text, _ in lines))
-        return
-    from rich.console import Console  # noqa: PLC0415 (rich: slow to import)
-    from rich.text import Text  # noqa: PLC0415 (rich: slow to import)
-
-    console = Console(file=stream, force_terminal=True, highlight=False, soft_wrap=True)
-    for text, style in lines:
-        console.print(Text(text, style=style))
-
-
-def report(result: RunResult, stream: TextIO, color: bool) -> None:
+class TextReporter(Reporter):
     """Each finding with its source line and a caret under its span, then a summary."""
-    _write(_lines(result, full=True), stream, color)
+
+    full = True
+
+    def __init__(self, stream: TextIO, color: bool) -> None:
+        super().__init__(stream, color)
+        self.counts: Counter[str] = Counter()
+        self.having = 0  # files with findings
+        self.fixable = [0, 0]  # findings with an unsafe fix, with a safe fix
+        self._console: Console | None = None
+
+    def file(self, report: FileReport) -> None:
+        self.counts.update(finding.severity.label for finding in report.findings)
+        self.having += bool(report.findings)
+        for finding in report.findings:
+            if finding.fix is not None and finding.fix.edits:
+                self.fixable[finding.fix.applicability == "safe"] += 1
+        self._write(_lines(report, self.full, self.fix_hints))
+
+    def finish(self, errors: list[str]) -> None:
+        if not self.full:
+            return
+        lines = [(_summary(self.counts, self.having, self.checked, self.skipped), "bold")]
+        fixable = _fixable_summary(self.fixable[True], self.fixable[False])
+        if self.fix_hints and fixable is not None:
+            lines.append((fixable, ""))
+        self._write(lines)
+
+    def _write(self, lines: list[tuple[str, str]]) -> None:
+        if not self.color:
+            self.stream.write("".join(text + "\n" for text, _ in lines))
+            return
+        from rich.text import Text  # noqa: PLC0415 (rich: slow to import)
+
+        if self._console is None:
+            from rich.console import Console  # noqa: PLC0415 (rich: slow to import)
+
+            self._console = Console(
+                file=self.stream, force_terminal=True, highlight=False, soft_wrap=True
+            )
+        for text, style in lines:
+            self._console.print(Text(text, style=style))
 
 
-def report_concise(result: RunResult, stream: TextIO, color: bool) -> None:
+class ConciseReporter(TextReporter):
     """``--format concise``: one line per finding and nothing else."""
-    _write(_lines(result, full=False), stream, color)
+
+    full = False

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 import sys
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Generator, Iterable, Iterator, Sequence
 from dataclasses import dataclass, replace
 from typing import Callable, TypeVar
 
@@ -306,7 +306,7 @@ def pool_size(targets: Sequence[Target], jobs: int) -> int:
 
 def map_targets(
     targets: Sequence[Target], job: Callable[[Target], R], jobs: int, in_process: bool = False
-) -> Iterator[tuple[Target, R | None, str | None]]:
+) -> Generator[tuple[Target, R | None, str | None], None, None]:
     """Run ``job`` on every target, in up to ``jobs`` processes for big runs (:func:`pool_size`);
     results in input order.
 
@@ -323,12 +323,12 @@ def map_targets(
             yield (target, *_run(job, target))
         return
     _preload()
-    from airlint.run.forking import fork_map  # noqa: PLC0415 (only for a worker pool)
+    from airlint.run.pool import pool_map  # noqa: PLC0415 (only for a worker pool)
 
     def lost(index: int, why: str) -> tuple[R | None, str | None]:
         return None, f"{targets[index].path}: {why}; airlint checked the other files"
 
-    for index, (result, failure) in fork_map(
+    for index, (result, failure) in pool_map(
         len(targets), lambda index: _run(job, targets[index]), workers, lost
     ):
         yield targets[index], result, failure
