@@ -29,6 +29,8 @@ FIXTURE_SNAPSHOTS = SNAPSHOTS / "fixtures"
 RUN_SNAPSHOT = SNAPSHOTS / "fixtures-run.txt"
 CORPUS_SNAPSHOT = SNAPSHOTS / "corpus-findings.jsonl"
 AIRFRAMES = sorted(FIXTURES.glob("*.xml"))
+WRAPPED = re.compile(rb"\n {4}(?=\S)")
+"""A line break that continues a paragraph of stderr (a migration's summary)."""
 FOLDER = FIXTURES.relative_to(ROOT).as_posix()
 
 
@@ -59,6 +61,8 @@ def _run(argv: list[str], *paths: Path) -> tuple[bytes, bytes, bytes]:
     for stream in (out, err):
         stream.flush()
         data = stream.buffer.getvalue()
+        if stream is err:  # paragraphs wrapped at the terminal's width hold absolute paths:
+            data = WRAPPED.sub(b" ", data)  # unwrapped, they read alike in every checkout
         for path in paths:
             data = data.replace(os.fsencode(path), _token(path).encode())
         texts.append(data)
