@@ -8,6 +8,8 @@ from pathlib import Path
 import pytest
 
 from airlint.model.jsbsim import rotors
+from airlint.rules.base import LintOptions
+from airlint.run.runner import lint_data
 from airlint.source.jsbsim import read_model
 from tests.conftest import FIXTURES, run_cli
 from tests.rules.crosscheck import lint
@@ -60,8 +62,6 @@ def test_names_whose_spelling_is_wrong_are_left_to_al501() -> None:
     rotated = data.replace(
         "nw_motor, ne_motor, se_motor, sw_motor", "ne_motor, se_motor, sw_motor, nw_motor"
     )
-    from airlint.rules.base import LintOptions  # noqa: PLC0415 (test helper)
-    from airlint.run.runner import lint_data  # noqa: PLC0415
 
     path = FIXTURES / "AL503_nps_model_mismatch_pass.xml"
     codes = [f.code for f in lint_data(rotated.encode(), str(path), LintOptions()).findings]
@@ -84,3 +84,22 @@ def test_show_draws_the_model_s_rotors(tmp_path: Path, capsys: pytest.CaptureFix
         assert squares.count("#D00000") == against
         assert "NPS's JSBSim model" in drawn
         assert ("against the table" in out) == bool(against)
+
+
+def test_an_indi_quad_flown_with_a_model_of_twice_the_rotors() -> None:
+    """The splash4 case: four INDI rotors simulated with a model of many more (here eight), fed
+    names the model has."""
+    data = (FIXTURES / "indi_quad_x.xml").read_text()
+    octo = data.replace(
+        '<define name="ACTUATOR_NAMES" value="nw_motor, ne_motor, se_motor, sw_motor"',
+        '<define name="JSBSIM_MODEL" value="example_octo"/>\n'
+        '    <define name="ACTUATOR_NAMES" value="m1, m2, m3, m4"',
+    )
+    assert octo != data
+    path = FIXTURES / "indi_quad_x.xml"
+    codes = [f.code for f in lint_data(octo.encode(), str(path), LintOptions()).findings]
+    found = [
+        f for f in lint_data(octo.encode(), str(path), LintOptions()).findings if f.code == "AL503"
+    ]
+    assert codes.count("AL503") == 1 and "has 8 rotors" in found[0].message
+    assert "INDI drives 4" in found[0].message
