@@ -10,6 +10,7 @@ recorded in ``test_recorded_verdicts`` are checked without them.
 
 from __future__ import annotations
 
+import os
 import random
 import re
 import shutil
@@ -30,6 +31,10 @@ from airlint.source.scanner import scan
 from airlint.source.xmllight import first_error
 from tests.conftest import CORPUS, ROOT
 from tests.test_dtd_reader import DTD_PROBES
+
+RUN_SEEDS = [int(time.time())] if os.environ.get("AIRLINT_HYPOTHESIS_PROFILE") == "random" else []
+"""A seed of this run besides the fixed one, only when new examples are asked for: CI draws the
+same variants every time, so that it cannot fail by chance (a failure prints its seed)."""
 
 PROBES: list[tuple[bytes, bool]] = [
     # (file, whether xml-light 2.4 accepts it), as the oracle answered
@@ -648,7 +653,7 @@ def mutated_dtd(rng: random.Random, base: bytes) -> bytes:
 
 
 @pytest.mark.slow  # thousands of variants: the full suite and CI run it
-@pytest.mark.parametrize("seed", [20261223, int(time.time())])
+@pytest.mark.parametrize("seed", [20261223, *RUN_SEEDS])
 def test_mutated_real_dtds_are_read_as_xml_light_reads_them(
     dtd_reader: Path, tmp_path: Path, seed: int
 ) -> None:
@@ -778,7 +783,7 @@ def test_airframes_against_generated_dtds_stop_the_build_as_xml_light_does(
 
 
 @pytest.mark.slow  # thousands of variants: the full suite and CI run it
-@pytest.mark.parametrize("seed", [20261224, int(time.time())])
+@pytest.mark.parametrize("seed", [20261224, *RUN_SEEDS])
 def test_real_airframes_against_mutated_real_dtds_stop_the_build_as_xml_light_does(
     prover: Path, tmp_path: Path, seed: int
 ) -> None:
