@@ -683,6 +683,11 @@ PIPELINE_CASES: list[tuple[bytes | None, str]] = [
     (b"<!ELEMENT airframe (#PCDATA, #PCDATA)>\n", "<airframe/>"),
     (b"<!ELEMENT airframe (x)*>\n<!ELEMENT x EMPTY>\n<!ATTLIST x r IDREF #IMPLIED>\n",
      '<airframe><x r="b"/><x r="a"/></airframe>'),
+    # an error after the root: xml-light has proved the root before it lexes on
+    (b"<!ELEMENT airframe EMPTY>\n", "<airframe><x/></airframe>>"),
+    (b"<!ELEMENT airframe EMPTY>\n", "<airframe><x/></airframe>\n<!-- never closed"),
+    (b"<!ELEMENT airframe EMPTY>\n", "<airframe><x/></airframe>\n<y/>"),
+    (b"<!ELEMENT airframe EMPTY>\n", "<airframe><x/>></airframe>"),
 ]  # fmt: skip
 
 
@@ -783,7 +788,7 @@ def test_airframes_against_generated_dtds_stop_the_build_as_xml_light_does(
 
 
 @pytest.mark.slow  # thousands of variants: the full suite and CI run it
-@pytest.mark.parametrize("seed", [20261224, *RUN_SEEDS])
+@pytest.mark.parametrize("seed", [20261224, 1798047381, *RUN_SEEDS])
 def test_real_airframes_against_mutated_real_dtds_stop_the_build_as_xml_light_does(
     prover: Path, tmp_path: Path, seed: int
 ) -> None:

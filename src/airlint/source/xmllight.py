@@ -43,7 +43,8 @@ class XmlLightError:
     """xml-light's first error. ``message`` is ``Xml.error_msg`` (or ``Dtd.parse_error_msg``
     when ``dtd``); ``line`` is ``Xml.line``; ``first``/``last`` are ``Xml.abs_range`` (byte
     offsets) and ``line_start`` the offset ``Xml.range`` counts from; ``subset``: the error is
-    inside the DOCTYPE's internal subset."""
+    inside the DOCTYPE's internal subset; ``after_root``: it comes after the root element was
+    read, when xml-light has already proved the root against the DTD."""
 
     message: str
     line: int
@@ -52,6 +53,7 @@ class XmlLightError:
     last: int
     dtd: bool = False
     subset: bool = False
+    after_root: bool = False
 
     @property
     def range(self) -> tuple[int, int]:
@@ -502,6 +504,7 @@ class _Parser:
     def __init__(self, lexer: _Lexer) -> None:
         self.lexer = lexer
         self.pushed: tuple[str, str] | None = None
+        self.root_read = False
 
     def pop(self) -> tuple[str, str]:
         if self.pushed is not None:
@@ -538,6 +541,7 @@ class _Parser:
         if kind != "doctype":
             self.pushed = (kind, name)
         self.read_node()
+        self.root_read = True
         if self.pop()[0] != "eof":
             raise _Raised("EOFExpected")
 
@@ -548,8 +552,9 @@ _BOM = b"\xef\xbb\xbf"
 def first_error(data: bytes) -> XmlLightError | None:
     """xml-light 2.4's first error on ``data`` (DTD not loaded), or None when it reads it."""
     lexer = _Lexer(data)
+    parser = _Parser(lexer)
     try:
-        _Parser(lexer).document()
+        parser.document()
     except _Raised as raised:
         kind = raised.kind
         if kind.startswith("EndOfTagExpected:"):
@@ -564,5 +569,6 @@ def first_error(data: bytes) -> XmlLightError | None:
             lexer.start,
             raised.dtd,
             raised.dtd and lexer.subset,
+            parser.root_read,
         )
     return None

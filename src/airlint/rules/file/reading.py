@@ -276,8 +276,8 @@ def _proved(
     context: Context, dtd: Dtd, declared: Doctype, path: str, syntax: XmlLightError | None
 ) -> DtdProof:
     # xml-light proves the first node as soon as it has read it: it stops before on a syntax
-    # error inside it, after on text or elements left after it ("End of file expected")
-    if syntax is not None and syntax.message != "End of file expected":
+    # error inside it, after on whatever comes after it (text, elements, a stray ">")
+    if syntax is not None and not syntax.after_root:
         return DtdProof("read", declared, path)
     from airlint.source.dtdprove import prove  # noqa: PLC0415 (only where a DTD is read)
 
