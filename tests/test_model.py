@@ -3,8 +3,13 @@
 from __future__ import annotations
 
 import math
+from unittest.mock import patch
 
-from airlint.model.airframe import build
+from hypothesis import given
+from hypothesis import strategies as st
+
+from airlint.model import airframe
+from airlint.model.airframe import Section, build
 from airlint.model.coefs import evaluate, evaluate_unbounded, parse_array
 from airlint.model.mixing import explicit_tables, mixing_tables
 from airlint.source.scanner import scan
@@ -131,3 +136,39 @@ def test_explicit_tables_leave_out_only_the_tables_a_preset_overrides() -> None:
     tables = mixing_tables(airframe)
     assert [t.overridden for t in tables] == [True, True, False, False, False]
     assert [t.section.name for t in explicit_tables(airframe)] == ["unknown", "arrays", "old"]
+
+
+@given(
+    st.lists(
+        st.tuples(st.sampled_from(["A", "B", "SCALE", "ROLL_COEF", "a", "Ā"]), st.booleans()),
+        max_size=30,
+    )
+)
+def test_defines_by_name_agree_with_a_walk_of_the_section(
+    drawn: list[tuple[str, bool]],
+) -> None:
+    """lookup, all and repeated (a sorted index of hashes) against the defines in order; a
+    define without a name takes no part, and ``NAME`` is ``name`` (xml-light's lookup)."""
+    lines = [
+        f'<define {"name" if upper else "NAME"}="{name}" value="{at}"/><define value="{at}"/>'
+        for at, (name, upper) in enumerate(drawn)
+    ]
+    body = "".join(lines)
+    data = f'<airframe><section name="MIXING" prefix="M_">{body}</section></airframe>'.encode()
+    for run in (3, airframe.SORTED_RUN):  # keys sorted in runs of 3 then merged, or in one
+        with patch.object(airframe, "SORTED_RUN", run):
+            section = build(scan(data)).sections[0]
+            agree_with_a_walk(section, drawn)
+
+
+def agree_with_a_walk(section: Section, drawn: list[tuple[str, bool]]) -> None:
+    walked = list(section.defines)
+    assert [d.name for d in walked] == [name for name, _ in drawn]
+    for name in {name for name, _ in drawn} | {"absent"}:
+        same = [d for d in walked if d.name == name]
+        assert [d.element.index for d in section.all(name)] == [d.element.index for d in same]
+        winner = section.lookup(name)
+        assert (winner.value if winner else None) == (same[-1].value if same else None)
+    order = [d.name for d in walked]
+    expected = sorted({n for n in order if order.count(n) > 1}, key=order.index)
+    assert section.repeated() == expected

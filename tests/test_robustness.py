@@ -271,6 +271,28 @@ def test_p4_memory_per_byte_of_input_is_a_small_constant(tmp_path: Path) -> None
     assert fix < FIX_BYTES_PER_BYTE * len(data), f"fix: {fix / len(data):.1f}x"
 
 
+@pytest.mark.slow  # two ~50 MB lints in fresh processes: the full suite and CI run it
+def test_p4_a_mixing_section_of_a_million_defines_costs_the_same_per_byte(
+    tmp_path: Path,
+) -> None:
+    """The defines of one mixing section are looked up by name through an index of 8 bytes a
+    define, not an object per define: 50 MB of them stay under the same bounds."""
+    head = b'<airframe name="big">\n<section name="MIXING" prefix="MOTOR_MIXING_">\n'
+    twice = b'<define name="SCALE" value="256"/>\n' * 2  # AL107, a safe fix
+    line = b'<define name="D%07d" value="1"/>\n'
+    count = 50 * MB // len(line % 0)
+    data = b"".join(
+        [head, twice, *(line % at for at in range(count)), b"</section>\n</airframe>\n"]
+    )
+    path = tmp_path / "big.xml"
+    path.write_bytes(data)
+    check = peak_bytes("check", "--isolated", "--no-cache", "--max-file-size", "1G", str(path))
+    fix = peak_bytes("fix", "--isolated", "--max-file-size", "1G", str(path))
+    assert path.read_bytes() == data.replace(twice, twice[: len(twice) // 2])
+    assert check < CHECK_BYTES_PER_BYTE * len(data), f"check: {check / len(data):.1f}x"
+    assert fix < FIX_BYTES_PER_BYTE * len(data), f"fix: {fix / len(data):.1f}x"
+
+
 # --- 5: deep folders ----------------------------------------------------------------------
 
 

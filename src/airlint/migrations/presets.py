@@ -87,7 +87,7 @@ def expand_fix(document: Document, airframe: Airframe, table: MixingTable) -> Fi
     reverse = named_defines(table, ("REVERSE",))
     edits = [
         replace_element(document, type_define.element, lines),
-        *remove_all(document, [d for d in named_defines(table, ("TYPE",)) if d is not type_define]),
+        *remove_all(document, [d for d in named_defines(table, ("TYPE",)) if d != type_define]),
         *remove_all(document, reverse),
         *law_index_edits(document, airframe, preset_macros(preset)),
     ]

@@ -182,7 +182,8 @@ def rename_name(document: Document, define: Define, new: str) -> Edit:
 
 def named_defines(table: MixingTable, names: Sequence[str]) -> list[Define]:
     """Every define (duplicates included) of ``names`` in the section, in document order."""
-    return [define for define in table.section.defines if define.name in names]
+    found = [define for name in set(names) for define in table.section.all(name)]
+    return sorted(found, key=lambda define: define.element.index)
 
 
 def integer_table(table: MixingTable) -> Table | None:

@@ -89,7 +89,7 @@ def prefer_fix(
         for name, value in (("NB_MOTOR", values.nb_motor), ("SCALE", values.scale))
         if table.section.lookup(name) is None
     ]
-    dropped = [d for d in named_defines(table, ("TYPE", "REVERSE")) if d is not type_define]
+    dropped = [d for d in named_defines(table, ("TYPE", "REVERSE")) if d != type_define]
     edits = [
         replace_element(document, type_define.element, missing),
         *remove_all(document, dropped),

@@ -7,7 +7,11 @@ rules can point at exact byte spans and fixes can splice them.
 from __future__ import annotations
 
 import functools
+import heapq
 import re
+from array import array as Array
+from bisect import bisect_left
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 from airlint.model.coefs import CoefArray, evaluate, parse_array
@@ -26,14 +30,27 @@ def _index_re() -> re.Pattern[str]:
 
 @dataclass
 class Define:
+    """A ``<define>`` with a name. Its attributes are the element's, parsed when read (a
+    section may hold hundreds of thousands of defines: each keeps only its name and element)."""
+
+    __slots__ = ("element", "name")
+
     name: str
     element: Element
-    name_attr: Attribute
-    value_attr: Attribute | None
+
+    @property
+    def name_attr(self) -> Attribute:
+        attribute = self.element.attr("name")
+        assert attribute is not None, "a Define is made only of an element with a name"
+        return attribute
+
+    @property
+    def value_attr(self) -> Attribute | None:
+        return self.element.attr("value")
 
     @property
     def value(self) -> str | None:
-        return None if self.value_attr is None else self.value_attr.value
+        return self.element.get("value")
 
     @property
     def unit(self) -> str | None:
@@ -46,34 +63,39 @@ class Define:
 
 @dataclass
 class Section:
-    __slots__ = ("_defines", "_winners", "element", "name", "prefix")  # many: no __dict__
+    __slots__ = ("_index", "element", "name", "prefix")  # many: no __dict__
 
     name: str | None
     prefix: str
     element: Element
 
     @property
-    def defines(self) -> list[Define]:
-        """The section's ``<define>`` children with a name, in order (read on first use)."""
-        defines: list[Define] | None = getattr(self, "_defines", None)
-        if defines is None:
-            defines = []
-            for child in self.element.find_all("define"):
-                name_attr = child.attr("name")
-                if name_attr is not None:
-                    defines.append(Define(name_attr.value, child, name_attr, child.attr("value")))
-            self._defines = defines
-        return defines
+    def defines(self) -> Iterator[Define]:
+        """The section's ``<define>`` children with a name, in order, read anew each time (a
+        section may hold hundreds of thousands: none is kept)."""
+        for child in self.element.children_named("define"):
+            name_attr = child.attr("name")
+            if name_attr is not None:
+                yield Define(name_attr.value, child)
+
+    def _names(self) -> _NameIndex:
+        index: _NameIndex | None = getattr(self, "_index", None)
+        if index is None:
+            index = self._index = _NameIndex(self)
+        return index
 
     def lookup(self, name: str) -> Define | None:
         """The define that wins for ``name`` (the last one, as in C)."""
-        winners: dict[str, Define] | None = getattr(self, "_winners", None)
-        if winners is None:
-            winners = self._winners = {define.name: define for define in self.defines}
-        return winners.get(name)
+        found = self._names().positions(name)
+        return found[-1] if found else None
 
     def all(self, name: str) -> list[Define]:
-        return [define for define in self.defines if define.name == name]
+        """Every define of ``name``, in document order."""
+        return self._names().positions(name)
+
+    def repeated(self) -> list[str]:
+        """The names defined more than once, in the order of their first definitions."""
+        return self._names().repeated()
 
     def number(self, name: str) -> float | None:
         """The numeric value of define ``name``, evaluating simple expressions."""
@@ -90,6 +112,67 @@ class Section:
         attribute = define.value_attr
         raw = self.element.document.data[attribute.value_start : attribute.value_end]
         return parse_array(raw, attribute.value_start, self.resolver())
+
+
+class _NameIndex:
+    """The defines of a section by name, in 8 bytes a define: each define's key is its name's
+    hash (32 bits of it) over its element's index, and the keys are sorted. A lookup bisects
+    to the hash and reads the names of the few elements there (distinct names may share a
+    hash)."""
+
+    def __init__(self, section: Section) -> None:
+        self.document = section.element.document
+        keys = Array("Q", (_key(d.name) | d.element.index for d in section.defines))
+        runs = [
+            Array("Q", sorted(keys[at : at + SORTED_RUN])) for at in range(0, len(keys), SORTED_RUN)
+        ]
+        self.keys = (
+            keys if not runs else runs[0] if len(runs) == 1 else Array("Q", heapq.merge(*runs))
+        )
+
+    def positions(self, name: str) -> list[Define]:
+        """The defines of ``name``, in document order."""
+        code, keys, found = _key(name), self.keys, []
+        at = bisect_left(keys, code)
+        while at < len(keys) and keys[at] >> 32 == code >> 32:
+            element = Element(self.document, keys[at] & _INDEX_BITS)
+            if element.get("name") == name:
+                found.append(Define(name, element))
+            at += 1
+        return found
+
+    def repeated(self) -> list[str]:
+        """Names defined more than once, by first definition (only equal hashes are read)."""
+        keys, at = self.keys, 0
+        first: dict[str, int] = {}
+        while at < len(keys):
+            stop = at + 1
+            while stop < len(keys) and keys[stop] >> 32 == keys[at] >> 32:
+                stop += 1
+            if stop - at > 1:
+                seen: dict[str, int] = {}
+                for key in keys[at:stop]:
+                    position = key & _INDEX_BITS
+                    name = Element(self.document, position).get("name") or ""
+                    seen[name] = seen.get(name, 0) + 1
+                    first.setdefault(name, position)
+                for name, count in seen.items():
+                    if count < 2:
+                        del first[name]
+            at = stop
+        return sorted(first, key=first.__getitem__)
+
+
+_INDEX_BITS = (1 << 32) - 1
+"""An element's index fits in 32 bits: a file is below 4 GB, and each element takes bytes."""
+
+
+SORTED_RUN = 1 << 16
+"""The keys are sorted in runs of this many, then merged: no list of them all is made."""
+
+
+def _key(name: str) -> int:
+    return (hash(name) & _INDEX_BITS) << 32
 
 
 class _Resolver:

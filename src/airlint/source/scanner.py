@@ -412,14 +412,17 @@ class Element:
         ]
 
     def find_all(self, name: str) -> list[Element]:
+        return list(self.children_named(name))
+
+    def children_named(self, name: str) -> Iterator[Element]:
+        """The children called ``name``, one at a time (an element may have millions)."""
         document, table = self.document, self.document.table
         wanted, name_ids, after = table.name_id(name), table.name_ids, table.after
-        found, child, end = [], self.index + 1, after[self.index]
+        child, end = self.index + 1, after[self.index]
         while child < end:
             if name_ids[child] == wanted:
-                found.append(Element(document, child))
+                yield Element(document, child)
             child = after[child]
-        return found
 
 
 class Source:

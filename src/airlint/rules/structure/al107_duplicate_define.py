@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from collections import Counter
-
 from airlint.findings import Fix, Severity, excerpt
 from airlint.model.mixing import mixing_tables
 from airlint.rules.base import Context, FixAvailability, Rule
@@ -41,10 +39,7 @@ class DuplicateDefine(Rule):
     def check(cls, context: Context) -> None:
         document = context.document
         for table in mixing_tables(context.airframe):
-            counts = Counter(define.name for define in table.section.defines)
-            for name, count in counts.items():
-                if count < 2:
-                    continue
+            for name in table.section.repeated():
                 defines = table.section.all(name)
                 for earlier, later in zip(defines, defines[1:]):
                     first_line = document.position(earlier.element.start)[0]
