@@ -5,6 +5,8 @@ from __future__ import annotations
 import pytest
 
 from airlint.findings import Severity
+from airlint.math.geometry import PRESETS
+from airlint.rules.base import LintOptions
 from airlint.rules.engine import lint_bytes
 from tests.test_rules import findings_of
 
@@ -53,3 +55,23 @@ def test_an_nb_motor_airlint_cannot_evaluate_is_reported_not_skipped(
 
 def test_a_hex_nb_motor_is_a_number() -> None:
     assert [f for f in lint_bytes(table("0x4"), "a.xml").findings if f.code == CODE] == []
+
+
+@pytest.mark.parametrize(
+    ("preset", "words", "fixable"),
+    [
+        ("QUAD_X", "; QUAD_X has 4 rotors too", True),
+        (
+            "HEXA_X",
+            "; HEXA_X has 6 rotors, as NB_MOTOR says: the arrays need a row per rotor, so "
+            "NB_MOTOR is left as it is",
+            False,
+        ),
+        ("OCTO_X", "", True),
+    ],
+)
+def test_a_declared_layout_says_which_count_it_has(preset: str, words: str, fixable: bool) -> None:
+    options = LintOptions(geometry=PRESETS[preset].geometry)
+    (found,) = [f for f in lint_bytes(table("6"), "a.xml", options).findings if f.code == CODE]
+    assert found.message == "NB_MOTOR is 6, but all four arrays have 4 entries" + words
+    assert (found.fix is not None) == fixable

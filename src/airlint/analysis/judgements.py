@@ -21,6 +21,7 @@ from airlint.analysis.tables import (
     axes_outside_mixer,
     columns_of,
     declared_layout,
+    miscounted_columns,
     zero_axes,
 )
 from airlint.math.layout import Geometry
@@ -153,6 +154,57 @@ def judge_tables(subject: Subject) -> list[TableJudgement]:
             if zero <= outside:
                 continue
         _judge(judgement)
+    return judgements
+
+
+@dataclass
+class CountJudgement:
+    """A table whose arrays agree in length but not with NB_MOTOR (AL101), against its declared
+    layout. ``against`` says which rows meet which rotors: ``arrays`` (the layout has as many
+    rotors as the arrays: all rows, all rotors), ``nb_motor`` (the layout has NB_MOTOR rotors:
+    the first rows, as many as both have, with the first rotors) or ``neither`` (no count
+    matches: ``comparison`` is None)."""
+
+    columns: Columns
+    declared: Geometry
+    nb_motor: int
+    against: str
+    comparison: fitting.Comparison | None
+
+    @property
+    def rows(self) -> int:
+        """How many rows are compared."""
+        return min(self.columns.count, len(self.declared.rotors))
+
+
+def judge_miscounted(subject: Subject) -> list[CountJudgement]:
+    """The tables with a declared layout whose NB_MOTOR the arrays contradict (AL101), each
+    compared with it as far as the counts allow, in document order.
+
+    The mixer compiles NB_MOTOR rows: missing ones are zero, extra ones are dropped. Rows that
+    the layout has rotors for are compared with them: which rows is the layout's choice, not
+    airlint's guess of which count is right. The rank is not judged (AL201 judges it once the
+    count is settled): an entry the layout contradicts is wrong whatever the rank."""
+    judgements = []
+    for table in mixing_tables(subject.airframe):
+        columns = miscounted_columns(table)
+        declared = None if columns is None else declared_layout(subject.geometry, table)
+        if columns is None or declared is None:
+            continue
+        zero = zero_axes(columns.values)
+        if zero and zero <= axes_outside_mixer(subject.airframe):
+            continue
+        assert table.nb_motor is not None  # a miscounted table has one
+        nb_motor, rotors = int(table.nb_motor), len(declared.rotors)
+        if rotors == columns.count:
+            against, comparison = "arrays", fitting.Comparison(columns, declared)
+        elif rotors == nb_motor:
+            rows = min(columns.count, rotors)
+            first = Columns(table, [column[:rows] for column in columns.values], columns.scale)
+            against, comparison = "nb_motor", fitting.Comparison(first, declared, first=True)
+        else:
+            against, comparison = "neither", None
+        judgements.append(CountJudgement(columns, declared, nb_motor, against, comparison))
     return judgements
 
 

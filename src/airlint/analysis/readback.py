@@ -85,7 +85,8 @@ def uniform_thrust_fits(columns: Columns) -> bool:
 
 
 class Comparison:
-    """A table compared with a declared layout of as many rotors, with its rotors' thrust and
+    """A table compared with a declared layout of as many rotors (with ``first``, of at least
+    as many: the table's rows with the layout's first rotors), with its rotors' thrust and
     torque factors.
 
     ``best`` is the file's convention: the fit that most entries agree with (a typo spoils the
@@ -93,13 +94,15 @@ class Comparison:
     :data:`ENTRY_TOLERANCE`, by column.
     """
 
-    def __init__(self, columns: Columns, declared: Geometry) -> None:
+    def __init__(self, columns: Columns, declared: Geometry, first: bool = False) -> None:
         from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
 
         roll, pitch, yaw, thrust = columns.values
         table = mixmath.Table(tuple(roll), tuple(pitch), tuple(yaw), tuple(thrust), columns.scale)
         ct, km = mixmath.geometry_factors(declared)
-        self.fits = mixmath.fits_for(table, declared.xs, declared.ys, declared.spins, ct=ct, km=km)
+        self.fits = mixmath.fits_for(
+            table, declared.xs, declared.ys, declared.spins, ct=ct, km=km, first=first
+        )
         self.hover_feasible = mixmath.hover_feasible(
             declared.xs, declared.ys, declared.spins, km=km
         )

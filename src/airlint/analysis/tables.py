@@ -55,6 +55,17 @@ def columns_of(table: MixingTable) -> Columns | None:
     return Columns(table, values, max(magnitude, 1), scale_known=False)  # AL110
 
 
+def miscounted_columns(table: MixingTable) -> Columns | None:
+    """The columns of a table whose four arrays agree in length but not with NB_MOTOR (AL101),
+    with a usable SCALE; None for any other table."""
+    values = table.columns()
+    nb_motor = table.nb_motor
+    if table.overridden or values is None or nb_motor is None or nb_motor == len(values[0]):
+        return None
+    scale = table.usable_scale
+    return None if scale is None else Columns(table, values, scale)
+
+
 def declared_layout(geometry: Geometry | None, table: MixingTable) -> Geometry | None:
     """The layout the table is compared with: the one given, else that of its TYPE preset."""
     if geometry is not None:

@@ -517,9 +517,11 @@ def fits_for(
     *,
     ct: OptionalValues = None,
     km: OptionalValues = None,
+    first: bool = False,
 ) -> list[Fit]:
     """Compare a table with a layout (and its rotors' factors) under every normalization × model,
-    best fit first.
+    best fit first. With ``first``, a table of fewer rotors than the layout is compared with
+    the layout's first rotors (the rows of a table whose other rows are missing).
 
     Combinations that have no mixer for the layout are left out.
     """
@@ -540,6 +542,8 @@ def fits_for(
                 expected = _normalized(b4, x, y, normalization, table.scale, model)
             except LayoutError:
                 continue
+            if first:
+                expected = expected[: actual.shape[0]]
             if expected.shape != actual.shape:
                 raise ValueError("table and layout have different rotor counts")
             errors = actual - expected

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from airlint.analysis.judgements import judge_tables
+from airlint.analysis.judgements import CountJudgement, judge_miscounted, judge_tables
 from airlint.findings import Fix, Severity
 from airlint.model.mixing import ARRAY_NAMES
 from airlint.rules.base import Context, FixAvailability, Rule
@@ -17,6 +17,11 @@ class TableGeometryMismatch(Rule):
     the file best, at the file's SCALE, with the declared rotors' ``thrust`` and ``torque``
     factors (coaxial lower rotors in a wake, different propellers), and reports each array with
     wrong entries, giving the expected value of each.
+
+    Where NB_MOTOR disagrees with the arrays (AL101), it compares what the counts allow, and
+    says which: all the rows with a layout of as many rotors as the arrays, or, with a layout of
+    NB_MOTOR rotors, the rows the mixer has (the first ones) with its first rotors; with a
+    layout of neither count, it says so. These findings carry no fix: AL101's comes first.
 
     Why it matters: a wrong sign or a swapped motor in the table is a crash on take-off.
 
@@ -40,6 +45,8 @@ class TableGeometryMismatch(Rule):
 
     @classmethod
     def check(cls, context: Context) -> None:
+        for miscounted in context.shared(judge_miscounted):
+            _check_miscounted(context, miscounted)
         for judgement in context.shared(judge_tables):
             declared = judgement.declared
             if declared is None or not judgement.full_rank:
@@ -89,3 +96,57 @@ class TableGeometryMismatch(Rule):
                     f"{listed} (from {source}, {convention})",
                     fix,
                 )
+
+
+def _check_miscounted(context: Context, judgement: CountJudgement) -> None:
+    """A table that AL101 reports, compared with its layout as far as the counts allow."""
+    columns, declared = judgement.columns, judgement.declared
+    count, rotors, nb_motor = columns.count, len(declared.rotors), judgement.nb_motor
+    source = declared.source or "the declared layout"
+    counts = f"NB_MOTOR is {nb_motor} but the arrays have {count} entries, AL101"
+    comparison = judgement.comparison
+    if comparison is None:
+        define = columns.table.entry_define("ROLL_COEF")
+        context.report(
+            TableGeometryMismatch,
+            define.element.start,
+            define.element.end,
+            f"{counts}; {source} has {rotors} rotors, neither count: the table cannot be "
+            "compared with it",
+        )
+        return
+    if comparison.best is None:
+        return
+    rows = judgement.rows
+    if judgement.against == "arrays":
+        which = (
+            f"the {count} rows compared with the {rotors} rotors of {source}, as many as the arrays"
+        )
+    elif count < nb_motor:
+        which = (
+            f"rows 0-{rows - 1} compared with the first {rows} of the {rotors} rotors of "
+            f"{source}, as many as NB_MOTOR; motors {rows}-{rotors - 1} have no row"
+        )
+    else:
+        which = (
+            f"the first {rows} rows, which the mixer reads, compared with the {rotors} rotors "
+            f"of {source}, as many as NB_MOTOR"
+        )
+    best = comparison.best
+    convention = f"{best.normalization} normalization, {best.model} model, SCALE {columns.scale}"
+    for column in range(4):
+        wrong = comparison.wrong[column]
+        if not wrong:
+            continue
+        name = ARRAY_NAMES[column]
+        entries = [columns.array(column).entries[index] for index in wrong]
+        listed = "; ".join(
+            f"{name}[{index}] is {entry.text}, the layout implies {comparison.rounded[column][index]}"
+            for index, entry in zip(wrong, entries)
+        )
+        context.report(
+            TableGeometryMismatch,
+            entries[0].start,
+            entries[-1].end,
+            f"{listed} ({counts}: {which}; {convention})",
+        )

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections import Counter
 
+from airlint.analysis.tables import declared_layout
 from airlint.findings import Fix, Severity, excerpt
 from airlint.model.airframe import Define
 from airlint.model.coefs import evaluate_unbounded, names_something
@@ -34,8 +35,13 @@ class CoefCountMismatch(Rule):
         <define name="NB_MOTOR" value="6"/>
         <define name="ROLL_COEF" value="{ 128, -128, -256, -128, 128, 256 }"/>
 
+    With a declared layout (``--geometry`` or a sidecar) the message says whose count it has;
+    AL204 compares the rows with it as far as the counts allow.
+
     Fix safety: when all four arrays agree with one another, setting NB_MOTOR to their length is
-    a safe fix (not when NB_MOTOR names a macro). Otherwise there is no automatic fix.
+    a safe fix (not when NB_MOTOR names a macro, nor when the declared layout has NB_MOTOR
+    rotors: the arrays then lack rows, or have rows to spare). Otherwise there is no
+    automatic fix.
     """
 
     code = "AL101"
@@ -66,16 +72,25 @@ def _check_counts(context: Context, table: MixingTable) -> None:
         length = agreed.pop()
         if nb_motor is not None and nb_motor != length and nb_define and nb_define.value_attr:
             attribute = nb_define.value_attr
+            message = f"NB_MOTOR is {nb_define.value}, but all four arrays have {length} entries"
+            fix: Fix | None = Fix(
+                "safe",
+                f"set NB_MOTOR to {length}",
+                (replace_value(context.document, attribute, str(length)),),
+            )
+            declared = declared_layout(context.geometry, table)
+            if declared is not None:
+                source, rotors = declared.source or "the declared layout", len(declared.rotors)
+                if rotors == length:
+                    message += f"; {source} has {rotors} rotors too"
+                elif rotors == nb_motor:  # the layout says the arrays are what is wrong
+                    message += (
+                        f"; {source} has {rotors} rotors, as NB_MOTOR says: the arrays need "
+                        "a row per rotor, so NB_MOTOR is left as it is"
+                    )
+                    fix = None
             context.report(
-                CoefCountMismatch,
-                attribute.value_start,
-                attribute.value_end,
-                f"NB_MOTOR is {nb_define.value}, but all four arrays have {length} entries",
-                Fix(
-                    "safe",
-                    f"set NB_MOTOR to {length}",
-                    (replace_value(context.document, attribute, str(length)),),
-                ),
+                CoefCountMismatch, attribute.value_start, attribute.value_end, message, fix
             )
         return
     reference = nb_motor if nb_motor is not None else Counter(lengths.values()).most_common(1)[0][0]
