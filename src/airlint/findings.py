@@ -60,6 +60,9 @@ class Finding:
     end_line: int
     end_column: int
     fix: Fix | None = None
+    in_broken_file: bool = False
+    """Found in a file that xml-light rejects (AL002), in a part that reads without ambiguity:
+    the build cannot read the file yet, and the finding carries no fix."""
 
 
 EXCERPT_LENGTH = 40

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from airlint.rules.engine import lint_bytes
+from airlint.rules.file.gate import IN_BROKEN_FILE
 from tests.test_rules import findings_of
 
 CODE = "AL002"
@@ -53,7 +54,8 @@ def test_an_intact_mixing_section_is_still_linted_and_says_repair_first() -> Non
     )
     found = lint_bytes(data, "a.xml").findings
     assert [f.code for f in found] == ["AL104", CODE]
-    assert "repair the file first" in found[0].message and found[0].fix is None
+    assert found[0].message.endswith(IN_BROKEN_FILE) and found[0].fix is None
+    assert found[0].in_broken_file and not found[1].in_broken_file
 
 
 def test_a_section_with_a_structural_error_inside_is_not_linted() -> None:

@@ -229,7 +229,7 @@ def build(document: Document) -> Airframe:
     airframe = Airframe(document, root)
     if root is None:
         return airframe
-    for child in root.children:
+    for child in items(root):
         if child.name == "section":
             airframe.sections.append(_section(child))
         elif child.name == "servos":
@@ -250,6 +250,27 @@ def build(document: Document) -> Airframe:
 
 
 _LAW_KINDS = ("set", "call", "let", "ratelimit")
+
+
+def left_open(element: Element) -> bool:
+    """Whether a structural error left the element open: it has no end tag of its own, so it
+    holds what follows it up to the end tag that closed it for it (AL002)."""
+    return element.close is None and not element.self_closing
+
+
+def items(root: Element) -> list[Element]:
+    """The root's children, in document order, with the children of those a structural error
+    left open (:func:`left_open`), and so on down: the items that error displaced into them
+    (a second ``<description>`` where ``</description>`` was meant holds the rest of the file).
+    In a sound file, the root's children."""
+    found: list[Element] = []
+    pending = root.children[::-1]
+    while pending:
+        element = pending.pop()
+        found.append(element)
+        if left_open(element):
+            pending.extend(element.children[::-1])
+    return found
 
 
 def _section(element: Element) -> Section:

@@ -11,8 +11,10 @@ from airlint.rules.engine import FileReport
 
 
 def finding_dict(finding: Finding) -> dict[str, Any]:
+    """The finding as the JSON formats write it; ``in_broken_file`` is there, true, only on a
+    finding in a file the build cannot read yet (AL002)."""
     fix = finding.fix
-    return {
+    found: dict[str, Any] = {
         "path": finding.path,
         "line": finding.line,
         "column": finding.column,
@@ -39,6 +41,9 @@ def finding_dict(finding: Finding) -> dict[str, Any]:
             ],
         },
     }
+    if finding.in_broken_file:
+        found["in_broken_file"] = True
+    return found
 
 
 class JsonReporter(Reporter):

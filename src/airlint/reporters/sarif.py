@@ -88,8 +88,9 @@ def sarif_log(found: list[tuple[Finding, str]], errors: list[str], root: str) ->
     """The log of a run: its ``found`` findings with their fingerprints, and its ``errors``."""
     rules = rule_descriptors()
     index = {rule["id"]: number for number, rule in enumerate(rules)}
-    results = [
-        {
+    results = []
+    for finding, fingerprint in found:
+        result: dict[str, Any] = {
             "ruleId": finding.code,
             "ruleIndex": index[finding.code],
             "level": level("sarif", finding.severity),
@@ -97,8 +98,9 @@ def sarif_log(found: list[tuple[Finding, str]], errors: list[str], root: str) ->
             "locations": [_location(finding, root)],
             "partialFingerprints": {"primaryLocationLineHash": fingerprint},
         }
-        for finding, fingerprint in found
-    ]
+        if finding.in_broken_file:  # the build cannot read the file yet (AL002)
+            result["properties"] = {"inBrokenFile": True}
+        results.append(result)
     invocation: dict[str, Any] = {"executionSuccessful": not errors}
     if errors:
         invocation["toolExecutionNotifications"] = [

@@ -397,6 +397,7 @@ def _finding(entry: Any, path: str, size: int) -> Finding:
     _integer(entry["end"], start, size)
     for name in ("line", "column", "end_line", "end_column"):
         _integer(entry[name], 1, size + 1)
+    _expect(isinstance(entry["in_broken_file"], bool))
     fix = entry["fix"]
     if fix is not None:
         _expect(isinstance(fix, dict) and set(fix) == {"applicability", "message", "edits"})
@@ -416,4 +417,5 @@ def _finding(entry: Any, path: str, size: int) -> Finding:
 
 _FINDING_FIELDS = (
     "path", "code", "name", "message", "start", "end", "line", "column", "end_line", "end_column",
+    "in_broken_file",
 )  # fmt: skip

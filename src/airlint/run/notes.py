@@ -6,7 +6,7 @@ import os
 
 from airlint.model.includes import locate_home, shown
 from airlint.rules.engine import FileReport
-from airlint.rules.file.reading import DTD_UNCHECKED
+from airlint.rules.file.reading import BROKEN_FILE_CHECKED, DTD_UNCHECKED
 from airlint.rules.nps.shared import NPS_UNCHECKED
 from airlint.run.settings import Settings
 
@@ -16,9 +16,11 @@ class RunNotes:
 
     Once per run and root: the includes of the linted files were resolved against a root that
     is not a whole Paparazzi tree, so AL003 did not report the ones missing from it; and how
-    many files name a DTD or a JSBSim model that is not there. This is said on standard error, not as a
-    finding: it is about where airlint looked, not about a file, and one line per run says it
-    where a finding per include or per file would repeat it hundreds of times over a corpus.
+    many files name a DTD or a JSBSim model that is not there, and how many that xml-light
+    rejects had findings in the parts that read (each of those findings is marked). This is
+    said on standard error, not as a finding: it is about where airlint looked, not about a
+    file, and one line per run says it where a finding per include or per file would repeat it
+    hundreds of times over a corpus.
     """
 
     def __init__(self, settings: Settings) -> None:
@@ -27,11 +29,13 @@ class RunNotes:
         self.looked: set[tuple[str, str | None]] = set()
         self.unchecked = 0  # files whose DTD is not there
         self.simulators = 0  # files whose JSBSim model is not there
+        self.broken = 0  # files xml-light rejects, with findings in the parts that read
 
     def add(self, report: FileReport) -> None:
         """Take note of one checked file."""
         self.unchecked += DTD_UNCHECKED in report.notes
         self.simulators += NPS_UNCHECKED in report.notes
+        self.broken += BROKEN_FILE_CHECKED in report.notes
         source = report.source
         if source is None or b"<include" not in source.data or report.path == "-":
             return
@@ -70,5 +74,13 @@ class RunNotes:
                 "(NPS_JSBSIM_MODEL) that is not there, outside a whole Paparazzi tree, so the "
                 "simulator was not checked against it (AL502, AL503); lint them in a Paparazzi "
                 "checkout to check them"
+            )
+        broken = self.broken
+        if broken:
+            files = "1 file" if broken == 1 else f"{broken} files"
+            notes.append(
+                f"{files} that the build cannot read (AL002) had the parts that read without "
+                'ambiguity checked all the same; their findings are marked "in a file the build '
+                'cannot read yet" and carry no fix: repair the file, then check it again'
             )
         return notes

@@ -23,11 +23,21 @@ class UnreadableAirframe(Rule):
     and character range, where xml-light puts them even when that is odd: after a stray text
     before the root it points into the root's start tag), then airlint's word for the cause.
     xml-light stops there; the other causes follow at airlint's positions, one finding each. A
-    file that lacks its ``<airframe>`` start tag is one finding. After a structural error the
-    other rules still judge
-    the ``<section>`` elements that were read without ambiguity (closed by their own end tag,
-    with no error inside); their findings say that the file must be repaired first and carry no
-    fix.
+    file that lacks its ``<airframe>`` start tag is one finding.
+
+    After a structural error the other rules still judge what reads without ambiguity. An item
+    of the airframe (a child of the root, or one that the error displaced into an element it
+    left open, as a second ``<description>`` where ``</description>`` was meant holds the rest
+    of the file) is intact when it and everything in it are closed by their own end tags and no
+    error falls inside it. Where no error can hide a tag (an unterminated tag or construct, a
+    ``<`` that starts none, a second root) and every section, servos, command laws, firmware,
+    modules, include and makefile item is intact, every family judges the intact items. Else,
+    where the file's one MOTOR_MIXING_ or SUPERVISION_ section is intact (no other in its
+    bytes, outside comments), the structure, geometry and preset rules judge it, but AL109
+    (which reads the firmware) and, on a table with an axis of zeros (which the command laws
+    may drive), the geometry rules. Those findings end with "in a file the build cannot read
+    yet", carry ``in_broken_file`` in JSON (``inBrokenFile`` in SARIF) and no fix, and the run
+    says once how many such files it judged.
 
     Why it matters: the build stops on it, and no rule can judge what it cannot read
     faithfully.

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+from airlint.findings import Finding
+from airlint.model.mixing import mixing_tables
 from airlint.rules.base import RULES, Context, Rule
 from airlint.rules.file.al001_xml_not_well_formed import XmlNotWellFormed
 from airlint.rules.file.al002_unreadable_airframe import UnreadableAirframe
@@ -12,7 +14,13 @@ from airlint.rules.file.al004_include_escapes_root import IncludeEscapesRoot
 from airlint.rules.file.al005_include_uses_ac_id import IncludeUsesAcId
 from airlint.rules.file.al006_dtd_rejects import DtdRejects
 from airlint.rules.file.al007_doctype_not_found import DoctypeNotFound
-from airlint.rules.file.reading import include_walk, intact_sections, readability, syntax_error
+from airlint.rules.file.reading import (
+    BROKEN_FILE_CHECKED,
+    include_walk,
+    readability,
+    readable_parts,
+    syntax_error,
+)
 
 
 def check(context: Context) -> bool:
@@ -50,33 +58,58 @@ def _follow_includes(context: Context) -> None:
     context.included, context.include_trace = walk.airframes, walk.trace
 
 
-READ_FROM_DAMAGED_FILE = (
-    " (read from a section that is intact in a file with a structural error: repair the file"
-    " first, see AL002)"
-)
-MIXING_FAMILIES = ("structure", "geometry", "presets")
-"""The families that judge a mixing section on its own, so that an intact section of a damaged
-file still tells them all they read."""
+IN_BROKEN_FILE = " (in a file the build cannot read yet, see AL002)"
+"""The mark of a finding read from a file that xml-light rejects (:attr:`Finding.in_broken_file`)."""
+TABLE_FAMILIES = ("structure", "geometry", "presets")
+"""The families that judge a mixing section on its own: they judge the one intact section of
+a file whose other parts do not read (:attr:`ReadableParts.table`)."""
+NEEDS_WHOLE_FILE = frozenset({"AL109"})
+"""Table rules that read more than the section: AL109 reads the firmware and the makefile."""
 
 
 def settle(context: Context) -> None:
     """After a structural error (AL002), keep only the findings read without ambiguity.
 
-    These are the findings of the mixing families inside an intact ``<section>``; they say that
-    the file must be repaired first and carry no fix. Called by the engine after every family.
+    Where every item of the file reads (:attr:`ReadableParts.whole`), the findings inside its
+    intact items; else, in the one intact mixing section, those of the structure, geometry and
+    preset rules that need nothing else (no AL109; no geometry finding on a table with an axis
+    of zeros, which the command laws may drive). They are marked (:data:`IN_BROKEN_FILE`),
+    carry no fix, and the file's report notes them once (:data:`BROKEN_FILE_CHECKED`). Called
+    by the engine after every family.
     """
     if not context.shared(readability).damaged:
         return
-    intact = intact_sections(context)
+    parts = context.shared(readable_parts)
+    spans = parts.spans if parts.whole else (() if parts.table is None else (parts.table,))
     kept = []
     for finding in context.findings:
         family = RULES[finding.code].family()
         if family == "file":
             kept.append(finding)
-        elif family in MIXING_FAMILIES and any(
-            start <= finding.start and finding.end <= end for start, end in intact
-        ):
+            continue
+        inside = any(start <= finding.start and finding.end <= end for start, end in spans)
+        if inside and (parts.whole or _table_finding(context, finding, family)):
             kept.append(
-                replace(finding, message=finding.message + READ_FROM_DAMAGED_FILE, fix=None)
+                replace(
+                    finding, message=finding.message + IN_BROKEN_FILE, fix=None, in_broken_file=True
+                )
             )
+            context.notes.add(BROKEN_FILE_CHECKED)
     context.findings[:] = kept
+
+
+def _table_finding(context: Context, finding: Finding, family: str) -> bool:
+    """Whether a finding rests on the mixing section alone."""
+    if family not in TABLE_FAMILIES or finding.code in NEEDS_WHOLE_FILE:
+        return False
+    if family != "geometry":
+        return True
+    from airlint.analysis.tables import (  # noqa: PLC0415 (a table's)
+        columns_of,
+        miscounted_columns,
+        zero_axes,
+    )
+
+    (table,) = mixing_tables(context.airframe)  # the one section: ReadableParts.table
+    columns = columns_of(table) or miscounted_columns(table)
+    return columns is None or not zero_axes(columns.values)

@@ -3,15 +3,18 @@
 :func:`readability` decides whether the file can be read as an airframe; :func:`include_walk`
 follows its includes, so that the other families see what they bring (``context.included``)
 even when AL003-AL005 are not enabled; :func:`dtd_proof` finds the DTD the DOCTYPE names and
-proves the file against it as xml-light does (AL006, AL007).
+proves the file against it as xml-light does (AL006, AL007); :func:`readable_parts` says what of
+a file xml-light rejects still reads without ambiguity.
 """
 
 from __future__ import annotations
 
+import bisect
 import os
 import re
 from dataclasses import dataclass, field, replace
 
+from airlint.model.airframe import items, left_open
 from airlint.model.includes import Home, IncludeWalk, locate_home, walk_includes
 from airlint.paths import repository, within
 from airlint.rules.base import Context
@@ -27,7 +30,7 @@ from airlint.source.dtd import (
     load_dtd,
 )
 from airlint.source.dtdprove import Rejection
-from airlint.source.scanner import Document, Problem
+from airlint.source.scanner import Document, Element, Problem
 from airlint.source.xmllight import XmlLightError
 
 MAX_STRUCTURE_PROBLEMS = 5
@@ -182,21 +185,83 @@ _UNTERMINATED_TAG = "start tag is not terminated properly"
 _BROKEN_AIRFRAME_START = re.compile(rb"<[ \t]*airframe(?![A-Za-z0-9_:-])")
 
 
-def intact_sections(context: Context) -> list[tuple[int, int]]:
-    """The spans of the ``<section>`` elements of a damaged file that were read without
-    ambiguity: closed by their own end tag, with no structural problem inside."""
+@dataclass(frozen=True)
+class ReadableParts:
+    """What of a file the build cannot read (AL002) reads without ambiguity, where the other
+    families may judge it.
+
+    An item (a child of the root, or one that a structural error displaced into an element it
+    left open, :func:`airlint.model.airframe.items`) is *intact* when it and every element
+    inside it are closed by their own end tags (or self-closing) and no structural problem
+    falls inside its span. ``table`` is the span of the file's mixing section when it is the
+    only MOTOR_MIXING_ or SUPERVISION_ section in the file's bytes (outside comments) and it
+    is intact: the structure, geometry and preset rules judge it (see :func:`settle
+    <airlint.rules.file.gate.settle>`). ``whole`` says that every item reads so: no problem
+    hides a tag (an unterminated tag or construct, a ``<`` that starts none, a second root)
+    and every ``<section>``, ``<servos>``, ``<command_laws>``, ``<firmware>``, ``<modules>``,
+    ``<include>`` and ``<makefile>`` is intact; the model then holds all the file holds, in
+    the places its repair will leave them, and every family judges it, inside ``spans``, the
+    intact items."""
+
+    table: tuple[int, int] | None
+    whole: bool
+    spans: tuple[tuple[int, int], ...]
+
+
+READ_ITEMS = frozenset(
+    {"section", "servos", "command_laws", "firmware", "modules", "include", "makefile"}
+)
+"""The items of an airframe that the model reads (:func:`airlint.model.airframe.build`)."""
+_HIDING_PROBLEMS = (
+    _UNTERMINATED_TAG,
+    "construct is not terminated",
+    "'<' does not start a tag",
+    "more than one root element",
+)
+_MIXING_PREFIX_RE = re.compile(
+    rb"""(?i:prefix)[ \t\r\n]*=[ \t\r\n]*["'](?:MOTOR_MIXING_|SUPERVISION_)["']"""
+)
+
+
+def readable_parts(context: Context) -> ReadableParts:
+    """The parts of a damaged file (:attr:`Readability.damaged`) that read without ambiguity."""
     document = context.document
     root = document.root
     if root is None:
-        return []
-    problems = [problem.start for problem in document.problems]
-    return [
-        (section.start, section.outer_end)
-        for section in root.children
-        if section.name == "section"
-        and (section.self_closing or section.close is not None)
-        and not any(section.start <= at < section.outer_end for at in problems)
-    ]
+        return ReadableParts(None, False, ())
+    problems = sorted(problem.start for problem in document.problems)
+    whole = not any(problem.message.startswith(_HIDING_PROBLEMS) for problem in document.problems)
+    spans = []
+    for item in items(root):
+        if _intact(item, problems):
+            spans.append((item.start, item.outer_end))
+        elif item.name in READ_ITEMS:
+            whole = False
+    tables = [section.element for section in context.airframe.mixing_sections()]
+    table = None
+    if len(tables) == 1 and _mixing_prefixes(document) == 1:
+        span = (tables[0].start, tables[0].outer_end)
+        table = span if span in spans else None
+    return ReadableParts(table, whole, tuple(spans))
+
+
+def _intact(item: Element, problems: list[int]) -> bool:
+    """Closed by its own end tag, as is everything inside it, with no problem inside."""
+    at = bisect.bisect_left(problems, item.start)
+    if at < len(problems) and problems[at] < item.outer_end:
+        return False
+    return not any(left_open(element) for element in item.iter())
+
+
+def _mixing_prefixes(document: Document) -> int:
+    """How many MOTOR_MIXING_ or SUPERVISION_ prefixes the file's bytes hold outside comments:
+    a section whose start tag an error hides is counted too."""
+    data = document.data
+    comments = [(token.start, token.end) for token in document.comments()]
+    return sum(
+        not any(start <= match.start() < end for start, end in comments)
+        for match in _MIXING_PREFIX_RE.finditer(data)
+    )
 
 
 def include_walk(context: Context) -> IncludeWalk:
@@ -287,7 +352,10 @@ def _proved(
 DTD_UNCHECKED = "dtd-unchecked"
 """The note of a file whose DOCTYPE names a DTD that is not there, outside a whole Paparazzi
 tree: the run says once how many files it could not prove (AL006, AL007)."""
-KNOWN_NOTES = frozenset({DTD_UNCHECKED})
+BROKEN_FILE_CHECKED = "broken-file-checked"
+"""The note of a file that xml-light rejects (AL002) whose readable parts have findings of
+their own: the run says once how many files it judged so, and what their marks mean."""
+KNOWN_NOTES = frozenset({DTD_UNCHECKED, BROKEN_FILE_CHECKED})
 """Every note a file report may carry."""
 
 

@@ -6,7 +6,7 @@ import re
 from dataclasses import replace
 
 from airlint.findings import Severity
-from airlint.model.airframe import Airframe
+from airlint.model.airframe import Airframe, items
 from airlint.model.includes import find_home
 from airlint.model.mixing import MixingTable, mixing_tables
 from airlint.rules.base import Context, FixAvailability, Rule
@@ -96,7 +96,7 @@ def _makefile_text(airframe: Airframe) -> str:
         return ""
     document = airframe.document
     parts: list[str] = []
-    for element in root.find_all("makefile"):
+    for element in (item for item in items(root) if item.name == "makefile"):
         if element.close is not None:
             text = document.text(element.end, element.close[0])
             parts.extend(line for line in text.splitlines() if not line.lstrip().startswith("#"))
