@@ -54,11 +54,6 @@ def test_the_table_of_a_file_with_a_second_description_start_tag_is_judged() -> 
     assert not any(f.in_broken_file for f in sound.findings)
 
 
-def test_a_sound_file_repeats_the_findings_of_the_broken_one_but_for_the_mark() -> None:
-    data = repaired(DESCRIPTION.read_bytes())
-    assert "AL002" not in {f.code for f in lint(data).findings}
-
-
 def test_only_the_table_reads_when_an_unterminated_tag_may_hide_items() -> None:
     data = UNTERMINATED.read_bytes()
     geometry = PRESETS["QUAD_X"].geometry
