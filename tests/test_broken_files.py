@@ -243,3 +243,13 @@ def test_two_mixing_sections_make_the_table_ambiguous() -> None:
     )
     broken = second.replace(b'<module name="motor_mixing"/>', b'<module name="motor_mixing"')
     assert codes(broken, QUAD) == ["AL002"]
+
+
+def test_a_legacy_section_is_judged_but_by_al109_which_reads_the_firmware() -> None:
+    legacy = NAMED_QUAD.replace(b'prefix="MOTOR_MIXING_"', b'prefix="SUPERVISION_"').replace(
+        b'name="SCALE" value="256"', b'name="SCALE" value="128"'
+    )
+    assert {"AL106", "AL109"} <= set(codes(legacy))
+    broken = legacy.replace(b'<module name="motor_mixing"/>', b'<module name="motor_mixing"')
+    found = codes(broken)
+    assert "AL106" in found and "AL109" not in found

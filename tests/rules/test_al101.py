@@ -63,7 +63,7 @@ def test_a_hex_nb_motor_is_a_number() -> None:
         ("QUAD_X", "; QUAD_X has 4 rotors too", True),
         (
             "HEXA_X",
-            "; HEXA_X has 6 rotors, as NB_MOTOR says: the arrays need a row per rotor, so "
+            "; HEXA_X has 6 rotors, as NB_MOTOR says: the arrays lack rows for motors 4-5, so "
             "NB_MOTOR is left as it is",
             False,
         ),
@@ -75,3 +75,15 @@ def test_a_declared_layout_says_which_count_it_has(preset: str, words: str, fixa
     (found,) = [f for f in lint_bytes(table("6"), "a.xml", options).findings if f.code == CODE]
     assert found.message == "NB_MOTOR is 6, but all four arrays have 4 entries" + words
     assert (found.fix is not None) == fixable
+
+
+def test_a_layout_of_nb_motor_rotors_says_the_arrays_have_rows_to_spare() -> None:
+    six = table("4").replace(b" }", b", 0, 0 }")
+    options = LintOptions(geometry=PRESETS["QUAD_X"].geometry)
+    (found,) = [f for f in lint_bytes(six, "a.xml", options).findings if f.code == CODE]
+    assert found.message == (
+        "NB_MOTOR is 4, but all four arrays have 6 entries; QUAD_X has 4 rotors, as NB_MOTOR "
+        "says: the arrays have rows to spare (the mixer drops rows 4-5), so NB_MOTOR is left "
+        "as it is"
+    )
+    assert found.fix is None

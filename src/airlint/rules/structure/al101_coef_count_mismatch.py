@@ -84,9 +84,14 @@ def _check_counts(context: Context, table: MixingTable) -> None:
                 if rotors == length:
                     message += f"; {source} has {rotors} rotors too"
                 elif rotors == nb_motor:  # the layout says the arrays are what is wrong
+                    rows = (
+                        f"lack rows for motors {length}-{rotors - 1}"
+                        if length < rotors
+                        else f"have rows to spare (the mixer drops rows {rotors}-{length - 1})"
+                    )
                     message += (
-                        f"; {source} has {rotors} rotors, as NB_MOTOR says: the arrays need "
-                        "a row per rotor, so NB_MOTOR is left as it is"
+                        f"; {source} has {rotors} rotors, as NB_MOTOR says: the arrays {rows}, "
+                        "so NB_MOTOR is left as it is"
                     )
                     fix = None
             context.report(
