@@ -315,6 +315,35 @@ def test_p5_a_folder_nested_1100_deep_is_walked(
             os.rmdir(folder)
 
 
+def test_p5_a_folder_deeper_than_the_longest_path_is_said(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Folders of 200-letter names, 25 deep, made one at a time relative to the one above (a
+    path that long cannot be named whole): the walk says which folder it cannot open."""
+    name = "d" * 200
+    fds = [os.open(tmp_path, os.O_RDONLY)]
+    try:
+        for _ in range(25):
+            os.mkdir(name, dir_fd=fds[-1])
+            fds.append(os.open(name, os.O_RDONLY, dir_fd=fds[-1]))
+        handle = os.open("a.xml", os.O_WRONLY | os.O_CREAT, 0o644, dir_fd=fds[-1])
+        os.write(handle, GOOD.read_bytes())
+        os.close(handle)
+        errors: list[str] = []
+        targets = runner.discover([str(tmp_path)], errors)
+        assert targets == [] and len(errors) == 1
+        assert errors[0].endswith("File name too long: the files below it are not checked")
+        assert len(errors[0].split(":")[0]) > os.pathconf(tmp_path, "PC_PATH_MAX")
+        status, _, err = run_cli(capsys, "check", "--isolated", str(tmp_path))
+        assert status == 2 and "the files below it are not checked" in err
+    finally:  # pytest's clean-up cannot name the deepest folders
+        os.unlink("a.xml", dir_fd=fds[-1])
+        for above, fd in zip(reversed(fds[:-1]), reversed(fds[1:])):
+            os.close(fd)
+            os.rmdir(name, dir_fd=above)
+        os.close(fds[0])
+
+
 # --- 6, 9, 10: the result cache -----------------------------------------------------------
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import os
 import sys
 from collections.abc import Generator, Iterable, Iterator, Sequence
@@ -132,7 +133,9 @@ def _walk_xml(root: str, errors: list[str], ignores: bool = False) -> Iterator[s
         folder = stack.pop()
         try:
             status = os.stat(folder)
-        except OSError:
+        except OSError as error:  # gone since it was listed; or a path the system cannot open
+            if error.errno == errno.ENAMETOOLONG:
+                errors.append(f"{folder}: {error.strerror}: the files below it are not checked")
             continue
         key = (status.st_dev, status.st_ino)
         if key in seen:
