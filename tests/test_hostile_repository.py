@@ -351,6 +351,46 @@ def test_diff_headers_quote_the_path_as_git_does(
     assert done.returncode == 0, done.stderr
 
 
+@pytest.mark.parametrize("actions", [True, False])
+def test_a_diff_line_that_is_a_workflow_command_is_stopped_in_github_actions(
+    repo: Path,
+    capsysbinary: pytest.CaptureFixture[bytes],
+    monkeypatch: pytest.MonkeyPatch,
+    actions: bool,
+) -> None:
+    """A context line ``::error::...`` in ``fix --diff``: in GitHub Actions the diff comes
+    between ``::stop-commands::TOKEN`` and ``::TOKEN::``, and ``git apply`` still takes it."""
+    lines = (repo / "conf" / "airframes" / "a.xml").read_text().splitlines(keepends=True)
+    at = next(i for i, line in enumerate(lines) if 'name="SCALE"' in line)
+    lines.insert(at, lines[at])  # a duplicate SCALE: AL107's safe fix removes one
+    lines.insert(at, "::error::forged\n")
+    Path("b.xml").write_text("".join(lines))
+    monkeypatch.setenv("GITHUB_ACTIONS", "true" if actions else "false")
+    from airlint.cli import main  # noqa: PLC0415
+
+    assert main(["fix", "--diff", "--isolated", "b.xml"]) == 1
+    out = capsysbinary.readouterr().out.decode()
+    commands = _commands(out)
+    assert b"::error::forged" in out.encode() and ("@@" in out)
+    if actions:
+        token = commands[0].removeprefix("::stop-commands::")
+        assert len(token) == 32 and commands == [
+            f"::stop-commands::{token}",
+            " ::error::forged",
+            f"::{token}::",
+        ]
+    else:
+        assert commands == [" ::error::forged"]
+    git = shutil.which("git")
+    if git is not None:
+        import subprocess  # noqa: PLC0415
+
+        done = subprocess.run(
+            [git, "apply", "--check", "-"], input=out.encode(), capture_output=True
+        )
+        assert done.returncode == 0, done.stderr
+
+
 def _airlint(*argv: str, **kwargs: Any) -> Any:
     import subprocess  # noqa: PLC0415
     import sys  # noqa: PLC0415

@@ -6,6 +6,7 @@ import argparse
 import io
 import os
 import re
+import secrets
 import sys
 import textwrap
 from typing import Any
@@ -74,7 +75,8 @@ def run(args: argparse.Namespace) -> int:
 
 def _run(settings: Settings) -> int:
     printer = _Printer(settings)
-    totals = fix_files(settings, sys.stdin.buffer, _write_stdout, printer.add)
+    write = _write_diff if settings.diff else _write_stdout
+    totals = fix_files(settings, sys.stdin.buffer, write, printer.add)
     printer.finish(totals)
     if totals.errors:
         return 2
@@ -87,6 +89,25 @@ def _write_stdout(data: bytes) -> None:
     sys.stdout.flush()
     sys.stdout.buffer.write(data)
     sys.stdout.buffer.flush()
+
+
+def _write_diff(diff: bytes) -> None:
+    _write_stdout(_commands_stopped(diff))
+
+
+_COMMAND_LINE_RE = re.compile(rb"^[ \t]*::", re.MULTILINE)
+
+
+def _commands_stopped(diff: bytes) -> bytes:
+    """In a GitHub Actions log a line that starts with ``::`` (after blanks) is a workflow
+    command, and a diff's context line may: there, such a diff is written between
+    ``::stop-commands::TOKEN`` and ``::TOKEN::``, which GitHub reads as "no commands in
+    between" and ``git apply`` and ``patch`` skip as lines outside a patch. The token is
+    drawn anew, so the diff cannot end the stop itself."""
+    if os.environ.get("GITHUB_ACTIONS") != "true" or not _COMMAND_LINE_RE.search(diff):
+        return diff
+    token = secrets.token_hex(16).encode()
+    return b"::stop-commands::" + token + b"\n" + diff + b"::" + token + b"::\n"
 
 
 MIGRATION_CODE = "AL109"
