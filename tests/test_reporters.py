@@ -103,6 +103,20 @@ def test_fixable_findings_are_marked_and_counted(
     assert (summary in out.splitlines()) == (name == "text")
 
 
+@pytest.mark.parametrize("count", [1, 2])
+def test_the_summary_of_unsafe_fixes_alone_says_they_are_fixable(
+    capsys: pytest.CaptureFixture[str], count: int
+) -> None:
+    """Only fixes that change behaviour: the line says they are fixable, and how to fix them."""
+    paths = [ROOT / "fixtures" / "airframes" / "seed_supervision_typo.xml"] * count
+    findings = _all_json(capsys, *paths)
+    assert not _fixable(findings, "safe") and len(_fixable(findings, "unsafe")) == count
+    _, out, _ = run_cli(capsys, "check", "--isolated", *map(str, paths))
+    change = "it changes" if count == 1 else "they change"
+    line = f"{count} fixable with 'airlint fix --unsafe-fixes' ({change} behaviour)"
+    assert out.splitlines()[-1] == line
+
+
 def test_no_fixable_line_without_fixes(capsys: pytest.CaptureFixture[str]) -> None:
     assert not any(f["fix"] for f in as_json(capsys, MULTILINE))
     assert "fixable" not in check(capsys, str(MULTILINE))[1]

@@ -109,8 +109,9 @@ def _fixable_summary(safe: int, unsafe: int) -> str | None:
     if safe:
         parts.append(f"{FIXABLE} {safe} fixable with 'airlint fix'")
     if unsafe:
-        more = "more " if safe else ""
-        parts.append(f"{unsafe} {more}with 'airlint fix --unsafe-fixes' (they change behaviour)")
+        kind = "more" if safe else "fixable"
+        change = "it changes" if unsafe == 1 else "they change"
+        parts.append(f"{unsafe} {kind} with 'airlint fix --unsafe-fixes' ({change} behaviour)")
     return parts[0] if len(parts) == 1 else f"{parts[0]}; {parts[1]}"
 
 
