@@ -6,7 +6,7 @@
   language: python
   types: [xml]
   files: airframes/
-  require_serial: false
+  require_serial: true  # one run over all the files: airlint spreads them over its own workers, and says its summary and notes once
   verbose: true  # warnings do not fail the commit: show them all the same
   minimum_pre_commit_version: "2.9.2"
 - id: airlint-fix
@@ -16,5 +16,5 @@
   language: python
   types: [xml]
   files: airframes/
-  require_serial: false
+  require_serial: true  # one run over all the files: airlint spreads them over its own workers, and says its summary and notes once
   minimum_pre_commit_version: "2.9.2"

@@ -170,11 +170,16 @@ def test_a_commit_of_the_seed_typo_is_refused(base: Path, form: str) -> None:
     )
     (project / "airframes").mkdir()
     shutil.copy(FIXTURES / "seed_supervision_typo.xml", project / "airframes" / "seed_hexa.xml")
+    quads = ["AL202_thrust_coupling_pass.xml", "AL601_table_equals_preset_pass.xml"] * 4
+    for at, name in enumerate(quads):  # pre-commit splits more than 4 files into batches
+        shutil.copy(FIXTURES / name, project / "airframes" / f"quad{at}.xml")
     git(project, "add", ".")
     status, output = commit(project, "the seed hexa")
     assert status != 0, output
     assert "airframes/seed_hexa.xml:13:5: AL202 [error] ROLL_COEF sums to 144" in output, output
     assert "ROLL_COEF[5] = -72" in output
+    # each hook runs once over all the files (require_serial): one summary, not one a batch
+    assert output.count("9 files checked") == 1 and output.count("files checked") == 1, output
     assert subprocess.run(["git", "rev-parse", "--verify", "-q", "HEAD"], cwd=project).returncode
     # the repaired table is committed, and the hook's warnings are shown (verbose: true)
     typo = (project / "airframes" / "seed_hexa.xml").read_bytes()
