@@ -23,7 +23,7 @@ import tracemalloc
 from typing import Callable
 
 from airlint.fixes.engine import fix_bytes
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from airlint.source.scanner import scan
 
 MIXING = b"""<section name="MIXING" prefix="MOTOR_MIXING_">

@@ -96,12 +96,12 @@ def _airlint() -> dict[str, Any]:
         sys.path.insert(0, str(HERE.parent / "src"))
     from airlint.fixes.engine import FixOptions, fix_bytes, splice
     from airlint.rules.base import LintOptions, load_all
-    from airlint.rules.engine import lint_bytes
+    from airlint.rules.linting import lint_bytes
     from airlint.rules.suppressions import apply
     from airlint.source.scanner import scan
 
     load_all()  # the rule families are imported on first use: import them now, instrumented
-    for name in ("model", "math", "migrations", "source"):  # every module of these layers
+    for name in ("model", "math", "fixers", "source"):  # every module of these layers
         package = importlib.import_module(f"airlint.{name}")
         for module in pkgutil.iter_modules(package.__path__):
             importlib.import_module(f"airlint.{name}.{module.name}")

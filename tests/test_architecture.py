@@ -22,7 +22,7 @@ LAYERS = (
     ("airlint.math",),
     ("airlint.model",),
     ("airlint.analysis",),
-    ("airlint.migrations",),
+    ("airlint.fixers",),
     ("airlint.rules",),
     ("airlint.fixes",),
     ("airlint.reporters",),
@@ -107,5 +107,5 @@ def test_no_import_cycles() -> None:
 
 def test_an_upward_import_is_caught(tmp_path: Path) -> None:
     """The check itself can fail: a model module that imports a rule is upward."""
-    assert layer("airlint.rules.engine") > layer("airlint.model.airframe")
+    assert layer("airlint.rules.linting") > layer("airlint.model.airframe")
     assert layer("airlint.commands.check") == len(LAYERS) - 1

@@ -28,7 +28,7 @@ from airlint.math import mixmath
 from airlint.model.airframe import Airframe, build
 from airlint.reporters import get
 from airlint.reporters.result import RunResult
-from airlint.rules.engine import FileReport, lint_bytes
+from airlint.rules.linting import FileReport, lint_bytes
 from airlint.source import scanner
 from airlint.source.scanner import scan
 

@@ -16,8 +16,8 @@ from hypothesis import strategies as st
 import airlint
 from airlint.cli import main
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import FileReport
 from airlint.rules.geometry import al202_thrust_coupling
+from airlint.rules.linting import FileReport
 from airlint.run import runner
 from airlint.run.cache import code_modules
 from tests.conftest import FIXTURES, run_cli

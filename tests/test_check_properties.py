@@ -16,7 +16,7 @@ from airlint.cli import main
 from airlint.findings import Severity
 from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.mixmath import LayoutError, check_layout, hover_feasible
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 
 PROPERTY_SETTINGS = settings(
     max_examples=100, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]

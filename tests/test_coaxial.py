@@ -21,12 +21,12 @@ from hypothesis import strategies as st
 
 from airlint.cli import main
 from airlint.findings import Severity
+from airlint.fixers.style import section_xml
 from airlint.math import geometry as geo
 from airlint.math import mixmath as mm
 from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.layout import CCW, CW, LOWER, UPPER, Geometry
-from airlint.migrations.style import section_xml
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from tests.conftest import ROOT, run_cli
 
 DOCS_PRESETS = ROOT / "docs" / "presets"

@@ -21,7 +21,7 @@ import pytest
 from airlint.cli import build_parser
 from airlint.commands.check import byte_count
 from airlint.rules.base import load_all
-from airlint.source.reading import DEFAULT_MAX_BYTES
+from airlint.source.regular_files import DEFAULT_MAX_BYTES
 from tests.conftest import ROOT
 from tests.test_docs_examples import DOCUMENTS, blocks
 

@@ -19,7 +19,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from airlint.source.dtd import AttributeDecl, DtdError, ElementDecl, parse_dtd, read_dtd
 from tests.conftest import CORPUS, FIXTURES
 

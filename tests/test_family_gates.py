@@ -10,8 +10,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from airlint.migrations.request import FixRequest
-from airlint.rules import engine
+from airlint.fixers.request import FixRequest
+from airlint.rules import linting
 from airlint.rules.base import (
     FAMILIES,
     RULES,
@@ -20,7 +20,7 @@ from airlint.rules.base import (
     family_package,
     rule_codes,
 )
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from tests.conftest import FIXTURES, corpus_files
 
 GATED = ("structure", "geometry", "indi", "nps", "presets")
@@ -62,7 +62,7 @@ def _assert_gates_lose_nothing(data: bytes, path: str) -> None:
     for options in OPTIONS:
         gated = _findings(data, path, options)
         with pytest.MonkeyPatch.context() as patch:
-            patch.setattr(engine, "applies", lambda _family, _context: True)
+            patch.setattr(linting, "applies", lambda _family, _context: True)
             assert _findings(data, path, options) == gated, path
 
 
@@ -77,7 +77,7 @@ def test_a_gate_that_skips_too_much_is_seen() -> None:
     data = (FIXTURES / "AL402_rotor_signs_fail.xml").read_bytes()
     gated = _findings(data, "a.xml", LintOptions())
     with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(engine, "applies", lambda family, _context: family != "indi")
+        patch.setattr(linting, "applies", lambda family, _context: family != "indi")
         assert _findings(data, "a.xml", LintOptions()) != gated
 
 

@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from airlint.source.scanner import Document, scan
 from airlint.source.xmlcheck import first_error
 from airlint.source.xmllight import first_error as xml_light_error

@@ -14,17 +14,17 @@ import pytest
 
 from airlint.cli import main
 from airlint.findings import Edit, Finding, Fix, Severity
+from airlint.fixers.request import FixRequest
+from airlint.fixers.style import section_xml
+from airlint.fixers.table_fixes import scale_fix
 from airlint.fixes import engine as fixer
 from airlint.fixes.engine import FixOptions, FixOutcome, fix_bytes, splice
 from airlint.math import mixmath
 from airlint.math.geometry import load_geometry
 from airlint.math.layout import Geometry, Rotor
-from airlint.migrations.request import FixRequest
-from airlint.migrations.style import section_xml
-from airlint.migrations.table_fixes import scale_fix
 from airlint.model.mixing import MixingTable
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from airlint.rules.structure import al106_coef_exceeds_scale, al107_duplicate_define
 from airlint.source.edits import remove_element
 from airlint.source.scanner import Document, Element

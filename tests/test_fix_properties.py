@@ -13,13 +13,13 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from airlint.findings import Severity
+from airlint.fixers.style import section_xml
 from airlint.fixes import engine as fixer
 from airlint.fixes.engine import FixOptions, fix_bytes, splice
 from airlint.math import mixmath
 from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.geometry import GeometryError, load_geometry
 from airlint.math.layout import Geometry
-from airlint.migrations.style import section_xml
 from airlint.rules.base import LintOptions
 from tests.conftest import FIXTURES
 

@@ -36,8 +36,8 @@ from airlint.model.coefs import evaluate
 from airlint.reporters import FORMATS, get
 from airlint.reporters.result import RunResult
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import FileReport, lint_bytes
-from airlint.rules.file.reading import OTHER_DOCUMENTS
+from airlint.rules.file.facts import OTHER_DOCUMENTS
+from airlint.rules.linting import FileReport, lint_bytes
 from airlint.rules.suppressions import apply as apply_suppressions
 from airlint.source.scanner import scan
 from airlint.source.xmlcheck import first_error

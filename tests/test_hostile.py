@@ -27,7 +27,7 @@ import airlint.model.includes
 from airlint.fixes.engine import FixOptions, fix_bytes
 from airlint.paths import ancestors
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from airlint.source.xmlcheck import first_error
 from tests.conftest import run_cli
 

@@ -406,7 +406,7 @@ def test_an_ascii_terminal_gets_escapes_not_a_traceback(repo: Path) -> None:
 def test_a_long_value_is_quoted_in_part(code: str, section: str) -> None:
     """Messages quote at most 40 characters of a value, however long (here 1 MB)."""
     from airlint.rules.base import LintOptions  # noqa: PLC0415
-    from airlint.rules.engine import lint_bytes  # noqa: PLC0415
+    from airlint.rules.linting import lint_bytes  # noqa: PLC0415
 
     body = section.replace("{long}", "7" * 1_000_000)
     data = f'<airframe name="a"><section name="MIXING" prefix="MOTOR_MIXING_">{body}</section></airframe>'
@@ -501,7 +501,7 @@ def test_the_servos_of_each_motor_cost_linear_work(monkeypatch: pytest.MonkeyPat
     Counted at 200 and 400 motors: the command laws resolved grow as the table, not its square."""
     from airlint.model.wiring import Wiring  # noqa: PLC0415
     from airlint.rules.base import LintOptions  # noqa: PLC0415
-    from airlint.rules.engine import lint_bytes  # noqa: PLC0415
+    from airlint.rules.linting import lint_bytes  # noqa: PLC0415
 
     resolved = [0]
     real = Wiring.motor_index

@@ -15,12 +15,12 @@ else:  # the tomli that the package requires there
 import pytest
 
 from airlint.findings import Fix
+from airlint.fixers.supervision import supervision_fix
 from airlint.fixes.engine import FixOptions, FixOutcome, fix_bytes
-from airlint.migrations.supervision import supervision_fix
 from airlint.model.airframe import SUPERVISION_PREFIX, build
 from airlint.model.mixing import mixing_tables
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from airlint.source.scanner import Document
 from tests.conftest import CORPUS, FIXTURES, ROOT, run_cli
 

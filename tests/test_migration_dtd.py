@@ -22,7 +22,7 @@ import pytest
 
 from airlint.fixes.engine import FixOptions, fix_bytes
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from tests.conftest import CORPUS, ROOT
 from tests.test_xmllight_oracle import build
 

@@ -19,7 +19,7 @@ from typing import Any, Union
 
 import pytest
 
-from airlint.rules import engine as rules_engine
+from airlint.rules import linting
 from tests.conftest import FIXTURES, run_cli
 
 GOOD = "AL101_coef_count_fail.xml"
@@ -273,7 +273,7 @@ def test_an_internal_error_is_one_line_and_the_other_files_are_checked(
 ) -> None:
     """A defect that raises on one file costs that file only: exit 2, one line, the rest checked."""
 
-    real = rules_engine.lint_bytes
+    real = linting.lint_bytes
 
     def failing(data: bytes, path: str, options: Any = None) -> Any:
         if path.endswith("boom.xml"):

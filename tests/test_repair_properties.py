@@ -21,7 +21,7 @@ from airlint.math.geometry import PRESETS
 from airlint.math.layout import Geometry
 from airlint.model.airframe import Airframe, build
 from airlint.model.mixing import ARRAY_NAMES, mixing_tables
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from airlint.source.scanner import scan
 from tests.rules.mixing import airframe
 

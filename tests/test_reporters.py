@@ -19,7 +19,7 @@ from airlint.findings import Finding, Severity
 from airlint.reporters import FORMATS, base, github, ruledoc
 from airlint.reporters.result import RunResult
 from airlint.rules.base import load_all
-from airlint.rules.engine import FileReport
+from airlint.rules.linting import FileReport
 from airlint.run import runner
 from airlint.run.runner import with_progress
 from airlint.source.scanner import scan

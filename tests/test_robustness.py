@@ -32,7 +32,7 @@ from airlint.reporters import get
 from airlint.reporters.base import escape_path, json_text
 from airlint.reporters.result import RunResult
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from airlint.run import runner
 from airlint.run.cache import Cache
 from airlint.source.scanner import Source, scan
@@ -806,7 +806,7 @@ def test_p12_a_paparazzi_home_that_does_not_exist_is_a_usage_error(
 
 
 def test_includes_cap_is_the_reading_cap() -> None:
-    from airlint.source.reading import DEFAULT_MAX_BYTES  # noqa: PLC0415
+    from airlint.source.regular_files import DEFAULT_MAX_BYTES  # noqa: PLC0415
 
     assert includes.MAX_INCLUDE_BYTES == DEFAULT_MAX_BYTES
 

@@ -20,8 +20,8 @@ from typing import Any
 
 import pytest
 
+from airlint.fixers.request import FixRequest
 from airlint.math.geometry import load_geometry
-from airlint.migrations.request import FixRequest
 from airlint.rules.base import LintOptions, Rule, load_all
 from airlint.run.runner import lint_data
 from tests.conftest import FIXTURES, GEOMETRIES

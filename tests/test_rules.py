@@ -16,10 +16,10 @@ from pathlib import Path
 import pytest
 
 from airlint.findings import Finding, Severity
-from airlint.migrations.request import FixRequest
+from airlint.fixers.request import FixRequest
 from airlint.rules.base import RULES, LintOptions, load_all
-from airlint.rules.engine import lint_bytes
-from airlint.rules.file.reading import OTHER_DOCUMENTS
+from airlint.rules.file.facts import OTHER_DOCUMENTS
+from airlint.rules.linting import lint_bytes
 from airlint.run.runner import Target, lint_target
 from tests.conftest import FIXTURES, GEOMETRIES
 

@@ -25,9 +25,9 @@ from airlint.analysis.coaxial import SOURCES, pair_levels
 from airlint.analysis.explain import explain_table
 from airlint.commands import show
 from airlint.findings import Finding, Severity
+from airlint.fixers.style import section_xml
 from airlint.math import mixmath
 from airlint.math.geometry import COAXIAL_LAYOUTS, PRESETS, spin_name
-from airlint.migrations.style import section_xml
 from airlint.model.airframe import build
 from airlint.model.mixing import mixing_tables
 from airlint.model.wiring import Wiring

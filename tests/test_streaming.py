@@ -15,7 +15,7 @@ import pytest
 
 from airlint import reporters
 from airlint.reporters import FORMATS
-from airlint.rules.engine import FileReport
+from airlint.rules.linting import FileReport
 from airlint.run import runner
 from airlint.run.checking import check_files
 from airlint.run.fixing import FileFixed, fix_files

@@ -24,8 +24,8 @@ from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
 from airlint.rules.base import Context, LintOptions
-from airlint.rules.engine import lint_bytes
-from airlint.rules.file.reading import dtd_proof
+from airlint.rules.file.facts import dtd_proof
+from airlint.rules.linting import lint_bytes
 from airlint.source.dtd import AttributeDecl, DtdError, ElementDecl, parse_dtd, read_dtd
 from airlint.source.scanner import scan
 from airlint.source.xmllight import first_error

@@ -6,7 +6,7 @@ from airlint.findings import Finding
 from airlint.fixes.engine import splice
 from airlint.math.layout import Geometry
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from tests.conftest import FIXTURES
 
 CROSS_CHECK_PREFIXES = ("AL3", "AL4", "AL5")

@@ -7,7 +7,7 @@ from collections.abc import Sequence
 from airlint.findings import Finding
 from airlint.math.layout import Geometry
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 
 
 def array(values: Sequence[int]) -> str:

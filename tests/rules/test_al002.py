@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from tests.test_rules import findings_of
 
 CODE = "AL002"

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from tests.test_rules import findings_of
 
 CODE = "AL006"

@@ -5,8 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
-from airlint.rules.file.reading import DTD_UNCHECKED
+from airlint.rules.file.facts import DTD_UNCHECKED
+from airlint.rules.linting import lint_bytes
 from airlint.run.cache import Cache
 from tests.test_rules import findings_of
 

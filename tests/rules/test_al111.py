@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from tests.test_rules import findings_of
 
 CODE = "AL111"

@@ -9,7 +9,7 @@ from pathlib import Path
 from airlint.cli import main
 from airlint.findings import Severity
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from tests.conftest import FIXTURES
 from tests.rules.mixing import QUAD_X, airframe, codes, findings
 

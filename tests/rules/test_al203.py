@@ -9,7 +9,7 @@ import pytest
 from airlint.findings import Finding, Severity
 from airlint.math import mixmath as mm
 from airlint.math.geometry import COAXIAL_LAYOUTS
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from tests.conftest import FIXTURES
 from tests.rules.mixing import QUAD_X, airframe, codes, findings
 

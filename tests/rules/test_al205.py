@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from airlint.math.layout import Geometry, Rotor
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from tests.conftest import FIXTURES
 from tests.rules.mixing import QUAD_X, codes, findings
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from airlint.findings import Severity
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from tests.conftest import FIXTURES
 from tests.rules.crosscheck import apply, codes_and_lines, line_of, lint
 

@@ -13,7 +13,7 @@ from airlint.fixes.engine import FixOptions, FixOutcome, fix_bytes
 from airlint.math.geometry import PRESETS
 from airlint.math.layout import CCW, CW, Geometry, Rotor
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from tests.conftest import FIXTURES
 from tests.rules.crosscheck import apply, codes_and_lines, line_of, lint
 

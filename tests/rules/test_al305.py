@@ -7,7 +7,7 @@ import pytest
 from airlint.findings import Finding, Severity
 from airlint.fixes.engine import FixOptions, fix_bytes
 from airlint.model.era import old_era_marker
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from tests.conftest import FIXTURES
 from tests.rules.crosscheck import apply, codes_and_lines, line_of, lint
 

@@ -8,7 +8,7 @@ from airlint.findings import Severity
 from airlint.math.geometry import PRESETS
 from airlint.model.airframe import build
 from airlint.model.nps import actuator_names, nps_define
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from airlint.source.scanner import scan
 from tests.conftest import FIXTURES
 from tests.rules.crosscheck import codes_and_lines, column_of, line_of, lint

@@ -9,11 +9,11 @@ from typing import Any
 
 from airlint import reporters
 from airlint.errors import UsageError
-from airlint.migrations.request import FixRequest
+from airlint.fixers.request import FixRequest
 from airlint.reporters.base import escape_path
 from airlint.run.checking import check_files
 from airlint.run.settings import Settings
-from airlint.source.reading import DEFAULT_MAX_BYTES
+from airlint.source.regular_files import DEFAULT_MAX_BYTES
 
 FORMATS_HELP = "text, concise, json, json-lines, sarif, github, gitlab or junit"
 

@@ -8,8 +8,8 @@ import sys
 from typing import Any
 
 from airlint.errors import UsageError
+from airlint.fixers.style import section_xml
 from airlint.math.layout import Geometry
-from airlint.migrations.style import section_xml
 
 _NORMALIZATIONS = ("paparazzi", "wiki", "per-axis")  # = mixmath.NORMALIZATIONS (kept light)
 _MODELS = ("4dof", "3dof")

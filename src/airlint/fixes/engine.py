@@ -38,9 +38,9 @@ from airlint.findings import Edit, Finding, Fix, Severity
 from airlint.fixes import writer
 from airlint.paths import relative, repository
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import FileReport, lint_bytes
+from airlint.rules.linting import FileReport, lint_bytes
 from airlint.rules.suppressions import apply as apply_suppressions
-from airlint.source.reading import DEFAULT_MAX_BYTES, Outside, open_regular, read_capped
+from airlint.source.regular_files import DEFAULT_MAX_BYTES, Outside, open_regular, read_capped
 from airlint.source.scanner import Source
 
 MAX_ROUNDS = 10

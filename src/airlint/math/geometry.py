@@ -30,7 +30,7 @@ from typing import Any, NoReturn
 from airlint import toml
 from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.layout import CCW, CW, LEVELS, LOWER, UPPER, Geometry, Rotor, Spin, same_position
-from airlint.source.reading import read_regular
+from airlint.source.regular_files import read_regular
 
 MAX_SCALE = 55924
 """Largest SCALE that keeps ``motor_mixing_run``'s int32 sums from overflowing."""

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field, replace
 
 from airlint.model.airframe import Airframe, build
 from airlint.paths import ancestors, within
-from airlint.source.reading import read_regular
+from airlint.source.regular_files import read_regular
 from airlint.source.scanner import Element, scan
 
 AC_ID = "$AC_ID"

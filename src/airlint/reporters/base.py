@@ -12,7 +12,7 @@ from typing import TextIO
 from airlint.findings import Finding, Severity
 from airlint.paths import ancestors, relative
 from airlint.reporters.result import RunResult
-from airlint.rules.engine import FileReport
+from airlint.rules.linting import FileReport
 
 LEVELS: dict[str, dict[Severity, str]] = {
     "sarif": {Severity.ERROR: "error", Severity.WARNING: "warning", Severity.INFO: "note"},

@@ -23,7 +23,7 @@ from airlint.reporters.base import (
     level,
     repository_root,
 )
-from airlint.rules.engine import FileReport
+from airlint.rules.linting import FileReport
 
 PER_LEVEL_LIMIT = 10
 TOTAL_LIMIT = 50

@@ -14,7 +14,7 @@ from airlint.reporters.base import (
     level,
     repository_root,
 )
-from airlint.rules.engine import FileReport
+from airlint.rules.linting import FileReport
 
 
 class GitlabReporter(Reporter):

@@ -7,7 +7,7 @@ from typing import Any, TextIO
 
 from airlint.findings import Finding
 from airlint.reporters.base import Reporter
-from airlint.rules.engine import FileReport
+from airlint.rules.linting import FileReport
 
 
 def finding_dict(finding: Finding) -> dict[str, Any]:

@@ -6,7 +6,7 @@ import json
 
 from airlint.reporters.base import Reporter, json_text
 from airlint.reporters.json import finding_dict
-from airlint.rules.engine import FileReport
+from airlint.rules.linting import FileReport
 
 
 class JsonLinesReporter(Reporter):

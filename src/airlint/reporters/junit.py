@@ -8,7 +8,7 @@ from xml.etree import ElementTree
 
 from airlint.findings import Severity
 from airlint.reporters.base import Reporter, escape_path
-from airlint.rules.engine import FileReport
+from airlint.rules.linting import FileReport
 
 _NOT_XML = re.compile("[^\t\n\r\x20-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
 

@@ -6,7 +6,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 from airlint.findings import Finding
-from airlint.rules.engine import FileReport
+from airlint.rules.linting import FileReport
 
 
 @dataclass

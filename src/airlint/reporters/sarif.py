@@ -21,7 +21,7 @@ from airlint.reporters.base import (
 )
 from airlint.reporters.ruledoc import fix_summary, markdown, paragraphs, plain
 from airlint.rules.base import load_all
-from airlint.rules.engine import FileReport
+from airlint.rules.linting import FileReport
 
 SCHEMA = "https://json.schemastore.org/sarif-2.1.0.json"
 SRCROOT = "%SRCROOT%"

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, TextIO
 
 from airlint.findings import Finding
 from airlint.reporters.base import Reporter, escape_path
-from airlint.rules.engine import FileReport
+from airlint.rules.linting import FileReport
 from airlint.source.scanner import Source
 
 if TYPE_CHECKING:

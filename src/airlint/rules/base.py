@@ -4,7 +4,7 @@ A rule is a class in a module of its own under its family's package
 (``airlint/rules/<family>/al304_servo_name_contradicts_table.py``). Its docstring is its
 documentation (what it does, why it matters, failing and passing examples, fix safety); its
 class attributes give its stable code, name, default severity and fix availability; its
-:meth:`Rule.check` reports findings through :meth:`airlint.rules.engine.Context.report`.
+:meth:`Rule.check` reports findings through :meth:`airlint.rules.linting.Context.report`.
 """
 
 from __future__ import annotations
@@ -17,8 +17,8 @@ from types import ModuleType
 from typing import Any, Callable, ClassVar, TypeVar
 
 from airlint.findings import Applicability, Finding, Fix, Severity
+from airlint.fixers.request import FixRequest
 from airlint.math.layout import Geometry
-from airlint.migrations.request import FixRequest
 from airlint.model.airframe import Airframe, build
 from airlint.model.includes import IncludeTrace
 from airlint.model.mixing import mixing_tables
@@ -86,7 +86,7 @@ class LintOptions:
 
     geometry: Geometry | None = None
     named: bool = True  # named on the command line: a root that is not <airframe> is reported
-    # (AL002), unless it is one of Paparazzi's other documents (reading.OTHER_DOCUMENTS)
+    # (AL002), unless it is one of Paparazzi's other documents (rules.file.facts.OTHER_DOCUMENTS)
     severities: dict[str, Severity] = field(default_factory=dict)
     enabled: Callable[[str], bool] = lambda code: True
     normalization: str | None = None  # configured normalization (paparazzi, wiki, per-axis)

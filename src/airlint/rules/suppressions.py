@@ -16,7 +16,7 @@ from dataclasses import dataclass, replace
 
 from airlint.findings import Edit, Finding, Fix
 from airlint.rules.base import LintOptions, rule_codes
-from airlint.rules.engine import FileReport
+from airlint.rules.linting import FileReport
 from airlint.rules.suppression.al900_unused_suppression import UnusedSuppression
 from airlint.source.edits import line_ending, line_indent
 from airlint.source.scanner import Document, Token

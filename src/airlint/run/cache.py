@@ -37,8 +37,8 @@ from airlint.findings import Edit, Finding, Fix, Severity
 from airlint.fixes.writer import TEMP_MARKER, write_atomic
 from airlint.model.includes import Home, IncludeTrace, Look, Resolution, walk_unchanged
 from airlint.rules.base import LintOptions, rule_codes
-from airlint.rules.engine import FileReport
-from airlint.rules.file.reading import KNOWN_NOTES, dtd_identity
+from airlint.rules.file.facts import KNOWN_NOTES, dtd_identity
+from airlint.rules.linting import FileReport
 from airlint.rules.nps.shared import NPS_UNCHECKED, model_identity
 from airlint.source.scanner import Source
 

@@ -8,7 +8,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from airlint.findings import Severity
-from airlint.rules.engine import FileReport
+from airlint.rules.linting import FileReport
 from airlint.rules.suppressions import add_suppressions
 from airlint.run.notes import RunNotes
 from airlint.run.runner import (

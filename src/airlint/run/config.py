@@ -29,7 +29,7 @@ from airlint.math.conventions import NORMALIZATIONS
 from airlint.paths import ancestors, relative, repository, within, work_tree
 from airlint.reporters import FORMATS
 from airlint.rules.base import rule_codes, rule_names
-from airlint.source.reading import read_regular
+from airlint.source.regular_files import read_regular
 
 CONFIG_NAMES = ("airlint.toml", "pyproject.toml")
 KEYS = (

@@ -16,7 +16,7 @@ from airlint.model.mixing import mixing_tables
 from airlint.model.nps import actuator_names, nps_define, without_mixing
 from airlint.model.wiring import Wiring
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from airlint.rules.nps.al503_nps_model_mismatch import describe
 from airlint.rules.nps.shared import find_model, read_found
 from airlint.run.runner import Target, load_geometry_spec, read_target, sidecar_for

@@ -12,7 +12,7 @@ from airlint.errors import UsageError
 from airlint.findings import Severity
 from airlint.fixes import engine as fixer
 from airlint.fixes.engine import Applied, Refused
-from airlint.rules.engine import FileReport
+from airlint.rules.linting import FileReport
 from airlint.run.checking import AirframeFolders, fails
 from airlint.run.runner import (
     Target,
@@ -24,7 +24,7 @@ from airlint.run.runner import (
     with_progress,
 )
 from airlint.run.settings import Settings
-from airlint.source.reading import read_capped
+from airlint.source.regular_files import read_capped
 
 
 @dataclass

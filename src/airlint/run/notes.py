@@ -5,8 +5,8 @@ from __future__ import annotations
 import os
 
 from airlint.model.includes import locate_home, shown
-from airlint.rules.engine import FileReport
-from airlint.rules.file.reading import DTD_UNCHECKED
+from airlint.rules.file.facts import DTD_UNCHECKED
+from airlint.rules.linting import FileReport
 from airlint.rules.nps.shared import NPS_UNCHECKED
 from airlint.run.settings import Settings
 

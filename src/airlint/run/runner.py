@@ -12,10 +12,10 @@ from airlint.errors import UsageError
 from airlint.math.layout import Geometry
 from airlint.paths import lexical, repository, within, without_suffix, work_tree
 from airlint.rules.base import LintOptions, load_all
-from airlint.rules.engine import FileReport, lint_bytes
+from airlint.rules.linting import FileReport, lint_bytes
 from airlint.rules.suppressions import apply as apply_suppressions
 from airlint.run.cache import Cache
-from airlint.source.reading import DEFAULT_MAX_BYTES, read_capped, read_regular
+from airlint.source.regular_files import DEFAULT_MAX_BYTES, read_capped, read_regular
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -240,7 +240,7 @@ def declared_geometry(path: str, spec: str | None, configured: Geometry | None) 
 
 
 def lint_data(data: bytes, path: str, options: LintOptions) -> FileReport:
-    """:func:`~airlint.engine.lint_bytes`, then suppression comments applied (and AL900)."""
+    """:func:`~airlint.rules.linting.lint_bytes`, then suppression comments applied (and AL900)."""
     return apply_suppressions(lint_bytes(data, path, options), options)
 
 

@@ -14,8 +14,8 @@ from functools import cached_property
 
 from airlint.errors import UsageError
 from airlint.findings import Severity
+from airlint.fixers.request import FixRequest
 from airlint.math.layout import Geometry
-from airlint.migrations.request import FixRequest
 from airlint.reporters import FORMATS
 from airlint.rules.base import LintOptions, rule_codes
 from airlint.run.config import (
@@ -26,7 +26,7 @@ from airlint.run.config import (
     parse_codes,
 )
 from airlint.run.runner import load_geometry_spec
-from airlint.source.reading import DEFAULT_MAX_BYTES
+from airlint.source.regular_files import DEFAULT_MAX_BYTES
 
 
 @dataclass

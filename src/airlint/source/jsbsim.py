@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from lxml import etree
 
-from airlint.source.reading import TooBig, read_regular
+from airlint.source.regular_files import TooBig, read_regular
 
 MAX_MODEL_BYTES = 8 * 1024 * 1024
 INCHES_PER_UNIT = {"IN": 1.0, "FT": 12.0, "M": 1 / 0.0254, "CM": 1 / 2.54, "MM": 1 / 25.4}

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from airlint.findings import Severity
 from airlint.rules.base import Context, Rule
-from airlint.rules.file.reading import readability
+from airlint.rules.file.facts import readability
 
 
 class UnreadableAirframe(Rule):

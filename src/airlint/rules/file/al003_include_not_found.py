@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from airlint.findings import Severity
 from airlint.rules.base import Context, Rule
-from airlint.rules.file.reading import include_walk
+from airlint.rules.file.facts import include_walk
 
 
 class IncludeNotFound(Rule):

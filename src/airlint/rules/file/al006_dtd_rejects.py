@@ -6,7 +6,7 @@ import os
 
 from airlint.findings import Severity
 from airlint.rules.base import Context, Rule
-from airlint.rules.file.reading import dtd_proof
+from airlint.rules.file.facts import dtd_proof
 from airlint.source.dtd import DtdError
 
 MAX_REJECTIONS = 20

@@ -12,7 +12,7 @@ from airlint.rules.file.al004_include_escapes_root import IncludeEscapesRoot
 from airlint.rules.file.al005_include_uses_ac_id import IncludeUsesAcId
 from airlint.rules.file.al006_dtd_rejects import DtdRejects
 from airlint.rules.file.al007_doctype_not_found import DoctypeNotFound
-from airlint.rules.file.reading import include_walk, intact_sections, readability, syntax_error
+from airlint.rules.file.facts import include_walk, intact_sections, readability, syntax_error
 
 
 def check(context: Context) -> bool:

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from airlint.findings import Severity
-from airlint.migrations.presets import matching_preset, preset_fix
+from airlint.fixers.presets import matching_preset, preset_fix
 from airlint.model.mixing import mixing_tables
 from airlint.rules.base import Context, FixAvailability, Rule
 

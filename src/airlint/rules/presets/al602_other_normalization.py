@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from airlint.findings import Severity
-from airlint.migrations.renormalize import renormalize
+from airlint.fixers.renormalize import renormalize
 from airlint.model.mixing import mixing_tables
 from airlint.rules.base import Context, FixAvailability, Rule
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from airlint.findings import Severity
-from airlint.migrations.table_fixes import prefer_fix
+from airlint.fixers.table_fixes import prefer_fix
 from airlint.model.mixing import mixing_tables
 from airlint.rules.base import Context, FixAvailability, Rule
 

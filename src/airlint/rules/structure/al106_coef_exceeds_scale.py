@@ -6,7 +6,7 @@ from dataclasses import replace
 
 from airlint.analysis.scale import thrust_spreads_around_scale
 from airlint.findings import Severity
-from airlint.migrations.table_fixes import scale_fix
+from airlint.fixers.table_fixes import scale_fix
 from airlint.model.mixing import ARRAY_NAMES, MixingTable, explicit_tables
 from airlint.rules.base import Context, FixAvailability, Rule
 

@@ -53,7 +53,7 @@ class LegacySupervisionSection(Rule):
         legacy = [table for table in mixing_tables(context.airframe) if table.legacy]
         if not legacy:
             return
-        from airlint.migrations.supervision import supervision_fix  # noqa: PLC0415 (legacy only)
+        from airlint.fixers.supervision import supervision_fix  # noqa: PLC0415 (legacy only)
 
         makefile = _makefile_text(context.airframe)  # once per file, not once per section
         nps = "NPS_NO_SUPERVISION" not in makefile and _runs_nps(context.airframe, makefile)

@@ -17,7 +17,7 @@ from airlint.rules.base import (
     family_rules,
 )
 from airlint.rules.file import gate as file_rules
-from airlint.rules.file.reading import readability
+from airlint.rules.file.facts import readability
 from airlint.source.scanner import Document, Source, scan
 
 

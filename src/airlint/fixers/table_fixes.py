@@ -5,10 +5,9 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from airlint.findings import Fix
-from airlint.math.conventions import PRESET_SCALE
-from airlint.migrations.presets import preset_table
-from airlint.migrations.request import Prefer
-from airlint.migrations.style import (
+from airlint.fixers.presets import preset_table
+from airlint.fixers.request import Prefer
+from airlint.fixers.style import (
     factor_text,
     gain_text,
     integer_table,
@@ -19,6 +18,7 @@ from airlint.migrations.style import (
     replace_element,
     style_of,
 )
+from airlint.math.conventions import PRESET_SCALE
 from airlint.model.airframe import Airframe
 from airlint.model.mixing import TABLE_NAMES, MixingTable
 from airlint.source.edits import (

@@ -36,8 +36,8 @@ from airlint.analysis.legacy_proof import (
 )
 from airlint.analysis.legacy_proof import prove as prove_paths
 from airlint.findings import Edit, Fix
-from airlint.migrations.presets import preset_table
-from airlint.migrations.style import (
+from airlint.fixers.presets import preset_table
+from airlint.fixers.style import (
     append_children,
     child_indent,
     encode_lines,

@@ -5,9 +5,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from airlint.findings import Fix
+from airlint.fixers.style import entry_edits, gain_text, integer_table
 from airlint.math.conventions import ENTRY_TOLERANCE
 from airlint.math.layout import Geometry
-from airlint.migrations.style import entry_edits, gain_text, integer_table
 from airlint.model.coefs import CoefArray
 from airlint.model.mixing import ARRAY_NAMES, MixingTable
 from airlint.source.scanner import Document

@@ -6,8 +6,7 @@ import functools
 from typing import TYPE_CHECKING
 
 from airlint.findings import Fix
-from airlint.math.conventions import PRESET_SCALE
-from airlint.migrations.style import (
+from airlint.fixers.style import (
     integer_table,
     law_index_edits,
     named_defines,
@@ -17,6 +16,7 @@ from airlint.migrations.style import (
     section_xml,
     style_of,
 )
+from airlint.math.conventions import PRESET_SCALE
 from airlint.model.airframe import Airframe
 from airlint.model.mixing import PRESET_NAMES, TABLE_NAMES, MixingTable
 from airlint.source.scanner import Document
