@@ -22,7 +22,7 @@ import time
 import tracemalloc
 from typing import Callable
 
-from airlint.fixes.engine import fix_bytes
+from airlint.fixes.loop import fix_bytes
 from airlint.rules.linting import lint_bytes
 from airlint.source.scanner import scan
 

@@ -94,7 +94,8 @@ def _airlint() -> dict[str, Any]:
         import airlint  # noqa: F401
     except ImportError:  # a checkout that is not installed: use its src folder
         sys.path.insert(0, str(HERE.parent / "src"))
-    from airlint.fixes.engine import FixOptions, fix_bytes, splice
+    from airlint.fixes.loop import FixOptions, fix_bytes
+    from airlint.fixes.pieces import splice
     from airlint.rules.base import LintOptions, load_all
     from airlint.rules.linting import lint_bytes
     from airlint.rules.suppressions import apply

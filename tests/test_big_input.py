@@ -23,7 +23,7 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 import airlint
-from airlint.fixes.engine import FixOptions, fix_bytes
+from airlint.fixes.loop import FixOptions, fix_bytes
 from airlint.math import mixmath
 from airlint.model.airframe import Airframe, build
 from airlint.reporters import get

@@ -16,7 +16,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from airlint import __version__, cli
-from airlint.fixes import engine
+from airlint.fixes import writer
 from airlint.reporters import github
 from tests.conftest import FIXTURES, GEOMETRIES, run_cli
 
@@ -176,9 +176,9 @@ def test_fix_on_a_read_only_file_prints_no_success_line(
     shutil.copy(AIRFRAME, target)
 
     def refuse(*args: object, **kwargs: object) -> None:
-        raise engine.WriteError("the file is read-only")
+        raise writer.WriteError("the file is read-only")
 
-    monkeypatch.setattr(engine, "write_atomic", refuse)
+    monkeypatch.setattr(writer, "write_locked", refuse)
     status, out, err = run_cli(capsys, "fix", "--isolated", str(target))
     assert status == 2 and out == ""
     assert "no problems" not in err and "Fixed" not in err

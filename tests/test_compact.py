@@ -4,7 +4,7 @@ they replace give.
 - :class:`~airlint.source.scanner.ElementTable` (the tree as arrays, elements as views)
   against a tree of plain objects built from the same open and close steps;
 - the fixer's comparisons a megabyte at a time against comparing whole slices, and
-  :func:`~airlint.fixes.engine.splice` against joining copied runs;
+  :func:`~airlint.fixes.pieces.splice` against joining copied runs;
 - UTF-8 validated a piece at a time against decoding the whole text.
 """
 
@@ -22,7 +22,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from airlint.findings import Edit
-from airlint.fixes import engine as fixer
+from airlint.fixes import pieces, writer
 from airlint.source import scanner
 from airlint.source.scanner import Element, ElementTable, scan
 from tests.conftest import FIXTURES
@@ -215,12 +215,12 @@ def edited(draw: st.DrawFn) -> tuple[bytes, list[Edit]]:
 def small_pieces() -> Iterator[None]:
     """Compare three bytes at a time and decode four (the longest character), so that short
     inputs cross many pieces."""
-    saved = fixer._COMPARED_BYTES, scanner._UTF8_PIECE
-    fixer._COMPARED_BYTES, scanner._UTF8_PIECE = 3, 4
+    saved = pieces.COMPARED_BYTES, scanner._UTF8_PIECE
+    pieces.COMPARED_BYTES, scanner._UTF8_PIECE = 3, 4
     try:
         yield
     finally:
-        fixer._COMPARED_BYTES, scanner._UTF8_PIECE = saved
+        pieces.COMPARED_BYTES, scanner._UTF8_PIECE = saved
 
 
 @given(edited(), DATA)
@@ -230,11 +230,11 @@ def test_splicing_and_comparing_by_pieces_agree_with_slices(
     data, edits = case
     spliced = plain_splice(data, edits)
     with small_pieces():
-        assert fixer.splice(data, edits) == spliced
-        assert fixer._splices_to(data, edits, spliced)
-        assert fixer._splices_to(data, edits, other) == (other == spliced)
+        assert pieces.splice(data, edits) == spliced
+        assert pieces.splices_to(data, edits, spliced)
+        assert pieces.splices_to(data, edits, other) == (other == spliced)
         for new in (spliced, other):
-            assert fixer._only_inside(data, new, edits) == plain_only_inside(data, new, edits)
+            assert pieces.only_inside(data, new, edits) == plain_only_inside(data, new, edits)
 
 
 @given(DATA, DATA, st.integers(0, 45), st.integers(0, 45), st.integers(0, 45))
@@ -244,14 +244,14 @@ def test_same_compares_as_slices(
     length = max(0, min(length, len(other) - other_start))  # a range that other holds
     expected = data[start : start + length] == other[other_start : other_start + length]
     with small_pieces():
-        assert fixer._same(data, start, other, other_start, length) == expected
+        assert pieces.same(data, start, other, other_start, length) == expected
 
 
 @given(DATA, DATA)
 def test_a_file_is_compared_with_the_bytes_read_under_the_lock(data: bytes, other: bytes) -> None:
     with small_pieces():
-        assert fixer._holds(io.BytesIO(data), data)
-        assert fixer._holds(io.BytesIO(other), data) == (other == data)
+        assert writer._holds(io.BytesIO(data), data)
+        assert writer._holds(io.BytesIO(other), data) == (other == data)
 
 
 # --- UTF-8 a piece at a time ------------------------------------------------------------------

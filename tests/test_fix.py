@@ -17,8 +17,10 @@ from airlint.findings import Edit, Finding, Fix, Severity
 from airlint.fixers.request import FixRequest
 from airlint.fixers.style import section_xml
 from airlint.fixers.table_fixes import scale_fix
-from airlint.fixes import engine as fixer
-from airlint.fixes.engine import FixOptions, FixOutcome, fix_bytes, splice
+from airlint.fixes.diff import unified_diff
+from airlint.fixes.loop import FixOptions, FixOutcome, _select, fix_bytes
+from airlint.fixes.pieces import splice
+from airlint.fixes.verification import Lint, announced, unannounced
 from airlint.math import mixmath
 from airlint.math.geometry import load_geometry
 from airlint.math.layout import Geometry, Rotor
@@ -336,10 +338,10 @@ def test_overlapping_fixes_wait_for_the_next_round_and_safe_ones_go_first() -> N
         for i, f in enumerate([first, overlapping, touching_insert, apart, unsafe])
     ]
     findings.append(_finding("AL107", 5, first))  # the same fix for another finding
-    chosen = fixer._select(findings, unsafe=True)
+    chosen = _select(findings, unsafe=True)
     assert list(chosen) == [first, apart] and len(chosen[first]) == 2
-    assert list(fixer._select(findings[4:5], unsafe=True)) == [unsafe]
-    assert not fixer._select(findings[4:5], unsafe=False)
+    assert list(_select(findings[4:5], unsafe=True)) == [unsafe]
+    assert not _select(findings[4:5], unsafe=False)
 
 
 def test_a_fix_that_breaks_the_file_is_refused(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -460,17 +462,17 @@ def test_findings_are_matched_across_the_edits_by_place_then_by_message() -> Non
         _lint_finding("AL204", 15, "ROLL_COEF[5] is 72 (line 14)", error),  # same place
         _lint_finding("AL501", 90, "order", Severity.WARNING),  # same message
     ]
-    assert fixer.unannounced(before, moved, edits, set()) == []
+    assert unannounced(before, moved, edits, set()) == []
     renumbered = [_lint_finding("AL204", 70, "ROLL_COEF[5] is 73 (line 20)", error)]
-    assert fixer.unannounced(before, renumbered, edits, set()) == []  # numbers do not count
+    assert unannounced(before, renumbered, edits, set()) == []  # numbers do not count
     other = _lint_finding("AL204", 70, "PITCH_COEF[1] is 3", error)
-    assert fixer.unannounced(before, [*moved, other], edits, set()) == [other]
-    assert fixer.unannounced(before, [*moved, other], edits, {"AL204"}) == []
+    assert unannounced(before, [*moved, other], edits, set()) == [other]
+    assert unannounced(before, [*moved, other], edits, {"AL204"}) == []
     twice = [*moved, _lint_finding("AL501", 95, "order", Severity.WARNING)]
-    assert fixer.unannounced(before, twice, edits, set()) == twice[2:]  # each explains one
+    assert unannounced(before, twice, edits, set()) == twice[2:]  # each explains one
     revealed = _lint_finding("AL601", 15, "the table equals QUAD_X", info)
-    assert fixer.unannounced(before, [*moved, revealed], edits, set()) == []  # info: harmless
-    assert fixer.announced("left undone: x [AL105]; y [AL301], z [ALxyz]") == {"AL105", "AL301"}
+    assert unannounced(before, [*moved, revealed], edits, set()) == []  # info: harmless
+    assert announced("left undone: x [AL105]; y [AL301], z [ALxyz]") == {"AL105", "AL301"}
 
 
 @pytest.mark.slow
@@ -495,12 +497,12 @@ def assert_nothing_unannounced(data: bytes, outcome: FixOutcome, geometry: str |
     """The result's warnings and errors were in the original or are announced, both by code
     alone and finding by finding (matched through the composed changes)."""
     options = LintOptions(geometry=load_geometry(geometry) if geometry else None)
-    before = fixer._Lint(data, outcome.path, options).visible.findings
-    named = {code for applied in outcome.applied for code in fixer.announced(applied.fix.message)}
+    before = Lint(data, outcome.path, options).visible.findings
+    named = {code for applied in outcome.applied for code in announced(applied.fix.message)}
     serious = [f for f in outcome.report.findings if f.severity >= Severity.WARNING]
     unexplained = {f.code for f in serious} - {f.code for f in before} - named
     assert not unexplained, (outcome.path, unexplained)
-    new = fixer.unannounced(before, outcome.report.findings, outcome.changes, named)
+    new = unannounced(before, outcome.report.findings, outcome.changes, named)
     assert not new, (outcome.path, [(f.code, f.line, f.message) for f in new])
 
 
@@ -590,11 +592,11 @@ def test_diff_is_accepted_by_git_apply(
 
 def test_diff_keeps_bytes_and_marks_a_missing_final_newline(tmp_path: Path) -> None:
     path = copy(tmp_path, "fix_latin1.xml")
-    assert fixer.unified_diff(b"a\xe9\r\nb", b"a\xe9\r\nc", str(path)).endswith(
+    assert unified_diff(b"a\xe9\r\nb", b"a\xe9\r\nc", str(path)).endswith(
         b"-b\n\\ No newline at end of file\n+c\n\\ No newline at end of file\n"
     )
     data = path.read_bytes()
-    diff = fixer.unified_diff(data, fix(data).data, str(path))
+    diff = unified_diff(data, fix(data).data, str(path))
     assert b"d'\xe9cole" not in diff  # unchanged lines far from the edit are not in the hunk
     assert b'-    <define name="TRIM_YAW" value="0"/>\n' in diff
 

@@ -9,8 +9,9 @@ from pathlib import Path
 import pytest
 
 from airlint.findings import Severity
-from airlint.fixes import engine as fixer
-from airlint.fixes.engine import FixOptions, FixOutcome, fix_bytes, splice
+from airlint.fixes.loop import MAX_ROUNDS, FixOptions, FixOutcome, fix_bytes
+from airlint.fixes.pieces import splice
+from airlint.fixes.verification import Lint, announced, unannounced
 from airlint.rules.base import LintOptions
 from tests.conftest import CORPUS, assert_only_inside_edits, corpus_files, run_cli
 
@@ -82,12 +83,12 @@ def test_unsafe_fixes_bring_no_unannounced_finding_and_converge(
             assert refusal.reason.startswith("it would bring AL"), (path, refusal.reason)
         if not outcome.changed:
             continue
-        assert max(applied.round for applied in outcome.applied) < fixer.MAX_ROUNDS, path
-        before = fixer._Lint(path.read_bytes(), str(path), options).visible.findings
-        named = {code for a in outcome.applied for code in fixer.announced(a.fix.message)}
+        assert max(applied.round for applied in outcome.applied) < MAX_ROUNDS, path
+        before = Lint(path.read_bytes(), str(path), options).visible.findings
+        named = {code for a in outcome.applied for code in announced(a.fix.message)}
         serious = {f.code for f in outcome.report.findings if f.severity >= Severity.WARNING}
         assert serious <= {f.code for f in before} | named, (path, serious)
-        new = fixer.unannounced(before, outcome.report.findings, outcome.changes, named)
+        new = unannounced(before, outcome.report.findings, outcome.changes, named)
         assert not new, (path, [(f.code, f.line, f.message) for f in new])
     print(f"fix --unsafe-fixes: {refused} fixes refused for a finding they did not announce")
 

@@ -16,9 +16,9 @@ from pathlib import Path
 import pytest
 
 from airlint.cli import main
-from airlint.fixes import engine as fixer
-from airlint.fixes import writer
-from airlint.fixes.engine import FixOptions, fix_bytes
+from airlint.fixes import loop, writer
+from airlint.fixes.loop import FixOptions, FixOutcome, fix_bytes
+from airlint.fixes.writer import TEMP_MARKER
 from airlint.rules.base import LintOptions
 from airlint.run import runner
 from tests.conftest import FIXTURES, run_cli
@@ -48,7 +48,7 @@ def make_tree(root: Path, copies: int) -> dict[Path, tuple[bytes, bytes]]:
 
 
 def temp_files(root: Path) -> list[Path]:
-    return [path for path in root.rglob("*") if fixer.TEMP_MARKER in path.name]
+    return [path for path in root.rglob("*") if TEMP_MARKER in path.name]
 
 
 def assert_states(tree: dict[Path, tuple[bytes, bytes]], require_fixed: bool = False) -> int:
@@ -174,14 +174,14 @@ def test_a_file_changed_on_disk_meanwhile_is_not_overwritten(
 ) -> None:
     bad, good, original = _two_files(tmp_path)
     edited = original.replace(b"Fran\xe7ois", b"Fran\xe7oise")
-    real_fix = fixer.fix_bytes
+    real_fix = loop.fix_bytes
 
-    def fix_while_someone_edits(data: bytes, path: str, options: FixOptions) -> fixer.FixOutcome:
+    def fix_while_someone_edits(data: bytes, path: str, options: FixOptions) -> FixOutcome:
         if path == str(bad):
             bad.write_bytes(edited)  # an editor saves while airlint works
         return real_fix(data, path, options)
 
-    monkeypatch.setattr(fixer, "fix_bytes", fix_while_someone_edits)
+    monkeypatch.setattr(loop, "fix_bytes", fix_while_someone_edits)
     status, _, err = run_cli(capsys, "fix", str(bad), str(good))
     assert status == 2
     assert f"{bad}: not fixed: the file changed on disk while airlint was fixing it" in err
@@ -205,7 +205,7 @@ def test_sigkill_leaves_every_file_original_or_fully_fixed(tmp_path: Path) -> No
         process.communicate()
         done = assert_states(tree)
         for temp in temp_files(tmp_path):  # what a SIGKILL may leave: named as airlint's
-            assert temp.name.startswith(".") and fixer.TEMP_MARKER in temp.name
+            assert temp.name.startswith(".") and TEMP_MARKER in temp.name
         print(f"killed after {delay}s: {done} of {len(tree)} files fixed")
     left = temp_files(tmp_path)  # airlint cannot prove they are its own: they stay
     finish = airlint("--unsafe-fixes", str(tmp_path / "tree"))

@@ -13,7 +13,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from airlint.findings import Applicability, Edit, Finding, Fix, Severity
-from airlint.fixes import engine as fixer
+from airlint.fixes.loop import _choose, _conflict, _well_formed
+from airlint.fixes.pieces import Mapper, Pieces, splice
+from airlint.fixes.verification import _NUMBER_RE, _overlaps, unannounced
 
 # --- the plain walks ----------------------------------------------------------------------------
 
@@ -29,7 +31,7 @@ def walk_map(edits: Sequence[Edit], offset: int, at_end: bool) -> int:
     return offset + delta
 
 
-def walk_original_offset(pieces: fixer._Pieces, offset: int, at_end: bool) -> int:
+def walk_original_offset(pieces: Pieces, offset: int, at_end: bool) -> int:
     position, before = 0, 0
     for index, piece in enumerate(pieces.pieces):
         size = pieces._size(piece)
@@ -48,7 +50,7 @@ def walk_original_offset(pieces: fixer._Pieces, offset: int, at_end: bool) -> in
 
 
 def walk_apply(current: bytes, edits: Sequence[Edit]) -> bytes:
-    return fixer.splice(current, edits)
+    return splice(current, edits)
 
 
 def walk_unannounced(
@@ -62,7 +64,7 @@ def walk_unannounced(
                 key
                 for key in left
                 if before[key].code == finding.code
-                and fixer._overlaps(
+                and _overlaps(
                     finding,
                     walk_map(edits, before[key].start, False),
                     walk_map(edits, before[key].end, True),
@@ -75,13 +77,13 @@ def walk_unannounced(
         else:
             left.remove(match)
     for finding in unmatched:
-        shape = fixer._NUMBER_RE.sub("#", finding.message)
+        shape = _NUMBER_RE.sub("#", finding.message)
         match = next(
             (
                 key
                 for key in left
                 if before[key].code == finding.code
-                and fixer._NUMBER_RE.sub("#", before[key].message) == shape
+                and _NUMBER_RE.sub("#", before[key].message) == shape
             ),
             None,
         )
@@ -102,9 +104,7 @@ def walk_choose(findings: Sequence[Finding], applicability: str) -> dict[Fix, li
         if fix in accepted:
             accepted[fix].append(finding)
             continue
-        if not fixer._well_formed(fix.edits) or any(
-            fixer._conflict(a, b) for a in fix.edits for b in taken
-        ):
+        if not _well_formed(fix.edits) or any(_conflict(a, b) for a in fix.edits for b in taken):
             continue
         accepted[fix] = [finding]
         taken.extend(fix.edits)
@@ -161,17 +161,17 @@ APPLICABILITIES: list[Applicability] = ["safe", "unsafe"]
 
 @given(sorted_edits(LENGTH), st.integers(0, LENGTH + 2), st.booleans())
 def test_offsets_map_as_the_walk_maps_them(edits: list[Edit], offset: int, at_end: bool) -> None:
-    assert fixer._Mapper(edits)(offset, at_end) == walk_map(edits, offset, at_end)
+    assert Mapper(edits)(offset, at_end) == walk_map(edits, offset, at_end)
 
 
 @given(st.data())
 def test_pieces_apply_and_trace_offsets_as_the_walk_does(data: st.DataObject) -> None:
     original = bytes(range(65, 65 + LENGTH))
-    current, pieces = original, fixer._Pieces(len(original))
+    current, pieces = original, Pieces(len(original))
     for _ in range(data.draw(st.integers(1, 4))):
         edits = data.draw(sorted_edits(len(current)))
         pieces, current = pieces.apply(edits), walk_apply(current, edits)
-        assert fixer.splice(original, pieces.changes(original)) == current
+        assert splice(original, pieces.changes(original)) == current
         for offset in range(len(current) + 2):
             for at_end in (False, True):
                 expected = walk_original_offset(pieces, offset, at_end)
@@ -185,7 +185,7 @@ def test_findings_are_matched_as_the_walk_matches_them(data: st.DataObject) -> N
     after = data.draw(findings(LENGTH + 10))
     allowed = data.draw(st.sets(st.sampled_from(["AL107", "AL204"])))
     expected = walk_unannounced(before, after, edits, allowed)
-    assert fixer.unannounced(before, after, edits, allowed) == expected
+    assert unannounced(before, after, edits, allowed) == expected
 
 
 @given(st.data())
@@ -209,7 +209,7 @@ def test_fixes_are_chosen_as_the_walk_chooses_them(data: st.DataObject) -> None:
         if data.draw(st.booleans()):
             drawn.append(drawn[-1])  # one fix claimed by two findings
     for applicability in ("safe", "unsafe"):
-        assert fixer._choose(drawn, applicability) == walk_choose(drawn, applicability)
+        assert _choose(drawn, applicability) == walk_choose(drawn, applicability)
 
 
 def test_many_fixes_in_one_file_are_matched_in_linear_steps() -> None:
@@ -219,12 +219,12 @@ def test_many_fixes_in_one_file_are_matched_in_linear_steps() -> None:
         finding("AL107", 10 * i, 10 * i + 3, f"dup {i}", Severity.WARNING) for i in range(2000)
     ]
     edits = [Edit(10 * i, 10 * i + 1, b"") for i in range(0, 2000, 2)]  # one byte less each
-    mapped = fixer._Mapper(edits)
+    mapped = Mapper(edits)
     after = [
         finding("AL107", mapped(f.start, False), mapped(f.end, True), f.message, f.severity)
         for f in before
     ]
-    assert fixer.unannounced(before, after, edits, set()) == []
-    assert fixer.unannounced(
+    assert unannounced(before, after, edits, set()) == []
+    assert unannounced(
         before, [*after, finding("AL107", 5, 6, "new", Severity.ERROR)], edits, set()
     )

@@ -14,8 +14,9 @@ from hypothesis import strategies as st
 
 from airlint.findings import Severity
 from airlint.fixers.style import section_xml
-from airlint.fixes import engine as fixer
-from airlint.fixes.engine import FixOptions, fix_bytes, splice
+from airlint.fixes.loop import FixOptions, fix_bytes
+from airlint.fixes.pieces import splice
+from airlint.fixes.verification import Lint, announced
 from airlint.math import mixmath
 from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.geometry import GeometryError, load_geometry
@@ -167,8 +168,8 @@ def test_mangled_fixtures_never_crash_the_fixer(
         assert refused.reason.startswith(("it would bring AL", "the fix")), refused.reason
     if outcome.changed:
         # what check reports on the result was there before, or a fix announced it
-        before = {f.code for f in fixer._Lint(data, name, LintOptions()).visible.findings}
-        named = {code for a in outcome.applied for code in fixer.announced(a.fix.message)}
+        before = {f.code for f in Lint(data, name, LintOptions()).visible.findings}
+        named = {code for a in outcome.applied for code in announced(a.fix.message)}
         new = {f.code for f in outcome.report.findings if f.severity >= Severity.WARNING}
         assert new <= before | named, new - before - named
         assert not any(f.code == "AL002" for f in outcome.report.findings)

@@ -30,7 +30,8 @@ import pytest
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
-from airlint.fixes.engine import FixOptions, fix_bytes, splice
+from airlint.fixes.loop import FixOptions, fix_bytes
+from airlint.fixes.pieces import splice
 from airlint.model.airframe import build, law_references
 from airlint.model.coefs import evaluate
 from airlint.reporters import FORMATS, get

@@ -24,7 +24,7 @@ from typing import Any, NoReturn
 import pytest
 
 import airlint.model.includes
-from airlint.fixes.engine import FixOptions, fix_bytes
+from airlint.fixes.loop import FixOptions, fix_bytes
 from airlint.paths import ancestors
 from airlint.rules.base import LintOptions
 from airlint.rules.linting import lint_bytes

@@ -16,7 +16,8 @@ from typing import Any
 
 import pytest
 
-from airlint.fixes import engine as fixer
+from airlint.fixes import loop
+from airlint.fixes.writer import TEMP_MARKER
 from tests.conftest import FIXTURES, run_cli
 
 FIXABLE = FIXTURES / "fix_tabs.xml"
@@ -72,7 +73,7 @@ def test_fix_removes_no_file_it_did_not_make(
     """A file named like airlint's temporary file (``.a.xml.airlint-tmp-*``) is the user's:
     airlint cannot prove it made it, so it never removes it."""
     folder = repo / "conf" / "airframes"
-    lookalikes = [folder / f".a.xml{fixer.TEMP_MARKER}{tail}" for tail in ("k1ll3d", "notes")]
+    lookalikes = [folder / f".a.xml{TEMP_MARKER}{tail}" for tail in ("k1ll3d", "notes")]
     for lookalike in lookalikes:
         lookalike.write_bytes(b"precious")
     status, _, err = run_cli(capsys, "fix", *(["--diff"] if diff else []), "conf/airframes/a.xml")
@@ -135,7 +136,7 @@ def test_a_file_swapped_for_a_symlink_out_during_fix_is_not_written(
     links, and checks the file is still the one it read: the outside file is not touched."""
     target = repo / "conf" / "airframes" / "a.xml"
     outside = repo.parent / "outside"
-    real_fix = fixer.fix_bytes
+    real_fix = loop.fix_bytes
 
     def swapping(*args: Any, **kwargs: Any) -> Any:
         if swap == "file":
@@ -147,7 +148,7 @@ def test_a_file_swapped_for_a_symlink_out_during_fix_is_not_written(
             shutil.copy(FIXABLE, outside / "a.xml")
         return real_fix(*args, **kwargs)
 
-    monkeypatch.setattr(fixer, "fix_bytes", swapping)
+    monkeypatch.setattr(loop, "fix_bytes", swapping)
     run_cli(capsys, "fix", "conf/airframes/a.xml")
     assert (outside / "x.xml").read_bytes() == FIXABLE.read_bytes()
     assert (

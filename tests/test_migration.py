@@ -16,7 +16,7 @@ import pytest
 
 from airlint.findings import Fix
 from airlint.fixers.supervision import supervision_fix
-from airlint.fixes.engine import FixOptions, FixOutcome, fix_bytes
+from airlint.fixes.loop import FixOptions, FixOutcome, fix_bytes
 from airlint.model.airframe import SUPERVISION_PREFIX, build
 from airlint.model.mixing import mixing_tables
 from airlint.rules.base import LintOptions

@@ -20,7 +20,7 @@ else:  # the tomli that the package requires there
     import tomli as tomllib
 import pytest
 
-from airlint.fixes.engine import FixOptions, fix_bytes
+from airlint.fixes.loop import FixOptions, fix_bytes
 from airlint.rules.base import LintOptions
 from airlint.rules.linting import lint_bytes
 from tests.conftest import CORPUS, ROOT

@@ -23,8 +23,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from airlint.fixes import engine as fixer
 from airlint.fixes import writer
+from airlint.fixes.loop import FixOptions, fix_bytes
 from airlint.model import includes
 from airlint.model.airframe import build
 from airlint.model.includes import resolve, walk_includes
@@ -551,13 +551,13 @@ def test_p7_add_suppressions_refuses_a_file_changed_after_the_check(
 ) -> None:
     path = _fixable(tmp_path)
     edited = path.read_bytes() + b"<!-- an edit made meanwhile -->\n"
-    real_locked = fixer.locked
+    real_locked = writer.locked
 
-    def editing(name: str, cap: int = 1 << 26) -> Any:  # airlint.fixes.engine.locked
+    def editing(name: str, cap: int = 1 << 26) -> Any:  # airlint.fixes.writer.locked
         path.write_bytes(edited)
         return real_locked(name, cap)
 
-    monkeypatch.setattr(fixer, "locked", editing)
+    monkeypatch.setattr(writer, "locked", editing)
     status, _, err = run_cli(capsys, "check", "--isolated", "--add-suppressions", str(path))
     assert status == 2 and "changed on disk after it was checked" in err
     assert path.read_bytes() == edited
@@ -610,7 +610,7 @@ def test_p8_an_edit_between_the_last_compare_and_the_rename_is_kept(
 
 def test_p8_a_cr_only_file_keeps_cr_line_endings(tmp_path: Path) -> None:
     data = FIXABLE.read_bytes().replace(b"\r\n", b"\n").replace(b"\n", b"\r")
-    outcome = fixer.fix_bytes(data, "a.xml", fixer.FixOptions(unsafe=True))
+    outcome = fix_bytes(data, "a.xml", FixOptions(unsafe=True))
     assert outcome.changed and b"\n" not in outcome.data
 
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from airlint.findings import Finding
-from airlint.fixes.engine import splice
+from airlint.fixes.pieces import splice
 from airlint.math.layout import Geometry
 from airlint.rules.base import LintOptions
 from airlint.rules.linting import lint_bytes

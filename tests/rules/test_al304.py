@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from airlint.findings import Severity
-from airlint.fixes.engine import FixOptions, FixOutcome, fix_bytes
+from airlint.fixes.loop import FixOptions, FixOutcome, fix_bytes
 from airlint.math.geometry import PRESETS
 from airlint.math.layout import CCW, CW, Geometry, Rotor
 from airlint.rules.base import LintOptions

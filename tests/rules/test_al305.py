@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from airlint.findings import Finding, Severity
-from airlint.fixes.engine import FixOptions, fix_bytes
+from airlint.fixes.loop import FixOptions, fix_bytes
 from airlint.model.era import old_era_marker
 from airlint.rules.linting import lint_bytes
 from tests.conftest import FIXTURES

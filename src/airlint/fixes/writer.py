@@ -14,17 +14,25 @@ Where the system can exchange two names atomically (Linux ``renameat2`` with
 ``RENAME_EXCHANGE``), the rename is an exchange followed by ``after_exchange`` on the old
 content, now under the temporary name: an edit that reached the target between the last
 check and the rename is then seen, the names are exchanged back, and the edit is kept.
-``airlint fix`` and ``check --add-suppressions`` write through :func:`write_atomic`; the
-result cache uses it with ``durable=False``.
+``airlint fix`` and ``check --add-suppressions`` write through :func:`write_locked`, into a
+file that :func:`locked` opened without following symlinks and serializes airlint processes on
+with ``flock``; the result cache uses :func:`write_atomic` with ``durable=False``.
 """
 
 from __future__ import annotations
 
 import errno
 import os
+import stat
 import sys
-from contextlib import suppress
-from typing import Callable
+from collections.abc import Iterator
+from contextlib import contextmanager, suppress
+from dataclasses import dataclass
+from typing import BinaryIO, Callable
+
+from airlint.fixes import pieces
+from airlint.paths import relative, repository
+from airlint.source.regular_files import DEFAULT_MAX_BYTES, Outside, open_regular, read_capped
 
 TEMP_MARKER = ".airlint-tmp-"
 """Temporary files are ``.<name>.airlint-tmp-<random>`` beside the file they replace."""
@@ -213,3 +221,148 @@ def _write_all(fd: int, data: bytes) -> None:
         if written <= 0:
             raise OSError(errno.EIO, "short write")
         view = view[written:]
+
+
+class WriteError(Exception):
+    """The fixed file could not be written; the original is unchanged. One line."""
+
+
+@dataclass
+class Locked:
+    """A file opened and locked for fixing: its bytes as read under the lock, the folder it is
+    in (opened, every folder from the repository down, without following a symlink) and the
+    file's identity and status as read."""
+
+    path: str
+    data: bytes
+    mode: int
+    folder_fd: int = -1
+    name: str = ""
+    status: os.stat_result | None = None
+    fd: int = -1
+
+
+_NOFOLLOW = getattr(os, "O_NOFOLLOW", 0)
+
+
+@contextmanager
+def locked(path: str, max_bytes: int = DEFAULT_MAX_BYTES) -> Iterator[Locked]:
+    """Open ``path``, take an exclusive ``flock`` on it and read it; released on exit.
+
+    The file's real path must lie in its repository (:func:`airlint.paths.repository`); the
+    folders from there down to the file, and the file itself, are opened with ``O_NOFOLLOW``
+    (through ``dir_fd``), so a folder or the file swapped for a symlink meanwhile is not
+    followed out. Another airlint that replaced the file meanwhile leaves this one holding a
+    lock on a dead inode, so the lock is retaken until it is on the file the name holds. Only
+    a regular file is opened (a FIFO would block forever) and at most ``max_bytes`` are read;
+    OSError otherwise.
+    """
+    real = os.path.realpath(path)
+    bound = repository(path)
+    inside = relative(real, bound)
+    if inside is None or inside == ".":
+        raise Outside(errno.EXDEV, f"it leads to {real}, outside its repository {bound}")
+    *folders, name = inside.split("/")
+    folder_fd = _open_folders(bound, folders)
+    try:
+        while True:
+            with open_regular(name, dir_fd=folder_fd, follow=False) as handle:
+                _flock(handle.fileno())
+                status = os.fstat(handle.fileno())
+                current = os.stat(name, dir_fd=folder_fd, follow_symlinks=False)
+                if (status.st_dev, status.st_ino) == (current.st_dev, current.st_ino):
+                    data = read_capped(handle, max_bytes)
+                    mode = stat.S_IMODE(status.st_mode)
+                    yield Locked(path, data, mode, folder_fd, name, status, handle.fileno())
+                    return
+    finally:
+        os.close(folder_fd)
+
+
+def _open_folders(root: str, folders: list[str]) -> int:
+    """The folder ``root/folders...`` opened, each part below ``root`` with ``O_NOFOLLOW``."""
+    fd = os.open(root, _FOLDER)
+    try:
+        for folder in folders:
+            below = os.open(folder, _FOLDER | _NOFOLLOW, dir_fd=fd)
+            os.close(fd)
+            fd = below
+    except BaseException:
+        os.close(fd)
+        raise
+    return fd
+
+
+def _flock(fd: int) -> None:
+    try:
+        import fcntl  # noqa: PLC0415 (POSIX only)
+    except ImportError:  # pragma: no cover - not on POSIX: no advisory lock
+        return
+    fcntl.flock(fd, fcntl.LOCK_EX)
+
+
+def write_locked(locked_file: Locked, data: bytes) -> None:
+    """Replace the locked file's content by ``data``, or raise :class:`WriteError`.
+
+    Everything goes through the folder and the file opened by :func:`locked`, never through a
+    path. The file must still be the one read (same device and inode, not a symlink) and hold
+    the bytes read under the lock (another writer is detected, just before the rename and,
+    where names can be exchanged atomically, again just after it, the exchange then undone),
+    be writable (its permission bits, not only ``access``, so that root respects them too) and
+    have no other hard link (a new file would leave the other names with the old content).
+    Owner, group, every mode bit (set-ID too) and the extended attributes are kept.
+    """
+    folder_fd, name, status = locked_file.folder_fd, locked_file.name, locked_file.status
+    assert status is not None, "a Locked made by locked()"
+    if not status.st_mode & 0o222 or not os.access(
+        name, os.W_OK, dir_fd=folder_fd, follow_symlinks=False
+    ):
+        raise WriteError("the file is read-only")
+    folder_status = os.fstat(folder_fd)
+    if not folder_status.st_mode & 0o222 or not os.access(".", os.W_OK, dir_fd=folder_fd):
+        raise WriteError("its folder is read-only")
+    if status.st_nlink > 1:
+        raise WriteError(
+            f"the file has {status.st_nlink} hard links, and replacing it would leave the "
+            "other names with the old content"
+        )
+    identity = (status.st_dev, status.st_ino)
+
+    def still_ours(current: str) -> None:
+        try:
+            with open_regular(current, dir_fd=folder_fd, follow=False) as handle:
+                seen = os.fstat(handle.fileno())
+                if (seen.st_dev, seen.st_ino) == identity and _holds(handle, locked_file.data):
+                    return
+        except OSError:
+            pass
+        raise WriteError("the file changed on disk while airlint was fixing it")
+
+    try:
+        write_in(
+            folder_fd,
+            name,
+            data,
+            mode=stat.S_IMODE(status.st_mode),
+            owner=status,
+            attributes_of=locked_file.fd,
+            before_rename=lambda: still_ours(name),
+            after_exchange=still_ours,
+        )
+    except TempFileError as error:
+        raise WriteError(f"cannot create a temporary file: {error.strerror or error}") from None
+    except OSError as error:
+        raise WriteError(f"cannot write it: {error.strerror or error}") from None
+
+
+def _holds(handle: BinaryIO, data: bytes) -> bool:
+    """Whether what is left to read from ``handle`` is ``data``, read a piece at a time (not
+    another copy of the file)."""
+    position = 0
+    while True:
+        piece = handle.read(pieces.COMPARED_BYTES)
+        if not piece:
+            return position == len(data)
+        if not pieces.same(data, position, piece, 0, len(piece)):
+            return False
+        position += len(piece)

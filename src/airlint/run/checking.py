@@ -132,18 +132,18 @@ def _add_suppressions(
     read-only folder or hard-linked; owner and mode are kept; the write is atomic. Returns
     how many comments went into how many files; a file that could not be written adds to
     ``errors``."""
-    from airlint.fixes import engine as fixer  # noqa: PLC0415 (only --add-suppressions writes)
+    from airlint.fixes import writer  # noqa: PLC0415 (only --add-suppressions writes)
 
     comments = files = 0
     for report in reports:
         assert report.document is not None
         data, added = add_suppressions(report.document, report.findings)
         try:
-            with fixer.locked(report.path, max_bytes) as locked:
+            with writer.locked(report.path, max_bytes) as locked:
                 if locked.data != report.document.data:
-                    raise fixer.WriteError("the file changed on disk after it was checked")
-                fixer.write_atomic(locked, data)
-        except fixer.WriteError as error:
+                    raise writer.WriteError("the file changed on disk after it was checked")
+                writer.write_locked(locked, data)
+        except writer.WriteError as error:
             errors.append(
                 f"{report.path}: no suppression added: {error}; the original is unchanged"
             )

@@ -10,8 +10,9 @@ from typing import BinaryIO
 
 from airlint.errors import UsageError
 from airlint.findings import Severity
-from airlint.fixes import engine as fixer
-from airlint.fixes.engine import Applied, Refused
+from airlint.fixes import loop, writer
+from airlint.fixes.diff import unified_diff
+from airlint.fixes.loop import Applied, Refused
 from airlint.rules.linting import FileReport
 from airlint.run.checking import AirframeFolders, fails
 from airlint.run.runner import (
@@ -121,25 +122,25 @@ def _fix_target(settings: Settings, target: Target, stdin: BinaryIO) -> _Fixed:
         )
     except UsageError as error:
         return _Fixed(error=f"{path}: {error}; not fixed")
-    options = fixer.FixOptions(lint, settings.unsafe_fixes, _consented(settings))
+    options = loop.FixOptions(lint, settings.unsafe_fixes, _consented(settings))
     output = None
     try:
         if target.path == "-":
             data = read_capped(stdin, settings.max_file_size)
-            outcome = fixer.fix_bytes(data, path, options)
+            outcome = loop.fix_bytes(data, path, options)
             if not settings.diff:
                 output = outcome.data
         else:
-            with fixer.locked(target.path, settings.max_file_size) as locked:
-                outcome = fixer.fix_bytes(locked.data, path, options)
+            with writer.locked(target.path, settings.max_file_size) as locked:
+                outcome = loop.fix_bytes(locked.data, path, options)
                 if outcome.changed and not settings.diff:
-                    fixer.write_atomic(locked, outcome.data)
-    except fixer.WriteError as error:
+                    writer.write_locked(locked, outcome.data)
+    except writer.WriteError as error:
         return _Fixed(error=f"{path}: not fixed: {error}; the original is unchanged")
     except OSError as error:
         return _Fixed(error=f"{path}: {error.strerror or error}")
     if outcome.changed and settings.diff:
-        output = fixer.unified_diff(outcome.original, outcome.data, path)
+        output = unified_diff(outcome.original, outcome.data, path)
     fix = FileFixed(  # not the bytes nor the tree: small to send and keep
         outcome.path,
         outcome.applied,
