@@ -29,7 +29,7 @@ from airlint.model.airframe import Airframe, build
 from airlint.reporters import get
 from airlint.reporters.result import RunResult
 from airlint.rules.linting import FileReport, lint_bytes
-from airlint.source import scanner
+from airlint.source import text as source_text
 from airlint.source.scanner import scan
 
 pytestmark = pytest.mark.slow
@@ -399,7 +399,7 @@ def test_columns_on_a_long_line_decode_little(text: str) -> None:
     CountingBytes.sliced = 0
     offsets = range(0, len(data), len(data) // 2_000)
     columns = [document.position(offset)[1] for offset in offsets]
-    assert CountingBytes.sliced <= len(data) + 2 * len(offsets) * scanner._MARK_BYTES
+    assert CountingBytes.sliced <= len(data) + 2 * len(offsets) * source_text._MARK_BYTES
     sample = list(zip(offsets, columns))[::100]
     assert all(column == reference_column(data, document.encoding, o) for o, column in sample)
 
@@ -435,8 +435,8 @@ _ODD_BYTES = st.lists(
 def test_positions_match_the_definition(body: bytes, head: bytes, mark_bytes: int) -> None:
     """With tiny marks every path of the column computation is taken; columns stay exact."""
     data = head + body
-    saved = scanner._MARK_BYTES
-    scanner._MARK_BYTES = mark_bytes
+    saved = source_text._MARK_BYTES
+    source_text._MARK_BYTES = mark_bytes
     try:
         document = scan(data)
         for offset in list(range(len(data) + 1)) + list(range(len(data), -1, -7)):
@@ -444,7 +444,7 @@ def test_positions_match_the_definition(body: bytes, head: bytes, mark_bytes: in
             assert line == data.count(b"\n", 0, offset) + 1
             assert column == reference_column(data, document.encoding, offset)
     finally:
-        scanner._MARK_BYTES = saved
+        source_text._MARK_BYTES = saved
 
 
 # --- odd constructs repeated ------------------------------------------------------------

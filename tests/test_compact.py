@@ -1,7 +1,7 @@
 """The compact structures that keep memory per byte of input small give what the plain ones
 they replace give.
 
-- :class:`~airlint.source.scanner.ElementTable` (the tree as arrays, elements as views)
+- :class:`~airlint.source.elements.ElementTable` (the tree as arrays, elements as views)
   against a tree of plain objects built from the same open and close steps;
 - the fixer's comparisons a megabyte at a time against comparing whole slices, and
   :func:`~airlint.fixes.pieces.splice` against joining copied runs;
@@ -23,8 +23,9 @@ from hypothesis import strategies as st
 
 from airlint.findings import Edit
 from airlint.fixes import pieces, writer
-from airlint.source import scanner
-from airlint.source.scanner import Element, ElementTable, scan
+from airlint.source import compact, scanner, text
+from airlint.source.elements import ElementTable
+from airlint.source.scanner import Element, scan
 from tests.conftest import FIXTURES
 
 FIXTURE = FIXTURES / "AL101_coef_count_pass.xml"
@@ -157,8 +158,8 @@ def test_a_scanned_document_is_freed_without_the_garbage_collector(lossless: boo
 
 
 def test_offsets_take_four_bytes_below_four_gigabytes() -> None:
-    assert scanner._offsets(100).itemsize == 4
-    assert scanner._offsets(1 << 32).itemsize == 8
+    assert compact.offsets(100).itemsize == 4
+    assert compact.offsets(1 << 32).itemsize == 8
 
 
 def test_attributes_are_kept_for_a_bounded_number_of_elements(
@@ -215,12 +216,12 @@ def edited(draw: st.DrawFn) -> tuple[bytes, list[Edit]]:
 def small_pieces() -> Iterator[None]:
     """Compare three bytes at a time and decode four (the longest character), so that short
     inputs cross many pieces."""
-    saved = pieces.COMPARED_BYTES, scanner._UTF8_PIECE
-    pieces.COMPARED_BYTES, scanner._UTF8_PIECE = 3, 4
+    saved = pieces.COMPARED_BYTES, text._UTF8_PIECE
+    pieces.COMPARED_BYTES, text._UTF8_PIECE = 3, 4
     try:
         yield
     finally:
-        pieces.COMPARED_BYTES, scanner._UTF8_PIECE = saved
+        pieces.COMPARED_BYTES, text._UTF8_PIECE = saved
 
 
 @given(edited(), DATA)
@@ -276,4 +277,4 @@ def test_utf8_is_validated_by_pieces_as_a_whole(data: bytes) -> None:
     except UnicodeDecodeError:
         valid = False
     with small_pieces():
-        assert scanner._is_utf8(data) == valid
+        assert text._is_utf8(data) == valid

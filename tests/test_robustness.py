@@ -35,7 +35,8 @@ from airlint.rules.base import LintOptions
 from airlint.rules.linting import lint_bytes
 from airlint.run import runner
 from airlint.run.cache import Cache
-from airlint.source.scanner import Source, scan
+from airlint.source.scanner import scan
+from airlint.source.text import Source
 from tests.conftest import FIXTURES, run_cli
 
 GOOD = FIXTURES / "AL101_coef_count_pass.xml"

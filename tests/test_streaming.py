@@ -20,7 +20,7 @@ from airlint.run import runner
 from airlint.run.checking import check_files
 from airlint.run.fixing import FileFixed, fix_files
 from airlint.run.settings import Settings
-from airlint.source.scanner import Source
+from airlint.source.text import Source
 from tests.conftest import FIXTURES
 
 

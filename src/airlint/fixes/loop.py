@@ -22,7 +22,7 @@ from airlint.fixes.pieces import Pieces, splice, splices_to
 from airlint.fixes.verification import Lint, announced_by, unannounced, verify
 from airlint.rules.base import LintOptions
 from airlint.rules.linting import FileReport
-from airlint.source.scanner import Source
+from airlint.source.text import Source
 
 MAX_ROUNDS = 10
 

@@ -1,6 +1,6 @@
 """Airframe model: sections and defines, servos, command laws, firmware modules and includes.
 
-Built from a scanned :class:`~airlint.scanner.Document`; every item keeps its element so that
+Built from a scanned :class:`~airlint.source.scanner.Document`; every item keeps its element so that
 rules can point at exact byte spans and fixes can splice them.
 """
 
@@ -11,7 +11,8 @@ import re
 from dataclasses import dataclass, field
 
 from airlint.model.coefs import CoefArray, evaluate, parse_array
-from airlint.source.scanner import Attribute, Document, Element
+from airlint.source.attributes import Attribute
+from airlint.source.scanner import Document, Element
 
 MIXING_PREFIX = "MOTOR_MIXING_"
 SUPERVISION_PREFIX = "SUPERVISION_"

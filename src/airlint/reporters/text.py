@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, TextIO
 from airlint.findings import Finding
 from airlint.reporters.base import Reporter, escape_path
 from airlint.rules.linting import FileReport
-from airlint.source.scanner import Source
+from airlint.source.text import Source
 
 if TYPE_CHECKING:
     from rich.console import Console

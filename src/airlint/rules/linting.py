@@ -18,7 +18,8 @@ from airlint.rules.base import (
 )
 from airlint.rules.file import gate as file_rules
 from airlint.rules.file.facts import readability
-from airlint.source.scanner import Document, Source, scan
+from airlint.source.scanner import Document, scan
+from airlint.source.text import Source
 
 
 @dataclass

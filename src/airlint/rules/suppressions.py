@@ -19,7 +19,8 @@ from airlint.rules.base import LintOptions, rule_codes
 from airlint.rules.linting import FileReport
 from airlint.rules.suppression.al900_unused_suppression import UnusedSuppression
 from airlint.source.edits import line_ending, line_indent
-from airlint.source.scanner import Document, Token
+from airlint.source.scanner import Document
+from airlint.source.tokens import Token
 
 FILE_LEVEL_CODES = ("AL001", "AL002")
 """Findings about the file as a whole: ``--add-suppressions`` disables them file-wide."""

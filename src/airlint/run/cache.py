@@ -40,7 +40,7 @@ from airlint.rules.base import LintOptions, rule_codes
 from airlint.rules.file.facts import KNOWN_NOTES, dtd_identity
 from airlint.rules.linting import FileReport
 from airlint.rules.nps.shared import NPS_UNCHECKED, model_identity
-from airlint.source.scanner import Source
+from airlint.source.text import Source
 
 CACHE_DIR_NAME = ".airlint_cache"
 _FORMAT = "4"

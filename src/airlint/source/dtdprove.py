@@ -17,7 +17,8 @@ import re
 from dataclasses import dataclass
 
 from airlint.source.dtd import AttributeDecl, Doctype, Dtd, ElementDecl, Particle
-from airlint.source.scanner import Document, Element, tokens_between
+from airlint.source.scanner import Document, Element
+from airlint.source.tokens import tokens_between
 
 _BLANK = b" \t\r\n"
 

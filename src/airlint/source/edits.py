@@ -5,7 +5,8 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Protocol
 
 from airlint.findings import Edit
-from airlint.source.scanner import Attribute, Document, Element
+from airlint.source.attributes import Attribute
+from airlint.source.scanner import Document, Element
 
 
 def replace_value(document: Document, attribute: Attribute, text: str) -> Edit:

@@ -27,7 +27,8 @@ from airlint.source.dtd import (
     load_dtd,
 )
 from airlint.source.dtdprove import Rejection
-from airlint.source.scanner import Document, Problem
+from airlint.source.lossless import Problem
+from airlint.source.scanner import Document
 from airlint.source.xmllight import XmlLightError
 
 MAX_STRUCTURE_PROBLEMS = 5
