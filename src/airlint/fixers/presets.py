@@ -39,12 +39,18 @@ def preset_table(name: str, reverse: bool = False) -> Table:
 
 
 def matching_preset(table: MixingTable) -> tuple[str, bool] | None:
-    """The preset (and whether REVERSE) whose table equals this explicit table exactly."""
-
-    values = integer_table(table)
-    if values is None or table.type_define is not None or table.legacy:
+    """The preset (and whether REVERSE) whose table equals this explicit MOTOR_MIXING_ table
+    exactly (AL601)."""
+    if table.type_define is not None or table.legacy:
         return None
-    if table.nb_motor is not None and table.nb_motor != values.nb_motor:
+    return equal_preset(table)
+
+
+def equal_preset(table: MixingTable) -> tuple[str, bool] | None:
+    """The preset (and whether REVERSE) whose table equals this table's coefficients exactly,
+    whatever its prefix: a SUPERVISION_ table is compared as it will be once migrated."""
+    values = integer_table(table)
+    if values is None or (table.nb_motor is not None and table.nb_motor != values.nb_motor):
         return None
     for name in PRESET_NAMES:
         for reverse in (False, True):

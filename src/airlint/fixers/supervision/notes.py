@@ -6,13 +6,12 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from airlint.fixers.presets import preset_table
-from airlint.fixers.style import factor_text, integer_table
+from airlint.fixers.presets import equal_preset
+from airlint.fixers.style import factor_text
 from airlint.fixers.supervision.legacy import MIXER_ERA
 from airlint.fixers.supervision.motors import motor_count
 from airlint.fixers.supervision.state import UNREPORTED, Migration, number_text
 from airlint.model.airframe import Airframe, Servo
-from airlint.model.mixing import PRESET_NAMES, MixingTable
 from airlint.model.positions import from_signs, name_position
 
 DRIVER_UNIT_DEFINES = ("MIN_MOTOR_STARTUP", "MAX_NEGATIVE_MOTOR_STEP", "MAX_POSITIVE_MOTOR_STEP")
@@ -128,7 +127,7 @@ def notes(migration: Migration, wired: bool) -> None:
         migration.undone.append(
             "the section has no coefficient table: set TYPE or the table [AL102]"
         )
-    preset = _equal_preset(migration.table)
+    preset = equal_preset(migration.table)
     if preset is not None:
         reverse = " with REVERSE" if preset[1] else ""
         migration.undone.append(
@@ -288,15 +287,3 @@ def modules_reading_supervision(
         if missing:
             unread.append(module.name)
     return found, unread
-
-
-def _equal_preset(table: MixingTable) -> tuple[str, bool] | None:
-    """The preset the table equals once it is a MOTOR_MIXING_ table (what AL601 will see)."""
-    values = integer_table(table)
-    if values is None or (table.nb_motor is not None and table.nb_motor != values.nb_motor):
-        return None
-    for name in PRESET_NAMES:
-        for reverse in (False, True):
-            if preset_table(name, reverse) == values:
-                return name, reverse
-    return None
