@@ -123,16 +123,7 @@ def fix_bytes(data: bytes, path: str, options: FixOptions | None = None) -> FixO
         new_lint = Lint(new, path, options.lint)
         problem = verify(current, new, edits, accepted, lint, new_lint)
         if problem is not None:
-            return _outcome(
-                path,
-                data,
-                data,
-                [],
-                (),
-                first.visible,
-                options,
-                f"{problem}; no fix was applied",
-            )
+            return _unchanged(path, data, first, options, problem)
         if unannounced(
             lint.visible.findings, new_lint.visible.findings, edits, announced_by(accepted)
         ):
@@ -160,16 +151,7 @@ def fix_bytes(data: bytes, path: str, options: FixOptions | None = None) -> FixO
         seen.add(digest)
     changes = pieces.changes(data)
     if not splices_to(data, changes, current):  # the composed edits explain every change
-        return _outcome(
-            path,
-            data,
-            data,
-            [],
-            (),
-            first.visible,
-            options,
-            "internal error: the edits do not compose; no fix was applied",
-        )
+        return _unchanged(path, data, first, options, "internal error: the edits do not compose")
     return _outcome(path, data, current, applied, changes, lint.visible, options, None, refused)
 
 
@@ -183,6 +165,12 @@ def _original_line(origin: Source, pieces: Pieces, offset: int) -> int:
 
 def _was_refused(finding: Finding, left_out: set[tuple[str, str]]) -> bool:
     return finding.fix is not None and (finding.code, finding.fix.message) in left_out
+
+
+def _unchanged(path: str, data: bytes, first: Lint, options: FixOptions, why: str) -> FixOutcome:
+    """The outcome when a rule's fix is broken (``why``): nothing changed, the first lint's
+    findings reported."""
+    return _outcome(path, data, data, [], (), first.visible, options, f"{why}; no fix was applied")
 
 
 def _outcome(
