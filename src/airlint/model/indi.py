@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from airlint.model.airframe import INDI_PREFIX, Airframe, Section
+from airlint.model.airframe import INDI_PREFIX, Airframe, Reference, Section
 from airlint.model.coefs import CoefArray, parse_array
 from airlint.model.positions import Position, from_signs, sign
 from airlint.model.wiring import Wiring, parse_int
@@ -70,13 +70,21 @@ class IndiTable:
             return False
         return any(self.signs(index))
 
-    def rotor_servo_positions(self, wiring: Wiring) -> dict[str, Position]:
-        """Positions of the servos that the lift rotors drive, named as a group."""
-        servos: list[str] = []
+    def rotor_references(self, wiring: Wiring) -> list[tuple[Reference, int]]:
+        """The command laws' references to the lift rotors (``actuators_pprz[j]``), each with
+        its actuator index j, in the order of the laws."""
+        found = []
         for reference in wiring.actuator_references():
             index = wiring.actuator_index(reference)
             if index is not None and self.is_rotor(index):
-                servos.extend(reference.servos)
+                found.append((reference, index))
+        return found
+
+    def rotor_servo_positions(self, wiring: Wiring) -> dict[str, Position]:
+        """Positions of the servos that the lift rotors drive, named as a group."""
+        servos = [
+            servo for reference, _ in self.rotor_references(wiring) for servo in reference.servos
+        ]
         return wiring.namer.positions(servos)
 
     def signs(self, index: int) -> tuple[int, int, int]:

@@ -49,10 +49,7 @@ class IndiContradictsMixing(Rule):
 
 
 def _check_against_mixing(context: Context, table: IndiTable, wiring: Wiring) -> None:
-    for reference in wiring.actuator_references():
-        actuator = wiring.actuator_index(reference)
-        if actuator is None or not table.is_rotor(actuator):
-            continue
+    for reference, actuator in table.rotor_references(wiring):
         for servo in reference.servos:
             for motor in _motors_of(wiring, servo):
                 mixing = wiring.motor_signs(motor)

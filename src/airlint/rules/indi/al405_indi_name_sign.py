@@ -51,10 +51,7 @@ class IndiNameSign(Rule):
 
 def _check_names(context: Context, table: IndiTable, wiring: Wiring) -> None:
     positions = table.rotor_servo_positions(wiring)
-    for reference in wiring.actuator_references():
-        actuator = wiring.actuator_index(reference)
-        if actuator is None or not table.is_rotor(actuator):
-            continue
+    for reference, actuator in table.rotor_references(wiring):
         where = table.position(actuator)
         if where is None:
             continue
