@@ -378,6 +378,19 @@ def _wrapped(x: float, y: float, lines: Iterable[str], width: int = 34) -> tuple
     return out, y
 
 
+def _key_circle(x: float, y: float, radius: str, stroke: str, width: str, more: str = "") -> str:
+    """A legend key's circle, left of the line of text at ``y``."""
+    return (
+        f'<circle cx="{_n(x + 9)}" cy="{_n(y - 4)}" r="{radius}" fill="none" '
+        f'stroke="{stroke}" stroke-width="{width}"{more}/>'
+    )
+
+
+def _key_text(x: float, y: float, lines: tuple[str, ...]) -> list[str]:
+    """A legend key's explanation, right of its key, one line every 14 px from ``y``."""
+    return [_text(x + 28, y + 14 * row, line, 11) for row, line in enumerate(lines)]
+
+
 def _legend(diagram: Diagram) -> list[str]:
     x, y = LEGEND_X, 90.0
     out = [_text(x, y, "Colour: signs of ROLL, PITCH", 12, bold=True)]
@@ -393,12 +406,9 @@ def _legend(diagram: Diagram) -> list[str]:
     out.append(_text(x, y, "Spin, seen from above", 12, bold=True))
     for spin, text in ((-1, "CW: YAW_COEF < 0"), (1, "CCW: YAW_COEF > 0")):
         y += 26
-        out.append(
-            f'<circle cx="{_n(x + 9)}" cy="{_n(y - 4)}" r="10" fill="none" '
-            f'stroke="{GREY}" stroke-width="1"/>'
-        )
+        out.append(_key_circle(x, y, "10", GREY, "1"))
         out += _spin_arrow(x + 9, y - 4, 7.0, spin, 1.5)
-        out.append(_text(x + 28, y, text, 11))
+        out += _key_text(x, y, (text,))
     if any(rotor.partner is not None for rotor in diagram.rotors):
         y += 36
         out.append(_text(x, y, "Coaxial pair, one arm", 12, bold=True))
@@ -409,45 +419,34 @@ def _legend(diagram: Diagram) -> list[str]:
                 f'stroke="{GREY}" stroke-width="1.5"/>'
             )
             out += _spin_arrow(x + 9, y - 6, arc, 1 if scale < 1 else -1, 1.2, scale)
-        out.append(_text(x + 28, y - 8, "inside, on top: the upper rotor", 11))
-        out.append(_text(x + 28, y + 6, "outer ring: the lower rotor", 11))
+        out += _key_text(
+            x, y - 8, ("inside, on top: the upper rotor", "outer ring: the lower rotor")
+        )
         y += 6
-    if diagram.misfit and not diagram.compared:
+    if diagram.misfit or diagram.compared:
         y += 32
         out.append(_text(x, y, "Marks", 12, bold=True))
         y += 24
-        out.append(
-            f'<circle cx="{_n(x + 9)}" cy="{_n(y - 4)}" r="9" fill="none" '
-            f'stroke="{MARK}" stroke-width="3"/>'
-        )
-        out.append(_text(x + 28, y, "off the best-fitting layout", 11))
-        out.append(_text(x + 28, y + 14, "(the deviation, in red)", 11))
-        y += 14
+        out.append(_key_circle(x, y, "9", MARK, "3"))
+        if not diagram.compared:
+            out += _key_text(x, y, ("off the best-fitting layout", "(the deviation, in red)"))
+            y += 14
     if diagram.compared:
-        y += 32
-        out.append(_text(x, y, "Marks", 12, bold=True))
-        y += 24
-        out.append(
-            f'<circle cx="{_n(x + 9)}" cy="{_n(y - 4)}" r="9" fill="none" '
-            f'stroke="{MARK}" stroke-width="3"/>'
-        )
-        out.append(_text(x + 28, y, "disagrees with the declared", 11))
-        out.append(_text(x + 28, y + 14, "layout (why, in red)", 11))
+        out += _key_text(x, y, ("disagrees with the declared", "layout (why, in red)"))
         y += 34
-        out.append(
-            f'<circle cx="{_n(x + 9)}" cy="{_n(y - 4)}" r="9" fill="none" '
-            f'stroke="{INK}" stroke-width="1.5" stroke-dasharray="3,3"/>'
-        )
-        out.append(_text(x + 28, y, "where the table puts it", 11))
+        out.append(_key_circle(x, y, "9", INK, "1.5", ' stroke-dasharray="3,3"'))
+        out += _key_text(x, y, ("where the table puts it",))
         if any(rotor.ghost is not None for rotor in diagram.rotors):
             y += 24
             out.append(
                 f'<line x1="{_n(x)}" y1="{_n(y - 4)}" x2="{_n(x + 18)}" y2="{_n(y - 4)}" '
                 f'stroke="{MARK}" stroke-width="1.5" stroke-dasharray="2,4"/>'
             )
-            out.append(_text(x + 28, y, "joins a rotor to that place;", 11))
-            out.append(_text(x + 28, y + 14, "two rotors joined both ways:", 11))
-            out.append(_text(x + 28, y + 28, "a swapped pair", 11))
+            out += _key_text(
+                x,
+                y,
+                ("joins a rotor to that place;", "two rotors joined both ways:", "a swapped pair"),
+            )
             y += 28
     if diagram.simulated:
         y += 32
@@ -459,10 +458,16 @@ def _legend(diagram: Diagram) -> list[str]:
             f'<rect x="{_n(x + 2)}" y="{_n(y - 11)}" width="14" height="14" fill="#FFFFFF" '
             f'stroke="{GREY}" stroke-width="1.5"/>'
         )
-        out.append(_text(x + 28, y, "i: name, the model's rotor that", 11))
-        out.append(_text(x + 28, y + 14, "output i drives, beside where", 11))
-        out.append(_text(x + 28, y + 28, "the model has it (red: against", 11))
-        out.append(_text(x + 28, y + 42, "the table, AL503)", 11))
+        out += _key_text(
+            x,
+            y,
+            (
+                "i: name, the model's rotor that",
+                "output i drives, beside where",
+                "the model has it (red: against",
+                "the table, AL503)",
+            ),
+        )
         y += 28
         y += 14
     notes, _ = _wrapped(x, y + 34, (diagram.placement, *diagram.notes))
