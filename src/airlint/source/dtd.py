@@ -21,7 +21,9 @@ import re
 import stat
 from dataclasses import dataclass, field
 
+from airlint.source.lexbuf import Lexbuf
 from airlint.source.scanner import Document
+from airlint.source.tokens import NAME_RE
 
 MAX_DTD_BYTES = 4 * 1024 * 1024
 
@@ -199,8 +201,6 @@ class DtdError:
 
 # -- xml-light's DTD reader (xml_lexer.mll's DTD rules, xml_parser.mly, Dtd.check) -------------
 
-_IDENT = re.compile(rb"[A-Za-z_0-9:-]+")
-_SPACES = re.compile(rb"[ \t\r\n]+")
 _CONTENT_TOKEN = re.compile(rb"[()|,*+?>]|#PCDATA|[A-Za-z_0-9:-]+")
 _OCCURS = {b"?": "opt", b"*": "star", b"+": "plus"}
 _PARSE_MESSAGES = {
@@ -221,25 +221,15 @@ class _Stop(Exception):
         self.kind = kind
 
 
-class _Reader:
-    """xml_lexer.mll's DTD rules on ``data``, from ``at``: ``start`` is ``lexeme_start``,
-    ``last`` xml-light's ``last_pos``, ``line``/``line_start`` its line and where it starts.
-    Each method is the rule of the same name; the content model is read by recursive descent
-    on one token of lookahead, failing at the token that xml_parser.mly's parser fails at."""
+class _Reader(Lexbuf):
+    """xml_lexer.mll's DTD rules on ``data``, from ``at`` (on ``line``, which starts at
+    ``line_start``). Each method is the rule of the same name; the content model is read by
+    recursive descent on one token of lookahead, failing at the token that xml_parser.mly's
+    parser fails at."""
 
     def __init__(self, data: bytes, at: int = 0, line: int = 1, line_start: int = 0) -> None:
-        self.data = data
-        self.at = self.start = at
-        self.last = self.line_start = line_start
-        self.line = line
+        super().__init__(data, at, line, line_start)
         self.items: list[ElementDecl | AttributeDecl] = []
-
-    def match(self, start: int, end: int) -> None:
-        self.start, self.at = start, end
-
-    def newline(self) -> None:
-        self.line += 1
-        self.last = self.line_start = self.at
 
     def fail(self, kind: str) -> _Stop:
         """A rule's ``_ | eof`` case with ``dtd_error``: one byte (none at the end) is the
@@ -253,18 +243,6 @@ class _Reader:
             self.match(self.at, self.at + len(text))
             return True
         return False
-
-    def ignore_spaces(self) -> None:
-        """Rule ``ignore_spaces``: blanks and line breaks, each break counted."""
-        blanks = _SPACES.match(self.data, self.at)
-        if blanks is not None:
-            end = blanks.end()
-            breaks = self.data.count(b"\n", self.at, end)
-            if breaks:
-                self.line += breaks
-                self.last = self.line_start = self.data.rindex(b"\n", self.at, end) + 1
-            self.at = end
-        self.start = self.at
 
     def dtd(self) -> None:
         """Rule ``dtd``: a DTD file, item after item to the end (blanks and line breaks
@@ -284,18 +262,8 @@ class _Reader:
         return self.at
 
     def comment(self) -> None:
-        data = self.data
-        found = data.find(b"-->", self.at)
-        stop = len(data) if found < 0 else found
-        newline = data.find(b"\n", self.at, stop)
-        while newline >= 0:
-            self.match(newline, newline + 1)
-            self.newline()
-            newline = data.find(b"\n", self.at, stop)
-        if found < 0:
-            self.match(len(data), len(data))
+        if not self.skip_to(b"-->"):
             raise _Stop("UnterminatedComment")
-        self.match(found, found + 3)
 
     def dtd_item(self) -> None:
         if self.looking_at(b"<!--"):
@@ -322,7 +290,7 @@ class _Reader:
             self.dtd_attributes(name)
 
     def ident_name(self, kind: str) -> str:
-        ident = _IDENT.match(self.data, self.at)
+        ident = NAME_RE.match(self.data, self.at)
         if ident is None:
             raise self.fail(kind)
         self.match(self.at, ident.end())
@@ -382,7 +350,7 @@ class _Reader:
             return self.sequence(self.token())
         if token == b"#PCDATA":
             return self.operators(Particle("pcdata"), self.token())
-        if _IDENT.fullmatch(token):
+        if NAME_RE.fullmatch(token):
             name = token.decode("ascii")
             return self.operators(Particle("tag", name.upper(), label=name), self.token())
         raise self.parse_error()

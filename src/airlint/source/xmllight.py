@@ -15,6 +15,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from airlint.source.lexbuf import Lexbuf
+from airlint.source.tokens import NAME_RE
+
 MESSAGES = {
     "UnterminatedComment": "Unterminated comment",
     "UnterminatedString": "Unterminated string",
@@ -77,7 +80,6 @@ class _Raised(Exception):
         self.dtd = dtd
 
 
-_IDENT = re.compile(rb"[A-Za-z_0-9:-]+")
 _BLANKS = re.compile(rb"[ \t\r]+")
 _TEXT = re.compile(rb"[^\r\n<>&]+")  # space* pcchar+: pcchar holds the blanks
 _ENTITY = re.compile(rb"[A-Za-z0-9]+;|#[0-9]+;")
@@ -89,22 +91,12 @@ _DTD_TOKEN = re.compile(rb"[()|,*+?>]|#PCDATA|[A-Za-z_0-9:-]+")
 _DTD_PUNCTUATION = frozenset((b"(", b")", b"|", b",", b"*", b"+", b"?", b">"))
 
 
-class _Lexer:
-    """xml_lexer.mll's state and rules: ``at`` is the lexbuf position, ``start`` the start of
-    the last lexeme (``lexeme_start``), ``last`` xml-light's ``last_pos``."""
+class _Lexer(Lexbuf):
+    """xml_lexer.mll's rules, each method the rule of the same name."""
 
     def __init__(self, data: bytes) -> None:
-        self.data = data
-        self.at = self.start = self.last = self.line_start = 0
-        self.line = 1
+        super().__init__(data)
         self.subset = False  # the lexer is inside the DOCTYPE's internal subset
-
-    def match(self, start: int, end: int) -> None:
-        self.start, self.at = start, end
-
-    def newline(self) -> None:
-        self.line += 1
-        self.last = self.line_start = self.at
 
     def error(self, kind: str, dtd: bool = False) -> _Raised:
         """``error lexbuf e``: ``last_pos`` moves to the failing lexeme."""
@@ -207,41 +199,17 @@ class _Lexer:
 
     # -- the sub-rules ---------------------------------------------------------------------
 
-    def ignore_spaces(self) -> None:
-        data = self.data
-        while self.at < len(data):
-            if data[self.at] == 0x0A:
-                self.match(self.at, self.at + 1)
-                self.newline()
-            elif data[self.at] in b" \t\r":
-                blanks = _BLANKS.match(data, self.at)
-                assert blanks is not None
-                self.match(self.at, blanks.end())
-            else:
-                break
-        self.match(self.at, self.at)
-
-    def skip_to(self, terminator: bytes, kind: str, *, error: bool) -> None:
-        """comment, header: up to ``terminator``, counting lines; at the end of the file,
-        ``kind`` is raised with (``error``) or without ``last_pos`` moving."""
-        data = self.data
-        found = data.find(terminator, self.at)
-        stop = len(data) if found < 0 else found
-        newline = data.find(b"\n", self.at, stop)
-        while newline >= 0:
-            self.match(newline, newline + 1)
-            self.newline()
-            newline = data.find(b"\n", self.at, stop)
-        if found < 0:
-            self.match(len(data), len(data))
+    def skip_or_raise(self, terminator: bytes, kind: str, *, error: bool) -> None:
+        """comment, header: :meth:`skip_to` ``terminator``; at the end of the file, ``kind``
+        is raised with (``error``) or without ``last_pos`` moving."""
+        if not self.skip_to(terminator):
             raise self.error(kind) if error else _Raised(kind)
-        self.match(found, found + len(terminator))
 
     def comment(self) -> None:
-        self.skip_to(b"-->", "UnterminatedComment", error=False)
+        self.skip_or_raise(b"-->", "UnterminatedComment", error=False)
 
     def header(self) -> None:
-        self.skip_to(b"?>", "CloseExpected", error=True)
+        self.skip_or_raise(b"?>", "CloseExpected", error=True)
 
     def cdata(self) -> None:
         data = self.data
@@ -279,7 +247,7 @@ class _Lexer:
         self.match(self.at, entity.end())
 
     def ident_name(self, kind: str = "IdentExpected", dtd: bool = False) -> str:
-        ident = _IDENT.match(self.data, self.at)
+        ident = NAME_RE.match(self.data, self.at)
         if ident is None:
             self.fail()
             raise self.error(kind, dtd)
