@@ -15,7 +15,6 @@ from airlint.analysis.legacy_proof import (
     TOLERANCE,
     Legacy,
     Output,
-    Table,
     Target,
     cdiv,
     cdivs,
@@ -24,6 +23,7 @@ from airlint.analysis.legacy_proof import (
     target_path,
     travel_fraction,
 )
+from airlint.math.mixmath import Table
 from airlint.model.airframe import SUPERVISION_PREFIX, build
 from airlint.model.mixing import mixing_tables
 from airlint.source.scanner import Document
@@ -114,6 +114,61 @@ def test_the_disarmed_output_counts() -> None:
 # --- generated legacy sections --------------------------------------------------------------------
 
 
+def _legacy_airframe(
+    driver: str,
+    names: list[str],
+    limits: tuple[int, int, int],
+    trims: list[int],
+    coefs: tuple[list[int], list[int], list[int]],
+    *,
+    stop_define: bool,
+    mkk_section: bool = True,
+) -> bytes:
+    """A SUPERVISION_ airframe for ``driver``: servos ``names`` (no 0, 1, ...) from the
+    ``limits`` (MIN_MOTOR, MAX_MOTOR, the stopped value) and the table ``coefs`` (roll, pitch,
+    yaw; every THRUST_COEF 256)."""
+    low, high, stop = limits
+    count = len(names)
+    servos = "".join(
+        f'    <servo name="{name}" no="{i}" min="{stop}" neutral="{stop}" max="{high}"/>\n'
+        for i, name in enumerate(names)
+    )
+
+    def array(values: list[int]) -> str:
+        return "{ " + ", ".join(map(str, values)) + " }"
+
+    roll, pitch, yaw = coefs
+    stop_text = f'    <define name="STOP_MOTOR" value="{stop}"/>\n' if stop_define else ""
+    mkk = f"""  <section name="ACTUATORS_MKK" prefix="ACTUATORS_MKK_">
+    <define name="NB" value="{count}"/>
+    <define name="ADDR" value="{array([0x52 + 2 * i for i in range(count)])}"/>
+  </section>
+"""
+    text = f"""<airframe name="generated">
+  <servos>
+{servos}  </servos>
+  <section name="SUPERVISION" prefix="SUPERVISION_">
+    <define name="MIN_MOTOR" value="{low}"/>
+    <define name="MAX_MOTOR" value="{high}"/>
+{stop_text}    <define name="TRIM_A" value="{trims[0]}"/>
+    <define name="TRIM_E" value="{trims[1]}"/>
+    <define name="TRIM_R" value="{trims[2]}"/>
+    <define name="NB_MOTOR" value="{count}"/>
+    <define name="SCALE" value="256"/>
+    <define name="ROLL_COEF" value="{array(roll)}"/>
+    <define name="PITCH_COEF" value="{array(pitch)}"/>
+    <define name="YAW_COEF" value="{array(yaw)}"/>
+    <define name="THRUST_COEF" value="{array([256] * count)}"/>
+  </section>
+{mkk if mkk_section else ""}  <firmware name="rotorcraft">
+    <target name="ap" board="lisa_l_1.1"/>
+    <subsystem name="actuators" type="{driver}"/>
+  </firmware>
+</airframe>
+"""
+    return text.encode()
+
+
 @st.composite
 def legacy_airframes(draw: st.DrawFn) -> tuple[str, bytes]:
     driver = draw(st.sampled_from(["mkk", "asctec_v2", "pwm_supervision"]))
@@ -126,70 +181,25 @@ def legacy_airframes(draw: st.DrawFn) -> tuple[str, bytes]:
         low, high, stop = draw(st.integers(0, 20)), draw(st.integers(150, 255)), 0
     trims = [draw(st.integers(-10, 10)) for _ in range(3)]
     names = list(ASCTEC) if driver == "asctec_v2" else [f"M{i}" for i in range(count)]
-    servos = "".join(
-        f'    <servo name="{name}" no="{i}" min="{stop}" neutral="{stop}" max="{high}"/>\n'
-        for i, name in enumerate(names)
+    stop_define = draw(st.booleans())
+    data = _legacy_airframe(
+        driver, names, (low, high, stop), trims, (roll, pitch, yaw), stop_define=stop_define
     )
-
-    def array(values: list[int]) -> str:
-        return "{ " + ", ".join(map(str, values)) + " }"
-
-    stop_define = f'    <define name="STOP_MOTOR" value="{stop}"/>\n' if draw(st.booleans()) else ""
-    text = f"""<airframe name="generated">
-  <servos>
-{servos}  </servos>
-  <section name="SUPERVISION" prefix="SUPERVISION_">
-    <define name="MIN_MOTOR" value="{low}"/>
-    <define name="MAX_MOTOR" value="{high}"/>
-{stop_define}    <define name="TRIM_A" value="{trims[0]}"/>
-    <define name="TRIM_E" value="{trims[1]}"/>
-    <define name="TRIM_R" value="{trims[2]}"/>
-    <define name="NB_MOTOR" value="{count}"/>
-    <define name="SCALE" value="256"/>
-    <define name="ROLL_COEF" value="{array(roll)}"/>
-    <define name="PITCH_COEF" value="{array(pitch)}"/>
-    <define name="YAW_COEF" value="{array(yaw)}"/>
-    <define name="THRUST_COEF" value="{array([256] * count)}"/>
-  </section>
-  <section name="ACTUATORS_MKK" prefix="ACTUATORS_MKK_">
-    <define name="NB" value="{count}"/>
-    <define name="ADDR" value="{array([0x52 + 2 * i for i in range(count)])}"/>
-  </section>
-  <firmware name="rotorcraft">
-    <target name="ap" board="lisa_l_1.1"/>
-    <subsystem name="actuators" type="{driver}"/>
-  </firmware>
-</airframe>
-"""
-    return driver, text.encode()
+    return driver, data
 
 
-_OFFSET_CASE = (
-    b'<airframe name="generated">\n  <servos>\n'
-    + b"".join(
-        f'    <servo name="M{i}" no="{i}" min="1000" neutral="1000" max="1700"/>\n'.encode()
-        for i in range(8)
-    )
-    + b"""  </servos>
-  <section name="SUPERVISION" prefix="SUPERVISION_">
-    <define name="MIN_MOTOR" value="1049"/>
-    <define name="MAX_MOTOR" value="1700"/>
-    <define name="TRIM_A" value="2"/>
-    <define name="TRIM_E" value="1"/>
-    <define name="TRIM_R" value="-3"/>
-    <define name="NB_MOTOR" value="8"/>
-    <define name="SCALE" value="256"/>
-    <define name="ROLL_COEF" value="{ -102, -51, 38, 181, -32, -209, 156, 176 }"/>
-    <define name="PITCH_COEF" value="{ -193, -150, 245, 0, 0, 0, 136, 0 }"/>
-    <define name="YAW_COEF" value="{ 70, 0, 247, 0, 0, 0, 0, 0 }"/>
-    <define name="THRUST_COEF" value="{ 256, 256, 256, 256, 256, 256, 256, 256 }"/>
-  </section>
-  <firmware name="rotorcraft">
-    <target name="ap" board="lisa_l_1.1"/>
-    <subsystem name="actuators" type="pwm_supervision"/>
-  </firmware>
-</airframe>
-"""
+_OFFSET_CASE = _legacy_airframe(
+    "pwm_supervision",
+    [f"M{i}" for i in range(8)],
+    (1049, 1700, 1000),
+    [2, 1, -3],
+    (
+        [-102, -51, 38, 181, -32, -209, 156, 176],
+        [-193, -150, 245, 0, 0, 0, 136, 0],
+        [70, 0, 247, 0, 0, 0, 0, 0],
+    ),
+    stop_define=False,
+    mkk_section=False,
 )
 
 

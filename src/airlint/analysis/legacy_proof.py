@@ -36,6 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from airlint.math.mixmath import Table
 from airlint.model.airframe import MIXING_PREFIX, Airframe, Section
 from airlint.model.mixing import MixingTable, mixing_tables
 
@@ -67,22 +68,6 @@ def cdivs(a: Ints, b: Ints | int) -> Ints:
     """:func:`cdiv` elementwise."""
     quotient = np.abs(a) // np.abs(b)
     return np.where((a >= 0) == (np.asarray(b) > 0), quotient, -quotient)
-
-
-@dataclass(frozen=True)
-class Table:
-    roll: tuple[int, ...]
-    pitch: tuple[int, ...]
-    yaw: tuple[int, ...]
-    thrust: tuple[int, ...]
-    scale: int
-
-    def mix(self, commands: Ints, trims: tuple[int, int, int]) -> Ints:
-        """``coef . cmd + trim[i]`` per command and motor, before any division."""
-        coefs = np.array([self.thrust, self.roll, self.pitch, self.yaw], dtype=np.int64)
-        trimmed = coefs[1:].T @ np.array(trims, dtype=np.int64)
-        mixed: Ints = commands @ coefs + trimmed
-        return mixed
 
 
 def _shift_and_bound(values: Ints, low: int, high: int) -> Ints:

@@ -24,6 +24,7 @@ from airlint.math.conventions import NORMALIZATIONS
 from airlint.math.layout import Geometry
 
 FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.int64]
 
 Values = npt.ArrayLike
 """Per-rotor numbers: any sequence of floats."""
@@ -385,6 +386,14 @@ class Table:
         """The n×4 table as floats."""
         arr: FloatArray = np.array(self.columns, dtype=np.float64).reshape(4, -1).T
         return arr
+
+    def mix(self, commands: IntArray, trims: tuple[int, int, int]) -> IntArray:
+        """``coef . command + trim`` per command (rows of thrust, roll, pitch, yaw) and motor,
+        in integers, before any division: what supervision.c and motor_mixing.c sum."""
+        coefs = np.array([self.thrust, self.roll, self.pitch, self.yaw], dtype=np.int64)
+        trimmed = coefs[1:].T @ np.array(trims, dtype=np.int64)
+        mixed: IntArray = commands @ coefs + trimmed
+        return mixed
 
     @classmethod
     def from_array(cls, table: npt.ArrayLike, scale: int) -> Table:
