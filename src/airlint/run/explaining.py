@@ -105,7 +105,8 @@ def _simulated(
 ) -> tuple[str, tuple[tuple[SimulatedOutput, bool], ...]]:
     """The JSBSim model NPS flies (found as AL503 finds it), and what each output NPS feeds
     reaches in it, with whether that is against the table's row."""
-    model = read_found(find_model(path, airframe, None))
+    lookup = find_model(path, airframe, None)
+    model = read_found(lookup)
     define = nps_define(airframe, "ACTUATOR_NAMES")
     if not isinstance(model, JsbsimModel) or define is None or without_mixing(airframe):
         return "", ()
@@ -118,5 +119,4 @@ def _simulated(
     for output in simulated_outputs(lifting, names):
         signs = wiring.motor_signs(output.index)
         shown.append((output, signs is not None and output.against(signs)))
-    lookup = find_model(path, airframe, None)
     return (lookup.name if lookup is not None else ""), tuple(shown)
