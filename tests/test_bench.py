@@ -4,21 +4,26 @@ from __future__ import annotations
 
 import importlib.util
 import sys
+from types import ModuleType
 
 import pytest
 
 from tests.conftest import ROOT
 
 
-@pytest.mark.slow  # whole-corpus or heavy: the full suite and CI run it
-def test_bench_corpus_quick(capsys: pytest.CaptureFixture[str]) -> None:
-    spec = importlib.util.spec_from_file_location(
-        "bench_corpus", ROOT / "bench" / "bench_corpus.py"
-    )
+def _bench(name: str) -> ModuleType:
+    """The script ``bench/<name>.py``, imported as the module ``name``."""
+    spec = importlib.util.spec_from_file_location(name, ROOT / "bench" / f"{name}.py")
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
-    sys.modules["bench_corpus"] = module
+    sys.modules[name] = module
     spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.slow  # whole-corpus or heavy: the full suite and CI run it
+def test_bench_corpus_quick(capsys: pytest.CaptureFixture[str]) -> None:
+    module = _bench("bench_corpus")
     assert module.main(["--quick"]) == 0
     out = capsys.readouterr().out
     for figure in ("machine:", "airlint -j 1", "over python -c pass", "default -j", "peak memory"):
@@ -29,13 +34,7 @@ def test_bench_corpus_quick(capsys: pytest.CaptureFixture[str]) -> None:
 
 @pytest.mark.slow
 def test_bench_memory_quick(capsys: pytest.CaptureFixture[str]) -> None:
-    spec = importlib.util.spec_from_file_location(
-        "bench_memory", ROOT / "bench" / "bench_memory.py"
-    )
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["bench_memory"] = module
-    spec.loader.exec_module(module)
+    module = _bench("bench_memory")
     assert module.main(["--quick", "--formats", "text"]) == 0
     out = capsys.readouterr().out
     assert "machine:" in out and "parent MiB" in out
@@ -46,13 +45,7 @@ def test_bench_memory_quick(capsys: pytest.CaptureFixture[str]) -> None:
 
 @pytest.mark.slow
 def test_bench_startup_quick(capsys: pytest.CaptureFixture[str]) -> None:
-    spec = importlib.util.spec_from_file_location(
-        "bench_startup", ROOT / "bench" / "bench_startup.py"
-    )
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["bench_startup"] = module
-    spec.loader.exec_module(module)
+    module = _bench("bench_startup")
     assert module.main(["--quick"]) == 0
     out = capsys.readouterr().out
     for case in module.CASES.values():

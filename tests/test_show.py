@@ -302,8 +302,8 @@ def test_png_of_every_preset(tmp_path: Path) -> None:
     _renderer_or_skip()
     for name in PRESETS:
         data = show.render_png(show.svg_for(name, explain_preset(name)), scale=0.5)
-        assert _png_facts(data)[:2] == (400, 320)
-        assert _png_facts(data)[2] > 20
+        width, height, distinct = _png_facts(data)
+        assert (width, height) == (400, 320) and distinct > 20
 
 
 # Documentation -------------------------------------------------------------------------------
@@ -425,7 +425,15 @@ def test_a_weighted_coaxial_table_agrees_with_its_sidecar(
 
 # Servos: the wiring model's ------------------------------------------------------------------
 
-LAW_FORMS = b"""<airframe name="laws">
+_QUAD_X_TABLE = b"""    <define name="NB_MOTOR" value="4"/>
+    <define name="SCALE" value="256"/>
+    <define name="ROLL_COEF" value="{ 181, -181, -181, 181 }"/>
+    <define name="PITCH_COEF" value="{ 181, 181, -181, -181 }"/>
+    <define name="YAW_COEF" value="{ -128, 128, -128, 128 }"/>
+    <define name="THRUST_COEF" value="{ 256, 256, 256, 256 }"/>
+"""
+LAW_FORMS = (
+    b"""<airframe name="laws">
   <servos driver="Pwm">
     <servo name="A" no="0" min="1000" neutral="1100" max="1900"/>
     <servo name="B" no="1" min="1000" neutral="1100" max="1900"/>
@@ -441,23 +449,16 @@ LAW_FORMS = b"""<airframe name="laws">
     <set servo="D" value="supervision.commands[3]"/>
   </command_laws>
   <section name="MIXING" prefix="MOTOR_MIXING_">
-    <define name="NB_MOTOR" value="4"/>
-    <define name="SCALE" value="256"/>
-    <define name="ROLL_COEF" value="{ 181, -181, -181, 181 }"/>
-    <define name="PITCH_COEF" value="{ 181, 181, -181, -181 }"/>
-    <define name="YAW_COEF" value="{ -128, 128, -128, 128 }"/>
-    <define name="THRUST_COEF" value="{ 256, 256, 256, 256 }"/>
-  </section>
+"""
+    + _QUAD_X_TABLE
+    + b"""  </section>
   <section name="OLD" prefix="SUPERVISION_">
-    <define name="NB_MOTOR" value="4"/>
-    <define name="SCALE" value="256"/>
-    <define name="ROLL_COEF" value="{ 181, -181, -181, 181 }"/>
-    <define name="PITCH_COEF" value="{ 181, 181, -181, -181 }"/>
-    <define name="YAW_COEF" value="{ -128, 128, -128, 128 }"/>
-    <define name="THRUST_COEF" value="{ 256, 256, 256, 256 }"/>
-  </section>
+"""
+    + _QUAD_X_TABLE
+    + b"""  </section>
 </airframe>
 """
+)
 
 
 def test_servos_are_the_wiring_models_for_every_law_form() -> None:
