@@ -13,12 +13,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from airlint.findings import Finding
-from airlint.fixes.engine import FixOptions, fix_bytes
+from airlint.fixes.loop import FixOptions, fix_bytes
 from airlint.math.geometry import PRESETS
 from airlint.rules.base import RULES, LintOptions, load_all
-from airlint.rules.engine import FileReport, lint_bytes
+from airlint.rules.file.facts import BROKEN_FILE_CHECKED
 from airlint.rules.file.gate import IN_BROKEN_FILE
-from airlint.rules.file.reading import BROKEN_FILE_CHECKED
+from airlint.rules.linting import FileReport, lint_bytes
 from tests.conftest import FIXTURES, run_cli
 from tests.test_rules import RULE_FIXTURES, fixture_options
 

@@ -23,8 +23,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from airlint.fixes import engine as fixer
 from airlint.fixes import writer
+from airlint.fixes.loop import FixOptions, fix_bytes
 from airlint.model import includes
 from airlint.model.airframe import build
 from airlint.model.includes import resolve, walk_includes
@@ -32,10 +32,11 @@ from airlint.reporters import get
 from airlint.reporters.base import escape_path, json_text
 from airlint.reporters.result import RunResult
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from airlint.run import runner
 from airlint.run.cache import Cache
-from airlint.source.scanner import Source, scan
+from airlint.source.scanner import scan
+from airlint.source.text import Source
 from tests.conftest import FIXTURES, run_cli
 
 GOOD = FIXTURES / "AL101_coef_count_pass.xml"
@@ -602,13 +603,13 @@ def test_p7_add_suppressions_refuses_a_file_changed_after_the_check(
 ) -> None:
     path = _fixable(tmp_path)
     edited = path.read_bytes() + b"<!-- an edit made meanwhile -->\n"
-    real_locked = fixer.locked
+    real_locked = writer.locked
 
-    def editing(name: str, cap: int = 1 << 26) -> Any:  # airlint.fixes.engine.locked
+    def editing(name: str, cap: int = 1 << 26) -> Any:  # airlint.fixes.writer.locked
         path.write_bytes(edited)
         return real_locked(name, cap)
 
-    monkeypatch.setattr(fixer, "locked", editing)
+    monkeypatch.setattr(writer, "locked", editing)
     status, _, err = run_cli(capsys, "check", "--isolated", "--add-suppressions", str(path))
     assert status == 2 and "changed on disk after it was checked" in err
     assert path.read_bytes() == edited
@@ -661,7 +662,7 @@ def test_p8_an_edit_between_the_last_compare_and_the_rename_is_kept(
 
 def test_p8_a_cr_only_file_keeps_cr_line_endings(tmp_path: Path) -> None:
     data = FIXABLE.read_bytes().replace(b"\r\n", b"\n").replace(b"\n", b"\r")
-    outcome = fixer.fix_bytes(data, "a.xml", fixer.FixOptions(unsafe=True))
+    outcome = fix_bytes(data, "a.xml", FixOptions(unsafe=True))
     assert outcome.changed and b"\n" not in outcome.data
 
 
@@ -857,7 +858,7 @@ def test_p12_a_paparazzi_home_that_does_not_exist_is_a_usage_error(
 
 
 def test_includes_cap_is_the_reading_cap() -> None:
-    from airlint.source.reading import DEFAULT_MAX_BYTES  # noqa: PLC0415
+    from airlint.source.regular_files import DEFAULT_MAX_BYTES  # noqa: PLC0415
 
     assert includes.MAX_INCLUDE_BYTES == DEFAULT_MAX_BYTES
 

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 from airlint.findings import Finding
-from airlint.fixes.engine import splice
+from airlint.fixes.pieces import splice
 from airlint.math.layout import Geometry
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from tests.conftest import FIXTURES
 
 CROSS_CHECK_PREFIXES = ("AL3", "AL4", "AL5")
