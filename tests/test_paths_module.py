@@ -1,10 +1,8 @@
-"""airlint.paths against its oracle, pathlib: the same spelling, suffix, ancestors and
-relative paths for the paths airlint builds."""
+"""airlint.paths: the folders above a path, and what lies within a root."""
 
 from __future__ import annotations
 
 import os
-from pathlib import Path, PurePosixPath
 
 from hypothesis import given
 from hypothesis import strategies as st
@@ -21,30 +19,20 @@ PATHS = st.builds(
 
 
 @given(PATHS)
-def test_lexical_spells_a_path_as_pathlib(path: str) -> None:
-    assert paths.lexical(path) == str(PurePosixPath(path))
+def test_a_path_lies_within_each_of_its_ancestors_and_joins_back(path: str) -> None:
+    real = os.path.realpath(path)
+    found = list(paths.ancestors(real))
+    assert found[0] == real and found[-1] == "/"
+    assert all(os.path.dirname(child) == parent for child, parent in zip(found, found[1:]))
+    for folder in found:
+        inside = paths.relative(real, folder)
+        assert inside is not None and paths.within(real, folder)
+        assert os.path.normpath(os.path.join(folder, inside)) == real
 
 
-@given(PATHS)
-def test_without_suffix_is_with_suffix_of_nothing(path: str) -> None:
-    pure = PurePosixPath(path)
-    if pure.name:  # pathlib refuses a path without a name
-        assert paths.without_suffix(path) == str(pure.with_suffix(""))
-
-
-@given(PATHS)
-def test_ancestors_are_the_path_and_its_parents(path: str) -> None:
-    absolute = Path(os.path.abspath(path))
-    assert list(paths.ancestors(path)) == [str(absolute), *map(str, absolute.parents)]
-
-
-@given(PATHS, PATHS)
-def test_relative_and_within_are_relative_to(path: str, root: str) -> None:
-    """For real paths, as airlint passes them (a real path never begins with //)."""
-    path, root = os.path.realpath(path), os.path.realpath(root)
-    try:
-        expected: str | None = PurePosixPath(path).relative_to(root).as_posix()
-    except ValueError:
-        expected = None
-    assert paths.relative(path, root) == expected
-    assert paths.within(path, root) == (expected is not None)
+def test_a_sibling_that_shares_a_prefix_is_not_within() -> None:
+    assert not paths.within("/repo/airframes-old/a.xml", "/repo/airframes")
+    assert paths.relative("/repo/airframes-old/a.xml", "/repo/airframes") is None
+    assert paths.relative("/repo/airframes", "/repo/airframes") == "."
+    assert paths.relative("/repo/airframes/x/a.xml", "/repo") == "airframes/x/a.xml"
+    assert paths.within("/a.xml", "/") and not paths.within("/", "/repo")

@@ -7,11 +7,12 @@ import os
 import sys
 from collections.abc import Generator, Iterable, Iterator, Sequence
 from dataclasses import dataclass, replace
+from pathlib import Path
 from typing import Callable, TypeVar
 
 from airlint.errors import UsageError
 from airlint.math.layout import Geometry
-from airlint.paths import lexical, repository, within, without_suffix, work_tree
+from airlint.paths import repository, within, work_tree
 from airlint.rules.base import LintOptions, load_all
 from airlint.rules.linting import FileReport, lint_bytes
 from airlint.rules.suppressions import apply as apply_suppressions
@@ -128,7 +129,7 @@ def _walk_xml(root: str, errors: list[str], ignores: bool = False) -> Iterator[s
     """
     seen: set[tuple[int, int]] = set()
     inside = os.path.realpath(root)
-    stack = [lexical(root)]
+    stack = [str(Path(root))]
     while stack:
         folder = stack.pop()
         try:
@@ -164,7 +165,7 @@ def _walk_xml(root: str, errors: list[str], ignores: bool = False) -> Iterator[s
                 continue
             path = os.path.join(folder, name)
             if name.endswith(".xml") and (name not in linked or _leads_inside(path, inside)):
-                yield lexical(path)
+                yield str(Path(path))
         below = sorted(
             d for d in dirs if d not in linked or _leads_inside(os.path.join(folder, d), inside)
         )
@@ -185,7 +186,7 @@ def sidecar_for(path: str) -> str | None:
     to anything: :func:`declared_geometry` then reads it only inside the repository)."""
     if path == "-":
         return None
-    candidate = without_suffix(path) + SIDECAR_SUFFIX
+    candidate = str(Path(path).with_suffix("")) + SIDECAR_SUFFIX
     return candidate if os.path.lexists(candidate) else None
 
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import os
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 from airlint.analysis.coaxial import weaker_groups, weaker_rotors
@@ -11,7 +11,6 @@ from airlint.analysis.tables import AXES, yaw_subset
 from airlint.findings import Severity
 from airlint.math.conventions import ENTRY_TOLERANCE
 from airlint.model.mixing import ARRAY_NAMES
-from airlint.paths import lexical
 from airlint.rules.base import Context, FixAvailability, Rule
 
 if TYPE_CHECKING:
@@ -102,7 +101,7 @@ def coaxial_message(rotors: ImpliedRotors, path: str) -> str:
         factor = f"`thrust = {ratio}` for {'it' if len(weak) == 1 else 'them'}"
     else:
         factor = "their `thrust` factors"
-    name = os.path.basename(lexical(path))
+    name = Path(path).name
     where = f"{name[:-4]}.geometry.toml" if name.endswith(".xml") else "a geometry file"
     return f"{message}; declare {factor} in {where} to have the table checked exactly"
 
