@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import re
+
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from airlint.findings import Finding, Severity
-from airlint.fixes.engine import FixOptions, fix_bytes
+from airlint.fixes.engine import FixOptions, fix_bytes, splice
 from airlint.model.era import old_era_marker
 from airlint.rules.engine import lint_bytes
 from tests.conftest import FIXTURES
@@ -114,3 +118,104 @@ def test_a_block_with_a_suppressed_macro_is_left_whole() -> None:
     assert len(visible) == 4 and not any(f.code == "AL900" for f in outcome.report.findings)
     whole = fix_bytes(BLOCK.read_bytes(), "x.xml")  # the same block unsuppressed: all four
     assert whole.data.count(b"motor_mixing.commands[SERVO_") == 0
+
+
+# The wiring rules read SERVO_<NAME> as AL305's fix writes it ---------------------------------
+
+WIRING_CODES = ("AL301", "AL302", "AL304", "AL308", "AL404", "AL501")
+PLUS_NAMES = ("FRONT", "RIGHT", "BACK", "LEFT")
+X_NAMES = ("FL", "FR", "BR", "BL")
+NPS_NAMES = ("nw_motor", "ne_motor", "se_motor", "sw_motor")
+
+
+def _macro_airframe(
+    names: tuple[str, ...], numbers: list[int], table: str, order: list[int], nps: list[int] | None
+) -> bytes:
+    """Four servos wired by their removed SERVO_<NAME> macros, in the laws' ``order``."""
+    servos = "\n".join(
+        f'    <servo name="{name}" no="{number}" min="1000" neutral="1100" max="1900"/>'
+        for name, number in zip(names, numbers)
+    )
+    laws = "\n".join(
+        f'    <set servo="{names[k]}" value="motor_mixing.commands[SERVO_{names[k]}]"/>'
+        for k in order
+    )
+    simulator = (
+        ""
+        if nps is None
+        else '  <section name="SIMULATOR" prefix="NPS_">\n    <define name="ACTUATOR_NAMES" '
+        f'value="{", ".join(NPS_NAMES[k] for k in nps)}" type="string[]"/>\n  </section>\n'
+    )
+    return (
+        '<airframe name="legacy">\n  <firmware name="rotorcraft">\n'
+        '    <target name="nps" board="pc"/>\n    <module name="motor_mixing"/>\n'
+        f'  </firmware>\n  <servos driver="Pwm">\n{servos}\n  </servos>\n'
+        f'  <section name="MIXING" prefix="MOTOR_MIXING_">\n    {table}\n  </section>\n'
+        '  <command_laws>\n    <call fun="motor_mixing_run(autopilot_get_motors_on(),FALSE,values)"/>\n'
+        f"{laws}\n  </command_laws>\n{simulator}</airframe>\n"
+    ).encode()
+
+
+TABLES = (
+    '<define name="TYPE" value="QUAD_X"/>',
+    '<define name="TYPE" value="QUAD_PLUS"/>',
+    '<define name="NB_MOTOR" value="4"/><define name="SCALE" value="256"/>'
+    '<define name="ROLL_COEF" value="{ 256, -256, -256, 256 }"/>'
+    '<define name="PITCH_COEF" value="{ 256, 256, -256, -256 }"/>'
+    '<define name="YAW_COEF" value="{ -256, 256, -256, 256 }"/>'
+    '<define name="THRUST_COEF" value="{ 256, 256, 256, 256 }"/>',
+)
+
+
+def _wiring(data: bytes) -> list[tuple[str, int, Severity, str]]:
+    """The wiring findings, without their columns; an index is said as its number."""
+    numbers = dict(re.findall(rb'name="(\w+)" no="(\d+)"', data))
+    found = []
+    for f in lint_bytes(data, "legacy.xml").findings:
+        if f.code in WIRING_CODES:
+            message = re.sub(
+                r"commands\[SERVO_(\w+)\]",
+                lambda m: f"commands[{numbers[m.group(1).encode()].decode()}]",
+                f.message,
+            )
+            found.append((f.code, f.line, f.severity, message))
+    return sorted(found)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    names=st.sampled_from((PLUS_NAMES, X_NAMES)),
+    numbers=st.lists(st.integers(0, 4), min_size=4, max_size=4),
+    table=st.sampled_from(TABLES),
+    order=st.permutations(range(4)),
+    nps=st.none() | st.permutations(range(4)),
+)
+def test_wiring_rules_read_removed_macros_as_the_fix_writes_them(
+    names: tuple[str, ...],
+    numbers: list[int],
+    table: str,
+    order: list[int],
+    nps: list[int] | None,
+) -> None:
+    """Checking the macros, and checking the numbers AL305's fix writes for them, give the same
+    wiring findings (AL302, AL304, AL308, AL501 ...), at the same lines and severities."""
+    data = _macro_airframe(names, numbers, table, [int(k) for k in order], nps)
+    fixes = [f.fix for f in lint_bytes(data, "legacy.xml").findings if f.code == "AL305"]
+    edits = sorted(
+        {e for fix in fixes if fix is not None for e in fix.edits}, key=lambda e: e.start
+    )
+    assert len(edits) == 4  # every macro is a declared servo's, with a number
+    fixed = splice(data, edits)
+    assert b"SERVO_" not in fixed.split(b"<command_laws>")[1]
+    assert _wiring(data) == _wiring(fixed)
+
+
+def test_plus_names_against_an_x_table_are_reported_through_the_macros() -> None:
+    """The case that was silent: a + frame's servo set wired by its channel numbers against
+    QUAD_X (BACK no=1 is QUAD_X's front-right motor)."""
+    name = "AL304_legacy_servo_macros_fail.xml"
+    found = [f for f in lint(name) if f.code == "AL304"]
+    assert [f.line for f in found] == [line_of(name, '"BACK"', 2), line_of(name, '"RIGHT"', 2)]
+    assert (
+        "driven by motor 1, which QUAD_X (MOTOR_FRONT_RIGHT) places front-right" in found[0].message
+    )

@@ -127,8 +127,8 @@ def explain_table(
     explanation = Explanation(f"section {section.name or '?'} (prefix {section.prefix})")
     preset = PRESETS[table.preset_name] if table.preset_name else None
     wiring = Wiring(airframe, geometry)
-    servos = wiring.servos_by_motor(table, legacy=True)  # SERVO_<NAME> read as check reads it
-    resolved = wiring.resolved_motor_references(table, legacy=True)
+    servos = wiring.servos_by_motor(table)  # the rules' reading, SERVO_<NAME> included
+    resolved = wiring.resolved_motor_references(table)
     laws = [reference.law.element for _, reference in resolved]
     spans = [(element.start, element.outer_end) for element in (*laws, section.element)]
     explanation.findings = [f for f in findings if any(a <= f.start < b for a, b in spans)]

@@ -90,19 +90,19 @@ class Wiring:
     def actuator_references(self) -> list[Reference]:
         return [r for r in self.references if r.array == "actuators_pprz"]
 
-    def motor_index(
-        self, reference: Reference, table: MixingTable | None = None, legacy: bool = False
-    ) -> int | None:
+    def motor_index(self, reference: Reference, table: MixingTable | None = None) -> int | None:
         """The motor a ``commands[...]`` index selects, when it can be told: a number, a
-        ``SERVO_<NAME>_IDX``/``_DRIVER_NO`` macro, or a motor macro of ``table``'s preset (by
-        default :attr:`table`'s); with ``legacy``, also a removed ``SERVO_<NAME>`` macro, as
-        the servo's channel number it stood for (:func:`legacy_servo_index`)."""
+        ``SERVO_<NAME>_IDX``/``_DRIVER_NO`` macro, a motor macro of ``table``'s preset (by
+        default :attr:`table`'s), or a ``SERVO_<NAME>`` macro removed in Paparazzi #3206 (AL305
+        reports it), as the servo's channel number it stood for (:func:`legacy_servo_index`):
+        every rule and ``show`` read the wiring the file meant, which is also what AL305's fix
+        writes."""
         text = reference.index.strip()
         preset = self.preset if table is None else _preset(table)
         if preset is not None and text in preset.motor_macros:
             return preset.motor_macros.index(text)
         number = self._number(text)
-        if number is None and legacy:
+        if number is None:
             number = legacy_servo_index(self.airframe, text)
         return number
 
@@ -142,26 +142,24 @@ class Wiring:
         return list(driven.get(index, ()))
 
     def resolved_motor_references(
-        self, table: MixingTable | None = None, legacy: bool = False
+        self, table: MixingTable | None = None
     ) -> list[tuple[int, Reference]]:
         """The references to ``table``'s motor commands (:meth:`motor_references`) whose index
-        resolves (``legacy``: as in :meth:`motor_index`), each with its motor index, in the
-        order of the command laws."""
+        resolves (:meth:`motor_index`), each with its motor index, in the order of the command
+        laws."""
         resolved = []
         for reference in self.motor_references(table):
-            index = self.motor_index(reference, table, legacy)
+            index = self.motor_index(reference, table)
             if index is not None:
                 resolved.append((index, reference))
         return resolved
 
-    def servos_by_motor(
-        self, table: MixingTable | None = None, legacy: bool = False
-    ) -> dict[int, list[str]]:
+    def servos_by_motor(self, table: MixingTable | None = None) -> dict[int, list[str]]:
         """The servos each resolved motor index of ``table`` (by default :attr:`table`) drives,
-        by index, in the order of the command laws (unresolved indices are left out;
-        ``legacy``: as in :meth:`motor_index`)."""
+        by index, in the order of the command laws (unresolved indices are left out): the one
+        map of servos by motor that the rules and ``show`` share."""
         servos: dict[int, list[str]] = {}
-        for index, reference in self.resolved_motor_references(table, legacy):
+        for index, reference in self.resolved_motor_references(table):
             driven = servos.setdefault(index, [])
             driven.extend(servo for servo in reference.servos if servo not in driven)
         return servos

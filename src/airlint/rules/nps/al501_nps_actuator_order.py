@@ -24,7 +24,9 @@ class NpsActuatorOrder(Rule):
     (section prefix ``NPS_``). Output i is ``motor_mixing.commands[i]``, or INDI's
     ``actuators_pprz[i]`` when ``NPS_NO_MOTOR_MIXING`` is set or motor_mixing_run is never called.
     Its position comes from the preset (``MOTOR_<POS>``) or the table's roll and pitch signs
-    (INDI: G1_ROLL and G1_PITCH), else from the name of the servo it drives. The position of
+    (INDI: G1_ROLL and G1_PITCH), else from the name of the servo it drives (the command laws'
+    indices resolved as the wiring rules resolve them, the removed ``SERVO_<name>`` macro
+    included). The position of
     ``nw_motor``, ``front_motor``, ``FL`` … comes from the name (see
     :mod:`airlint.model.positions`). On a ``+`` table (every row has exactly one non-zero of
     ROLL_COEF and PITCH_COEF) a zero is information: ``back_motor`` fed a row with PITCH_COEF = 0

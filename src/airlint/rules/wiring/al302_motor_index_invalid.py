@@ -12,7 +12,8 @@ class MotorIndexInvalid(Rule):
     """A ``motor_mixing.commands`` index is ≥ NB_MOTOR, or one motor index drives two servos.
 
     What it does: resolves each index (a number, the preset's ``MOTOR_<POS>`` macro,
-    ``SERVO_<name>_IDX`` or ``SERVO_<name>_DRIVER_NO``) and compares it with NB_MOTOR (the
+    ``SERVO_<name>_IDX``, ``SERVO_<name>_DRIVER_NO``, or the removed ``SERVO_<name>`` as the
+    channel number it stood for, which AL305's fix writes) and compares it with NB_MOTOR (the
     preset's motor count with a TYPE). It also reports an index that drives more than one servo.
     Indices that drive no servo are AL308.
 

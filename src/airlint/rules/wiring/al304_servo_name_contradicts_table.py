@@ -24,7 +24,8 @@ class ServoNameContradictsTable(Rule):
     What it does: for each ``<set servo="S" value="motor_mixing.commands[i]"/>`` it reads the
     position from S's name (``FRONT_LEFT``, ``FL``, ``NW``, ``TOP_LEFT``, … see
     :mod:`airlint.model.positions`) and compares it with the signs of motor i's coefficients
-    (the preset's table with a TYPE): a left motor has ROLL_COEF > 0, a right one < 0, a front
+    (the preset's table with a TYPE; an index written as the removed ``SERVO_<name>`` macro is
+    the channel number it stood for, as AL305's fix writes it): a left motor has ROLL_COEF > 0, a right one < 0, a front
     motor PITCH_COEF > 0, a back one < 0. On a ``+`` frame (every row has exactly one non-zero
     of ROLL_COEF and PITCH_COEF) a zero is information: ``BACK`` driven by a row with
     PITCH_COEF = 0 is on the roll axis, not at the back. Diagonal names on a ``+`` frame are not

@@ -179,7 +179,7 @@ def _removed_macro_fix_is_safe(wiring: Wiring, start: int, number: int, name: st
     for other in wiring.motor_references():
         if other is reference:
             continue
-        index = wiring.motor_index(other, legacy=True)
+        index = wiring.motor_index(other)
         if index == number and set(other.servos) != set(reference.servos):
             return False
     return True

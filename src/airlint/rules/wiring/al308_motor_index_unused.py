@@ -12,7 +12,8 @@ class MotorIndexUnused(Rule):
     """A motor index 0…NB_MOTOR-1 drives no servo.
 
     What it does: when every ``motor_mixing.commands`` index of the command laws can be
-    resolved, it lists the indices below NB_MOTOR that none of them uses.
+    resolved (as AL302 resolves them, the removed ``SERVO_<name>`` macro included), it lists
+    the indices below NB_MOTOR that none of them uses.
 
     Why it matters: the mixer computes a command for that motor, but no ESC receives it; often a
     typo that sends another index twice (AL302).
