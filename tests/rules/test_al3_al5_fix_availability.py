@@ -22,6 +22,7 @@ EXPECTED = {
     "AL306": (NEVER, None),
     "AL307": (NEVER, None),
     "AL308": (NEVER, None),
+    "AL309": (NEVER, None),
     "AL401": (SOMETIMES, "unsafe"),
     "AL402": (NEVER, None),
     "AL403": (NEVER, None),

@@ -166,3 +166,12 @@ def test_coaxial_names_out_of_order_are_placed_by_the_servos_levels() -> None:
     assert found[0].message.endswith(
         "the order that fits is nwu, neu, seu, swu, nwl, nel, sel, swl"
     )
+
+
+def test_names_that_follow_a_servo_wired_by_a_removed_macro_are_the_servo_s_defect() -> None:
+    """SERVO_BR stood for 3, QUAD_X's back-left motor, and the NPS names follow the servos: one
+    cause, AL304's, which says that the simulator follows the same wiring; AL501 is silent."""
+    name = "wiring_legacy_servo_macros_nps.xml"
+    found = [f for f in lint(name) if f.code in ("AL304", "AL501")]
+    assert codes_and_lines(found) == [("AL304", line_of(name, '"BR"', 2))]
+    assert "NPS ACTUATOR_NAMES follow the same wiring" in found[0].message

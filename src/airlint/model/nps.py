@@ -75,6 +75,38 @@ def names_in_servo_order(wiring: Wiring, define: Define) -> list[ActuatorName] |
     return names
 
 
+def has_nps_target(airframe: Airframe) -> bool:
+    """A ``<target name="nps">`` (or the older ``sim``) in the firmware, or includes that may
+    bring one."""
+    if airframe.includes:
+        return True
+    return any(
+        (target.get("name") or "").strip() in ("nps", "sim")
+        for element in airframe.firmware_elements
+        for target in element.find_all("target")
+    )
+
+
+def no_motor_mixing(airframes: list[Airframe]) -> bool | None:
+    """Whether ``NPS_NO_MOTOR_MIXING`` is set (an ``NPS_`` define or a firmware configure) in
+    any of ``airframes`` (a file and what its includes bring): NPS then feeds the simulator
+    ``actuators_pprz`` instead of ``motor_mixing.commands``. None when it is defined to a
+    false value (``#ifdef`` and ``#if`` read that differently across eras)."""
+    for airframe in airframes:
+        define = nps_define(airframe, "NO_MOTOR_MIXING")
+        configure = airframe.configures.get("NPS_NO_MOTOR_MIXING")
+        value = (
+            define.value
+            if define is not None
+            else (configure.get("value") or "TRUE")
+            if configure is not None
+            else None
+        )
+        if value is not None:
+            return True if value.strip() in _TRUE else None
+    return False
+
+
 def without_mixing(airframe: Airframe) -> bool:
     """Whether NPS feeds INDI's ``actuators_pprz`` rather than ``motor_mixing.commands``:
     ``NPS_NO_MOTOR_MIXING`` is set, or motor_mixing_run is never called."""

@@ -9,7 +9,13 @@ from airlint.analysis.crosswiring import contradicts
 from airlint.findings import Severity
 from airlint.model.airframe import Airframe
 from airlint.model.indi import IndiTable
-from airlint.model.nps import ActuatorName, actuator_names, nps_define, without_mixing
+from airlint.model.nps import (
+    ActuatorName,
+    actuator_names,
+    has_nps_target,
+    nps_define,
+    without_mixing,
+)
 from airlint.model.positions import Position, name_level
 from airlint.model.wiring import Wiring, parse_int
 from airlint.rules.base import Context, FixAvailability, Rule
@@ -87,7 +93,7 @@ class NpsActuatorOrder(Rule):
         if array == "actuators_pprz" and indi is None:
             return
         names = actuator_names(define)
-        severity = None if _has_nps_target(airframe) else Severity.INFO
+        severity = None if has_nps_target(airframe) else Severity.INFO
         dead = "" if severity is None else " (no nps target compiles this section)"
         expected = _commands_nb(airframe) or wiring.nb_motor
         if array == "motor_mixing" and expected is not None and len(names) < expected:
@@ -353,18 +359,6 @@ def _channel_order(wiring: Wiring, array: str, slots: list[_Slot], order: tuple[
         if found is None or parse_int(found.field("no")) != slots[j].index:
             return False
     return True
-
-
-def _has_nps_target(airframe: Airframe) -> bool:
-    """A ``<target name="nps">`` (or the older ``sim``) in the firmware, or includes that may
-    bring one."""
-    if airframe.includes:
-        return True
-    return any(
-        (target.get("name") or "").strip() in ("nps", "sim")
-        for element in airframe.firmware_elements
-        for target in element.find_all("target")
-    )
 
 
 def _commands_nb(airframe: Airframe) -> int | None:

@@ -13,6 +13,7 @@ MODULES = (
     "al306_servo_range_order",
     "al307_undeclared_servo",
     "al308_motor_index_unused",
+    "al309_output_path_unused",
 )
 """The modules of the family's rules, one per rule, named by its code (imported when the
 family runs)."""

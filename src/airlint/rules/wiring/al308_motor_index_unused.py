@@ -33,6 +33,9 @@ class MotorIndexUnused(Rule):
     When the servos are driven in groups (a test rig; see AL302), the unused indices are part of
     that design and AL302 lists them in its one finding.
 
+    When no command law reads ``motor_mixing.commands`` at all, the whole mixer feeds nothing:
+    that is one cause, AL309, and AL308 stays silent.
+
     The rule is a separate code from AL302 so that its default severity can be a warning.
 
     Fix safety: no automatic fix.
