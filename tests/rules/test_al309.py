@@ -121,3 +121,24 @@ def test_an_include_that_is_not_read_may_set_the_switch() -> None:
         b'  <include href="conf/airframes/missing/nps_common.xml"/>\n  <servos',
     )
     assert _al309(data) == []
+
+
+def test_a_call_that_hands_the_mixer_s_commands_to_a_module_reads_them() -> None:
+    data = _variant(
+        "AL309_mixer_feeds_nothing_fail.xml",
+        b'    <set servo="DIHEDRAL"',
+        b'    <call fun="my_driver_send(motor_mixing.commands)"/>\n    <set servo="DIHEDRAL"',
+    )
+    assert _al309(data) == []
+
+
+def test_servos_on_the_mixer_under_full_indi_are_one_finding_with_or_without_the_call() -> None:
+    """Calling the mixer would not mend sets that read it under full INDI: AL301 leaves the
+    missing call to AL309."""
+    data = _variant(
+        "AL309_indi_feeds_nothing_fail.xml",
+        b'    <call fun="motor_mixing_run(autopilot_get_motors_on(),FALSE,values)"/>\n',
+        b"",
+    )
+    found = [f for f in lint_bytes(data, "variant.xml").findings if f.code in ("AL301", "AL309")]
+    assert [(f.code, f.severity) for f in found] == [("AL309", Severity.ERROR)]

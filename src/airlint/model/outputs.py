@@ -32,13 +32,17 @@ class Outputs:
     """What computes actuator outputs in one airframe, and which command laws read them.
 
     ``simulator`` is what NPS feeds its model (``motor_mixing`` or ``actuators_pprz``), None
-    when the file compiles no simulator or what it feeds cannot be told.
+    when the file compiles no simulator or what it feeds cannot be told. ``mixer_named`` and
+    ``indi_named`` say whether any law besides the run call names the array at all (a call
+    may hand the whole array to a module).
     """
 
     run: Law | None
     mixer_reads: tuple[Reference, ...]
+    mixer_named: bool
     indi: Module | None
     indi_reads: tuple[Reference, ...]
+    indi_named: bool
     simulator: str | None
     simulator_element: Element | None
     mixer_loaded: bool
@@ -53,11 +57,19 @@ def outputs(airframe: Airframe, included: list[Airframe], references: list[Refer
     if target is not None and len(included) >= len(airframe.includes):
         unset = no_motor_mixing([airframe, *included])
         simulator = None if unset is None else "actuators_pprz" if unset else "motor_mixing"
+    run_ids = {id(call) for call in calls}
+    texts = [
+        law.element.get("fun" if law.kind == "call" else "value") or ""
+        for law in airframe.laws
+        if id(law) not in run_ids
+    ]
     return Outputs(
         calls[0] if calls else None,
         tuple(r for r in references if r.array == "motor_mixing"),
+        any("motor_mixing" in text for text in texts),
         full_indi(airframe),
         tuple(r for r in references if r.array == "actuators_pprz"),
+        any("actuators_pprz" in text for text in texts),
         simulator,
         target,
         any(mixing_loaded(a) for a in (airframe, *included)),

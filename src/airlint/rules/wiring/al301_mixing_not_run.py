@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from airlint.findings import Edit, Fix, Severity
 from airlint.model.mixing import RUN_CALL
+from airlint.model.outputs import full_indi
 from airlint.model.wiring import Wiring, mixing_loaded, run_calls
 from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.rules.wiring.shared import line_of, wiring_of
@@ -45,6 +46,9 @@ class MixingNotRun(Rule):
     missing call is reported as a warning with no fix: running the mixer there would drive
     those servos with the table's motor commands. Servos driven in groups are reported once, by
     AL302.
+
+    Sets that read ``motor_mixing.commands`` under full INDI, whose outputs no law reads, are
+    AL309's (the call would not help).
 
     Fix safety: unsafe: a missing call is inserted before the first set, only where the laws are
     a mixer's (its ``motors_on`` argument depends on the Paparazzi version; the motors then get
@@ -115,7 +119,13 @@ def _check_run(context: Context, wiring: Wiring) -> None:
 
 
 def _report_not_called(context: Context, wiring: Wiring, first: Element) -> None:
-    """No call: a fix where the laws are a mixer's, else no fix and at most a warning."""
+    """No call: a fix where the laws are a mixer's, else no fix and at most a warning. Under
+    full INDI with no law naming actuators_pprz, the sets read the wrong path, which running
+    the mixer would not mend: AL309 reports that."""
+    if full_indi(context.airframe) is not None and not any(
+        "actuators_pprz" in (law.value or law.fun or "") for law in context.airframe.laws
+    ):
+        return
     not_a_mixer = wiring.not_a_mixer()
     if not_a_mixer is None:
         call = f'<call fun="{RUN_CALL}"/>'.encode("ascii")

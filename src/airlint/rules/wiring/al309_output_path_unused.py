@@ -28,7 +28,8 @@ class OutputPathUnused(Rule):
     * **Full INDI's outputs drive no servo** (error): the stabilization is full INDI, no law
       reads ``actuators_pprz``, and the servos read the mixer. INDI sets the roll, pitch and
       yaw commands the mixer mixes to the constant 42, so the motors get thrust but no
-      attitude control.
+      attitude control. Whether or not ``motor_mixing_run`` is called: calling it would not
+      help, so AL301 then leaves the missing call to this finding.
     * **The simulator is fed by no path** (warning): the servos read ``actuators_pprz``,
       ``motor_mixing_run`` is never called, and NPS (a ``nps`` target, without
       ``NPS_NO_MOTOR_MIXING``) feeds its model ``motor_mixing.commands``, which nothing
@@ -37,7 +38,8 @@ class OutputPathUnused(Rule):
 
     Motor indices of a mixer that drives some servos but not all are AL308; sets that read
     ``motor_mixing.commands`` without the call are AL301. Files whose includes could not all
-    be read are not judged on what NPS feeds.
+    be read are not judged on what NPS feeds; a path whose array a law names otherwise (a
+    ``<call>`` that hands it to a module) is taken as read.
 
     Why it matters: the controller the aircraft flies is not the one configured, or the
     simulator flies another one than the aircraft.
@@ -80,9 +82,9 @@ class OutputPathUnused(Rule):
             return
         wiring = context.shared(wiring_of)
         paths = outputs(airframe, context.included, wiring.references)
-        if paths.run is not None and not paths.mixer_reads:
+        if paths.run is not None and not paths.mixer_named:
             _mixer_feeds_nothing(context, wiring, paths)
-        elif paths.run is not None and paths.indi is not None and not paths.indi_reads:
+        elif paths.mixer_reads and paths.indi is not None and not paths.indi_named:
             _indi_feeds_nothing(context, paths)
         elif paths.run is None and paths.indi_reads and not paths.mixer_reads:
             _simulator_fed_nothing(context, paths)
