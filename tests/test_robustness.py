@@ -271,6 +271,28 @@ def test_p4_memory_per_byte_of_input_is_a_small_constant(tmp_path: Path) -> None
     assert fix < FIX_BYTES_PER_BYTE * len(data), f"fix: {fix / len(data):.1f}x"
 
 
+@pytest.mark.slow  # two ~50 MB lints in fresh processes: the full suite and CI run it
+def test_p4_a_mixing_section_of_a_million_defines_costs_the_same_per_byte(
+    tmp_path: Path,
+) -> None:
+    """The defines of one mixing section are looked up by name through an index of 8 bytes a
+    define, not an object per define: 50 MB of them stay under the same bounds."""
+    head = b'<airframe name="big">\n<section name="MIXING" prefix="MOTOR_MIXING_">\n'
+    twice = b'<define name="SCALE" value="256"/>\n' * 2  # AL107, a safe fix
+    line = b'<define name="D%07d" value="1"/>\n'
+    count = 50 * MB // len(line % 0)
+    data = b"".join(
+        [head, twice, *(line % at for at in range(count)), b"</section>\n</airframe>\n"]
+    )
+    path = tmp_path / "big.xml"
+    path.write_bytes(data)
+    check = peak_bytes("check", "--isolated", "--no-cache", "--max-file-size", "1G", str(path))
+    fix = peak_bytes("fix", "--isolated", "--max-file-size", "1G", str(path))
+    assert path.read_bytes() == data.replace(twice, twice[: len(twice) // 2])
+    assert check < CHECK_BYTES_PER_BYTE * len(data), f"check: {check / len(data):.1f}x"
+    assert fix < FIX_BYTES_PER_BYTE * len(data), f"fix: {fix / len(data):.1f}x"
+
+
 # --- 5: deep folders ----------------------------------------------------------------------
 
 
@@ -291,6 +313,35 @@ def test_p5_a_folder_nested_1100_deep_is_walked(
         os.unlink(os.path.join(levels[-1], "a.xml"))
         for folder in reversed(levels[1:]):
             os.rmdir(folder)
+
+
+def test_p5_a_folder_deeper_than_the_longest_path_is_said(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Folders of 200-letter names, 25 deep, made one at a time relative to the one above (a
+    path that long cannot be named whole): the walk says which folder it cannot open."""
+    name = "d" * 200
+    fds = [os.open(tmp_path, os.O_RDONLY)]
+    try:
+        for _ in range(25):
+            os.mkdir(name, dir_fd=fds[-1])
+            fds.append(os.open(name, os.O_RDONLY, dir_fd=fds[-1]))
+        handle = os.open("a.xml", os.O_WRONLY | os.O_CREAT, 0o644, dir_fd=fds[-1])
+        os.write(handle, GOOD.read_bytes())
+        os.close(handle)
+        errors: list[str] = []
+        targets = runner.discover([str(tmp_path)], errors)
+        assert targets == [] and len(errors) == 1
+        assert errors[0].endswith("File name too long: the files below it are not checked")
+        assert len(errors[0].split(":")[0]) > os.pathconf(tmp_path, "PC_PATH_MAX")
+        status, _, err = run_cli(capsys, "check", "--isolated", str(tmp_path))
+        assert status == 2 and "the files below it are not checked" in err
+    finally:  # pytest's clean-up cannot name the deepest folders
+        os.unlink("a.xml", dir_fd=fds[-1])
+        for above, fd in zip(reversed(fds[:-1]), reversed(fds[1:])):
+            os.close(fd)
+            os.rmdir(name, dir_fd=above)
+        os.close(fds[0])
 
 
 # --- 6, 9, 10: the result cache -----------------------------------------------------------
