@@ -22,8 +22,8 @@ import time
 import tracemalloc
 from typing import Callable
 
-from airlint.fixes.engine import fix_bytes
-from airlint.rules.engine import lint_bytes
+from airlint.fixes.loop import fix_bytes
+from airlint.rules.linting import lint_bytes
 from airlint.source.scanner import scan
 
 MIXING = b"""<section name="MIXING" prefix="MOTOR_MIXING_">

@@ -7,7 +7,7 @@ import pytest
 from airlint.findings import Severity
 from airlint.math.geometry import PRESETS
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from tests.test_rules import findings_of
 
 CODE = "AL101"

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from airlint.findings import Finding
 from airlint.math.geometry import PRESETS
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from airlint.run.runner import Target, lint_target
 from tests.conftest import FIXTURES, run_cli
 from tests.rules.mixing import QUAD_X, airframe, codes, findings

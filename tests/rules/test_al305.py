@@ -9,9 +9,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from airlint.findings import Finding, Severity
-from airlint.fixes.engine import FixOptions, fix_bytes, splice
+from airlint.fixes.loop import FixOptions, fix_bytes
+from airlint.fixes.pieces import splice
 from airlint.model.era import old_era_marker
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from tests.conftest import FIXTURES
 from tests.rules.crosscheck import apply, codes_and_lines, line_of, lint
 

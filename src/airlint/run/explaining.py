@@ -16,7 +16,7 @@ from airlint.model.mixing import mixing_tables
 from airlint.model.nps import actuator_names, nps_define, without_mixing
 from airlint.model.wiring import Wiring
 from airlint.rules.base import LintOptions
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from airlint.rules.nps.al503_nps_model_mismatch import describe
 from airlint.rules.nps.shared import find_model, read_found
 from airlint.run.runner import Target, load_geometry_spec, read_target, sidecar_for
@@ -105,7 +105,8 @@ def _simulated(
 ) -> tuple[str, tuple[tuple[SimulatedOutput, bool], ...]]:
     """The JSBSim model NPS flies (found as AL503 finds it), and what each output NPS feeds
     reaches in it, with whether that is against the table's row."""
-    model = read_found(find_model(path, airframe, None))
+    lookup = find_model(path, airframe, None)
+    model = read_found(lookup)
     define = nps_define(airframe, "ACTUATOR_NAMES")
     if not isinstance(model, JsbsimModel) or define is None or without_mixing(airframe):
         return "", ()
@@ -118,5 +119,4 @@ def _simulated(
     for output in simulated_outputs(lifting, names):
         signs = wiring.motor_signs(output.index)
         shown.append((output, signs is not None and output.against(signs)))
-    lookup = find_model(path, airframe, None)
     return (lookup.name if lookup is not None else ""), tuple(shown)

@@ -30,7 +30,8 @@ from airlint.source.dtd import (
     load_dtd,
 )
 from airlint.source.dtdprove import Rejection
-from airlint.source.scanner import Document, Element, Problem
+from airlint.source.lossless import Problem
+from airlint.source.scanner import Document, Element
 from airlint.source.xmllight import XmlLightError
 
 MAX_STRUCTURE_PROBLEMS = 5
