@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from airlint.findings import Finding, Severity
-from airlint.rules.engine import lint_bytes
+from airlint.rules.linting import lint_bytes
 from tests.conftest import FIXTURES
 from tests.rules.crosscheck import codes_and_lines, line_of, lint
 
