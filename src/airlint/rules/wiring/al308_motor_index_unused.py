@@ -12,7 +12,8 @@ class MotorIndexUnused(Rule):
     """A motor index 0…NB_MOTOR-1 drives no servo.
 
     What it does: when every ``motor_mixing.commands`` index of the command laws can be
-    resolved, it lists the indices below NB_MOTOR that none of them uses.
+    resolved (as AL302 resolves them, the removed ``SERVO_<name>`` macro included), it lists
+    the indices below NB_MOTOR that none of them uses.
 
     Why it matters: the mixer computes a command for that motor, but no ESC receives it; often a
     typo that sends another index twice (AL302).
@@ -31,6 +32,9 @@ class MotorIndexUnused(Rule):
 
     When the servos are driven in groups (a test rig; see AL302), the unused indices are part of
     that design and AL302 lists them in its one finding.
+
+    When no command law reads ``motor_mixing.commands`` at all, the whole mixer feeds nothing:
+    that is one cause, AL309, and AL308 stays silent.
 
     The rule is a separate code from AL302 so that its default severity can be a warning.
 
