@@ -19,8 +19,9 @@ comes from a rotor turning counter-clockwise seen from above).
 
 from __future__ import annotations
 
+import functools
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -184,10 +185,12 @@ def actuator_effect(model: JsbsimModel, name: str) -> ActuatorEffect | None:
     return ActuatorEffect(name, (force[0], force[1], force[2]), (moment[0], moment[1], moment[2]))
 
 
-def rotors(model: JsbsimModel) -> list[ActuatorEffect] | None:
+@functools.lru_cache(maxsize=64)
+def rotors(model: JsbsimModel) -> tuple[ActuatorEffect, ...] | None:
     """The actuators whose command lifts the model (its rotors), by name; None when some
     reaction cannot be evaluated. Only the properties the model's own components and
-    reactions read are candidates: those NPS can set."""
+    reactions read are candidates: those NPS can set. Computed once per model a process reads
+    (many airframes fly one model)."""
     sources = {name for reaction in model.reactions for name in reaction.properties}
     for component in model.components:
         for node in component.iter("input", "property"):
@@ -203,8 +206,8 @@ def rotors(model: JsbsimModel) -> list[ActuatorEffect] | None:
         effects.append(effect)
     strongest = max((effect.lift for effect in effects), default=0.0)
     if strongest <= 0:
-        return []
-    return [effect for effect in effects if effect.lift >= THRUST_SHARE * strongest]
+        return ()
+    return tuple(effect for effect in effects if effect.lift >= THRUST_SHARE * strongest)
 
 
 AXIS_SHARE = 0.1
@@ -230,7 +233,7 @@ class SimulatedOutput:
         return any(t and m and t != m for t, m in zip(table, self.signs))
 
 
-def simulated_outputs(lifting: list[ActuatorEffect], names: list[str]) -> list[SimulatedOutput]:
+def simulated_outputs(lifting: Sequence[ActuatorEffect], names: list[str]) -> list[SimulatedOutput]:
     """Output ``i`` of ``names`` (the ACTUATOR_NAMES NPS reaches) against the model's rotors."""
     by_name = {effect.name: effect for effect in lifting}
     largest = [max((abs(e.moment[axis]) for e in lifting), default=0.0) for axis in (0, 1)]
