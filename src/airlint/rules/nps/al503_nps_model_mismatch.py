@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from airlint.findings import Severity
 from airlint.model.jsbsim import rotors, simulated_outputs
-from airlint.model.nps import actuator_names, nps_define, without_mixing
+from airlint.model.nps import actuator_names, has_nps_target, nps_define, without_mixing
 from airlint.model.positions import Position
 from airlint.model.wiring import parse_int
 from airlint.rules.base import Context, FixAvailability, Rule
@@ -80,7 +80,7 @@ class NpsModelMismatch(Rule):
             wiring.nb_motor
         )
         reached = names[:reached_count] if reached_count else names
-        severity = None if _has_nps_target(context) else Severity.INFO
+        severity = None if has_nps_target(context.airframe) else Severity.INFO
         dead = "" if severity is None else " (no nps target compiles this section)"
         if model.complete:
             undefined = [name for name in reached if name.text not in model.properties]
@@ -172,14 +172,3 @@ def describe(signs: tuple[int, int, int]) -> str:
 
 def _summary(names: list[str]) -> str:
     return ", ".join(names) if len(names) <= 4 else f"{', '.join(names[:3])}, … {names[-1]}"
-
-
-def _has_nps_target(context: Context) -> bool:
-    airframe = context.airframe
-    if airframe.includes:
-        return True
-    return any(
-        (target.get("name") or "").strip() in ("nps", "sim")
-        for element in airframe.firmware_elements
-        for target in element.find_all("target")
-    )
