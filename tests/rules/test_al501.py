@@ -94,6 +94,21 @@ def test_names_against_indi_actuators() -> None:
     assert "for actuators_pprz" in found[0].message and "(by INDI)" in found[0].message
 
 
+def test_without_no_motor_mixing_nps_reads_the_mixer_and_the_names_are_al309_s() -> None:
+    """NPS feeds ``motor_mixing.commands`` unless NPS_NO_MOTOR_MIXING is set, whether or not
+    motor_mixing_run is called: the same INDI airframe without it flies zeros in the
+    simulator, one AL309 finding, and no order of names is judged against actuators_pprz."""
+    data = (FIXTURES / "nps_order_indi.xml").read_bytes()
+    unset = data.replace(b'<define name="NO_MOTOR_MIXING" value="TRUE"/>', b"")
+    assert unset != data
+    found = lint_bytes(unset, "nps_order_indi.xml").findings
+    codes = [f.code for f in found if f.code in ("AL309", "AL501", "AL503")]
+    assert codes == ["AL309"], codes
+    assert "NPS feeds its model motor_mixing.commands" in next(
+        f.message for f in found if f.code == "AL309"
+    )
+
+
 def test_name_count_differs_from_nb_motor() -> None:
     name = "nps_count.xml"
     found = lint(name)

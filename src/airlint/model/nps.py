@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from airlint.model.airframe import Airframe, Define
 from airlint.model.positions import name_level
-from airlint.model.wiring import Wiring, run_calls
+from airlint.model.wiring import Wiring
 
 NPS_PREFIX = "NPS_"
 PER_ACTUATOR = ("ACTUATOR_THRUSTS", "ACTUATOR_TORQUES")
@@ -109,11 +109,13 @@ def no_motor_mixing(airframes: list[Airframe]) -> bool | None:
 
 def without_mixing(airframe: Airframe) -> bool:
     """Whether NPS feeds INDI's ``actuators_pprz`` rather than ``motor_mixing.commands``:
-    ``NPS_NO_MOTOR_MIXING`` is set, or motor_mixing_run is never called."""
+    ``NPS_NO_MOTOR_MIXING`` is set. Without it NPS reads ``motor_mixing.commands`` whether or
+    not motor_mixing_run is called (nps_autopilot_rotorcraft.c; AL309 reports a simulator fed
+    a mixer that never runs)."""
     define = nps_define(airframe, "NO_MOTOR_MIXING")
     if define is not None:
         return (define.value or "").strip() in _TRUE
     configure = airframe.configures.get("NPS_NO_MOTOR_MIXING")
     if configure is not None:
         return (configure.get("value") or "TRUE").strip() in _TRUE
-    return not run_calls(airframe)
+    return False

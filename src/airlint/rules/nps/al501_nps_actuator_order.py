@@ -28,7 +28,8 @@ class NpsActuatorOrder(Rule):
 
     What it does: the simulator feeds output i to the model's actuator ACTUATOR_NAMES[i]
     (section prefix ``NPS_``). Output i is ``motor_mixing.commands[i]``, or INDI's
-    ``actuators_pprz[i]`` when ``NPS_NO_MOTOR_MIXING`` is set or motor_mixing_run is never called.
+    ``actuators_pprz[i]`` when ``NPS_NO_MOTOR_MIXING`` is set (without it NPS reads the mixer
+    even where motor_mixing_run is never called: AL309's).
     Its position comes from the preset (``MOTOR_<POS>``) or the table's roll and pitch signs
     (INDI: G1_ROLL and G1_PITCH), else from the name of the servo it drives (the command laws'
     indices resolved as the wiring rules resolve them, the removed ``SERVO_<name>`` macro

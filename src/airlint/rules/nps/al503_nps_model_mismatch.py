@@ -6,7 +6,7 @@ from airlint.findings import Severity
 from airlint.model.jsbsim import rotors, simulated_outputs
 from airlint.model.nps import actuator_names, has_nps_target, nps_define, without_mixing
 from airlint.model.positions import Position
-from airlint.model.wiring import parse_int
+from airlint.model.wiring import parse_int, run_calls
 from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.rules.indi.shared import indi_of
 from airlint.rules.nps.shared import lookup_of, model_of
@@ -108,8 +108,8 @@ class NpsModelMismatch(Rule):
             motors, what = sum(indi.is_rotor(i) for i in range(indi.num_act)), "INDI"
             if not motors or max(len(lifting), motors) < 2 * min(len(lifting), motors):
                 return  # an extra lifting actuator may be a tilted pusher: only twice is sure
-        elif wiring.nb_motor is None:
-            return
+        elif wiring.nb_motor is None or not run_calls(context.airframe):
+            return  # a mixer that never runs feeds NPS zeros: AL301's or AL309's
         else:
             motors, what = wiring.nb_motor, "the mixer"
         if len(lifting) != motors:
