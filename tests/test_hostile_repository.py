@@ -486,7 +486,8 @@ def test_a_folder_3000_deep_is_walked_without_a_real_path_per_folder(
     finally:
         monkeypatch.undo()
         _remove_chain(repo)
-    assert status in (0, 1), err
+    # 3000 levels of "d/" outgrow the longest path the system opens: said once, exit 2
+    assert status == 2 and err.count("the files below it are not checked") == 1, err
     assert "link.xml" in out and "a.xml" in out
     assert looked_up == ["./d/link.xml"]
 

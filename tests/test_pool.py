@@ -138,7 +138,21 @@ def test_when_a_second_worker_is_refused_one_does_the_run(
     assert _children() == before
 
 
-def test_ctrl_c_stops_the_workers(monkeypatch: pytest.MonkeyPatch) -> None:
+def _as_a_terminal() -> None:
+    """Ctrl-C's default action, as a terminal's process has it: a shell that starts a job in
+    the background (``.ci/run &``) starts it with SIGINT ignored, which its children inherit."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+def test_ctrl_c_stops_the_workers() -> None:
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        _ctrl_c_stops_the_workers()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _ctrl_c_stops_the_workers() -> None:
     before = _children()
 
     def run(index: int) -> int:
@@ -211,6 +225,7 @@ def _check_in_own_group(folder: Path) -> subprocess.Popen[bytes]:
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
         start_new_session=True,  # its own process group, which its workers join
+        preexec_fn=_as_a_terminal,
     )
     _until((len(_group(process.pid)) >= 3 or process.poll() is not None for _ in iter(int, 1)),
            "no workers")  # fmt: skip
