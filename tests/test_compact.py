@@ -24,7 +24,7 @@ from hypothesis import strategies as st
 from airlint.findings import Edit
 from airlint.fixes import pieces, writer
 from airlint.source import compact, scanner, text
-from airlint.source.elements import ElementTable
+from airlint.source.elements import ElementTable, expected_elements
 from airlint.source.scanner import Element, scan
 from tests.conftest import FIXTURES
 
@@ -62,9 +62,12 @@ STEPS = st.lists(
 )
 
 
-def build(steps: Sequence[tuple[object, ...]]) -> tuple[ElementTable, list[Plain]]:
-    """Run ``steps`` on a table and on plain objects alike; offsets grow by one a step."""
-    table = ElementTable(1000)
+def build(
+    steps: Sequence[tuple[object, ...]], reserved: int = 0
+) -> tuple[ElementTable, list[Plain]]:
+    """Run ``steps`` on a table and on plain objects alike; offsets grow by one a step. The
+    table is made for bytes with ``reserved`` start tags, the room it makes at once."""
+    table = ElementTable(b"<e/>" * reserved + b" " * (1000 + 32 * reserved))
     roots: list[Plain] = []
     open_indices: list[int] = []
     open_plain: list[Plain] = []
@@ -116,10 +119,13 @@ def same(element: Element, plain: Plain) -> None:
     ]
 
 
-@given(STEPS, st.integers(0, 200))
-def test_the_table_reads_as_a_tree_of_objects(steps: list[tuple[object, ...]], leaves: int) -> None:
-    # a root with many leaves first: the columns grow past their first room
-    table, roots = build([("open", "a", False), *[("open", "define", True)] * leaves, *steps])
+@given(STEPS, st.integers(0, 200), st.integers(0, 100))
+def test_the_table_reads_as_a_tree_of_objects(
+    steps: list[tuple[object, ...]], leaves: int, reserved: int
+) -> None:
+    # a root with many leaves first: the columns grow past the room made at first, or not
+    steps = [("open", "a", False), *[("open", "define", True)] * leaves, *steps]
+    table, roots = build(steps, reserved)
     document = scan(b"")
     document.table = table
     assert [root.start for root in document.roots] == [root.start for root in roots]
@@ -278,3 +284,19 @@ def test_utf8_is_validated_by_pieces_as_a_whole(data: bytes) -> None:
         valid = False
     with small_pieces():
         assert text._is_utf8(data) == valid
+
+
+@pytest.mark.parametrize(
+    ("data", "expected"),
+    [
+        (b"", 0),
+        (b'<a><b x="1"/></a>' + b" " * 64, 2),  # end tags are no elements
+        (b"<!-- c --><?pi?><!DOCTYPE a><a/>" + b" " * 96, 1),  # nor comments, PIs, DOCTYPEs
+        (b"<a>" + b"<" * 6400 + b"</a>", 200),  # text full of '<': one per 32 bytes at most
+    ],
+)
+def test_the_room_made_at_first_is_the_start_tags_within_a_bound(
+    data: bytes, expected: int
+) -> None:
+    assert expected_elements(data) == expected
+    assert len(ElementTable(data).starts) == expected

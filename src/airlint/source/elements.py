@@ -8,6 +8,14 @@ from sys import intern
 from airlint.source.compact import offsets
 
 
+def expected_elements(data: bytes) -> int:
+    """The elements ``data`` may hold, so that the columns are made their size once: its
+    start tags (a ``<`` before no ``/``, ``!`` or ``?``), at most one per 32 bytes, so that
+    text full of ``<`` reserves no more than the file's size (beyond it the columns double)."""
+    starts = data.count(b"<") - data.count(b"</") - data.count(b"<!") - data.count(b"<?")
+    return max(0, min(starts, len(data) // 32))
+
+
 class ElementTable:
     """A document's element tree as flat arrays, one item per element in document order.
 
@@ -32,7 +40,8 @@ class ElementTable:
         "starts",
     )  # fmt: skip
 
-    def __init__(self, size: int) -> None:
+    def __init__(self, data: bytes) -> None:
+        size = len(data)
         self.starts = offsets(size)
         self.ends = offsets(size)
         self.close_starts = offsets(size)  # both 0 when the element has no end tag
@@ -45,6 +54,7 @@ class ElementTable:
         self.roots: list[int] = []
         self._ids: dict[str, int] = {}
         self.count = 0  # elements appended; the columns have zeroed room for more until finish
+        self._make_room(expected_elements(data))
 
     def open(self, name: str, start: int, end: int, parent: int, self_closing: bool) -> int:
         """Append an element (a child of ``parent``, or a root when it is -1); its index.
@@ -71,7 +81,9 @@ class ElementTable:
         """Double the room of every column: a few big reallocations, not one per sixteenth
         of growth, which left the allocator's heap fragmented (a fifth of the file's size on
         the second lint of ``fix``)."""
-        more = max(64, len(self.starts))
+        self._make_room(max(64, len(self.starts)))
+
+    def _make_room(self, more: int) -> None:
         for column in self._columns():
             if isinstance(column, array):
                 column.frombytes(bytes(more * column.itemsize))
@@ -104,4 +116,4 @@ class ElementTable:
         return self._ids.get(name, -1)
 
 
-EMPTY_TABLE = ElementTable(0)
+EMPTY_TABLE = ElementTable(b"")

@@ -44,7 +44,7 @@ def fast_build(data: bytes, encoding: str) -> tuple[ElementTable, tuple[int, int
     parser = expat.ParserCreate()
     parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
     parser.ordered_attributes = True  # a list is cheaper to build than a dict; both unread
-    table = ElementTable(len(data))
+    table = ElementTable(data)
     stack: list[int] = []  # the open elements' indices
     open_element, ends, self_closed = table.open, table.ends, table.self_closing
     start_match = _START_TAG_RE.match

@@ -179,7 +179,7 @@ class Document(Source):
         if built is not None:
             self.table, self.doctype_span = built
         else:
-            self.table = ElementTable(len(data))
+            self.table = ElementTable(data)
             self._tokens = Tokens(len(data))
             builder = LosslessBuilder(data, self.encoding, self._tokens, self.table)
             builder.run()

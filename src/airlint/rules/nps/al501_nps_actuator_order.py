@@ -17,7 +17,7 @@ from airlint.model.nps import (
     without_mixing,
 )
 from airlint.model.positions import Position, name_level
-from airlint.model.wiring import Wiring, parse_int
+from airlint.model.wiring import Wiring, parse_int, run_calls
 from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.rules.indi.shared import indi_of
 from airlint.rules.wiring.shared import crosswiring_of, wiring_of
@@ -93,6 +93,8 @@ class NpsActuatorOrder(Rule):
         array = "actuators_pprz" if without_mixing(airframe) else "motor_mixing"
         if array == "actuators_pprz" and indi is None:
             return
+        if array == "motor_mixing" and not run_calls(airframe):
+            return  # a mixer that never runs feeds NPS zeros, in no order: AL301's or AL309's
         names = actuator_names(define)
         severity = None if has_nps_target(airframe) else Severity.INFO
         dead = "" if severity is None else " (no nps target compiles this section)"
