@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -70,3 +72,22 @@ def pytest_addoption(parser: pytest.Parser) -> None:
         action="store_true",
         help="rewrite tests/snapshots from the current output instead of comparing with it",
     )
+
+
+def imported_modules(airframe: Path, *options: str) -> tuple[str, set[str]]:
+    """The standard output of ``airlint check OPTIONS AIRFRAME`` in a fresh interpreter, and the
+    modules it imported (``-X importtime``)."""
+    command = [
+        sys.executable,
+        "-X",
+        "importtime",
+        "-m",
+        "airlint",
+        "check",
+        *options,
+        str(airframe),
+    ]
+    completed = subprocess.run(command, capture_output=True, text=True, cwd=ROOT, check=False)
+    return completed.stdout, {
+        line.rsplit("|", 1)[-1].strip() for line in completed.stderr.splitlines()
+    }

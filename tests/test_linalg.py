@@ -6,9 +6,6 @@ from __future__ import annotations
 
 import itertools
 import math
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,7 +13,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from airlint.math.mixmath import HOVER_MIN_SHARE, _nnls, hover_feasible, rank_and_condition
-from tests.conftest import FIXTURES, ROOT
+from tests.conftest import FIXTURES, imported_modules
 
 PROPERTY = settings(max_examples=150, deadline=None)
 ENTRY = st.integers(-(10**6), 10**6).map(lambda v: v / 1e5)
@@ -106,29 +103,14 @@ def test_hover_feasible_against_the_oracle(n: int, data: st.DataObject) -> None:
     assert hover_feasible(x, y, spin, km=km) == (residual < 1e-7)
 
 
-def _imported(airframe: Path, *options: str) -> tuple[str, set[str]]:
-    command = [
-        sys.executable,
-        "-X",
-        "importtime",
-        "-m",
-        "airlint",
-        "check",
-        *options,
-        str(airframe),
-    ]
-    completed = subprocess.run(command, capture_output=True, text=True, cwd=ROOT, check=False)
-    return completed.stdout, {
-        line.rsplit("|", 1)[-1].strip() for line in completed.stderr.splitlines()
-    }
-
-
 def test_numpy_is_loaded_only_to_analyse_a_table() -> None:
-    out, imported = _imported(FIXTURES / "AL202_thrust_coupling_fail.xml")
+    out, imported = imported_modules(FIXTURES / "AL202_thrust_coupling_fail.xml")
     assert "AL202" in out  # the table was read back
     assert {"numpy", "airlint.math.mixmath"} <= imported
-    out, imported = _imported(FIXTURES / "AL001_xml_not_well_formed_pass.xml")
+    out, imported = imported_modules(FIXTURES / "AL001_xml_not_well_formed_pass.xml")
     assert "airlint.model.mixing" in imported  # checked, and found no table
     assert not {"numpy", "airlint.math.mixmath"} & imported
-    _, imported = _imported(FIXTURES / "AL001_xml_not_well_formed_pass.xml", "--format", "sarif")
+    _, imported = imported_modules(
+        FIXTURES / "AL001_xml_not_well_formed_pass.xml", "--format", "sarif"
+    )
     assert not {"numpy", "airlint.math.mixmath"} & imported

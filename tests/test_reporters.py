@@ -5,8 +5,6 @@ from __future__ import annotations
 import json
 import os
 import re
-import subprocess
-import sys
 from pathlib import Path
 from typing import Any
 from xml.etree import ElementTree
@@ -23,7 +21,7 @@ from airlint.rules.linting import FileReport
 from airlint.run import runner
 from airlint.run.runner import with_progress
 from airlint.source.scanner import scan
-from tests.conftest import FIXTURES, ROOT, SHARED, run_cli
+from tests.conftest import FIXTURES, ROOT, SHARED, imported_modules, run_cli
 
 STABLE = "AL0,AL1,AL2,AL9"  # the families these tests are about; others may add findings
 PROBLEMS = FIXTURES / "eco_problems.xml"  # two warnings (AL107, AL202)
@@ -422,17 +420,7 @@ def test_progress_only_on_a_terminal(capsys: pytest.CaptureFixture[str]) -> None
 
 
 def test_plain_check_does_not_import_rich() -> None:
-    command = [
-        sys.executable,
-        "-X",
-        "importtime",
-        "-m",
-        "airlint",
-        "check",
-        str(FIXTURES / "eco_not_wellformed.xml"),
-    ]
-    completed = subprocess.run(command, capture_output=True, text=True, cwd=ROOT, check=False)
-    imported = {line.rsplit("|", 1)[-1].strip() for line in completed.stderr.splitlines()}
+    _, imported = imported_modules(FIXTURES / "eco_not_wellformed.xml")
     assert "airlint.cli" in imported
     assert not {"rich", "numpy"} & imported
 
