@@ -557,3 +557,23 @@ def test_a_bare_word_in_a_config_file_is_told_to_be_quoted(
     assert err.rstrip().endswith('; a string needs quotes in TOML, e.g. format = "json"')
     config.write_text('format = "json"\n')
     assert run_cli(capsys, "check", "--config", str(config), str(AIRFRAME))[0] in (0, 1)
+
+
+@pytest.mark.parametrize(("given", "kept"), [(None, "1"), ("3", "3")])
+def test_the_command_runs_openblas_on_one_thread_unless_told(given: str | None, kept: str) -> None:
+    """The mixing math's matrices are tiny: OpenBLAS's thread per core would cost each process
+    some 0.1 s of CPU at numpy's import. A value the user set is left alone."""
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    if given is not None:
+        env["OPENBLAS_NUM_THREADS"] = given
+    code = (
+        "import os, sys\n"
+        "from airlint import cli\n"
+        "sys.argv = ['airlint', '--version']\n"
+        "try:\n    cli.run()\n"
+        "except SystemExit:\n    print(os.environ['OPENBLAS_NUM_THREADS'], file=sys.stderr)\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+    )
+    assert done.stderr.strip().splitlines()[-1] == kept

@@ -193,10 +193,15 @@ def run() -> NoReturn:
     """The ``airlint`` command (console script and ``python -m airlint``): :func:`main`, then
     exit with its status.
 
-    The standard streams are flushed first, so that an output that cannot be written (a full
+    OpenBLAS runs one thread unless ``OPENBLAS_NUM_THREADS`` says otherwise. The standard
+    streams are flushed first, so that an output that cannot be written (a full
     disk, ``/dev/full``) is one line and exit 2 rather than a traceback at shutdown; a reader
     of a pipe that went away is reported as Python does.
     """
+    # The mixing math multiplies matrices of at most a few dozen rows, which one thread does
+    # in microseconds; numpy's OpenBLAS would start a thread per core on import (some 0.1 s of
+    # CPU in every process, workers included). A value the user set is kept.
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     if sys.stdout is None:  # started with standard output closed (`>&-`)
         _say("airlint: error: standard output is closed; nothing can be reported")
         sys.exit(2)

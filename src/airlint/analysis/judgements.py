@@ -11,6 +11,7 @@ hover judged.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import TYPE_CHECKING, Protocol
 
 from airlint.analysis import readback as fitting
@@ -210,7 +211,8 @@ def judge_miscounted(subject: Subject) -> list[CountJudgement]:
 
 def _judge(judgement: TableJudgement) -> None:
     columns = judgement.columns
-    readback = fitting.read_back(columns.values, columns.scale)
+    key = tuple(tuple(column) for column in columns.values)
+    readback = _read_back(key, columns.scale)
     judgement.readback = readback
     if readback.rank < 3 or not columns.scale_known:
         return  # a bad SCALE (AL110): the shape is judged, the gains are not
@@ -218,4 +220,35 @@ def _judge(judgement: TableJudgement) -> None:
         if len(judgement.declared.rotors) == columns.count:
             judgement.comparison = fitting.Comparison(columns, judgement.declared)
         return
-    judgement.implied = judge_implied(columns.values, columns.scale, readback)
+    judgement.implied = _implied(key, columns.scale)
+
+
+TABLES_KEPT = 256
+"""How many distinct tables' judgements a process keeps. A fleet's airframes share a few tables
+(the corpus's 205 are 42 distinct ones): each is read back and judged once, not once per file."""
+
+
+@lru_cache(maxsize=TABLES_KEPT)
+def _read_back(values: tuple[tuple[int, ...], ...], scale: int) -> Readback:
+    """:func:`fitting.read_back` of a table, its arrays made read-only: it is shared."""
+    readback = fitting.read_back(values, scale)
+    _freeze(readback)
+    return readback
+
+
+@lru_cache(maxsize=TABLES_KEPT)
+def _implied(values: tuple[tuple[int, ...], ...], scale: int) -> Implied:
+    """:func:`judge_implied` of a full-rank table, its arrays made read-only: it is shared."""
+    implied = judge_implied([list(column) for column in values], scale, _read_back(values, scale))
+    _freeze(implied.readback, implied.best)
+    return implied
+
+
+def _freeze(readback: Readback, *fits: Fit | None) -> None:
+    """Make the arrays of ``readback`` and of ``fits`` read-only."""
+    arrays = [readback.positions]
+    for fit in (*readback.fits, *fits):
+        if fit is not None:
+            arrays += [fit.expected, fit.errors]
+    for array in arrays:
+        array.setflags(write=False)

@@ -4,6 +4,7 @@ into the motor servos, the trims converted, and the references to its defines re
 from __future__ import annotations
 
 import re
+from bisect import bisect_right
 
 from airlint.findings import Edit
 from airlint.fixers.style import factor_text, remove_define, rename_name
@@ -17,6 +18,7 @@ from airlint.fixers.supervision.state import (
 )
 from airlint.model.airframe import MIXING_PREFIX, Define, Servo
 from airlint.source.edits import replace_value
+from airlint.source.scanner import Document, Element
 
 TRIMS = {"TRIM_A": "TRIM_ROLL", "TRIM_E": "TRIM_PITCH", "TRIM_R": "TRIM_YAW"}
 MOVED = (("MIN_MOTOR", "neutral"), ("MAX_MOTOR", "max"), ("STOP_MOTOR", "min"))
@@ -147,20 +149,42 @@ def comment_out(migration: Migration, define: Define, what: str) -> Edit:
     return Edit(element.start, element.outer_end, text + original + b" -->")
 
 
+def _start_tags_holding(document: Document, text: bytes) -> list[Element]:
+    """The elements of the root whose start tag holds ``text``, in document order: found from
+    where ``text`` is, not by reading every element's attributes."""
+    root, data, table = document.root, document.data, document.table
+    if root is None:
+        return []
+    indices: dict[int, None] = {}
+    at = data.find(text, root.start)
+    while at >= 0:
+        index = bisect_right(table.starts, at) - 1
+        if root.index <= index < table.after[root.index] and at < table.ends[index]:
+            indices[index] = None
+        at = data.find(text, at + len(text))
+    return [Element(document, index) for index in indices]
+
+
 def rewrite_references(migration: Migration) -> None:
     """``SUPERVISION_X`` in attribute values becomes ``MOTOR_MIXING_X`` where this section
     alone defines X; references to the defines moved into the servos are listed."""
     own = {d.name: d for d in migration.section.defines}
-    elsewhere = {
-        s.prefix + d.name
-        for s in migration.airframe.sections
-        if s is not migration.section
-        for d in s.defines
-    }
-    root, data = migration.document.root, migration.document.data
+    others = [s for s in migration.airframe.sections if s is not migration.section]
+    elsewhere: dict[str, bool] = {}
+
+    def defined_elsewhere(full: str) -> bool:
+        """Whether another section defines ``full`` (its prefix and a define's name)."""
+        if full not in elsewhere:
+            elsewhere[full] = any(
+                full.startswith(s.prefix) and s.lookup(full[len(s.prefix) :]) is not None
+                for s in others
+            )
+        return elsewhere[full]
+
+    document, data = migration.document, migration.document.data
     stale: dict[str, None] = {}
     count = 0
-    for element in root.iter() if root is not None else ():
+    for element in _start_tags_holding(document, b"SUPERVISION_"):
         if element.start in migration.gone or element == migration.section.element:
             continue
         for attribute in element.attributes:
@@ -168,7 +192,7 @@ def rewrite_references(migration: Migration) -> None:
             for match in _SUPERVISION_NAME_RE.finditer(raw):
                 name = match.group(1).decode("ascii")
                 define = own.get(name)
-                if define is None or f"SUPERVISION_{name}" in elsewhere:
+                if define is None or defined_elsewhere(f"SUPERVISION_{name}"):
                     continue
                 if define.element.start in migration.gone:
                     stale[f"SUPERVISION_{name}"] = None
