@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -36,3 +38,50 @@ def test_a_sibling_that_shares_a_prefix_is_not_within() -> None:
     assert paths.relative("/repo/airframes", "/repo/airframes") == "."
     assert paths.relative("/repo/airframes/x/a.xml", "/repo") == "airframes/x/a.xml"
     assert paths.within("/a.xml", "/") and not paths.within("/", "/repo")
+
+
+def _tree(root: str) -> None:
+    """Folders and files with symlinks among them: to a folder, to a file, up, and dangling."""
+    for folder in ("a/b", "c"):
+        os.makedirs(os.path.join(root, folder), exist_ok=True)
+    for file in ("a/b/f.xml", "c/g.xml"):
+        with open(os.path.join(root, file), "w", encoding="utf-8") as handle:
+            handle.write("<airframe/>")
+    for link, target in (("a/up", ".."), ("a/to_c", "../c"), ("c/f.xml", "../a/b/f.xml")):
+        if not os.path.lexists(os.path.join(root, link)):
+            os.symlink(target, os.path.join(root, link))
+    if not os.path.lexists(os.path.join(root, "c/gone")):
+        os.symlink("nowhere", os.path.join(root, "c/gone"))
+
+
+NAMES = st.sampled_from(["a", "b", "c", "up", "to_c", "f.xml", "g.xml", "gone", ".", "..", ""])
+
+
+@given(st.lists(NAMES, max_size=6), st.booleans())
+def test_real_is_what_realpath_says(
+    tmp_path_factory: pytest.TempPathFactory, parts: list[str], relative: bool
+) -> None:
+    root = os.path.realpath(tmp_path_factory.getbasetemp() / "real-tree")
+    _tree(root)
+    path = os.path.join(root, *parts) if parts else root
+    here = os.getcwd()
+    try:
+        if relative:
+            os.chdir(root)
+            path = os.path.relpath(path, root)
+        assert paths.real(path) == os.path.realpath(path)
+        assert paths.real(path) == os.path.realpath(path)  # from the folders kept
+    finally:
+        os.chdir(here)
+
+
+def test_a_folder_swapped_for_a_symlink_is_seen_in_the_next_run(tmp_path: Path) -> None:
+    (tmp_path / "kept").mkdir()
+    (tmp_path / "elsewhere").mkdir()
+    paths.forget_folders()
+    path = str(tmp_path / "kept" / "f.xml")
+    assert paths.real(path) == path
+    (tmp_path / "kept").rmdir()
+    (tmp_path / "kept").symlink_to(tmp_path / "elsewhere")
+    paths.forget_folders()
+    assert paths.real(path) == str(tmp_path / "elsewhere" / "f.xml")

@@ -6,9 +6,30 @@ such); :mod:`pathlib` does what :mod:`os.path` does not.
 
 from __future__ import annotations
 
+import functools
 import os
 from collections.abc import Iterator
 from pathlib import Path, PurePosixPath
+
+
+def real(path: str) -> str:
+    """``os.path.realpath(path)``, its folder resolved once per run (:func:`forget_folders`):
+    a run names hundreds of files in a few folders, and resolving each folder anew costs a
+    system call per component. The file itself is still looked at: a symlink is followed."""
+    folder, name = os.path.split(path)
+    if name in ("", os.curdir, os.pardir) or os.path.islink(path):
+        return os.path.realpath(path)
+    return os.path.join(_real_folder(os.path.join(os.getcwd(), folder)), name)
+
+
+@functools.lru_cache(maxsize=1024)
+def _real_folder(folder: str) -> str:
+    return os.path.realpath(folder)
+
+
+def forget_folders() -> None:
+    """Resolve folders afresh from now on (a run starts: its tree may have changed)."""
+    _real_folder.cache_clear()
 
 
 def ancestors(path: str) -> Iterator[str]:

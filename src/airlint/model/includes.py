@@ -17,7 +17,7 @@ import stat
 from dataclasses import dataclass, field, replace
 
 from airlint.model.airframe import Airframe, build
-from airlint.paths import ancestors, within
+from airlint.paths import ancestors, real, within
 from airlint.source.regular_files import read_regular
 from airlint.source.scanner import Element, scan
 
@@ -74,7 +74,7 @@ def locate_home(airframe: str | None, configured: str | None) -> Home | None:
         return Home(os.path.realpath(environment), "given by PAPARAZZI_HOME")
     if not airframe or airframe == "-":
         return None
-    return _nearest_tree(os.path.dirname(os.path.realpath(airframe)))
+    return _nearest_tree(os.path.dirname(real(airframe)))
 
 
 @functools.lru_cache(maxsize=1024)

@@ -108,7 +108,16 @@ class IndiTable:
 
 
 def indi_table(airframe: Airframe) -> IndiTable | None:
-    """The INDI arrays of the airframe, or None when it defines no G1 row."""
+    """The INDI arrays of the airframe, or None when it defines no G1 row.
+
+    Read once per airframe: the INDI rules, AL306 and the outputs all ask."""
+    if "_indi_table" not in airframe.__dict__:
+        airframe.__dict__["_indi_table"] = _read_indi_table(airframe)
+    table: IndiTable | None = airframe.__dict__["_indi_table"]
+    return table
+
+
+def _read_indi_table(airframe: Airframe) -> IndiTable | None:
     arrays: dict[str, IndiArray] = {}
     for section in airframe.sections_with_prefix(INDI_PREFIX):
         for name in PER_ACTUATOR:

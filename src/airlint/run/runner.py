@@ -12,7 +12,8 @@ from typing import Callable, TypeVar
 
 from airlint.errors import UsageError
 from airlint.math.layout import Geometry
-from airlint.paths import repository, within, work_tree
+from airlint.paths import forget_folders, repository, within, work_tree
+from airlint.paths import real as real_path
 from airlint.rules.base import LintOptions, load_all
 from airlint.rules.linting import FileReport, lint_bytes
 from airlint.rules.suppressions import apply as apply_suppressions
@@ -48,6 +49,7 @@ def discover(paths: list[str], errors: list[str], ignores: bool = True) -> list[
     (``.gitignore``, in a git work tree) are skipped unless ``ignores`` is False; a file or
     folder named on the command line is always used.
     """
+    forget_folders()  # a new run: the tree may have changed since the last one
     targets: list[Target] = []
     for path in paths:
         if path == "-":
@@ -81,7 +83,7 @@ def _outside(path: str) -> tuple[str, str] | None:
     symlink on its way (the path itself or a folder above it) takes it out of that
     repository; None when it stays in. So ``ln -s /proc/self/environ e.xml``, or a folder
     ``conf/airframes/linkdir -> /home``, named by CI or pre-commit is not read either."""
-    real = os.path.realpath(path)
+    real = real_path(path)
     if real == os.path.normpath(os.path.abspath(path)):
         return None
     bound = repository(path)

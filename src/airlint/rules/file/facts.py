@@ -16,7 +16,7 @@ from dataclasses import dataclass, field, replace
 
 from airlint.model.airframe import items, left_open
 from airlint.model.includes import Home, IncludeWalk, locate_home, walk_includes
-from airlint.paths import repository, within
+from airlint.paths import real, repository, within
 from airlint.rules.base import Context
 from airlint.source.dtd import (
     INTERNAL_SUBSET,
@@ -312,7 +312,7 @@ def dtd_proof(context: Context) -> DtdProof:
     path = dtd_path(context.path, declared.system)
     home = locate_home(context.path, context.options.paparazzi_home)
     # never read beyond the tree airlint was given, or else the airframe's repository
-    inside = within(os.path.realpath(path), _dtd_bound(context.path, home))
+    inside = within(real(path), _dtd_bound(context.path, home))
     loaded = load_dtd(path) if inside else None
     if loaded is None:  # xml-light's File_not_found
         if home is None or not home.complete:

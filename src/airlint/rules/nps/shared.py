@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from airlint.model.airframe import Airframe, Define
 from airlint.model.includes import locate_home
 from airlint.model.nps import nps_define
+from airlint.paths import real
 from airlint.rules.base import Context
 
 MODEL_FOLDER = ("conf", "simulator", "jsbsim", "aircraft")
@@ -79,8 +80,8 @@ def find_model(path: str, airframe: Airframe, configured: str | None) -> ModelLo
 
 def _is_model_file(path: str, folder: str) -> bool:
     """A regular file whose real path stays in the real model folder (no symlink out)."""
-    real = os.path.realpath(path)
-    return os.path.isfile(real) and real.startswith(os.path.realpath(folder) + os.sep)
+    found = real(path)
+    return os.path.isfile(found) and found.startswith(os.path.realpath(folder) + os.sep)
 
 
 @functools.lru_cache(maxsize=64)
