@@ -80,3 +80,16 @@ def test_a_configuration_is_still_read(tmp_path: Path) -> None:
     (tmp_path / "airlint.toml").write_text('ignore = ["AL101"]\n')
     quiet = subprocess.run(command, capture_output=True, text=True, check=False)
     assert "AL101" not in quiet.stdout
+
+
+def test_the_version_loads_no_command() -> None:
+    """``airlint -V`` prints one line: it builds no command's parser (the help lists them all)."""
+    code = (
+        "import sys\nfrom airlint.cli import main\n"
+        "try:\n    main(['-V'])\nexcept SystemExit:\n    pass\n"
+        "print(sorted(m for m in sys.modules if m.startswith('airlint.commands.')))\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout.splitlines()
+    assert out[0].startswith("airlint ") and out[-1] == "[]"

@@ -156,7 +156,10 @@ def main(argv: list[str] | None = None) -> int:
     arguments = sys.argv[1:] if argv is None else list(argv)
     try:
         command = _precheck(arguments)
-        parser = build_parser(COMMANDS if command is None else (command,))
+        if command is not None:
+            parser = build_parser((command,))
+        else:  # the help lists every command; the version needs none of them
+            parser = build_parser(() if arguments[0] in ("-V", "--version") else COMMANDS)
         args, extra = parser.parse_known_args(arguments)
         if extra:
             _unrecognized(commands_of(parser)[args.command], extra)
