@@ -22,6 +22,8 @@ import statistics
 import sys
 import time
 
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # as the command runs it (airlint.cli)
+
 from airlint.analysis import repairs
 from airlint.math import mixmath
 from airlint.math.conventions import NORMALIZATIONS

@@ -389,3 +389,51 @@ def test_best_errors_of_a_stack_are_each_tables_best_fit(n: int, seed: int) -> N
         expected.append(fits[0].max_error if fits else None)
     assert expected[0] is None
     assert mm.best_errors(tables, xs, ys, spins, 256) == expected
+
+
+@st.composite
+def _changed_tables(draw: st.DrawFn) -> list[mm.Table]:
+    """Tables of one motor count: a preset's under some normalization, each with up to two
+    entries changed (negated, zeroed, or any value up to SCALE), as the repair search tries."""
+    from airlint.math.geometry import PRESETS  # noqa: PLC0415
+
+    preset = PRESETS[draw(st.sampled_from(sorted(PRESETS)))]
+    normalization = draw(st.sampled_from(NORMALIZATIONS))
+    base = mm.table_for(preset.geometry, normalization, 256)
+    tables = []
+    for _ in range(draw(st.integers(1, 6))):
+        columns = [list(c) for c in base.columns]
+        for _ in range(draw(st.integers(0, 2))):
+            column = draw(st.integers(0, 3))
+            index = draw(st.integers(0, base.nb_motor - 1))
+            old = columns[column][index]
+            columns[column][index] = draw(st.sampled_from((-old, 0, draw(st.integers(-256, 256)))))
+        roll, pitch, yaw, thrust = (tuple(c) for c in columns)
+        tables.append(mm.Table(roll, pitch, yaw, thrust, 256))
+    return tables
+
+
+@settings(max_examples=150, deadline=None)
+@given(_changed_tables())
+def test_the_stacked_read_back_is_each_table_s_own(tables: list[mm.Table]) -> None:
+    """implied_layouts gives, table by table, what implied_layout gives: None where that raises
+    or finds no full rank, else its rank, spins, uniformity and positions (to rounding)."""
+    for table, stacked in zip(tables, mm.implied_layouts(tables), strict=True):
+        try:
+            alone = mm.implied_layout(*table.columns, table.scale)
+        except ValueError:
+            assert stacked is None
+            continue
+        if alone.rank < 3:
+            assert stacked is None
+            continue
+        assert stacked is not None
+        assert (stacked.rank, stacked.spins, stacked.uniform_thrust, stacked.column_sums) == (
+            alone.rank,
+            alone.spins,
+            alone.uniform_thrust,
+            alone.column_sums,
+        )
+        assert stacked.condition == pytest.approx(alone.condition, rel=1e-9)
+        assert stacked.yaw_uniformity == pytest.approx(alone.yaw_uniformity, rel=1e-9)
+        np.testing.assert_allclose(stacked.positions, alone.positions, rtol=1e-9, atol=1e-12)

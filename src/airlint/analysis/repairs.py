@@ -122,17 +122,17 @@ def search(values: Sequence[Sequence[int]], scale: int) -> list[Repair]:
     from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
 
     candidates = _candidates(values, scale)
-    layouts = []  # the screened candidates with a full-rank layout and no stacked rotors
+    tried = []  # the screened candidates, as tables
     for (column, index, value), screened in zip(candidates, _screened(values, candidates)):
-        if not screened:
-            continue
-        candidate = [list(c) for c in values]
-        candidate[column][index] = value
-        try:
-            layout = mixmath.implied_layout(
-                candidate[0], candidate[1], candidate[2], candidate[3], scale
-            )
-        except ValueError:  # mixmath.LayoutError included
+        if screened:
+            changed = [list(c) for c in values]
+            changed[column][index] = value
+            roll, pitch, yaw, thrust = (tuple(c) for c in changed)
+            tried.append((column, index, value, mixmath.Table(roll, pitch, yaw, thrust, scale)))
+    layouts = []  # those with a full-rank layout and no stacked rotors
+    implied = mixmath.implied_layouts([table for *_, table in tried])
+    for (column, index, value, _), layout in zip(tried, implied):
+        if layout is None:
             continue
         positions = layout.positions
         full = layout.rank == 3 and np.isfinite(positions).all()
@@ -149,9 +149,12 @@ def search(values: Sequence[Sequence[int]], scale: int) -> list[Repair]:
     )
     repairs = []
     for (column, index, value, layout), error in zip(layouts, best):
-        if error is None or error > ENTRY_TOLERANCE or not layout.hover_feasible():
+        if error is None or error > ENTRY_TOLERANCE:
             continue
-        readback = layout.readback(True, layout.fits())
+        alone = mixmath.implied_layout(*layout.table.columns, scale)  # the repair's own reading
+        if not alone.hover_feasible():
+            continue
+        readback = alone.readback(True, alone.fits())
         repairs.append(Repair(column, index, values[column][index], value, readback))
     return repairs
 

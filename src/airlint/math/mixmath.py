@@ -703,6 +703,105 @@ def implied_layout(
     return ImpliedLayout(table, rank, cond, uniform, sums, positions, spins, _uniformity(d))
 
 
+def implied_layouts(tables: Sequence[Table]) -> list[ImpliedLayout | None]:
+    """:func:`implied_layout` of many tables of one motor count, computed as stacks (the repair
+    search reads back dozens of candidates a table): the same layouts up to rounding in the
+    last bits. None where :func:`implied_layout` raises ValueError or the rank is below 3 (no
+    positions). A table whose bases lack the ranks a full-rank table has is read back alone."""
+    found: list[ImpliedLayout | None] = [None] * len(tables)
+    if not tables:
+        return found
+    arr = np.array([table.as_array() for table in tables])  # K×n×4
+    rank, cond = _ranks_and_conditions(arr[..., :3])
+    uniform = np.array([len(set(table.thrust)) == 1 for table in tables]) & (arr.shape[1] > 0)
+    four = ~uniform & (_ranks_and_conditions(arr)[0] == 4)
+    for with_thrust in (False, True):
+        members = np.flatnonzero((rank >= 3) & (four == with_thrust))
+        if not members.size:
+            continue
+        cols = arr[members] if with_thrust else arr[members][..., :3]
+        for k, layout in zip(members.tolist(), _implied_stack(cols, with_thrust)):
+            table = tables[k]
+            if layout is None:
+                try:
+                    alone = implied_layout(*table.columns, table.scale)
+                except ValueError:  # LayoutError included
+                    continue
+                found[k] = alone if alone.rank >= 3 else None
+                continue
+            positions, spins, uniformity = layout
+            sums = (sum(table.roll), sum(table.pitch), sum(table.yaw))
+            found[k] = ImpliedLayout(
+                table, int(rank[k]), float(cond[k]), bool(uniform[k]), sums, positions, spins,
+                uniformity,
+            )  # fmt: skip
+    return found
+
+
+def _orth_stack(m: FloatArray) -> tuple[FloatArray, npt.NDArray[np.intp]]:
+    """:func:`_orth` of a stack of matrices: each one's full basis ``u``, and how many of its
+    columns :func:`_orth` keeps."""
+    u, sv, _ = np.linalg.svd(m, full_matrices=False)
+    return u, np.sum(sv > sv[..., :1] * _RANK_TOL, axis=-1)
+
+
+def _implied_stack(
+    cols: FloatArray, with_thrust: bool
+) -> list[tuple[FloatArray, tuple[int, ...], float] | None]:
+    """Positions, spins and yaw uniformity of :func:`implied_layout`, for a stack of full-rank
+    K×n×m column sets (roll, pitch, yaw and, ``with_thrust``, thrust); None for each one whose
+    bases do not have the expected ranks or whose positions are not finite."""
+    count, _, m = cols.shape
+    implied = np.asarray(np.linalg.pinv(cols), dtype=np.float64)  # K×m×n
+    d = implied[:, 2]
+    spins = np.where(d > 0, 1.0, -1.0)
+    known = np.stack([spins, np.ones_like(spins)] if with_thrust else [spins], axis=-1)
+    given = known.shape[-1]
+    q, q_rank = _orth_stack(cols)
+    q = q[..., :m]
+    v, v_rank = _orth_stack(q @ (np.swapaxes(q, -1, -2) @ known))
+    v = v[..., :given]
+    rest, rest_rank = _orth_stack(q - v @ (np.swapaxes(v, -1, -2) @ q))
+    basis, basis_rank = _orth_stack(np.concatenate([rest[..., : m - given], known], axis=-1))
+    regular = (q_rank == m) & (v_rank == given) & (rest_rank >= m - given) & (basis_rank == m)
+    rows = np.swapaxes(
+        basis @ (np.swapaxes(basis, -1, -2) @ np.swapaxes(implied[:, :2], -1, -2)), -1, -2
+    )
+    with np.errstate(divide="ignore", invalid="ignore"):
+        shape = np.stack([rows[:, 1], -rows[:, 0]], axis=-1)  # K×n×2
+        shape = shape / np.hypot(shape[..., 0], shape[..., 1]).max(axis=-1)[:, None, None]
+    finite = np.isfinite(shape).all(axis=(-2, -1))
+    scales = np.ones(count)
+    if finite.any():
+        scales[finite] = _arm_scales(cols[finite], shape[finite], spins[finite], with_thrust)
+    found: list[tuple[FloatArray, tuple[int, ...], float] | None] = []
+    for k in range(count):
+        if not (regular[k] and finite[k]):
+            found.append(None)
+            continue
+        spin = tuple(1 if value > 0 else -1 for value in d[k])
+        found.append((shape[k] * scales[k], spin, _uniformity(d[k].tolist())))
+    return found
+
+
+def _arm_scales(
+    cols: FloatArray, shape: FloatArray, spins: FloatArray, with_thrust: bool
+) -> FloatArray:
+    """:func:`_arm_scale` of a stack of column sets, unit layouts (K×n×2) and spins (K×n)."""
+    xa, ya = shape[..., 0], shape[..., 1]
+    a = _effectiveness(xa, ya, spins, "4dof" if with_thrust else "3dof", YAW_RATIO, None, None)
+    usable = _conditioned(xa, ya, a, a.shape[-2]) & (xa.shape[-1] >= a.shape[-2])
+    b = np.asarray(np.linalg.pinv(a), dtype=np.float64)[..., :3]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a_rp = np.sum(cols[..., :2] * b[..., :2], axis=(-2, -1)) / np.sum(
+            b[..., :2] ** 2, axis=(-2, -1)
+        )
+        a_y = np.sum(cols[..., 2] * b[..., 2], axis=-1) / np.sum(b[..., 2] ** 2, axis=-1)
+        ratio = a_y / a_rp
+    scale: FloatArray = np.where(usable & (a_rp > 0) & (a_y > 0), ratio, 1.0)
+    return scale
+
+
 def read_back(
     roll: Sequence[int],
     pitch: Sequence[int],
