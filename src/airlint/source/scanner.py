@@ -24,6 +24,10 @@ _ATTRIBUTES_KEPT = 4096
 of a small file's, and a bounded number of a big one's, whose other elements are reparsed."""
 
 
+_TAG_BLANKS = b" \t"
+"""What xml-light allows between ``<`` and a tag's name."""
+
+
 class Element:
     """An element: ``start``/``end`` span its start tag; ``close`` spans its end tag, if any.
 
@@ -212,8 +216,11 @@ class Document(Source):
         attributes = self._attributes.get(index)
         if attributes is None:
             table = self.table
-            data, end = self.data, table.ends[index]
-            name_end = Element(self, index).name_end
+            data, start, end = self.data, table.starts[index], table.ends[index]
+            if data[start + 1] in _TAG_BLANKS:  # ``< section``: as Element.name_end reads it
+                name_end = Element(self, index).name_end
+            else:
+                name_end = start + 1 + len(table.names[table.name_ids[index]])
             if self.fast and data.find(b"\\", name_end, end) < 0:
                 attributes = plain_attributes(data, name_end, end, self.encoding)
             else:

@@ -50,8 +50,9 @@ class ServoRangeOrder(Rule):
 def _motor_servos(context: Context, wiring: Wiring) -> Iterator[str]:
     for reference in wiring.motor_references():
         yield from reference.servos
-    indi = indi_table(context.airframe)
-    for reference in wiring.actuator_references():
+    actuators = wiring.actuator_references()
+    indi = indi_table(context.airframe) if actuators else None
+    for reference in actuators:
         index = wiring.actuator_index(reference)
         if index is not None and (indi is None or indi.is_servo(index) is not True):
             yield from reference.servos
