@@ -89,8 +89,8 @@ class NpsActuatorOrder(Rule):
         if define is None or define.value_attr is None:
             return
         wiring = context.shared(wiring_of)
-        indi = context.shared(indi_of)
         array = "actuators_pprz" if without_mixing(airframe) else "motor_mixing"
+        indi = context.shared(indi_of) if array == "actuators_pprz" else None  # INDI's outputs
         if array == "actuators_pprz" and indi is None:
             return
         if array == "motor_mixing" and not run_calls(airframe):

@@ -95,9 +95,12 @@ class ServoNameContradictsTable(Rule):
 
 
 def _check_names(context: Context) -> None:
+    causes = context.shared(crosswiring_of).causes
+    if not causes:
+        return
     wiring = context.shared(wiring_of)
     mirrored = _nps_mirrors(context, wiring)
-    for cause in context.shared(crosswiring_of).causes:
+    for cause in causes:
         anchor = cause.anchor
         message = cause.message
         indices = {judged.index for judged in cause.servos}

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from airlint.findings import Severity
 from airlint.model.outputs import Outputs, outputs
-from airlint.model.wiring import Wiring
+from airlint.model.wiring import Wiring, run_calls
 from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.rules.wiring.shared import wiring_of
 
@@ -81,6 +81,8 @@ class OutputPathUnused(Rule):
         if not airframe.laws_elements:
             return
         wiring = context.shared(wiring_of)
+        if not wiring.references and not run_calls(airframe):
+            return  # no mixer runs and no law reads a path's commands: no path to judge
         paths = outputs(airframe, context.included, wiring.references)
         if paths.run is not None and not paths.mixer_named:
             _mixer_feeds_nothing(context, wiring, paths)
