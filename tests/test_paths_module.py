@@ -85,3 +85,15 @@ def test_a_folder_swapped_for_a_symlink_is_seen_in_the_next_run(tmp_path: Path) 
     (tmp_path / "kept").symlink_to(tmp_path / "elsewhere")
     paths.forget_folders()
     assert paths.real(path) == str(tmp_path / "elsewhere" / "f.xml")
+
+
+def test_an_absolute_path_resolves_where_the_current_folder_is_gone(tmp_path: Path) -> None:
+    gone = tmp_path / "gone"
+    gone.mkdir()
+    here = os.getcwd()
+    try:
+        os.chdir(gone)
+        gone.rmdir()
+        assert paths.real(str(tmp_path / "f.xml")) == os.path.realpath(tmp_path / "f.xml")
+    finally:
+        os.chdir(here)

@@ -19,7 +19,8 @@ def real(path: str) -> str:
     folder, name = os.path.split(path)
     if name in ("", os.curdir, os.pardir) or os.path.islink(path):
         return os.path.realpath(path)
-    return os.path.join(_real_folder(os.path.join(os.getcwd(), folder)), name)
+    absolute = folder if os.path.isabs(folder) else os.path.join(os.getcwd(), folder)
+    return os.path.join(_real_folder(absolute), name)
 
 
 @functools.lru_cache(maxsize=1024)
