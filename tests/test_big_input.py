@@ -12,7 +12,7 @@ import io
 import math
 import sys
 import tracemalloc
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from types import FrameType
@@ -23,6 +23,7 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 import airlint
+from airlint.analysis import judgements
 from airlint.fixes.loop import FixOptions, fix_bytes
 from airlint.math import mixmath
 from airlint.model.airframe import Airframe, build
@@ -260,15 +261,23 @@ def many_motors(count: int, typo: bool = True) -> bytes:
 @pytest.fixture
 def read_backs(monkeypatch: pytest.MonkeyPatch) -> list[int]:
     """Record the motor count of every implied layout (the read-back's, and each repair
-    candidate's) the geometry rules compute."""
+    candidate's, one at a time or in a stack) the geometry rules compute, none of them kept
+    from an earlier test (a table is judged once per process)."""
     calls: list[int] = []
-    original = mixmath.implied_layout
+    original, stacked = mixmath.implied_layout, mixmath.implied_layouts
 
     def counting(*args: Any, **kwargs: Any) -> mixmath.ImpliedLayout:
         calls.append(len(args[0]))
         return original(*args, **kwargs)
 
+    def counting_stack(tables: Sequence[mixmath.Table]) -> list[mixmath.ImpliedLayout | None]:
+        calls.extend(table.nb_motor for table in tables)
+        return stacked(tables)
+
     monkeypatch.setattr(mixmath, "implied_layout", counting)
+    monkeypatch.setattr(mixmath, "implied_layouts", counting_stack)
+    judgements._read_back.cache_clear()
+    judgements._implied.cache_clear()
     return calls
 
 
