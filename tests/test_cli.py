@@ -577,3 +577,22 @@ def test_the_command_runs_openblas_on_one_thread_unless_told(given: str | None, 
         [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
     )
     assert done.stderr.strip().splitlines()[-1] == kept
+
+
+@pytest.mark.parametrize("count", [1, 2])
+def test_the_simulator_note_is_grammatical(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch, count: int
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("PAPARAZZI_HOME", raising=False)
+    names = [f"a{i}.xml" for i in range(count)]
+    for name in names:
+        shutil.copyfile(FIXTURES / "AL502_nps_model_missing_fail.xml", tmp_path / name)
+    _, _, err = run_cli(capsys, "check", "--isolated", *names)
+    notes = [line for line in err.splitlines() if "a JSBSim model" in line]
+    files, them = ("1 file names", "it") if count == 1 else ("2 files name", "them")
+    assert notes == [
+        f"airlint: note: {files} a JSBSim model (NPS_JSBSIM_MODEL) that is not there, outside "
+        "a whole Paparazzi tree, so the simulator was not checked against it (AL502, AL503); "
+        f"lint {them} in a Paparazzi checkout to check {them}"
+    ]

@@ -69,11 +69,12 @@ class RunNotes:
             )
         simulators = self.simulators
         if simulators:
+            files = "1 file names" if simulators == 1 else f"{simulators} files name"
+            them = "it" if simulators == 1 else "them"
             notes.append(
-                f"{simulators} file{'s' if simulators != 1 else ''} name a JSBSim model "
-                "(NPS_JSBSIM_MODEL) that is not there, outside a whole Paparazzi tree, so the "
-                "simulator was not checked against it (AL502, AL503); lint them in a Paparazzi "
-                "checkout to check them"
+                f"{files} a JSBSim model (NPS_JSBSIM_MODEL) that is not there, outside a whole "
+                "Paparazzi tree, so the simulator was not checked against it (AL502, AL503); "
+                f"lint {them} in a Paparazzi checkout to check {them}"
             )
         broken = self.broken
         if broken:
