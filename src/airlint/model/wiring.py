@@ -69,6 +69,9 @@ class Wiring:
         self.references = law_references(airframe)
         self.servo_idx = servo_indices(airframe)
         self._driven: dict[str, dict[int, list[str]]] = {}
+        self.doubted: frozenset[tuple[int, int]] = frozenset()
+        """Entries ``(column, index)`` of :attr:`table` that a single-entry repair of it would
+        change (AL202's hint): their signs place no motor, so one typo is one finding."""
 
     @property
     def nb_motor(self) -> int | None:
@@ -225,8 +228,14 @@ class Wiring:
             return -_snapped(rotor.y), _snapped(rotor.x), yaw
         if self.table is None or self.table.type_define is not None:
             return None
+        doubted = self.doubted
+        if (0, index) in doubted or (1, index) in doubted:
+            return None  # where the motor is rests on an entry that is probably a typo
         signs = []
-        for name in ("ROLL_COEF", "PITCH_COEF", "YAW_COEF"):
+        for column, name in enumerate(("ROLL_COEF", "PITCH_COEF", "YAW_COEF")):
+            if (column, index) in doubted:
+                signs.append(0)  # its spin rests on a probable typo: unknown
+                continue
             array = self.table.arrays.get(name)
             entry = (
                 array.entries[index] if array is not None and index < len(array.entries) else None

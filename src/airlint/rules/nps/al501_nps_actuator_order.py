@@ -31,7 +31,8 @@ class NpsActuatorOrder(Rule):
     ``actuators_pprz[i]`` when ``NPS_NO_MOTOR_MIXING`` is set (without it NPS reads the mixer
     even where motor_mixing_run is never called: AL309's).
     Its position comes from the preset (``MOTOR_<POS>``) or the table's roll and pitch signs
-    (INDI: G1_ROLL and G1_PITCH), else from the name of the servo it drives (the command laws'
+    (INDI: G1_ROLL and G1_PITCH), unless AL202 names one of those entries as the repair of the
+    table (a probable typo places no motor), else from the name of the servo it drives (the command laws'
     indices resolved as the wiring rules resolve them, the removed ``SERVO_<name>`` macro
     included). The position of
     ``nw_motor``, ``front_motor``, ``FL`` … comes from the name (see

@@ -29,7 +29,9 @@ class ServoNameContradictsTable(Rule):
     motor PITCH_COEF > 0, a back one < 0. On a ``+`` frame (every row has exactly one non-zero
     of ROLL_COEF and PITCH_COEF) a zero is information: ``BACK`` driven by a row with
     PITCH_COEF = 0 is on the roll axis, not at the back. Diagonal names on a ``+`` frame are not
-    judged by its zeros (a frame flown 45° rotated), and neither are names without a position.
+    judged by its zeros (a frame flown 45° rotated), and neither are names without a position,
+    nor a motor whose row holds an entry that AL202 names as the repair of the table (a sign
+    typo is AL202's finding; the motor is judged once the entry is repaired).
     On a quad or an octo, two servos named opposite whose motors spin opposite ways (YAW_COEF)
     are cross-wired too. Coaxial names (``FL_TOP``/``FL_BOTTOM``, ``A1U``/``A1L``, ``neu``/``nwl``)
     put both rotors of a pair at one position; their spins are opposite by design, so only

@@ -8,8 +8,19 @@ from airlint.rules.base import Context
 
 
 def wiring_of(context: Context) -> Wiring:
-    """The wiring of the file's command laws, with the declared geometry's names if any."""
-    return Wiring(context.airframe, context.geometry)
+    """The wiring of the file's command laws, with the declared geometry's names if any, and
+    the entries of its table that a single-entry repair would change doubted: a sign typo is
+    AL202's finding, not also a motor the typo misplaces (AL304, AL501, AL503)."""
+    wiring = Wiring(context.airframe, context.geometry)
+    if wiring.table is not None and wiring.preset is None:
+        from airlint.analysis.judgements import judge_tables  # noqa: PLC0415 (a table only)
+
+        for judgement in context.shared(judge_tables):
+            implied = judgement.implied
+            if judgement.columns.table is wiring.table and implied is not None:
+                repairs = implied.relevant_repairs  # those its findings name
+                wiring.doubted = frozenset((r.column, r.index) for r in repairs)
+    return wiring
 
 
 def line_of(context: Context, offset: int) -> int:

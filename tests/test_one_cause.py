@@ -1,0 +1,93 @@
+"""One cause, one finding: a sign typo in a table whose servos and NPS names follow its layout
+is AL202's finding, with its repair; the wiring rules do not also report the motor the typo
+misplaces (AL304 by the servo's name, AL501 by the simulator's), and once the typo is
+repaired the file is clean."""
+
+from __future__ import annotations
+
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from airlint.math import mixmath
+from airlint.math.geometry import PRESETS
+from airlint.rules.linting import lint_bytes
+from tests.rules.mixing import array
+
+SCALE = 256
+PRESET_NAMES = ("QUAD_X", "HEXA_X", "OCTO_PLUS")
+
+
+def _airframe(preset: str, columns: list[list[int]]) -> bytes:
+    """A mixer airframe whose servos and NPS ACTUATOR_NAMES are named after the preset's
+    rotors, each driven by its motor, with the table ``columns``."""
+    names = [macro.removeprefix("MOTOR_") for macro in PRESETS[preset].motor_macros]
+    servos = "".join(
+        f'    <servo name="{name}" no="{i}" min="1000" neutral="1100" max="1900"/>\n'
+        for i, name in enumerate(names)
+    )
+    laws = "".join(
+        f'    <set servo="{name}" value="motor_mixing.commands[{i}]"/>\n'
+        for i, name in enumerate(names)
+    )
+    nps_names = ",".join(f"{name.lower()}_motor" for name in names)
+    roll, pitch, yaw, thrust = columns
+    return (
+        '<airframe name="t">\n'
+        '  <firmware name="rotorcraft">\n    <target name="ap" board="x"/>\n'
+        '    <target name="nps" board="pc"/>\n    <module name="motor_mixing"/>\n'
+        "  </firmware>\n"
+        f'  <servos driver="Pwm">\n{servos}  </servos>\n'
+        "  <command_laws>\n"
+        '    <call fun="motor_mixing_run(autopilot_get_motors_on(),FALSE,values)"/>\n'
+        f"{laws}  </command_laws>\n"
+        '  <section name="MIXING" prefix="MOTOR_MIXING_">\n'
+        f'    <define name="NB_MOTOR" value="{len(roll)}"/>\n'
+        f'    <define name="SCALE" value="{SCALE}"/>\n'
+        f'    <define name="ROLL_COEF" value="{array(roll)}"/>\n'
+        f'    <define name="PITCH_COEF" value="{array(pitch)}"/>\n'
+        f'    <define name="YAW_COEF" value="{array(yaw)}"/>\n'
+        f'    <define name="THRUST_COEF" value="{array(thrust)}"/>\n'
+        "  </section>\n"
+        '  <section name="SIMULATOR" prefix="NPS_">\n'
+        f'    <define name="ACTUATOR_NAMES" value="{nps_names}" type="string[]"/>\n'
+        "  </section>\n"
+        "</airframe>\n"
+    ).encode()
+
+
+WIRING_CODES = {"AL304", "AL501", "AL503"}
+
+
+def _codes(data: bytes) -> list[str]:
+    """The codes found, but AL601's (the table is a preset's: TYPE would say it shorter)."""
+    return [f.code for f in lint_bytes(data, "t.xml").findings if f.code != "AL601"]
+
+
+def _table(preset: str) -> list[list[int]]:
+    table = mixmath.table_for(PRESETS[preset].geometry, "paparazzi", SCALE)
+    return [list(column) for column in table.columns]
+
+
+def test_the_sound_airframes_are_clean() -> None:
+    for preset in PRESET_NAMES:
+        assert _codes(_airframe(preset, _table(preset))) == [], preset
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.sampled_from(PRESET_NAMES), st.integers(0, 1), st.integers(0, 7))
+def test_a_sign_typo_is_one_finding_and_its_repair_cleans_the_file(
+    preset: str, column: int, index: int
+) -> None:
+    columns = _table(preset)
+    assume(index < len(columns[0]) and columns[column][index] != 0)
+    true_value = columns[column][index]
+    columns[column][index] = -true_value
+    report = lint_bytes(_airframe(preset, columns), "t.xml")
+    coupling = [f for f in report.findings if f.code == "AL202"]
+    assume(coupling and coupling[0].fix is not None)  # AL202 names this one repair
+    assert f"[{index}] = {true_value}" in coupling[0].message
+    assert not {f.code for f in report.findings} & WIRING_CODES, [
+        (f.code, f.message) for f in report.findings
+    ]
+    columns[column][index] = true_value
+    assert _codes(_airframe(preset, columns)) == []
