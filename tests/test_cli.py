@@ -515,17 +515,32 @@ def test_no_quoting_hint_where_quotes_are_not_the_problem(
 DTD_NOTE = "a DTD in"
 
 
+def _notes_of_copies(
+    capsys: pytest.CaptureFixture[str],
+    folder: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    fixture: str,
+    count: int,
+    marker: str,
+) -> tuple[list[str], list[str]]:
+    """The names of ``count`` copies of ``fixture`` made in ``folder`` (the current folder,
+    outside any Paparazzi tree), and the run's notes that hold ``marker``."""
+    monkeypatch.chdir(folder)
+    monkeypatch.delenv("PAPARAZZI_HOME", raising=False)
+    names = [f"a{i}.xml" for i in range(count)]
+    for name in names:
+        shutil.copyfile(FIXTURES / fixture, folder / name)
+    _, _, err = run_cli(capsys, "check", "--isolated", *names)
+    return names, [line for line in err.splitlines() if marker in line]
+
+
 @pytest.mark.parametrize("count", [1, 2])
 def test_the_dtd_note_is_grammatical_and_can_be_silenced(
     capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch, count: int
 ) -> None:
-    monkeypatch.chdir(tmp_path)
-    monkeypatch.delenv("PAPARAZZI_HOME", raising=False)
-    names = [f"a{i}.xml" for i in range(count)]
-    for name in names:
-        shutil.copyfile(FIXTURES / "AL007_doctype_not_found_fail.xml", tmp_path / name)
-    _, _, err = run_cli(capsys, "check", "--isolated", *names)
-    notes = [line for line in err.splitlines() if DTD_NOTE in line]
+    names, notes = _notes_of_copies(
+        capsys, tmp_path, monkeypatch, "AL007_doctype_not_found_fail.xml", count, DTD_NOTE
+    )
     if count == 1:
         assert notes == [
             "airlint: note: 1 file names a DTD in its DOCTYPE that is not there (outside a "
@@ -583,13 +598,9 @@ def test_the_command_runs_openblas_on_one_thread_unless_told(given: str | None, 
 def test_the_simulator_note_is_grammatical(
     capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch, count: int
 ) -> None:
-    monkeypatch.chdir(tmp_path)
-    monkeypatch.delenv("PAPARAZZI_HOME", raising=False)
-    names = [f"a{i}.xml" for i in range(count)]
-    for name in names:
-        shutil.copyfile(FIXTURES / "AL502_nps_model_missing_fail.xml", tmp_path / name)
-    _, _, err = run_cli(capsys, "check", "--isolated", *names)
-    notes = [line for line in err.splitlines() if "a JSBSim model" in line]
+    _, notes = _notes_of_copies(
+        capsys, tmp_path, monkeypatch, "AL502_nps_model_missing_fail.xml", count, "a JSBSim model"
+    )
     files, them = ("1 file names", "it") if count == 1 else ("2 files name", "them")
     assert notes == [
         f"airlint: note: {files} a JSBSim model (NPS_JSBSIM_MODEL) that is not there, outside "
