@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from airlint.model.airframe import Airframe, Define
 from airlint.model.positions import name_level
 from airlint.model.wiring import Wiring
+from airlint.source.scanner import Element
 
 NPS_PREFIX = "NPS_"
 PER_ACTUATOR = ("ACTUATOR_THRUSTS", "ACTUATOR_TORQUES")
@@ -75,16 +76,19 @@ def names_in_servo_order(wiring: Wiring, define: Define) -> list[ActuatorName] |
     return names
 
 
+def nps_target(airframe: Airframe) -> Element | None:
+    """The firmware's ``<target name="nps">`` (or the older ``sim``)."""
+    for element in airframe.firmware_elements:
+        for target in element.find_all("target"):
+            if (target.get("name") or "").strip() in ("nps", "sim"):
+                return target
+    return None
+
+
 def has_nps_target(airframe: Airframe) -> bool:
     """A ``<target name="nps">`` (or the older ``sim``) in the firmware, or includes that may
     bring one."""
-    if airframe.includes:
-        return True
-    return any(
-        (target.get("name") or "").strip() in ("nps", "sim")
-        for element in airframe.firmware_elements
-        for target in element.find_all("target")
-    )
+    return bool(airframe.includes) or nps_target(airframe) is not None
 
 
 def no_motor_mixing(airframes: list[Airframe]) -> bool | None:
@@ -112,10 +116,4 @@ def without_mixing(airframe: Airframe) -> bool:
     ``NPS_NO_MOTOR_MIXING`` is set. Without it NPS reads ``motor_mixing.commands`` whether or
     not motor_mixing_run is called (nps_autopilot_rotorcraft.c; AL309 reports a simulator fed
     a mixer that never runs)."""
-    define = nps_define(airframe, "NO_MOTOR_MIXING")
-    if define is not None:
-        return (define.value or "").strip() in _TRUE
-    configure = airframe.configures.get("NPS_NO_MOTOR_MIXING")
-    if configure is not None:
-        return (configure.get("value") or "TRUE").strip() in _TRUE
-    return False
+    return no_motor_mixing([airframe]) is True

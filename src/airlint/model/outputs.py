@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 from airlint.model.airframe import Airframe, Law, Module, Reference
 from airlint.model.indi import indi_table
-from airlint.model.nps import no_motor_mixing
+from airlint.model.nps import no_motor_mixing, nps_target
 from airlint.model.wiring import mixing_loaded, run_calls
 from airlint.source.scanner import Element
 
@@ -52,7 +52,7 @@ def outputs(airframe: Airframe, included: list[Airframe], references: list[Refer
     """The control paths of ``airframe`` (with the airframes its includes bring), from the
     command laws' ``references``."""
     calls = run_calls(airframe)
-    target = _nps_target(airframe)
+    target = nps_target(airframe)
     simulator = None
     if target is not None and len(included) >= len(airframe.includes):
         unset = no_motor_mixing([airframe, *included])
@@ -88,12 +88,3 @@ def full_indi(airframe: Airframe) -> Module | None:
         elif name.startswith("stabilization") and kind not in _WITH_FULL_INDI:
             return None  # another stabilization too (another target's, or an older one)
     return found if found is not None and indi_table(airframe) is not None else None
-
-
-def _nps_target(airframe: Airframe) -> Element | None:
-    """The firmware's ``<target name="nps">`` (or the older ``sim``)."""
-    for element in airframe.firmware_elements:
-        for target in element.find_all("target"):
-            if (target.get("name") or "").strip() in ("nps", "sim"):
-                return target
-    return None
