@@ -1,4 +1,5 @@
-"""The expat-driven fast builder and the lossless scanner give the same tree and findings."""
+"""The fast builder (expat proves the file well-formed, one pattern cuts it) and the lossless
+scanner give the same tree and findings."""
 
 from __future__ import annotations
 
@@ -71,6 +72,7 @@ def test_well_formed_files_take_the_fast_path(data: bytes) -> None:
     [
         b"<airframe>a > b</airframe>",  # xml-light rejects a '>' in text
         b'<airframe><d value="\\" x="1"/></airframe>',  # xml-light's escaped quote
+        b'<airframe><d v="\\"/><e w=">"/></airframe>',  # ... read over a tag XML sees
         b'<airframe v="1"w="2"/>',  # not well-formed: the lossless reading
         b"<airframe>&#169;&copy;</airframe>",
         b"",

@@ -1,10 +1,10 @@
-"""The fast builder: the element tree by expat (C), for a file that is well-formed XML and that
-xml-light reads the same way."""
+"""The fast builder: for a file that expat (C) proves well-formed, the element tree cut by one
+pattern, where xml-light reads the file the same way."""
 
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from xml.parsers import expat
 
 from airlint.source.attributes import parse_tag_attributes
@@ -12,9 +12,20 @@ from airlint.source.compact import offsets
 from airlint.source.elements import ElementTable
 from airlint.source.tokens import BARE_AMPERSAND_RE, BLANKS, FAST_ATTR, NAME, NAME_RE
 
-# A start tag as xml-light reads it when no quoted value holds a backslash; the tag name is
-# matched at the position expat gives, so this only has to find the tag's end.
-_START_TAG_RE = re.compile(rb"<" + NAME + rb"(?:" + FAST_ATTR + rb")*" + BLANKS + rb"*/?>")
+# What a ``<`` starts in a well-formed file, told apart by the last group matched: 2 a start
+# tag as xml-light reads it when no quoted value holds a backslash (1 its name, 2 its ``/``),
+# 3 an end tag, 4 a comment, processing instruction or CDATA section, 5 a DOCTYPE; no group,
+# any other start tag (a backslash in a value, or a name xml-light does not read), read as
+# xml-light does. The empty last branch makes every ``<`` a match, so none is passed over.
+_CONSTRUCT_RE = re.compile(
+    rb"<(?:(" + NAME + rb")(?:" + FAST_ATTR + rb")*" + BLANKS + rb"*(/?)>"
+    rb"|(/)" + NAME + BLANKS + rb"*>"
+    rb"|(!--.*?-->|\?.*?\?>|!\[CDATA\[.*?\]\]>)"
+    rb"|(!DOCTYPE)"
+    rb"|)",
+    re.DOTALL,
+)
+_START_TAG, _END_TAG, _MARKUP, _DOCTYPE = 2, 3, 4, 5
 # A DOCTYPE in the one form xml-light reads as expat does: a root name, SYSTEM with one
 # literal or PUBLIC with two, no internal subset, no backslash in the literals. xml-light
 # rejects ``<!DOCTYPE airframe>``, ``SYSTEM "a.dtd" [...]`` and a root name with a ``.``,
@@ -27,108 +38,81 @@ _DOCTYPE_RE = re.compile(
 )  # fmt: skip
 
 
-class _NotFast(Exception):
-    """The fast builder cannot prove that it reads the file as the lossless one does."""
+class _InternalSubset(Exception):
+    """The DOCTYPE declares an internal subset."""
+
+
+def _refuse_internal_subset(
+    _name: str, _system: str | None, _public: str | None, internal: bool
+) -> None:
+    if internal:
+        raise _InternalSubset
+
+
+def well_formed(data: bytes) -> bool:
+    """Whether expat reads ``data`` as well-formed XML with no internal DTD subset. The fast
+    path never takes a subset (xml-light reads none alike), so expat stops at its start and
+    expands none of its entities; no external DTD is read."""
+    parser = expat.ParserCreate()
+    parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
+    parser.StartDoctypeDeclHandler = _refuse_internal_subset
+    try:
+        parser.Parse(data, True)
+    except (_InternalSubset, expat.ExpatError, LookupError, ValueError):
+        return False
+    return True
 
 
 def fast_build(data: bytes, encoding: str) -> tuple[ElementTable, tuple[int, int] | None] | None:
-    """The element tree built with expat, and the span of the DOCTYPE before the first start
-    tag; None where the lossless builder must run instead.
+    """The element tree, and the span of the DOCTYPE before the first start tag; None where
+    the lossless builder must run instead.
 
     The fast path is taken only where it provably gives the lossless builder's tree and no
-    problem: the file is well-formed XML (so no tag is mismatched, unclosed or outside the
-    root), every construct ends where xml-light's reading ends it (checked against the next
-    construct's offset), and the text between constructs holds no ``>`` and no ``&`` that
-    xml-light rejects.
+    problem. The file is well-formed XML: no tag is mismatched, unclosed or outside the root,
+    and no ``<`` is in a value or in text, so each ``<`` outside comments, processing
+    instructions and CDATA sections starts a construct, and the pattern cuts the constructs
+    as XML does. Where xml-light reads a construct to another end (a backslash in a value, a
+    DOCTYPE), that end is taken only if no ``<`` lies before it; and the text between
+    constructs holds no ``>`` and no ``&`` that xml-light rejects.
     """
-    parser = expat.ParserCreate()
-    parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
-    parser.ordered_attributes = True  # a list is cheaper to build than a dict; both unread
-    table = ElementTable(data)
-    stack: list[int] = []  # the open elements' indices
-    open_element, ends, self_closed = table.open, table.ends, table.self_closing
-    start_match = _START_TAG_RE.match
-    name_of = NAME_RE.match
-    find = data.find
-    spans = offsets(len(data))  # start, end, start, end... of every construct, in order
-    doctype_span: tuple[int, int] | None = None
-
-    def mark(start: int, end: int) -> None:
-        if end <= start or (spans and start < spans[-1]):
-            raise _NotFast
-        spans.append(start)
-        spans.append(end)
-
-    def start(name: str, _attributes: object) -> None:
-        position = parser.CurrentByteIndex
-        match = start_match(data, position)
-        if match is not None:  # the whole name matched: expat's name is xml-light's
-            end = match.end()
-            self_closing = data[end - 2] == 0x2F
-        else:  # a backslash in a value (or a name xml-light does not read): as xml-light does
-            head = name_of(data, position + 1)
-            if head is None:
-                raise _NotFast
-            _, closing = parse_tag_attributes(data, head.end(), encoding)
-            if closing is None:
-                raise _NotFast
-            end, self_closing = closing
-            name = data[position + 1 : head.end()].decode("ascii")
-        mark(position, end)
-        stack.append(open_element(name, position, end, stack[-1] if stack else -1, self_closing))
-
-    def end(_name: str) -> None:
-        position = parser.CurrentByteIndex
-        index = stack.pop()
-        if self_closed[index]:
-            if position != ends[index]:
-                raise _NotFast
-            return
-        close = find(b">", position) + 1
-        mark(position, close)
-        table.close(index, position, close)
-
-    def closed_by(terminator: bytes) -> None:
-        position = parser.CurrentByteIndex
-        at = find(terminator, position)
-        if at < 0:
-            raise _NotFast
-        mark(position, at + len(terminator))
-
-    def doctype(*_: object) -> None:
-        nonlocal doctype_span
-        begin = find(b"<!DOCTYPE", spans[-1] if spans else 0)
-        match = _DOCTYPE_RE.match(data, begin) if begin >= 0 else None
-        if match is None or not begin < parser.CurrentByteIndex <= match.end():
-            raise _NotFast
-        mark(begin, match.end())
-        doctype_span = (begin, match.end())
-
-    def refuse(*_: object) -> None:
-        raise _NotFast
-
-    handlers: dict[str, Callable[..., None]] = {
-        "StartElementHandler": start,
-        "EndElementHandler": end,
-        "CommentHandler": lambda _text: closed_by(b"-->"),
-        "ProcessingInstructionHandler": lambda _target, _data: closed_by(b"?>"),
-        "XmlDeclHandler": lambda *_: closed_by(b"?>"),
-        "StartCdataSectionHandler": lambda: closed_by(b"]]>"),
-        "StartDoctypeDeclHandler": doctype,
-        "EntityDeclHandler": refuse,
-        "ElementDeclHandler": refuse,
-        "AttlistDeclHandler": refuse,
-        "NotationDeclHandler": refuse,
-    }
-    for event, handler in handlers.items():
-        setattr(parser, event, handler)
-    try:
-        parser.Parse(data, True)
-    except (_NotFast, expat.ExpatError, LookupError, ValueError):
+    if not well_formed(data):
         return None
-    finally:
-        for event in handlers:  # they hold the parser: leave no cycle to the garbage collector
-            setattr(parser, event, None)
+    table = ElementTable(data)
+    open_element, close, name_of = table.open, table.close, NAME_RE.match
+    spans = offsets(len(data))  # start, end, start, end... of every construct, in order
+    add = spans.append
+    stack = [-1]  # the open elements' indices, over the roots' parent
+    push, pop = stack.append, stack.pop
+    doctype_span: tuple[int, int] | None = None
+    for match in _CONSTRUCT_RE.finditer(data):
+        kind = match.lastindex
+        begin, end = match.span()
+        if kind == _START_TAG:
+            index = open_element(match[1].decode("ascii"), begin, end, stack[-1], bool(match[2]))
+            if not match[2]:
+                push(index)
+        elif kind == _END_TAG:
+            close(pop(), begin, end)
+        elif kind == _DOCTYPE:
+            doctype = _DOCTYPE_RE.match(data, begin)
+            if doctype is None or data.find(b"<", begin + 1, doctype.end()) >= 0:
+                return None
+            end = doctype.end()
+            doctype_span = (begin, end)
+        elif kind is None:  # a start tag only xml-light's reading of values ends
+            head = name_of(data, begin + 1)
+            if head is None:
+                return None
+            _, closing = parse_tag_attributes(data, head.end(), encoding)
+            if closing is None or data.find(b"<", begin + 1, closing[0]) >= 0:
+                return None
+            end, self_closing = closing
+            name = data[begin + 1 : head.end()].decode("ascii")
+            index = open_element(name, begin, end, stack[-1], self_closing)
+            if not self_closing:
+                push(index)
+        add(begin)
+        add(end)
     suspect = data.count(b">") * 2 != len(spans) or BARE_AMPERSAND_RE.search(data) is not None
     if not table.roots or (suspect and _text_has_problem(data, spans)):
         return None

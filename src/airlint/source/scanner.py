@@ -112,11 +112,7 @@ class Element:
         """The attribute called ``name``, looked up as xml-light's ``Xml.attrib`` does:
         case-insensitively, and the first of duplicates wins (``value="1000" value="mA"``
         reads 1000)."""
-        wanted = name.lower()
-        for attribute in self.document.attributes_of(self.index):
-            if attribute.name == wanted or attribute.name.lower() == wanted:
-                return attribute
-        return None
+        return self.document.attribute_named(self.index, name)
 
     def get(self, name: str, default: str | None = None) -> str | None:
         attribute = self.attr(name)
@@ -178,6 +174,7 @@ class Document(Source):
         self.doctype_span: tuple[int, int] | None = None
         """The DOCTYPE declaration before the first start tag, as xml-light reads it."""
         self._attributes: dict[int, list[Attribute]] = {}
+        self._named: dict[int, dict[str, Attribute]] = {}  # by lowercased name, first wins
         built = None if lossless else fast_build(data, self.encoding)
         self.fast = built is not None
         if built is not None:
@@ -229,6 +226,19 @@ class Document(Source):
                 self._attributes.clear()
             self._attributes[index] = attributes
         return attributes
+
+    def attribute_named(self, index: int, name: str) -> Attribute | None:
+        """The attribute ``name`` of element ``index``, as :meth:`Element.attr` reads it; the
+        lookup is kept with the attributes."""
+        named = self._named.get(index)
+        if named is None:
+            named = {}
+            for attribute in self.attributes_of(index):
+                named.setdefault(attribute.name.lower(), attribute)
+            if len(self._named) >= _ATTRIBUTES_KEPT:
+                self._named.clear()
+            self._named[index] = named
+        return named.get(name.lower())
 
 
 def scan(data: bytes, lossless: bool = False) -> Document:
