@@ -7,9 +7,9 @@ Prints the figures of the performance table (README, "Performance"), cold runs (
 - the cost of ``airlint check FILE`` over ``python -c pass`` for one airframe with a mixing
   table and one without (reported, no target), run in a folder of
   their own with no configuration, as in a Paparazzi checkout (a ``pyproject.toml`` with a
-  ``[tool.airlint]`` table adds the TOML parser, about 3 ms), and apart from those, one in a
-  whole Paparazzi tree, whose DOCTYPE's DTD is read and proved, as a pre-commit hook there
-  checks it (target: at most +150 ms);
+  ``[tool.airlint]`` table adds the TOML parser, about 3 ms), and apart from those, the same
+  two in a whole Paparazzi tree, whose DOCTYPE's DTD is read and proved, as a pre-commit hook
+  there checks them (target: the one with a table, which imports numpy, at most +150 ms);
 - the default ``-j`` on one folder of about 100 files against ``-j 1`` (never slower);
 - apart from those, ``fix --diff`` over the same files with the default ``-j`` and ``-j 1``;
 - airlint's peak memory on the whole corpus in one process (target: at most 60 MB);
@@ -130,11 +130,16 @@ def main(argv: list[str] | None = None) -> int:
         text = SMALL_WITH_DTD.read_text(encoding="utf-8")
         in_tree = tree / "conf" / "airframes" / "with_dtd.xml"
         in_tree.write_text(text.replace("dtd/v6/airframe.dtd", "airframe.dtd"), encoding="utf-8")
+        declaration, table = SMALL_TABLE.read_text(encoding="utf-8").split("\n", 1)
+        table_in_tree = tree / "conf" / "airframes" / "table.xml"
+        doctype = '<!DOCTYPE airframe SYSTEM "airframe.dtd">'  # the DTD accepts the sample
+        table_in_tree.write_text(f"{declaration}\n{doctype}\n{table}", encoding="utf-8")
         start_up = alternate(
             {
                 "plain": [*airlint, SMALL_PLAIN.name],
                 "table": [*airlint, SMALL_TABLE.name],
                 "tree": [*airlint, str(in_tree)],
+                "tree_table": [*airlint, str(table_in_tree)],
                 "python": [sys.executable, "-c", "pass"],
             },
             runs * 4,
@@ -143,7 +148,8 @@ def main(argv: list[str] | None = None) -> int:
     for name, what, target in (
         ("table", "one airframe with a mixing table", "(no target)"),
         ("plain", "one airframe without a mixing table", "(no target)"),
-        ("tree", "one without a table in a Paparazzi tree, its DTD proved", "(target <= +150 ms)"),
+        ("tree", "one without a table in a Paparazzi tree, its DTD proved", "(no target)"),
+        ("tree_table", "one with a table in a Paparazzi tree (numpy)", "(target <= +150 ms)"),
     ):
         overhead = (start_up[name][0] - start_up["python"][0]) * 1000
         print(f"{what}: +{overhead:.0f} ms over python -c pass {target}")

@@ -7,11 +7,16 @@ a user feels. The cases, each in a folder of its own with no configuration:
 - ``airlint -V``;
 - ``check`` of one airframe without a mixing table, and of one with a table (which loads the
   mixing math and numpy);
-- ``check`` of one airframe in a whole Paparazzi tree, its DOCTYPE's DTD read and proved.
+- ``check`` of one airframe in a whole Paparazzi tree, its DOCTYPE's DTD read and proved,
+  without a table and with one (numpy imported);
+- and, as floors of that last case, ``import numpy`` alone, and numpy with the standard
+  library modules that the check imports: what it costs before any of airlint's code.
 
 Runs are alternated between the commands and the checkouts, and medians printed, with the
-number of modules each command imports. Budget: one airframe in a Paparazzi tree at most
-+150 ms over ``python -c pass``. Nothing is asserted; the test suite runs ``--quick``.
+number of modules each command imports. Budget: one airframe in a Paparazzi tree, with numpy,
+the standard library and the DTD, at most +150 ms over ``python -c pass``: the case with a
+table, since the one without does not import numpy. Nothing is asserted; the test suite runs
+``--quick``.
 
 Usage: ``python bench/bench_startup.py [--runs N] [--against REV] [--quick]``. The other
 commit is checked out in a temporary git worktree and run from its ``src`` with this
@@ -37,12 +42,15 @@ PLAIN = FIXTURES / "AL001_xml_not_well_formed_pass.xml"
 TABLE = FIXTURES / "AL101_coef_count_pass.xml"
 WITH_DTD = FIXTURES / "AL006_dtd_rejects_v6_pass.xml"
 DTD = FIXTURES / "dtd" / "v6" / "airframe.dtd"
-BUDGET_MS = {"tree": 150.0}
+BUDGET_MS = {"tree_table": 150.0}
 CASES = {
     "version": "airlint -V",
     "plain": "check, one airframe without a table",
     "table": "check, one airframe with a table",
     "tree": "check, one in a Paparazzi tree, DTD proved",
+    "tree_table": "the same with a table (numpy)",
+    "numpy": "floor: import numpy",
+    "stdlib": "floor: numpy and its standard library",
 }
 COUNT_MODULES = (
     "import atexit, sys; atexit.register(lambda: print(len(sys.modules), file=sys.stderr))"
@@ -60,13 +68,49 @@ def _lay_out(folder: Path) -> dict[str, list[str]]:
     shutil.copyfile(DTD, airframes / "airframe.dtd")
     text = WITH_DTD.read_text(encoding="utf-8").replace("dtd/v6/airframe.dtd", "airframe.dtd")
     (airframes / "with_dtd.xml").write_text(text, encoding="utf-8")
+    declaration, table = TABLE.read_text(encoding="utf-8").split("\n", 1)
+    doctype = '<!DOCTYPE airframe SYSTEM "airframe.dtd">'  # the DTD accepts the table sample
+    (airframes / "table.xml").write_text(f"{declaration}\n{doctype}\n{table}", encoding="utf-8")
     check = ["check", "--no-cache", "--format", "concise"]
     return {
         "version": ["-V"],
         "plain": [*check, PLAIN.name],
         "table": [*check, TABLE.name],
         "tree": [*check, str(airframes / "with_dtd.xml")],
+        "tree_table": [*check, str(airframes / "table.xml")],
     }
+
+
+def _floors(cases: dict[str, list[str]], cwd: Path, env: dict[str, str]) -> dict[str, str]:
+    """Python code that imports what the table-in-a-tree check cannot do without: numpy, and
+    numpy with the standard library modules that check ends with."""
+    code = (
+        "import sys; from airlint.cli import run; "
+        f"sys.argv = ['airlint', *{cases['tree_table']!r}]\n"
+        "try: run()\nexcept SystemExit: pass\n"
+        "print(' '.join(sorted(sys.modules)), file=sys.stderr)"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], cwd=cwd, env=env, capture_output=True, text=True
+    )
+    bare = subprocess.run(
+        [sys.executable, "-c", "import sys; print(' '.join(sys.modules))"],
+        capture_output=True,
+        text=True,
+    )
+    before = set(bare.stdout.split())
+    lines = done.stderr.strip().splitlines()
+    modules = lines[-1].split() if lines else []
+    stdlib = [
+        name
+        for name in modules
+        if name not in before and name.split(".")[0] in sys.stdlib_module_names
+    ]
+    importing = (
+        f"import importlib, numpy\nfor name in {stdlib!r}:\n"
+        "    try:\n        importlib.import_module(name)\n    except ImportError:\n        pass\n"
+    )
+    return {"numpy": "import numpy", "stdlib": importing}
 
 
 def _seconds(command: list[str], cwd: Path, env: dict[str, str]) -> float:
@@ -115,18 +159,24 @@ def main(argv: list[str] | None = None) -> int:
             work.mkdir()
             cases = _lay_out(work)
             envs = {
-                name: {**os.environ, "PYTHONPATH": str(src), "AIRLINT_CACHE_DIR": scratch}
+                name: {
+                    **os.environ,
+                    "PYTHONPATH": str(src),
+                    "AIRLINT_CACHE_DIR": scratch,
+                    "OPENBLAS_NUM_THREADS": "1",  # as airlint sets it, for the numpy floor too
+                }
                 for name, src in sources.items()
             }
+            floors = {name: _floors(cases, work, env) for name, env in envs.items()}
             times: dict[tuple[str, str], list[float]] = {}
             for _ in range(runs):
                 for name, env in envs.items():
-                    for case, arguments in {"python": [], **cases}.items():
-                        command = (
-                            [sys.executable, "-c", "pass"]
-                            if case == "python"
-                            else [sys.executable, "-m", "airlint", *arguments]
-                        )
+                    commands = {"python": [sys.executable, "-c", "pass"]}
+                    for case, arguments in cases.items():
+                        commands[case] = [sys.executable, "-m", "airlint", *arguments]
+                    for case, code in floors[name].items():
+                        commands[case] = [sys.executable, "-c", code]
+                    for case, command in commands.items():
                         times.setdefault((name, case), []).append(_seconds(command, work, env))
             header = "".join(f"{name[:22]:>24}" for name in sources)
             print(f"{'ms over python -c pass (modules)':44}{header}")
@@ -135,7 +185,8 @@ def main(argv: list[str] | None = None) -> int:
                 for name, env in envs.items():
                     base = statistics.median(times[(name, "python")])
                     extra = (statistics.median(times[(name, case)]) - base) * 1000
-                    cells.append(f"{f'+{extra:.0f} ({_modules(cases[case], work, env)})':>24}")
+                    modules = _modules(cases[case], work, env) if case in cases else "-"
+                    cells.append(f"{f'+{extra:.0f} ({modules})':>24}")
                 budget = f"  budget <= +{BUDGET_MS[case]:.0f}" if case in BUDGET_MS else ""
                 print(f"{what:44}{''.join(cells)}{budget}")
         finally:

@@ -30,6 +30,8 @@ def test_bench_corpus_quick(capsys: pytest.CaptureFixture[str]) -> None:
         assert figure in out
     if "xmllint not found" not in out:
         assert "xmllint" in out.split("target:")[0]
+    budgeted = [line for line in out.splitlines() if "(target <= +150 ms)" in line]
+    assert len(budgeted) == 1 and "with a table in a Paparazzi tree" in budgeted[0]
 
 
 @pytest.mark.slow
@@ -51,4 +53,5 @@ def test_bench_startup_quick(capsys: pytest.CaptureFixture[str]) -> None:
     for case in module.CASES.values():
         line = next(line for line in out.splitlines() if line.startswith(case))
         assert "+" in line and "(" in line  # a time over python -c pass and a module count
-    assert "budget <= +150" in out
+    budgeted = [line for line in out.splitlines() if "budget <= +150" in line]
+    assert [line.startswith(module.CASES["tree_table"]) for line in budgeted] == [True]
