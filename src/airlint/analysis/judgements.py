@@ -32,14 +32,15 @@ from airlint.model.mixing import mixing_tables
 if TYPE_CHECKING:
     from airlint.math.mixmath import Fit, ImpliedRotors, Readback  # numpy: only for a table
 
-    class Subject(Protocol):
-        """What the judgements need of a lint context."""
 
-        @property
-        def airframe(self) -> Airframe: ...
+class Subject(Protocol):
+    """What the judgements need of a lint context."""
 
-        @property
-        def geometry(self) -> Geometry | None: ...
+    @property
+    def airframe(self) -> Airframe: ...
+
+    @property
+    def geometry(self) -> Geometry | None: ...
 
 
 @dataclass

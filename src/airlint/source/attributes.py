@@ -4,9 +4,8 @@ single or double quotes, ``\\"`` escapes in quoted values, and no entity decoded
 from __future__ import annotations
 
 import re
-from collections import namedtuple
 from sys import intern
-from typing import TYPE_CHECKING, NamedTuple
+from typing import NamedTuple
 
 from airlint.source.tokens import ATTR_GAP, BLANKS, NAME
 
@@ -18,23 +17,16 @@ _ATTR_HEAD_RE = re.compile(rb"(" + ATTR_GAP + rb")(" + NAME + rb")[ \t]*=[ \t]*(
 _TAG_CLOSE_RE = re.compile(BLANKS + rb"*(/?)>")
 
 
-if TYPE_CHECKING:
+class Attribute(NamedTuple):
+    """One ``name="value"`` pair. ``start``/``end`` span it all; ``value_start``/``value_end`` the inner text."""
 
-    class Attribute(NamedTuple):
-        """One ``name="value"`` pair. ``start``/``end`` span it all; ``value_start``/``value_end`` the inner text."""
-
-        name: str
-        start: int
-        end: int
-        value_start: int
-        value_end: int
-        quote: bytes
-        value: str
-
-else:
-    Attribute = namedtuple(
-        "Attribute", ("name", "start", "end", "value_start", "value_end", "quote", "value")
-    )
+    name: str
+    start: int
+    end: int
+    value_start: int
+    value_end: int
+    quote: bytes
+    value: str
 
 
 def _find_closing_quote(data: bytes, start: int, quote: int) -> int:

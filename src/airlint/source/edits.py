@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Protocol
+from typing import Protocol
 
 from airlint.findings import Edit
 from airlint.source.attributes import Attribute
@@ -45,16 +45,14 @@ def line_ending(document: Document) -> bytes:
     return b"\r\n" if first > 0 and document.data[first - 1 : first] == b"\r" else b"\n"
 
 
-if TYPE_CHECKING:
+class Span(Protocol):
+    """Anything with a byte span of the original file, such as an array entry."""
 
-    class Span(Protocol):
-        """Anything with a byte span of the original file, such as an array entry."""
+    @property
+    def start(self) -> int: ...
 
-        @property
-        def start(self) -> int: ...
-
-        @property
-        def end(self) -> int: ...
+    @property
+    def end(self) -> int: ...
 
 
 def replace_entry(document: Document, entry: Span, value: int) -> Edit:

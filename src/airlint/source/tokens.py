@@ -8,9 +8,8 @@ from __future__ import annotations
 
 import functools
 import re
-from collections import namedtuple
 from collections.abc import Iterator, Sequence
-from typing import TYPE_CHECKING, NamedTuple, overload
+from typing import NamedTuple, overload
 
 from airlint.source.compact import offsets
 
@@ -57,21 +56,16 @@ BARE_AMPERSAND_RE = re.compile(rb"&(?![A-Za-z0-9]+;|#[0-9]+;)")  # xml-light's e
 END_NAME_RE = re.compile(rb"<[ \t]*/[ \t]*(" + NAME + rb")")
 
 
-if TYPE_CHECKING:
+class Token(NamedTuple):
+    """A run of input bytes ``[start, end)`` of one kind.
 
-    class Token(NamedTuple):
-        """A run of input bytes ``[start, end)`` of one kind.
+    Kinds: ``text``, ``start`` (a start or empty-element tag), ``end``, ``comment``, ``cdata``,
+    ``pi``, ``doctype`` and ``error`` (bytes that form no construct).
+    """
 
-        Kinds: ``text``, ``start`` (a start or empty-element tag), ``end``, ``comment``, ``cdata``,
-        ``pi``, ``doctype`` and ``error`` (bytes that form no construct).
-        """
-
-        kind: str
-        start: int
-        end: int
-
-else:  # the same tuple, without importing typing
-    Token = namedtuple("Token", ("kind", "start", "end"))
+    kind: str
+    start: int
+    end: int
 
 
 KINDS = ("text", "start", "end", "comment", "cdata", "pi", "doctype", "error")
@@ -98,13 +92,11 @@ class Tokens(Sequence[Token]):
     def __len__(self) -> int:
         return len(self._ends)
 
-    if TYPE_CHECKING:
+    @overload
+    def __getitem__(self, index: int) -> Token: ...
 
-        @overload
-        def __getitem__(self, index: int) -> Token: ...
-
-        @overload
-        def __getitem__(self, index: slice) -> list[Token]: ...
+    @overload
+    def __getitem__(self, index: slice) -> list[Token]: ...
 
     def __getitem__(self, index: int | slice) -> Token | list[Token]:
         if isinstance(index, slice):
