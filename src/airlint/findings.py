@@ -39,6 +39,8 @@ class Edit:
 
 @dataclass(frozen=True)
 class Fix:
+    """What a finding can change: its edits, how safe they are, and a line saying what they do."""
+
     applicability: Applicability
     message: str
     edits: tuple[Edit, ...]

@@ -128,6 +128,8 @@ def coaxial_factors(values: list[list[int]], scale: int, tolerance: float) -> Im
 
 @dataclass
 class TableJudgement:
+    """What the geometry rules read of one table: its columns, and its read-back and fits."""
+
     columns: Columns
     declared: Geometry | None
     readback: Readback | None = None  # None: not judged (its zero axes are driven elsewhere)

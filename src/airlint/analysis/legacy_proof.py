@@ -243,6 +243,8 @@ def conversion(legacy: Legacy, era: str) -> Conversion:
 
 @dataclass(frozen=True)
 class Mismatch:
+    """A command on which the legacy and migrated builds drive a motor apart."""
+
     era: str
     armed: bool
     command: Command

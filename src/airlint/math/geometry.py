@@ -49,6 +49,8 @@ class GeometryError(ValueError):
 
 @dataclass(frozen=True)
 class Preset:
+    """A motor_mixing preset: its TYPE name and number, its motors' macros and its layout."""
+
     name: str
     number: int
     motor_macros: tuple[str, ...]

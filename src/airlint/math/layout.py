@@ -23,6 +23,8 @@ LEVELS = (UPPER, LOWER)
 
 @dataclass(frozen=True)
 class Rotor:
+    """A rotor: where it is (x forward, y right), its spin, and its name, level and factors."""
+
     x: float
     y: float
     spin: Spin
@@ -40,6 +42,8 @@ def same_position(a: Rotor, b: Rotor, reach: float) -> bool:
 
 @dataclass(frozen=True)
 class Geometry:
+    """A rotor layout, with the normalization and SCALE a table of it is expected in."""
+
     rotors: tuple[Rotor, ...]
     normalization: str | None = None
     scale: int | None = None

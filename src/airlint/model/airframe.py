@@ -64,6 +64,8 @@ class Define:
 
 @dataclass
 class Section:
+    """A ``<section>``: its name, its prefix (empty when it has none) and its element."""
+
     __slots__ = ("_index", "element", "name", "prefix")  # many: no __dict__
 
     name: str | None
@@ -203,6 +205,8 @@ class _Resolver:
 
 @dataclass
 class Servo:
+    """A ``<servo>``, with the driver its ``<servos>`` block names (None when it names none)."""
+
     name: str
     element: Element
     driver: str | None
@@ -238,6 +242,8 @@ class Law:
 
 @dataclass
 class Module:
+    """A firmware ``<module>``, ``<subsystem>`` or ``<load>``, by name and type."""
+
     name: str
     type: str | None
     element: Element
@@ -245,6 +251,8 @@ class Module:
 
 @dataclass
 class Include:
+    """An ``<include href>`` of the airframe, as written."""
+
     href: str
     element: Element
 

@@ -19,6 +19,8 @@ _NAME_RE = re.compile(rb"[^\s,;{}\"'\\]+")
 
 @dataclass(frozen=True)
 class ActuatorName:
+    """One name of an ACTUATOR_NAMES value, with its byte span."""
+
     text: str
     start: int
     end: int

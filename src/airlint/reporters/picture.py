@@ -61,6 +61,8 @@ class Rotor:
 
 @dataclass(frozen=True)
 class Diagram:
+    """What ``airlint show`` draws: the rotors of one table, with its title and notes."""
+
     title: str
     subtitle: str
     rotors: tuple[Rotor, ...]

@@ -31,6 +31,8 @@ from airlint.source.regular_files import DEFAULT_MAX_BYTES
 
 @dataclass
 class _Resolved:
+    """What the settings resolve once per run: the configuration, the codes selected and ignored."""
+
     resolver: Resolver
     select: tuple[str, ...] | None
     ignore: tuple[str, ...]

@@ -39,6 +39,8 @@ class Rejection:
 
 @dataclass(frozen=True)
 class _Text:
+    """A text node: the non-blank character data between two tags, by byte span."""
+
     start: int
     end: int
 

@@ -56,6 +56,8 @@ class Engine:
 
 @dataclass(frozen=True)
 class JsbsimModel:
+    """What airlint reads of a JSBSim model: its CG, external forces, engines and fcs components."""
+
     path: str
     cg: tuple[float, float, float]
     reactions: tuple[Reaction, ...]

@@ -21,6 +21,8 @@ it): the run says once how many simulators it did not check."""
 
 @dataclass(frozen=True)
 class ModelLookup:
+    """The NPS_JSBSIM_MODEL define of an airframe, and where its model was looked for."""
+
     define: Define
     name: str
     path: str | None
