@@ -25,7 +25,7 @@ _CONSTRUCT_RE = re.compile(
     rb"|)",
     re.DOTALL,
 )
-_START_TAG, _END_TAG, _MARKUP, _DOCTYPE = 2, 3, 4, 5
+_START_TAG, _END_TAG, _DOCTYPE = 2, 3, 5  # 4 (a comment, PI or CDATA) is only a span
 # A DOCTYPE in the one form xml-light reads as expat does: a root name, SYSTEM with one
 # literal or PUBLIC with two, no internal subset, no backslash in the literals. xml-light
 # rejects ``<!DOCTYPE airframe>``, ``SYSTEM "a.dtd" [...]`` and a root name with a ``.``,
