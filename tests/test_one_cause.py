@@ -17,17 +17,20 @@ SCALE = 256
 PRESET_NAMES = ("QUAD_X", "HEXA_X", "OCTO_PLUS")
 
 
-def _airframe(preset: str, columns: list[list[int]]) -> bytes:
+def _airframe(preset: str, columns: list[list[int]], turned: bool = False) -> bytes:
     """A mixer airframe whose servos and NPS ACTUATOR_NAMES are named after the preset's
-    rotors, each driven by its motor, with the table ``columns``."""
+    rotors, each driven by its motor, with the table ``columns``; with ``turned``, each servo
+    has the name of the rotor opposite its motor (a frame turned 180°)."""
     names = [macro.removeprefix("MOTOR_") for macro in PRESETS[preset].motor_macros]
+    half = len(names) // 2 if turned else 0
+    servo_names = [names[(i + half) % len(names)] for i in range(len(names))]
     servos = "".join(
         f'    <servo name="{name}" no="{i}" min="1000" neutral="1100" max="1900"/>\n'
-        for i, name in enumerate(names)
+        for i, name in enumerate(servo_names)
     )
     laws = "".join(
         f'    <set servo="{name}" value="motor_mixing.commands[{i}]"/>\n'
-        for i, name in enumerate(names)
+        for i, name in enumerate(servo_names)
     )
     nps_names = ",".join(f"{name.lower()}_motor" for name in names)
     roll, pitch, yaw, thrust = columns
@@ -91,3 +94,32 @@ def test_a_sign_typo_is_one_finding_and_its_repair_cleans_the_file(
     ]
     columns[column][index] = true_value
     assert _codes(_airframe(preset, columns)) == []
+
+
+def _kinds(data: bytes) -> set[tuple[str, str]]:
+    """The codes and severities found, but AL202's and AL601's."""
+    findings = lint_bytes(data, "t.xml").findings
+    return {(f.code, f.severity.label) for f in findings if f.code not in ("AL202", "AL601")}
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.sampled_from(PRESET_NAMES), st.integers(0, 1), st.integers(0, 7))
+def test_a_sign_typo_places_no_motor_by_a_servo_named_in_a_turned_frame(
+    preset: str, column: int, index: int
+) -> None:
+    """Servos named in a frame turned 180° from the table's (AL304 says so, as info) and NPS
+    names that follow the table: a motor whose place rests on the typo is not placed by its
+    servo's name instead, so the typo adds AL202 and nothing else."""
+    columns = _table(preset)
+    clean = _kinds(_airframe(preset, columns, turned=True))
+    assert clean == {("AL304", "info")}, preset
+    assume(index < len(columns[0]) and columns[column][index] != 0)
+    columns[column][index] = -columns[column][index]
+    data = _airframe(preset, columns, turned=True)
+    findings = lint_bytes(data, "t.xml").findings
+    coupling = [f for f in findings if f.code == "AL202"]
+    assume(coupling and coupling[0].fix is not None)
+    assert _kinds(data) == clean
+    turned = next(f.message for f in findings if f.code == "AL304")
+    count = len(columns[0]) - 1  # the motor the typo leaves unplaced is not counted as judged
+    assert f"the names of the {count} motor servos that the table places are" in turned

@@ -143,18 +143,20 @@ def analyse(wiring: Wiring) -> Crosswiring:
     positions = wiring.motor_servo_positions()
     judged: list[Judged] = []
     seen: set[tuple[int, str]] = set()
+    unplaced = 0  # named motor servos whose motor the table does not place
     for reference in wiring.motor_references():
         index = wiring.motor_index(reference)
         if index is None:
             continue
         where = wiring.motor_position(index)
-        if where is None:
-            continue
         for servo in reference.servos:
             named = positions.get(servo)
             if named is None or (reference.start, servo) in seen:
                 continue
             seen.add((reference.start, servo))
+            if where is None:
+                unplaced += 1
+                continue
             if not aligned and _driver(wiring, servo).startswith("asctec"):
                 continue  # bus slot names, not positions
             judged.append(Judged(servo, index, named, where, reference))
@@ -162,7 +164,7 @@ def analyse(wiring: Wiring) -> Crosswiring:
     spins = _spin_pairs(wiring, judged)
     if not wrong and not spins:
         return result
-    whole = _whole_frame(wiring, judged, wrong, spins, aligned)
+    whole = _whole_frame(wiring, judged, wrong, spins, aligned, unplaced)
     if whole is not None:
         result.causes.append(whole)
         return result
@@ -195,19 +197,23 @@ def _whole_frame(
     wrong: list[Judged],
     spins: list[tuple[Judged, Judged]],
     aligned: bool,
+    unplaced: int,
 ) -> Cause | None:
-    """One transform of the names that explains every motor servo, as one cause."""
+    """One transform of the names that explains every motor servo the table places (the
+    ``unplaced`` others: none, or those whose motor rests on a probable typo), as one cause."""
     if len(wrong) < 2 or len(judged) < 3:
         return None
     for kind, transform in _TRANSFORMS:
         if any(contradicts(transform(j.named), j.where, aligned) for j in judged):
             continue
-        count = len(judged)
+        servos = f"all {len(judged)} motor servos"
+        if unplaced:
+            servos = f"the {len(judged)} motor servos that the table places"
         top_bottom = all(_top_bottom_re().search(j.servo) for j in judged)
         if kind.startswith("rot") and not spins:
             return Cause(
                 tuple(judged),
-                f"the names of all {count} motor servos are in a frame rotated "
+                f"the names of {servos} are in a frame rotated "
                 f"{kind[3:]}° from the table's: each name maps to its motor's position by that "
                 "rotation, so the names are not body-frame positions (declare the layout to "
                 "check them)",
@@ -216,17 +222,17 @@ def _whole_frame(
         if kind == "flip_x" and top_bottom and not spins:
             return Cause(
                 tuple(judged),
-                f"the names of all {count} motor servos use TOP/BOTTOM in a tail-sitter's frame: "
+                f"the names of {servos} use TOP/BOTTOM in a tail-sitter's frame: "
                 "each name maps to its motor's position with front and back exchanged, so the "
                 "names are not body-frame positions (declare the layout to check them)",
                 Severity.INFO,
             )
-        if kind.startswith("flip") and len(wrong) == count:
+        if kind.startswith("flip") and len(wrong) == len(judged):
             column = "PITCH_COEF" if kind == "flip_x" else "ROLL_COEF"
             axis = "front/back" if kind == "flip_x" else "left/right"
             return Cause(
                 tuple(judged),
-                f"the {column} signs are opposite to the names of all {count} motor servos "
+                f"the {column} signs are opposite to the names of {servos} "
                 f"(every {axis} is exchanged): either the {column} column or the names are "
                 "reversed",
             )

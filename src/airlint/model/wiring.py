@@ -228,9 +228,9 @@ class Wiring:
             return -_snapped(rotor.y), _snapped(rotor.x), yaw
         if self.table is None or self.table.type_define is not None:
             return None
+        if self.placement_doubted(index):
+            return None
         doubted = self.doubted
-        if (0, index) in doubted or (1, index) in doubted:
-            return None  # where the motor is rests on an entry that is probably a typo
         signs = []
         for column, name in enumerate(("ROLL_COEF", "PITCH_COEF", "YAW_COEF")):
             if (column, index) in doubted:
@@ -243,6 +243,11 @@ class Wiring:
             value = entry.value if entry is not None else None
             signs.append(sign(value) if value is not None and abs(value) >= 1 else 0)  # C truncates
         return signs[0], signs[1], signs[2]
+
+    def placement_doubted(self, index: int) -> bool:
+        """Whether where motor ``index`` is rests on a roll or pitch entry that is probably a
+        typo (:attr:`doubted`): nothing places it until the entry is repaired."""
+        return (0, index) in self.doubted or (1, index) in self.doubted
 
     def motor_position(self, index: int) -> Position | None:
         signs = self.motor_signs(index)

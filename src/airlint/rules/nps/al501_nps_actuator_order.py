@@ -31,10 +31,11 @@ class NpsActuatorOrder(Rule):
     ``actuators_pprz[i]`` when ``NPS_NO_MOTOR_MIXING`` is set (without it NPS reads the mixer
     even where motor_mixing_run is never called: AL309's).
     Its position comes from the preset (``MOTOR_<POS>``) or the table's roll and pitch signs
-    (INDI: G1_ROLL and G1_PITCH), unless AL202 names one of those entries as the repair of the
-    table (a probable typo places no motor), else from the name of the servo it drives (the command laws'
+    (INDI: G1_ROLL and G1_PITCH), else from the name of the servo it drives (the command laws'
     indices resolved as the wiring rules resolve them, the removed ``SERVO_<name>`` macro
-    included). The position of
+    included). An output whose roll or pitch entry AL202 names as the repair of the table is
+    not judged: a probable typo places no motor, by the table or by its servo's name. The
+    position of
     ``nw_motor``, ``front_motor``, ``FL`` … comes from the name (see
     :mod:`airlint.model.positions`). On a ``+`` table (every row has exactly one non-zero of
     ROLL_COEF and PITCH_COEF) a zero is information: ``back_motor`` fed a row with PITCH_COEF = 0
@@ -401,8 +402,11 @@ def _output_position(
     servo_positions: dict[str, Position],
 ) -> tuple[Position, str, bool] | None:
     """Where output ``index`` is, what says so and whether it is the mixing table (whose zeros
-    are exact on an axis-aligned frame): the table's signs first, else a servo's name."""
+    are exact on an axis-aligned frame): the table's signs first, else a servo's name; nothing
+    where the table's entries that place the motor are probably a typo (AL202's)."""
     if array == "motor_mixing":
+        if wiring.placement_doubted(index):
+            return None
         position = wiring.motor_position(index)
         if position is not None:
             return position, wiring.motor_source(index), True
