@@ -24,35 +24,48 @@ def _airframe(preset: str, columns: list[list[int]], turned: bool = False) -> by
     names = [macro.removeprefix("MOTOR_") for macro in PRESETS[preset].motor_macros]
     half = len(names) // 2 if turned else 0
     servo_names = [names[(i + half) % len(names)] for i in range(len(names))]
-    servos = "".join(
+    return _wired(columns, servo_names, [f"{name.lower()}_motor" for name in names])
+
+
+def _wired(
+    columns: list[list[int]],
+    servos: list[str],
+    nps_names: list[str],
+    wiring: list[int] | None = None,
+    scale: int = SCALE,
+) -> bytes:
+    """A mixer airframe with the table ``columns``: servo ``servos[i]`` is channel ``i`` and
+    is driven by ``motor_mixing.commands[wiring[i]]`` (by default ``i``), and NPS feeds
+    output ``i`` to ``nps_names[i]``."""
+    wiring = wiring if wiring is not None else list(range(len(servos)))
+    servo_lines = "".join(
         f'    <servo name="{name}" no="{i}" min="1000" neutral="1100" max="1900"/>\n'
-        for i, name in enumerate(servo_names)
+        for i, name in enumerate(servos)
     )
     laws = "".join(
-        f'    <set servo="{name}" value="motor_mixing.commands[{i}]"/>\n'
-        for i, name in enumerate(servo_names)
+        f'    <set servo="{name}" value="motor_mixing.commands[{motor}]"/>\n'
+        for name, motor in zip(servos, wiring)
     )
-    nps_names = ",".join(f"{name.lower()}_motor" for name in names)
     roll, pitch, yaw, thrust = columns
     return (
         '<airframe name="t">\n'
         '  <firmware name="rotorcraft">\n    <target name="ap" board="x"/>\n'
         '    <target name="nps" board="pc"/>\n    <module name="motor_mixing"/>\n'
         "  </firmware>\n"
-        f'  <servos driver="Pwm">\n{servos}  </servos>\n'
+        f'  <servos driver="Pwm">\n{servo_lines}  </servos>\n'
         "  <command_laws>\n"
         '    <call fun="motor_mixing_run(autopilot_get_motors_on(),FALSE,values)"/>\n'
         f"{laws}  </command_laws>\n"
         '  <section name="MIXING" prefix="MOTOR_MIXING_">\n'
         f'    <define name="NB_MOTOR" value="{len(roll)}"/>\n'
-        f'    <define name="SCALE" value="{SCALE}"/>\n'
+        f'    <define name="SCALE" value="{scale}"/>\n'
         f'    <define name="ROLL_COEF" value="{array(roll)}"/>\n'
         f'    <define name="PITCH_COEF" value="{array(pitch)}"/>\n'
         f'    <define name="YAW_COEF" value="{array(yaw)}"/>\n'
         f'    <define name="THRUST_COEF" value="{array(thrust)}"/>\n'
         "  </section>\n"
         '  <section name="SIMULATOR" prefix="NPS_">\n'
-        f'    <define name="ACTUATOR_NAMES" value="{nps_names}" type="string[]"/>\n'
+        f'    <define name="ACTUATOR_NAMES" value="{",".join(nps_names)}" type="string[]"/>\n'
         "  </section>\n"
         "</airframe>\n"
     ).encode()
@@ -123,3 +136,67 @@ def test_a_sign_typo_places_no_motor_by_a_servo_named_in_a_turned_frame(
     turned = next(f.message for f in findings if f.code == "AL304")
     count = len(columns[0]) - 1  # the motor the typo leaves unplaced is not counted as judged
     assert f"the names of the {count} motor servos that the table places are" in turned
+
+
+def _flips(columns: list[list[int]]) -> list[tuple[int, int]]:
+    """Every non-zero roll, pitch and yaw entry, as ``(column, index)``."""
+    return [(c, i) for c in range(3) for i, value in enumerate(columns[c]) if value != 0]
+
+
+def _flipped(columns: list[list[int]], column: int, index: int) -> list[list[int]]:
+    copy = [list(values) for values in columns]
+    copy[column][index] = -copy[column][index]
+    return copy
+
+
+def test_a_typo_in_a_table_that_names_no_repair_leaves_the_wiring_unjudged() -> None:
+    """A ``+`` quad whose entries exceed SCALE fits no layout exactly, so AL202 names no
+    repair of a sign typo: any entry of its column may be the one, and no motor is placed
+    (or spun) by that column, so the typo adds AL202 and nothing else."""
+    columns = [[-360, 0, 360, 0], [0, -360, 0, 360], [128, -128, 128, -128], [256] * 4]
+    servos = ["RIGHT", "BACK", "LEFT", "FRONT"]  # where the table's signs place each motor
+    nps = [f"{name.lower()}_motor" for name in servos]
+    clean = _kinds(_wired(columns, servos, nps))
+    for column, index in _flips(columns):
+        data = _wired(_flipped(columns, column, index), servos, nps)
+        coupling = [f for f in lint_bytes(data, "t.xml").findings if f.code == "AL202"]
+        assert coupling and coupling[0].fix is None, (column, index)
+        assert _kinds(data) == clean, (column, index)
+
+
+def test_a_motor_left_unplaced_makes_no_opposite_pair_look_unique() -> None:
+    """An octo named by quadrant (two servos in each): with a sign typo that AL202 cannot
+    pin to one entry, the candidates' motors are left unplaced, and the servos named opposite
+    them still have two partners each: no spin pair is reported."""
+    columns = _table("OCTO_X")
+    rotors = PRESETS["OCTO_X"].geometry.rotors
+    quadrant = ["F" if r.x > 0 else "B" for r in rotors]
+    side = ["L" if r.y < 0 else "R" for r in rotors]
+    servos = [f"{q}{s}_{i + 1}" for i, (q, s) in enumerate(zip(quadrant, side))]
+    nps = [f"motor_{i + 1}" for i in range(len(servos))]
+    clean = _kinds(_wired(columns, servos, nps))
+    several = 0
+    for column, index in _flips(columns):
+        data = _wired(_flipped(columns, column, index), servos, nps)
+        coupling = [f for f in lint_bytes(data, "t.xml").findings if f.code == "AL202"]
+        several += bool(coupling) and coupling[0].fix is None
+        assert _kinds(data) == clean, (column, index)
+    assert several  # the case this test is for: a typo with several repairs
+
+
+def test_a_typo_elsewhere_keeps_a_swap_reported() -> None:
+    """A ``+`` quad whose RIGHT and LEFT servos are swapped (AL304) and whose NPS names follow
+    the table: a sign typo on the front or back motor is AL202's, and the swap is still
+    AL304's, judged on the ``+`` frame that the other motors show."""
+    columns = _table("QUAD_PLUS")
+    names = [macro.removeprefix("MOTOR_") for macro in PRESETS["QUAD_PLUS"].motor_macros]
+    right, left = names.index("RIGHT"), names.index("LEFT")
+    wiring = list(range(len(names)))
+    wiring[right], wiring[left] = left, right
+    nps = [f"{name.lower()}_motor" for name in names]
+    clean = _kinds(_wired(columns, names, nps, wiring))
+    assert ("AL304", "warning") in clean
+    for index in (names.index("FRONT"), names.index("BACK")):
+        data = _wired(_flipped(columns, 1, index), names, nps, wiring)
+        assert any(f.code == "AL202" for f in lint_bytes(data, "t.xml").findings)
+        assert _kinds(data) == clean, index

@@ -96,13 +96,13 @@ def test_one_weaker_rotor() -> None:
     assert "`thrust = 0.80` for it in" in found.findings[0].message
 
 
-def test_a_typo_in_a_coaxial_weighted_table_still_warns() -> None:
-    # the X8 with weaker lower rotors, YAW_COEF[5] of the wrong sign: no coaxial factors explain it
+def test_a_typo_in_a_coaxial_weighted_table_is_one_warning() -> None:
+    # the X8 with weaker lower rotors, YAW_COEF[5] of the wrong sign: no coaxial factors explain
+    # it, and its yaw column does not sum to zero, which AL202 reports, naming the column; AL203
+    # and AL207 do not also say that no layout gives the table
     found = findings_of("AL203_coaxial_typo.xml")
-    assert [f.severity for f in found if f.code == "AL203"] == [Severity.WARNING]
-    assert "no layout of identical rotors gives this table" in next(
-        f.message for f in found if f.code == "AL203"
-    )
+    assert [(f.code, f.severity) for f in found] == [("AL202", Severity.WARNING)]
+    assert "YAW_COEF sums to" in found[0].message
 
 
 def test_identical_coaxial_rotors_report_nothing() -> None:

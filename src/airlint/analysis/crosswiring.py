@@ -102,11 +102,12 @@ def contradicts(named: Position, where: Position, axis_aligned: bool) -> bool:
 
 
 def is_axis_aligned(wiring: Wiring) -> bool:
-    """Every motor row has exactly one non-zero of ROLL_COEF and PITCH_COEF (a ``+`` frame)."""
-    nb_motor = wiring.nb_motor
-    if not nb_motor:
+    """Every motor row has exactly one non-zero of ROLL_COEF and PITCH_COEF (a ``+`` frame),
+    the rows of motors whose place rests on a probable typo left out (the others tell)."""
+    placed = [i for i in range(wiring.nb_motor or 0) if not wiring.placement_doubted(i)]
+    if not placed:
         return False
-    for index in range(nb_motor):
+    for index in placed:
         signs = wiring.motor_signs(index)
         if signs is None or (signs[0] == 0) == (signs[1] == 0):
             return False
@@ -143,7 +144,7 @@ def analyse(wiring: Wiring) -> Crosswiring:
     positions = wiring.motor_servo_positions()
     judged: list[Judged] = []
     seen: set[tuple[int, str]] = set()
-    unplaced = 0  # named motor servos whose motor the table does not place
+    unplaced: list[tuple[str, Position]] = []  # named motor servos the table does not place
     for reference in wiring.motor_references():
         index = wiring.motor_index(reference)
         if index is None:
@@ -155,16 +156,16 @@ def analyse(wiring: Wiring) -> Crosswiring:
                 continue
             seen.add((reference.start, servo))
             if where is None:
-                unplaced += 1
+                unplaced.append((servo, named))
                 continue
             if not aligned and _driver(wiring, servo).startswith("asctec"):
                 continue  # bus slot names, not positions
             judged.append(Judged(servo, index, named, where, reference))
     wrong = [j for j in judged if contradicts(j.named, j.where, aligned)]
-    spins = _spin_pairs(wiring, judged)
+    spins = _spin_pairs(wiring, judged, unplaced)
     if not wrong and not spins:
         return result
-    whole = _whole_frame(wiring, judged, wrong, spins, aligned, unplaced)
+    whole = _whole_frame(wiring, judged, wrong, spins, aligned, len(unplaced))
     if whole is not None:
         result.causes.append(whole)
         return result
@@ -173,8 +174,12 @@ def analyse(wiring: Wiring) -> Crosswiring:
     return result
 
 
-def _spin_pairs(wiring: Wiring, judged: list[Judged]) -> list[tuple[Judged, Judged]]:
-    """Servos named opposite whose motors spin opposite ways (quads and octos only)."""
+def _spin_pairs(
+    wiring: Wiring, judged: list[Judged], unplaced: list[tuple[str, Position]]
+) -> list[tuple[Judged, Judged]]:
+    """Servos named opposite whose motors spin opposite ways (quads and octos only): each the
+    one servo named opposite the other, among all the named motor servos (the ``unplaced``
+    too, so that a motor left unplaced by a probable typo makes no pair look unique)."""
     if wiring.nb_motor not in (4, 8):
         return []
     pairs = []
@@ -183,7 +188,12 @@ def _spin_pairs(wiring: Wiring, judged: list[Judged]) -> list[tuple[Judged, Judg
         partners = [
             b for b in judged if _opposite(a.named, b.named) and name_level(b.servo) == level
         ]
-        if len(partners) != 1 or judged.index(partners[0]) < position:
+        others = [
+            servo
+            for servo, named in unplaced
+            if _opposite(a.named, named) and name_level(servo) == level
+        ]
+        if len(partners) != 1 or others or judged.index(partners[0]) < position:
             continue
         b = partners[0]
         if _yaw(wiring, a.index) * _yaw(wiring, b.index) < 0:

@@ -25,7 +25,9 @@ class InconsistentYaw(Rule):
     What it does: reads the layout back from the table; each rotor's implied reaction torque
     must have the same magnitude. When it does not, no layout fits the table and no single-entry
     repair explains it (AL202 names those), it names the entries that differ from the best fit,
-    and the cross-coupling the table makes on the layout read back. Yaw left on purpose to a
+    and the cross-coupling the table makes on the layout read back. A table with a roll, pitch
+    or yaw column that does not sum to zero is AL202's alone (a sign typo in a table that fits
+    no layout exactly is one finding there, naming its column). Yaw left on purpose to a
     subset of the rotors (the other yaw entries 0, the used ones of one magnitude, the yaw column
     balanced and making no roll or pitch moment) is not reported.
 
@@ -73,6 +75,8 @@ class InconsistentYaw(Rule):
                 continue
             if implied is None or not implied.unexplained:
                 continue
+            if implied.sums:
+                continue  # a column that does not sum to zero: AL202 reports the table once
             if implied.readback.yaw_uniformity <= YAW_UNIFORMITY_LIMIT:
                 continue
             values = judgement.columns.values

@@ -15,7 +15,8 @@ class ThrustInconsistent(Rule):
     What it does: under the uniform-thrust convention every entry must be SCALE; under the 4-row
     model the thrust column must match the one the implied layout gives. It names the entries
     that do not, and what they should be. A table that coaxial rotors with thrust factors explain
-    (a lower rotor in the upper one's wake) is AL203's, at info.
+    (a lower rotor in the upper one's wake) is AL203's, at info; one with a roll, pitch or yaw
+    column that does not sum to zero, and no THRUST_COEF repair, is AL202's alone.
 
     Why it matters: a hand-lowered pair (``{256, 256, 230, 230}``) tilts the vehicle at every
     thrust change and fights the attitude loop.
@@ -52,6 +53,8 @@ class ThrustInconsistent(Rule):
             mine = [r for r in relevant if r.column == 3]
             if not implied.unexplained and not mine:
                 continue
+            if implied.sums and not mine:
+                continue  # a roll, pitch or yaw column that does not sum to zero: AL202's
             define = columns.table.entry_define("THRUST_COEF")
             fix = None
             if mine and len(relevant) == 1:

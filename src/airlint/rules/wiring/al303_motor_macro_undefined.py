@@ -79,10 +79,17 @@ def _check_macros(context: Context, wiring: Wiring) -> None:
 
 
 def _index_by_position(wiring: Wiring, macro: str) -> int | None:
-    """The one motor of the explicit table whose signs give exactly the macro's position."""
+    """The one motor of the explicit table whose signs give exactly the macro's position; none
+    when a motor whose place rests on a probable typo (AL202's) could be it as well."""
     wanted = name_position(macro)
     nb_motor = wiring.nb_motor
     if wanted is None or nb_motor is None:
         return None
-    matches = [index for index in range(nb_motor) if wiring.motor_position(index) == wanted]
-    return matches[0] if len(matches) == 1 else None
+    matches = [
+        index
+        for index in range(nb_motor)
+        if wiring.placement_doubted(index) or wiring.motor_position(index) == wanted
+    ]
+    if len(matches) != 1 or wiring.placement_doubted(matches[0]):
+        return None
+    return matches[0]
