@@ -5,12 +5,17 @@ repaired the file is clean."""
 
 from __future__ import annotations
 
+import re
+from collections import Counter
+
+import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from airlint.math import mixmath
 from airlint.math.geometry import PRESETS
 from airlint.rules.linting import lint_bytes
+from tests.conftest import corpus_files
 from tests.rules.mixing import array
 
 SCALE = 256
@@ -200,3 +205,34 @@ def test_a_typo_elsewhere_keeps_a_swap_reported() -> None:
         data = _wired(_flipped(columns, 1, index), names, nps, wiring)
         assert any(f.code == "AL202" for f in lint_bytes(data, "t.xml").findings)
         assert _kinds(data) == clean, index
+
+
+_COEF_RE = re.compile(rb'<define\s+name="(?:ROLL|PITCH|YAW)_COEF"\s+value="([^"]*)"')
+_NUMBER_RE = re.compile(rb"-?\d+")
+SAMPLE_EVERY = 6
+"""One file in this many of the corpus's files with a mixing table is swept (all of them take
+minutes)."""
+
+
+@pytest.mark.slow
+def test_every_sign_typo_of_real_tables_is_one_finding() -> None:
+    """Each non-zero roll, pitch and yaw entry of a sample of the Paparazzi airframes' tables,
+    flipped in turn: the typo adds one finding (none in a commented-out table), never two."""
+    tables = [path for path in corpus_files() if b"MOTOR_MIXING" in path.read_bytes()]
+    typos = 0
+    for path in tables[::SAMPLE_EVERY]:
+        data = path.read_bytes()
+        before = Counter(f.code for f in lint_bytes(data, str(path)).findings)
+        for define in _COEF_RE.finditer(data):
+            for number in _NUMBER_RE.finditer(define.group(1)):
+                text = number.group()
+                if int(text) == 0:
+                    continue
+                start, end = define.start(1) + number.start(), define.start(1) + number.end()
+                flipped = text[1:] if text.startswith(b"-") else b"-" + text
+                typo = data[:start] + flipped + data[end:]
+                after = Counter(f.code for f in lint_bytes(typo, str(path)).findings)
+                added = after - before
+                assert sum(added.values()) <= 1, (path.name, text, start, dict(added))
+                typos += 1
+    assert typos > 100
