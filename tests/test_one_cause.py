@@ -207,6 +207,27 @@ def test_a_typo_elsewhere_keeps_a_swap_reported() -> None:
         assert _kinds(data) == clean, index
 
 
+def test_a_motor_left_unplaced_gives_no_macro_its_place() -> None:
+    """An octo whose laws name motors by ``MOTOR_<POS>`` without a TYPE (AL303): two motors
+    in each quadrant, so the table's signs tell no macro its index; with a sign typo that
+    leaves one of a quadrant's motors unplaced, the other is not named as the macro's index."""
+    columns = _table("OCTO_X")
+    names = [macro.removeprefix("MOTOR_") for macro in PRESETS["OCTO_X"].motor_macros]
+    data = _wired(columns, names, [f"motor_{i}" for i in range(len(names))])
+    macro = b"motor_mixing.commands[MOTOR_FRONT_LEFT]"
+    with_macro = data.replace(b"motor_mixing.commands[0]", macro, 1)
+
+    def hints(table: bytes) -> list[str]:
+        found = lint_bytes(table, "t.xml").findings
+        return [f.message for f in found if f.code == "AL303" and "(index" in f.message]
+
+    assert b"MOTOR_FRONT_LEFT" in with_macro and hints(with_macro) == []
+    rows = [i for i, r in enumerate(PRESETS["OCTO_X"].geometry.rotors) if r.x > 0 and r.y < 0]
+    for index in rows:
+        typo = _wired(_flipped(columns, 1, index), names, [f"motor_{i}" for i in range(8)])
+        assert hints(typo.replace(b"motor_mixing.commands[0]", macro, 1)) == [], index
+
+
 _COEF_RE = re.compile(rb'<define\s+name="(?:ROLL|PITCH|YAW)_COEF"\s+value="([^"]*)"')
 _NUMBER_RE = re.compile(rb"-?\d+")
 SAMPLE_EVERY = 6
