@@ -195,12 +195,18 @@ def test_nesting_depth_never_recurses(close: bytes) -> None:
     report = lint_bytes(data, "deep.xml")
     assert report.findings
     assert len([f for f in report.findings if f.code == "AL002"]) <= 5
+    assert all(len(f.message) < 1000 for f in report.findings)  # not every open element named
     build(scan(data))
 
 
-@pytest.mark.parametrize("close", [b"</a>", b"</b>", b""], ids=["closed", "stray", "unclosed"])
+@pytest.mark.parametrize(
+    "close",
+    [b"</a>", b"</b>", b"", b"</firmware>"],
+    ids=["closed", "stray", "unclosed", "outer"],
+)
 def test_nesting_work_is_linear(close: bytes) -> None:
-    """End tags were matched against a list of all open names: O(depth) each, O(n^2) in all."""
+    """End tags were matched against a list of all open names: O(depth) each, O(n^2) in all;
+    and each stray end tag after one that closed them all, against a list of those it closed."""
     assert_linear(lambda depth: python_work(lambda: scan(nested(depth, close))), 5_000)
 
 

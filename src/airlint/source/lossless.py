@@ -25,6 +25,8 @@ from airlint.source.tokens import (
 )
 
 _BLANK_BYTES = b" \t\r\n"
+NAMES_LISTED = 5
+"""How many of the elements one cause leaves open a message names (a file may nest millions)."""
 
 
 @dataclass(frozen=True)
@@ -51,7 +53,7 @@ class LosslessBuilder:
         self.stack: list[int] = []  # the open elements' indices
         self.open_names: Counter[str] = Counter()  # names on the stack: O(1) end-tag matching
         self.broken_tag = False  # the last token was bytes that form no construct
-        self.sealed: list[str] = []  # the elements the last mismatched end tag closed
+        self.sealed: Counter[str] = Counter()  # names the last mismatched end tag closed
 
     def run(self, build: bool = True) -> None:
         """Tokenize the data and, with ``build``, build its tree and record its problems."""
@@ -167,8 +169,8 @@ class LosslessBuilder:
         name = head.group(1).decode("ascii")
         table, stack = self.table, self.stack
         if not self.open_names[name]:
-            if name in self.sealed:  # the end tag of an element an earlier one sealed: one cause
-                self.sealed.remove(name)
+            if self.sealed[name]:  # the end tag of an element an earlier one sealed: one cause
+                self.sealed[name] -= 1
                 return
             if stack and self.name(stack[-1]).lower() == name.lower():
                 index = stack.pop()  # read as meant, so that one cause is one problem
@@ -190,7 +192,7 @@ class LosslessBuilder:
             table.seal(index)
             sealed.append(index)
         if sealed:  # one cause, one problem: at the innermost element the end tag closes
-            self.sealed = [self.name(index) for index in sealed]
+            self.sealed = Counter(self.name(index) for index in sealed)
             self.problem(
                 table.starts[sealed[0]],
                 table.ends[sealed[0]],
@@ -200,8 +202,10 @@ class LosslessBuilder:
 
     def around(self, outer: list[int], one: str, many: str) -> str:
         """``, as is the <a> around it``: the other elements (outermost first) that the same
-        cause leaves open, or nothing."""
+        cause leaves open, the first :data:`NAMES_LISTED` of them by name, or nothing."""
         if not outer:
             return ""
-        names = ", ".join(f"<{self.name(index)}>" for index in outer)
+        names = ", ".join(f"<{self.name(index)}>" for index in outer[:NAMES_LISTED])
+        if len(outer) > NAMES_LISTED:
+            names += f" and {len(outer) - NAMES_LISTED} more"
         return f", {one if len(outer) == 1 else many} the {names} around it"
