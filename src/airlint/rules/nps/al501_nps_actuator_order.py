@@ -33,9 +33,9 @@ class NpsActuatorOrder(Rule):
     Its position comes from the preset (``MOTOR_<POS>``) or the table's roll and pitch signs
     (INDI: G1_ROLL and G1_PITCH), else from the name of the servo it drives (the command laws'
     indices resolved as the wiring rules resolve them, the removed ``SERVO_<name>`` macro
-    included). An output whose roll or pitch entry AL202 names as the repair of the table is
-    not judged: a probable typo places no motor, by the table or by its servo's name. The
-    position of
+    included). An output whose roll or pitch entry AL202 names as a repair of the table, or
+    lies in a column AL202 reports with no repair to name, is not judged: a probable typo
+    places no motor, by the table or by its servo's name. The position of
     ``nw_motor``, ``front_motor``, ``FL`` … comes from the name (see
     :mod:`airlint.model.positions`). On a ``+`` table (every row has exactly one non-zero of
     ROLL_COEF and PITCH_COEF) a zero is information: ``back_motor`` fed a row with PITCH_COEF = 0

@@ -30,8 +30,9 @@ class ServoNameContradictsTable(Rule):
     of ROLL_COEF and PITCH_COEF) a zero is information: ``BACK`` driven by a row with
     PITCH_COEF = 0 is on the roll axis, not at the back. Diagonal names on a ``+`` frame are not
     judged by its zeros (a frame flown 45° rotated), and neither are names without a position,
-    nor a motor whose row holds an entry that AL202 names as the repair of the table (a sign
-    typo is AL202's finding; the motor is judged once the entry is repaired).
+    nor a motor whose row holds an entry that AL202 names as a repair of the table, or an
+    entry of a column AL202 reports with no repair to name (a sign typo is AL202's finding;
+    the motor is judged once the entry is repaired).
     On a quad or an octo, two servos named opposite whose motors spin opposite ways (YAW_COEF)
     are cross-wired too. Coaxial names (``FL_TOP``/``FL_BOTTOM``, ``A1U``/``A1L``, ``neu``/``nwl``)
     put both rotors of a pair at one position; their spins are opposite by design, so only
