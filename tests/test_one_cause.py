@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 from airlint.math import mixmath
 from airlint.math.geometry import PRESETS
 from airlint.rules.linting import lint_bytes
+from airlint.source.scanner import scan
 from tests.conftest import corpus_files
 from tests.rules.mixing import array
 
@@ -228,6 +229,30 @@ def test_a_motor_left_unplaced_gives_no_macro_its_place() -> None:
         assert hints(typo.replace(b"motor_mixing.commands[0]", macro, 1)) == [], index
 
 
+def _tricopter(columns: list[list[int]]) -> bytes:
+    """A tricopter: three motors by the table (front-left, front-right, back) and its yaw on a
+    tail servo that the command laws drive with ``@YAW``, outside the mixer."""
+    names = ["FRONT_LEFT", "FRONT_RIGHT", "BACK"]
+    data = _wired(columns, names, [f"{name.lower()}_motor" for name in names])
+    tail = '    <servo name="TAIL" no="3" min="1000" neutral="1500" max="2000"/>\n  </servos>'
+    data = data.replace(b"  </servos>", tail.encode(), 1)
+    law = '    <set servo="TAIL" value="@YAW"/>\n  </command_laws>'
+    return data.replace(b"  </command_laws>", law.encode(), 1)
+
+
+def test_a_typo_in_a_table_whose_yaw_is_a_servo_is_one_finding() -> None:
+    """A tricopter's table is not read back (its yaw column is zero, its yaw a servo's), but the
+    columns it drives must sum to zero: a sign typo is AL202's, with no repair named, and no
+    motor is placed by the broken column."""
+    columns = [[256, -256, 0], [128, 128, -256], [0, 0, 0], [256, 256, 256]]
+    clean = lint_bytes(_tricopter(columns), "t.xml").findings
+    assert [f.code for f in clean] == []
+    for column, index in _flips(columns):
+        found = lint_bytes(_tricopter(_flipped(columns, column, index)), "t.xml").findings
+        assert [(f.code, f.severity.label) for f in found] == [("AL202", "warning")], index
+        assert found[0].fix is None and "driven outside the mixer" in found[0].message
+
+
 _COEF_RE = re.compile(rb'<define\s+name="(?:ROLL|PITCH|YAW)_COEF"\s+value="([^"]*)"')
 _NUMBER_RE = re.compile(rb"-?\d+")
 SAMPLE_EVERY = 6
@@ -238,13 +263,16 @@ minutes)."""
 @pytest.mark.slow
 def test_every_sign_typo_of_real_tables_is_one_finding() -> None:
     """Each non-zero roll, pitch and yaw entry of a sample of the Paparazzi airframes' tables,
-    flipped in turn: the typo adds one finding (none in a commented-out table), never two."""
+    flipped in turn: the typo adds exactly one finding (none in a commented-out table)."""
     tables = [path for path in corpus_files() if b"MOTOR_MIXING" in path.read_bytes()]
     typos = 0
     for path in tables[::SAMPLE_EVERY]:
         data = path.read_bytes()
         before = Counter(f.code for f in lint_bytes(data, str(path)).findings)
+        comments = [(token.start, token.end) for token in scan(data).comments()]
         for define in _COEF_RE.finditer(data):
+            if any(start <= define.start() < end for start, end in comments):
+                continue
             for number in _NUMBER_RE.finditer(define.group(1)):
                 text = number.group()
                 if int(text) == 0:
@@ -254,6 +282,6 @@ def test_every_sign_typo_of_real_tables_is_one_finding() -> None:
                 typo = data[:start] + flipped + data[end:]
                 after = Counter(f.code for f in lint_bytes(typo, str(path)).findings)
                 added = after - before
-                assert sum(added.values()) <= 1, (path.name, text, start, dict(added))
+                assert sum(added.values()) == 1, (path.name, text, start, dict(added))
                 typos += 1
     assert typos > 100

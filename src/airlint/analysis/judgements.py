@@ -51,6 +51,17 @@ class ColumnSum:
     total: int
 
 
+def unbalanced(values: list[list[int]]) -> list[ColumnSum]:
+    """The roll, pitch and yaw columns of ``values`` that do not sum to zero, beyond the half a
+    unit per motor that rounding allows."""
+    count = len(values[0])
+    return [
+        ColumnSum(axis, sum(values[axis]))
+        for axis in range(3)
+        if abs(sum(values[axis])) > count / 2
+    ]
+
+
 @dataclass
 class Implied:
     """A full-rank table judged against the layout read back from it."""
@@ -98,11 +109,7 @@ def judge_implied(values: list[list[int]], scale: int, readback: Readback) -> Im
             best = readback.fits[0]
     consistent = best is not None and best.max_error <= tolerance
     count = len(values[0])
-    sums = [
-        ColumnSum(axis, sum(values[axis]))
-        for axis in range(3)
-        if abs(sum(values[axis])) > count / 2
-    ]
+    sums = unbalanced(values)
     coaxial = (  # coaxial frames are small; the factor fit is quadratic in the motors
         None
         if consistent or count > repairs.MAX_REPAIR_MOTORS
@@ -135,6 +142,9 @@ class TableJudgement:
     readback: Readback | None = None  # None: not judged (its zero axes are driven elsewhere)
     comparison: fitting.Comparison | None = None  # with the declared layout, same rotor count
     implied: Implied | None = None  # with the implied layout, when none is declared
+    unjudged_sums: list[ColumnSum] = field(default_factory=list)
+    """For a table not judged because its zero axes are driven outside the mixer: the axes it
+    drives whose column does not sum to zero (thrust changes with them, whatever the layout)."""
 
     @property
     def full_rank(self) -> bool:
@@ -156,6 +166,7 @@ def judge_tables(subject: Subject) -> list[TableJudgement]:
             if outside is None:
                 outside = axes_outside_mixer(subject.airframe)
             if zero <= outside:
+                judgement.unjudged_sums = unbalanced(columns.values)
                 continue
         _judge(judgement)
     return judgements

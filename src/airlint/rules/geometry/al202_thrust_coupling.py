@@ -20,6 +20,10 @@ class ThrustCoupling(Rule):
     them all; it never guesses. A table that coaxial rotors with thrust factors explain is
     AL203's, at info (with unequal rotors a column need not sum to zero).
 
+    A table whose all-zero axes the command laws drive outside the mixer (a tricopter's yaw
+    servo, a tailsitter's elevons) is not read back, but the columns it does drive must still
+    sum to zero: those that do not are reported, with no repair named.
+
     Why it matters: a roll command then also climbs or sinks. This is the symptom of a sign typo,
     and also of a 3-row table (the seed's method) for a layout whose rotor centroid is off the CG
     or whose spins do not balance; the thrust-decoupled 4-row model avoids it.
@@ -51,6 +55,17 @@ class ThrustCoupling(Rule):
     @classmethod
     def check(cls, context: Context) -> None:
         for judgement in context.shared(judge_tables):
+            for column in judgement.unjudged_sums:  # a table whose other axes are elsewhere
+                name = ARRAY_NAMES[column.axis]
+                define = judgement.columns.table.entry_define(name)
+                context.report(
+                    cls,
+                    define.element.start,
+                    define.element.end,
+                    f"{name} sums to {column.total}, not 0: a {AXES[column.axis]} command "
+                    "changes total thrust (no layout is read back from this table: its other "
+                    "axes are driven outside the mixer)",
+                )
             implied = judgement.implied
             if implied is None or implied.coaxial is not None:
                 continue  # a table of coaxial thrust factors: AL203 reports them
