@@ -150,6 +150,24 @@ class TableJudgement:
     def full_rank(self) -> bool:
         return self.readback is not None and self.readback.rank >= 3
 
+    @property
+    def doubted(self) -> frozenset[tuple[int, int]]:
+        """The entries ``(column, index)`` that AL202's findings on this table make doubtful:
+        those its repairs would change, and every entry of a column it reports with no repair
+        to name (the table fits no layout, or is not read back: any entry may be the typo)."""
+        count = self.columns.count
+        doubted = {(c.axis, i) for c in self.unjudged_sums for i in range(count)}
+        implied = self.implied
+        if implied is not None:
+            repairs = implied.relevant_repairs  # those its findings name
+            doubted.update((r.column, r.index) for r in repairs)
+            if not implied.consistent and implied.coaxial is None:
+                named = {r.column for r in repairs}
+                for column in implied.sums:  # AL202's columns
+                    if column.axis not in named:
+                        doubted.update((column.axis, i) for i in range(count))
+        return frozenset(doubted)
+
 
 def judge_tables(subject: Subject) -> list[TableJudgement]:
     """Every judgeable mixing table of the file, in document order."""

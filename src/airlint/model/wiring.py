@@ -70,8 +70,9 @@ class Wiring:
         self.servo_idx = servo_indices(airframe)
         self._driven: dict[str, dict[int, list[str]]] = {}
         self.doubted: frozenset[tuple[int, int]] = frozenset()
-        """Entries ``(column, index)`` of :attr:`table` that a single-entry repair of it would
-        change (AL202's hint): their signs place no motor, so one typo is one finding."""
+        """Entries ``(column, index)`` of :attr:`table` that AL202 reports as a probable typo
+        (its repairs, or the whole of a column it can name no repair for): their signs place
+        and spin no motor, so one typo is one finding."""
 
     @property
     def nb_motor(self) -> int | None:

@@ -9,29 +9,16 @@ from airlint.rules.base import Context
 
 def wiring_of(context: Context) -> Wiring:
     """The wiring of the file's command laws, with the declared geometry's names if any, and
-    the entries of its table that AL202 reports as a probable typo doubted: those its repairs
-    would change, and every entry of a column it reports with no repair to name (a table that
-    fits no layout, or one not read back: any entry of it may be the one). A typo is AL202's finding, not also a
-    motor it misplaces (AL303, AL304, AL501, AL503)."""
+    the entries of its table that AL202 reports as a probable typo doubted
+    (:attr:`~airlint.analysis.judgements.TableJudgement.doubted`): a typo is AL202's finding,
+    not also a motor it misplaces (AL303, AL304, AL501, AL503)."""
     wiring = Wiring(context.airframe, context.geometry)
     if wiring.table is not None and wiring.preset is None:
         from airlint.analysis.judgements import judge_tables  # noqa: PLC0415 (a table only)
 
         for judgement in context.shared(judge_tables):
-            implied = judgement.implied
-            if judgement.columns.table is not wiring.table:
-                continue
-            count = judgement.columns.count
-            doubted = {(c.axis, i) for c in judgement.unjudged_sums for i in range(count)}
-            if implied is not None:
-                repairs = implied.relevant_repairs  # those its findings name
-                doubted.update((r.column, r.index) for r in repairs)
-                if not implied.consistent and implied.coaxial is None:
-                    named = {r.column for r in repairs}
-                    for column in implied.sums:  # AL202's columns
-                        if column.axis not in named:
-                            doubted.update((column.axis, i) for i in range(count))
-            wiring.doubted = frozenset(doubted)
+            if judgement.columns.table is wiring.table:
+                wiring.doubted = judgement.doubted
     return wiring
 
 
