@@ -240,17 +240,41 @@ def _tricopter(columns: list[list[int]]) -> bytes:
     return data.replace(b"  </command_laws>", law.encode(), 1)
 
 
+def _no_authority(columns: list[list[int]]) -> bool:
+    """Whether the roll and pitch columns and the thrust column of a table are linearly
+    dependent: their 3 by 3 determinant is zero (exact, in integers)."""
+    (a, b, c), (d, e, f), (g, h, i) = columns[0], columns[1], columns[3]
+    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g) == 0
+
+
 def test_a_typo_in_a_table_whose_yaw_is_a_servo_is_one_finding() -> None:
     """A tricopter's table is not read back (its yaw column is zero, its yaw a servo's), but the
     columns it drives must sum to zero: a sign typo is AL202's, with no repair named, and no
-    motor is placed by the broken column."""
+    motor is placed by the broken column. Where the typo leaves the roll, pitch and thrust
+    columns linearly dependent, an axis has no moment of its own whatever the layout: error."""
     columns = [[256, -256, 0], [128, 128, -256], [0, 0, 0], [256, 256, 256]]
     clean = lint_bytes(_tricopter(columns), "t.xml").findings
     assert [f.code for f in clean] == []
+    severities = set()
     for column, index in _flips(columns):
-        found = lint_bytes(_tricopter(_flipped(columns, column, index)), "t.xml").findings
-        assert [(f.code, f.severity.label) for f in found] == [("AL202", "warning")], index
+        typo = _flipped(columns, column, index)
+        found = lint_bytes(_tricopter(typo), "t.xml").findings
+        severity = "error" if _no_authority(typo) else "warning"
+        severities.add(severity)
+        assert [(f.code, f.severity.label) for f in found] == [("AL202", severity)], index
         assert found[0].fix is None and "driven outside the mixer" in found[0].message
+        assert ("cannot be controlled" in found[0].message) == (severity == "error")
+    assert severities == {"error", "warning"}  # both kinds of typo are swept
+
+
+def test_dependent_columns_of_a_table_whose_yaw_is_a_servo_are_uncontrollable() -> None:
+    """Roll and pitch columns that each sum to zero but are the same column leave a tricopter
+    with no independent roll: AL201, as for a table that is read back, and no motor is placed
+    by the columns (which of them is wrong is not known)."""
+    columns = [[256, -256, 0], [256, -256, 0], [0, 0, 0], [256, 256, 256]]
+    found = lint_bytes(_tricopter(columns), "t.xml").findings
+    assert [(f.code, f.severity.label) for f in found] == [("AL201", "error")]
+    assert "driven outside the mixer" in found[0].message
 
 
 _COEF_RE = re.compile(rb'<define\s+name="(?:ROLL|PITCH|YAW)_COEF"\s+value="([^"]*)"')

@@ -62,6 +62,17 @@ def unbalanced(values: list[list[int]]) -> list[ColumnSum]:
     ]
 
 
+def driven_dependent(values: list[list[int]], zero: set[int]) -> bool:
+    """Whether the roll, pitch and yaw columns not in ``zero`` and the thrust column are
+    linearly dependent: a command on one of those axes then moves the motors as some mix of
+    the others does, and has no moment of its own whatever the layout."""
+    from airlint.math.mixmath import rank_and_condition  # noqa: PLC0415 (numpy: only for a table)
+
+    driven = [values[axis] for axis in range(3) if axis not in zero] + [values[3]]
+    rank, _ = rank_and_condition(driven)
+    return rank < len(driven)
+
+
 @dataclass
 class Implied:
     """A full-rank table judged against the layout read back from it."""
@@ -145,6 +156,9 @@ class TableJudgement:
     unjudged_sums: list[ColumnSum] = field(default_factory=list)
     """For a table not judged because its zero axes are driven outside the mixer: the axes it
     drives whose column does not sum to zero (thrust changes with them, whatever the layout)."""
+    unjudged_dependent: bool = False
+    """For such a table: the columns it drives and THRUST_COEF are linearly dependent, so one
+    of those axes makes no moment of its own, whatever the layout."""
 
     @property
     def full_rank(self) -> bool:
@@ -154,9 +168,14 @@ class TableJudgement:
     def doubted(self) -> frozenset[tuple[int, int]]:
         """The entries ``(column, index)`` that AL202's findings on this table make doubtful:
         those its repairs would change, and every entry of a column it reports with no repair
-        to name (the table fits no layout, or is not read back: any entry may be the typo)."""
+        to name (the table fits no layout, or is not read back: any entry may be the typo);
+        and every driven entry of a table not read back whose driven columns are dependent."""
         count = self.columns.count
         doubted = {(c.axis, i) for c in self.unjudged_sums for i in range(count)}
+        if self.unjudged_dependent:  # AL201's: which driven column is wrong is not known
+            values = self.columns.values
+            driven = [axis for axis in range(3) if any(values[axis])]
+            doubted.update((axis, i) for axis in driven for i in range(count))
         implied = self.implied
         if implied is not None:
             repairs = implied.relevant_repairs  # those its findings name
@@ -185,6 +204,7 @@ def judge_tables(subject: Subject) -> list[TableJudgement]:
                 outside = axes_outside_mixer(subject.airframe)
             if zero <= outside:
                 judgement.unjudged_sums = unbalanced(columns.values)
+                judgement.unjudged_dependent = driven_dependent(columns.values, zero)
                 continue
         _judge(judgement)
     return judgements

@@ -22,7 +22,9 @@ class ThrustCoupling(Rule):
 
     A table whose all-zero axes the command laws drive outside the mixer (a tricopter's yaw
     servo, a tailsitter's elevons) is not read back, but the columns it does drive must still
-    sum to zero: those that do not are reported, with no repair named.
+    sum to zero: those that do not are reported, with no repair named; at error when the
+    columns it drives and THRUST_COEF are then linearly dependent (an axis has no moment of
+    its own, whatever the layout).
 
     Why it matters: a roll command then also climbs or sinks. This is the symptom of a sign typo,
     and also of a 3-row table (the seed's method) for a layout whose rotor centroid is off the CG
@@ -30,7 +32,8 @@ class ThrustCoupling(Rule):
 
     Severity: an error when exactly one single-entry change makes the table fit a layout
     exactly: the evidence is then exact, one rotor pushes the wrong way on that axis, and the
-    aircraft flips on take-off. A warning otherwise (several repairs fit, none does, or a 3-row
+    aircraft flips on take-off; and when the driven columns of a table not read back are
+    linearly dependent with thrust. A warning otherwise (several repairs fit, none does, or a 3-row
     table of a real layout: the axis only couples with thrust).
 
     Failing example (the seed's typo)::
@@ -58,13 +61,23 @@ class ThrustCoupling(Rule):
             for column in judgement.unjudged_sums:  # a table whose other axes are elsewhere
                 name = ARRAY_NAMES[column.axis]
                 define = judgement.columns.table.entry_define(name)
-                context.report(
-                    cls,
-                    define.element.start,
-                    define.element.end,
+                message = (
                     f"{name} sums to {column.total}, not 0: a {AXES[column.axis]} command "
-                    "changes total thrust (no layout is read back from this table: its other "
-                    "axes are driven outside the mixer)",
+                    "changes total thrust"
+                )
+                severity = None
+                if judgement.unjudged_dependent:
+                    message += (
+                        ", and the columns the table drives are linearly dependent with "
+                        "THRUST_COEF: some axis cannot be controlled, whatever the layout"
+                    )
+                    severity = Severity.ERROR
+                message += (
+                    " (no layout is read back from this table: its other axes are driven "
+                    "outside the mixer)"
+                )
+                context.report(
+                    cls, define.element.start, define.element.end, message, None, severity
                 )
             implied = judgement.implied
             if implied is None or implied.coaxial is not None:
