@@ -9,8 +9,10 @@ a user feels. The cases, each in a folder of its own with no configuration:
   mixing math and numpy);
 - ``check`` of one airframe in a whole Paparazzi tree, its DOCTYPE's DTD read and proved,
   without a table and with one (numpy imported);
-- and, as floors of that last case, ``import numpy`` alone, and numpy with the standard
-  library modules that the check imports: what it costs before any of airlint's code.
+- and, as floors of that last case, ``import numpy`` alone; numpy with the standard library
+  modules that the check imports; and those with as many data classes made as the check makes,
+  of the same shapes (fields, defaults, ``frozen``): what it costs before any of airlint's
+  own code runs, on this Python.
 
 Runs are alternated between the commands and the checkouts, and medians printed, with the
 number of modules each command imports. Budget: one airframe in a Paparazzi tree, with numpy,
@@ -26,6 +28,7 @@ interpreter, so its dependencies must be installed here too.
 from __future__ import annotations
 
 import argparse
+import ast
 import os
 import platform
 import shutil
@@ -51,6 +54,7 @@ CASES = {
     "tree_table": "the same with a table (numpy)",
     "numpy": "floor: import numpy",
     "stdlib": "floor: numpy and its standard library",
+    "classes": "floor: and as many data classes, made",
 }
 COUNT_MODULES = (
     "import atexit, sys; atexit.register(lambda: print(len(sys.modules), file=sys.stderr))"
@@ -81,13 +85,25 @@ def _lay_out(folder: Path) -> dict[str, list[str]]:
     }
 
 
-def _floors(cases: dict[str, list[str]], cwd: Path, env: dict[str, str]) -> dict[str, str]:
-    """Python code that imports what the table-in-a-tree check cannot do without: numpy, and
-    numpy with the standard library modules that check ends with."""
+def _floors(
+    cases: dict[str, list[str]], cwd: Path, env: dict[str, str]
+) -> tuple[dict[str, str], int]:
+    """Python code that does what the table-in-a-tree check cannot do without: import numpy;
+    numpy and the standard library modules that check ends with; and those, making as many
+    data classes of the same shapes as the check ends with. Also how many data classes."""
     code = (
         "import sys; from airlint.cli import run; "
         f"sys.argv = ['airlint', *{cases['tree_table']!r}]\n"
         "try: run()\nexcept SystemExit: pass\n"
+        "import dataclasses\n"
+        "shapes = [\n"
+        "    (c.__dataclass_params__.frozen, [f.default is not dataclasses.MISSING\n"
+        "     or f.default_factory is not dataclasses.MISSING for f in dataclasses.fields(c)])\n"
+        "    for name, m in list(sys.modules.items()) if name.startswith('airlint')\n"
+        "    for c in vars(m).values()\n"
+        "    if isinstance(c, type) and c.__module__ == name and dataclasses.is_dataclass(c)\n"
+        "]\n"
+        "print(repr(shapes), file=sys.stderr)\n"
         "print(' '.join(sorted(sys.modules)), file=sys.stderr)"
     )
     done = subprocess.run(
@@ -101,6 +117,8 @@ def _floors(cases: dict[str, list[str]], cwd: Path, env: dict[str, str]) -> dict
     before = set(bare.stdout.split())
     lines = done.stderr.strip().splitlines()
     modules = lines[-1].split() if lines else []
+    shapes = lines[-2] if len(lines) > 1 else "[]"
+    classes = len(ast.literal_eval(shapes))
     stdlib = [
         name
         for name in modules
@@ -110,7 +128,14 @@ def _floors(cases: dict[str, list[str]], cwd: Path, env: dict[str, str]) -> dict
         f"import importlib, numpy\nfor name in {stdlib!r}:\n"
         "    try:\n        importlib.import_module(name)\n    except ImportError:\n        pass\n"
     )
-    return {"numpy": "import numpy", "stdlib": importing}
+    making = importing + (
+        "from dataclasses import field, make_dataclass\n"
+        f"for i, (frozen, defaults) in enumerate({shapes}):\n"
+        "    fields = [(f'f{j}', 'object', field(default=None)) if d else (f'f{j}', 'object')\n"
+        "              for j, d in enumerate(defaults)]\n"
+        "    make_dataclass(f'C{i}', fields, frozen=frozen)\n"
+    )
+    return {"numpy": "import numpy", "stdlib": importing, "classes": making}, classes
 
 
 def _seconds(command: list[str], cwd: Path, env: dict[str, str]) -> float:
@@ -167,7 +192,9 @@ def main(argv: list[str] | None = None) -> int:
                 }
                 for name, src in sources.items()
             }
-            floors = {name: _floors(cases, work, env) for name, env in envs.items()}
+            floors, classes = {}, {}
+            for name, env in envs.items():
+                floors[name], classes[name] = _floors(cases, work, env)
             times: dict[tuple[str, str], list[float]] = {}
             for _ in range(runs):
                 for name, env in envs.items():
@@ -185,7 +212,11 @@ def main(argv: list[str] | None = None) -> int:
                 for name, env in envs.items():
                     base = statistics.median(times[(name, "python")])
                     extra = (statistics.median(times[(name, case)]) - base) * 1000
-                    modules = _modules(cases[case], work, env) if case in cases else "-"
+                    modules: int | str = "-"
+                    if case in cases:
+                        modules = _modules(cases[case], work, env)
+                    elif case == "classes":
+                        modules = f"{classes[name]} classes"
                     cells.append(f"{f'+{extra:.0f} ({modules})':>24}")
                 budget = f"  budget <= +{BUDGET_MS[case]:.0f}" if case in BUDGET_MS else ""
                 print(f"{what:44}{''.join(cells)}{budget}")

@@ -55,3 +55,5 @@ def test_bench_startup_quick(capsys: pytest.CaptureFixture[str]) -> None:
         assert "+" in line and "(" in line  # a time over python -c pass and a module count
     budgeted = [line for line in out.splitlines() if "budget <= +150" in line]
     assert [line.startswith(module.CASES["tree_table"]) for line in budgeted] == [True]
+    made = next(line for line in out.splitlines() if line.startswith(module.CASES["classes"]))
+    assert int(made.rsplit("(", 1)[1].split()[0]) > 0  # the data classes the check makes
