@@ -96,7 +96,7 @@ def test_unsafe_fixes_bring_no_unannounced_finding_and_converge(
 def test_fix_command_over_a_corpus_copy(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], unsafe_outcomes: dict[Path, FixOutcome]
 ) -> None:
-    tree = tmp_path / "airframes"
+    tree = tmp_path / "conf" / "airframes"  # laid out as the corpus is: its includes resolve
     shutil.copytree(CORPUS, tree, copy_function=shutil.copyfile)
     for path in [tree, *tree.rglob("*")]:  # the shared corpus is read-only; its copy is not
         path.chmod(0o755 if path.is_dir() else 0o644)

@@ -412,3 +412,85 @@ def test_corpus_migration_matches_its_review(entry: dict[str, str]) -> None:
         (applied,) = outcome.applied
         assert applied.fix == fix
         assert_check_promise(data, fix, outcome.data)
+
+
+# --- the mixer loaded where the legacy driver was ---------------------------------------------------
+
+
+def _codes(data: bytes, path: str = "x.xml") -> Counter[str]:
+    return Counter(f.code for f in lint_bytes(data, path, LintOptions()).findings)
+
+
+def test_the_mixer_is_loaded_next_to_the_driver_that_built_supervision() -> None:
+    """v5's motor_mixing.makefile adds the mixer to the target it is loaded for, as the
+    legacy driver's makefile added supervision.c: the migration loads it after the driver, in
+    the driver's indentation, and the migrated file no longer fails AL301."""
+    data = fixture("mkk_trims")
+    outcome = migrate(data)
+    (applied,) = outcome.applied
+    assert section(applied.fix.message, "did").count('<subsystem name="motor_mixing"/>') == 1
+    assert "load the mixer" not in applied.fix.message
+    driver = b'    <subsystem name="actuators" type="mkk"/>\n'
+    assert driver + b'    <subsystem name="motor_mixing"/>\n' in outcome.data
+    assert outcome.data.count(b'name="motor_mixing"') == 1
+    assert _codes(outcome.data)["AL301"] == 0
+    unloaded = outcome.data.replace(b'    <subsystem name="motor_mixing"/>\n', b"")
+    assert _codes(unloaded)["AL301"] == 1  # the test would see a mixer left unloaded
+
+
+def test_each_target_that_built_supervision_gets_the_mixer() -> None:
+    """An ap and a sim target that each load the MKK driver each built supervision.c: each
+    gets the mixer, at the end of the driver's line when only a comment follows it there."""
+    firmware = (
+        b'  <firmware name="rotorcraft">\n'
+        b'    <target name="ap" board="lisa_l_1.0">\n'
+        b'      <subsystem name="actuators" type="mkk"/> <!-- ESCs on I2C -->\n'
+        b"    </target>\n"
+        b'    <target name="sim" board="pc">\n'
+        b'      <subsystem name="actuators" type="mkk"/>\n'
+        b"    </target>\n"
+        b"  </firmware>\n"
+    )
+    data = re.sub(rb'  <firmware name="rotorcraft">.*</firmware>\n', firmware, fixture("mkk_trims"),
+                  flags=re.DOTALL)  # fmt: skip
+    outcome = migrate(data)
+    (applied,) = outcome.applied
+    assert "(2), where the legacy driver built supervision.c" in applied.fix.message
+    assert (
+        b'type="mkk"/> <!-- ESCs on I2C -->\n      <subsystem name="motor_mixing"/>\n'
+        in outcome.data
+    )
+    assert b'type="mkk"/>\n      <subsystem name="motor_mixing"/>\n    </target>' in outcome.data
+    assert _codes(outcome.data)["AL301"] == 0
+
+
+def _with_include(data: bytes) -> bytes:
+    include = b'  <include href="conf/airframes/calib.xml"/>\n'
+    return data.replace(b"  <servos", include + b"  <servos", 1)
+
+
+def test_the_mixer_is_not_loaded_where_an_include_may_load_it(tmp_path: Path) -> None:
+    """An include that cannot be read may load motor_mixing, and loading it twice builds it
+    twice: the migration then leaves it to the user, and says check cannot see it. In a tree
+    where the include is read, it is loaded when the include does not load it, and not where
+    the include does."""
+    data = _with_include(fixture("mkk_trims"))
+    unknown = migration(data)
+    assert (
+        'load the mixer: <subsystem name="motor_mixing"/>, unless a file it includes loads it '
+        "[check does not report this]" in section(unknown.message, "left undone")
+    )
+    assert all(b'motor_mixing"/>' not in edit.content for edit in unknown.edits)
+    airframes = tmp_path / "conf" / "airframes"
+    airframes.mkdir(parents=True)
+    (airframes / "plane.xml").write_bytes(data)
+    calib = b'<airframe>\n  <section name="IMU" prefix="IMU_"/>\n</airframe>\n'
+    for loads, expected in ((False, 1), (True, 0)):
+        firmware = b'  <firmware name="rotorcraft">\n    <subsystem name="motor_mixing"/>\n'
+        text = calib.replace(b"</airframe>", firmware + b"  </firmware>\n</airframe>")
+        (airframes / "calib.xml").write_bytes(text if loads else calib)
+        found = lint_bytes(data, str(airframes / "plane.xml"), LintOptions()).findings
+        (fix,) = [f.fix for f in found if f.code == "AL109" and f.fix is not None]
+        inserted = [e for e in fix.edits if b'<subsystem name="motor_mixing"/>' in e.content]
+        assert len(inserted) == expected, fix.message
+        assert "load the mixer" not in fix.message

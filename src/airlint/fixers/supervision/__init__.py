@@ -22,10 +22,11 @@ written is the one of that era, ``motor_mixing_run(autopilot_motors_on,FALSE,val
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 from airlint.findings import Fix
-from airlint.fixers.supervision.laws import add_laws, rewrite_laws
+from airlint.fixers.supervision.laws import add_laws, load_mixer, rewrite_laws
 from airlint.fixers.supervision.legacy import Refused, read_legacy
 from airlint.fixers.supervision.motors import motor_servos, set_driver
 from airlint.fixers.supervision.notes import firmware_note, name_notes, notes
@@ -50,7 +51,13 @@ TARGET = (
 TARGET_NOW = "today's Paparazzi (the firmware already loads motor_mixing as a <module>)"
 
 
-def _migrate(document: Document, airframe: Airframe, table: MixingTable, home: Path | None) -> Fix:
+def _migrate(
+    document: Document,
+    airframe: Airframe,
+    table: MixingTable,
+    home: Path | None,
+    included: Sequence[Airframe] | None,
+) -> Fix:
     """Read the legacy build, make the edits step by step, prove the result and say it all."""
     try:
         legacy = read_legacy(document, airframe, table.section)
@@ -59,6 +66,7 @@ def _migrate(document: Document, airframe: Airframe, table: MixingTable, home: P
     migration = Migration(
         document, airframe, table, home, legacy.driver, legacy.modern, legacy.eras, legacy.call
     )
+    migration.included = included
     rename_section(migration)
     referenced = rewrite_laws(migration)
     motors, why = motor_servos(migration, referenced)
@@ -71,12 +79,14 @@ def _migrate(document: Document, airframe: Airframe, table: MixingTable, home: P
     wired = referenced
     if not referenced and motors:
         wired = add_laws(migration, motors)
+    loaded = False
     if wired and motors:
         set_driver(migration, motors)
+        loaded = load_mixer(migration)
         name_notes(migration, motors)
     rewrite_references(migration)
     firmware_note(migration)
-    notes(migration, wired)
+    notes(migration, wired, loaded)
     if wired and motors:
         failed = prove(migration)
         if failed is not None:
@@ -110,12 +120,15 @@ def supervision_fix(
     airframe: Airframe,
     table: MixingTable,
     paparazzi_home: str | Path | None = None,
+    included: Sequence[Airframe] | None = None,
 ) -> Fix | None:
     """Migrate a SUPERVISION_ section per docs/design/airframe-format.md §3.2 (None if MOTOR_MIXING_
     exists). Where the legacy build did not run the table, the fix has no edits and its message
-    says why. ``paparazzi_home`` lets it search the loaded modules for the old names."""
+    says why. ``paparazzi_home`` lets it search the loaded modules for the old names;
+    ``included`` is what the airframe's includes bring (None: not known, or not all of them
+    could be read)."""
     counts = _prefix_counts(airframe)
     if counts.get(MIXING_PREFIX) or counts.get(SUPERVISION_PREFIX, 0) > 1:
         return None  # which section the build would keep is a decision for the user
     home = Path(paparazzi_home) if paparazzi_home else None
-    return _migrate(document, airframe, table, home)
+    return _migrate(document, airframe, table, home, included)

@@ -7,6 +7,7 @@ import re
 
 from airlint.findings import Edit
 from airlint.fixers.style import append_children, child_indent, encode_lines, style_of
+from airlint.fixers.supervision.legacy import legacy_drivers_of
 from airlint.fixers.supervision.state import UNREPORTED, Migration, law_value, literal_index
 from airlint.model.airframe import Servo
 from airlint.source.edits import line_ending, line_indent, replace_value
@@ -109,3 +110,58 @@ def new_laws(migration: Migration, servos: Element, lines: list[str]) -> Edit:
     inner = encode_lines(migration.document, lines, child_indent(migration.document, servos))
     block = [indent + b"<command_laws>", *inner, indent + b"</command_laws>"]
     return Edit(servos.outer_end, servos.outer_end, b"".join(eol + line for line in block))
+
+
+def load_mixer(migration: Migration) -> bool:
+    """Load motor_mixing where the legacy driver built supervision.c: v5's
+    ``<subsystem name="motor_mixing"/>`` after each ``<subsystem name="actuators">`` of that
+    driver, in the firmwares whose flight targets load it (their sim and nps targets too, which
+    built supervision.c with the same driver). Whether it was loaded."""
+    driver = migration.driver
+    if not driver.era.startswith("<firmware>") or mixer_loaded(migration) is not False:
+        return False  # a booz2 <makefile> has no subsystems; the mixer is loaded, or may be
+    places = [
+        item
+        for firmware in migration.airframe.firmware_elements
+        if any(built.name == driver.name for built in legacy_drivers_of(firmware))
+        for item in firmware.iter("subsystem")
+        if item.get("name") == "actuators" and (item.get("type") or "").strip() == driver.name
+    ]
+    document, eol = migration.document, line_ending(migration.document)
+    for place in places:
+        line = style_of(document, place).element("subsystem", ("name", "motor_mixing"))
+        indent = line_indent(document, place.start)
+        at = _line_end_after(document.data, place.outer_end)
+        migration.edits.append(Edit(at, at, eol + indent + line.encode("ascii")))
+    if places:
+        where = "each" if len(places) > 1 else "the"
+        migration.done.append(
+            f'mixer loaded: <subsystem name="motor_mixing"/> after {where} {driver.evidence} '
+            f"({len(places)}), where the legacy driver built supervision.c"
+        )
+    return bool(places)
+
+
+def mixer_loaded(migration: Migration) -> bool | None:
+    """Whether the airframe or a file it includes loads motor_mixing; None when an include
+    could not be read (it might, and loading it twice would build it twice)."""
+    included = migration.included
+    if migration.airframe.has_module("motor_mixing"):
+        return True
+    if not migration.airframe.includes:
+        return False
+    if included is None:
+        return None
+    return any(airframe.has_module("motor_mixing") for airframe in included)
+
+
+def _line_end_after(data: bytes, offset: int) -> int:
+    """Where a line goes after the element ending at ``offset``: the end of its line when only
+    blanks or one comment follow it there, else right after it."""
+    line_end = data.find(b"\n", offset)
+    line_end = len(data) if line_end < 0 else line_end
+    if data[line_end - 1 : line_end] == b"\r":
+        line_end -= 1
+    rest = data[offset:line_end].strip()
+    whole_comment = rest.startswith(b"<!--") and rest.endswith(b"-->") and rest.count(b"<") == 1
+    return line_end if not rest or whole_comment else offset

@@ -55,11 +55,8 @@ def legacy_drivers(document: Document, airframe: Airframe) -> list[Driver]:
     """The actuators drivers the flight targets build (sim/nps targets are left out)."""
     found: dict[str, Driver] = {}
     for element in airframe.firmware_elements:
-        for item in _flight_items(element):
-            if item.name in ("subsystem", "module") and item.get("name") == "actuators":
-                kind = (item.get("type") or "").strip()
-                evidence = f'<{item.name} name="actuators" type="{kind}"/>'
-                found.setdefault(kind, Driver(kind, evidence, "<firmware> with <subsystem>"))
+        for driver in legacy_drivers_of(element):
+            found.setdefault(driver.name, driver)
     root = document.root
     raw: dict[str, Driver] = {}
     for element in root.iter("makefile") if root is not None else ():
@@ -70,6 +67,17 @@ def legacy_drivers(document: Document, airframe: Airframe) -> list[Driver]:
     for name, driver in raw.items():
         found.setdefault(name, driver)
     return list(found.values())
+
+
+def legacy_drivers_of(firmware: Element) -> list[Driver]:
+    """The actuators drivers that the flight targets of one ``<firmware>`` build."""
+    found = []
+    for item in _flight_items(firmware):
+        if item.name in ("subsystem", "module") and item.get("name") == "actuators":
+            kind = (item.get("type") or "").strip()
+            evidence = f'<{item.name} name="actuators" type="{kind}"/>'
+            found.append(Driver(kind, evidence, "<firmware> with <subsystem>"))
+    return found
 
 
 def _flight_items(element: Element) -> Iterator[Element]:

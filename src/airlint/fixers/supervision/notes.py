@@ -8,6 +8,7 @@ from pathlib import Path
 
 from airlint.fixers.presets import equal_preset
 from airlint.fixers.style import factor_text
+from airlint.fixers.supervision.laws import mixer_loaded
 from airlint.fixers.supervision.legacy import MIXER_ERA
 from airlint.fixers.supervision.motors import motor_count
 from airlint.fixers.supervision.state import UNREPORTED, Migration, number_text
@@ -91,7 +92,7 @@ def name_notes(migration: Migration, motors: list[Servo]) -> None:
         )
 
 
-def notes(migration: Migration, wired: bool) -> None:
+def notes(migration: Migration, wired: bool, loaded: bool) -> None:
     form = V5_ACTUATORS.get(migration.driver.name)
     driver_form = f", here {form} for the driver" if form else ""
     if migration.driver.era.startswith("booz2"):
@@ -105,9 +106,14 @@ def notes(migration: Migration, wired: bool) -> None:
             'replace <subsystem name="actuators" type="pwm_supervision"/> by type="pwm" '
             f"{UNREPORTED}"
         )
-    if not migration.airframe.has_module("motor_mixing"):
-        code = "[AL301]" if wired else UNREPORTED  # AL301 looks at laws that read the mixer
-        migration.undone.append(f'load the mixer: <subsystem name="motor_mixing"/> {code}')
+    mixer = mixer_loaded(migration)
+    if not loaded and not mixer:
+        # AL301 looks at laws that read the mixer, in a <firmware> file with no includes
+        airframe = migration.airframe
+        seen = wired and airframe.firmware_elements and not airframe.includes
+        code = "[AL301]" if seen else UNREPORTED
+        unless = ", unless a file it includes loads it" if mixer is None else ""
+        migration.undone.append(f'load the mixer: <subsystem name="motor_mixing"/>{unless} {code}')
     for law in migration.airframe.laws:
         fun = (law.fun or "").replace(" ", "")
         flag = migration.call.partition("(")[2].partition(",")[0]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -38,6 +39,7 @@ class Migration:
     limits: tuple[float, float] | None = None  # MIN_MOTOR, MAX_MOTOR once moved
     motors: list[Servo] = field(default_factory=list)
     stubs: list[Law] = field(default_factory=list)  # constant laws the old driver overwrote
+    included: Sequence[Airframe] | None = None  # what the includes bring; None: not all read
 
     @property
     def section(self) -> Section:

@@ -7,9 +7,10 @@ from dataclasses import replace
 
 from airlint.findings import Severity
 from airlint.model.airframe import Airframe, items
-from airlint.model.includes import find_home
+from airlint.model.includes import UNREADABLE, find_home
 from airlint.model.mixing import MixingTable, mixing_tables
 from airlint.rules.base import Context, FixAvailability, Rule
+from airlint.rules.file.facts import include_walk
 
 
 class LegacySupervisionSection(Rule):
@@ -58,6 +59,7 @@ class LegacySupervisionSection(Rule):
         makefile = _makefile_text(context.airframe)  # once per file, not once per section
         nps = "NPS_NO_SUPERVISION" not in makefile and _runs_nps(context.airframe, makefile)
         home = find_home(context.path, context.options.paparazzi_home)
+        included = _included(context)
         for table in legacy:
             element = table.section.element
             dead = _dead_in_its_era(context.airframe, table, makefile, nps)
@@ -67,7 +69,7 @@ class LegacySupervisionSection(Rule):
                     "SUPERVISION_ section is dead since Paparazzi v5.0; migrate it to "
                     'name="MIXING" prefix="MOTOR_MIXING_"'
                 )
-                fix = supervision_fix(context.document, context.airframe, table, home)
+                fix = supervision_fix(context.document, context.airframe, table, home, included)
                 if fix is not None and not fix.edits:  # a refusal: its reason, and no fix
                     message, fix = f"{message} by hand ({fix.message})", None
                 context.report(cls, element.start, element.end, message, fix)
@@ -147,3 +149,16 @@ def _runs_nps(airframe: Airframe, makefile: str) -> bool:
         for element in root.iter()
         if element.name in ("target", "subsystem", "module")
     )
+
+
+def _included(context: Context) -> list[Airframe] | None:
+    """The airframes the file's includes bring, or None when one of them could not be read."""
+    if not context.airframe.includes:
+        return []
+    walk = context.shared(include_walk)
+    looks = walk.trace.looks
+    if walk.problems or not looks:
+        return None
+    if any(look.resolution.kind != "ok" or look.digest == UNREADABLE for look in looks):
+        return None  # missing from a partial tree, or unreadable: it may load anything
+    return walk.airframes
