@@ -12,6 +12,8 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
+from airlint.analysis.judgements import judge_implied
+from airlint.analysis.readback import read_back
 from airlint.math import mixmath
 from airlint.math.geometry import PRESETS
 from airlint.rules.linting import lint_bytes
@@ -309,3 +311,75 @@ def test_every_sign_typo_of_real_tables_is_one_finding() -> None:
                 assert sum(added.values()) == 1, (path.name, text, start, dict(added))
                 typos += 1
     assert typos > 100
+
+
+def _swapped(columns: list[list[int]], column: int, i: int, j: int) -> list[list[int]]:
+    swapped = [list(c) for c in columns]
+    swapped[column][i], swapped[column][j] = swapped[column][j], swapped[column][i]
+    return swapped
+
+
+def test_entries_swapped_within_a_column_are_one_finding() -> None:
+    """Two entries of one roll, pitch or yaw column swapped by hand, in airframes whose servos
+    and NPS names follow the table: a table left with dependent columns is AL201's error
+    alone (no motor is placed by it), one that no layout gives is AL203's alone (the entries
+    it names place no motor), and a swap that is another motor order of a layout is the
+    servo names' (AL304, the simulator's names AL501). Never more than one rule; a swap that
+    none reports leaves a table that some layout gives exactly (with names too coarse to
+    place its motors apart: a hexa's FRONT_LEFT and LEFT)."""
+    seen: Counter[str] = Counter()
+    for preset in PRESET_NAMES:
+        columns = _table(preset)
+        count = len(columns[0])
+        for column in range(3):
+            for i in range(count):
+                for j in range(i + 1, count):
+                    if columns[column][i] == columns[column][j]:
+                        continue
+                    swapped = _swapped(columns, column, i, j)
+                    codes = set(_codes(_airframe(preset, swapped)))
+                    if not codes:
+                        readback = read_back(swapped, SCALE)
+                        assert judge_implied(swapped, SCALE, readback).consistent, (preset, i, j)
+                        seen["none"] += 1
+                    elif codes & {"AL201", "AL203"}:
+                        assert len(codes) == 1, (preset, column, i, j, codes)
+                    else:
+                        assert codes <= {"AL304", "AL501"}, (preset, column, i, j, codes)
+                    seen.update(codes)
+    assert seen["AL201"] and seen["AL203"], seen  # both kinds of swap are swept
+
+
+@pytest.mark.slow
+def test_swapped_entries_of_real_tables_name_no_motor_by_a_broken_table() -> None:
+    """Two entries of a roll, pitch or yaw column of a sample of the Paparazzi airframes'
+    tables, swapped in turn: where the swap leaves the table with dependent columns (AL201), no
+    motor is placed by it for the servo names (AL304), the simulator's names (AL501) or the
+    simulator's model (AL503); where it fits no layout (AL203), the model is not judged on the
+    entries AL203 names."""
+    tables = [path for path in corpus_files() if b"MOTOR_MIXING" in path.read_bytes()]
+    broken = 0
+    for path in tables[::SAMPLE_EVERY]:
+        data = path.read_bytes()
+        before = Counter(f.code for f in lint_bytes(data, str(path)).findings)
+        comments = [(token.start, token.end) for token in scan(data).comments()]
+        for define in _COEF_RE.finditer(data):
+            if any(start <= define.start() < end for start, end in comments):
+                continue
+            numbers = list(_NUMBER_RE.finditer(define.group(1)))
+            for i, first in enumerate(numbers):
+                for second in numbers[i + 1 :]:
+                    if int(first.group()) == int(second.group()):
+                        continue
+                    base = define.start(1)
+                    swapped = bytearray(data)
+                    swapped[base + second.start() : base + second.end()] = first.group()
+                    swapped[base + first.start() : base + first.end()] = second.group()
+                    found = lint_bytes(bytes(swapped), str(path)).findings
+                    added = Counter(f.code for f in found) - before
+                    if "AL201" in added:
+                        assert not added.keys() & WIRING_CODES, (path.name, i, dict(added))
+                    if "AL203" in added:
+                        assert "AL503" not in added, (path.name, i, dict(added))
+                    broken += bool(added.keys() & {"AL201", "AL203"})
+    assert broken > 50

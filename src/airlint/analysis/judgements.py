@@ -23,8 +23,10 @@ from airlint.analysis.tables import (
     columns_of,
     declared_layout,
     miscounted_columns,
+    yaw_subset,
     zero_axes,
 )
+from airlint.math.conventions import ENTRY_TOLERANCE
 from airlint.math.layout import Geometry
 from airlint.model.airframe import Airframe
 from airlint.model.mixing import mixing_tables
@@ -165,17 +167,44 @@ class TableJudgement:
         return self.readback is not None and self.readback.rank >= 3
 
     @property
+    def off_fit(self) -> list[tuple[int, int]]:
+        """The entries ``(column, index)`` AL203 names: those off the best fit by more than
+        ENTRY_TOLERANCE, in a table that no layout of identical rotors gives (and no coaxial
+        pairs with thrust factors), whose columns sum to zero, whose implied yaw torques differ
+        in magnitude beyond YAW_UNIFORMITY_LIMIT, and whose yaw is not left to some rotors on
+        purpose."""
+        implied = self.implied
+        if implied is None or implied.coaxial is not None or not implied.unexplained:
+            return []
+        if implied.sums or implied.readback.yaw_uniformity <= YAW_UNIFORMITY_LIMIT:
+            return []  # a column that does not sum to zero: AL202 reports the table once
+        best = implied.best
+        if best is None or yaw_subset(self.columns.values):
+            return []
+        errors = best.errors
+        return [
+            (column, index)
+            for column in range(4)
+            for index in range(errors.shape[0])
+            if abs(errors[index][column]) > ENTRY_TOLERANCE
+        ]
+
+    @property
     def doubted(self) -> frozenset[tuple[int, int]]:
         """The entries ``(column, index)`` that AL202's findings on this table make doubtful:
         those its repairs would change, and every entry of a column it reports with no repair
         to name (the table fits no layout, or is not read back: any entry may be the typo);
-        and every driven entry of a table not read back whose driven columns are dependent."""
+        every roll, pitch and yaw entry of a table AL201 reports (its columns are dependent:
+        which of them is wrong is not known); and the entries AL203 names (:attr:`off_fit`)."""
         count = self.columns.count
         doubted = {(c.axis, i) for c in self.unjudged_sums for i in range(count)}
+        values = self.columns.values
         if self.unjudged_dependent:  # AL201's: which driven column is wrong is not known
-            values = self.columns.values
             driven = [axis for axis in range(3) if any(values[axis])]
             doubted.update((axis, i) for axis in driven for i in range(count))
+        if self.readback is not None and self.readback.rank < 3:  # AL201's, as above
+            doubted.update((axis, i) for axis in range(3) for i in range(count))
+        doubted.update(self.off_fit)  # AL203's
         implied = self.implied
         if implied is not None:
             repairs = implied.relevant_repairs  # those its findings name
@@ -273,6 +302,11 @@ def _judge(judgement: TableJudgement) -> None:
             judgement.comparison = fitting.Comparison(columns, judgement.declared)
         return
     judgement.implied = _implied(key, columns.scale)
+
+
+YAW_UNIFORMITY_LIMIT = 1.1
+"""The largest ratio of the implied rotors' yaw torque magnitudes that a layout of identical
+rotors is taken to give (AL203)."""
 
 
 TABLES_KEPT = 256

@@ -7,16 +7,13 @@ from typing import TYPE_CHECKING
 
 from airlint.analysis.coaxial import weaker_groups, weaker_rotors
 from airlint.analysis.judgements import Implied, judge_tables
-from airlint.analysis.tables import AXES, yaw_subset
+from airlint.analysis.tables import AXES
 from airlint.findings import Severity
-from airlint.math.conventions import ENTRY_TOLERANCE
 from airlint.model.mixing import ARRAY_NAMES
 from airlint.rules.base import Context, FixAvailability, Rule
 
 if TYPE_CHECKING:
     from airlint.math.mixmath import ImpliedRotors  # numpy: only for a table
-
-YAW_UNIFORMITY_LIMIT = 1.1
 
 
 class InconsistentYaw(Rule):
@@ -73,16 +70,10 @@ class InconsistentYaw(Rule):
                     cls, define.element.start, define.element.end, message, severity=Severity.INFO
                 )
                 continue
-            if implied is None or not implied.unexplained:
+            faults = judgement.off_fit
+            if implied is None or not faults:
                 continue
-            if implied.sums:
-                continue  # a column that does not sum to zero: AL202 reports the table once
-            if implied.readback.yaw_uniformity <= YAW_UNIFORMITY_LIMIT:
-                continue
-            values = judgement.columns.values
-            if yaw_subset(values):
-                continue  # yaw deliberately left to some rotors: not a fault
-            fault = entries_at_fault(implied)
+            fault = entries_at_fault(implied, faults)
             if fault is None:
                 continue
             column, detail = fault
@@ -110,9 +101,10 @@ def coaxial_message(rotors: ImpliedRotors, path: str) -> str:
     return f"{message}; declare {factor} in {where} to have the table checked exactly"
 
 
-def entries_at_fault(implied: Implied) -> tuple[int, str] | None:
-    """The column with the largest deviation from the best fit, and a message naming every entry
-    off by more than ±1, with the cross-coupling the table makes on the layout read back."""
+def entries_at_fault(implied: Implied, faults: list[tuple[int, int]]) -> tuple[int, str] | None:
+    """The column with the largest deviation from the best fit, and a message naming the
+    entries ``faults`` off by more than ±1, with the cross-coupling the table makes on the
+    layout read back."""
     import numpy as np  # noqa: PLC0415 (the mixing math, only for a table)
 
     from airlint.math import mixmath  # noqa: PLC0415 (the mixing math, only for a table)
@@ -123,7 +115,7 @@ def entries_at_fault(implied: Implied) -> tuple[int, str] | None:
     errors = best.errors
     parts = []
     for column in range(4):
-        wrong = [i for i in range(errors.shape[0]) if abs(errors[i][column]) > ENTRY_TOLERANCE]
+        wrong = [i for c, i in faults if c == column]
         if wrong:
             listed = ", ".join(f"[{i}] {errors[i][column]:+.0f}" for i in wrong)
             parts.append(f"{ARRAY_NAMES[column]} {listed}")

@@ -35,7 +35,8 @@ class NpsModelMismatch(Rule):
       than the mixing table's row (or the preset's) for that output: the rotor is named, with
       where the model has it and where the table does. An output whose name already
       contradicts the table by its spelling is left to AL501, which reports it, and a row or
-      spin that rests on a probable typo of the table (AL202's, as for AL304) is not judged.
+      spin that rests on a broken table (a probable typo AL202 names, dependent columns AL201
+      reports, entries AL203 names off the best fit; as for AL304) is not judged.
 
     What it cannot know: a model whose reactions use tables, engines or other properties is
     not evaluated, and nothing is reported; INDI outputs (``NPS_NO_MOTOR_MIXING``) are checked

@@ -32,7 +32,9 @@ class ServoNameContradictsTable(Rule):
     judged by its zeros (a frame flown 45° rotated), and neither are names without a position,
     nor a motor whose row holds an entry that AL202 names as a repair of the table, or an
     entry of a column AL202 reports with no repair to name (a sign typo is AL202's finding;
-    the motor is judged once the entry is repaired).
+    the motor is judged once the entry is repaired), nor any motor of a table whose columns
+    are dependent (AL201's), nor a motor whose roll or pitch entry AL203 names off the best
+    fit.
     On a quad or an octo, two servos named opposite whose motors spin opposite ways (YAW_COEF)
     are cross-wired too. Coaxial names (``FL_TOP``/``FL_BOTTOM``, ``A1U``/``A1L``, ``neu``/``nwl``)
     put both rotors of a pair at one position; their spins are opposite by design, so only
