@@ -383,3 +383,36 @@ def test_swapped_entries_of_real_tables_name_no_motor_by_a_broken_table() -> Non
                         assert "AL503" not in added, (path.name, i, dict(added))
                     broken += bool(added.keys() & {"AL201", "AL203"})
     assert broken > 50
+
+
+def test_a_wrong_nb_motor_is_one_finding() -> None:
+    """NB_MOTOR one off in an airframe whose arrays, servos, NPS names agree: AL101 alone, not
+    also every servo index (AL302), unused index (AL308) and simulator count (AL501) that the
+    wrong count then contradicts."""
+    for preset in PRESET_NAMES:
+        columns = _table(preset)
+        count = len(columns[0])
+        data = _airframe(preset, columns)
+        for wrong in (count - 1, count + 1):
+            typo = data.replace(
+                f'name="NB_MOTOR" value="{count}"'.encode(),
+                f'name="NB_MOTOR" value="{wrong}"'.encode(),
+            )
+            assert typo != data
+            found = lint_bytes(typo, "t.xml").findings
+            assert [f.code for f in found if f.code != "AL601"] == ["AL101"], (preset, wrong)
+
+
+def test_an_index_typed_as_another_is_one_finding() -> None:
+    """One law's motor index typed as another's: AL302 names the shared index and the one left
+    unused, and neither AL308 nor the servo names' check (AL304, by the shared motor's row)
+    reports the same slip again."""
+    for preset in PRESET_NAMES:
+        columns = _table(preset)
+        count = len(columns[0])
+        for slipped in range(1, count):
+            law = f'value="motor_mixing.commands[{slipped}]"'.encode()
+            typo = _airframe(preset, columns).replace(law, b'value="motor_mixing.commands[0]"')
+            found = [f for f in lint_bytes(typo, "t.xml").findings if f.code != "AL601"]
+            assert [f.code for f in found] == ["AL302"], (preset, slipped, found)
+            assert f"motor index {slipped} drives no servo" in found[0].message

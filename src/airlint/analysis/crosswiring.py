@@ -104,7 +104,7 @@ def contradicts(named: Position, where: Position, axis_aligned: bool) -> bool:
 def is_axis_aligned(wiring: Wiring) -> bool:
     """Every motor row has exactly one non-zero of ROLL_COEF and PITCH_COEF (a ``+`` frame),
     the rows of motors whose place rests on a probable typo left out (the others tell)."""
-    placed = [i for i in range(wiring.nb_motor or 0) if not wiring.placement_doubted(i)]
+    placed = [i for i in range(wiring.rows) if not wiring.placement_doubted(i)]
     if not placed:
         return False
     for index in placed:
@@ -145,11 +145,12 @@ def analyse(wiring: Wiring) -> Crosswiring:
     judged: list[Judged] = []
     seen: set[tuple[int, str]] = set()
     unplaced: list[tuple[str, Position]] = []  # named motor servos the table does not place
+    shared, _ = wiring.slips()  # an index typed as another's: AL302's, whichever law slipped
     for reference in wiring.motor_references():
         index = wiring.motor_index(reference)
         if index is None:
             continue
-        where = wiring.motor_position(index)
+        where = None if index in shared else wiring.motor_position(index)
         for servo in reference.servos:
             named = positions.get(servo)
             if named is None or (reference.start, servo) in seen:

@@ -85,6 +85,28 @@ class Wiring:
             return None
         return int(number)
 
+    @property
+    def disputed_count(self) -> int | None:
+        """The four arrays' common length where it is not NB_MOTOR: which of the two counts
+        the file means is AL101's finding, so a count that matches the arrays' is not judged
+        against NB_MOTOR again (a wrong NB_MOTOR is one finding, not also every servo, name
+        and rotor it then miscounts)."""
+        nb_motor, table = self.nb_motor, self.table
+        if nb_motor is None or table is None or self.preset is not None:
+            return None
+        lengths = {len(array.entries) for array in table.arrays.values() if array is not None}
+        if len(lengths) != 1 or len(table.arrays) != 4 or None in table.arrays.values():
+            return None
+        length = lengths.pop()
+        return length if length != nb_motor else None
+
+    @property
+    def rows(self) -> int:
+        """The motors the table has a row for: NB_MOTOR's, fewer where the arrays are
+        shorter (AL101's); 0 without a count."""
+        nb_motor = self.nb_motor or 0
+        return min(nb_motor, self.disputed_count or nb_motor)
+
     def motor_references(self, table: MixingTable | None = None) -> list[Reference]:
         """The references to the motor commands of ``table`` (by default of :attr:`table`, the
         last MOTOR_MIXING_ table): ``supervision.commands`` for a legacy table."""
@@ -167,6 +189,17 @@ class Wiring:
             driven = servos.setdefault(index, [])
             driven.extend(servo for servo in reference.servos if servo not in driven)
         return servos
+
+    def slips(self) -> tuple[dict[int, list[str]], list[int]]:
+        """Where the laws slipped, outside a :meth:`grouping`: the motor indices that drive
+        several servos, with them, and the indices of the table's rows that drive none (one
+        law's index typed as another's leaves its own unused)."""
+        if self.grouping() is not None:
+            return {}, []
+        by_motor = self.servos_by_motor()
+        shared = {index: servos for index, servos in by_motor.items() if len(servos) >= 2}
+        unused = [index for index in range(self.rows) if index not in by_motor]
+        return shared, unused
 
     def grouping(self) -> Grouping | None:
         """The servos grouped on shared motor indices, when that is a pattern: two indices or more

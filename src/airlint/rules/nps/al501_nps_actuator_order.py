@@ -101,6 +101,9 @@ class NpsActuatorOrder(Rule):
         severity = None if has_nps_target(airframe) else Severity.INFO
         dead = "" if severity is None else " (no nps target compiles this section)"
         expected = _commands_nb(airframe) or wiring.nb_motor
+        disputed = wiring.disputed_count
+        if disputed is not None and len(names) == disputed and expected == wiring.nb_motor:
+            expected = disputed  # the names count the arrays' rows: AL101 reports NB_MOTOR
         if array == "motor_mixing" and expected is not None and len(names) < expected:
             context.report(
                 NpsActuatorOrder,

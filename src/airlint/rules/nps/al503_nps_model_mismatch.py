@@ -114,6 +114,8 @@ class NpsModelMismatch(Rule):
             return  # a mixer that never runs feeds NPS zeros: AL301's or AL309's
         else:
             motors, what = wiring.nb_motor, "the mixer"
+            if len(lifting) == wiring.disputed_count:
+                return  # the model has the arrays' rows: AL101 reports NB_MOTOR; judged once settled
         if len(lifting) != motors:
             context.report(
                 cls,

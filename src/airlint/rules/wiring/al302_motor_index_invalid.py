@@ -14,8 +14,11 @@ class MotorIndexInvalid(Rule):
     What it does: resolves each index (a number, the preset's ``MOTOR_<POS>`` macro,
     ``SERVO_<name>_IDX``, ``SERVO_<name>_DRIVER_NO``, or the removed ``SERVO_<name>`` as the
     channel number it stood for, which AL305's fix writes) and compares it with NB_MOTOR (the
-    preset's motor count with a TYPE). It also reports an index that drives more than one servo.
-    Indices that drive no servo are AL308.
+    preset's motor count with a TYPE). It also reports an index that drives more than one servo;
+    when the table's rows then leave as many indices unused (an index typed as another's), it
+    names them, and AL308 and the servo names' check (AL304) leave that slip to this one
+    finding. Other indices that drive no servo are AL308. An index beyond NB_MOTOR that the
+    arrays still have a row for is AL101's (NB_MOTOR and the arrays disagree).
 
     Servos driven in groups (two indices or more each driving several servos, or one index
     driving three or more, as on a test rig that runs twelve motors from three commands) are
@@ -55,11 +58,24 @@ def _check_indices(context: Context, wiring: Wiring) -> None:
     if grouping is not None:
         _report_grouping(context, wiring, grouping)
     drivers: dict[int, list[str]] = {}
+    shared, unused = wiring.slips()
+    extra = sum(len(servos) - 1 for servos in shared.values())
+    left = ""
+    if shared and unused and len(unused) <= extra:  # AL308 leaves them to this finding
+        one = len(unused) == 1
+        listed = ", ".join(str(index) for index in unused)
+        left = (
+            f"; motor {'index' if one else 'indices'} {listed} "
+            f"{'drives' if one else 'drive'} no servo: "
+            f"{'it is probably the one' if one else 'they are probably the ones'} meant"
+        )
     for reference in wiring.motor_references():
         index = wiring.motor_index(reference)
         if index is None:
             continue
         if nb_motor is not None and index >= nb_motor:
+            if index < (wiring.disputed_count or 0):
+                continue  # the arrays have a row for it: AL101 reports the count
             context.report(
                 MotorIndexInvalid,
                 reference.start,
@@ -78,7 +94,7 @@ def _check_indices(context: Context, wiring: Wiring) -> None:
                     reference.start,
                     reference.end,
                     f"motor index {index} drives {servo_label(servo)} and also "
-                    f"{servo_label(servos[0])}: each motor should drive exactly one servo",
+                    f"{servo_label(servos[0])}: each motor should drive exactly one servo" + left,
                 )
             if servo not in servos:
                 servos.append(servo)

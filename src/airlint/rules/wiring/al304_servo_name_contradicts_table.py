@@ -58,9 +58,10 @@ class ServoNameContradictsTable(Rule):
 
     Why it matters: a servo plugged into the wrong mixing index flips the vehicle on take-off.
 
-    Failing example (QUAD_X: motor 1 is front-right)::
+    Failing example (QUAD_X: motor 1 is front-right, motor 0 front-left)::
 
         <set servo="FRONT_LEFT" value="motor_mixing.commands[1]"/>
+        <set servo="FRONT_RIGHT" value="motor_mixing.commands[0]"/>
 
     Failing example (a ``+`` table in channel order, F R B L, with sets of an F B R L template)::
 

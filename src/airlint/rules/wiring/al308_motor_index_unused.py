@@ -15,8 +15,12 @@ class MotorIndexUnused(Rule):
     resolved (as AL302 resolves them, the removed ``SERVO_<name>`` macro included), it lists
     the indices below NB_MOTOR that none of them uses.
 
-    Why it matters: the mixer computes a command for that motor, but no ESC receives it; often a
-    typo that sends another index twice (AL302).
+    Why it matters: the mixer computes a command for that motor, but no ESC receives it.
+
+    A law whose index was typed as another's (one index drives two servos, one index drives
+    none) is one cause: AL302 reports the shared index and names the unused one, and AL308
+    stays silent while the shared indices account for every unused one. Indices beyond the
+    arrays' rows, where NB_MOTOR and the arrays disagree, are AL101's.
 
     Failing example (QUAD_X has 4 motors; MOTOR_BACK_LEFT = 3 drives nothing)::
 
@@ -24,7 +28,7 @@ class MotorIndexUnused(Rule):
         <set servo="FL" value="motor_mixing.commands[0]"/>
         <set servo="FR" value="motor_mixing.commands[1]"/>
         <set servo="BR" value="motor_mixing.commands[2]"/>
-        <set servo="BL" value="motor_mixing.commands[2]"/>
+        <set servo="BL" value="0"/>
 
     Passing example::
 
@@ -51,6 +55,13 @@ class MotorIndexUnused(Rule):
         _check_unused(context, context.shared(wiring_of))
 
 
+def _slipped(wiring: Wiring, unused: int) -> bool:
+    """Whether the motor indices that drive several servos account for ``unused`` indices
+    that drive none (each servo beyond the first of a shared index took one)."""
+    shared, _ = wiring.slips()
+    return bool(shared) and unused <= sum(len(servos) - 1 for servos in shared.values())
+
+
 def _check_unused(context: Context, wiring: Wiring) -> None:
     nb_motor = wiring.nb_motor
     drivers: set[int] = set()
@@ -64,7 +75,9 @@ def _check_unused(context: Context, wiring: Wiring) -> None:
         return
     if wiring.grouping() is not None:
         return
-    unused = [index for index in range(nb_motor) if index not in drivers]
+    unused = [index for index in range(wiring.rows) if index not in drivers]  # AL101's beyond
+    if unused and _slipped(wiring, len(unused)):
+        return  # an index typed as another's: AL302 reports the pair and names these
     if unused:
         listed = ", ".join(motor_label(wiring, index) for index in unused)
         element = context.airframe.laws_elements[0]
