@@ -13,7 +13,29 @@ CODE = "AL106"
 def test_failing_fixture() -> None:
     (found,) = findings_of("AL106_coef_exceeds_scale_fail.xml", CODE)
     assert found.severity == Severity.WARNING
-    assert "ROLL_COEF (300) beyond SCALE 256" in found.message and "stick out" in found.message
+    assert "ROLL_COEF (-300, 300) beyond SCALE 256" in found.message
+    assert "stick out" in found.message
+
+
+def test_a_typo_whose_repair_the_geometry_rules_name_is_theirs() -> None:
+    """One hexa entry typed 300 for 128 sticks out of SCALE, and AL202 names the repair that
+    makes the table fit (with its fix): the typo is AL202's finding alone. With a second entry
+    beyond SCALE no single repair fits, and AL106 names both."""
+    hexa = (
+        b'<airframe name="a"><section name="MIXING" prefix="MOTOR_MIXING_">\n'
+        b'<define name="NB_MOTOR" value="6"/>\n<define name="SCALE" value="256"/>\n'
+        b'<define name="ROLL_COEF" value="{ 128, -128, -256, -128, 300, 256 }"/>\n'
+        b'<define name="PITCH_COEF" value="{ 222, 222, 0, -222, -222, 0 }"/>\n'
+        b'<define name="YAW_COEF" value="{ 128, -128, 128, -128, 128, -128 }"/>\n'
+        b'<define name="THRUST_COEF" value="{ 256, 256, 256, 256, 256, 256 }"/>\n'
+        b"</section></airframe>\n"
+    )
+    found = lint_bytes(hexa, "a.xml").findings
+    assert [f.code for f in found] == ["AL202"]
+    assert "ROLL_COEF[4] = 128" in found[0].message and found[0].fix is not None
+    thrust = hexa.replace(b"256, 256, 256, 256, 256, 256", b"256, 256, 256, 256, 256, 400")
+    (beyond,) = [f for f in lint_bytes(thrust, "a.xml").findings if f.code == "AL106"]
+    assert "ROLL_COEF (300), THRUST_COEF (400)" in beyond.message
 
 
 def test_passing_fixture() -> None:

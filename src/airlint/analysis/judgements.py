@@ -167,6 +167,13 @@ class TableJudgement:
         return self.readback is not None and self.readback.rank >= 3
 
     @property
+    def repaired(self) -> Repair | None:
+        """The one single-entry repair that AL202 or AL207 names (it makes the table fit a
+        layout exactly), or None."""
+        implied = self.implied
+        return None if implied is None or implied.coaxial is not None else implied.unique_repair
+
+    @property
     def off_fit(self) -> list[tuple[int, int]]:
         """The entries ``(column, index)`` AL203 names: those off the best fit by more than
         ENTRY_TOLERANCE, in a table that no layout of identical rotors gives (and no coaxial

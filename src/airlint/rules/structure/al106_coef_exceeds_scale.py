@@ -20,15 +20,16 @@ class CoefExceedsScale(Rule):
     SCALE), or reach twice SCALE; it is info when they exceed SCALE by 1% at most (256 with
     SCALE 255, the stock ARDrone2 and Bebop tables), when every nonzero entry of their axes is
     scaled alike (the axis gain is simply higher), or when only entries beyond NB_MOTOR, which
-    nothing reads, exceed it.
+    nothing reads, exceed it. An entry beyond SCALE that AL202 or AL207 names as the one
+    repair that makes the table fit a layout (a typo: 300 for 128) is theirs, with its fix.
 
     Why it matters: a normalized table never exceeds SCALE. Entries beyond it raise the loop
     gain by their ratio to SCALE and can saturate the motor.
 
-    Failing example::
+    Failing example (the roll column of a hexa normalized to 300)::
 
         <define name="SCALE" value="256"/>
-        <define name="ROLL_COEF" value="{ 128, -128, -256, -128, 300, 256 }"/>
+        <define name="ROLL_COEF" value="{ 150, -150, -300, -150, 150, 300 }"/>
 
     Passing example::
 
@@ -65,6 +66,28 @@ def _roll_pitch_yaw_peak(table: MixingTable) -> float | None:
     return max(max(v) for v in evaluated if v)
 
 
+def _repaired(
+    context: Context, table: MixingTable, scale: float, peak: float | None
+) -> tuple[int, int] | None:
+    """The entry ``(column, index)`` of ``table`` beyond SCALE that AL202's or AL207's one
+    named repair brings within it (the typo is then that finding's, with its fix), or None."""
+    arrays = [table.arrays[name] for name in ARRAY_NAMES]
+    if not any(
+        entry.value is not None and _beyond_scale(entry.value, scale, peak)
+        for array in arrays
+        if array is not None
+        for entry in array.entries
+    ):
+        return None
+    from airlint.analysis.judgements import judge_tables  # noqa: PLC0415 (numpy: a table only)
+
+    for judgement in context.shared(judge_tables):
+        repair = judgement.repaired if judgement.columns.table is table else None
+        if repair is not None and not _beyond_scale(repair.value, scale, peak):
+            return repair.column, repair.index
+    return None
+
+
 SMALL_EXCESS = 1.01
 """Entries at most 1% beyond SCALE (256 with SCALE 255, the stock ARDrone2 and Bebop tables)
 raise the gain by that much only: harmless."""
@@ -80,6 +103,7 @@ def _check_table(context: Context, table: MixingTable) -> None:
         return
     peak = _roll_pitch_yaw_peak(table)
     read = int(table.nb_motor) if table.nb_motor is not None and table.nb_motor > 0 else None
+    repaired = _repaired(context, table, scale, peak)
     listed: list[str] = []
     read_beyond: list[float] = []
     sticking_out: list[str] = []
@@ -88,10 +112,13 @@ def _check_table(context: Context, table: MixingTable) -> None:
             continue  # a thrust-decoupled column: entries spread around SCALE by design
         if array is None or table.section.lookup(name) is None:
             continue
+        column = ARRAY_NAMES.index(name)
         beyond = [
             (index, entry)
             for index, entry in enumerate(array.entries)
-            if entry.value is not None and _beyond_scale(entry.value, scale, peak)
+            if entry.value is not None
+            and _beyond_scale(entry.value, scale, peak)
+            and (column, index) != repaired  # a typo whose repair AL202 or AL207 names
         ]
         if not beyond:
             continue
