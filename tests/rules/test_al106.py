@@ -20,7 +20,9 @@ def test_failing_fixture() -> None:
 def test_a_typo_whose_repair_the_geometry_rules_name_is_theirs() -> None:
     """One hexa entry typed 300 for 128 sticks out of SCALE, and AL202 names the repair that
     makes the table fit (with its fix): the typo is AL202's finding alone. With a second entry
-    beyond SCALE no single repair fits, and AL106 names both."""
+    beyond SCALE no single repair fits, and AL106 names both, as entries that stick out (even
+    at more than twice SCALE, which a table normalized to another SCALE shows in every entry,
+    not in one)."""
     hexa = (
         b'<airframe name="a"><section name="MIXING" prefix="MOTOR_MIXING_">\n'
         b'<define name="NB_MOTOR" value="6"/>\n<define name="SCALE" value="256"/>\n'
@@ -33,9 +35,10 @@ def test_a_typo_whose_repair_the_geometry_rules_name_is_theirs() -> None:
     found = lint_bytes(hexa, "a.xml").findings
     assert [f.code for f in found] == ["AL202"]
     assert "ROLL_COEF[4] = 128" in found[0].message and found[0].fix is not None
-    thrust = hexa.replace(b"256, 256, 256, 256, 256, 256", b"256, 256, 256, 256, 256, 400")
+    thrust = hexa.replace(b"256, 256, 256, 256, 256, 256", b"256, 256, 256, 256, 256, 600")
     (beyond,) = [f for f in lint_bytes(thrust, "a.xml").findings if f.code == "AL106"]
-    assert "ROLL_COEF (300), THRUST_COEF (400)" in beyond.message
+    assert "ROLL_COEF (300), THRUST_COEF (600)" in beyond.message
+    assert "stick out" in beyond.message and "was normalized" not in beyond.message
 
 
 def test_passing_fixture() -> None:

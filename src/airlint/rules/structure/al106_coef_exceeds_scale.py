@@ -141,17 +141,17 @@ def _check_table(context: Context, table: MixingTable) -> None:
         text += f"; only in entries beyond NB_MOTOR {read}, which nothing reads"
     elif ratio <= SMALL_EXCESS:
         text += f"; by {100 * (ratio - 1):.1f}%, which raises the gain that much only"
+    elif sticking_out:  # before twice SCALE: one entry typed 526 for 256 is no normalization
+        loud = True
+        text += (
+            f"; in {', '.join(sticking_out)} they stick out of entries that stay within SCALE:"
+            " a typo, or a table normalized to another SCALE?"
+        )
     elif ratio >= DOUBLED:
         loud = True
         text += (
             f"; up to {ratio:.2f}x SCALE: the table was normalized to another SCALE, and the "
             "gain is that much higher"
-        )
-    elif sticking_out:
-        loud = True
-        text += (
-            f"; in {', '.join(sticking_out)} they stick out of entries that stay within SCALE:"
-            " a typo, or a table normalized to another SCALE?"
         )
     else:
         text += (
