@@ -11,7 +11,7 @@ hover judged.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from typing import TYPE_CHECKING, Protocol
 
 from airlint.analysis import readback as fitting
@@ -173,6 +173,19 @@ class TableJudgement:
         implied = self.implied
         return None if implied is None or implied.coaxial is not None else implied.unique_repair
 
+    @cached_property
+    def thrust_typos(self) -> list[int]:
+        """The THRUST_COEF entries that AL207 says should be SCALE: in a table that no layout
+        gives and no single-entry repair explains, whose roll, pitch and yaw columns sum to
+        zero and fit a layout of identical rotors with uniform thrust, those not SCALE."""
+        implied = self.implied
+        thrust, scale = self.columns.values[3], self.columns.scale
+        if implied is None or not implied.unexplained or implied.sums or len(set(thrust)) == 1:
+            return []
+        if not fitting.uniform_thrust_fits(self.columns):
+            return []
+        return [index for index, value in enumerate(thrust) if value != scale]
+
     @property
     def off_fit(self) -> list[tuple[int, int]]:
         """The entries ``(column, index)`` AL203 names: those off the best fit by more than
@@ -185,6 +198,8 @@ class TableJudgement:
             return []
         if implied.sums or implied.readback.yaw_uniformity <= YAW_UNIFORMITY_LIMIT:
             return []  # a column that does not sum to zero: AL202 reports the table once
+        if self.thrust_typos:
+            return []  # uniform thrust makes it fit: AL207 names the thrust entries
         best = implied.best
         if best is None or yaw_subset(self.columns.values):
             return []
@@ -202,7 +217,8 @@ class TableJudgement:
         those its repairs would change, and every entry of a column it reports with no repair
         to name (the table fits no layout, or is not read back: any entry may be the typo);
         every roll, pitch and yaw entry of a table AL201 reports (its columns are dependent:
-        which of them is wrong is not known); and the entries AL203 names (:attr:`off_fit`)."""
+        which of them is wrong is not known); and the entries AL203 names (:attr:`off_fit`)
+        and AL207 names (:attr:`thrust_typos`)."""
         count = self.columns.count
         doubted = {(c.axis, i) for c in self.unjudged_sums for i in range(count)}
         values = self.columns.values
@@ -212,6 +228,7 @@ class TableJudgement:
         if self.readback is not None and self.readback.rank < 3:  # AL201's, as above
             doubted.update((axis, i) for axis in range(3) for i in range(count))
         doubted.update(self.off_fit)  # AL203's
+        doubted.update((3, index) for index in self.thrust_typos)  # AL207's
         implied = self.implied
         if implied is not None:
             repairs = implied.relevant_repairs  # those its findings name

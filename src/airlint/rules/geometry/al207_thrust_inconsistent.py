@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from airlint.analysis.judgements import judge_tables
-from airlint.analysis.readback import uniform_thrust_fits
 from airlint.analysis.repairs import alternatives, repair_fix
 from airlint.findings import Severity
 from airlint.rules.base import Context, FixAvailability, Rule
@@ -68,7 +67,7 @@ class ThrustInconsistent(Rule):
                 message = "THRUST_COEF fits no layout of identical rotors; " + alternatives(
                     relevant
                 )
-            elif uniform_thrust_fits(columns):
+            elif judgement.thrust_typos:
                 wrong = ", ".join(
                     f"THRUST_COEF[{i}] is {v}" for i, v in enumerate(thrust) if v != scale
                 )

@@ -68,9 +68,10 @@ def _roll_pitch_yaw_peak(table: MixingTable) -> float | None:
 
 def _repaired(
     context: Context, table: MixingTable, scale: float, peak: float | None
-) -> tuple[int, int] | None:
-    """The entry ``(column, index)`` of ``table`` beyond SCALE that AL202's or AL207's one
-    named repair brings within it (the typo is then that finding's, with its fix), or None."""
+) -> set[tuple[int, int]]:
+    """The entries ``(column, index)`` of ``table`` that AL202 or AL207 name as typos and
+    bring within SCALE (their one named repair, or the thrust entries that should be SCALE):
+    those are that finding's, with its fix."""
     arrays = [table.arrays[name] for name in ARRAY_NAMES]
     if not any(
         entry.value is not None and _beyond_scale(entry.value, scale, peak)
@@ -78,14 +79,18 @@ def _repaired(
         if array is not None
         for entry in array.entries
     ):
-        return None
+        return set()
     from airlint.analysis.judgements import judge_tables  # noqa: PLC0415 (numpy: a table only)
 
     for judgement in context.shared(judge_tables):
-        repair = judgement.repaired if judgement.columns.table is table else None
+        if judgement.columns.table is not table:
+            continue
+        repaired = {(3, index) for index in judgement.thrust_typos}
+        repair = judgement.repaired
         if repair is not None and not _beyond_scale(repair.value, scale, peak):
-            return repair.column, repair.index
-    return None
+            repaired.add((repair.column, repair.index))
+        return repaired
+    return set()
 
 
 SMALL_EXCESS = 1.01
@@ -118,7 +123,7 @@ def _check_table(context: Context, table: MixingTable) -> None:
             for index, entry in enumerate(array.entries)
             if entry.value is not None
             and _beyond_scale(entry.value, scale, peak)
-            and (column, index) != repaired  # a typo whose repair AL202 or AL207 names
+            and (column, index) not in repaired  # a typo whose repair AL202 or AL207 names
         ]
         if not beyond:
             continue
