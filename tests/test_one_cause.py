@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import re
 from collections import Counter
+from collections.abc import Iterator
+from pathlib import Path
 
 import pytest
 from hypothesis import assume, given, settings
@@ -286,30 +288,36 @@ SAMPLE_EVERY = 6
 minutes)."""
 
 
-@pytest.mark.slow
-def test_every_sign_typo_of_real_tables_is_one_finding() -> None:
-    """Each non-zero roll, pitch and yaw entry of a sample of the Paparazzi airframes' tables,
-    flipped in turn: the typo adds exactly one finding (none in a commented-out table)."""
+def _sampled_defines() -> Iterator[tuple[Path, bytes, Counter[str], re.Match[bytes]]]:
+    """Each roll, pitch and yaw define outside comments of a sample of the corpus's files with
+    a mixing table: the file, its bytes and codes found, and the define."""
     tables = [path for path in corpus_files() if b"MOTOR_MIXING" in path.read_bytes()]
-    typos = 0
     for path in tables[::SAMPLE_EVERY]:
         data = path.read_bytes()
         before = Counter(f.code for f in lint_bytes(data, str(path)).findings)
         comments = [(token.start, token.end) for token in scan(data).comments()]
         for define in _COEF_RE.finditer(data):
-            if any(start <= define.start() < end for start, end in comments):
+            if not any(start <= define.start() < end for start, end in comments):
+                yield path, data, before, define
+
+
+@pytest.mark.slow
+def test_every_sign_typo_of_real_tables_is_one_finding() -> None:
+    """Each non-zero roll, pitch and yaw entry of a sample of the Paparazzi airframes' tables,
+    flipped in turn: the typo adds exactly one finding (none in a commented-out table)."""
+    typos = 0
+    for path, data, before, define in _sampled_defines():
+        for number in _NUMBER_RE.finditer(define.group(1)):
+            text = number.group()
+            if int(text) == 0:
                 continue
-            for number in _NUMBER_RE.finditer(define.group(1)):
-                text = number.group()
-                if int(text) == 0:
-                    continue
-                start, end = define.start(1) + number.start(), define.start(1) + number.end()
-                flipped = text[1:] if text.startswith(b"-") else b"-" + text
-                typo = data[:start] + flipped + data[end:]
-                after = Counter(f.code for f in lint_bytes(typo, str(path)).findings)
-                added = after - before
-                assert sum(added.values()) == 1, (path.name, text, start, dict(added))
-                typos += 1
+            start, end = define.start(1) + number.start(), define.start(1) + number.end()
+            flipped = text[1:] if text.startswith(b"-") else b"-" + text
+            typo = data[:start] + flipped + data[end:]
+            after = Counter(f.code for f in lint_bytes(typo, str(path)).findings)
+            added = after - before
+            assert sum(added.values()) == 1, (path.name, text, start, dict(added))
+            typos += 1
     assert typos > 100
 
 
@@ -357,31 +365,24 @@ def test_swapped_entries_of_real_tables_name_no_motor_by_a_broken_table() -> Non
     motor is placed by it for the servo names (AL304), the simulator's names (AL501) or the
     simulator's model (AL503); where it fits no layout (AL203), the model is not judged on the
     entries AL203 names."""
-    tables = [path for path in corpus_files() if b"MOTOR_MIXING" in path.read_bytes()]
     broken = 0
-    for path in tables[::SAMPLE_EVERY]:
-        data = path.read_bytes()
-        before = Counter(f.code for f in lint_bytes(data, str(path)).findings)
-        comments = [(token.start, token.end) for token in scan(data).comments()]
-        for define in _COEF_RE.finditer(data):
-            if any(start <= define.start() < end for start, end in comments):
-                continue
-            numbers = list(_NUMBER_RE.finditer(define.group(1)))
-            for i, first in enumerate(numbers):
-                for second in numbers[i + 1 :]:
-                    if int(first.group()) == int(second.group()):
-                        continue
-                    base = define.start(1)
-                    swapped = bytearray(data)
-                    swapped[base + second.start() : base + second.end()] = first.group()
-                    swapped[base + first.start() : base + first.end()] = second.group()
-                    found = lint_bytes(bytes(swapped), str(path)).findings
-                    added = Counter(f.code for f in found) - before
-                    if "AL201" in added:
-                        assert not added.keys() & WIRING_CODES, (path.name, i, dict(added))
-                    if "AL203" in added:
-                        assert "AL503" not in added, (path.name, i, dict(added))
-                    broken += bool(added.keys() & {"AL201", "AL203"})
+    for path, data, before, define in _sampled_defines():
+        numbers = list(_NUMBER_RE.finditer(define.group(1)))
+        for i, first in enumerate(numbers):
+            for second in numbers[i + 1 :]:
+                if int(first.group()) == int(second.group()):
+                    continue
+                base = define.start(1)
+                swapped = bytearray(data)
+                swapped[base + second.start() : base + second.end()] = first.group()
+                swapped[base + first.start() : base + first.end()] = second.group()
+                found = lint_bytes(bytes(swapped), str(path)).findings
+                added = Counter(f.code for f in found) - before
+                if "AL201" in added:
+                    assert not added.keys() & WIRING_CODES, (path.name, i, dict(added))
+                if "AL203" in added:
+                    assert "AL503" not in added, (path.name, i, dict(added))
+                broken += bool(added.keys() & {"AL201", "AL203"})
     assert broken > 50
 
 
