@@ -70,9 +70,11 @@ class Wiring:
         self.servo_idx = servo_indices(airframe)
         self._driven: dict[str, dict[int, list[str]]] = {}
         self.doubted: frozenset[tuple[int, int]] = frozenset()
-        """Entries ``(column, index)`` of :attr:`table` that AL202 reports as a probable typo
-        (its repairs, or the whole of a column it can name no repair for): their signs place
-        and spin no motor, so one typo is one finding."""
+        """Entries ``(column, index)`` of :attr:`table` that the geometry rules report as a
+        probable typo or a broken table (AL202's repairs or whole columns, every entry of a
+        rank-deficient table for AL201, the entries AL203 and AL207 name; see
+        :attr:`~airlint.analysis.judgements.TableJudgement.doubted`): their signs place and
+        spin no motor, so one cause is one finding."""
 
     @property
     def nb_motor(self) -> int | None:

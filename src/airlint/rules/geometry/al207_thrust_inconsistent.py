@@ -67,13 +67,11 @@ class ThrustInconsistent(Rule):
                 message = "THRUST_COEF fits no layout of identical rotors; " + alternatives(
                     relevant
                 )
-            elif judgement.thrust_typos:
-                wrong = ", ".join(
-                    f"THRUST_COEF[{i}] is {v}" for i, v in enumerate(thrust) if v != scale
-                )
+            elif typos := judgement.thrust_typos:
+                wrong = ", ".join(f"THRUST_COEF[{i}] is {thrust[i]}" for i in typos)
                 message = (
                     f"{wrong}; roll, pitch and yaw fit a layout of identical rotors with "
-                    f"uniform thrust, so {'it' if wrong.count(',') == 0 else 'they'} should be "
+                    f"uniform thrust, so {'it' if len(typos) == 1 else 'they'} should be "
                     f"{scale} (SCALE)"
                 )
             else:

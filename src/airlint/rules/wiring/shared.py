@@ -9,9 +9,9 @@ from airlint.rules.base import Context
 
 def wiring_of(context: Context) -> Wiring:
     """The wiring of the file's command laws, with the declared geometry's names if any, and
-    the entries of its table that AL202 reports as a probable typo doubted
-    (:attr:`~airlint.analysis.judgements.TableJudgement.doubted`): a typo is AL202's finding,
-    not also a motor it misplaces (AL303, AL304, AL501, AL503)."""
+    the entries of its table that the geometry rules report as a typo or a broken table
+    doubted (:attr:`~airlint.analysis.judgements.TableJudgement.doubted`): the typo is their
+    finding, not also a motor it misplaces (AL303, AL304, AL501, AL503)."""
     wiring = Wiring(context.airframe, context.geometry)
     if wiring.table is not None and wiring.preset is None:
         from airlint.analysis.judgements import judge_tables  # noqa: PLC0415 (a table only)
