@@ -20,9 +20,10 @@ def test_failing_fixture() -> None:
 def test_a_typo_whose_repair_the_geometry_rules_name_is_theirs() -> None:
     """One hexa entry typed 300 for 128 sticks out of SCALE, and AL202 names the repair that
     makes the table fit (with its fix): the typo is AL202's finding alone. With a second entry
-    beyond SCALE no single repair fits, and AL106 names both, as entries that stick out (even
-    at more than twice SCALE, which a table normalized to another SCALE shows in every entry,
-    not in one)."""
+    beyond SCALE, in THRUST_COEF, no single repair fits: AL202 names the roll entry as the
+    probable typo of its column, and AL106 the thrust one, as an entry that sticks out (even at
+    more than twice SCALE, which a table normalized to another SCALE shows in every entry, not
+    in one)."""
     hexa = (
         b'<airframe name="a"><section name="MIXING" prefix="MOTOR_MIXING_">\n'
         b'<define name="NB_MOTOR" value="6"/>\n<define name="SCALE" value="256"/>\n'
@@ -36,8 +37,11 @@ def test_a_typo_whose_repair_the_geometry_rules_name_is_theirs() -> None:
     assert [f.code for f in found] == ["AL202"]
     assert "ROLL_COEF[4] = 128" in found[0].message and found[0].fix is not None
     thrust = hexa.replace(b"256, 256, 256, 256, 256, 256", b"256, 256, 256, 256, 256, 600")
-    (beyond,) = [f for f in lint_bytes(thrust, "a.xml").findings if f.code == "AL106"]
-    assert "ROLL_COEF (300), THRUST_COEF (600)" in beyond.message
+    both = lint_bytes(thrust, "a.xml").findings
+    (beyond,) = [f for f in both if f.code == "AL106"]
+    assert beyond.message.startswith("THRUST_COEF (600) beyond SCALE 256")
+    (coupling,) = [f for f in both if f.code == "AL202"]
+    assert "ROLL_COEF[4] = 300 is beyond SCALE 256" in coupling.message
     assert "stick out" in beyond.message and "was normalized" not in beyond.message
 
 
@@ -87,3 +91,28 @@ def test_a_configured_severity_is_kept() -> None:
     options = LintOptions(severities={CODE: Severity.ERROR})
     found = [f for f in lint_bytes(table("255", "-256, 0, 256, 0"), "a.xml", options).findings]
     assert [f.severity for f in found if f.code == CODE] == [Severity.ERROR]
+
+
+def test_a_typo_beyond_scale_in_a_column_with_no_repair_to_name_is_al202s() -> None:
+    """A hexa table that fits no layout exactly (two pitch entries 200 for 222), whose
+    ROLL_COEF[0] is then typed 526 for 128: no single-entry change makes it fit, so AL202 names
+    no repair, but it names the one entry beyond SCALE, the others within it, as probably the
+    typo; AL106 leaves it to that one finding."""
+    pitch = "222, 200, 0, -222, -200, 0"
+    rest = (
+        f'<define name="PITCH_COEF" value="{{ {pitch} }}"/>\n'
+        '<define name="YAW_COEF" value="{ 128, -128, 128, -128, 128, -128 }"/>\n'
+        '<define name="THRUST_COEF" value="{ 256, 256, 256, 256, 256, 256 }"/>\n'
+        "</section></airframe>\n"
+    )
+    head = (
+        '<airframe name="a"><section name="MIXING" prefix="MOTOR_MIXING_">\n'
+        '<define name="NB_MOTOR" value="6"/>\n<define name="SCALE" value="256"/>\n'
+    )
+    sound = f'{head}<define name="ROLL_COEF" value="{{ 128, -128, -256, -128, 128, 256 }}"/>\n'
+    typo = sound.replace("{ 128,", "{ 526,")
+    assert [f.code for f in lint_bytes((sound + rest).encode(), "a.xml").findings] == ["AL203"]
+    found = lint_bytes((typo + rest).encode(), "a.xml").findings
+    assert [f.code for f in found] == ["AL202"], [(f.code, f.message) for f in found]
+    assert "ROLL_COEF[0] = 526 is beyond SCALE 256" in found[0].message
+    assert "probably the typo" in found[0].message and found[0].fix is None

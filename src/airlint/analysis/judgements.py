@@ -173,6 +173,25 @@ class TableJudgement:
         implied = self.implied
         return None if implied is None or implied.coaxial is not None else implied.unique_repair
 
+    @property
+    def beyond_scale(self) -> dict[int, int]:
+        """For each roll, pitch or yaw column that AL202 reports with no repair to name: the
+        index of its one entry beyond SCALE, when every other entry is within it (a digit
+        typo, 526 for 256): AL202 names it, and AL106 leaves it to that finding."""
+        implied = self.implied
+        if implied is None or implied.coaxial is not None:
+            return {}
+        named = {repair.column for repair in implied.relevant_repairs}
+        scale, found = self.columns.scale, {}
+        for column in implied.sums:
+            if column.axis in named:
+                continue
+            values = self.columns.values[column.axis]
+            beyond = [index for index, value in enumerate(values) if abs(value) > scale]
+            if len(beyond) == 1:
+                found[column.axis] = beyond[0]
+        return found
+
     @cached_property
     def thrust_typos(self) -> list[int]:
         """The THRUST_COEF entries that AL207 says should be SCALE: in a table that no layout

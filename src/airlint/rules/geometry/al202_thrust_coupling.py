@@ -17,7 +17,9 @@ class ThrustCoupling(Rule):
     per motor; anything beyond is reported. When the table fits no layout, every single-entry
     change (sign, zero, the value that balances the column) is tried: when exactly one makes the
     whole table fit a layout of identical rotors, the message names it; when several do, it names
-    them all; it never guesses. A table that coaxial rotors with thrust factors explain is
+    them all; it never guesses. When none does (or none is searched), but the column has one
+    entry beyond SCALE and the others within it, that entry is named as the probable typo (and
+    AL106 leaves it to this finding). A table that coaxial rotors with thrust factors explain is
     AL203's, at info (with unequal rotors a column need not sum to zero).
 
     A table whose all-zero axes the command laws drive outside the mixer (a tricopter's yaw
@@ -102,6 +104,14 @@ class ThrustCoupling(Rule):
                     severity = Severity.ERROR  # one entry is wrong, and which one is known
                 elif mine:
                     message += "; " + alternatives(relevant)
+                elif column.axis in judgement.beyond_scale:
+                    index = judgement.beyond_scale[column.axis]
+                    value = judgement.columns.values[column.axis][index]
+                    message += (
+                        f"; {name}[{index}] = {value} is beyond SCALE "
+                        f"{judgement.columns.scale}, the column's other entries within it: "
+                        "probably the typo"
+                    )
                 elif implied.consistent:
                     message += (
                         " (a 3-row table of a layout with the centroid off the CG or unbalanced "

@@ -70,8 +70,8 @@ def _repaired(
     context: Context, table: MixingTable, scale: float, peak: float | None
 ) -> set[tuple[int, int]]:
     """The entries ``(column, index)`` of ``table`` that AL202 or AL207 name as typos and
-    bring within SCALE (their one named repair, or the thrust entries that should be SCALE):
-    those are that finding's, with its fix."""
+    bring within SCALE (their one named repair, the thrust entries that should be SCALE, or
+    the one entry beyond SCALE of a column AL202 reports): those are that finding's."""
     arrays = [table.arrays[name] for name in ARRAY_NAMES]
     if not any(
         entry.value is not None and _beyond_scale(entry.value, scale, peak)
@@ -86,6 +86,7 @@ def _repaired(
         if judgement.columns.table is not table:
             continue
         repaired = {(3, index) for index in judgement.thrust_typos}
+        repaired.update(judgement.beyond_scale.items())  # AL202 names the one typed entry
         repair = judgement.repaired
         if repair is not None and not _beyond_scale(repair.value, scale, peak):
             repaired.add((repair.column, repair.index))
