@@ -116,3 +116,25 @@ def test_a_typo_beyond_scale_in_a_column_with_no_repair_to_name_is_al202s() -> N
     assert [f.code for f in found] == ["AL202"], [(f.code, f.message) for f in found]
     assert "ROLL_COEF[0] = 526 is beyond SCALE 256" in found[0].message
     assert "probably the typo" in found[0].message and found[0].fix is None
+
+
+def test_a_thrust_typo_beyond_scale_with_no_repair_to_name_is_al207s() -> None:
+    """The same hexa that fits no layout exactly (AL203 says so), its THRUST_COEF[0] typed 526
+    for 256: AL207 names that entry, the others within SCALE, as probably a typo, and AL106
+    leaves it to that one finding."""
+    head = (
+        '<airframe name="a"><section name="MIXING" prefix="MOTOR_MIXING_">\n'
+        '<define name="NB_MOTOR" value="6"/>\n<define name="SCALE" value="256"/>\n'
+        '<define name="ROLL_COEF" value="{ 128, -128, -256, -128, 128, 256 }"/>\n'
+        '<define name="PITCH_COEF" value="{ 222, 200, 0, -222, -200, 0 }"/>\n'
+        '<define name="YAW_COEF" value="{ 128, -128, 128, -128, 128, -128 }"/>\n'
+    )
+    sound = "256, 256, 256, 256, 256, 256"
+    codes = []
+    for thrust in (sound, sound.replace("256", "526", 1)):
+        data = f'{head}<define name="THRUST_COEF" value="{{ {thrust} }}"/>\n</section></airframe>\n'
+        codes.append(lint_bytes(data.encode(), "a.xml").findings)
+    assert [f.code for f in codes[0]] == ["AL203"]
+    added = [f for f in codes[1] if f.code != "AL203"]
+    assert [f.code for f in added] == ["AL207"], [(f.code, f.message) for f in added]
+    assert "THRUST_COEF[0] = 526 is beyond SCALE 256" in added[0].message

@@ -175,21 +175,23 @@ class TableJudgement:
 
     @property
     def beyond_scale(self) -> dict[int, int]:
-        """For each roll, pitch or yaw column that AL202 reports with no repair to name: the
-        index of its one entry beyond SCALE, when every other entry is within it (a digit
-        typo, 526 for 256): AL202 names it, and AL106 leaves it to that finding."""
+        """For each column that AL202 (roll, pitch, yaw) or AL207 (thrust) reports with no
+        repair to name: the index of its one entry beyond SCALE, when every other entry is
+        within it (a digit typo, 526 for 256): that finding names it, and AL106 leaves it."""
         implied = self.implied
         if implied is None or implied.coaxial is not None:
             return {}
         named = {repair.column for repair in implied.relevant_repairs}
+        axes = [column.axis for column in implied.sums if column.axis not in named]
+        thrust = self.columns.values[3]
+        if implied.unexplained and not implied.sums and len(set(thrust)) > 1:
+            axes += [] if self.thrust_typos else [3]  # AL207's own words, no entry named
         scale, found = self.columns.scale, {}
-        for column in implied.sums:
-            if column.axis in named:
-                continue
-            values = self.columns.values[column.axis]
+        for axis in axes:
+            values = self.columns.values[axis]
             beyond = [index for index, value in enumerate(values) if abs(value) > scale]
             if len(beyond) == 1:
-                found[column.axis] = beyond[0]
+                found[axis] = beyond[0]
         return found
 
     @cached_property

@@ -15,7 +15,9 @@ class ThrustInconsistent(Rule):
     model the thrust column must match the one the implied layout gives. It names the entries
     that do not, and what they should be. A table that coaxial rotors with thrust factors explain
     (a lower rotor in the upper one's wake) is AL203's, at info; one with a roll, pitch or yaw
-    column that does not sum to zero, and no THRUST_COEF repair, is AL202's alone.
+    column that does not sum to zero, and no THRUST_COEF repair, is AL202's alone. When no
+    entry can be named so, but one thrust entry is beyond SCALE and the others within it, that
+    entry is named as probably a typo (and AL106 leaves it to this finding).
 
     Why it matters: a hand-lowered pair (``{256, 256, 230, 230}``) tilts the vehicle at every
     thrust change and fights the attitude loop.
@@ -79,4 +81,10 @@ class ThrustInconsistent(Rule):
                     "no layout of identical rotors explains THRUST_COEF together with the other "
                     "columns"
                 )
+                if 3 in judgement.beyond_scale:
+                    index = judgement.beyond_scale[3]
+                    message += (
+                        f"; THRUST_COEF[{index}] = {thrust[index]} is beyond SCALE {scale}, the "
+                        "column's other entries within it: probably a typo"
+                    )
             context.report(cls, define.element.start, define.element.end, message, fix)
