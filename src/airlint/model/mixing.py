@@ -70,6 +70,13 @@ class MixingTable:
         define = self.section.lookup("REVERSE")
         return define is not None and (define.value or "").strip() in ("TRUE", "true", "1")
 
+    @property
+    def common_length(self) -> int | None:
+        """How many entries the four arrays each have, when all four are there and agree."""
+        arrays = [self.arrays.get(name) for name in ARRAY_NAMES]
+        lengths = {len(array.entries) for array in arrays if array is not None}
+        return lengths.pop() if len(lengths) == 1 and None not in arrays else None
+
     def explicit_arrays(self) -> list[Define]:
         return [d for d in (self.section.lookup(name) for name in ARRAY_NAMES) if d is not None]
 

@@ -96,10 +96,7 @@ class Wiring:
         nb_motor, table = self.nb_motor, self.table
         if nb_motor is None or table is None or self.preset is not None:
             return None
-        lengths = {len(array.entries) for array in table.arrays.values() if array is not None}
-        if len(lengths) != 1 or len(table.arrays) != 4 or None in table.arrays.values():
-            return None
-        length = lengths.pop()
+        length = table.common_length
         return length if length != nb_motor else None
 
     @property
@@ -194,14 +191,16 @@ class Wiring:
 
     def slips(self) -> tuple[dict[int, list[str]], list[int]]:
         """Where the laws slipped, outside a :meth:`grouping`: the motor indices that drive
-        several servos, with them, and the indices of the table's rows that drive none (one
-        law's index typed as another's leaves its own unused)."""
+        several servos, with them, and the indices of the table's rows that drive none, when
+        those shared indices account for them all (one law's index typed as another's leaves
+        its own unused: each servo beyond the first of a shared index took one); else none."""
         if self.grouping() is not None:
             return {}, []
         by_motor = self.servos_by_motor()
         shared = {index: servos for index, servos in by_motor.items() if len(servos) >= 2}
         unused = [index for index in range(self.rows) if index not in by_motor]
-        return shared, unused
+        extra = sum(len(servos) - 1 for servos in shared.values())
+        return shared, unused if shared and len(unused) <= extra else []
 
     def grouping(self) -> Grouping | None:
         """The servos grouped on shared motor indices, when that is a pattern: two indices or more

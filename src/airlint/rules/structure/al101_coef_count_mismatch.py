@@ -8,7 +8,7 @@ from airlint.analysis.tables import declared_layout
 from airlint.findings import Fix, Severity, excerpt
 from airlint.model.airframe import Define
 from airlint.model.coefs import evaluate_unbounded, names_something
-from airlint.model.mixing import ARRAY_NAMES, MixingTable, explicit_tables
+from airlint.model.mixing import MixingTable, explicit_tables
 from airlint.rules.base import Context, FixAvailability, Rule
 from airlint.source.edits import replace_value
 
@@ -63,13 +63,12 @@ def _check_counts(context: Context, table: MixingTable) -> None:
     if not lengths:
         return
     nb_motor = table.nb_motor
-    agreed = set(lengths.values())
     nb_define = table.section.lookup("NB_MOTOR")
-    all_agree = len(agreed) == 1 and len(lengths) == len(ARRAY_NAMES)
+    length = table.common_length
+    all_agree = length is not None
     if nb_motor is None and nb_define is not None and nb_define.value_attr is not None:
         _unevaluated_nb_motor(context, table, nb_define, lengths, all_agree)
-    if all_agree:
-        length = agreed.pop()
+    if length is not None:
         if nb_motor is not None and nb_motor != length and nb_define and nb_define.value_attr:
             attribute = nb_define.value_attr
             message = f"NB_MOTOR is {nb_define.value}, but all four arrays have {length} entries"

@@ -7,6 +7,7 @@ from dataclasses import replace
 from airlint.analysis.scale import thrust_spreads_around_scale
 from airlint.findings import Severity
 from airlint.fixers.table_fixes import scale_fix
+from airlint.model.coefs import CoefArray, Entry
 from airlint.model.mixing import ARRAY_NAMES, MixingTable, explicit_tables
 from airlint.rules.base import Context, FixAvailability, Rule
 
@@ -72,14 +73,6 @@ def _repaired(
     """The entries ``(column, index)`` of ``table`` that AL202 or AL207 name as typos and
     bring within SCALE (their one named repair, the thrust entries that should be SCALE, or
     the one entry beyond SCALE of a column AL202 reports): those are that finding's."""
-    arrays = [table.arrays[name] for name in ARRAY_NAMES]
-    if not any(
-        entry.value is not None and _beyond_scale(entry.value, scale, peak)
-        for array in arrays
-        if array is not None
-        for entry in array.entries
-    ):
-        return set()
     from airlint.analysis.judgements import judge_tables  # noqa: PLC0415 (numpy: a table only)
 
     for judgement in context.shared(judge_tables):
@@ -109,23 +102,26 @@ def _check_table(context: Context, table: MixingTable) -> None:
         return
     peak = _roll_pitch_yaw_peak(table)
     read = int(table.nb_motor) if table.nb_motor is not None and table.nb_motor > 0 else None
-    repaired = _repaired(context, table, scale, peak)
-    listed: list[str] = []
-    read_beyond: list[float] = []
-    sticking_out: list[str] = []
+    candidates: dict[str, tuple[CoefArray, list[tuple[int, Entry]]]] = {}
     for name, array in table.arrays.items():
         if name == "THRUST_COEF" and thrust_spreads_around_scale(array, scale):
             continue  # a thrust-decoupled column: entries spread around SCALE by design
         if array is None or table.section.lookup(name) is None:
             continue
-        column = ARRAY_NAMES.index(name)
         beyond = [
             (index, entry)
             for index, entry in enumerate(array.entries)
-            if entry.value is not None
-            and _beyond_scale(entry.value, scale, peak)
-            and (column, index) not in repaired  # a typo whose repair AL202 or AL207 names
+            if entry.value is not None and _beyond_scale(entry.value, scale, peak)
         ]
+        if beyond:
+            candidates[name] = (array, beyond)
+    repaired = _repaired(context, table, scale, peak) if candidates else set()
+    listed: list[str] = []
+    read_beyond: list[float] = []
+    sticking_out: list[str] = []
+    for name, (array, found) in candidates.items():
+        column = ARRAY_NAMES.index(name)  # leave out a typo whose repair AL202 or AL207 names
+        beyond = [(index, entry) for index, entry in found if (column, index) not in repaired]
         if not beyond:
             continue
         listed.append(f"{name} ({', '.join(entry.text for _, entry in beyond)})")

@@ -58,10 +58,9 @@ def _check_indices(context: Context, wiring: Wiring) -> None:
     if grouping is not None:
         _report_grouping(context, wiring, grouping)
     drivers: dict[int, list[str]] = {}
-    shared, unused = wiring.slips()
-    extra = sum(len(servos) - 1 for servos in shared.values())
+    _, unused = wiring.slips()
     left = ""
-    if shared and unused and len(unused) <= extra:  # AL308 leaves them to this finding
+    if unused:  # AL308 leaves them to this finding
         one = len(unused) == 1
         listed = ", ".join(str(index) for index in unused)
         left = (

@@ -55,13 +55,6 @@ class MotorIndexUnused(Rule):
         _check_unused(context, context.shared(wiring_of))
 
 
-def _slipped(wiring: Wiring, unused: int) -> bool:
-    """Whether the motor indices that drive several servos account for ``unused`` indices
-    that drive none (each servo beyond the first of a shared index took one)."""
-    shared, _ = wiring.slips()
-    return bool(shared) and unused <= sum(len(servos) - 1 for servos in shared.values())
-
-
 def _check_unused(context: Context, wiring: Wiring) -> None:
     nb_motor = wiring.nb_motor
     drivers: set[int] = set()
@@ -76,7 +69,7 @@ def _check_unused(context: Context, wiring: Wiring) -> None:
     if wiring.grouping() is not None:
         return
     unused = [index for index in range(wiring.rows) if index not in drivers]  # AL101's beyond
-    if unused and _slipped(wiring, len(unused)):
+    if wiring.slips()[1]:
         return  # an index typed as another's: AL302 reports the pair and names these
     if unused:
         listed = ", ".join(motor_label(wiring, index) for index in unused)
