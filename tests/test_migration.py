@@ -455,13 +455,41 @@ def test_each_target_that_built_supervision_gets_the_mixer() -> None:
                   flags=re.DOTALL)  # fmt: skip
     outcome = migrate(data)
     (applied,) = outcome.applied
-    assert "(2), where the legacy driver built supervision.c" in applied.fix.message
+    assert "(2), where supervision.c was built" in applied.fix.message
     assert (
         b'type="mkk"/> <!-- ESCs on I2C -->\n      <subsystem name="motor_mixing"/>\n'
         in outcome.data
     )
     assert b'type="mkk"/>\n      <subsystem name="motor_mixing"/>\n    </target>' in outcome.data
     assert _codes(outcome.data)["AL301"] == 0
+
+
+def test_a_sim_target_with_another_driver_that_built_supervision_gets_the_mixer() -> None:
+    """An AscTec v2 airframe simulated with the MKK driver: both drivers built supervision.c,
+    and the command laws now call the mixer in every target, so the sim target gets it too
+    (without it, its build no longer links)."""
+    firmware = (
+        b'  <firmware name="rotorcraft">\n'
+        b'    <target name="ap" board="lisa_l_1.1">\n'
+        b'      <subsystem name="actuators" type="asctec_v2"/>\n'
+        b"    </target>\n"
+        b'    <target name="sim" board="pc">\n'
+        b'      <subsystem name="actuators" type="mkk"/>\n'
+        b"    </target>\n"
+        b"  </firmware>\n"
+    )
+    data = re.sub(rb'  <firmware name="rotorcraft">.*</firmware>\n', firmware, fixture("mkk_trims"),
+                  flags=re.DOTALL)  # fmt: skip
+    outcome = migrate(data)
+    (applied,) = outcome.applied
+    assert "driver asctec_v2" in applied.fix.message
+    assert (
+        'after each <subsystem name="actuators" type="asctec_v2"/> or <subsystem '
+        'name="actuators" type="mkk"/> (2), where supervision.c was built' in applied.fix.message
+    )
+    for driver in (b"asctec_v2", b"mkk"):
+        loaded = b'type="' + driver + b'"/>\n      <subsystem name="motor_mixing"/>\n'
+        assert loaded in outcome.data, driver
 
 
 def _with_include(data: bytes) -> bytes:

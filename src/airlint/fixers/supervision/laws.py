@@ -7,7 +7,7 @@ import re
 
 from airlint.findings import Edit
 from airlint.fixers.style import append_children, child_indent, encode_lines, style_of
-from airlint.fixers.supervision.legacy import legacy_drivers_of
+from airlint.fixers.supervision.legacy import SUPERVISION_DRIVERS, legacy_drivers_of
 from airlint.fixers.supervision.state import UNREPORTED, Migration, law_value, literal_index
 from airlint.model.airframe import Servo
 from airlint.source.edits import line_ending, line_indent, replace_value
@@ -113,10 +113,12 @@ def new_laws(migration: Migration, servos: Element, lines: list[str]) -> Edit:
 
 
 def load_mixer(migration: Migration) -> bool:
-    """Load motor_mixing where the legacy driver built supervision.c: v5's
-    ``<subsystem name="motor_mixing"/>`` after each ``<subsystem name="actuators">`` of that
-    driver, in the firmwares whose flight targets load it (their sim and nps targets too, which
-    built supervision.c with the same driver). Whether it was loaded."""
+    """Load motor_mixing where supervision.c was built: v5's ``<subsystem
+    name="motor_mixing"/>`` after each ``<subsystem name="actuators">`` of a driver that built
+    it (MKK, AscTec v2, pwm_supervision), in the firmwares whose flight targets load the legacy
+    driver: their sim and nps targets too, whose driver may be another (an AscTec v2 airframe
+    simulated with MKK), since the command laws now call the mixer in every target. Whether
+    it was loaded."""
     driver = migration.driver
     if not driver.era.startswith("<firmware>") or mixer_loaded(migration) is not False:
         return False  # a booz2 <makefile> has no subsystems; the mixer is loaded, or may be
@@ -125,7 +127,8 @@ def load_mixer(migration: Migration) -> bool:
         for firmware in migration.airframe.firmware_elements
         if any(built.name == driver.name for built in legacy_drivers_of(firmware))
         for item in firmware.iter("subsystem")
-        if item.get("name") == "actuators" and (item.get("type") or "").strip() == driver.name
+        if item.get("name") == "actuators"
+        and (item.get("type") or "").strip() in SUPERVISION_DRIVERS
     ]
     document, eol = migration.document, line_ending(migration.document)
     for place in places:
@@ -134,10 +137,14 @@ def load_mixer(migration: Migration) -> bool:
         at = _line_end_after(document.data, place.outer_end)
         migration.edits.append(Edit(at, at, eol + indent + line.encode("ascii")))
     if places:
+        kinds = {(place.get("type") or "").strip() for place in places}
+        drivers = " or ".join(
+            f'<subsystem name="actuators" type="{kind}"/>' for kind in sorted(kinds)
+        )
         where = "each" if len(places) > 1 else "the"
         migration.done.append(
-            f'mixer loaded: <subsystem name="motor_mixing"/> after {where} {driver.evidence} '
-            f"({len(places)}), where the legacy driver built supervision.c"
+            f'mixer loaded: <subsystem name="motor_mixing"/> after {where} {drivers} '
+            f"({len(places)}), where supervision.c was built"
         )
     return bool(places)
 
