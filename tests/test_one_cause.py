@@ -417,3 +417,21 @@ def test_an_index_typed_as_another_is_one_finding() -> None:
             found = [f for f in lint_bytes(typo, "t.xml").findings if f.code != "AL601"]
             assert [f.code for f in found] == ["AL302"], (preset, slipped, found)
             assert f"motor index {slipped} drives no servo" in found[0].message
+
+
+def test_a_typo_that_leaves_an_axis_without_its_moment_is_an_error() -> None:
+    """A ``+`` quad whose LEFT roll entry is typed with RIGHT's sign: two repairs fit (the file
+    cannot tell which side is wrong), so AL202 names both, but either way the roll command now
+    moves the two side motors together, as thrust and yaw do: the four columns are dependent,
+    the vehicle cannot roll, and the finding is an error. A typo that keeps them independent
+    (the pitch entry of a diagonal quad) stays as it was."""
+    plus = [[0, -256, 0, 256], [256, 0, -256, 0], [-256, 256, -256, 256], [256, 256, 256, 256]]
+    names = ["FRONT", "RIGHT", "BACK", "LEFT"]
+    typo = _flipped(plus, 0, 3)
+    found = lint_bytes(_wired(typo, names, [n.lower() + "_motor" for n in names]), "t.xml")
+    (coupling,) = found.findings
+    assert (coupling.code, coupling.severity.label) == ("AL202", "error")
+    assert "linearly dependent" in coupling.message and "one of" in coupling.message
+    diagonal = lint_bytes(_airframe("QUAD_X", _flipped(_table("QUAD_X"), 1, 0)), "t.xml")
+    coupling = next(f for f in diagonal.findings if f.code == "AL202")
+    assert "linearly dependent" not in coupling.message

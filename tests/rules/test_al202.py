@@ -53,8 +53,10 @@ def test_alternatives_are_all_named_and_not_fixed() -> None:
     columns = [[0, 256, 0, 256], [256, 0, -256, 0], [-128, 128, -128, 128], [256] * 4]
     found = [f for f in findings(columns) if f.code == "AL202"]
     assert "one of ROLL_COEF[1] = -256, ROLL_COEF[3] = -256" in found[0].message
-    assert found[0].fix is None
-    assert found[0].severity is Severity.WARNING  # which rotor is wrong is not known
+    assert found[0].fix is None  # which rotor is wrong is not known
+    # but either way both side motors now roll alike: no roll moment, whatever the layout
+    assert "linearly dependent" in found[0].message
+    assert found[0].severity is Severity.ERROR
 
 
 def test_a_configured_severity_still_wins() -> None:

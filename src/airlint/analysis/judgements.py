@@ -166,6 +166,13 @@ class TableJudgement:
     def full_rank(self) -> bool:
         return self.readback is not None and self.readback.rank >= 3
 
+    @cached_property
+    def dependent(self) -> bool:
+        """For a table read back with full rank: its four columns are linearly dependent, so
+        an axis makes no moment of its own whatever the layout (a ``+`` quad whose side motors
+        share their roll sign rolls with thrust and yaw only)."""
+        return self.full_rank and driven_dependent(self.columns.values, set())
+
     @property
     def repaired(self) -> Repair | None:
         """The one single-entry repair that AL202 or AL207 names (it makes the table fit a

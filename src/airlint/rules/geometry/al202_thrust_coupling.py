@@ -34,8 +34,9 @@ class ThrustCoupling(Rule):
 
     Severity: an error when exactly one single-entry change makes the table fit a layout
     exactly: the evidence is then exact, one rotor pushes the wrong way on that axis, and the
-    aircraft flips on take-off; and when the driven columns of a table not read back are
-    linearly dependent with thrust. A warning otherwise (several repairs fit, none does, or a 3-row
+    aircraft flips on take-off; and when the four columns (or, for a table not read back, the
+    columns it drives with thrust) are linearly dependent: an axis then has no moment of its
+    own whatever the layout, as in a ``+`` quad whose two side motors share their roll sign. A warning otherwise (several repairs fit, none does, or a 3-row
     table of a real layout: the axis only couples with thrust).
 
     Failing example (the seed's typo)::
@@ -122,6 +123,12 @@ class ThrustCoupling(Rule):
                         f" (no single-entry repair was searched: the table has {count} motors, "
                         f"more than {MAX_REPAIR_MOTORS})"
                     )
+                if judgement.dependent:
+                    message += (
+                        "; the four columns are linearly dependent: some axis cannot be "
+                        "controlled, whatever the layout"
+                    )
+                    severity = Severity.ERROR
                 context.report(
                     cls, define.element.start, define.element.end, message, fix, severity
                 )
